@@ -1,0 +1,235 @@
+"""`uvac`: the command line. Library code raises; only this module prints and picks exit codes.
+
+Exit status: 0 success, 1 verification failed or C call failed, 2 bad input (spec, arguments).
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import spec as specmod
+from .clib import CLibError, Library, build, read_manifest
+
+EXIT_FAIL, EXIT_USAGE = 1, 2
+
+
+class UsageError(Exception):
+    """Bad command-line input; printed without a traceback, exit status 2."""
+
+
+def _load(name_or_path: str):
+    return specmod.load_spec(name_or_path)
+
+
+def _gen_dir(args, spec) -> Path:
+    return Path(args.output) if getattr(args, "output", None) else Path("generated") / spec.name
+
+
+def ensure_generated(spec, gen_dir: Path, precisions=None, log=print) -> None:
+    """Generate gen_dir when it is missing or was generated from another spec or tool version."""
+    from . import __version__
+    from .export.casadi_backend import PRECISIONS
+    from .export.generate import render, write_files
+
+    precisions = tuple(precisions or PRECISIONS)
+    try:
+        man = read_manifest(gen_dir)
+        fresh = (man["spec_hash"] == spec.spec_hash() and man["tool_version"] == __version__
+                 and set(precisions) <= set(man["precisions"]))
+    except (CLibError, KeyError, json.JSONDecodeError):
+        fresh = False
+    if not fresh:
+        log(f"generating {gen_dir} ({', '.join(precisions)})")
+        write_files(render(spec, precisions), gen_dir)
+
+
+def cmd_check(args) -> int:
+    spec = _load(args.spec)
+    print(specmod.summary(spec))
+    from .model.parameters import theta_layout
+    print(f"\nparameter vector theta: {theta_layout(spec).size} entries; spec sha256 {spec.spec_hash()}")
+    print("spec OK")
+    return 0
+
+
+def cmd_generate(args) -> int:
+    from .export.casadi_backend import PRECISIONS
+    from .export.generate import render, write_files
+
+    spec = _load(args.vehicle)
+    gen_dir = _gen_dir(args, spec)
+    precisions = (args.precision,) if args.precision else PRECISIONS
+    files = render(spec, precisions)  # everything rendered before anything is written
+    changed = write_files(files, gen_dir)
+    print(f"{gen_dir}: {len(files)} files ({len(changed)} changed), precision {', '.join(precisions)}")
+    return 0
+
+
+def cmd_build(args) -> int:
+    spec = _load(args.vehicle)
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir)
+    for precision in read_manifest(gen_dir)["precisions"]:
+        lib = build(gen_dir, precision)
+        print(f"built {lib}")
+    return 0
+
+
+def cmd_verify(args) -> int:
+    from .verify import verify
+
+    spec = _load(args.vehicle)
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir)
+
+    def progress(done, total):
+        print(f"\r  {done}/{total} samples", end="", file=sys.stderr, flush=True)
+
+    report = verify(gen_dir, samples=args.samples, seed=args.seed,
+                    progress=progress if sys.stderr.isatty() else None)
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
+    print(f"vehicle {spec.name} ({gen_dir})")
+    print(report.table())
+    if not report.ok:
+        print(f"FAILED: {len(report.failures)} output(s) above their bound", file=sys.stderr)
+        return EXIT_FAIL
+    print("verification passed")
+    return 0
+
+
+def cmd_eval(args) -> int:
+    spec = _load(args.vehicle)
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+    try:
+        inputs = json.loads(args.input)
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"--input: not valid JSON ({exc})") from None
+    if not isinstance(inputs, dict):
+        raise UsageError("--input: must be a JSON object mapping input names to numbers or lists")
+    lib = Library(gen_dir, args.precision)
+    if args.function not in lib.functions:
+        raise UsageError(f"FUNCTION: {args.function!r} is not generated for {spec.name} "
+                         f"(choose from {', '.join(lib.functions)})")
+    arrays = {}
+    for name, value in inputs.items():
+        try:
+            arrays[name] = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise UsageError(f"--input: {name!r} must be a number or a nested list of numbers") from None
+        if not np.all(np.isfinite(arrays[name])):
+            raise UsageError(f"--input: {name!r} holds NaN or Inf")
+    try:
+        out = lib.call(args.function, **arrays)
+    except CLibError as exc:
+        raise UsageError(str(exc)) from None
+    print(json.dumps({k: v.tolist() for k, v in out.items()}, indent=2))
+    return 0
+
+
+def cmd_golden(args) -> int:
+    from .export.generate import render, write_files
+
+    root = Path(args.root)
+    names = args.vehicles or specmod.shipped_vehicles()
+    stale = 0
+    for name in names:
+        spec = _load(name)
+        gen_dir = root / spec.name
+        files = render(spec)
+        if args.update:
+            changed = write_files(files, gen_dir)
+            print(f"{gen_dir}: {len(changed)} file(s) updated")
+            continue
+        for rel, text in sorted(files.items()):
+            path = gen_dir / rel
+            old = path.read_text() if path.is_file() else ""
+            if old != text:
+                stale += 1
+                diff = difflib.unified_diff(old.splitlines(True), text.splitlines(True),
+                                            f"{path} (committed)", f"{path} (regenerated)", n=2)
+                sys.stdout.writelines(list(diff)[:60])
+        print(f"{gen_dir}: {'up to date' if not stale else 'STALE'}")
+    if stale:
+        print("generated files differ from a regeneration: run `make golden` and commit", file=sys.stderr)
+        return EXIT_FAIL
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    vehicles = ", ".join(specmod.shipped_vehicles())
+    p = argparse.ArgumentParser(
+        prog="uvac", description="Optimal and adaptive underwater-vehicle control: vehicle spec -> "
+        "CasADi model -> generated embedded C, verified against an independent oracle.",
+        epilog=f"shipped vehicles: {vehicles}. Frames: NED / SNAME body axes; SI units.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    vehicle_help = f"shipped vehicle name or path to a spec .toml (default {specmod.DEFAULT_VEHICLE})"
+
+    s = sub.add_parser("check", help="validate a vehicle spec and print a summary")
+    s.add_argument("spec", metavar="SPEC_OR_NAME", help="shipped vehicle name or path to a spec .toml")
+    s.set_defaults(run=cmd_check)
+
+    s = sub.add_parser("generate", help="generate C code, header, manifest and build files")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default generated/<vehicle>)")
+    s.add_argument("--precision", choices=("double", "float"), help="only this precision (default both)")
+    s.set_defaults(run=cmd_generate)
+
+    s = sub.add_parser("build", help="compile the generated code for the host (both precisions)")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_build)
+
+    s = sub.add_parser("verify", help="generated C (double and float) vs the independent oracle")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.add_argument("--samples", type=int, default=1000, metavar="N", help="random samples (default 1000)")
+    s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    s.set_defaults(run=cmd_verify)
+
+    s = sub.add_parser("eval", help="evaluate one generated function in the compiled C, print JSON",
+                       description="Evaluate one generated function in the compiled C. Example: "
+                       "uvac eval bluerov2_heavy restoring --input '{\"eta\": [0,0,0,0.1,0,0]}'")
+    s.add_argument("vehicle", metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("function", metavar="FUNCTION", help="kinematics, mass_matrix, coriolis, damping, "
+                   "restoring, inverse_dynamics, forward_dynamics")
+    s.add_argument("--precision", choices=("double", "float"), default="double")
+    s.add_argument("--input", required=True, metavar="JSON", help="JSON object: eta, nu, nu_dot, tau, "
+                   "nu_c, theta as numbers or row-major (nested) lists; omitted inputs take defaults")
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_eval)
+
+    s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
+    s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")
+    s.add_argument("--root", default="generated", help="folder holding generated/<vehicle> (default generated)")
+    s.add_argument("--update", action="store_true", help="rewrite the files instead of comparing")
+    s.set_defaults(run=cmd_golden)
+    return p
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except specmod.SpecError as exc:
+        print(f"uvac {args.command}: invalid vehicle spec:", file=sys.stderr)
+        for problem in exc.problems:
+            print(f"  - {problem}", file=sys.stderr)
+        return EXIT_USAGE
+    except UsageError as exc:
+        print(f"uvac {args.command}: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except CLibError as exc:
+        print(f"uvac {args.command}: {exc}", file=sys.stderr)
+        return EXIT_FAIL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,99 @@
+"""The model functions the exporter generates, as CasADi Functions with named inputs/outputs.
+
+Each entry knows its inputs (name, size, unit, default) and outputs (name, shape), so the
+exporter, the manifest, the ctypes loader and `uvac eval` share one description.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+
+from . import dynamics, kinematics
+from .parameters import ThetaLayout, unpack
+
+
+@dataclass(frozen=True)
+class Port:
+    name: str
+    shape: tuple[int, int]  # (rows, cols); vectors are (n, 1)
+    unit: str = ""
+    description: str = ""
+    default: str | None = None  # "zeros", "nominal" or None (required)
+
+    @property
+    def size(self) -> int:
+        return self.shape[0] * self.shape[1]
+
+
+@dataclass(frozen=True)
+class ModelFunction:
+    """A named function: symbolic CasADi Function plus port metadata."""
+
+    name: str
+    description: str
+    inputs: tuple[Port, ...]
+    outputs: tuple[Port, ...]
+    function: ca.Function = field(compare=False)
+
+
+def _inputs(n_theta: int) -> dict[str, Port]:
+    return {
+        "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles [x y z phi theta psi]"),
+        "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity [u v w p q r]", "zeros"),
+        "nu_dot": Port("nu_dot", (6, 1), "m/s^2, rad/s^2", "body acceleration", "zeros"),
+        "nu_c": Port("nu_c", (6, 1), "m/s, rad/s",
+                     "ocean current velocity in the body frame (constant and irrotational in NED)",
+                     "zeros"),
+        "tau": Port("tau", (6, 1), "N, N m", "generalised force [X Y Z K M N] on the body"),
+        "theta": Port("theta", (n_theta, 1), "see theta layout", "parameter vector", "nominal"),
+    }
+
+
+def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
+    """All model functions of a vehicle, named `<prefix>_<function>`."""
+    n = layout.size
+    ports = _inputs(n)
+    sym = {name: ca.SX.sym(name, *p.shape) for name, p in ports.items()}
+    eta, nu, nu_dot, nu_c, tau, theta = (sym[k] for k in ("eta", "nu", "nu_dot", "nu_c", "tau", "theta"))
+    p = unpack(layout, theta)
+    mat = lambda name, desc, unit="": Port(name, (6, 6), unit, desc)  # noqa: E731
+    vec = lambda name, desc, unit="": Port(name, (6, 1), unit, desc)  # noqa: E731
+
+    C_RB, C_A = dynamics.coriolis(p, nu, nu_c)
+    table = [
+        ("kinematics", "J(eta), J^-1(eta) and d/dt J^-1 along eta_dot = J nu",
+         ("eta", "nu"),
+         [(mat("J", "eta_dot = J nu"), kinematics.J(eta)),
+          (mat("J_inv", "inverse of J"), kinematics.J_inv(eta)),
+          (mat("J_inv_dot", "time derivative of J^-1 along eta_dot = J nu"),
+           kinematics.J_inv_dot(eta, nu))]),
+        ("mass_matrix", "M = M_RB + M_A (about CO)", ("theta",),
+         [(mat("M", "total mass matrix"), p.M_RB + p.M_A),
+          (mat("M_RB", "rigid-body mass matrix about CO"), p.M_RB),
+          (mat("M_A", "added-mass matrix (matrix sign)"), p.M_A)]),
+        ("coriolis", "C = C_RB(nu) + C_A(nu - nu_c) = m2c(M_RB, nu) + m2c(M_A, nu_r)",
+         ("nu", "nu_c", "theta"),
+         [(mat("C", "C_RB + C_A"), C_RB + C_A),
+          (mat("C_RB", "rigid-body Coriolis-centripetal matrix"), C_RB),
+          (mat("C_A", "added-mass Coriolis-centripetal matrix at nu_r"), C_A)]),
+        ("damping", "D(nu_r) = D_L + diag(d_Q |nu_r|)", ("nu", "nu_c", "theta"),
+         [(mat("D", "damping matrix at the relative velocity"), dynamics.damping(p, nu - nu_c))]),
+        ("restoring", "g(eta): gravity and buoyancy", ("eta", "theta"),
+         [(vec("g", "restoring generalised force", "N, N m"), dynamics.gvect(p, eta))]),
+        ("inverse_dynamics", "tau(eta, nu, nu_dot)", ("eta", "nu", "nu_dot", "nu_c", "theta"),
+         [(vec("tau", "generalised force", "N, N m"),
+           dynamics.inverse_dynamics(p, eta, nu, nu_dot, nu_c))]),
+        ("forward_dynamics", "nu_dot(eta, nu, tau)", ("eta", "nu", "tau", "nu_c", "theta"),
+         [(vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"),
+           dynamics.forward_dynamics(p, eta, nu, tau, nu_c))]),
+    ]
+    out = []
+    for short, description, in_names, outs in table:
+        in_ports = tuple(ports[k] for k in in_names)
+        out_ports = tuple(port for port, _ in outs)
+        f = ca.Function(f"{prefix}_{short}", [sym[k] for k in in_names], [e for _, e in outs],
+                        list(in_names), [port.name for port in out_ports])
+        out.append(ModelFunction(short, description, in_ports, out_ports, f))
+    return out

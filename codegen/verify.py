@@ -1,0 +1,163 @@
+"""Rung 1 of the verification ladder: generated C (double and float) against the oracle.
+
+Inputs are random and adversarial: attitudes anywhere (also far outside (-pi, pi]), pitch within
+1e-3 rad of +-90 deg, zero states, large velocities and currents, and parameter vectors perturbed
+around the nominal one (with non-zero couplings), kept physical (M positive definite).
+
+The float build is judged against the oracle evaluated at the float-rounded inputs, so the bound
+measures the arithmetic of the float code, not the rounding of its inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import oracle
+from .clib import Library
+
+DOUBLE_BOUND = 1e-12
+# Measured over 10,000 samples of each shipped vehicle (see README, "Verification"): the worst
+# float error is ~1e-6 (forward dynamics, large velocities); the bound leaves a factor ~10.
+FLOAT_BOUND = 1e-5
+# Below this output norm the relative error is meaningless; compare absolutely against it.
+NORM_FLOOR = 1e-9
+
+
+@dataclass
+class ErrorStat:
+    max_abs: float = 0.0
+    max_rel: float = 0.0
+    worst_sample: int = -1
+
+    def add(self, got: np.ndarray, want: np.ndarray, sample: int) -> None:
+        diff = float(np.linalg.norm(got - want))
+        rel = diff / max(float(np.linalg.norm(want)), NORM_FLOOR)
+        self.max_abs = max(self.max_abs, diff)
+        if rel > self.max_rel:
+            self.max_rel, self.worst_sample = rel, sample
+
+
+@dataclass
+class Report:
+    samples: int
+    rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
+    bounds: dict[str, float] = field(default_factory=lambda: {"double": DOUBLE_BOUND, "float": FLOAT_BOUND})
+
+    def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
+        return self.rows.setdefault((precision, fn, out), ErrorStat())
+
+    @property
+    def failures(self) -> list[tuple[str, str, str]]:
+        return [k for k, s in self.rows.items() if not s.max_rel <= self.bounds[k[0]]]
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+    def table(self) -> str:
+        head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
+                f"{'float abs':>11} {'float rel':>11}  status")
+        lines = [f"generated C vs oracle, {self.samples} samples; norm-wise relative error, bounds: "
+                 f"double {self.bounds['double']:.0e}, float {self.bounds['float']:.0e}", head,
+                 "-" * len(head)]
+        keys = sorted({(fn, out) for _, fn, out in self.rows}, key=lambda k: list(oracle.FUNCTIONS).index(k[0]))
+        for fn, out in keys:
+            d = self.rows.get(("double", fn, out), ErrorStat())
+            f = self.rows.get(("float", fn, out), ErrorStat())
+            bad = [p for p in ("double", "float") if (p, fn, out) in self.failures]
+            lines.append(f"{fn:<18} {out:<10} {d.max_abs:11.2e} {d.max_rel:11.2e} {f.max_abs:11.2e} "
+                         f"{f.max_rel:11.2e}  {'FAIL ' + ','.join(bad) if bad else 'ok'}")
+        return "\n".join(lines)
+
+
+def _coupling_scale(names: list[str], nominal: np.ndarray) -> np.ndarray:
+    """Typical magnitude of each parameter, used to size random couplings where nominal is 0."""
+    val = dict(zip(names, nominal))
+    m = abs(val["m"])
+    inertia = [abs(val[f"I_{a}{a}"]) for a in "xyz"]
+    diag_M = [m + abs(val.get(f"MA_{i}{i}", 0.0)) for i in (1, 2, 3)] + \
+             [inertia[i] + abs(val.get(f"MA_{i + 4}{i + 4}", 0.0)) for i in range(3)]
+    weight = abs(val.get("W_minus_B", 0.0)) + 9.81 * m
+    out = np.empty(len(names))
+    for k, name in enumerate(names):
+        if name.startswith("m_"):
+            out[k] = 0.02 * m  # CG a couple of centimetres off CO
+        elif name.startswith("I_"):
+            i, j = "xyz".index(name[2]), "xyz".index(name[3])
+            out[k] = 0.05 * np.sqrt(inertia[i] * inertia[j])
+        elif name.startswith("MA_"):
+            i, j = int(name[3]) - 1, int(name[4]) - 1
+            out[k] = 0.05 * np.sqrt(diag_M[i] * diag_M[j])
+        elif name.startswith(("DL_", "DQ_")):
+            group = [abs(v) for n, v in val.items() if n.startswith(name[:3])]
+            out[k] = 0.1 * max(group) if len(name) == 4 else 0.02 * max(group)
+        else:  # restoring moments: a centimetre of metacentric offset
+            out[k] = 0.01 * weight
+    return out
+
+
+def _random_theta(rng, nominal: np.ndarray, names: list[str]) -> np.ndarray:
+    """Nominal theta scaled by factors in [0.5, 1.5], with random couplings where the nominal
+    entry is zero (so off-diagonal code paths are exercised), resampled until M is PD."""
+    scale = _coupling_scale(names, nominal)
+    signed_positive = [k for k, n in enumerate(names)
+                       if n == "m" or n.startswith("DQ_") or (n.startswith("DL_") and len(n) == 4)]
+    for _ in range(100):
+        theta = nominal * rng.uniform(0.5, 1.5, nominal.size)
+        zero = nominal == 0
+        theta[zero] = rng.uniform(-1.0, 1.0, zero.sum()) * scale[zero]
+        theta[signed_positive] = np.abs(theta[signed_positive])
+        M = oracle.evaluate("mass_matrix", {"theta": theta}, names)["M"]
+        if np.linalg.eigvalsh(0.5 * (M + M.T)).min() > 1e-3 * np.abs(np.diag(M)).min():
+            return theta
+    raise RuntimeError("could not sample a positive-definite mass matrix")
+
+
+def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: list[str]):
+    """Yield n input dicts (eta, nu, nu_dot, nu_c, tau, theta) covering the edge cases first."""
+    for k in range(n):
+        kind = k % 8
+        eta = np.concatenate([rng.uniform(-50, 50, 3), rng.uniform(-np.pi, np.pi, 3)])
+        nu = np.concatenate([rng.normal(0, 1.0, 3), rng.normal(0, 1.0, 3)])
+        nu_dot = rng.normal(0, 1.0, 6)
+        nu_c = np.concatenate([rng.normal(0, 0.5, 3), np.zeros(3)])
+        tau = rng.normal(0, 30.0, 6)
+        theta = _random_theta(rng, nominal, names)
+        if kind == 0 and k < 8:
+            eta, nu, nu_dot, nu_c, theta = np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(6), nominal.copy()
+        elif kind == 1:  # pitch within 1e-3 rad of +-90 deg
+            eta[4] = rng.choice([-1.0, 1.0]) * (np.pi / 2 - rng.uniform(1e-6, 1e-3))
+        elif kind == 2:  # large velocities and current
+            nu = rng.normal(0, 1, 6) * np.array([10, 10, 10, 10, 10, 10])
+            nu_c = np.concatenate([rng.normal(0, 3, 3), np.zeros(3)])
+        elif kind == 3:  # angles far outside (-pi, pi]
+            eta[3:] = rng.uniform(-50, 50, 3)
+        elif kind == 4:  # zero velocity, zero current
+            nu, nu_c = np.zeros(6), np.zeros(6)
+        yield {"eta": eta, "nu": nu, "nu_dot": nu_dot, "nu_c": nu_c, "tau": tau, "theta": theta}
+
+
+def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
+           progress=None) -> Report:
+    """Compare every generated function with the oracle over `samples` random inputs."""
+    libs = {p: Library(gen_dir, p) for p in precisions}
+    manifest = next(iter(libs.values())).manifest
+    names = [p["name"] for p in manifest["theta"]]
+    nominal = np.array([p["nominal"] for p in manifest["theta"]])
+    report = Report(samples)
+    rng = np.random.default_rng(seed)
+    for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
+        for precision, lib in libs.items():
+            xin = x if precision == "double" else {n: v.astype(np.float32).astype(np.float64)
+                                                   for n, v in x.items()}
+            for fn, (in_names, out_names) in oracle.FUNCTIONS.items():
+                args = {n: xin[n] for n in in_names}
+                want = oracle.evaluate(fn, args, names)
+                got = lib.call(fn, **args)
+                for out in out_names:
+                    report.stat(precision, fn, out).add(got[out], want[out], k)
+        if progress and (k + 1) % max(1, samples // 20) == 0:
+            progress(k + 1, samples)
+    return report

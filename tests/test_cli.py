@@ -1,0 +1,117 @@
+"""The `uvac` command line: exit codes, bad input, and `eval` against the oracle."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from codegen import oracle
+from codegen import spec as specmod
+from codegen.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = specmod.DEFAULT_VEHICLE
+
+
+def _default_toml() -> str:
+    return specmod.resolve(DEFAULT).read_text()
+
+
+@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "golden"])
+def test_every_command_has_help(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    assert "usage: uvac " + command in capsys.readouterr().out
+
+
+def test_check_prints_summary(capsys):
+    assert main(["check", DEFAULT]) == 0
+    out = capsys.readouterr().out
+    assert DEFAULT in out and "spec OK" in out and "theta: 47 entries" in out
+
+
+BAD_EDITS = [
+    pytest.param("mass = 13.5", "mass = -1.0", "rigid_body.mass", id="negative-mass"),
+    pytest.param("mass = 13.5", "mas = 13.5", "mas", id="misspelt-key"),
+    pytest.param("volume = 0.0134", "volume = nan", "restoring.volume", id="nan"),
+    pytest.param("[rigid_body]", "[rigid_body]\nsurplus = 1", "surplus", id="unknown-key"),
+    pytest.param('name = "bluerov2_heavy"', 'name = "Blue ROV"', "vehicle.name", id="bad-name"),
+]
+
+
+@pytest.mark.parametrize("old,new,field", BAD_EDITS)
+@pytest.mark.parametrize("command", ["check", "generate"])
+def test_bad_spec_exits_2_and_writes_nothing(tmp_path, old, new, field, command, capsys):
+    text = _default_toml()
+    assert old in text, f"fixture out of date: {old!r} not in the default spec"
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace(old, new, 1))
+    out_dir = tmp_path / "out"
+    args = [command, str(bad)] + (["-o", str(out_dir)] if command == "generate" else [])
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert field in err
+    assert not out_dir.exists()
+
+
+def test_console_script_exit_status(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(_default_toml().replace("mass = 13.5", "mass = 0.0", 1))
+    uvac = Path(sys.executable).parent / "uvac"
+    proc = subprocess.run([str(uvac), "check", str(bad)], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "rigid_body.mass" in proc.stderr
+    proc = subprocess.run([str(uvac), "check", "no_such_vehicle"], capture_output=True, text=True)
+    assert proc.returncode == 2 and "no_such_vehicle" in proc.stderr
+
+
+@pytest.mark.parametrize("function", list(oracle.FUNCTIONS))
+def test_eval_matches_oracle(function, default_dir, capsys):
+    rng = np.random.default_rng(7)
+    values = {"eta": [1.0, -2.0, 3.0, 0.2, -0.3, 2.5], "nu": rng.normal(0, 1, 6).tolist(),
+              "nu_dot": rng.normal(0, 1, 6).tolist(), "tau": rng.normal(0, 10, 6).tolist(),
+              "nu_c": [0.3, -0.2, 0.1, 0, 0, 0]}
+    ins, outs = oracle.FUNCTIONS[function]
+    given = {k: v for k, v in values.items() if k in ins}
+    assert main(["eval", DEFAULT, function, "-o", str(default_dir), "--input", json.dumps(given)]) == 0
+    got = json.loads(capsys.readouterr().out)
+    manifest = json.loads((default_dir / "manifest.json").read_text())
+    names = [p["name"] for p in manifest["theta"]]
+    nominal = np.array([p["nominal"] for p in manifest["theta"]])
+    want = oracle.evaluate(function, dict(given, theta=nominal), names)
+    assert set(got) == set(outs)
+    for name in outs:
+        np.testing.assert_allclose(np.array(got[name]), want[name], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("payload,message", [
+    ("{not json", "not valid JSON"),
+    ('{"eta": [1, 2]}', "must have 6 elements"),
+    ('{"eta": [0,0,0,0,0,0], "bogus": 1}', "unknown input"),
+    ('{"eta": ["a",0,0,0,0,0]}', "must be a number"),
+    ("[1, 2]", "must be a JSON object"),
+], ids=["syntax", "shape", "unknown", "non-number", "not-object"])
+def test_eval_bad_input(payload, message, default_dir, capsys):
+    assert main(["eval", DEFAULT, "restoring", "-o", str(default_dir), "--input", payload]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_eval_unknown_function(default_dir, capsys):
+    assert main(["eval", DEFAULT, "warp_drive", "-o", str(default_dir), "--input", "{}"]) == 2
+    assert "forward_dynamics" in capsys.readouterr().err
+
+
+def test_eval_theta_changes_result(default_dir, capsys):
+    manifest = json.loads((default_dir / "manifest.json").read_text())
+    theta = [p["nominal"] for p in manifest["theta"]]
+    k = [p["name"] for p in manifest["theta"]].index("W_minus_B")
+    theta[k] = 10.0
+    assert main(["eval", DEFAULT, "restoring", "-o", str(default_dir), "--input",
+                 json.dumps({"eta": [0] * 6, "theta": theta})]) == 0
+    assert json.loads(capsys.readouterr().out)["g"][2] == pytest.approx(-10.0)

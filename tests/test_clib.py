@@ -1,0 +1,59 @@
+"""The ctypes loader refuses a library that disagrees with its manifest."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from codegen.clib import CLibError, Library
+
+
+@pytest.fixture
+def copy_of_default(default_dir, tmp_path):
+    dst = tmp_path / default_dir.name
+    shutil.copytree(default_dir, dst, ignore=shutil.ignore_patterns("build"))
+    return dst
+
+
+def test_real_size_mismatch_is_refused(copy_of_default):
+    man_path = copy_of_default / "manifest.json"
+    man = json.loads(man_path.read_text())
+    man["precisions"]["double"]["real_size"] = 4
+    man_path.write_text(json.dumps(man))
+    with pytest.raises(CLibError, match="real_size"):
+        Library(copy_of_default, "double")
+
+
+def test_theta_count_mismatch_is_refused(copy_of_default):
+    man_path = copy_of_default / "manifest.json"
+    man = json.loads(man_path.read_text())
+    man["theta"] = man["theta"][:-1]
+    man_path.write_text(json.dumps(man))
+    with pytest.raises(CLibError, match="n_theta"):
+        Library(copy_of_default, "double")
+
+
+def test_missing_manifest(tmp_path):
+    with pytest.raises(CLibError, match="uvac generate"):
+        Library(tmp_path, "double")
+
+
+def test_call_checks_inputs(libraries):
+    from codegen.spec import DEFAULT_VEHICLE
+    lib = libraries(DEFAULT_VEHICLE)
+    with pytest.raises(CLibError, match="required"):
+        lib.call("restoring")
+    with pytest.raises(CLibError, match="6 elements"):
+        lib.call("restoring", eta=np.zeros(5))
+    with pytest.raises(CLibError, match="not in the manifest"):
+        lib.call("nope")
+
+
+def test_nominal_theta_matches_manifest(libraries):
+    from codegen.spec import DEFAULT_VEHICLE
+    lib = libraries(DEFAULT_VEHICLE)
+    want = np.array([p["nominal"] for p in lib.manifest["theta"]])
+    np.testing.assert_array_equal(lib.theta_nominal, want)
