@@ -53,7 +53,7 @@ def cmd_check(args) -> int:
     spec = _load(args.spec)
     print(specmod.summary(spec))
     from .model.parameters import theta_layout
-    print(f"\nparameter vector theta: {theta_layout(spec).size} entries; spec sha256 {spec.spec_hash()}")
+    print(f"theta      {theta_layout(spec).size} parameters (see `uvac generate` manifest for the layout)")
     print("spec OK")
     return 0
 

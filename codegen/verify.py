@@ -18,9 +18,11 @@ from . import oracle
 from .clib import Library
 
 DOUBLE_BOUND = 1e-12
-# Measured over 10,000 samples of each shipped vehicle (see README, "Verification"): the worst
-# float error is ~1e-6 (forward dynamics, large velocities); the bound leaves a factor ~10.
+# Float bounds, measured over 10,000 samples of each shipped vehicle (README, "Verification"):
+# the worst error is ~1.2e-6 (forward dynamics, large velocities) and ~6e-5 for d/dt J^-1 within
+# 1e-6 rad of pitch +-90 deg, where the Euler rates grow as 1/cos(theta). Bounds leave ~5-8x.
 FLOAT_BOUND = 1e-5
+FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4}
 # Below this output norm the relative error is meaningless; compare absolutely against it.
 NORM_FLOOR = 1e-9
 
@@ -48,9 +50,14 @@ class Report:
     def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
         return self.rows.setdefault((precision, fn, out), ErrorStat())
 
+    def bound(self, precision: str, fn: str) -> float:
+        if precision == "float":
+            return FLOAT_BOUND_BY_FUNCTION.get(fn, self.bounds["float"])
+        return self.bounds[precision]
+
     @property
     def failures(self) -> list[tuple[str, str, str]]:
-        return [k for k, s in self.rows.items() if not s.max_rel <= self.bounds[k[0]]]
+        return [k for k, s in self.rows.items() if not s.max_rel <= self.bound(k[0], k[1])]
 
     @property
     def ok(self) -> bool:
@@ -58,17 +65,17 @@ class Report:
 
     def table(self) -> str:
         head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
-                f"{'float abs':>11} {'float rel':>11}  status")
-        lines = [f"generated C vs oracle, {self.samples} samples; norm-wise relative error, bounds: "
-                 f"double {self.bounds['double']:.0e}, float {self.bounds['float']:.0e}", head,
-                 "-" * len(head)]
-        keys = sorted({(fn, out) for _, fn, out in self.rows}, key=lambda k: list(oracle.FUNCTIONS).index(k[0]))
+                f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
+        lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
+                 f"|c - o| / |o|; double bound {self.bounds['double']:.0e}", head, "-" * len(head)]
+        present = {(fn, out) for _, fn, out in self.rows}
+        keys = [(fn, out) for fn, (_, outs) in oracle.FUNCTIONS.items() for out in outs if (fn, out) in present]
         for fn, out in keys:
             d = self.rows.get(("double", fn, out), ErrorStat())
             f = self.rows.get(("float", fn, out), ErrorStat())
             bad = [p for p in ("double", "float") if (p, fn, out) in self.failures]
             lines.append(f"{fn:<18} {out:<10} {d.max_abs:11.2e} {d.max_rel:11.2e} {f.max_abs:11.2e} "
-                         f"{f.max_rel:11.2e}  {'FAIL ' + ','.join(bad) if bad else 'ok'}")
+                         f"{f.max_rel:11.2e} {self.bound('float', fn):11.0e}  {'FAIL ' + ','.join(bad) if bad else 'ok'}")
         return "\n".join(lines)
 
 

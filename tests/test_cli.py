@@ -33,7 +33,7 @@ def test_every_command_has_help(command, capsys):
 def test_check_prints_summary(capsys):
     assert main(["check", DEFAULT]) == 0
     out = capsys.readouterr().out
-    assert DEFAULT in out and "spec OK" in out and "theta: 47 entries" in out
+    assert DEFAULT in out and "spec OK" in out and "theta      47 parameters" in out
 
 
 BAD_EDITS = [

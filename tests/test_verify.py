@@ -15,7 +15,7 @@ def test_generated_c_matches_oracle(generated_dirs, vehicle):
     print(report.table())
     assert report.ok, report.table()
     # the float build is really float and really bounded
-    worst_float = max(s.max_rel for (p, _, _), s in report.rows.items() if p == "float")
+    worst_float = max(s.max_rel for (p, fn, _), s in report.rows.items() if p == "float" and fn != "kinematics")
     worst_double = max(s.max_rel for (p, _, _), s in report.rows.items() if p == "double")
     assert worst_double <= DOUBLE_BOUND < worst_float <= FLOAT_BOUND
 

@@ -3,8 +3,9 @@
 Written from Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control* (2011),
 chapter 2, in numpy. Deliberately takes other computational routes than the CasADi model:
 
-- ``J_inv`` is ``np.linalg.inv(J(eta))`` (a numerical inverse, not the closed form
-  ``blkdiag(R^T, T^-1)``);
+- ``J_inv`` is ``blkdiag(R^T, T^-1)`` with T^-1 obtained by sympy (LU inverse of T, simplified),
+  not the textbook closed form; a numerical ``inv(J)`` loses ~1e-11 relative near pitch +-90 deg,
+  where T is ill-conditioned, which is too coarse for a 1e-12 witness;
 - ``J_inv_dot`` differentiates a sympy inverse of J(eta) along ``eta_dot = J(eta) nu``; the
   expression is built and lambdified once (first call) and cached.
 
@@ -109,14 +110,29 @@ def J(eta: np.ndarray) -> np.ndarray:
 
 
 def J_inv(eta: np.ndarray) -> np.ndarray:
-    """Inverse kinematic transform, ``nu = J(eta)^-1 eta_dot``, computed numerically.
+    """Inverse kinematic transform, ``nu = J(eta)^-1 eta_dot``.
 
-    .. math:: J^{-1}(\\eta) = \\mathrm{inv}(J(\\eta))  \\quad (= \\mathrm{blkdiag}(R^T, T^{-1}))
+    .. math:: J^{-1}(\\eta) = \\mathrm{blkdiag}(R^T, T^{-1})
 
-    Fossen (2011) sec. 2.2.1. Computed with ``np.linalg.inv`` on purpose (an
-    independent route from the closed form used by the model).
+    Fossen (2011) sec. 2.2.1. R^-1 = R^T (orthonormal); T^-1 is sympy's simplified LU inverse
+    of T, lambdified once: well conditioned up to the singularity, unlike ``inv(J)``.
     """
-    return np.linalg.inv(J(eta))
+    phi, theta, psi = float(eta[3]), float(eta[4]), float(eta[5])
+    out = np.zeros((6, 6))
+    out[0:3, 0:3] = Rzyx(phi, theta, psi).T
+    out[3:6, 3:6] = np.array(_T_inv_function()(phi, theta), dtype=float)
+    return out
+
+
+@lru_cache(maxsize=1)
+def _T_inv_function() -> Callable[..., list]:
+    """sympy LU inverse of T_zyx(phi, theta), simplified and lambdified once."""
+    phi, theta = sp.symbols("phi theta", real=True)
+    cphi, sphi, cth = sp.cos(phi), sp.sin(phi), sp.cos(theta)
+    T = sp.Matrix([[1, sphi * sp.tan(theta), cphi * sp.tan(theta)],
+                   [0, cphi, -sphi],
+                   [0, sphi / cth, cphi / cth]])
+    return sp.lambdify((phi, theta), sp.simplify(T.inv(method="LU")).tolist(), modules="math")
 
 
 @lru_cache(maxsize=1)
