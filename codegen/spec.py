@@ -42,7 +42,7 @@ THRUST_KINDS = ("polynomial", "quadratic")
 # parse_spec() and add its fields to VehicleSpec. Unregistered tables are reported as errors.
 _TABLES = {"vehicle": True, "units": True, "rigid_body": True, "added_mass": True,
            "damping": True, "restoring": True, "thrust_models": True, "thrusters": True,
-           "allocation": False}
+           "allocation": False, "control": False}
 # Keys of each table: (required, optional).
 _KEYS = {
     "vehicle": (("name", "sources"), ("description",)),
@@ -55,7 +55,10 @@ _KEYS = {
     "quadratic": (("kind", "K"), ("n_range",)),
     "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
     "allocation": ((), ("controlled_dofs", "weights")),
+    "control": (("period", "R", "q1", "q2", "omega", "zeta"),
+                ("adapt", "K_theta", "projection", "bounds_percent")),
 }
+ADAPT_GROUPS = ("mass", "damping", "restoring")   # groups of the base parameter set
 
 _C_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")        # vehicle name: prefix of every C symbol
 _THRUSTER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
@@ -133,6 +136,29 @@ class Thruster:
 
 
 @dataclass(frozen=True, eq=False)
+class ControlSpec:
+    """Controller settings of the paper's optimal/adaptive law (the ``[control]`` table).
+
+    ``r`` is the diagonal of R (weight on the control u), ``q1`` the scalar of Q1 = q1 I (weight
+    on the velocity error), ``q2`` the diagonal of Q2 (weight on the position error), ``omega``
+    [rad/s] and ``zeta`` the per-DOF reference model (9), ``period`` [s] the controller period.
+    ``K_theta`` maps each adapted group to its adaptation gain (26)-(27); ``projection`` keeps
+    the estimates within +-``bounds_percent`` % of nominal.
+    """
+
+    period: float
+    r: np.ndarray
+    q1: float
+    q2: np.ndarray
+    omega: np.ndarray
+    zeta: np.ndarray
+    adapt: tuple[str, ...]
+    K_theta: dict
+    projection: bool
+    bounds_percent: float
+
+
+@dataclass(frozen=True, eq=False)
 class VehicleSpec:
     """A validated vehicle. Arrays are read-only; matrices are about the body origin CO.
 
@@ -163,6 +189,7 @@ class VehicleSpec:
     controlled_dofs: tuple[int, ...]
     allocation_weights: np.ndarray
     data: dict
+    control: ControlSpec | None = None
 
     @property
     def W(self) -> float:
@@ -661,6 +688,82 @@ def _parse_allocation(p, t, n_thrusters):
     return dofs, weights
 
 
+def _parse_control(p, t):
+    """The [control] table: weights of (13), reference model (9), adaptation (26)-(27)."""
+    if t is None:
+        return None
+    w = "control"
+    period = _get_number(p, t, "period", f"{w}.period", positive=True)
+    r = None
+    if "R" in t:
+        v = t["R"]
+        if _is_list(v):
+            r = _vector(p, v, f"{w}.R", 6, " (the diagonal of R) or one number (R = r1 I)")
+        else:
+            r1 = _number(p, v, f"{w}.R", positive=True)
+            r = None if r1 is None else np.full(6, r1)
+        if r is not None and np.any(r <= 0):
+            p.add(f"{w}.R", f"must be positive definite: every entry > 0 (got {r.tolist()})")
+            r = None
+        elif r is not None and np.ptp(r) > 0:
+            p.add(f"{w}.R", "with T11 = t11*I and scalar q1, (13) has a solution only for "
+                  f"R = r1*I: give one number (got distinct entries {r.tolist()})")
+            r = None
+    q1 = _get_number(p, t, "q1", f"{w}.q1", positive=True)
+    vectors = {}
+    for key, what in (("q2", " (diagonal of Q2, > 0 so that K is positive definite)"),
+                      ("omega", " (reference-model natural frequency per DOF, rad/s, > 0)"),
+                      ("zeta", " (reference-model damping ratio per DOF, > 0)")):
+        v = _get_vector(p, t, key, f"{w}.{key}", 6, what)
+        if v is not None and np.any(v <= 0):
+            bad = [i for i in range(6) if v[i] <= 0]
+            p.add(f"{w}.{key}", f"every entry must be > 0{what} (got {v.tolist()}, "
+                  f"entries {bad})")
+            v = None
+        vectors[key] = v
+    adapt = ADAPT_GROUPS
+    if "adapt" in t:
+        v = t["adapt"]
+        if not _is_list(v) or any(x not in ADAPT_GROUPS for x in v) or len(set(v)) != len(v):
+            p.add(f"{w}.adapt", f"must be a list of distinct groups from {list(ADAPT_GROUPS)} "
+                  f"(got {_fmt(v)})")
+            adapt = None
+        else:
+            adapt = tuple(x for x in ADAPT_GROUPS if x in v)
+    gains = {g: 1.0 for g in ADAPT_GROUPS}
+    if "K_theta" in t:
+        v = t["K_theta"]
+        if isinstance(v, dict):
+            for key, x in v.items():
+                if key not in ADAPT_GROUPS:
+                    p.add(f"{w}.K_theta.{key}", f"unknown group{_hint(key, ADAPT_GROUPS)}; "
+                          f"valid: {', '.join(ADAPT_GROUPS)}")
+                    gains = None
+                elif gains is not None:
+                    k = _number(p, x, f"{w}.K_theta.{key}", positive=True)
+                    if k is None:
+                        gains = None
+                    else:
+                        gains[key] = k
+        else:
+            k = _number(p, v, f"{w}.K_theta", positive=True)
+            gains = None if k is None else {g: k for g in ADAPT_GROUPS}
+    projection = t.get("projection", False)
+    if not isinstance(projection, bool):
+        p.add(f"{w}.projection", f"must be true or false (got {_fmt(projection)})")
+        projection = None
+    percent = 50.0
+    if "bounds_percent" in t:
+        percent = _number(p, t["bounds_percent"], f"{w}.bounds_percent", positive=True)
+    values = (period, r, q1, *vectors.values(), adapt, gains, projection, percent)
+    if any(x is None for x in values):
+        return None
+    return ControlSpec(period=period, r=_frozen(r), q1=q1, q2=_frozen(vectors["q2"]),
+                       omega=_frozen(vectors["omega"]), zeta=_frozen(vectors["zeta"]),
+                       adapt=adapt, K_theta=dict(gains), projection=projection,
+                       bounds_percent=percent)
+
+
 def _check_rank(p, poses, dofs):
     """B_alloc restricted to the controlled rows must have full row rank."""
     B = _b_alloc([r for r, _ in poses], [d for _, d in poses])[list(dofs)]
@@ -750,6 +853,7 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None) -> VehicleSpe
     dofs, weights = _parse_allocation(p, top("allocation"), len(thrusters))
     if poses is not None and dofs is not None:
         _check_rank(p, poses, dofs)
+    control = _parse_control(p, top("control"))
 
     if p:
         raise SpecError(list(p), path)
@@ -759,7 +863,7 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None) -> VehicleSpe
         M_A=_frozen(M_A), M_A_diagonal=M_A_diag, D_L=_frozen(D_L), D_L_diagonal=D_L_diag,
         d_Q=_frozen(d_Q), rho=rho, g=g, volume=volume, r_b=_frozen(r_b),
         thrusters=tuple(thrusters), controlled_dofs=dofs, allocation_weights=_frozen(weights),
-        data=_canonical(data))
+        data=_canonical(data), control=control)
 
 
 def _vehicles_dir():

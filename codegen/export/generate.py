@@ -44,7 +44,8 @@ class ExportedFunction:
     def context(self, prefix: str) -> dict:
         def port(p):
             return {"name": p.name, "rows": p.shape[0], "cols": p.shape[1], "unit": p.unit,
-                    "description": p.description, "default": p.default}
+                    "description": p.description, "default": p.default,
+                    "nominal_array": f"{prefix}_{p.nominal}_nominal"}
         return {"name": self.model.name, "description": self.model.description,
                 "casadi_symbol": self.exported.name(),
                 "inputs": [port(p) for p in self.model.inputs],
@@ -52,10 +53,21 @@ class ExportedFunction:
                 "ops": op_count(self.exported), "work": work_sizes(self.exported)}
 
 
-def exported_functions(spec) -> list[ExportedFunction]:
+def control_model(spec):
+    """The symbolic controller of a spec with a [control] table, else None."""
+    from ..control.law import ControlModel
+    return ControlModel(spec) if spec.control is not None else None
+
+
+def exported_functions(spec, cm=None) -> list[ExportedFunction]:
+    from ..control.functions import control_functions
+
     layout = theta_layout(spec)
+    functions = model_functions(layout, spec.name)
+    if cm is not None:
+        functions += control_functions(cm, spec.name)
     out = []
-    for mf in model_functions(layout, spec.name):
+    for mf in functions:
         f = row_major(mf.function)
         exported = ca.Function(f"{spec.name}_{mf.name}_casadi", f.sx_in(), f.call(f.sx_in()),
                                f.name_in(), f.name_out())
@@ -70,10 +82,29 @@ def _c_literal(value: float, precision: str) -> str:
     return text + ("F" if precision == "float" else "")
 
 
-def manifest(spec, functions: list[ExportedFunction]) -> dict:
+def control_manifest(cm) -> dict:
+    """Everything an independent checker needs to re-derive the controller's outputs."""
+    c, g, b = cm.spec.control, cm.gains, cm.base
+    return {
+        "period": c.period, "r": g.r.tolist(), "q1": g.q1, "q2": g.q2.tolist(),
+        "t11": g.t11, "T12": g.T12.tolist(), "K": g.K.tolist(), "riccati_residual": g.residual,
+        "omega": c.omega.tolist(), "zeta": c.zeta.tolist(),
+        "adapt": list(c.adapt), "K_theta": dict(sorted(c.K_theta.items())),
+        "projection": c.projection, "bounds_percent": c.bounds_percent,
+        "theta_b": [{"index": k, "name": n, "group": grp, "definition": comb, "nominal": float(v),
+                     "gamma": float(gam), "lower": float(lo), "upper": float(hi)}
+                    for k, (n, grp, comb, v, gam, lo, hi) in enumerate(zip(
+                        b.names, b.groups, b.combinations, cm.theta_b_nominal, cm.gamma,
+                        cm.lower, cm.upper))],
+        "base_rank": b.rank,
+    }
+
+
+def manifest(spec, functions: list[ExportedFunction], cm=None) -> dict:
     layout = theta_layout(spec)
     ctx = [f.context(spec.name) for f in functions]
     return {
+        "control": control_manifest(cm) if cm is not None else None,
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,
         "vehicle": spec.name, "prefix": spec.name, "spec_hash": spec.spec_hash(),
         "sources": list(spec.sources),
@@ -96,8 +127,9 @@ def manifest(spec, functions: list[ExportedFunction]) -> dict:
 
 def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     """All files of generated/<vehicle>/ as {relative path: text}; writes nothing."""
-    functions = exported_functions(spec)
-    man = manifest(spec, functions)
+    cm = control_model(spec)
+    functions = exported_functions(spec, cm)
+    man = manifest(spec, functions, cm)
     man["precisions"] = {p: man["precisions"][p] for p in precisions}
     env = _environment()
     prefix = spec.name
@@ -112,7 +144,10 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
         return dict(base, precision=precision, real=literal_precision,
                     real_size=REAL_SIZE.get(precision, 0),
                     theta=[dict(p, literal=_c_literal(p["nominal"], literal_precision),
-                                nominal_text=f"{p['nominal']:.6g}") for p in man["theta"]])
+                                nominal_text=f"{p['nominal']:.6g}") for p in man["theta"]],
+                    theta_b=[dict(p, literal=_c_literal(p["nominal"], literal_precision),
+                                  nominal_text=f"{p['nominal']:.6g}")
+                             for p in (man["control"] or {}).get("theta_b", [])])
 
     files: dict[str, str] = {}
     for precision in precisions:

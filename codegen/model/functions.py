@@ -21,6 +21,7 @@ class Port:
     unit: str = ""
     description: str = ""
     default: str | None = None  # "zeros", "nominal" or None (required)
+    nominal: str = "theta"      # which nominal vector a "nominal" default means (theta, theta_b)
 
     @property
     def size(self) -> int:

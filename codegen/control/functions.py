@@ -1,0 +1,66 @@
+"""The controller functions the exporter generates (same Port/ModelFunction description as the
+model): control_law, regressor, adaptation, lyapunov, reference_model."""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from ..model.functions import ModelFunction, Port
+from .law import ControlModel
+from .reference import reference_step
+
+
+def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
+    n_b = cm.base.rank
+    c = cm.spec.control
+    sx = cm.sym
+    ports = {
+        "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles (measured)"),
+        "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
+        "x_r": Port("x_r", (6, 1), "m, rad", "reference position (reference model state)"),
+        "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference velocity (NED, Euler rates)", "zeros"),
+        "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
+        "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
+        "theta_hat": Port("theta_hat", (n_b, 1), "see base parameter layout",
+                          "estimated base parameters", "nominal", "theta_b"),
+        "theta_b": Port("theta_b", (n_b, 1), "see base parameter layout",
+                        "true base parameters (for V, L)", "nominal", "theta_b"),
+    }
+    theta_hat = ca.SX.sym("theta_hat", n_b)
+    theta_b = ca.SX.sym("theta_b", n_b)
+    x_d = ca.SX.sym("x_d", 6)
+    sym = dict(sx, theta_hat=theta_hat, theta_b=theta_b, x_d=x_d)
+    vec = lambda name, desc, unit="", n=6: Port(name, (n, 1), unit, desc)  # noqa: E731
+    scalar = lambda name, desc: Port(name, (1, 1), "", desc)  # noqa: E731
+    state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
+    V, L, V_e = cm.lyapunov(theta_b, theta_hat)
+    x_n, v_n, a_n = reference_step(c.omega, c.zeta, c.period, sx["x_r"], sx["xr_dot"], x_d)
+    table = [
+        ("control_law", "(19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma",
+         state + ("theta_hat",),
+         [(vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat)),
+          (vec("sigma", "inertial sliding vector t11 e_dot + T12 e"), cm.err.sigma),
+          (vec("s_q", "(21) J^-1 (t11 xr_dot - T12 e)"), cm.err.s_q)]),
+        ("regressor", "(18): psi_q with psi_q theta_b = (1/t11)(M s_q_dot + C s_q + D s_q) + g",
+         state, [(Port("psi", (6, n_b), "", "regressor over the base parameters"), cm.psi)]),
+        ("adaptation", "(27): theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma"
+         + (" with projection onto the bounds" if c.projection else ""),
+         state + ("theta_hat",),
+         [(vec("theta_hat_dot", "rate of the estimates", "per s", n_b),
+           cm.theta_hat_dot(theta_hat, c.projection))]),
+        ("lyapunov", "(12), (11), (26): V, L (dV/dt = -L for exact parameters) and V_e",
+         state + ("theta_b", "theta_hat"),
+         [(scalar("V", "Lyapunov function (12)"), V), (scalar("L", "its dissipation (11)"), L),
+          (scalar("V_e", "V plus the parameter-error energy (26)"), V_e)]),
+        ("reference_model", f"(9) one exact step of {c.period:g} s (x_d held), yaw set-point wrapped",
+         ("x_r", "xr_dot", "x_d"),
+         [(vec("x_r_next", "reference position"), x_n), (vec("xr_dot_next", "reference velocity"), v_n),
+          (vec("xr_ddot_next", "reference acceleration"), a_n)]),
+    ]
+    out = []
+    for short, description, in_names, outs in table:
+        f = ca.Function(f"{prefix}_{short}", [sym[k] for k in in_names], [e for _, e in outs],
+                        list(in_names), [p.name for p, _ in outs])
+        out.append(ModelFunction(short, description, tuple(ports[k] for k in in_names),
+                                 tuple(p for p, _ in outs), f))
+    return out

@@ -1,0 +1,148 @@
+"""The paper's control law, regressor, adaptive law and Lyapunov functions in CasADi SX.
+
+Body-frame form of (19)-(21) (DESIGN.md section 4), e = eta - x_r (yaw wrapped):
+    sigma   = t11 e_dot + T12 e                         inertial sliding vector, e_dot = J nu - xr_dot
+    s_q     = J^-1(eta) (t11 xr_dot - T12 e)             (21)
+    s_q_dot = d/dt s_q, exact through eta_dot = J nu (no acceleration measurement needed)
+    tau     = psi_q theta_b + u_q*,  psi_q theta_b = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(eta)   (18), (19)
+    u_q*    = -(1/t11) J^T R^-1 sigma                    (20)
+Adaptive law (27), scaled so that dV_e/dt = -L exactly:  theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma.
+Lyapunov functions (12), (11), (26):
+    V   = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e,   sigma_q = J^-1 sigma
+    L   = 1/2 z^T Q z + 1/2 u^T R u + sigma_q^T D(nu) sigma_q,   z = [e_dot; e], u = -R^-1 sigma
+    V_e = V + 1/2 theta_tilde^T K_theta theta_tilde  (adapted parameters only)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..model import dynamics, kinematics
+from ..model.parameters import ThetaLayout, theta_layout, unpack
+from .base import BaseParameters, base_parameters
+from .gains import Gains, optimal_gains
+from .reference import ssa
+
+
+@dataclass(frozen=True)
+class Errors:
+    e: ca.SX
+    e_dot: ca.SX
+    sigma: ca.SX
+    sigma_q: ca.SX
+    s_q: ca.SX
+    s_q_dot: ca.SX
+
+
+def tracking_errors(gains: Gains, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
+    """e, e_dot, sigma (inertial), sigma_q = J^-1 sigma, s_q (21) and its exact derivative."""
+    J, J_inv = kinematics.J(eta), kinematics.J_inv(eta)
+    J_inv_dot = kinematics.J_inv_dot(eta, nu)
+    T12 = ca.diag(ca.DM(gains.T12))
+    d = eta - x_r
+    e = ca.vertcat(d[0:5], ssa(d[5]))
+    e_dot = ca.mtimes(J, nu) - xr_dot
+    sigma = gains.t11 * e_dot + ca.mtimes(T12, e)
+    a = gains.t11 * xr_dot - ca.mtimes(T12, e)
+    s_q = ca.mtimes(J_inv, a)
+    s_q_dot = ca.mtimes(J_inv_dot, a) + ca.mtimes(J_inv, gains.t11 * xr_ddot - ca.mtimes(T12, e_dot))
+    return Errors(e, e_dot, sigma, ca.mtimes(J_inv, sigma), s_q, s_q_dot)
+
+
+def _h(gains: Gains, layout: ThetaLayout, theta, eta, nu, err: Errors):
+    """(1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(eta), linear in theta."""
+    p = unpack(layout, theta)
+    M = p.M_RB + p.M_A
+    C = dynamics.m2c(M, nu)
+    D = dynamics.damping(p, nu)
+    return (ca.mtimes(M, err.s_q_dot) + ca.mtimes(C, err.s_q) + ca.mtimes(D, err.s_q)) / gains.t11 \
+        + dynamics.gvect(p, eta)
+
+
+class ControlModel:
+    """Symbolic controller of one vehicle: gains, base parameters, law, adaptation, Lyapunov."""
+
+    def __init__(self, spec):
+        if spec.control is None:
+            raise ValueError(f"{spec.name}: the spec has no [control] table")
+        c = spec.control
+        self.spec = spec
+        self.gains = optimal_gains(c.r, c.q1, c.q2)
+        self.layout = theta_layout(spec)
+        sx = {k: ca.SX.sym(k, 6) for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")}
+        self.sym = sx
+        theta = ca.SX.sym("theta", self.layout.size)
+        self.err = tracking_errors(self.gains, sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"])
+        h = _h(self.gains, self.layout, theta, sx["eta"], sx["nu"], self.err)
+        psi_full = ca.jacobian(h, theta)
+        self.psi_full = psi_full
+        self.theta_sym = theta
+        states = [sx[k] for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")]
+        self.base: BaseParameters = base_parameters(ca.Function("psi_full", states, [psi_full]),
+                                                    self.layout.names)
+        self.psi = psi_full[:, list(self.base.columns)]
+        self.theta_b_nominal = self.base.P @ self.layout.nominal
+        self.gamma = np.array([1.0 / c.K_theta[g] if g in c.adapt else 0.0 for g in self.base.groups])
+        self.lower, self.upper = self._bounds(c.bounds_percent)
+
+    # -- parameters ---------------------------------------------------------------------------
+    def _bounds(self, percent: float):
+        nominal = self.theta_b_nominal
+        width = np.empty_like(nominal)
+        for k, g in enumerate(self.base.groups):
+            group = np.abs(nominal[[i for i, x in enumerate(self.base.groups) if x == g]]).max()
+            width[k] = percent / 100.0 * max(abs(nominal[k]), 0.1 * group)
+        return nominal - width, nominal + width
+
+    def unpack_base(self, theta_b):
+        """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""
+        idx = {n: k for k, n in enumerate(self.base.names)}
+        M = ca.SX(6, 6)
+        for i in range(6):
+            for j in range(i, 6):
+                M[i, j] = M[j, i] = theta_b[idx[f"M_{i + 1}{j + 1}"]]
+        D_L = ca.SX(6, 6)
+        for n, k in idx.items():
+            if n.startswith("DL_"):
+                i, j = (int(n[3]) - 1, int(n[3]) - 1) if len(n) == 4 else (int(n[3]) - 1, int(n[4]) - 1)
+                D_L[i, j] = theta_b[k]
+        d_Q = ca.vertcat(*[theta_b[idx[f"DQ_{i + 1}"]] for i in range(6)])
+        return M, D_L, d_Q
+
+    # -- the law ------------------------------------------------------------------------------
+    def tau(self, theta_hat):
+        """(19): tau = psi_q theta_hat + u_q*."""
+        J = kinematics.J(self.sym["eta"])
+        u_star = -ca.mtimes(J.T, self.err.sigma / self.gains.r) / self.gains.t11
+        return ca.mtimes(self.psi, theta_hat) + u_star
+
+    def theta_hat_dot(self, theta_hat, projection: bool):
+        """(27) with Gamma = K_theta^-1 (0 for known parameters); optional projection."""
+        rate = -self.gains.t11 * ca.DM(self.gamma) * ca.mtimes(self.psi.T, self.err.sigma_q)
+        if not projection:
+            return rate
+        out = []
+        for k in range(rate.shape[0]):
+            stop = ca.logic_or(ca.logic_and(theta_hat[k] >= self.upper[k], rate[k] > 0),
+                               ca.logic_and(theta_hat[k] <= self.lower[k], rate[k] < 0))
+            out.append(ca.if_else(stop, 0, rate[k]))
+        return ca.vertcat(*out)
+
+    def lyapunov(self, theta_b, theta_hat):
+        """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
+        g, err, nu = self.gains, self.err, self.sym["nu"]
+        M, D_L, d_Q = self.unpack_base(theta_b)
+        D = D_L + ca.diag(d_Q * ca.fabs(nu))
+        K = ca.DM(g.K)
+        V = 0.5 * ca.dot(err.sigma_q, ca.mtimes(M, err.sigma_q)) + 0.5 * ca.dot(err.e, ca.mtimes(K, err.e))
+        L = (0.5 * (g.q1 * ca.dot(err.e_dot, err.e_dot) + ca.dot(err.e, ca.DM(g.q2) * err.e))
+             + 0.5 * ca.dot(err.sigma, err.sigma / g.r)
+             + ca.dot(err.sigma_q, ca.mtimes(D, err.sigma_q)))
+        adapted = self.gamma > 0
+        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
+        tilde = theta_hat - theta_b
+        V_e = V + 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
+        return V, L, V_e

@@ -1,0 +1,123 @@
+"""Rung 3: the paper's claims as exact identities of the symbolic controller.
+
+dV/dt is computed exactly (forward AD) along the closed-loop vector field: plant = forward
+dynamics with the true parameters, tau = the control law, reference moving with xr_dot, xr_ddot.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from codegen import spec as specmod
+from codegen.control.law import ControlModel
+from codegen.model import dynamics, kinematics
+from codegen.model.parameters import unpack
+
+
+def _closed_loop(cm: ControlModel, theta_hat_sym, projection=False, adapt=True):
+    sx = cm.sym
+    theta_true = ca.DM(cm.layout.nominal)
+    p = unpack(cm.layout, theta_true)
+    tau = cm.tau(theta_hat_sym)
+    nu_dot = dynamics.forward_dynamics(p, sx["eta"], sx["nu"], tau, ca.SX.zeros(6))
+    eta_dot = ca.mtimes(kinematics.J(sx["eta"]), sx["nu"])
+    jerk = ca.SX.zeros(6)  # xr_ddot held constant along the instant: V does not depend on it
+    state = ca.vertcat(sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"], theta_hat_sym)
+    rhs = ca.vertcat(eta_dot, nu_dot, sx["xr_dot"], sx["xr_ddot"], jerk,
+                     cm.theta_hat_dot(theta_hat_sym, projection) if adapt else ca.SX.zeros(theta_hat_sym.shape[0]))
+    return state, rhs
+
+
+def _random_states(rng, n, cm, theta_hat_spread=0.0):
+    for _ in range(n):
+        eta = np.r_[rng.normal(0, 2, 3), rng.uniform(-1.2, 1.2, 2), rng.uniform(-np.pi, np.pi)]
+        x_r = eta + np.r_[rng.normal(0, 0.5, 3), rng.normal(0, 0.2, 3)]
+        th = cm.theta_b_nominal * (1 + theta_hat_spread * rng.uniform(-1, 1, cm.base.rank))
+        yield np.r_[eta, rng.normal(0, 0.5, 6), x_r, rng.normal(0, 0.3, 6), rng.normal(0, 0.3, 6), th]
+
+
+@pytest.fixture(scope="module", params=specmod.shipped_vehicles())
+def cm(request):
+    return ControlModel(specmod.load_spec(request.param))
+
+
+def test_theorem1_dV_dt_equals_minus_L_pointwise(cm):
+    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    state, rhs = _closed_loop(cm, theta_hat, adapt=False)
+    V, L, _ = cm.lyapunov(theta_hat, theta_hat)  # exact parameters: theta_hat = theta_true
+    f = ca.Function("f", [state], [ca.jtimes(V, state, rhs), L, V])
+    worst = 0.0
+    for x in _random_states(np.random.default_rng(0), 1000, cm):
+        dV, L_val, V_val = (float(v) for v in f(x))
+        assert L_val > 0 and V_val > 0
+        worst = max(worst, abs(dV + L_val) / L_val)
+    print(f"max |dV/dt + L| / L = {worst:.2e}")
+    assert worst <= 1e-9
+
+
+def test_theorem1_fails_with_half_damping_term(cm):
+    """The check can tell: with 1/2 sigma_q^T D sigma_q the identity breaks."""
+    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    state, rhs = _closed_loop(cm, theta_hat, adapt=False)
+    V, L, _ = cm.lyapunov(theta_hat, theta_hat)
+    M, D_L, d_Q = cm.unpack_base(theta_hat)
+    D = D_L + ca.diag(d_Q * ca.fabs(cm.sym["nu"]))
+    L_half = L - 0.5 * ca.dot(cm.err.sigma_q, ca.mtimes(D, cm.err.sigma_q))
+    f = ca.Function("f", [state], [ca.jtimes(V, state, rhs), L_half])
+    residuals = [abs(float(a) + float(b)) / float(b) for a, b in
+                 (f(x) for x in _random_states(np.random.default_rng(1), 50, cm))]
+    assert np.median(residuals) > 0.05
+
+
+@pytest.mark.parametrize("projection", [False, True], ids=["pure-law", "projection"])
+def test_theorem2_dVe_dt(cm, projection):
+    """theta_hat != theta: dV_e/dt = -L for the pure law, <= -L with projection."""
+    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    state, rhs = _closed_loop(cm, theta_hat, projection)
+    V, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
+    f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
+    worst = -np.inf
+    for x in _random_states(np.random.default_rng(2), 300, cm, theta_hat_spread=0.8):
+        dVe, L_val = (float(v) for v in f(x))
+        worst = max(worst, (dVe + L_val) / L_val)
+        if projection:
+            assert dVe + L_val <= 1e-9 * L_val
+        else:
+            assert abs(dVe + L_val) <= 1e-9 * L_val
+    print(f"max (dV_e/dt + L) / L = {worst:.2e}")
+
+
+def test_regressor_is_linear_in_theta(cm):
+    """d psi / d theta = 0 and psi_full theta = psi_b (P theta)."""
+    assert ca.jacobian(ca.vec(cm.psi_full), cm.theta_sym).nnz() == 0
+    sx = cm.sym
+    states = [sx[k] for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")]
+    f = ca.Function("f", states, [cm.psi_full, cm.psi])
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        psi_full, psi_b = (np.array(v) for v in f(*[rng.normal(0, 1, 6) for _ in states]))
+        theta = cm.layout.nominal * rng.uniform(0.5, 1.5, cm.layout.size)
+        np.testing.assert_allclose(psi_full @ theta, psi_b @ (cm.base.P @ theta), rtol=1e-10, atol=1e-10)
+
+
+def test_base_set_rank(cm):
+    assert cm.base.rank == 21 + (6 if cm.layout.D_L_diagonal else 36) + 6 + 4
+    assert all(f"M_{i}{j}" in cm.base.names for i in range(1, 7) for j in range(i, 7))
+
+
+def test_equilibrium(cm):
+    """eta = x_r = x_d, nu = 0, settled reference, exact theta: tau = g(eta), theta_hat_dot = 0."""
+    sx = cm.sym
+    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    p = unpack(cm.layout, ca.DM(cm.layout.nominal))
+    f = ca.Function("f", [sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"], theta_hat],
+                    [cm.tau(theta_hat), dynamics.gvect(p, sx["eta"]), cm.theta_hat_dot(theta_hat, False)])
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        eta = np.r_[rng.normal(0, 2, 3), rng.uniform(-1, 1, 3)]
+        tau, g, rate = (np.array(v).ravel() for v in f(eta, np.zeros(6), eta, np.zeros(6), np.zeros(6),
+                                                       cm.theta_b_nominal))
+        np.testing.assert_allclose(tau, g, atol=1e-12)
+        np.testing.assert_array_equal(rate, 0)
