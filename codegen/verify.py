@@ -23,6 +23,14 @@ DOUBLE_BOUND = 1e-12
 # 1e-6 rad of pitch +-90 deg, where the Euler rates grow as 1/cos(theta). Bounds leave ~5-8x.
 FLOAT_BOUND = 1e-5
 FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4}
+CONTROL_FUNCTIONS = {
+    "control_law": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("tau", "sigma", "s_q")),
+    "regressor": (("eta", "nu", "x_r", "xr_dot", "xr_ddot"), ("psi",)),
+    "adaptation": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("theta_hat_dot",)),
+    "lyapunov": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_b", "theta_hat"), ("V", "L", "V_e")),
+    "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
+}
+ALL_FUNCTIONS = {**oracle.FUNCTIONS, **CONTROL_FUNCTIONS}
 # Below this output norm the relative error is meaningless; compare absolutely against it.
 NORM_FLOOR = 1e-9
 
@@ -69,7 +77,7 @@ class Report:
         lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
                  f"|c - o| / |o|; double bound {self.bounds['double']:.0e}", head, "-" * len(head)]
         present = {(fn, out) for _, fn, out in self.rows}
-        keys = [(fn, out) for fn, (_, outs) in oracle.FUNCTIONS.items() for out in outs if (fn, out) in present]
+        keys = [(fn, out) for fn, (_, outs) in ALL_FUNCTIONS.items() for out in outs if (fn, out) in present]
         for fn, out in keys:
             d = self.rows.get(("double", fn, out), ErrorStat())
             f = self.rows.get(("float", fn, out), ErrorStat())
@@ -146,6 +154,61 @@ def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: 
         yield {"eta": eta, "nu": nu, "nu_dot": nu_dot, "nu_c": nu_c, "tau": tau, "theta": theta}
 
 
+def control_oracle(control: dict):
+    """{function: callable(inputs) -> outputs} of the oracle, configured from the manifest's
+    control section (weights and layouts are data; the code is the oracle's own)."""
+    from .oracle import control as oc
+
+    names = [p["name"] for p in control["theta_b"]]
+    t11, T12, r = control["t11"], np.array(control["T12"]), np.array(control["r"])
+    gamma = np.array([p["gamma"] for p in control["theta_b"]])
+    bounds = {}
+    if control["projection"]:
+        bounds = {"lower": np.array([p["lower"] for p in control["theta_b"]]),
+                  "upper": np.array([p["upper"] for p in control["theta_b"]])}
+    state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
+
+    def law(x):
+        out = oc.control_law(*(x[k] for k in state), x["theta_hat"], names, t11, T12, r)
+        return {k: out[k] for k in ("tau", "sigma", "s_q")}
+
+    def lyap(x):
+        out = oc.lyapunov(*(x[k] for k in state[:4]), x["theta_b"], x["theta_hat"], names, t11, T12,
+                          np.array(control["K"]), r, control["q1"], np.array(control["q2"]), gamma)
+        return {k: np.atleast_1d(out[k]) for k in ("V", "L", "V_e")}
+
+    def ref(x):
+        xn, vn, an = oc.reference_step(np.array(control["omega"]), np.array(control["zeta"]),
+                                       control["period"], x["x_r"], x["xr_dot"], x["x_d"])
+        return {"x_r_next": xn, "xr_dot_next": vn, "xr_ddot_next": an}
+
+    return {
+        "control_law": law,
+        "regressor": lambda x: {"psi": oc.regressor(*(x[k] for k in state), names, t11, T12)},
+        "adaptation": lambda x: {"theta_hat_dot": oc.adaptation(*(x[k] for k in state), x["theta_hat"],
+                                                                names, t11, T12, gamma, **bounds)},
+        "lyapunov": lyap,
+        "reference_model": ref,
+    }
+
+
+def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
+    """Controller inputs around a model sample: reference near the pose, estimates +-50 %.
+
+    Pitch is kept within +-80 deg: near +-90 deg the law's sums cancel at the 1/cos(theta)
+    scale of J (condition ~1e6 at 1e-6 rad), so its outputs are ill-conditioned in any
+    arithmetic, and the embedded loop refuses such attitudes (a fault) before the law runs.
+    """
+    eta = x["eta"].copy()
+    if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
+        eta[4] = rng.uniform(-np.radians(80), np.radians(80))
+    x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
+    return {"eta": eta, "nu": x["nu"], "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
+            "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
+            "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size)}
+
+
 def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
            progress=None) -> Report:
     """Compare every generated function with the oracle over `samples` random inputs."""
@@ -153,15 +216,23 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     manifest = next(iter(libs.values())).manifest
     names = [p["name"] for p in manifest["theta"]]
     nominal = np.array([p["nominal"] for p in manifest["theta"]])
+    control = manifest.get("control")
+    checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
+    if control:
+        checks.update(control_oracle(control))
+        theta_b_nominal = np.array([p["nominal"] for p in control["theta_b"]])
     report = Report(samples)
     rng = np.random.default_rng(seed)
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
+        if control:
+            x = {**x, **sample_control_inputs(rng, x, theta_b_nominal)}
         for precision, lib in libs.items():
             xin = x if precision == "double" else {n: v.astype(np.float32).astype(np.float64)
                                                    for n, v in x.items()}
-            for fn, (in_names, out_names) in oracle.FUNCTIONS.items():
+            for fn, check in checks.items():
+                in_names, out_names = ALL_FUNCTIONS[fn]
                 args = {n: xin[n] for n in in_names}
-                want = oracle.evaluate(fn, args, names)
+                want = check(args)
                 got = lib.call(fn, **args)
                 for out in out_names:
                     report.stat(precision, fn, out).add(got[out], want[out], k)

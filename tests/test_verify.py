@@ -22,7 +22,7 @@ def test_generated_c_matches_oracle(generated_dirs, vehicle):
 
 def test_verifier_catches_a_model_bug(tmp_path, monkeypatch):
     """Flip one sign in the symbolic restoring forces: the verifier must fail on exactly the
-    functions that use g(eta)."""
+    functions that use g(eta) (the model and, through the regressor, the controller)."""
     from codegen.model import dynamics
 
     original = dynamics.gvect
@@ -37,7 +37,8 @@ def test_verifier_catches_a_model_bug(tmp_path, monkeypatch):
     write_files(render(spec, ("double",)), tmp_path / spec.name)
     report = verify(tmp_path / spec.name, samples=40, precisions=("double",))
     failed = {fn for _, fn, _ in report.failures}
-    assert failed == {"restoring", "inverse_dynamics", "forward_dynamics"}, report.table()
+    assert failed == {"restoring", "inverse_dynamics", "forward_dynamics",
+                      "control_law", "regressor", "adaptation"}, report.table()
 
 
 def test_samples_cover_the_edge_cases():

@@ -14,6 +14,10 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
+from .control import (BaseLayout, adaptation, base_from_parameters, base_layout, base_names,
+                      closed_loop_rhs, control_law, h_term, lyapunov, optimal_gains, pack_base,
+                      reference_rhs, reference_step, regressor, riccati_residual, sliding_terms,
+                      tracking_errors, unpack_base, wrap_setpoint)
 from .dynamics import (M_RB_matrix, coriolis, damping, damping_matrix, forward_dynamics,
                        gvect, inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
 from .kinematics import J, J_inv, J_inv_dot, Rzyx, Smtrx, Tzyx, ssa
@@ -27,6 +31,10 @@ __all__ = [
     "gvect", "restoring", "inverse_dynamics", "forward_dynamics",
     "ThetaLayout", "ThetaNameError", "VehicleParameters", "theta_layout", "unpack_theta",
     "pack_theta",
+    "BaseLayout", "base_names", "base_layout", "unpack_base", "pack_base", "base_from_parameters",
+    "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
+    "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
+    "lyapunov", "closed_loop_rhs",
 ]
 
 #: function name -> (input names, output names); the verifier codes against this table.
