@@ -224,13 +224,16 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     report = Report(samples)
     rng = np.random.default_rng(seed)
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
-        if control:
-            x = {**x, **sample_control_inputs(rng, x, theta_b_nominal)}
+        # the controller gets its own inputs (pitch kept off +-90 deg); the model keeps x
+        xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal)} if control else x
         for precision, lib in libs.items():
-            xin = x if precision == "double" else {n: v.astype(np.float32).astype(np.float64)
-                                                   for n, v in x.items()}
+            rounded = {}
+            for tag, values in (("model", x), ("control", xc)):
+                rounded[tag] = values if precision == "double" else \
+                    {n: v.astype(np.float32).astype(np.float64) for n, v in values.items()}
             for fn, check in checks.items():
                 in_names, out_names = ALL_FUNCTIONS[fn]
+                xin = rounded["control" if fn in CONTROL_FUNCTIONS else "model"]
                 args = {n: xin[n] for n in in_names}
                 want = check(args)
                 got = lib.call(fn, **args)

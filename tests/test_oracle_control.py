@@ -325,7 +325,7 @@ def test_s_q_dot_is_the_time_derivative_of_s_q(rng, w):
         eta, nu, x_r, xr_dot, _x_d = _random_state(rng)
         xr_ddot = rng.normal(size=6)
         st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
-        rates = [np.array([*(st["J"] @ nu)]), xr_dot, xr_ddot]
+        rates = [st["J"] @ nu, xr_dot, xr_ddot]
 
         def s_q(state):
             return sliding_terms(state[0], nu, state[1], state[2], xr_ddot, t11, T12)["s_q"]
@@ -353,9 +353,9 @@ def test_regressor_is_linear_and_theta_free(rng, w):
 
 
 def test_tau_written_out(rng, w):
-    """tau = (1/t11)[M s_q_dot + C s_q + D s_q] + g - (1/t11) J^T R^-1 sigma, with C written by
-    Kirchhoff: C(nu) s = [-(M11 nu1 + M12 nu2) x s2 ; ...] for the skew form, checked through
-    s^T C(nu) s = 0 and the known g."""
+    """tau = (1/t11)[M s_q_dot + C s_q + D s_q] + g - (1/t11) J^T R^-1 sigma written out here:
+    C(nu) s = [-a x s_2; -a x s_1 - b x s_2] with [a; b] = M nu (Kirchhoff / Fossen Thm 3.2),
+    g for W, B, r_g, r_b, D = D_L + diag(d_Q |nu|)."""
     t11, T12 = w.t11, w.T12
     eta, nu, x_r, xr_dot, _x_d = _random_state(rng)
     xr_ddot = rng.normal(size=6)
