@@ -23,10 +23,6 @@ class UsageError(Exception):
     """Bad command-line input; printed without a traceback, exit status 2."""
 
 
-def _load(name_or_path: str):
-    return specmod.load_spec(name_or_path)
-
-
 def _gen_dir(args, spec) -> Path:
     return Path(args.output) if getattr(args, "output", None) else Path("generated") / spec.name
 
@@ -50,7 +46,7 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print) -> None:
 
 
 def cmd_check(args) -> int:
-    spec = _load(args.spec)
+    spec = specmod.load_spec(args.spec)
     print(specmod.summary(spec))
     from .model.parameters import theta_layout
     print(f"theta      {theta_layout(spec).size} parameters (see `uvac generate` manifest for the layout)")
@@ -62,7 +58,7 @@ def cmd_generate(args) -> int:
     from .export.casadi_backend import PRECISIONS
     from .export.generate import render, write_files
 
-    spec = _load(args.vehicle)
+    spec = specmod.load_spec(args.vehicle)
     gen_dir = _gen_dir(args, spec)
     precisions = (args.precision,) if args.precision else PRECISIONS
     files = render(spec, precisions)  # everything rendered before anything is written
@@ -72,7 +68,7 @@ def cmd_generate(args) -> int:
 
 
 def cmd_build(args) -> int:
-    spec = _load(args.vehicle)
+    spec = specmod.load_spec(args.vehicle)
     gen_dir = _gen_dir(args, spec)
     ensure_generated(spec, gen_dir)
     for precision in read_manifest(gen_dir)["precisions"]:
@@ -84,7 +80,7 @@ def cmd_build(args) -> int:
 def cmd_verify(args) -> int:
     from .verify import verify
 
-    spec = _load(args.vehicle)
+    spec = specmod.load_spec(args.vehicle)
     gen_dir = _gen_dir(args, spec)
     ensure_generated(spec, gen_dir)
 
@@ -105,7 +101,7 @@ def cmd_verify(args) -> int:
 
 
 def cmd_eval(args) -> int:
-    spec = _load(args.vehicle)
+    spec = specmod.load_spec(args.vehicle)
     gen_dir = _gen_dir(args, spec)
     ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
     try:
@@ -141,7 +137,7 @@ def cmd_golden(args) -> int:
     names = args.vehicles or specmod.shipped_vehicles()
     stale = 0
     for name in names:
-        spec = _load(name)
+        spec = specmod.load_spec(name)
         gen_dir = root / spec.name
         files = render(spec)
         if args.update:

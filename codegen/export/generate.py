@@ -100,9 +100,9 @@ def control_manifest(cm) -> dict:
     }
 
 
-def manifest(spec, functions: list[ExportedFunction], cm=None) -> dict:
+def manifest(spec, ctx: list[dict], cm=None) -> dict:
+    """manifest.json from the spec and the function contexts (ExportedFunction.context)."""
     layout = theta_layout(spec)
-    ctx = [f.context(spec.name) for f in functions]
     return {
         "control": control_manifest(cm) if cm is not None else None,
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,
@@ -129,7 +129,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     """All files of generated/<vehicle>/ as {relative path: text}; writes nothing."""
     cm = control_model(spec)
     functions = exported_functions(spec, cm)
-    man = manifest(spec, functions, cm)
+    contexts = [f.context(spec.name) for f in functions]  # op counts are computed once here
+    man = manifest(spec, contexts, cm)
     man["precisions"] = {p: man["precisions"][p] for p in precisions}
     env = _environment()
     prefix = spec.name
@@ -137,7 +138,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "tool_version": __version__, "casadi_version": ca.__version__,
             "spec_hash": man["spec_hash"], "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),
-            "functions": [f.context(prefix) for f in functions]}
+            "functions": contexts}
 
     def context(precision: str) -> dict:
         literal_precision = precision if precision in PRECISIONS else "double"

@@ -63,7 +63,8 @@ import numpy as np
 
 from .dynamics import gvect, m2c
 from .kinematics import J, J_inv, J_inv_dot, ssa
-from .parameters import ThetaNameError, VehicleParameters
+from .parameters import (ThetaNameError, VehicleParameters, classify_damping, damping_entries,
+                         group_names)
 
 __all__ = [
     "BaseLayout", "base_names", "base_layout", "unpack_base", "pack_base",
@@ -83,9 +84,6 @@ YAW = 5  #: index of yaw in eta / x_r / x_d
 
 _RESTORING_NAMES = ("W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB")
 _RE_M = re.compile(r"M_([1-6])([1-6])")
-_RE_DL_DIAG = re.compile(r"DL_([1-6])")
-_RE_DL_FULL = re.compile(r"DL_([1-6])([1-6])")
-_RE_DQ = re.compile(r"DQ_([1-6])")
 
 
 def base_names(full_DL: bool = False) -> list[str]:
@@ -127,43 +125,16 @@ def _classify(name: str):
     if mt := _RE_M.fullmatch(name):
         i, j = int(mt.group(1)) - 1, int(mt.group(2)) - 1
         return ("M", (i, j)) if i <= j else None
-    if mt := _RE_DL_FULL.fullmatch(name):
-        return "DL_full", (int(mt.group(1)) - 1, int(mt.group(2)) - 1)
-    if mt := _RE_DL_DIAG.fullmatch(name):
-        return "DL_diag", int(mt.group(1)) - 1
-    if mt := _RE_DQ.fullmatch(name):
-        return "DQ", int(mt.group(1)) - 1
-    return None
+    return classify_damping(name)
 
 
 @lru_cache(maxsize=64)
 def _base_layout(names: tuple[str, ...]) -> BaseLayout:
-    if not all(isinstance(n, str) for n in names):
-        raise ThetaNameError(f"base parameter names must be strings, got {names!r}")
-    unknown = [n for n in names if _classify(n) is None]
-    if unknown:
-        raise ThetaNameError(
-            f"unknown base parameter name(s) {unknown}; expected M_ij (1<=i<=j<=6, total mass "
-            "matrix M_RB + M_A), DL_i or DL_ij, DQ_i, W_minus_B, xgW_minus_xbB/ygW_minus_ybB/"
-            "zgW_minus_zbB")
-    duplicates = sorted({n for n in names if names.count(n) > 1})
-    if duplicates:
-        raise ThetaNameError(f"duplicate base parameter name(s) {duplicates}")
-    groups: dict[str, dict] = {}
-    for k, n in enumerate(names):
-        group, key = _classify(n)
-        groups.setdefault(group, {})[key] = k
-    if "DL_full" in groups and "DL_diag" in groups:
-        raise ThetaNameError("base parameters mix diagonal DL_i and full DL_ij damping names; "
-                             "use one form")
-    DL_full = "DL_full" in groups
-    missing = [n for n in base_names(DL_full) if n not in names]
-    if missing:
-        raise ThetaNameError(f"missing base parameter name(s) {missing}")
-    if DL_full:
-        DL_entries = tuple((k, i, j) for (i, j), k in sorted(groups["DL_full"].items()))
-    else:
-        DL_entries = tuple((k, i, i) for i, k in sorted(groups["DL_diag"].items()))
+    groups, DL_full = group_names(
+        names, _classify, "base parameter",
+        "M_ij (1<=i<=j<=6, total mass matrix M_RB + M_A), DL_i or DL_ij, DQ_i, W_minus_B, "
+        "xgW_minus_xbB/ygW_minus_ybB/zgW_minus_zbB", base_names)
+    DL_entries = damping_entries(groups, DL_full)
     return BaseLayout(
         names=names,
         M_entries=tuple((k, i, j) for (i, j), k in sorted(groups["M"].items())),

@@ -111,6 +111,11 @@ def _classify(name: str):
     if mt := _RE_MA.fullmatch(name):
         i, j = int(mt.group(1)) - 1, int(mt.group(2)) - 1
         return ("MA", (i, j)) if i <= j else None
+    return classify_damping(name)
+
+
+def classify_damping(name: str):
+    """(group, key) of a damping name (DL_i, DL_ij, DQ_i), shared by theta and theta_b."""
     if mt := _RE_DL_FULL.fullmatch(name):
         return "DL_full", (int(mt.group(1)) - 1, int(mt.group(2)) - 1)
     if mt := _RE_DL_DIAG.fullmatch(name):
@@ -120,42 +125,57 @@ def _classify(name: str):
     return None
 
 
-@lru_cache(maxsize=64)
-def _layout(names: tuple[str, ...]) -> ThetaLayout:
+def group_names(names: tuple, classify, noun: str, hint: str, expected):
+    """Check a parameter name list and group it: {group: {key: index}}, DL_full.
+
+    Unknown, duplicate or missing names (``expected(DL_full)``) and a mix of diagonal and
+    full damping names raise ThetaNameError naming them.
+    """
     if not all(isinstance(n, str) for n in names):
-        raise ThetaNameError(f"theta names must be strings, got {names!r}")
-    unknown = [n for n in names if _classify(n) is None]
+        raise ThetaNameError(f"{noun} names must be strings, got {names!r}")
+    unknown = [n for n in names if classify(n) is None]
     if unknown:
-        raise ThetaNameError(
-            f"unknown theta name(s) {unknown}; expected m, m_xg/m_yg/m_zg, I_xx..I_zz, "
-            "MA_ij (1<=i<=j<=6), DL_i or DL_ij, DQ_i, W_minus_B, xgW_minus_xbB/ygW_minus_ybB/"
-            "zgW_minus_zbB")
+        raise ThetaNameError(f"unknown {noun} name(s) {unknown}; expected {hint}")
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
-        raise ThetaNameError(f"duplicate theta name(s) {duplicates}")
-    index = {n: k for k, n in enumerate(names)}
+        raise ThetaNameError(f"duplicate {noun} name(s) {duplicates}")
     groups: dict[str, dict] = {}
-    for n in names:
-        group, key = _classify(n)
-        groups.setdefault(group, {})[key] = index[n]
+    for k, n in enumerate(names):
+        group, key = classify(n)
+        groups.setdefault(group, {})[key] = k
     if "DL_full" in groups and "DL_diag" in groups:
-        raise ThetaNameError("theta mixes diagonal DL_i and full DL_ij damping names; use one form")
+        raise ThetaNameError(f"{noun} vector mixes diagonal DL_i and full DL_ij damping names; "
+                             "use one form")
     DL_full = "DL_full" in groups
-
-    expected = ["m", *_M_RG, *_INERTIA,
-                *(f"MA_{i}{j}" for i in range(1, 7) for j in range(i, 7)),
-                *((f"DL_{i}{j}" for i in range(1, 7) for j in range(1, 7)) if DL_full
-                  else (f"DL_{i}" for i in range(1, 7))),
-                *(f"DQ_{i}" for i in range(1, 7)),
-                "W_minus_B", *_RESTORING_MOMENT]
-    missing = [n for n in expected if n not in index]
+    missing = [n for n in expected(DL_full) if n not in names]
     if missing:
-        raise ThetaNameError(f"missing theta name(s) {missing}")
+        raise ThetaNameError(f"missing {noun} name(s) {missing}")
+    return groups, DL_full
 
+
+def damping_entries(groups: dict, DL_full: bool) -> tuple:
+    """(index, row, col) of every D_L entry of a grouped name list."""
     if DL_full:
-        DL_entries = tuple((k, i, j) for (i, j), k in sorted(groups["DL_full"].items()))
-    else:
-        DL_entries = tuple((k, i, i) for i, k in sorted(groups["DL_diag"].items()))
+        return tuple((k, i, j) for (i, j), k in sorted(groups["DL_full"].items()))
+    return tuple((k, i, i) for i, k in sorted(groups["DL_diag"].items()))
+
+
+def _expected_theta(DL_full: bool) -> list[str]:
+    return ["m", *_M_RG, *_INERTIA,
+            *(f"MA_{i}{j}" for i in range(1, 7) for j in range(i, 7)),
+            *((f"DL_{i}{j}" for i in range(1, 7) for j in range(1, 7)) if DL_full
+              else (f"DL_{i}" for i in range(1, 7))),
+            *(f"DQ_{i}" for i in range(1, 7)),
+            "W_minus_B", *_RESTORING_MOMENT]
+
+
+@lru_cache(maxsize=64)
+def _layout(names: tuple[str, ...]) -> ThetaLayout:
+    groups, DL_full = group_names(
+        names, _classify, "theta",
+        "m, m_xg/m_yg/m_zg, I_xx..I_zz, MA_ij (1<=i<=j<=6), DL_i or DL_ij, DQ_i, W_minus_B, "
+        "xgW_minus_xbB/ygW_minus_ybB/zgW_minus_zbB", _expected_theta)
+    DL_entries = damping_entries(groups, DL_full)
     return ThetaLayout(
         names=names,
         m=groups["m"][None],
