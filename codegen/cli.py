@@ -130,6 +130,67 @@ def cmd_eval(args) -> int:
     return 0
 
 
+def _floats(text: str, n: int, option: str) -> np.ndarray:
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise UsageError(f"{option}: expected {n} comma-separated numbers (got {text!r})") from None
+    if len(values) != n or not all(np.isfinite(values)):
+        raise UsageError(f"{option}: expected {n} finite comma-separated numbers (got {text!r})")
+    return np.array(values)
+
+
+def cmd_simulate(args) -> int:
+    from .sim import SCENARIOS, SimConfig, Simulator, plot
+
+    spec = specmod.load_spec(args.vehicle)
+    if spec.control is None:
+        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to simulate")
+    if args.scenario not in SCENARIOS:
+        raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SCENARIOS)}")
+    for option, value in (("--duration", args.duration), ("--plant-step", args.plant_step)):
+        if not value > 0:
+            raise UsageError(f"{option}: must be > 0 (got {value})")
+    if args.control_period is not None and not args.control_period >= 0:
+        raise UsageError(f"--control-period: must be >= 0 (got {args.control_period})")
+    if not args.param_error >= 0:
+        raise UsageError(f"--param-error: must be >= 0 (got {args.param_error})")
+    cfg = SimConfig(duration=args.duration, control_period=args.control_period,
+                    plant_step=args.plant_step, adaptive=args.adaptive, param_error=args.param_error,
+                    initial_error=_floats(args.initial_error, 6, "--initial-error"),
+                    current=_floats(args.current, 3, "--current"))
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+    sim = Simulator(gen_dir)
+
+    def progress(t, total):
+        print(f"\r  simulating {t:6.1f} / {total:.1f} s", end="", file=sys.stderr, flush=True)
+
+    try:
+        result = sim.run(SCENARIOS[args.scenario], cfg, progress if sys.stderr.isatty() else None)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
+    total, per_dof = result.rms_error()
+    last, per_dof_last = result.rms_error(max(0.0, args.duration - 30.0))
+    print(f"{spec.name}, scenario {args.scenario}, {args.duration:g} s, "
+          f"{'adaptive' if args.adaptive else 'non-adaptive'}, parameter error {args.param_error:g}")
+    print(f"RMS |e| whole run {total:.4g}, last 30 s {last:.4g}  (e = eta - x_r, m and rad)")
+    print("RMS per DOF, last 30 s: " + ", ".join(
+        f"{d} {v:.3g}" for d, v in zip(("x", "y", "z", "phi", "theta", "psi"), per_dof_last)))
+    print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
+          f"{np.abs(result.stacked('tau')).max():.4g}")
+    if args.csv:
+        result.write_csv(Path(args.csv))
+        print(f"wrote {args.csv}")
+    if args.plot:
+        truth = {p["name"]: p["nominal"] for p in sim.control["theta_b"]}
+        plot(result, Path(args.plot), f"{spec.name}: {args.scenario}", truth)
+        print(f"wrote {args.plot}")
+    return 0
+
+
 def cmd_golden(args) -> int:
     from .export.generate import render, write_files
 
@@ -195,12 +256,38 @@ def parser() -> argparse.ArgumentParser:
                        "uvac eval bluerov2_heavy restoring --input '{\"eta\": [0,0,0,0.1,0,0]}'")
     s.add_argument("vehicle", metavar="VEHICLE", help=vehicle_help)
     s.add_argument("function", metavar="FUNCTION", help="kinematics, mass_matrix, coriolis, damping, "
-                   "restoring, inverse_dynamics, forward_dynamics")
+                   "restoring, inverse_dynamics, forward_dynamics; with a [control] table also "
+                   "control_law, regressor, adaptation, lyapunov, reference_model")
     s.add_argument("--precision", choices=("double", "float"), default="double")
     s.add_argument("--input", required=True, metavar="JSON", help="JSON object: eta, nu, nu_dot, tau, "
-                   "nu_c, theta as numbers or row-major (nested) lists; omitted inputs take defaults")
+                   "nu_c, theta (controller: x_r, xr_dot, xr_ddot, x_d, theta_hat, theta_b) as numbers "
+                   "or row-major (nested) lists; omitted inputs take defaults")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
     s.set_defaults(run=cmd_eval)
+
+    from .sim import SCENARIOS
+    s = sub.add_parser("simulate", help="closed-loop simulation in Python around the generated C",
+                       description="Closed-loop simulation: plant = generated forward dynamics "
+                       "with the true parameters (RK4), controller = generated control and "
+                       "adaptive laws. Scenarios: " + "; ".join(
+                           f"{k}: {v.description}" for k, v in SCENARIOS.items()))
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("--scenario", default="square", metavar="NAME", help=f"{', '.join(SCENARIOS)} (default square)")
+    s.add_argument("--duration", type=float, default=120.0, metavar="T", help="seconds (default 120)")
+    s.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True,
+                   help="adapt the parameter estimates (default on)")
+    s.add_argument("--param-error", type=float, default=0.0, metavar="FRACTION",
+                   help="initial relative error of the adapted parameters (default 0)")
+    s.add_argument("--initial-error", default="0,0,0,0,0,0", metavar="DX,DY,DZ,DPHI,DTHETA,DPSI",
+                   help="vehicle pose minus reference at t = 0 [m, rad] (default zero)")
+    s.add_argument("--control-period", type=float, default=None, metavar="SECONDS",
+                   help="controller period (default: the spec's; 0 = continuous law)")
+    s.add_argument("--plant-step", type=float, default=0.002, metavar="SECONDS", help="RK4 step (default 0.002)")
+    s.add_argument("--current", default="0,0,0", metavar="VX,VY,VZ", help="ocean current in NED [m/s]")
+    s.add_argument("--csv", metavar="FILE", help="write the log as CSV")
+    s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_simulate)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
     s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")

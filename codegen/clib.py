@@ -103,6 +103,12 @@ class Library:
         arr = (self._real * n).in_dll(self._lib, f"{self.prefix}_theta_nominal")
         return np.array(arr[:], dtype=np.float64)
 
+    def bind(self, name: str) -> "BoundFunction":
+        """A low-overhead callable of one function (see BoundFunction)."""
+        if name not in self.functions:
+            raise CLibError(f"function: {name!r} is not in the manifest (have {sorted(self.functions)})")
+        return BoundFunction(self, name)
+
     def call(self, name: str, **inputs) -> dict[str, np.ndarray]:
         if name not in self.functions:
             raise CLibError(f"function: {name!r} is not in the manifest (have {sorted(self.functions)})")
@@ -134,6 +140,39 @@ class Library:
         if rc != 0:
             raise CLibError(f"{f['c_symbol']} returned {rc}")
         return {p["name"]: _shaped(outs[p["name"]], p["shape"]) for p in f["outputs"]}
+
+
+class BoundFunction:
+    """A generated function with preallocated buffers, for loops (simulation): inputs are
+    copied into fixed arrays, outputs come back as views of fixed arrays (copy to keep them).
+    Inputs not given are NULL, i.e. the C default (zeros or nominal)."""
+
+    def __init__(self, lib: Library, name: str):
+        f = lib.functions[name]
+        self._fn = lib._entry[name]
+        ptr = ctypes.POINTER(lib._real)
+        self._in = {p["name"]: np.zeros(p["shape"][0] * p["shape"][1], lib._dtype) for p in f["inputs"]}
+        self._in_ptr = {k: v.ctypes.data_as(ptr) for k, v in self._in.items()}
+        self._order = [p["name"] for p in f["inputs"]]
+        self._out = [np.zeros(p["shape"][0] * p["shape"][1], lib._dtype) for p in f["outputs"]]
+        self._out_ptr = [a.ctypes.data_as(ptr) for a in self._out]
+        self._shapes = [tuple(p["shape"]) for p in f["outputs"]]
+        self.output_names = [p["name"] for p in f["outputs"]]
+        self.name = f["c_symbol"]
+
+    def __call__(self, **inputs) -> list[np.ndarray]:
+        args = []
+        for k in self._order:
+            v = inputs.get(k)
+            if v is None:
+                args.append(None)
+            else:
+                self._in[k][:] = v
+                args.append(self._in_ptr[k])
+        rc = self._fn(*args, *self._out_ptr)
+        if rc != 0:
+            raise CLibError(f"{self.name} returned {rc}")
+        return [a.reshape(s) if s[1] > 1 else a for a, s in zip(self._out, self._shapes)]
 
 
 def _shaped(arr: np.ndarray, shape) -> np.ndarray:

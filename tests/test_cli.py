@@ -22,7 +22,7 @@ def _default_toml() -> str:
     return specmod.resolve(DEFAULT).read_text()
 
 
-@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "golden"])
+@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "simulate", "golden"])
 def test_every_command_has_help(command, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "--help"])
@@ -115,3 +115,20 @@ def test_eval_theta_changes_result(default_dir, capsys):
     assert main(["eval", DEFAULT, "restoring", "-o", str(default_dir), "--input",
                  json.dumps({"eta": [0] * 6, "theta": theta})]) == 0
     assert json.loads(capsys.readouterr().out)["g"][2] == pytest.approx(-10.0)
+
+
+def test_eval_controller_matches_oracle(default_dir, capsys):
+    from codegen.oracle import control as oc
+
+    given = {"eta": [1.0, -2.0, 3.0, 0.1, -0.2, 2.5], "nu": [0.3, -0.1, 0.2, 0.05, -0.02, 0.1],
+             "x_r": [1.2, -1.8, 2.9, 0.0, 0.0, 2.9], "xr_dot": [0.1, 0.0, -0.1, 0, 0, 0.05],
+             "xr_ddot": [0.01, 0.02, 0.0, 0, 0, -0.01]}
+    assert main(["eval", DEFAULT, "control_law", "-o", str(default_dir), "--input", json.dumps(given)]) == 0
+    got = json.loads(capsys.readouterr().out)
+    control = json.loads((default_dir / "manifest.json").read_text())["control"]
+    names = [p["name"] for p in control["theta_b"]]
+    theta_b = np.array([p["nominal"] for p in control["theta_b"]])
+    want = oc.control_law(*(np.array(given[k]) for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")),
+                          theta_b, names, control["t11"], np.array(control["T12"]), np.array(control["r"]))
+    for name in ("tau", "sigma", "s_q"):
+        np.testing.assert_allclose(got[name], want[name], rtol=1e-12, atol=1e-12)

@@ -85,17 +85,22 @@ class ControlModel:
                                                     self.layout.names)
         self.psi = psi_full[:, list(self.base.columns)]
         self.theta_b_nominal = self.base.P @ self.layout.nominal
-        self.gamma = np.array([1.0 / c.K_theta[g] if g in c.adapt else 0.0 for g in self.base.groups])
-        self.lower, self.upper = self._bounds(c.bounds_percent)
+        self.scale = self._scales()
+        # K_theta = diag(K_group / scale^2): K_group is the gain on the relative error theta_i/scale_i,
+        # so one number per group serves parameters of very different size (kg vs kg m^2).
+        self.gamma = np.array([s * s / c.K_theta[g] if g in c.adapt else 0.0
+                               for s, g in zip(self.scale, self.base.groups)])
+        width = c.bounds_percent / 100.0 * self.scale
+        self.lower, self.upper = self.theta_b_nominal - width, self.theta_b_nominal + width
 
     # -- parameters ---------------------------------------------------------------------------
-    def _bounds(self, percent: float):
-        nominal = self.theta_b_nominal
-        width = np.empty_like(nominal)
-        for k, g in enumerate(self.base.groups):
-            group = np.abs(nominal[[i for i, x in enumerate(self.base.groups) if x == g]]).max()
-            width[k] = percent / 100.0 * max(abs(nominal[k]), 0.1 * group)
-        return nominal - width, nominal + width
+    def _scales(self) -> np.ndarray:
+        """Size of each base parameter: |nominal|, or a tenth of its group's largest entry for
+        entries that are zero (couplings) or much smaller than their group."""
+        nominal = np.abs(self.theta_b_nominal)
+        groups = np.array(self.base.groups)
+        return np.array([max(nominal[k], 0.1 * nominal[groups == g].max())
+                         for k, g in enumerate(groups)])
 
     def unpack_base(self, theta_b):
         """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""

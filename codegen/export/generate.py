@@ -92,9 +92,9 @@ def control_manifest(cm) -> dict:
         "adapt": list(c.adapt), "K_theta": dict(sorted(c.K_theta.items())),
         "projection": c.projection, "bounds_percent": c.bounds_percent,
         "theta_b": [{"index": k, "name": n, "group": grp, "definition": comb, "nominal": float(v),
-                     "gamma": float(gam), "lower": float(lo), "upper": float(hi)}
-                    for k, (n, grp, comb, v, gam, lo, hi) in enumerate(zip(
-                        b.names, b.groups, b.combinations, cm.theta_b_nominal, cm.gamma,
+                     "scale": float(sc), "gamma": float(gam), "lower": float(lo), "upper": float(hi)}
+                    for k, (n, grp, comb, v, sc, gam, lo, hi) in enumerate(zip(
+                        b.names, b.groups, b.combinations, cm.theta_b_nominal, cm.scale, cm.gamma,
                         cm.lower, cm.upper))],
         "base_rank": b.rank,
     }

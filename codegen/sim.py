@@ -1,0 +1,295 @@
+"""Closed-loop simulation in Python around the generated C (through ctypes).
+
+Plant: the generated forward dynamics with the true (spec) parameters, RK4 with a fixed step,
+optional ocean current constant in NED. Controller: the generated control law and adaptive law
+at a fixed period with zero-order hold on tau, or (period 0) evaluated continuously inside the
+integrator together with the reference model and the adaptation (the setting in which the
+paper's dV/dt = -L holds exactly).
+
+Discrete controller, per tick k (period T):
+    x_d = setpoint(t_k), moved to the nearest equivalent yaw of x_r
+    xr_ddot = omega^2 (x_d - x_r) - 2 zeta omega xr_dot        (9)
+    tau = control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat), held for T
+    theta_hat += T * adaptation(...)                          (explicit Euler)
+    (x_r, xr_dot) <- one exact ZOH step of (9)
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .clib import Library
+from .control.reference import discrete_reference
+
+DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+
+def ssa(angle):
+    """Wrap to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - angle, 2 * np.pi)
+
+
+# --- scenarios ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    description: str
+    setpoint: Callable[[float], np.ndarray]  # t [s] -> x_d (6) in NED [m, rad]
+
+
+def _station(t):
+    return np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])
+
+
+def _depth_step(t):
+    return np.array([0.0, 0.0, 2.0 if t < 5.0 else 5.0, 0.0, 0.0, 0.0])
+
+
+_SQUARE = [(5.0, 0.0, 0.0), (5.0, 5.0, np.pi / 2), (0.0, 5.0, np.pi), (0.0, 0.0, -np.pi / 2)]
+
+
+def _square(t):
+    """5 m square at 3 m depth, 25 s per side, facing along each side (yaw turns, the last
+    one from pi to -pi/2 goes the short way through the wrap)."""
+    x, y, psi = _SQUARE[int(t // 25.0) % 4] if t >= 5.0 else (0.0, 0.0, 0.0)
+    return np.array([x, y, 3.0, 0.0, 0.0, psi])
+
+
+SCENARIOS = {
+    "station": Scenario("station", "hold 2 m depth at the origin, heading north", _station),
+    "depth-step": Scenario("depth-step", "2 m depth, step to 5 m at t = 5 s", _depth_step),
+    "square": Scenario("square", "5 m square at 3 m depth, 25 s per side with yaw turns "
+                       "(0, 90, 180, -90 deg), starting at t = 5 s", _square),
+}
+
+
+# --- configuration and result ------------------------------------------------------------------
+
+@dataclass
+class SimConfig:
+    duration: float = 60.0                 # s
+    control_period: float | None = None    # s; None: the spec's period; 0: continuous
+    plant_step: float = 0.002              # s, RK4 step (divides the control period)
+    adaptive: bool = True
+    param_error: float = 0.0               # fraction: theta_hat(0) = theta_b (1 +- error), adapted groups
+    initial_error: np.ndarray = field(default_factory=lambda: np.zeros(6))  # eta(0) - x_d(0)
+    current: np.ndarray = field(default_factory=lambda: np.zeros(3))        # m/s, NED
+    log_every: int = 1                     # log every n-th tick (plant step when continuous)
+    seed: int = 0                          # sign pattern of the parameter error
+
+
+@dataclass
+class SimResult:
+    columns: dict[str, np.ndarray]
+    adapted: list[str]
+
+    def __getitem__(self, key):
+        return self.columns[key]
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.columns["t"]
+
+    def stacked(self, prefix: str, n: int = 6) -> np.ndarray:
+        return np.column_stack([self.columns[f"{prefix}_{i}"] for i in range(n)])
+
+    def rms_error(self, t_from: float = 0.0) -> tuple[float, np.ndarray]:
+        """(sqrt(mean |e|^2), per-DOF RMS) of e = eta - x_r over t >= t_from (m and rad mixed)."""
+        e = self.stacked("e")[self.t >= t_from]
+        return float(np.sqrt(np.mean(np.sum(e * e, axis=1)))), np.sqrt(np.mean(e * e, axis=0))
+
+    def write_csv(self, path: Path) -> None:
+        keys = list(self.columns)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(keys)
+            for row in zip(*(self.columns[k] for k in keys)):
+                w.writerow([f"{v:.17g}" for v in row])
+
+
+# --- the simulator -------------------------------------------------------------------------------
+
+class Simulator:
+    """Closed loop of one generated vehicle (double precision library)."""
+
+    def __init__(self, gen_dir: Path):
+        self.lib = Library(gen_dir, "double")
+        man = self.lib.manifest
+        if not man.get("control"):
+            raise ValueError(f"{gen_dir}: generated without a [control] table; nothing to simulate")
+        self.control = man["control"]
+        self.theta = np.array([p["nominal"] for p in man["theta"]])
+        self.theta_b = np.array([p["nominal"] for p in self.control["theta_b"]])
+        self.base_names = [p["name"] for p in self.control["theta_b"]]
+        self.adapted_mask = np.array([p["gamma"] > 0 for p in self.control["theta_b"]])
+        self.omega = np.array(self.control["omega"])
+        self.zeta = np.array(self.control["zeta"])
+        self.kinematics = self.lib.bind("kinematics")
+        self.forward = self.lib.bind("forward_dynamics")
+        self.law = self.lib.bind("control_law")
+        self.adaptation = self.lib.bind("adaptation")
+        self.lyapunov = self.lib.bind("lyapunov")
+
+    def initial_estimate(self, cfg: SimConfig) -> np.ndarray:
+        signs = np.random.default_rng(cfg.seed).choice([-1.0, 1.0], self.theta_b.size)
+        return self.theta_b * np.where(self.adapted_mask, 1.0 + cfg.param_error * signs, 1.0)
+
+    def _reference_accel(self, x_r, xr_dot, x_d):
+        x_d = x_d.copy()
+        x_d[5] = x_r[5] + ssa(x_d[5] - x_r[5])
+        return self.omega ** 2 * (x_d - x_r) - 2 * self.zeta * self.omega * xr_dot, x_d
+
+    def _plant_rhs(self, eta, nu, tau, v_c):
+        J = self.kinematics(eta=eta)[0]
+        nu_c = np.r_[J[0:3, 0:3].T @ v_c, 0.0, 0.0, 0.0] if v_c.any() else None
+        nu_dot = self.forward(eta=eta, nu=nu, tau=tau, nu_c=nu_c, theta=self.theta)[0].copy()
+        return J @ nu, nu_dot
+
+    def run(self, scenario: Scenario, cfg: SimConfig, progress=None) -> SimResult:
+        period = self.control["period"] if cfg.control_period is None else cfg.control_period
+        h = cfg.plant_step
+        if h <= 0 or cfg.duration <= 0:
+            raise ValueError("plant step and duration must be > 0")
+        v_c = np.asarray(cfg.current, float)
+        eta = scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float)
+        nu = np.zeros(6)
+        x_r, xr_dot = scenario.setpoint(0.0).copy(), np.zeros(6)
+        theta_hat = self.initial_estimate(cfg)
+        log = _Log(self.base_names, self.adapted_mask)
+        if period == 0:
+            self._run_continuous(scenario, cfg, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress)
+        else:
+            n_sub = period / h
+            if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
+                raise ValueError(f"control period {period} s must be a multiple of the plant step {h} s")
+            self._run_discrete(scenario, cfg, period, int(round(n_sub)), eta, nu, x_r, xr_dot,
+                               theta_hat, v_c, log, progress)
+        return log.result()
+
+    def _record(self, log, t, eta, nu, x_r, xr_dot, xr_ddot, tau, theta_hat):
+        V, L, V_e = (float(v[0]) for v in self.lyapunov(
+            eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot, theta_b=self.theta_b,
+            theta_hat=theta_hat))
+        log.add(t, eta, nu, x_r, tau, V, L, V_e, theta_hat)
+
+    def _run_discrete(self, scenario, cfg, T, n_sub, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress):
+        Phi, Gam = discrete_reference(self.omega, self.zeta, T)
+        ticks = int(round(cfg.duration / T))
+        h = T / n_sub
+        for k in range(ticks + 1):
+            t = k * T
+            xr_ddot, x_d = self._reference_accel(x_r, xr_dot, scenario.setpoint(t))
+            tau = self.law(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot,
+                           theta_hat=theta_hat)[0].copy()
+            if k % cfg.log_every == 0:
+                self._record(log, t, eta, nu, x_r, xr_dot, xr_ddot, tau, theta_hat)
+            if k == ticks:
+                break
+            if cfg.adaptive:
+                rate = self.adaptation(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot,
+                                       theta_hat=theta_hat)[0]
+                theta_hat = theta_hat + T * rate
+            for _ in range(n_sub):
+                eta, nu = _rk4(lambda e, n: self._plant_rhs(e, n, tau, v_c), eta, nu, h)
+            x_r, xr_dot = (Phi[:, 0, 0] * x_r + Phi[:, 0, 1] * xr_dot + Gam[:, 0] * x_d,
+                           Phi[:, 1, 0] * x_r + Phi[:, 1, 1] * xr_dot + Gam[:, 1] * x_d)
+            if progress and k % max(1, ticks // 50) == 0:
+                progress(t, cfg.duration)
+
+    def _run_continuous(self, scenario, cfg, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress):
+        n_b = theta_hat.size
+
+        def rhs(t, y):
+            eta, nu, x_r, xr_dot, th = y[0:6], y[6:12], y[12:18], y[18:24], y[24:]
+            xr_ddot, _ = self._reference_accel(x_r, xr_dot, scenario.setpoint(t))
+            tau = self.law(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot, theta_hat=th)[0]
+            eta_dot, nu_dot = self._plant_rhs(eta, nu, tau, v_c)
+            rate = (self.adaptation(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot,
+                                    theta_hat=th)[0] if cfg.adaptive else np.zeros(n_b))
+            return np.concatenate([eta_dot, nu_dot, xr_dot, xr_ddot, rate]), tau.copy(), xr_ddot
+
+        y = np.concatenate([eta, nu, x_r, xr_dot, theta_hat])
+        h = cfg.plant_step
+        steps = int(round(cfg.duration / h))
+        for k in range(steps + 1):
+            t = k * h
+            k1, tau, xr_ddot = rhs(t, y)
+            if k % cfg.log_every == 0:
+                self._record(log, t, y[0:6], y[6:12], y[12:18], y[18:24], xr_ddot, tau, y[24:])
+            if k == steps:
+                break
+            k2 = rhs(t + h / 2, y + h / 2 * k1)[0]
+            k3 = rhs(t + h / 2, y + h / 2 * k2)[0]
+            k4 = rhs(t + h, y + h * k3)[0]
+            y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            if progress and k % max(1, steps // 50) == 0:
+                progress(t, cfg.duration)
+
+
+def _rk4(f, eta, nu, h):
+    """One classical Runge-Kutta step of (eta_dot, nu_dot) = f(eta, nu)."""
+    a1, b1 = f(eta, nu)
+    a2, b2 = f(eta + h / 2 * a1, nu + h / 2 * b1)
+    a3, b3 = f(eta + h / 2 * a2, nu + h / 2 * b2)
+    a4, b4 = f(eta + h * a3, nu + h * b3)
+    return eta + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4), nu + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
+
+
+class _Log:
+    def __init__(self, base_names, adapted_mask):
+        self.names = [n for n, a in zip(base_names, adapted_mask) if a]
+        self.mask = adapted_mask
+        self.rows = []
+
+    def add(self, t, eta, nu, x_r, tau, V, L, V_e, theta_hat):
+        e = eta - x_r
+        e[5] = ssa(e[5])
+        self.rows.append(np.concatenate([[t], eta, nu, x_r, e, tau, [V, L, V_e], theta_hat[self.mask]]))
+
+    def result(self) -> SimResult:
+        data = np.array(self.rows)
+        keys = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
+                + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in self.names])
+        return SimResult({k: data[:, i] for i, k in enumerate(keys)}, self.names)
+
+
+def plot(result: SimResult, path: Path, title: str, theta_b_true: dict[str, float]) -> None:
+    """Tracking errors, V(t), relative estimates and tau(t) in one PNG."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = result.t
+    fig, ax = plt.subplots(4, 1, figsize=(10, 12), sharex=True)
+    e = result.stacked("e")
+    for i, name in enumerate(DOF):
+        ax[0].plot(t, e[:, i], label=f"{name} [{'m' if i < 3 else 'rad'}]")
+    ax[0].set_ylabel("e = eta - x_r")
+    ax[0].legend(ncol=3, fontsize=8)
+    ax[1].semilogy(t, np.maximum(result["V"], 1e-16), label="V")
+    ax[1].semilogy(t, np.maximum(result["V_e"], 1e-16), label="V_e", alpha=0.7)
+    ax[1].set_ylabel("Lyapunov")
+    ax[1].legend(fontsize=8)
+    for name in result.adapted:
+        true = theta_b_true[name]
+        if abs(true) > 1e-9:
+            ax[2].plot(t, result[f"theta_hat_{name}"] / true, lw=0.8)
+    ax[2].set_ylabel("theta_hat / theta (nonzero)")
+    tau = result.stacked("tau")
+    for i, name in enumerate("XYZKMN"):
+        ax[3].plot(t, tau[:, i], label=name)
+    ax[3].set_ylabel("tau [N, N m]")
+    ax[3].set_xlabel("t [s]")
+    ax[3].legend(ncol=6, fontsize=8)
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

@@ -1,0 +1,115 @@
+"""Rung 3 along simulations: the paper's theorems, the equilibrium and the value of adaptation,
+in closed loops of the generated C (plant and controller) driven from Python."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from codegen import spec as specmod
+from codegen.cli import main
+from codegen.sim import SCENARIOS, SimConfig, Simulator
+
+OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])
+
+
+@pytest.fixture(scope="module")
+def sim(generated_dirs):
+    return Simulator(generated_dirs[specmod.DEFAULT_VEHICLE])
+
+
+def test_theorem1_along_a_simulation(sim):
+    """Exact parameters, law evaluated continuously: finite-difference dV/dt = -L."""
+    h = 0.002
+    r = sim.run(SCENARIOS["station"], SimConfig(duration=30.0, control_period=0.0, plant_step=h,
+                                                adaptive=False, initial_error=OFFSET))
+    V, L = r["V"], r["L"]
+    dV = (V[2:] - V[:-2]) / (2 * h)
+    rel = np.abs(dV + L[1:-1]) / L[1:-1]
+    print(f"V: {V[0]:.3g} -> {V[-1]:.3g}; max |dV/dt + L| / L = {rel.max():.2e}")
+    assert V[-1] < 1e-3 * V[0]          # it says something: V decays by orders of magnitude
+    assert rel.max() <= 1e-3
+
+
+def test_zero_error_exact_parameters_keeps_V_zero(sim):
+    r = sim.run(SCENARIOS["station"], SimConfig(duration=10.0, adaptive=False))
+    assert np.abs(r["V"]).max() <= 1e-20
+    assert np.abs(r.stacked("e")).max() <= 1e-12
+
+
+def test_theorem2_along_a_simulation(sim):
+    """Parameter error, adaptation on: V_e non-increasing, estimates bounded."""
+    h = 0.002
+    r = sim.run(SCENARIOS["station"], SimConfig(duration=30.0, control_period=0.0, plant_step=h,
+                                                adaptive=True, param_error=0.3, initial_error=OFFSET))
+    V_e = r["V_e"]
+    increase = np.diff(V_e).max()
+    print(f"V_e: {V_e[0]:.4g} -> {V_e[-1]:.4g}; largest step increase {increase:.2e}")
+    assert increase <= 1e-9 * V_e[0]
+    assert V_e[-1] < V_e[0]
+    estimates = np.column_stack([r[f"theta_hat_{n}"] for n in r.adapted])
+    assert np.all(np.isfinite(estimates))
+    assert np.abs(estimates).max() <= 10 * np.abs(sim.theta_b).max()
+    # pointwise along the run: dV_e/dt + L = 0 (pure law)
+    dVe = (V_e[2:] - V_e[:-2]) / (2 * h)
+    L = r["L"][1:-1]
+    assert np.all(np.abs(dVe + L) <= 1e-3 * L + 1e-9 * V_e[0])
+
+
+@pytest.mark.parametrize("vehicle", specmod.shipped_vehicles())
+def test_converges_to_the_fixed_point(generated_dirs, vehicle):
+    """From an offset, exact parameters, discrete controller: eta -> x_d, nu -> 0, tau -> g."""
+    sim = Simulator(generated_dirs[vehicle])
+    scenario = SCENARIOS["station"]
+    r = sim.run(scenario, SimConfig(duration=60.0, adaptive=True, initial_error=OFFSET))
+    eta_end = r.stacked("eta")[-1]
+    err = eta_end - scenario.setpoint(60.0)
+    assert np.linalg.norm(err) < 1e-3 * np.linalg.norm(OFFSET)
+    assert np.abs(r.stacked("nu")[-1]).max() < 1e-4
+    g = sim.lib.call("restoring", eta=eta_end)["g"]
+    np.testing.assert_allclose(r.stacked("tau")[-1], g, atol=1e-3 * max(1.0, np.abs(g).max()))
+
+
+def test_adaptation_pays(sim):
+    """50 % error in the adapted parameters, 120 s square: adaptive RMS <= 1/10 of non-adaptive."""
+    rms = {}
+    for adaptive in (False, True):
+        r = sim.run(SCENARIOS["square"], SimConfig(duration=120.0, adaptive=adaptive, param_error=0.5))
+        rms[adaptive] = r.rms_error(90.0)[0]
+    print(f"RMS |e| over the last 30 s: non-adaptive {rms[False]:.4g}, adaptive {rms[True]:.4g}, "
+          f"ratio {rms[True] / rms[False]:.3f}")
+    assert rms[True] <= rms[False] / 10
+
+
+def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
+    csv_path, png = tmp_path / "run.csv", tmp_path / "run.png"
+    assert main(["simulate", "-o", str(default_dir), "--scenario", "depth-step", "--duration", "8",
+                 "--param-error", "0.2", "--initial-error", "0.1,0,0,0,0,0.2",
+                 "--csv", str(csv_path), "--plot", str(png)]) == 0
+    assert "RMS" in capsys.readouterr().out
+    with open(csv_path) as fh:
+        rows = list(csv.reader(fh))
+    header = rows[0]
+    manifest = json.loads((default_dir / "manifest.json").read_text())
+    adapted = [p["name"] for p in manifest["control"]["theta_b"] if p["gamma"] > 0]
+    expected = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
+                + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in adapted])
+    assert header == expected
+    assert len(rows) == 1 + 801  # 8 s at the 0.01 s period, both ends
+    first = dict(zip(header, map(float, rows[1])))
+    assert first["e_0"] == pytest.approx(0.1) and first["e_5"] == pytest.approx(0.2)
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--scenario", "loop"], "--scenario"),
+    (["--initial-error", "1,2"], "--initial-error"),
+    (["--duration", "-1"], "--duration"),
+    (["--control-period", "0.003"], "multiple of the plant step"),
+], ids=["scenario", "initial-error", "duration", "period"])
+def test_simulate_cli_bad_arguments(default_dir, args, message, capsys):
+    assert main(["simulate", "-o", str(default_dir), *args]) == 2
+    assert message in capsys.readouterr().err
