@@ -50,6 +50,13 @@ def cmd_check(args) -> int:
     print(specmod.summary(spec))
     from .model.parameters import theta_layout
     print(f"theta      {theta_layout(spec).size} parameters (see `uvac generate` manifest for the layout)")
+    if spec.control is not None:
+        from .control.law import ControlModel
+        cm = ControlModel(spec)  # checks what needs the base set (bounds around the nominal)
+        c, g = spec.control, cm.gains
+        print(f"control    t11 {g.t11:.4g}, T12 {np.round(g.T12, 4).tolist()}, residual of (13) "
+              f"{g.residual:.1e}; base set {cm.base.rank} parameters, adapted groups "
+              f"{', '.join(c.adapt) or 'none'}; projection {'on' if c.projection else 'off'}")
     print("spec OK")
     return 0
 

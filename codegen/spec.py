@@ -56,7 +56,7 @@ _KEYS = {
     "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
     "allocation": ((), ("controlled_dofs", "weights")),
     "control": (("period", "R", "q1", "q2", "omega", "zeta"),
-                ("adapt", "K_theta", "projection", "bounds_percent")),
+                ("adapt", "K_theta", "projection", "bounds_percent", "bounds")),
 }
 ADAPT_GROUPS = ("mass", "damping", "restoring")   # groups of the base parameter set
 
@@ -156,6 +156,16 @@ class ControlSpec:
     K_theta: dict
     projection: bool
     bounds_percent: float
+    bounds: dict = None     # base-parameter name -> (min, max), overriding bounds_percent
+
+
+def base_parameter_names(D_L_diagonal: bool) -> tuple[str, ...]:
+    """Names of the base parameters (theta_b): entries of M = M_RB + M_A, damping, restoring."""
+    dl = ([f"DL_{i}" for i in range(1, 7)] if D_L_diagonal
+          else [f"DL_{i}{j}" for i in range(1, 7) for j in range(1, 7)])
+    return (*(f"M_{i}{j}" for i in range(1, 7) for j in range(i, 7)), *dl,
+            *(f"DQ_{i}" for i in range(1, 7)),
+            "W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB")
 
 
 @dataclass(frozen=True, eq=False)
@@ -688,7 +698,32 @@ def _parse_allocation(p, t, n_thrusters):
     return dofs, weights
 
 
-def _parse_control(p, t):
+def _parse_bounds(p, v, where, D_L_diagonal):
+    """control.bounds = { M_11 = [min, max], ... } over base-parameter names."""
+    if not isinstance(v, dict):
+        p.add(where, f"must be a table of base parameter = [min, max] (got {_fmt(v)})")
+        return None
+    names = base_parameter_names(True if D_L_diagonal is None else D_L_diagonal)
+    out = {}
+    for key, pair in v.items():
+        w = f"{where}.{key}"
+        if key not in names:
+            p.add(w, f"unknown base parameter{_hint(key, names)}; valid: M_ij (i <= j), DL_*, "
+                  "DQ_i, W_minus_B, xgW_minus_xbB, ygW_minus_ybB, zgW_minus_zbB")
+            out = None
+            continue
+        lo_hi = _vector(p, pair, w, 2, " [min, max]")
+        if lo_hi is None:
+            out = None
+        elif not lo_hi[0] < lo_hi[1]:
+            p.add(w, f"min must be < max (got {lo_hi.tolist()})")
+            out = None
+        elif out is not None:
+            out[key] = (float(lo_hi[0]), float(lo_hi[1]))
+    return out
+
+
+def _parse_control(p, t, D_L_diagonal=None):
     """The [control] table: weights of (13), reference model (9), adaptation (26)-(27)."""
     if t is None:
         return None
@@ -755,13 +790,16 @@ def _parse_control(p, t):
     percent = 50.0
     if "bounds_percent" in t:
         percent = _number(p, t["bounds_percent"], f"{w}.bounds_percent", positive=True)
-    values = (period, r, q1, *vectors.values(), adapt, gains, projection, percent)
+    bounds = {}
+    if "bounds" in t:
+        bounds = _parse_bounds(p, t["bounds"], f"{w}.bounds", D_L_diagonal)
+    values = (period, r, q1, *vectors.values(), adapt, gains, projection, percent, bounds)
     if any(x is None for x in values):
         return None
     return ControlSpec(period=period, r=_frozen(r), q1=q1, q2=_frozen(vectors["q2"]),
                        omega=_frozen(vectors["omega"]), zeta=_frozen(vectors["zeta"]),
                        adapt=adapt, K_theta=dict(gains), projection=projection,
-                       bounds_percent=percent)
+                       bounds_percent=percent, bounds=dict(bounds))
 
 
 def _check_rank(p, poses, dofs):
@@ -853,7 +891,7 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None) -> VehicleSpe
     dofs, weights = _parse_allocation(p, top("allocation"), len(thrusters))
     if poses is not None and dofs is not None:
         _check_rank(p, poses, dofs)
-    control = _parse_control(p, top("control"))
+    control = _parse_control(p, top("control"), D_L_diag if D_L is not None else None)
 
     if p:
         raise SpecError(list(p), path)

@@ -132,3 +132,16 @@ def test_eval_controller_matches_oracle(default_dir, capsys):
                           theta_b, names, control["t11"], np.array(control["T12"]), np.array(control["r"]))
     for name in ("tau", "sigma", "s_q"):
         np.testing.assert_allclose(got[name], want[name], rtol=1e-12, atol=1e-12)
+
+
+def test_bounds_must_contain_the_nominal_value(tmp_path, capsys):
+    text = _default_toml().replace("bounds_percent = 50.0",
+                                   "bounds_percent = 50.0\nbounds = { M_11 = [25.0, 40.0] }", 1)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    out_dir = tmp_path / "out"
+    assert main(["generate", str(bad), "-o", str(out_dir)]) == 2
+    err = capsys.readouterr().err
+    assert "control.bounds.M_11" in err and "nominal value 19.86" in err
+    assert not out_dir.exists()
+    assert main(["check", str(bad)]) == 2

@@ -121,3 +121,34 @@ def test_equilibrium(cm):
                                                        cm.theta_b_nominal))
         np.testing.assert_allclose(tau, g, atol=1e-12)
         np.testing.assert_array_equal(rate, 0)
+
+
+def test_known_groups_and_per_parameter_bounds():
+    """adapt = mass and damping only (restoring known, exact): the known part does not move and
+    dV_e/dt = -L still; per-parameter bounds override the percentage and projection keeps
+    dV_e/dt <= -L."""
+    import tomllib
+
+    data = tomllib.loads(specmod.resolve(specmod.DEFAULT_VEHICLE).read_text())
+    data["control"].update(adapt=["mass", "damping"], projection=True,
+                           bounds={"M_11": [15.0, 25.0], "DQ_1": [100.0, 160.0]})
+    cm = ControlModel(specmod.parse_spec(data))
+    k = cm.base.names.index("M_11")
+    assert (cm.lower[k], cm.upper[k]) == (15.0, 25.0)
+    restoring = [i for i, g in enumerate(cm.base.groups) if g == "restoring"]
+    assert len(restoring) == 4 and np.all(cm.gamma[restoring] == 0)
+    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    for projection in (False, True):
+        state, rhs = _closed_loop(cm, theta_hat, projection)
+        _, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
+        f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L, rhs[-cm.base.rank:]])
+        rng = np.random.default_rng(5)
+        for x in _random_states(rng, 200, cm, theta_hat_spread=0.8):
+            x[-cm.base.rank:][restoring] = cm.theta_b_nominal[restoring]  # known part exact
+            dVe, L_val, rate = f(x)
+            dVe, L_val = float(dVe), float(L_val)
+            assert np.all(np.array(rate).ravel()[restoring] == 0)
+            if projection:
+                assert dVe + L_val <= 1e-9 * L_val
+            else:
+                assert abs(dVe + L_val) <= 1e-9 * L_val

@@ -92,8 +92,25 @@ class ControlModel:
                                for s, g in zip(self.scale, self.base.groups)])
         width = c.bounds_percent / 100.0 * self.scale
         self.lower, self.upper = self.theta_b_nominal - width, self.theta_b_nominal + width
+        self._apply_bounds(c.bounds or {})
 
     # -- parameters ---------------------------------------------------------------------------
+    def _apply_bounds(self, bounds: dict) -> None:
+        """Per-parameter [min, max] of the spec; the nominal (true) value must lie inside, or
+        projection would pull the estimate away from the truth (and void V_e's decrease)."""
+        from ..spec import SpecError
+
+        problems = []
+        for name, (lo, hi) in sorted(bounds.items()):
+            k = self.base.names.index(name)
+            v = self.theta_b_nominal[k]
+            if not lo <= v <= hi:
+                problems.append(f"control.bounds.{name}: must contain the nominal value {v:.6g} "
+                                f"(got [{lo:g}, {hi:g}])")
+            self.lower[k], self.upper[k] = lo, hi
+        if problems:
+            raise SpecError(problems, self.spec.path)
+
     def _scales(self) -> np.ndarray:
         """Size of each base parameter: |nominal|, or a tenth of its group's largest entry for
         entries that are zero (couplings) or much smaller than their group."""
