@@ -174,14 +174,16 @@ def cmd_simulate(args) -> int:
         print(f"\r  simulating {t:6.1f} / {total:.1f} s", end="", file=sys.stderr, flush=True)
 
     try:
-        result = sim.run(SCENARIOS[args.scenario], cfg, progress if sys.stderr.isatty() else None)
+        result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
+                         progress if sys.stderr.isatty() else None)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if sys.stderr.isatty():
         print(file=sys.stderr)
     total, per_dof = result.rms_error()
     last, per_dof_last = result.rms_error(max(0.0, args.duration - 30.0))
-    print(f"{spec.name}, scenario {args.scenario}, {args.duration:g} s, "
+    print(f"{spec.name}, scenario {args.scenario}, {args.duration:g} s, engine "
+          f"{args.engine or ('python' if cfg.control_period == 0 else 'c')}, "
           f"{'adaptive' if args.adaptive else 'non-adaptive'}, parameter error {args.param_error:g}")
     print(f"RMS |e| whole run {total:.4g}, last 30 s {last:.4g}  (e = eta - x_r, m and rad)")
     print("RMS per DOF, last 30 s: " + ", ".join(
@@ -291,6 +293,9 @@ def parser() -> argparse.ArgumentParser:
                    help="controller period (default: the spec's; 0 = continuous law)")
     s.add_argument("--plant-step", type=float, default=0.002, metavar="SECONDS", help="RK4 step (default 0.002)")
     s.add_argument("--current", default="0,0,0", metavar="VX,VY,VZ", help="ocean current in NED [m/s]")
+    s.add_argument("--engine", choices=("c", "python"), default=None,
+                   help="c: the embedded loop and SIL plant in C (default); python: the oracle's "
+                   "tick around the plant in Python (default for --control-period 0)")
     s.add_argument("--csv", metavar="FILE", help="write the log as CSV")
     s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")

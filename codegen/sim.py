@@ -1,17 +1,15 @@
-"""Closed-loop simulation in Python around the generated C (through ctypes).
+"""Closed-loop missions: the embedded loop against a plant, in C or in Python.
 
 Plant: the generated forward dynamics with the true (spec) parameters, RK4 with a fixed step,
-optional ocean current constant in NED. Controller: the generated control law and adaptive law
-at a fixed period with zero-order hold on tau, or (period 0) evaluated continuously inside the
-integrator together with the reference model and the adaptation (the setting in which the
-paper's dV/dt = -L holds exactly).
+thrust f = F(n) of the commands, tau = B f held over the tick, optional current constant in NED.
 
-Discrete controller, per tick k (period T):
-    x_d = setpoint(t_k), moved to the nearest equivalent yaw of x_r
-    xr_ddot = omega^2 (x_d - x_r) - 2 zeta omega xr_dot        (9)
-    tau = control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat), held for T
-    theta_hat += T * adaptation(...)                          (explicit Euler)
-    (x_r, xr_dot) <- one exact ZOH step of (9)
+Engines (the same mission, integrator, step and period, so their logs agree):
+- "c": the embedded loop (c_runtime/src/uvac_loop.c) and the SIL plant, batch inside C;
+- "python": the oracle's tick (codegen/oracle/tick.py, independent numpy) around the same
+  plant integrated in Python.
+With a control period of 0 (python only) the law, reference model and adaptation run
+continuously inside the integrator with ideal actuators (tau applied as is): the setting in
+which the paper's dV/dt = -L holds exactly.
 """
 
 from __future__ import annotations
@@ -24,9 +22,9 @@ from typing import Callable
 import numpy as np
 
 from .clib import Library
-from .control.reference import discrete_reference
 
 DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+ENGINES = ("c", "python")
 
 
 def ssa(angle):
@@ -88,6 +86,7 @@ class SimConfig:
 class SimResult:
     columns: dict[str, np.ndarray]
     adapted: list[str]
+    thrusters: list[str] = field(default_factory=list)  # empty for ideal actuators (continuous)
 
     def __getitem__(self, key):
         return self.columns[key]
@@ -135,6 +134,7 @@ class Simulator:
         self.law = self.lib.bind("control_law")
         self.adaptation = self.lib.bind("adaptation")
         self.lyapunov = self.lib.bind("lyapunov")
+        self._loop = None  # the C loop library, built on first use
 
     def initial_estimate(self, cfg: SimConfig) -> np.ndarray:
         signs = np.random.default_rng(cfg.seed).choice([-1.0, 1.0], self.theta_b.size)
@@ -151,56 +151,123 @@ class Simulator:
         nu_dot = self.forward(eta=eta, nu=nu, tau=tau, nu_c=nu_c, theta=self.theta)[0].copy()
         return J @ nu, nu_dot
 
-    def run(self, scenario: Scenario, cfg: SimConfig, progress=None) -> SimResult:
+    def run(self, scenario: Scenario, cfg: SimConfig, engine: str | None = None,
+            progress=None) -> SimResult:
+        """Run a mission. engine "c": the embedded loop and SIL plant inside C (batch);
+        "python": the oracle's tick in Python around the generated plant; with a control period
+        of 0 (python only) the law runs continuously with ideal actuators (tau applied as is).
+        Default: "c", or "python" for the continuous law."""
         period = self.control["period"] if cfg.control_period is None else cfg.control_period
+        engine = engine or ("python" if period == 0 else "c")
+        if engine not in ENGINES:
+            raise ValueError(f"engine: must be one of {ENGINES} (got {engine!r})")
         h = cfg.plant_step
-        if h <= 0 or cfg.duration <= 0:
+        if not (h > 0 and cfg.duration > 0):
             raise ValueError("plant step and duration must be > 0")
-        v_c = np.asarray(cfg.current, float)
-        eta = scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float)
-        nu = np.zeros(6)
-        x_r, xr_dot = scenario.setpoint(0.0).copy(), np.zeros(6)
+        eta0 = scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float)
         theta_hat = self.initial_estimate(cfg)
-        log = _Log(self.base_names, self.adapted_mask)
+        v_c = np.asarray(cfg.current, float)
         if period == 0:
-            self._run_continuous(scenario, cfg, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress)
+            if engine == "c":
+                raise ValueError("the continuous law (control period 0) runs in the python engine only")
+            log = _Log(self.base_names, self.adapted_mask)
+            self._run_continuous(scenario, cfg, eta0, np.zeros(6), scenario.setpoint(0.0).copy(),
+                                 np.zeros(6), theta_hat, v_c, log, progress)
+            return log.result()
+        if abs(period - self.control["period"]) > 1e-12:
+            raise ValueError(f"control period {period} s: the generated code runs at "
+                             f"{self.control['period']} s (change [control] period and regenerate, "
+                             "or use 0 for the continuous law)")
+        n_sub = period / h
+        if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
+            raise ValueError(f"control period {period} s must be a multiple of the plant step {h} s")
+        n_sub = int(round(n_sub))
+        ticks = int(round(cfg.duration / period)) + 1
+        setpoints = np.array([scenario.setpoint(k * period) for k in range(ticks)])
+        loop_config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
+        if engine == "c":
+            rows = self._run_c(setpoints, n_sub, eta0, v_c, loop_config, progress)
         else:
-            n_sub = period / h
-            if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
-                raise ValueError(f"control period {period} s must be a multiple of the plant step {h} s")
-            self._run_discrete(scenario, cfg, period, int(round(n_sub)), eta, nu, x_r, xr_dot,
-                               theta_hat, v_c, log, progress)
-        return log.result()
+            rows = self._run_python(setpoints, n_sub, eta0, v_c, loop_config, progress)
+        return self._result(rows)
+
+    # -- engines -------------------------------------------------------------------------------
+    def _run_c(self, setpoints, n_sub, eta0, v_c, loop_config, progress):
+        from .loop import LoopLibrary
+
+        if self._loop is None:
+            self._loop = LoopLibrary(self.lib.gen_dir, "double")
+        lp = self._loop
+        state = lp.new_state(lp.config(**loop_config))
+        plant = lp.plant(eta0, v_c, self.theta, self.theta_b)
+        T = self.control["period"]
+        logs = []
+        for chunk in np.array_split(np.arange(len(setpoints)), 50):
+            if len(chunk):
+                log = lp.sil_run(state, plant, setpoints[chunk], n_sub)
+                log[:, 0] += chunk[0] * T  # sil_run counts time from its first tick
+                logs.append(log)
+                if progress:
+                    progress(chunk[-1] * T, (len(setpoints) - 1) * T)
+        return np.vstack(logs)
+
+    def _run_python(self, setpoints, n_sub, eta0, v_c, loop_config, progress):
+        from .oracle import tick
+
+        loop = tick.OracleLoop(self.lib.manifest, loop_config)
+        thrusters = self.lib.manifest["allocation"]["thrusters"]
+        B = tick.allocation_matrix(thrusters)
+        T = self.control["period"]
+        h = T / n_sub
+        eta, nu = eta0.copy(), np.zeros(6)
+        rows = []
+        for k, x_d in enumerate(setpoints):
+            theta_used = np.array(loop.theta_hat, dtype=float)
+            out = loop.step(eta, nu, x_d)
+            x_r = np.array(loop.x_r, dtype=float)
+            V, L, V_e = (float(v[0]) for v in self.lyapunov(
+                eta=eta, nu=nu, x_r=x_r, xr_dot=loop.xr_dot, xr_ddot=loop.xr_ddot,
+                theta_b=self.theta_b, theta_hat=theta_used))
+            e = eta - x_r
+            e[5] = ssa(e[5])
+            rows.append(np.concatenate([[k * T], eta, nu, x_r, e, out["tau"], [V, L, V_e], theta_used,
+                                        out["f"], out["n"],
+                                        [out["flags"], out["wrench_error"], out["scale"]]]))
+            f = np.array([tick.thrust(t["model"], n) for t, n in zip(thrusters, out["n"])])
+            tau = B @ f
+            for _ in range(n_sub):
+                eta, nu = _rk4(lambda e_, n_: self._plant_rhs(e_, n_, tau, v_c), eta, nu, h)
+            if progress and k % max(1, len(setpoints) // 50) == 0:
+                progress(k * T, (len(setpoints) - 1) * T)
+        return np.array(rows)
+
+    def _result(self, rows: np.ndarray) -> SimResult:
+        """Columns of a tick log (the row layout of uvac_sil.h)."""
+        names = [t["name"] for t in self.lib.manifest["allocation"]["thrusters"]]
+        n_b, m = self.theta_b.size, len(names)
+        keys = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
+                + ["V", "L", "V_e"])
+        cols = {k: rows[:, i] for i, k in enumerate(keys)}
+        theta = rows[:, len(keys):len(keys) + n_b]
+        adapted = [n for n, a in zip(self.base_names, self.adapted_mask) if a]
+        for j, (n, a) in enumerate(zip(self.base_names, self.adapted_mask)):
+            if a:
+                cols[f"theta_hat_{n}"] = theta[:, j]
+        base = len(keys) + n_b
+        for j, n in enumerate(names):
+            cols[f"f_{n}"] = rows[:, base + j]
+        for j, n in enumerate(names):
+            cols[f"n_{n}"] = rows[:, base + m + j]
+        cols["flags"] = rows[:, base + 2 * m]
+        cols["wrench_error"] = rows[:, base + 2 * m + 1]
+        cols["saturation_scale"] = rows[:, base + 2 * m + 2]
+        return SimResult(cols, adapted, names)
 
     def _record(self, log, t, eta, nu, x_r, xr_dot, xr_ddot, tau, theta_hat):
         V, L, V_e = (float(v[0]) for v in self.lyapunov(
             eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot, theta_b=self.theta_b,
             theta_hat=theta_hat))
         log.add(t, eta, nu, x_r, tau, V, L, V_e, theta_hat)
-
-    def _run_discrete(self, scenario, cfg, T, n_sub, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress):
-        Phi, Gam = discrete_reference(self.omega, self.zeta, T)
-        ticks = int(round(cfg.duration / T))
-        h = T / n_sub
-        for k in range(ticks + 1):
-            t = k * T
-            xr_ddot, x_d = self._reference_accel(x_r, xr_dot, scenario.setpoint(t))
-            tau = self.law(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot,
-                           theta_hat=theta_hat)[0].copy()
-            if k % cfg.log_every == 0:
-                self._record(log, t, eta, nu, x_r, xr_dot, xr_ddot, tau, theta_hat)
-            if k == ticks:
-                break
-            if cfg.adaptive:
-                rate = self.adaptation(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot,
-                                       theta_hat=theta_hat)[0]
-                theta_hat = theta_hat + T * rate
-            for _ in range(n_sub):
-                eta, nu = _rk4(lambda e, n: self._plant_rhs(e, n, tau, v_c), eta, nu, h)
-            x_r, xr_dot = (Phi[:, 0, 0] * x_r + Phi[:, 0, 1] * xr_dot + Gam[:, 0] * x_d,
-                           Phi[:, 1, 0] * x_r + Phi[:, 1, 1] * xr_dot + Gam[:, 1] * x_d)
-            if progress and k % max(1, ticks // 50) == 0:
-                progress(t, cfg.duration)
 
     def _run_continuous(self, scenario, cfg, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress):
         n_b = theta_hat.size

@@ -61,16 +61,22 @@ def test_theorem2_along_a_simulation(sim):
 
 @pytest.mark.parametrize("vehicle", specmod.shipped_vehicles())
 def test_converges_to_the_fixed_point(generated_dirs, vehicle):
-    """From an offset, exact parameters, discrete controller: eta -> x_d, nu -> 0, tau -> g."""
+    """From an offset, exact parameters, the C loop with thrusters: the controlled DOFs reach
+    x_d, nu -> 0 and tau -> g(eta) there (an uncontrolled DOF settles where its restoring
+    force balances)."""
+    from codegen.spec import DOF_NAMES
+
     sim = Simulator(generated_dirs[vehicle])
+    dofs = [DOF_NAMES.index(d) for d in sim.lib.manifest["allocation"]["controlled_dofs"]]
     scenario = SCENARIOS["station"]
     r = sim.run(scenario, SimConfig(duration=60.0, adaptive=True, initial_error=OFFSET))
     eta_end = r.stacked("eta")[-1]
-    err = eta_end - scenario.setpoint(60.0)
+    err = (eta_end - scenario.setpoint(60.0))[dofs]
     assert np.linalg.norm(err) < 1e-3 * np.linalg.norm(OFFSET)
     assert np.abs(r.stacked("nu")[-1]).max() < 1e-4
+    assert not (r["flags"].astype(int) & 0xFF).any()
     g = sim.lib.call("restoring", eta=eta_end)["g"]
-    np.testing.assert_allclose(r.stacked("tau")[-1], g, atol=1e-3 * max(1.0, np.abs(g).max()))
+    np.testing.assert_allclose(r.stacked("tau")[-1][dofs], g[dofs], atol=1e-3 * max(1.0, np.abs(g).max()))
 
 
 def test_adaptation_pays(sim):
@@ -95,8 +101,11 @@ def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
     header = rows[0]
     manifest = json.loads((default_dir / "manifest.json").read_text())
     adapted = [p["name"] for p in manifest["control"]["theta_b"] if p["gamma"] > 0]
+    thrusters = [t["name"] for t in manifest["allocation"]["thrusters"]]
     expected = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
-                + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in adapted])
+                + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in adapted]
+                + [f"f_{n}" for n in thrusters] + [f"n_{n}" for n in thrusters]
+                + ["flags", "wrench_error", "saturation_scale"])
     assert header == expected
     assert len(rows) == 1 + 801  # 8 s at the 0.01 s period, both ends
     first = dict(zip(header, map(float, rows[1])))
@@ -108,8 +117,10 @@ def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
     (["--scenario", "loop"], "--scenario"),
     (["--initial-error", "1,2"], "--initial-error"),
     (["--duration", "-1"], "--duration"),
-    (["--control-period", "0.003"], "multiple of the plant step"),
-], ids=["scenario", "initial-error", "duration", "period"])
+    (["--plant-step", "0.003"], "multiple of the plant step"),
+    (["--control-period", "0.02"], "the generated code runs at 0.01 s"),
+    (["--engine", "c", "--control-period", "0"], "python engine only"),
+], ids=["scenario", "initial-error", "duration", "plant-step", "period", "continuous-in-c"])
 def test_simulate_cli_bad_arguments(default_dir, args, message, capsys):
     assert main(["simulate", "-o", str(default_dir), *args]) == 2
     assert message in capsys.readouterr().err

@@ -18,13 +18,18 @@ import jinja2
 
 from .. import __version__
 from ..model.functions import ModelFunction, model_functions
+from ..control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from ..model.parameters import theta_layout
 from .casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
                              uses_work_vector, work_sizes)
 
 TEMPLATE_DIR = Path(__file__).parent / "templates"
 # template -> output path (relative to the vehicle folder); "{p}" is the precision folder
-PER_PRECISION_TEMPLATES = {"vehicle.h.j2": "{p}/{prefix}.h", "vehicle.c.j2": "{p}/{prefix}.c"}
+PER_PRECISION_TEMPLATES = {"vehicle.h.j2": "{p}/{prefix}.h", "vehicle.c.j2": "{p}/{prefix}.c",
+                           "allocation.c.j2": "{p}/{prefix}_allocation.c"}
+CONTROL_TEMPLATES = {"uvac_vehicle.h.j2": "{p}/uvac_vehicle.h"}  # only with a [control] table
+MATH = {"double": {f: f for f in ("sqrt", "fabs", "cos", "sin", "floor")},
+        "float": {f: f + "f" for f in ("sqrt", "fabs", "cos", "sin", "floor")}}
 SHARED_TEMPLATES = {"Makefile.j2": "Makefile", "CMakeLists.txt.j2": "CMakeLists.txt",
                     "README.md.j2": "README.md"}
 
@@ -82,6 +87,73 @@ def _c_literal(value: float, precision: str) -> str:
     return text + ("F" if precision == "float" else "")
 
 
+def _horner(powers, coefficients):
+    """Horner coefficients (descending) of sum c_p n^p; in n^2 when all powers share parity."""
+    terms = {p: c for p, c in zip(powers, coefficients) if c != 0}
+    if all(p % 2 == 1 for p in terms):
+        q = {(p - 1) // 2: c for p, c in terms.items()}
+        return [q.get(k, 0.0) for k in range(max(q), -1, -1)], True, True
+    if all(p % 2 == 0 for p in terms):
+        q = {p // 2: c for p, c in terms.items()}
+        return [q.get(k, 0.0) for k in range(max(q), -1, -1)], True, False
+    return [terms.get(k, 0.0) for k in range(max(terms), -1, -1)], False, False
+
+
+def allocation_context(spec, alloc, precision: str) -> dict:
+    lit = lambda v: _c_literal(v, precision)  # noqa: E731
+    models, seen = [], set()
+    for t in spec.thrusters:
+        mo = t.model
+        if mo.name in seen:
+            continue
+        seen.add(mo.name)
+        entry = {"name": mo.name, "cname": "".join(ch if ch.isalnum() else "_" for ch in mo.name),
+                 "kind": mo.kind, "n_min": lit(mo.n_min), "n_max": lit(mo.n_max)}
+        if mo.kind == "quadratic":
+            entry.update(K=lit(mo.K), formula=f"F = {mo.K:g} |n| n")
+        else:
+            horner, step2, odd = _horner(mo.powers, mo.coefficients)
+            dp = [(p - 1, c * p) for p, c in zip(mo.powers, mo.coefficients) if p > 0]
+            dhorner, dstep2, dodd = _horner([p for p, _ in dp], [c for _, c in dp])
+            table = alloc.tables[mo.name]
+            entry.update(horner=[lit(c) for c in horner], step2=step2, odd=odd,
+                         dhorner=[lit(c) for c in dhorner], dstep2=dstep2, dodd=dodd,
+                         table=[lit(v) for v in table.n], f_lo=lit(table.f_lo), f_hi=lit(table.f_hi),
+                         formula="F = " + " + ".join(f"{c:g} n^{p}" for p, c in zip(mo.powers, mo.coefficients)))
+        models.append(entry)
+    cname = {m["name"]: m["cname"] for m in models}
+    from ..spec import DOF_NAMES
+    return {"m": alloc.B.shape[1], "k": len(alloc.dofs), "square": alloc.square,
+            "condition": alloc.condition, "dofs": list(alloc.dofs),
+            "dof_names": [DOF_NAMES[i] for i in alloc.dofs],
+            "B": [[lit(v) for v in row] for row in alloc.B],
+            "T": [[lit(v) for v in row] for row in alloc.T],
+            "thrust_min": [lit(t.thrust_min) for t in spec.thrusters],
+            "thrust_max": [lit(t.thrust_max) for t in spec.thrusters],
+            "n_min": [lit(t.model.n_min) for t in spec.thrusters],
+            "n_max": [lit(t.model.n_max) for t in spec.thrusters],
+            "models": models,
+            "thrusters": [{"name": t.name, "cname": cname[t.model.name]} for t in spec.thrusters]}
+
+
+def allocation_manifest(spec, alloc) -> dict:
+    from ..spec import DOF_NAMES
+    return {
+        "controlled_dofs": [DOF_NAMES[i] for i in alloc.dofs], "weights": alloc.weights.tolist(),
+        "B": alloc.B.tolist(), "T": alloc.T.tolist(), "square": alloc.square,
+        "condition": alloc.condition, "saturation": "direction-preserving uniform scaling",
+        "inverse": {"table_points": TABLE_POINTS, "newton_steps": NEWTON_STEPS},
+        "thrusters": [{"name": t.name, "position": t.position.tolist(),
+                       "direction": t.direction.tolist(), "thrust_min": t.thrust_min,
+                       "thrust_max": t.thrust_max,
+                       "model": {"name": t.model.name, "kind": t.model.kind,
+                                 "powers": list(t.model.powers),
+                                 "coefficients": list(t.model.coefficients), "K": t.model.K,
+                                 "n_min": t.model.n_min, "n_max": t.model.n_max}}
+                      for t in spec.thrusters],
+    }
+
+
 def control_manifest(cm) -> dict:
     """Everything an independent checker needs to re-derive the controller's outputs."""
     c, g, b = cm.spec.control, cm.gains, cm.base
@@ -104,6 +176,7 @@ def manifest(spec, ctx: list[dict], cm=None) -> dict:
     """manifest.json from the spec and the function contexts (ExportedFunction.context)."""
     layout = theta_layout(spec)
     return {
+        "allocation": allocation_manifest(spec, allocation(spec)),
         "control": control_manifest(cm) if cm is not None else None,
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,
         "vehicle": spec.name, "prefix": spec.name, "spec_hash": spec.spec_hash(),
@@ -140,9 +213,25 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "sources": list(spec.sources), "precisions": list(precisions),
             "functions": contexts}
 
+    alloc = allocation(spec)
+
+    def control_context(lp: str):
+        if cm is None:
+            return None
+        c = cm.spec.control
+        return {"projection": c.projection, "period_literal": _c_literal(c.period, lp),
+                "lower": [_c_literal(v, lp) for v in cm.lower],
+                "upper": [_c_literal(v, lp) for v in cm.upper],
+                "omega": [_c_literal(v, lp) for v in c.omega],
+                "zeta": [_c_literal(v, lp) for v in c.zeta]}
+
     def context(precision: str) -> dict:
         literal_precision = precision if precision in PRECISIONS else "double"
         return dict(base, precision=precision, real=literal_precision,
+                    alloc=allocation_context(spec, alloc, literal_precision),
+                    control=control_context(literal_precision),
+                    math=MATH[literal_precision], zero=_c_literal(0.0, literal_precision),
+                    one=_c_literal(1.0, literal_precision), newton_steps=NEWTON_STEPS,
                     real_size=REAL_SIZE.get(precision, 0),
                     theta=[dict(p, literal=_c_literal(p["nominal"], literal_precision),
                                 nominal_text=f"{p['nominal']:.6g}") for p in man["theta"]],
@@ -157,7 +246,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
         if not uses_work_vector(c_text):
             # SX code keeps its temporaries in locals: do not put an unused w[] on the stack
             ctx["functions"] = [dict(f, work=dict(f["work"], w=0)) for f in ctx["functions"]]
-        for template, target in PER_PRECISION_TEMPLATES.items():
+        templates = dict(PER_PRECISION_TEMPLATES, **(CONTROL_TEMPLATES if cm is not None else {}))
+        for template, target in templates.items():
             files[target.format(p=precision, prefix=prefix)] = env.get_template(template).render(ctx)
         banner = env.get_template("_macros.j2").make_module(ctx).banner("CasADi CodeGenerator")
         files[f"{precision}/{prefix}_model.c"] = f"{banner}\n{c_text}"

@@ -23,6 +23,10 @@ from .dynamics import (M_RB_matrix, coriolis, damping, damping_matrix, forward_d
 from .kinematics import J, J_inv, J_inv_dot, Rzyx, Smtrx, Tzyx, ssa
 from .parameters import (ThetaLayout, ThetaNameError, VehicleParameters, pack_theta,
                          theta_layout, unpack_theta)
+from .tick import (DEFAULT_CONFIG, FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,
+                   FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED,
+                   OracleLoop, allocation_matrix, command, min_norm_allocation, replay, saturate,
+                   thrust)
 
 __all__ = [
     "FUNCTIONS", "evaluate", "OracleInputError",
@@ -35,6 +39,10 @@ __all__ = [
     "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
     "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
     "lyapunov", "closed_loop_rhs",
+    "FAULT_INPUT", "FAULT_RANGE", "FAULT_PITCH", "FAULT_SETPOINT", "FAULT_INTERNAL", "FAULT_MASK",
+    "FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED", "DEFAULT_CONFIG",
+    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop",
+    "replay",
 ]
 
 #: function name -> (input names, output names); the verifier codes against this table.

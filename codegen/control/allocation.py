@@ -1,0 +1,71 @@
+"""Thrust allocation (22): the constant matrices of the generated allocator, and the build-time
+monotone inverse of each thrust curve.
+
+B (6 x m) has columns [d_i; r_i x d_i]. Over the controlled DOFs S (rows of B), the minimum
+W-norm solution of B_S f = tau_S is f = W^-1 B_S^T (B_S W^-1 B_S^T)^-1 tau_S (B_S^-1 if square).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+TABLE_POINTS = 65       # uniform thrust grid of the inverse table (initial guess for Newton)
+NEWTON_STEPS = 4        # fixed refinement steps: bounded work, exact to rounding for the T200
+
+
+@dataclass(frozen=True)
+class InverseTable:
+    """n at uniformly spaced thrusts f_k = f_lo + k (f_hi - f_lo) / (N - 1) of one model."""
+
+    model: str
+    f_lo: float
+    f_hi: float
+    n: np.ndarray
+
+
+@dataclass(frozen=True)
+class Allocation:
+    B: np.ndarray               # 6 x m
+    dofs: tuple[int, ...]       # controlled DOF indices
+    weights: np.ndarray         # m
+    T: np.ndarray               # m x k: f = T tau_S
+    square: bool
+    tables: dict                # model name -> InverseTable (polynomial models)
+    condition: float            # condition number of B_S
+
+
+def allocation(spec) -> Allocation:
+    B = np.asarray(spec.B_alloc, float)
+    dofs = tuple(spec.controlled_dofs)
+    B_S = B[list(dofs), :]
+    k, m = B_S.shape
+    W_inv = np.diag(1.0 / np.asarray(spec.allocation_weights, float))
+    if k == m:
+        T = np.linalg.inv(B_S)
+    else:
+        T = W_inv @ B_S.T @ np.linalg.inv(B_S @ W_inv @ B_S.T)
+    sv = np.linalg.svd(B_S, compute_uv=False)
+    tables = {}
+    for t in spec.thrusters:
+        model = t.model
+        if model.kind == "polynomial" and model.name not in tables:
+            tables[model.name] = _inverse_table(model)
+    return Allocation(B, dofs, np.asarray(spec.allocation_weights, float), T, k == m, tables,
+                      float(sv[0] / sv[-1]))
+
+
+def _inverse_table(model) -> InverseTable:
+    """Invert the strictly increasing F on [n_min, n_max] at uniform thrusts by bisection."""
+    f_lo, f_hi = model.thrust_range
+    targets = np.linspace(f_lo, f_hi, TABLE_POINTS)
+    lo = np.full(TABLE_POINTS, model.n_min)
+    hi = np.full(TABLE_POINTS, model.n_max)
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        below = model.thrust(mid) < targets
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    n = 0.5 * (lo + hi)
+    n[0], n[-1] = model.n_min, model.n_max
+    return InverseTable(model.name, float(f_lo), float(f_hi), n)

@@ -1,0 +1,164 @@
+"""ctypes access to the embedded loop (c_runtime/) built with one vehicle's generated code.
+
+The struct layouts are declared here once, from the manifest's sizes, and checked against the
+C sizeof of each struct (loop_sizes()) before anything is called.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from .clib import CLibError, read_manifest
+
+RUNTIME_DIR = Path(__file__).resolve().parents[1] / "c_runtime"
+_CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
+
+FAULT_INPUT, FAULT_RANGE, FAULT_PITCH, FAULT_SETPOINT, FAULT_INTERNAL = 0x01, 0x02, 0x04, 0x08, 0x10
+FAULT_MASK = 0xFF
+FLAG_SATURATED, FLAG_SAFE_OUTPUT, FLAG_RECOVERED = 0x100, 0x200, 0x400
+SAFE_ZERO, SAFE_HOLD = 0, 1
+
+
+def build_loop(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
+    """Compile generated code + runtime into one shared library; returns its path."""
+    gen_dir = Path(gen_dir).resolve()
+    out = gen_dir / "build" / precision / "loop"
+    cmd = ["make", "-s", "-C", str(RUNTIME_DIR), f"GEN={gen_dir}", f"PRECISION={precision}",
+           f"CFLAGS={cflags}", f"BUILD_DIR={out}", "shared"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise CLibError(f"building the loop for {gen_dir} ({precision}) failed:\n{proc.stdout}{proc.stderr}")
+    return out / "libuvac_loop.so"
+
+
+class LoopLibrary:
+    """The loop of one vehicle and precision: structs, init/step and the SIL batch runner."""
+
+    def __init__(self, gen_dir: Path, precision: str = "double"):
+        self.gen_dir = Path(gen_dir)
+        self.manifest = read_manifest(self.gen_dir)
+        if not self.manifest.get("control"):
+            raise CLibError(f"{gen_dir}: generated without a [control] table: no loop to build")
+        self.prefix = self.manifest["prefix"]
+        self.precision = precision
+        self.dtype = np.float64 if precision == "double" else np.float32
+        self._lib = ctypes.CDLL(str(build_loop(self.gen_dir, precision)))
+        R = _CTYPE[precision]
+        n_b = len(self.manifest["control"]["theta_b"])
+        m = len(self.manifest["allocation"]["thrusters"])
+        n_theta = len(self.manifest["theta"])
+        self.n_b, self.m, self.n_theta = n_b, m, n_theta
+        self.period = self.manifest["control"]["period"]
+
+        class Config(ctypes.Structure):
+            _fields_ = [("pitch_margin", R), ("max_position", R), ("max_linear_speed", R),
+                        ("max_angular_speed", R), ("safe_output", ctypes.c_int),
+                        ("adaptive", ctypes.c_int), ("start_at_setpoint", ctypes.c_int),
+                        ("theta_hat0", R * n_b)]
+
+        class Measurement(ctypes.Structure):
+            _fields_ = [("eta", R * 6), ("nu", R * 6)]
+
+        class Setpoint(ctypes.Structure):
+            _fields_ = [("x_d", R * 6)]
+
+        class Output(ctypes.Structure):
+            _fields_ = [("tau", R * 6), ("tau_achieved", R * 6), ("f", R * m), ("n", R * m),
+                        ("V", R), ("L", R), ("sigma_norm", R), ("wrench_error", R), ("scale", R),
+                        ("flags", ctypes.c_uint)]
+
+        class State(ctypes.Structure):
+            _fields_ = [("config", Config), ("x_r", R * 6), ("xr_dot", R * 6), ("xr_ddot", R * 6),
+                        ("theta_hat", R * n_b), ("f_last", R * m), ("n_last", R * m),
+                        ("started", ctypes.c_int), ("faulted", ctypes.c_int),
+                        ("ticks", ctypes.c_ulong)]
+
+        class Plant(ctypes.Structure):
+            _fields_ = [("eta", R * 6), ("nu", R * 6), ("current", R * 3), ("theta", R * n_theta),
+                        ("theta_b", R * n_b)]
+
+        self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
+        self.Output, self.State, self.Plant = Output, State, Plant
+        self.log_cols = 1 + 30 + 3 + n_b + 2 * m + 3
+        self._check_sizes()
+        p, P = self.prefix, ctypes.POINTER
+        self._default_config = self._fn(f"{p}_default_config", None, [P(Config)])
+        self._init = self._fn(f"{p}_init", ctypes.c_int, [P(State), P(Config)])
+        self._config_error = self._fn(f"{p}_config_error", ctypes.c_char_p, [ctypes.c_int])
+        self._step = self._fn(f"{p}_step", ctypes.c_uint, [P(State), P(Measurement), P(Setpoint), P(Output)])
+        self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
+        self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
+                                 [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
+        self._R = R
+
+    def _fn(self, name, restype, argtypes):
+        try:
+            fn = getattr(self._lib, name)
+        except AttributeError:
+            raise CLibError(f"{name}: missing from the loop library of {self.prefix}") from None
+        fn.restype, fn.argtypes = restype, argtypes
+        return fn
+
+    def _check_sizes(self) -> None:
+        fn = self._fn(f"{self.prefix}_loop_sizes", ctypes.c_int, [ctypes.POINTER(ctypes.c_int)] * 5)
+        sizes = [ctypes.c_int() for _ in range(5)]
+        fn(*sizes)
+        for (name, cls), got in zip((("config", self.Config), ("state", self.State),
+                                     ("measurement", self.Measurement), ("setpoint", self.Setpoint),
+                                     ("output", self.Output)), sizes):
+            if ctypes.sizeof(cls) != got.value:
+                raise CLibError(f"{self.prefix}_{name}: C sizeof {got.value} != ctypes {ctypes.sizeof(cls)}")
+
+    # -- the loop ----------------------------------------------------------------------------
+    def config(self, **fields):
+        """A default config with the given fields changed (theta_hat0 as an array)."""
+        cfg = self.Config()
+        self._default_config(ctypes.byref(cfg))
+        for key, value in fields.items():
+            if key == "theta_hat0":
+                cfg.theta_hat0[:] = [float(v) for v in value]
+            elif key == "safe_output":
+                cfg.safe_output = {"zero": SAFE_ZERO, "hold": SAFE_HOLD}.get(value, value)
+            else:
+                setattr(cfg, key, type(getattr(cfg, key))(value) if isinstance(getattr(cfg, key), int) else value)
+        return cfg
+
+    def new_state(self, config=None):
+        state = self.State()
+        rc = self._init(ctypes.byref(state), ctypes.byref(config if config is not None else self.config()))
+        if rc != 0:
+            raise CLibError(f"{self.prefix}_init: {self._config_error(rc).decode()}")
+        return state
+
+    def step(self, state, eta, nu, x_d) -> dict:
+        m, sp, out = self.Measurement(), self.Setpoint(), self.Output()
+        m.eta[:], m.nu[:], sp.x_d[:] = list(map(float, eta)), list(map(float, nu)), list(map(float, x_d))
+        self._step(ctypes.byref(state), ctypes.byref(m), ctypes.byref(sp), ctypes.byref(out))
+        res = {k: np.array(getattr(out, k)[:]) for k in ("tau", "tau_achieved", "f", "n")}
+        res.update({k: float(getattr(out, k)) for k in ("V", "L", "sigma_norm", "wrench_error", "scale")})
+        res["flags"] = int(out.flags)
+        return res
+
+    # -- SIL ---------------------------------------------------------------------------------
+    def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None):
+        p = self.Plant()
+        self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))
+        p.current[:] = list(map(float, current))
+        if theta is not None:
+            p.theta[:] = list(map(float, theta))
+        if theta_b is not None:
+            p.theta_b[:] = list(map(float, theta_b))
+        return p
+
+    def sil_run(self, state, plant, setpoints: np.ndarray, substeps: int) -> np.ndarray:
+        """Run len(setpoints) ticks inside C; returns the log (ticks x log_cols)."""
+        sp = np.ascontiguousarray(setpoints, dtype=self.dtype).reshape(-1, 6)
+        log = np.zeros((sp.shape[0], self.log_cols), dtype=self.dtype)
+        P = ctypes.POINTER(self._R)
+        done = self._sil_run(ctypes.byref(state), ctypes.byref(plant), sp.ctypes.data_as(P),
+                             sp.shape[0], int(substeps), log.ctypes.data_as(P))
+        return log[:done].astype(np.float64)

@@ -1,0 +1,470 @@
+"""Oracle of the embedded control tick (``c_runtime/README.md``), numpy, from the equations.
+
+This is the independent witness of the hand-written C loop: input checks, reference model (9)
+with start / bumpless restart, control law (19)-(21), Euler adaptation (27) with the optional
+clamp, thrust allocation (22) over the controlled DOFs, direction-preserving saturation, command
+inversion, diagnostics (11)-(12), faults, safe output and flags. It reads the vehicle only from
+the generated manifest (a dict) and recomputes every derived quantity itself:
+
+* the allocation matrix ``B`` from the thruster positions and directions (the manifest's ``B``
+  and ``T`` are what is checked, so they are never read here);
+* the allocation by a KKT solve (not the closed-form pseudo-inverse the C uses);
+* the command inversion by bisection on ``[n_min, n_max]`` (not the C's table).
+
+It imports nothing outside ``codegen.oracle`` and never imports casadi.
+
+Units: SI, angles in rad; ``eta`` NED pose, ``nu`` body velocity, thrusts ``f`` in N, commands
+``n`` normalised.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping, Optional, Sequence
+
+import numpy as np
+
+from .control import adaptation, control_law, lyapunov, reference_rhs, reference_step
+
+__all__ = [
+    "DOF_NAMES", "FAULT_INPUT", "FAULT_RANGE", "FAULT_PITCH", "FAULT_SETPOINT", "FAULT_INTERNAL",
+    "FAULT_MASK", "FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED", "DEFAULT_CONFIG",
+    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command",
+    "OracleLoop", "replay",
+]
+
+DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+# Flags of ``out.flags`` (README table)
+FAULT_INPUT = 0x01        #: eta or nu has NaN/Inf
+FAULT_RANGE = 0x02        #: a position or speed beyond the configured limits
+FAULT_PITCH = 0x04        #: pitch within pitch_margin of +-90 deg
+FAULT_SETPOINT = 0x08     #: x_d has NaN/Inf
+FAULT_INTERNAL = 0x10     #: a non-finite intermediate (law, adaptation, allocation, command)
+FAULT_MASK = 0xFF         #: all fault bits
+FLAG_SATURATED = 0x100    #: thrusts were scaled to the limits (s < 1)
+FLAG_SAFE_OUTPUT = 0x200  #: the output is the safe output (some fault bit is set)
+FLAG_RECOVERED = 0x400    #: the reference was (re)started at this tick
+
+DEFAULT_CONFIG = {
+    "pitch_margin": 0.17453292519943295,   # 10 deg
+    "max_position": 1000.0,
+    "max_linear_speed": 5.0,
+    "max_angular_speed": 5.0,
+    "safe_output": "zero",                  # "zero" | "hold"
+    "adaptive": True,
+    "start_at_setpoint": False,
+    "theta_hat0": None,                     # None: the nominal theta_b of the manifest
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# Allocation (22)
+# ---------------------------------------------------------------------------------------------
+
+def _dof_indices(dofs) -> list[int]:
+    out = []
+    for d in dofs:
+        if isinstance(d, str):
+            if d not in DOF_NAMES:
+                raise ValueError(f"unknown DOF name {d!r}; expected one of {DOF_NAMES}")
+            out.append(DOF_NAMES.index(d))
+        else:
+            k = int(d)
+            if not 0 <= k < 6:
+                raise ValueError(f"DOF index {k} outside 0..5")
+            out.append(k)
+    if len(set(out)) != len(out) or not out:
+        raise ValueError(f"controlled DOFs must be distinct and non-empty, got {list(dofs)}")
+    return out
+
+
+def allocation_matrix(thrusters: Sequence[Mapping]) -> np.ndarray:
+    """Thruster configuration matrix ``B`` (6 x m), column i = ``[d_i; r_i x d_i]``.
+
+    ``thrusters`` are manifest entries with ``position`` r_i [m] and unit ``direction`` d_i (body
+    frame). A thrust f_i along d_i at r_i gives the body force d_i f_i and moment
+    (r_i x d_i) f_i about the origin CO.
+    """
+    cols = []
+    for t in thrusters:
+        r = np.asarray(t["position"], dtype=float).reshape(3)
+        d = np.asarray(t["direction"], dtype=float).reshape(3)
+        moment = np.array([r[1] * d[2] - r[2] * d[1],
+                           r[2] * d[0] - r[0] * d[2],
+                           r[0] * d[1] - r[1] * d[0]])
+        cols.append(np.concatenate([d, moment]))
+    if not cols:
+        raise ValueError("allocation_matrix: no thrusters")
+    return np.column_stack(cols)
+
+
+def min_norm_allocation(B, dofs, weights, tau) -> np.ndarray:
+    """Minimum W-norm thrusts with ``B_S f = tau_S`` (W = diag(weights) > 0).
+
+    Solved as the KKT system of ``min 1/2 f^T W f  s.t.  B_S f = tau_S``:
+
+    .. math:: \\begin{bmatrix} W & B_S^T \\\\ B_S & 0 \\end{bmatrix}
+              \\begin{bmatrix} f \\\\ \\lambda \\end{bmatrix} =
+              \\begin{bmatrix} 0 \\\\ \\tau_S \\end{bmatrix}
+
+    with one step of iterative refinement. ``tau`` is the full (6,) wrench (rows outside
+    ``dofs`` are ignored) or already the (k,) restriction ``tau_S``.
+    """
+    B = np.asarray(B, dtype=float)
+    idx = _dof_indices(dofs)
+    B_S = B[idx, :]
+    k, m = B_S.shape
+    w = np.asarray(weights, dtype=float).reshape(-1)
+    if w.shape != (m,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError(f"weights must be {m} positive numbers, got {w.tolist()}")
+    tau = np.asarray(tau, dtype=float).reshape(-1)
+    if tau.shape == (6,):
+        tau_S = tau[idx]
+    elif tau.shape == (k,):
+        tau_S = tau
+    else:
+        raise ValueError(f"tau has shape {tau.shape}, expected (6,) or ({k},)")
+    A = np.zeros((m + k, m + k))
+    A[:m, :m] = np.diag(w)
+    A[:m, m:] = B_S.T
+    A[m:, :m] = B_S
+    rhs = np.concatenate([np.zeros(m), tau_S])
+    with np.errstate(all="ignore"):
+        x = np.linalg.solve(A, rhs)
+        x = x + np.linalg.solve(A, rhs - A @ x)     # iterative refinement
+    return x[:m].copy()
+
+
+def saturate(f, f_min, f_max):
+    """Direction-preserving saturation: ``(s f, s)`` with
+
+    .. math:: s = \\min\\Big(1,\\ \\min_{f_i > f_{max,i}} f_{max,i}/f_i,\\
+              \\min_{f_i < f_{min,i}} f_{min,i}/f_i\\Big)
+
+    (``f_min <= 0 <= f_max``, so each ratio lies in [0, 1)). ``s = 1`` when f is inside.
+    """
+    f = np.asarray(f, dtype=float).reshape(-1)
+    f_min = np.broadcast_to(np.asarray(f_min, dtype=float), f.shape)
+    f_max = np.broadcast_to(np.asarray(f_max, dtype=float), f.shape)
+    s = 1.0
+    for fi, lo, hi in zip(f, f_min, f_max):
+        if fi > hi:
+            s = min(s, hi / fi)
+        elif fi < lo:
+            s = min(s, lo / fi)
+    return s * f, float(s)
+
+
+# ---------------------------------------------------------------------------------------------
+# Thrust curves and their inverse
+# ---------------------------------------------------------------------------------------------
+
+def thrust(model: Mapping, n):
+    """Thrust F(n) [N] of a manifest thrust model: ``K |n| n`` (quadratic) or
+    ``sum_k c_k n^p_k`` (polynomial). Scalar in, float out; array in, array out."""
+    x = np.asarray(n, dtype=float)
+    kind = model["kind"]
+    if kind == "quadratic":
+        f = float(model["K"]) * np.abs(x) * x
+    elif kind == "polynomial":
+        f = np.zeros_like(x)
+        for p, c in zip(model["powers"], model["coefficients"]):
+            f = f + float(c) * x ** int(p)
+    else:
+        raise ValueError(f"unknown thrust model kind {kind!r}")
+    return float(f) if np.ndim(n) == 0 else f
+
+
+def _command_scalar(model: Mapping, f: float) -> float:
+    lo, hi = float(model["n_min"]), float(model["n_max"])
+    if not math.isfinite(f):
+        return math.nan
+    if model["kind"] == "quadratic":
+        K = float(model["K"])
+        return math.copysign(math.sqrt(abs(f) / K), f) if f != 0 else 0.0
+    terms = [(int(p), float(c)) for p, c in zip(model["powers"], model["coefficients"])]
+
+    def F(x: float) -> float:
+        return sum(c * x ** p for p, c in terms)
+
+    # bisection of the strictly increasing F on [n_min, n_max] down to adjacent doubles
+    if f <= F(lo):
+        return lo
+    if f >= F(hi):
+        return hi
+    for _ in range(2200):
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            break
+        fm = F(mid)
+        if fm == f:
+            return mid
+        if fm < f:
+            lo = mid
+        else:
+            hi = mid
+    return lo if abs(F(lo) - f) <= abs(F(hi) - f) else hi
+
+
+def command(model: Mapping, f):
+    """Command n with F(n) = f (inverse thrust curve).
+
+    Quadratic: ``n = sign(f) sqrt(|f|/K)`` (closed form, unclamped). Polynomial: bisection on
+    ``[n_min, n_max]`` down to adjacent doubles (|n error| ~ 1e-16), clamped to the ends for f
+    outside ``[F(n_min), F(n_max)]``. Non-finite f gives NaN. Scalar in, float out.
+    """
+    if np.ndim(f) == 0:
+        return _command_scalar(model, float(f))
+    arr = np.asarray(f, dtype=float)
+    return np.array([_command_scalar(model, float(v)) for v in arr.reshape(-1)]).reshape(
+        arr.shape)
+
+
+# ---------------------------------------------------------------------------------------------
+# The loop
+# ---------------------------------------------------------------------------------------------
+
+def _config(config: Optional[Mapping]) -> dict:
+    cfg = dict(DEFAULT_CONFIG)
+    if config:
+        unknown = sorted(set(config) - set(DEFAULT_CONFIG))
+        if unknown:
+            raise ValueError(f"unknown loop config key(s) {unknown}; known: "
+                             f"{sorted(DEFAULT_CONFIG)}")
+        cfg.update(config)
+    pm = float(cfg["pitch_margin"])
+    if not (math.isfinite(pm) and 0.0 < pm < math.pi / 2):
+        raise ValueError(f"pitch_margin must be in (0, pi/2), got {pm}")
+    for key in ("max_position", "max_linear_speed", "max_angular_speed"):
+        v = float(cfg[key])
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{key} must be > 0, got {v}")
+        cfg[key] = v
+    cfg["pitch_margin"] = pm
+    if cfg["safe_output"] not in ("zero", "hold"):
+        raise ValueError(f'safe_output must be "zero" or "hold", got {cfg["safe_output"]!r}')
+    cfg["adaptive"] = bool(cfg["adaptive"])
+    cfg["start_at_setpoint"] = bool(cfg["start_at_setpoint"])
+    return cfg
+
+
+class OracleLoop:
+    """Tick-by-tick oracle of ``<P>_step`` (``c_runtime/README.md``, "The tick, in order").
+
+    Parameters
+    ----------
+    manifest : dict
+        The generated ``manifest.json`` (``control`` and ``allocation`` sections are read).
+    config : dict, optional
+        Keys of :data:`DEFAULT_CONFIG`.
+
+    State attributes (committed only by fault-free ticks): ``x_r, xr_dot, xr_ddot`` (6,),
+    ``theta_hat`` (n_b,), ``started`` (bool), ``f_last, n_last`` (m,) (last valid output, the
+    "hold" safe output), ``restart_pending`` (a fault happened since the last valid tick).
+
+    Conventions fixed here (where the README leaves a choice):
+
+    * ``FLAG_RECOVERED`` marks every tick at which the reference is (re)started, including the
+      very first valid tick (README table: "the reference was (re)started at this tick").
+    * The first valid tick ever uses the start rule (``x_d`` if ``start_at_setpoint`` else
+      ``eta``) even if faulted ticks preceded it; later restarts use ``eta``.
+    * The range and pitch checks are evaluated only when eta and nu are finite, so a non-finite
+      measurement gives FAULT_INPUT alone (plus FAULT_SETPOINT when x_d is also bad).
+    * On a faulted tick ``V, L, sigma_norm, wrench_error`` are 0 and ``scale`` is 1.
+    """
+
+    def __init__(self, manifest: Mapping, config: Optional[Mapping] = None):
+        self.config = _config(config)
+        c = manifest["control"]
+        a = manifest["allocation"]
+        self.period = float(c["period"])
+        self.names = [p["name"] for p in c["theta_b"]]
+        self.t11 = float(c["t11"])
+        self.T12 = np.asarray(c["T12"], dtype=float)
+        self.K = np.asarray(c["K"], dtype=float)
+        self.r = np.asarray(c["r"], dtype=float)
+        self.q1 = float(c["q1"])
+        self.q2 = np.asarray(c["q2"], dtype=float)
+        self.omega = np.asarray(c["omega"], dtype=float)
+        self.zeta = np.asarray(c["zeta"], dtype=float)
+        self.projection = bool(c["projection"])
+        self.gamma = np.array([float(p["gamma"]) for p in c["theta_b"]])
+        self.lower = np.array([float(p["lower"]) for p in c["theta_b"]])
+        self.upper = np.array([float(p["upper"]) for p in c["theta_b"]])
+        self.theta_nominal = np.array([float(p["nominal"]) for p in c["theta_b"]])
+
+        self.thrusters = list(a["thrusters"])
+        self.dofs = _dof_indices(a["controlled_dofs"])
+        self.m = len(self.thrusters)
+        self.weights = (np.asarray(a["weights"], dtype=float) if a.get("weights") is not None
+                        else np.ones(self.m))
+        self.B = allocation_matrix(self.thrusters)
+        self.models = [t["model"] for t in self.thrusters]
+        self.f_min = np.array([float(t["thrust_min"]) for t in self.thrusters])
+        self.f_max = np.array([float(t["thrust_max"]) for t in self.thrusters])
+        self.n_min = np.array([float(t["model"]["n_min"]) for t in self.thrusters])
+        self.n_max = np.array([float(t["model"]["n_max"]) for t in self.thrusters])
+
+        th0 = self.config["theta_hat0"]
+        th0 = self.theta_nominal if th0 is None else np.asarray(th0, dtype=float).reshape(-1)
+        if th0.shape != self.theta_nominal.shape or not np.all(np.isfinite(th0)):
+            raise ValueError(f"theta_hat0 must be {self.theta_nominal.size} finite numbers")
+        self.reset(th0)
+
+    # -- state --------------------------------------------------------------------------------
+    def reset(self, theta_hat0=None) -> None:
+        """Back to the initial state (not started, theta_hat0 or the current initial value)."""
+        if theta_hat0 is not None:
+            self._theta0 = np.array(theta_hat0, dtype=float).reshape(-1)
+        self.x_r = np.zeros(6)
+        self.xr_dot = np.zeros(6)
+        self.xr_ddot = np.zeros(6)
+        self.theta_hat = self._theta0.copy()
+        self.started = False
+        self.restart_pending = False
+        self.f_last = np.zeros(self.m)
+        self.n_last = np.zeros(self.m)
+
+    # -- one tick -----------------------------------------------------------------------------
+    def check_inputs(self, eta, nu, x_d) -> int:
+        """Fault bits of step 1 (input checks) for these inputs."""
+        cfg = self.config
+        flags = 0
+        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(nu))):
+            flags |= FAULT_INPUT
+        else:
+            if (np.any(np.abs(eta[:3]) > cfg["max_position"])
+                    or np.any(np.abs(nu[:3]) > cfg["max_linear_speed"])
+                    or np.any(np.abs(nu[3:]) > cfg["max_angular_speed"])):
+                flags |= FAULT_RANGE
+            if abs(math.cos(float(eta[4]))) < math.sin(cfg["pitch_margin"]):
+                flags |= FAULT_PITCH
+        if not np.all(np.isfinite(x_d)):
+            flags |= FAULT_SETPOINT
+        return flags
+
+    def _safe(self, flags: int) -> dict:
+        self.restart_pending = True
+        if self.config["safe_output"] == "hold":
+            f, n = self.f_last.copy(), self.n_last.copy()
+        else:
+            f, n = np.zeros(self.m), np.zeros(self.m)
+        return {"tau": np.zeros(6), "tau_achieved": self.B @ f, "f": f, "n": n,
+                "V": 0.0, "L": 0.0, "sigma_norm": 0.0, "wrench_error": 0.0, "scale": 1.0,
+                "flags": int(flags | FLAG_SAFE_OUTPUT)}
+
+    def step(self, eta, nu, x_d) -> dict:
+        """One control tick. Returns ``tau`` (6), ``tau_achieved`` (6, B f), ``f`` (m, after
+        saturation), ``n`` (m), ``V``, ``L``, ``sigma_norm``, ``wrench_error``, ``scale``,
+        ``flags`` (int)."""
+        eta = np.array(eta, dtype=float).reshape(6)
+        nu = np.array(nu, dtype=float).reshape(6)
+        x_d = np.array(x_d, dtype=float).reshape(6)
+
+        # 1. input checks
+        flags = self.check_inputs(eta, nu, x_d)
+        if flags:
+            return self._safe(flags)
+
+        with np.errstate(all="ignore"):
+            # 2. reference model (9)
+            if not self.started or self.restart_pending:
+                if not self.started and self.config["start_at_setpoint"]:
+                    x_r = x_d.copy()
+                else:
+                    x_r = eta.copy()
+                xr_dot = np.zeros(6)
+                _, xr_ddot = reference_rhs(self.omega, self.zeta, x_r, xr_dot, x_d)
+                flags |= FLAG_RECOVERED
+            else:
+                x_r, xr_dot, xr_ddot = reference_step(self.omega, self.zeta, self.period,
+                                                      self.x_r, self.xr_dot, x_d)
+            theta_hat = self.theta_hat
+            # 3. control law (19)-(21) with the estimate before the update
+            law = control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names, self.t11,
+                              self.T12, self.r)
+            tau = law["tau"]
+            # 4. adaptation (27), explicit Euler, optional projection + clamp
+            if self.config["adaptive"]:
+                bounds = ({"lower": self.lower, "upper": self.upper} if self.projection
+                          else {})
+                rate = adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names,
+                                  self.t11, self.T12, self.gamma, **bounds)
+                theta_new = theta_hat + self.period * rate
+                if self.projection:
+                    theta_new = np.minimum(np.maximum(theta_new, self.lower), self.upper)
+            else:
+                theta_new = theta_hat.copy()
+            # 5. allocation (22) over the controlled DOFs
+            f_alloc = min_norm_allocation(self.B, self.dofs, self.weights, tau)
+            # 6. saturation
+            f_sat, s = saturate(f_alloc, self.f_min, self.f_max)
+            if s < 1.0:
+                flags |= FLAG_SATURATED
+            tau_achieved = self.B @ f_sat
+            wrench_error = float(np.linalg.norm(tau[self.dofs] - tau_achieved[self.dofs]))
+            # 7. command inversion
+            n = np.array([command(mod, fi) for mod, fi in zip(self.models, f_sat)])
+            # 8. diagnostics (estimate stands in for the truth)
+            ly = lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11,
+                          self.T12, self.K, self.r, self.q1, self.q2, self.gamma)
+            sigma_norm = float(np.linalg.norm(law["sigma"]))
+            # 9. final guard, clamp of the commands
+            finite = (np.all(np.isfinite(tau)) and np.all(np.isfinite(theta_new))
+                      and np.all(np.isfinite(f_alloc)) and np.all(np.isfinite(f_sat))
+                      and np.all(np.isfinite(n)))
+        if not finite:
+            return self._safe(FAULT_INTERNAL)
+        n = np.minimum(np.maximum(n, self.n_min), self.n_max)
+
+        # commit
+        self.x_r, self.xr_dot, self.xr_ddot = x_r, xr_dot, xr_ddot
+        self.theta_hat = theta_new
+        self.started = True
+        self.restart_pending = False
+        self.f_last, self.n_last = f_sat.copy(), n.copy()
+        return {"tau": tau.copy(), "tau_achieved": tau_achieved, "f": f_sat.copy(), "n": n,
+                "V": ly["V"], "L": ly["L"], "sigma_norm": sigma_norm,
+                "wrench_error": wrench_error, "scale": s, "flags": int(flags)}
+
+
+_SCALARS = ("V", "L", "sigma_norm", "wrench_error", "scale")
+
+
+def replay(manifest: Mapping, measurements, setpoints, config: Optional[Mapping] = None) -> dict:
+    """Run :class:`OracleLoop` over a recorded sequence, tick by tick.
+
+    Parameters
+    ----------
+    measurements : (N, 12) array_like, rows ``[eta | nu]``
+    setpoints : (N, 6) array_like, rows ``x_d``
+
+    Returns
+    -------
+    dict of arrays over the N ticks: the step outputs ``tau, tau_achieved`` (N, 6), ``f, n``
+    (N, m), ``V, L, sigma_norm, wrench_error, scale`` (N,), ``flags`` (N,) int64, and the state
+    after each tick ``x_r, xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b), ``started`` (N,)
+    bool.
+    """
+    meas = np.asarray(measurements, dtype=float)
+    sps = np.asarray(setpoints, dtype=float)
+    if meas.ndim != 2 or meas.shape[1] != 12:
+        raise ValueError(f"measurements must be (N, 12), got {meas.shape}")
+    if sps.shape != (meas.shape[0], 6):
+        raise ValueError(f"setpoints must be ({meas.shape[0]}, 6), got {sps.shape}")
+    loop = OracleLoop(manifest, config)
+    N, m, nb = meas.shape[0], loop.m, loop.theta_hat.size
+    out = {"tau": np.zeros((N, 6)), "tau_achieved": np.zeros((N, 6)), "f": np.zeros((N, m)),
+           "n": np.zeros((N, m)), **{k: np.zeros(N) for k in _SCALARS},
+           "flags": np.zeros(N, dtype=np.int64), "x_r": np.zeros((N, 6)),
+           "xr_dot": np.zeros((N, 6)), "xr_ddot": np.zeros((N, 6)),
+           "theta_hat": np.zeros((N, nb)), "started": np.zeros(N, dtype=bool)}
+    for k in range(N):
+        res = loop.step(meas[k, :6], meas[k, 6:], sps[k])
+        for key, val in res.items():
+            out[key][k] = val
+        out["x_r"][k], out["xr_dot"][k], out["xr_ddot"][k] = loop.x_r, loop.xr_dot, loop.xr_ddot
+        out["theta_hat"][k] = loop.theta_hat
+        out["started"][k] = loop.started
+    return out
