@@ -17,11 +17,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-## run: generate, build and verify the default vehicle, print the verification table
+## run: the main job: generate, build and verify the default vehicle, then fly the 120 s
+## mission in C (adaptive and not) and write CSV, plot and summary into out/<vehicle>/
 run: $(STAMP)
 	$(BIN)/uvac generate $(VEHICLE)
 	$(BIN)/uvac build $(VEHICLE)
 	$(BIN)/uvac verify $(VEHICLE)
+	$(BIN)/uvac mission $(VEHICLE)
 
 ## test: the test suite (what CI runs)
 test: $(STAMP)

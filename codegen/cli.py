@@ -200,6 +200,35 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def cmd_mission(args) -> int:
+    from .mission import run_mission
+
+    spec = specmod.load_spec(args.vehicle)
+    if spec.control is None:
+        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to fly")
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir)
+    out_dir = Path(args.out) if args.out else Path("out") / spec.name
+    tty = sys.stderr.isatty()
+    shown = {}
+
+    def progress(label, t, total):
+        pct = int(100 * t / total) if total else 100
+        if tty:
+            print(f"\r  mission {label:<13} {pct:3d} %", end="", file=sys.stderr, flush=True)
+        elif pct // 25 != shown.get(label, -1):
+            shown[label] = pct // 25
+            print(f"  mission {label}: {pct} %", file=sys.stderr, flush=True)
+
+    print(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...", file=sys.stderr)
+    table, _ = run_mission(gen_dir, out_dir, progress)
+    if tty:
+        print(file=sys.stderr)
+    print(table)
+    print(f"wrote {out_dir}/mission_adaptive.csv, mission_non-adaptive.csv, mission.png, summary.md")
+    return 0
+
+
 def cmd_golden(args) -> int:
     from .export.generate import render, write_files
 
@@ -300,6 +329,13 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
     s.set_defaults(run=cmd_simulate)
+
+    s = sub.add_parser("mission", help="the main job: a 120 s mission of the C loop, adaptive and "
+                       "non-adaptive, with CSV, plot and summary table")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_mission)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
     s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")

@@ -93,6 +93,13 @@ class LoopLibrary:
         self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
         self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
                                  [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
+        self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
+        PR = P(R)
+        self._allocate = self._fn(f"{p}_allocate", ctypes.c_int, [PR, PR])
+        self._saturate = self._fn(f"{p}_saturate", ctypes.c_int, [PR, PR, PR])
+        self._wrench = self._fn(f"{p}_wrench", None, [PR, PR])
+        self._to_command = self._fn(f"{p}_thrust_to_command", None, [PR, PR])
+        self._to_thrust = self._fn(f"{p}_command_to_thrust", None, [PR, PR])
         self._R = R
 
     def _fn(self, name, restype, argtypes):
@@ -143,7 +150,46 @@ class LoopLibrary:
         res["flags"] = int(out.flags)
         return res
 
+    # -- allocation (generated) ---------------------------------------------------------------
+    def _vec(self, x, n):
+        arr = np.ascontiguousarray(np.asarray(x, float).reshape(n), dtype=self.dtype)
+        return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
+
+    def _out(self, n):
+        arr = np.zeros(n, dtype=self.dtype)
+        return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
+
+    def allocate(self, tau) -> np.ndarray:
+        (_, t), (f, pf) = self._vec(tau, 6), self._out(self.m)
+        self._allocate(t, pf)
+        return f.astype(float)
+
+    def saturate(self, f) -> tuple[np.ndarray, float, bool]:
+        (_, pf), (fs, pfs) = self._vec(f, self.m), self._out(self.m)
+        scale = self._R()
+        saturated = self._saturate(pf, pfs, ctypes.byref(scale))
+        return fs.astype(float), float(scale.value), bool(saturated)
+
+    def wrench(self, f) -> np.ndarray:
+        (_, pf), (tau, pt) = self._vec(f, self.m), self._out(6)
+        self._wrench(pf, pt)
+        return tau.astype(float)
+
+    def thrust_to_command(self, f) -> np.ndarray:
+        (_, pf), (n, pn) = self._vec(f, self.m), self._out(self.m)
+        self._to_command(pf, pn)
+        return n.astype(float)
+
+    def command_to_thrust(self, n) -> np.ndarray:
+        (_, pn), (f, pf) = self._vec(n, self.m), self._out(self.m)
+        self._to_thrust(pn, pf)
+        return f.astype(float)
+
     # -- SIL ---------------------------------------------------------------------------------
+    def plant_step(self, plant, n, h: float) -> int:
+        _, pn = self._vec(n, self.m)
+        return int(self._plant_step(ctypes.byref(plant), pn, h))
+
     def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None):
         p = self.Plant()
         self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))

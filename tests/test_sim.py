@@ -124,3 +124,16 @@ def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
 def test_simulate_cli_bad_arguments(default_dir, args, message, capsys):
     assert main(["simulate", "-o", str(default_dir), *args]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_mission_main_job_writes_outputs(default_dir, tmp_path, capsys):
+    """`uvac mission` (make run): CSVs, plot and table; adaptation beats no adaptation."""
+    out = tmp_path / "out"
+    assert main(["mission", "-o", str(default_dir), "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    for name in ("mission_adaptive.csv", "mission_non-adaptive.csv", "mission.png", "summary.md"):
+        assert (out / name).stat().st_size > 500, name
+    rows = [line for line in (out / "summary.md").read_text().splitlines() if line.startswith("| ")]
+    rms = {r.split("|")[1].strip(): float(r.split("|")[2]) for r in rows[1:]}
+    print(text)
+    assert rms["adaptive"] < rms["non-adaptive"]

@@ -1,0 +1,114 @@
+"""The main job (`make run`): a 120 s mission of the embedded C loop, adaptive and non-adaptive,
+with CSV logs, a plot and a summary table.
+
+Mission: 1 m depth, then down to 3 m and round a 5 m square with yaw turns; 30 % error in the
+adapted parameters; a 0.15 / -0.10 m/s current (north / east); thrusters with their limits.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .sim import SCENARIOS, SimConfig, SimResult, Simulator
+
+MISSION = dict(duration=120.0, param_error=0.3, current=(0.15, -0.10, 0.0))
+ERROR_LABELS = ("x [m]", "y [m]", "z [m]", "roll [rad]", "pitch [rad]", "yaw [rad]")  # e in NED
+
+
+@dataclass
+class RunSummary:
+    label: str
+    rms_total: float
+    rms_dof: np.ndarray
+    energy: float          # sum |f| dt over thrusters [N s]
+    max_thrust: float      # N
+    time_saturated: float  # s
+    faults: int            # ticks with a fault bit
+
+    @classmethod
+    def of(cls, label: str, r: SimResult, period: float) -> "RunSummary":
+        f = np.column_stack([r[f"f_{n}"] for n in r.thrusters])
+        flags = r["flags"].astype(int)
+        total, per_dof = r.rms_error()
+        return cls(label, total, per_dof, float(np.abs(f).sum() * period), float(np.abs(f).max()),
+                   float((flags & 0x100 > 0).sum() * period), int((flags & 0xFF > 0).sum()))
+
+
+def summary_table(vehicle: str, runs: list[RunSummary]) -> str:
+    head = ["run", "RMS ‖e‖"] + [f"RMS {d}" for d in ERROR_LABELS] + \
+        ["energy [N s]", "max thrust [N]", "saturated [s]", "fault ticks"]
+    lines = [f"# Mission of {vehicle}", "",
+             f"{MISSION['duration']:g} s, scenario `mission` ({SCENARIOS['mission'].description}), "
+             f"{MISSION['param_error']:.0%} error in the adapted parameters, current "
+             f"{MISSION['current'][0]:g} / {MISSION['current'][1]:g} m/s (N / E); embedded C loop "
+             "with thrust allocation and saturation, SIL plant with the true parameters.", "",
+             "| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for s in runs:
+        cells = [s.label, f"{s.rms_total:.4g}"] + [f"{v:.3g}" for v in s.rms_dof] + \
+            [f"{s.energy:.1f}", f"{s.max_thrust:.2f}", f"{s.time_saturated:.2f}", str(s.faults)]
+        lines.append("| " + " | ".join(cells) + " |")
+    if len(runs) == 2 and runs[1].rms_total > 0:
+        lines += ["", f"Adaptation reduces the RMS tracking error by a factor "
+                      f"{runs[1].rms_total / runs[0].rms_total:.2f}."]
+    return "\n".join(lines) + "\n"
+
+
+def plot_mission(runs: dict[str, SimResult], path: Path, title: str, theta_true: dict) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(5, 1, figsize=(11, 15), sharex=True)
+    styles = {"adaptive": "-", "non-adaptive": "--"}
+    for label, r in runs.items():
+        e = r.stacked("e")
+        ax[0].plot(r.t, np.linalg.norm(e[:, 0:3], axis=1), styles[label], label=f"|position error| {label}")
+        ax[0].plot(r.t, np.abs(e[:, 5]), styles[label], label=f"|yaw error| {label}", alpha=0.7)
+        ax[1].semilogy(r.t, np.maximum(r["V"], 1e-12), styles[label], label=f"V {label}")
+        ax[4].plot(r.t, 1 - r["saturation_scale"], styles[label], label=f"1 - saturation scale, {label}")
+    ax[0].set_ylabel("tracking error [m, rad]")
+    ax[1].set_ylabel("V")
+    adaptive = runs["adaptive"]
+    for name in adaptive.adapted:
+        true = theta_true[name]
+        if abs(true) > 1e-9:
+            ax[2].plot(adaptive.t, adaptive[f"theta_hat_{name}"] / true, lw=0.8)
+    ax[2].set_ylabel("theta_hat / theta (adaptive)")
+    for name in adaptive.thrusters:
+        ax[3].plot(adaptive.t, adaptive[f"n_{name}"], lw=0.8, label=name)
+    ax[3].set_ylabel("thruster command n (adaptive)")
+    ax[4].set_ylabel("saturation")
+    ax[4].set_xlabel("t [s]")
+    for a in ax:
+        a.grid(alpha=0.3)
+        if a is not ax[2]:
+            a.legend(fontsize=7, ncol=4)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def run_mission(gen_dir: Path, out_dir: Path, progress=None) -> tuple[str, dict[str, SimResult]]:
+    """Run the mission with adaptation on and off; write CSVs, plot and summary into out_dir."""
+    sim = Simulator(gen_dir)
+    vehicle = sim.lib.manifest["vehicle"]
+    out_dir.mkdir(parents=True, exist_ok=True)
+    period = sim.control["period"]
+    results, summaries = {}, []
+    for label, adaptive in (("adaptive", True), ("non-adaptive", False)):
+        cfg = SimConfig(duration=MISSION["duration"], adaptive=adaptive,
+                        param_error=MISSION["param_error"], current=np.array(MISSION["current"]))
+        step = (lambda t, total, label=label: progress(label, t, total)) if progress else None
+        r = sim.run(SCENARIOS["mission"], cfg, engine="c", progress=step)
+        r.write_csv(out_dir / f"mission_{label}.csv")
+        results[label] = r
+        summaries.append(RunSummary.of(label, r, period))
+    table = summary_table(vehicle, summaries)
+    (out_dir / "summary.md").write_text(table)
+    truth = {p["name"]: p["nominal"] for p in sim.control["theta_b"]}
+    plot_mission(results, out_dir / "mission.png", f"{vehicle}: mission (C loop)", truth)
+    return table, results

@@ -1,0 +1,256 @@
+"""The embedded loop (c_runtime/) and the generated allocation: against the oracle of the tick,
+over whole missions, and under injected faults."""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+
+from codegen import spec as specmod
+from codegen.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
+                          FLAG_RECOVERED, FLAG_SAFE_OUTPUT, LoopLibrary, build_loop)
+from codegen.oracle import tick
+from codegen.sim import SCENARIOS, SimConfig, Simulator
+
+VEHICLES = specmod.shipped_vehicles()
+# float loop vs the double oracle replaying the float run's measurements over a 60 s mission:
+# the float estimates and reference drift from the double ones by rounding accumulated over
+# thousands of Euler steps (measured max 2.1e-3, median 5.5e-4; README, "C loop")
+FLOAT_TAU_BOUND = 5e-3
+
+
+@pytest.fixture(scope="module")
+def loops(generated_dirs):
+    cache = {}
+
+    def get(vehicle, precision="double"):
+        if (vehicle, precision) not in cache:
+            cache[vehicle, precision] = LoopLibrary(generated_dirs[vehicle], precision)
+        return cache[vehicle, precision]
+
+    return get
+
+
+def _dofs(manifest):
+    return [specmod.DOF_NAMES.index(d) for d in manifest["allocation"]["controlled_dofs"]]
+
+
+# --- allocation ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("precision,bound", [("double", 1e-12), ("float", 1e-5)])
+def test_unsaturated_allocation_is_the_minimum_norm_solution(loops, vehicle, precision, bound):
+    lp = loops(vehicle, precision)
+    alloc = lp.manifest["allocation"]
+    B = tick.allocation_matrix(alloc["thrusters"])
+    dofs = _dofs(lp.manifest)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        tau = rng.normal(0, 10, 6)
+        f = lp.allocate(tau)
+        want = tick.min_norm_allocation(B, dofs, alloc["weights"], tau)
+        assert np.linalg.norm(B[dofs] @ f - tau[dofs]) <= bound * np.linalg.norm(tau)
+        assert np.linalg.norm(f - want) <= bound * np.linalg.norm(want)
+
+
+def test_uncontrolled_dof_is_ignored(loops):
+    lp = loops("bluerov2")
+    tau = np.array([5.0, -3.0, 2.0, 0.5, 0.0, 0.7])
+    assert "pitch" not in lp.manifest["allocation"]["controlled_dofs"]
+    np.testing.assert_array_equal(lp.allocate(tau), lp.allocate(tau + [0, 0, 0, 0, 9.0, 0]))
+
+
+def test_saturation_keeps_limits_and_direction(loops, vehicle):
+    lp = loops(vehicle)
+    lo = np.array([t["thrust_min"] for t in lp.manifest["allocation"]["thrusters"]])
+    hi = np.array([t["thrust_max"] for t in lp.manifest["allocation"]["thrusters"]])
+    rng = np.random.default_rng(1)
+    saturated = 0
+    for _ in range(300):
+        f = lp.allocate(rng.normal(0, 100, 6))
+        f_sat, scale, flag = lp.saturate(f)
+        assert np.all(f_sat <= hi * (1 + 1e-15)) and np.all(f_sat >= lo * (1 + 1e-15))
+        np.testing.assert_allclose(f_sat, scale * f, rtol=1e-15, atol=0)
+        assert flag == (scale < 1)
+        saturated += flag
+    assert saturated > 100  # the test did exercise saturation
+
+
+def test_command_inversion_is_exact(loops, vehicle):
+    lp = loops(vehicle)
+    lo = np.array([t["thrust_min"] for t in lp.manifest["allocation"]["thrusters"]])
+    hi = np.array([t["thrust_max"] for t in lp.manifest["allocation"]["thrusters"]])
+    worst = 0.0
+    for s in np.linspace(0, 1, 401):
+        f = lo + s * (hi - lo)
+        n = lp.thrust_to_command(f)
+        worst = max(worst, np.abs(lp.command_to_thrust(n) - f).max())
+        want = np.array([tick.command(t["model"], x) for t, x in zip(lp.manifest["allocation"]["thrusters"], f)])
+        np.testing.assert_allclose(n, want, atol=1e-12)
+    assert worst <= 1e-11  # N, i.e. < 5e-13 of the thrust range: rounding of the polynomial
+
+
+# --- the loop against the oracle over whole missions -----------------------------------------
+
+def _mission_log(sim, duration, precision="double"):
+    cfg = SimConfig(duration=duration, adaptive=True, param_error=0.3,
+                    current=np.array([0.15, -0.1, 0.0]))
+    if precision == "double":
+        return sim.run(SCENARIOS["mission"], cfg, engine="c")
+    from codegen.loop import LoopLibrary
+    sim._loop = LoopLibrary(sim.lib.gen_dir, "float")
+    try:
+        return sim.run(SCENARIOS["mission"], cfg, engine="c")
+    finally:
+        sim._loop = None
+
+
+def _replay(sim, r):
+    T = sim.control["period"]
+    measurements = np.column_stack([r.stacked("eta"), r.stacked("nu")])
+    setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
+    config = {"adaptive": True, "start_at_setpoint": True,
+              "theta_hat0": sim.initial_estimate(SimConfig(param_error=0.3))}
+    return tick.replay(sim.lib.manifest, measurements, setpoints, config)
+
+
+def _rel(a, b, floor):
+    return np.linalg.norm(a - b, axis=1) / np.maximum(np.linalg.norm(b, axis=1), floor)
+
+
+@pytest.mark.parametrize("vehicle,duration", [("bluerov2_heavy", 120.0), ("bluerov2_heavy_wu2018", 30.0),
+                                              ("bluerov2", 30.0)])
+def test_c_loop_equals_oracle_tick_by_tick(generated_dirs, vehicle, duration):
+    sim = Simulator(generated_dirs[vehicle])
+    r = _mission_log(sim, duration)
+    o = _replay(sim, r)
+    names = r.thrusters
+    f_c = np.column_stack([r[f"f_{n}"] for n in names])
+    n_c = np.column_stack([r[f"n_{n}"] for n in names])
+    tau_rel = _rel(r.stacked("tau"), o["tau"], 1.0)
+    f_rel = _rel(f_c, o["f"], 1.0)
+    n_err = np.abs(n_c - o["n"]).max()
+    print(f"{vehicle}: {len(r.t)} ticks, max rel tau {tau_rel.max():.2e}, f {f_rel.max():.2e}, "
+          f"max |n_c - n_o| {n_err:.2e}, saturated ticks {(r['flags'].astype(int) & 0x100 > 0).sum()}")
+    assert np.array_equal(r["flags"].astype(int), o["flags"])
+    assert tau_rel.max() <= 1e-9 and f_rel.max() <= 1e-9
+    quadratic = any(t["model"]["kind"] == "quadratic" for t in sim.lib.manifest["allocation"]["thrusters"])
+    # n = sqrt(f/K) has an infinite slope at f = 0: compare absolutely there
+    assert n_err <= (1e-7 if quadratic else 1e-9)
+
+
+def test_float_loop_within_documented_bound(generated_dirs):
+    sim = Simulator(generated_dirs[specmod.DEFAULT_VEHICLE])
+    r = _mission_log(sim, 60.0, "float")
+    o = _replay(sim, r)
+    rel = _rel(r.stacked("tau"), o["tau"], 1.0)
+    print(f"float loop vs oracle: max rel tau {rel.max():.2e}, median {np.median(rel):.2e}")
+    assert rel.max() <= FLOAT_TAU_BOUND
+    assert rel.max() > 1e-9  # it is a float computation
+    # what matters on the vehicle: the float closed loop tracks as well as the double one
+    d = _mission_log(sim, 60.0, "double")
+    rms_f, rms_d = r.rms_error(10.0)[0], d.rms_error(10.0)[0]
+    print(f"RMS |e| after 10 s: float {rms_f:.5g}, double {rms_d:.5g}")
+    assert abs(rms_f - rms_d) <= 0.01 * rms_d
+
+
+def test_engines_agree(generated_dirs):
+    sim = Simulator(generated_dirs[specmod.DEFAULT_VEHICLE])
+    cfg = SimConfig(duration=10.0, adaptive=True, param_error=0.3, current=np.array([0.15, -0.1, 0.0]))
+    c = sim.run(SCENARIOS["mission"], cfg, engine="c")
+    p = sim.run(SCENARIOS["mission"], cfg, engine="python")
+    assert list(c.columns) == list(p.columns)
+    for key in c.columns:
+        a, b = c[key], p[key]
+        scale = max(np.abs(b).max(), 1.0)
+        assert np.abs(a - b).max() <= 1e-9 * scale, key
+
+
+# --- faults ----------------------------------------------------------------------------------
+
+FAULTS = {
+    "nan-eta": (FAULT_INPUT, lambda m, sp: m["eta"].__setitem__(1, np.nan)),
+    "inf-nu": (FAULT_INPUT, lambda m, sp: m["nu"].__setitem__(4, np.inf)),
+    "nan-setpoint": (FAULT_SETPOINT, lambda m, sp: sp.__setitem__(5, np.nan)),
+    "position-range": (FAULT_RANGE, lambda m, sp: m["eta"].__setitem__(0, 5000.0)),
+    "speed-range": (FAULT_RANGE, lambda m, sp: m["nu"].__setitem__(0, 12.0)),
+    "rate-range": (FAULT_RANGE, lambda m, sp: m["nu"].__setitem__(5, -9.0)),
+    "pitch": (FAULT_PITCH, lambda m, sp: m["eta"].__setitem__(4, np.radians(85.0))),
+}
+
+
+@pytest.mark.parametrize("safe", ["zero", "hold"])
+@pytest.mark.parametrize("kind", list(FAULTS))
+def test_fault_injection(loops, vehicle, kind, safe):
+    lp = loops(vehicle)
+    flag, corrupt = FAULTS[kind]
+    lo, hi = (np.array([t[k] for t in lp.manifest["allocation"]["thrusters"]]) for k in ("thrust_min", "thrust_max"))
+    n_lo, n_hi = (np.array([t["model"][k] for t in lp.manifest["allocation"]["thrusters"]]) for k in ("n_min", "n_max"))
+    state = lp.new_state(lp.config(safe_output=safe, start_at_setpoint=1))
+    x_d0 = SCENARIOS["mission"].setpoint(0.0)
+    plant = lp.plant(x_d0)
+    rng = np.random.default_rng(abs(hash((vehicle, kind, safe))) % 2**32)
+    faulty = set(rng.choice(np.arange(50, 950), 8, replace=False).tolist())
+    T = lp.period
+    last_valid = None
+    for k in range(1000):
+        m = {"eta": np.array(plant.eta[:]), "nu": np.array(plant.nu[:])}
+        sp = SCENARIOS["mission"].setpoint(k * T)
+        if k in faulty:
+            corrupt(m, sp)
+        out = lp.step(state, m["eta"], m["nu"], sp)
+        assert np.all(np.isfinite(out["n"])) and np.all(np.isfinite(out["f"]))
+        assert np.all(out["n"] >= n_lo) and np.all(out["n"] <= n_hi)
+        assert np.all(out["f"] >= lo - 1e-12) and np.all(out["f"] <= hi + 1e-12)
+        if k in faulty:
+            assert out["flags"] & 0xFF == flag and out["flags"] & FLAG_SAFE_OUTPUT
+            if safe == "zero":
+                assert not out["n"].any()
+            else:
+                np.testing.assert_array_equal(out["n"], last_valid)
+        else:
+            assert out["flags"] & 0xFF == 0
+            if k - 1 in faulty:
+                assert out["flags"] & FLAG_RECOVERED
+                np.testing.assert_allclose(np.array(state.x_r[:]), m["eta"])  # bumpless restart
+            last_valid = out["n"].copy()
+        assert lp.plant_step(plant, out["n"], T) == 0
+    # and the mission went on: the vehicle tracks the reference at the end
+    assert np.abs(np.array(plant.eta[:3]) - np.array(state.x_r[:3])).max() < 0.2
+
+
+def test_internal_fault_from_overflow(loops):
+    lp = loops(specmod.DEFAULT_VEHICLE)
+    state = lp.new_state(lp.config(max_position=1e308, max_linear_speed=1e308))
+    out = lp.step(state, [0, 0, 1, 0, 0, 0], np.zeros(6), [0, 0, 1, 0, 0, 0])
+    assert out["flags"] & 0xFF == 0
+    out = lp.step(state, [1e300, 0, 1, 0, 0, 0], [1e300, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0])
+    assert out["flags"] & FAULT_INTERNAL and not out["n"].any()
+    assert np.all(np.isfinite(np.array(state.theta_hat[:])))
+
+
+@pytest.mark.parametrize("field,value,message", [
+    ("pitch_margin", 0.0, "pitch_margin"), ("pitch_margin", 2.0, "pitch_margin"),
+    ("max_position", float("nan"), "max_position"), ("max_linear_speed", -1.0, "max_linear_speed"),
+    ("max_angular_speed", 0.0, "max_angular_speed"), ("safe_output", 7, "safe_output"),
+    ("adaptive", 2, "adaptive"), ("start_at_setpoint", -1, "start_at_setpoint"),
+])
+def test_init_rejects_bad_config(loops, field, value, message):
+    from codegen.clib import CLibError
+    lp = loops(specmod.DEFAULT_VEHICLE)
+    with pytest.raises(CLibError, match=message):
+        lp.new_state(lp.config(**{field: value}))
+
+
+def test_float_loop_uses_float_maths_only(generated_dirs, tmp_path):
+    from test_generated_c import DOUBLE_LIBM, _undefined_symbols
+    from codegen.loop import RUNTIME_DIR
+
+    gen = generated_dirs[specmod.DEFAULT_VEHICLE] / "float"
+    for src in ("uvac_loop.c", "uvac_sil.c"):
+        obj = tmp_path / (src + ".o")
+        subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion",
+                        "-O2", f"-I{gen}", f"-I{RUNTIME_DIR / 'include'}", "-c",
+                        str(RUNTIME_DIR / "src" / src), "-o", str(obj)], check=True)
+        assert not _undefined_symbols(obj) & DOUBLE_LIBM
