@@ -134,6 +134,6 @@ def test_mission_main_job_writes_outputs(default_dir, tmp_path, capsys):
     for name in ("mission_adaptive.csv", "mission_non-adaptive.csv", "mission.png", "summary.md"):
         assert (out / name).stat().st_size > 500, name
     rows = [line for line in (out / "summary.md").read_text().splitlines() if line.startswith("| ")]
-    rms = {r.split("|")[1].strip(): float(r.split("|")[2]) for r in rows[1:]}
+    rms = {r.split("|")[1].strip(): float(r.split("|")[2]) for r in rows[1:] if "---" not in r}
     print(text)
     assert rms["adaptive"] < rms["non-adaptive"]
