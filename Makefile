@@ -7,7 +7,11 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 VEHICLE ?= bluerov2_heavy
 
-.PHONY: run test golden verify clean venv
+# Debian packages some tests need (Eigen headers, ARM cross compiler, qemu). `make test` installs
+# them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
+DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+
+.PHONY: run test golden verify clean venv system-deps
 
 venv: $(STAMP)
 
@@ -25,8 +29,25 @@ run: $(STAMP)
 	$(BIN)/uvac verify $(VEHICLE)
 	$(BIN)/uvac mission $(VEHICLE)
 
+## system-deps: install the Debian packages above if missing (no recommends)
+system-deps:
+	@missing=""; \
+	if command -v dpkg >/dev/null 2>&1; then \
+	  for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	fi; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian packages:$$missing"; \
+	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	        --no-install-recommends $$missing; } >/dev/null 2>&1 \
+	      || echo "NOTE: could not install$$missing; the tests that need them will be skipped"; \
+	  else \
+	    echo "NOTE: missing Debian packages:$$missing (needs root and apt-get); the tests that need them will be skipped"; \
+	  fi; \
+	fi
+
 ## test: the test suite (what CI runs)
-test: $(STAMP)
+test: $(STAMP) system-deps
 	$(BIN)/python -m pytest
 
 ## golden: regenerate generated/ for every shipped vehicle (the committed golden files)

@@ -29,6 +29,8 @@ CONTROL_FUNCTIONS = {
     "adaptation": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("theta_hat_dot",)),
     "lyapunov": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_b", "theta_hat"), ("V", "L", "V_e")),
     "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
+    "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
+                     ("tau", "sigma", "theta_hat_dot", "V", "L")),
 }
 ALL_FUNCTIONS = {**oracle.FUNCTIONS, **CONTROL_FUNCTIONS}
 # Below this output norm the relative error is meaningless; compare absolutely against it.
@@ -182,7 +184,14 @@ def control_oracle(control: dict):
                                        control["period"], x["x_r"], x["xr_dot"], x["x_d"])
         return {"x_r_next": xn, "xr_dot_next": vn, "xr_ddot_next": an}
 
+    def step(x):
+        out = law(x)
+        rate = oc.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma, **bounds)
+        lv = lyap(dict(x, theta_b=x["theta_hat"]))
+        return {"tau": out["tau"], "sigma": out["sigma"], "theta_hat_dot": rate, "V": lv["V"], "L": lv["L"]}
+
     return {
+        "control_step": step,
         "control_law": law,
         "regressor": lambda x: {"psi": oc.regressor(*(x[k] for k in state), names, t11, T12)},
         "adaptation": lambda x: {"theta_hat_dot": oc.adaptation(*(x[k] for k in state), x["theta_hat"],

@@ -87,8 +87,8 @@ def test_command_inversion_is_exact(loops, vehicle):
         n = lp.thrust_to_command(f)
         worst = max(worst, np.abs(lp.command_to_thrust(n) - f).max())
         want = np.array([tick.command(t["model"], x) for t, x in zip(lp.manifest["allocation"]["thrusters"], f)])
-        np.testing.assert_allclose(n, want, atol=1e-12)
-    assert worst <= 1e-11  # N, i.e. < 5e-13 of the thrust range: rounding of the polynomial
+        np.testing.assert_allclose(n, want, atol=1e-10)
+    assert worst <= 1e-9  # N (2e-11 of the thrust range): the inverse stops after two Newton steps
 
 
 # --- the loop against the oracle over whole missions -----------------------------------------

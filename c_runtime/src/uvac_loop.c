@@ -138,13 +138,13 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
   }
 
-  /* 3. control law (19)-(21) with the estimates of this tick */
-  UVAC_PREFIX(control_law)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma, 0);
+  /* 3.-4. control law (19)-(21), adaptation rate (27) and diagnostics (12), (11) in one
+   * generated function (shared subexpressions once), with the estimates of this tick */
+  UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma, rate, &V, &L);
 
-  /* 4. adaptation (27): explicit Euler over the period, then the projection bounds */
+  /* 4. adaptation: explicit Euler over the period, then the projection bounds */
   copy(theta, st->theta_hat, N_B);
   if (c->adaptive) {
-    UVAC_PREFIX(adaptation)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, rate);
     for (i = 0; i < N_B; ++i) {
       theta[i] += UVAC_PERIOD * rate[i];
 #if UVAC_PROJECTION
@@ -168,8 +168,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   if (!all_finite(tau, 6) || !all_finite(theta, N_B) || !all_finite(f_sat, N_F) || !all_finite(n, N_F))
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
-  /* 8. diagnostics */
-  UVAC_PREFIX(lyapunov)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, st->theta_hat, &V, &L, 0);
+  /* 8. diagnostics (V and L came with the law) */
   s2 = e2 = 0;
   for (i = 0; i < 6; ++i) s2 += sigma[i] * sigma[i];
   for (i = 0; i < UVAC_N_CONTROLLED; ++i) {

@@ -34,6 +34,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     scalar = lambda name, desc: Port(name, (1, 1), "", desc)  # noqa: E731
     state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
     V, L, V_e = cm.lyapunov(theta_b, theta_hat)
+    V_hat, L_hat, _ = cm.lyapunov(theta_hat, theta_hat)
     x_n, v_n, a_n = reference_step(c.omega, c.zeta, c.period, sx["x_r"], sx["xr_dot"], x_d)
     table = [
         ("control_law", "(19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma",
@@ -52,6 +53,15 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
          state + ("theta_b", "theta_hat"),
          [(scalar("V", "Lyapunov function (12)"), V), (scalar("L", "its dissipation (11)"), L),
           (scalar("V_e", "V plus the parameter-error energy (26)"), V_e)]),
+        ("control_step", "the tick's controller in one function (shared subexpressions computed "
+         "once): tau (19), sigma, theta_hat_dot (27), V (12) and L (11) at theta_b = theta_hat",
+         state + ("theta_hat",),
+         [(vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat)),
+          (vec("sigma", "inertial sliding vector t11 e_dot + T12 e"), cm.err.sigma),
+          (vec("theta_hat_dot", "rate of the estimates", "per s", n_b),
+           cm.theta_hat_dot(theta_hat, c.projection)),
+          (scalar("V", "Lyapunov function (12), estimates as truth"), V_hat),
+          (scalar("L", "dissipation (11), estimates as truth"), L_hat)]),
         ("reference_model", f"(9) one exact step of {c.period:g} s (x_d held), yaw set-point wrapped",
          ("x_r", "xr_dot", "x_d"),
          [(vec("x_r_next", "reference position"), x_n), (vec("xr_dot_next", "reference velocity"), v_n),

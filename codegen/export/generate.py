@@ -74,8 +74,9 @@ def exported_functions(spec, cm=None) -> list[ExportedFunction]:
     out = []
     for mf in functions:
         f = row_major(mf.function)
+        # cse: common subexpressions once, across the outputs of a function
         exported = ca.Function(f"{spec.name}_{mf.name}_casadi", f.sx_in(), f.call(f.sx_in()),
-                               f.name_in(), f.name_out())
+                               f.name_in(), f.name_out(), {"cse": True})
         out.append(ExportedFunction(mf, exported))
     return out
 
@@ -119,6 +120,8 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             entry.update(horner=[lit(c) for c in horner], step2=step2, odd=odd,
                          dhorner=[lit(c) for c in dhorner], dstep2=dstep2, dodd=dodd,
                          table=[lit(v) for v in table.n], f_lo=lit(table.f_lo), f_hi=lit(table.f_hi),
+                         slopes=[lit(v * (table.f_hi - table.f_lo) / (len(table.n) - 1))
+                                 for v in table.slope],
                          formula="F = " + " + ".join(f"{c:g} n^{p}" for p, c in zip(mo.powers, mo.coefficients)))
         models.append(entry)
     cname = {m["name"]: m["cname"] for m in models}

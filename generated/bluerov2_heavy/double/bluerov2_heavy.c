@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 6d98e2f8f18afe05532f7218132f7f2d15a059972009a445b1abc622c8d58189; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 191, mass_matrix 30, coriolis 159, damping 24, restoring 25, inverse_dynamics 376, forward_dynamics 473, control_law 903, regressor 565, adaptation 854, lyapunov 474, reference_model 88.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
  */
 #include "bluerov2_heavy.h"
 #include "bluerov2_heavy_model.h"
@@ -290,6 +290,28 @@ int bluerov2_heavy_lyapunov(const bluerov2_heavy_real *eta, const bluerov2_heavy
   (void)iw;
   (void)w;
   return bluerov2_heavy_lyapunov_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *tau, bluerov2_heavy_real *sigma, bluerov2_heavy_real *theta_hat_dot, bluerov2_heavy_real *V, bluerov2_heavy_real *L) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[6] = {0};
+  casadi_real *res[5] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = eta;
+  arg[1] = nu;
+  arg[2] = x_r;
+  arg[3] = xr_dot;
+  arg[4] = xr_ddot;
+  arg[5] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
+  res[0] = tau;
+  res[1] = sigma;
+  res[2] = theta_hat_dot;
+  res[3] = V;
+  res[4] = L;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_control_step_casadi(arg, res, iw, w, 0);
 }
 
 int bluerov2_heavy_reference_model(const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *x_d, bluerov2_heavy_real *x_r_next, bluerov2_heavy_real *xr_dot_next, bluerov2_heavy_real *xr_ddot_next) {

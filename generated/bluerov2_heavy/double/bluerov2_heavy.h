@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 6d98e2f8f18afe05532f7218132f7f2d15a059972009a445b1abc622c8d58189; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 191, mass_matrix 30, coriolis 159, damping 24, restoring 25, inverse_dynamics 376, forward_dynamics 473, control_law 903, regressor 565, adaptation 854, lyapunov 474, reference_model 88.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
  */
 #ifndef BLUEROV2_HEAVY_H
 #define BLUEROV2_HEAVY_H
@@ -260,6 +260,21 @@ int bluerov2_heavy_adaptation(const bluerov2_heavy_real *eta, const bluerov2_hea
  *   out V_e        [1] V plus the parameter-error energy (26)
  */
 int bluerov2_heavy_lyapunov(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_b, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *V, bluerov2_heavy_real *L, bluerov2_heavy_real *V_e);
+
+/* control_step: the tick's controller in one function (shared subexpressions computed once): tau (19), sigma, theta_hat_dot (27), V (12) and L (11) at theta_b = theta_hat
+ *   in  eta        [6] NED position and Euler angles (measured) (m, rad)
+ *   in  nu         [6] body velocity (measured) (m/s, rad/s); may be NULL: zeros
+ *   in  x_r        [6] reference position (reference model state) (m, rad)
+ *   in  xr_dot     [6] reference velocity (NED, Euler rates) (m/s, rad/s); may be NULL: zeros
+ *   in  xr_ddot    [6] reference acceleration (m/s^2, rad/s^2); may be NULL: zeros
+ *   in  theta_hat  [37] estimated base parameters (see base parameter layout); may be NULL: bluerov2_heavy_theta_b_nominal
+ *   out tau        [6] commanded generalised force (N, N m)
+ *   out sigma      [6] inertial sliding vector t11 e_dot + T12 e
+ *   out theta_hat_dot [37] rate of the estimates (per s)
+ *   out V          [1] Lyapunov function (12), estimates as truth
+ *   out L          [1] dissipation (11), estimates as truth
+ */
+int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *tau, bluerov2_heavy_real *sigma, bluerov2_heavy_real *theta_hat_dot, bluerov2_heavy_real *V, bluerov2_heavy_real *L);
 
 /* reference_model: (9) one exact step of 0.01 s (x_d held), yaw set-point wrapped
  *   in  x_r        [6] reference position (reference model state) (m, rad)

@@ -1,0 +1,87 @@
+/* Processor-in-the-loop main: replays recorded tick inputs through the embedded loop and prints
+ * every output as its exact bit pattern, one line per tick:
+ *     <tick> <tau[0..5]> <n[0..N-1]> <flags>
+ * Built for the host and for the emulated Cortex-M from the same source; the lines are compared.
+ * With PIL_CYCLES (target only, run under qemu -icount) it also prints the SysTick count of each
+ * step() call. pil_vectors.h (written by the test driver) holds the inputs as bit patterns.
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "uvac_loop.h"
+#include "pil_vectors.h"
+
+#if defined(PIL_CYCLES)
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#endif
+
+static uvac_real from_bits(pil_bits b) {
+  uvac_real x;
+  memcpy(&x, &b, sizeof x);
+  return x;
+}
+
+static pil_bits to_bits(uvac_real x) {
+  pil_bits b;
+  memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+/* hex bit pattern; two 32-bit halves because newlib's printf may lack the 64-bit formats */
+static void print_bits(uvac_real x) {
+  uint64_t b = (uint64_t)to_bits(x);
+  if (sizeof(pil_bits) == 8)
+    printf(" %08lx%08lx", (unsigned long)(b >> 32), (unsigned long)(b & 0xFFFFFFFFu));
+  else
+    printf(" %08lx", (unsigned long)b);
+}
+
+int main(void) {
+  static UVAC_PREFIX(state) st;
+  UVAC_PREFIX(config) cfg;
+  UVAC_PREFIX(measurement) m;
+  UVAC_PREFIX(setpoint) sp;
+  UVAC_PREFIX(output) out;
+  long k;
+  int i, rc;
+  UVAC_PREFIX(default_config)(&cfg);
+  cfg.start_at_setpoint = 1;
+  for (i = 0; i < UVAC_N_THETA_B; ++i) cfg.theta_hat0[i] = from_bits(pil_theta_hat0[i]);
+  rc = UVAC_PREFIX(init)(&st, &cfg);
+  if (rc != 0) {
+    printf("INIT %d %s\n", rc, UVAC_PREFIX(config_error)(rc));
+    return 2;
+  }
+#if defined(PIL_CYCLES)
+  SYST_RVR = 0xFFFFFFu;
+  SYST_CVR = 0;
+  SYST_CSR = 5u; /* enable, processor clock, no interrupt */
+#endif
+  for (k = 0; k < PIL_TICKS; ++k) {
+#if defined(PIL_CYCLES)
+    uint32_t t0, t1;
+#endif
+    for (i = 0; i < 6; ++i) {
+      m.eta[i] = from_bits(pil_inputs[k][i]);
+      m.nu[i] = from_bits(pil_inputs[k][6 + i]);
+      sp.x_d[i] = from_bits(pil_inputs[k][12 + i]);
+    }
+#if defined(PIL_CYCLES)
+    t0 = SYST_CVR;
+#endif
+    UVAC_PREFIX(step)(&st, &m, &sp, &out);
+#if defined(PIL_CYCLES)
+    t1 = SYST_CVR;
+    printf("CYCLES %ld %lu\n", k, (unsigned long)((t0 - t1) & 0xFFFFFFu));
+#endif
+    printf("%ld", k);
+    for (i = 0; i < 6; ++i) print_bits(out.tau[i]);
+    for (i = 0; i < UVAC_N_THRUSTERS; ++i) print_bits(out.n[i]);
+    printf(" %x\n", out.flags);
+  }
+  printf("END %ld\n", k);
+  return 0;
+}
