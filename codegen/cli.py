@@ -229,6 +229,32 @@ def cmd_mission(args) -> int:
     return 0
 
 
+def cmd_report(args) -> int:
+    from . import targets as tg
+
+    spec = specmod.load_spec(args.vehicle)
+    if spec.control is None:
+        raise UsageError(f"{spec.name}: the spec has no [control] table: no loop to measure")
+    missing = tg.toolchain_missing()
+    if missing:
+        print(f"uvac report: cannot build for the targets: {missing}", file=sys.stderr)
+        return EXIT_FAIL
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir)
+    out_dir = Path(args.out) if args.out else Path("out") / spec.name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    print(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...", file=sys.stderr)
+    try:
+        text = tg.report(gen_dir, gen_dir / "build" / "targets")
+    except tg.TargetError as exc:
+        print(f"uvac report: {exc}", file=sys.stderr)
+        return EXIT_FAIL
+    (out_dir / "report.md").write_text(text)
+    print(text)
+    print(f"wrote {out_dir / 'report.md'}")
+    return 0
+
+
 def cmd_golden(args) -> int:
     from .export.generate import render, write_files
 
@@ -336,6 +362,12 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
     s.set_defaults(run=cmd_mission)
+
+    s = sub.add_parser("report", help="footprint and cost on Cortex-M4F / Cortex-M7 (cross build, qemu)")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_report)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
     s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")

@@ -95,6 +95,7 @@ def _run(cmd, what: str, cwd=None):
 
 def build_host(gen_dir: Path, precision: str, build_dir: Path) -> Path:
     """The PIL main for the host (x86 gcc), same flags and contraction policy."""
+    build_dir = Path(build_dir).resolve()
     build_dir.mkdir(parents=True, exist_ok=True)
     exe = build_dir / "pil_host"
     cmd = ["gcc", *COMMON_FLAGS, f"-I{Path(gen_dir) / precision}", f"-I{RUNTIME_DIR / 'include'}",
@@ -107,6 +108,7 @@ def build_host(gen_dir: Path, precision: str, build_dir: Path) -> Path:
 def build_target(gen_dir: Path, target: Target, build_dir: Path, cycles: bool = False) -> Path:
     """Cross-compile the PIL main for an emulated core; objects keep stack-usage and call-graph
     information and the link writes a map, for the footprint report."""
+    build_dir = Path(build_dir).resolve()
     build_dir.mkdir(parents=True, exist_ok=True)
     flags = [*COMMON_FLAGS, *target.cpu_flags, "-ffunction-sections", "-fdata-sections",
              f"-I{Path(gen_dir).resolve() / target.precision}", f"-I{RUNTIME_DIR / 'include'}", f"-I{build_dir}"]
@@ -116,8 +118,6 @@ def build_target(gen_dir: Path, target: Target, build_dir: Path, cycles: bool = 
         extra = ["-fstack-usage", "-fcallgraph-info=su"] if src.parent != TARGET_DIR else []
         if src.name == "pil_main.c" and cycles:
             extra.append("-DPIL_CYCLES")
-        if src.name == "startup.c":
-            extra = ["-Wno-pedantic"]  # a vector table stores the stack address as a vector
         _run(["arm-none-eabi-gcc", *flags, *extra, "-c", str(src), "-o", str(obj)],
              f"{target.name} compile of {src.name}", cwd=build_dir)
         objects.append(obj)
@@ -219,3 +219,145 @@ def worst_stack(build_dir: Path, root_suffix: str = "_step") -> tuple[int, list[
         return frames.get(node, 0) + best, [node] + path
 
     return max((deepest(r) for r in roots), key=lambda x: x[0])
+
+
+def instructions_per_tick(output: str) -> tuple[float, float, float]:
+    """(mean, max, factor) executed instructions per step() from a PIL_CYCLES run under
+    -icount: SysTick counts divided by the calibrated counts per instruction."""
+    calib = re.search(r"^CALIB (\d+) (\d+)$", output, re.M)
+    counts = [int(x) for x in re.findall(r"^CYCLES \d+ (\d+)$", output, re.M)]
+    if not calib or not counts:
+        raise TargetError("no CALIB/CYCLES lines in the PIL output")
+    factor = int(calib.group(2)) / int(calib.group(1))  # SysTick counts per instruction
+    return float(np.mean(counts)) / factor, max(counts) / factor, factor
+
+
+# --- the PIL check and the report ----------------------------------------------------------------
+
+PIL_WINDOW = (2500, 3100)       # ticks of the mission replayed (25-31 s: a corner, saturation)
+PIL_FAULTS = {100: ("eta", 1, float("nan")), 200: ("eta", 4, np.radians(85.0)),
+              300: ("x_d", 5, float("nan"))}  # tick in the window -> (input, index, value)
+# scaled-ULP bounds: |host - target| in ULPs of the largest output of the same group that tick.
+# Measured on all shipped vehicles: <= 1 (99.9-100 % of the values bit-identical; the rest are
+# last-bit differences of newlib's maths against glibc's, and their effect on the next ticks)
+PIL_ULP_BOUND = {"double": 8, "float": 8}
+
+
+def record_inputs(gen_dir: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Inputs (ticks x 18: eta, nu, x_d) of a window of the host mission, with faults injected,
+    and the initial estimates; the same inputs are replayed on host and target."""
+    from .sim import SCENARIOS, SimConfig, Simulator
+
+    sim = Simulator(gen_dir)
+    cfg = SimConfig(duration=PIL_WINDOW[1] * sim.control["period"], param_error=0.3,
+                    current=np.array([0.15, -0.1, 0.0]))
+    r = sim.run(SCENARIOS["mission"], cfg, engine="c")
+    T = sim.control["period"]
+    setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
+    rows = np.column_stack([r.stacked("eta"), r.stacked("nu"), setpoints])[PIL_WINDOW[0]:PIL_WINDOW[1]]
+    for tick, (what, i, value) in PIL_FAULTS.items():
+        rows[tick, {"eta": 0, "nu": 6, "x_d": 12}[what] + i] = value
+    return rows, sim.initial_estimate(cfg)
+
+
+@dataclass
+class PilResult:
+    target: str
+    ticks: int
+    identical: float      # fraction of output values bit-identical
+    max_ulp: dict         # group -> max scaled ULP distance
+    flag_mismatches: int
+    m: int
+
+    @property
+    def ok(self) -> bool:
+        bound = PIL_ULP_BOUND[TARGETS[self.target].precision]
+        return self.flag_mismatches == 0 and all(v <= bound for v in self.max_ulp.values())
+
+
+def scaled_ulp(host: list[list[str]], target: list[list[str]], precision: str, m: int) -> dict:
+    """Max |host - target| per output group (tau, n), in ULPs of the group's largest |value| that
+    tick (so values near zero do not count ULPs of their own tiny magnitude)."""
+    dtype = np.float64 if precision == "double" else np.float32
+    utype = np.uint64 if precision == "double" else np.uint32
+    out = {"tau": 0.0, "n": 0.0}
+    if len(host) != len(target):
+        raise TargetError(f"{len(host)} host ticks but {len(target)} target ticks")
+    for h, t in zip(host, target):
+        hv = np.array([int(x, 16) for x in h[1:-1]], dtype=utype).view(dtype).astype(np.float64)
+        tv = np.array([int(x, 16) for x in t[1:-1]], dtype=utype).view(dtype).astype(np.float64)
+        for name, sl in (("tau", slice(0, 6)), ("n", slice(6, 6 + m))):
+            scale = max(np.abs(hv[sl]).max(), np.finfo(dtype).tiny)
+            ulp = float(np.spacing(dtype(scale)))
+            out[name] = max(out[name], float(np.abs(hv[sl] - tv[sl]).max()) / ulp)
+    return out
+
+
+def pil_check(gen_dir: Path, target: Target, build_dir: Path, inputs=None, perturb=None) -> PilResult:
+    """Replay the recorded inputs on the host build and on the emulated core; compare."""
+    build_dir.mkdir(parents=True, exist_ok=True)
+    rows, theta0 = inputs if inputs is not None else record_inputs(gen_dir)
+    (build_dir / "pil_vectors.h").write_text(vectors_header(rows, theta0, target.precision))
+    host_rc, host_out = run_host(build_host(gen_dir, target.precision, build_dir))
+    rc, out = run_qemu(build_target(gen_dir, target, build_dir), target)
+    if host_rc != 0 or rc != 0 or "FAULT" in out:
+        raise TargetError(f"{target.name}: exit {rc} (host {host_rc}):\n{out[-1000:]}")
+    host, tgt = parse_outputs(host_out), parse_outputs(out)
+    if perturb:
+        tgt = perturb(tgt)
+    m = len(host[0]) - 8
+    _, identical, flags = ulp_distance(host, tgt, target.precision)
+    return PilResult(target.name, len(host), identical, scaled_ulp(host, tgt, target.precision, m), flags, m)
+
+
+def report(gen_dir: Path, build_root: Path) -> str:
+    """Footprint and cost report (markdown) of the loop on every target."""
+    import json
+
+    man = json.loads((Path(gen_dir) / "manifest.json").read_text())
+    rows, theta0 = record_inputs(gen_dir)
+    lines = [f"# Footprint and cost of `{man['vehicle']}` on embedded targets", "",
+             "Generated code + loop (`uvac_loop.c`), linked with `-O2 -ffunction-sections "
+             "-fdata-sections -Wl,--gc-sections`, arm-none-eabi-gcc; newlib's maths not counted "
+             "in flash/stack. Instructions: executed per `step()` on the emulated core (qemu "
+             "`-icount`, SysTick calibrated against a loop of known length), over "
+             f"{len(rows)} recorded ticks; time at the stated clock assumes one instruction per "
+             "cycle.", "",
+             "| target | precision | flash (text+rodata) | RAM (data+bss) | stack of step() | "
+             "instructions / tick (mean, max) | time / tick | budget |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    paths = []
+    for name, target in TARGETS.items():
+        b = Path(build_root) / name
+        b.mkdir(parents=True, exist_ok=True)
+        (b / "pil_vectors.h").write_text(vectors_header(rows, theta0, target.precision))
+        elf = build_target(gen_dir, target, b, cycles=True)
+        rc, out = run_qemu(elf, target, icount=True)
+        if rc != 0:
+            raise TargetError(f"{name}: exit {rc}\n{out[-1000:]}")
+        mean, worst, _ = instructions_per_tick(out)
+        objects = [p.stem + ".o" for p in _sources(gen_dir, target.precision)]
+        size = footprint(elf.with_suffix(".map"), objects)
+        stack, path = worst_stack(b)
+        flash, ram = size["text"] + size["rodata"], size["data"] + size["bss"]
+        checks = [f"flash {'ok' if flash <= target.flash_budget else 'MISSED'} (<= {target.flash_budget // 1024} KB)",
+                  f"stack {'ok' if stack <= target.stack_budget else 'MISSED'} (<= {target.stack_budget} B)"]
+        if target.instruction_budget:
+            over = mean / target.instruction_budget
+            checks.append(f"instructions {'ok' if mean <= target.instruction_budget else f'MISSED by {over - 1:.0%}'} "
+                          f"(<= {target.instruction_budget})")
+        lines.append(f"| {name} ({target.board}) | {target.precision} | {flash} B ({flash / 1024:.1f} KB) | "
+                     f"{ram} B | {stack} B | {mean:.0f}, {worst:.0f} | "
+                     f"{mean / target.clock_hz * 1e6:.1f} µs at {target.part} | {'; '.join(checks)} |")
+        paths.append(f"- {name}: deepest stack path "
+                     f"{' -> '.join(p.split(':')[-1] for p in path)} ({stack} B)")
+    lines += ["", *paths, "",
+              "What limits the instruction count: the straight-line code of `control_step` "
+              f"({next(f['ops'] for f in man['functions'] if f['name'] == 'control_step')} "
+              "operations for law, adaptation and diagnostics together), each a load/op/store on "
+              "the FPU, plus newlib's sincosf and the thrust inversion (two Newton steps per "
+              "thruster).", "",
+              "CasADi operations per generated function (from the manifest):", "",
+              "| function | operations |", "| --- | --- |"]
+    lines += [f"| `{f['name']}` | {f['ops']} |" for f in man["functions"]]
+    return "\n".join(lines) + "\n"

@@ -59,6 +59,13 @@ int main(void) {
   SYST_RVR = 0xFFFFFFu;
   SYST_CVR = 0;
   SYST_CSR = 5u; /* enable, processor clock, no interrupt */
+  {
+    /* calibration: a loop of exactly 2 * 10000 + 1 instructions between the two reads */
+    uint32_t c0 = SYST_CVR, c1;
+    __asm__ volatile("movw r0, #10000\n1:\n\tsubs r0, r0, #1\n\tbne 1b" ::: "r0", "cc");
+    c1 = SYST_CVR;
+    printf("CALIB 20001 %lu\n", (unsigned long)((c0 - c1) & 0xFFFFFFu));
+  }
 #endif
   for (k = 0; k < PIL_TICKS; ++k) {
 #if defined(PIL_CYCLES)

@@ -22,22 +22,22 @@ void _fini(void);
 void _init(void) {}
 void _fini(void) {}
 
-typedef void (*vector)(void);
-
-__attribute__((section(".isr_vector"), used)) const vector vector_table[16] = {
-    (vector)(uintptr_t)&_estack, /* initial stack pointer */
-    Reset_Handler,
-    Fault_Handler, /* NMI */
-    Fault_Handler, /* HardFault */
-    Fault_Handler, /* MemManage */
-    Fault_Handler, /* BusFault */
-    Fault_Handler, /* UsageFault */
+/* entries as addresses (uintptr_t): the first one is the stack top, not a function */
+#define VECTOR(f) ((uintptr_t)(f))
+__attribute__((section(".isr_vector"), used)) const uintptr_t vector_table[16] = {
+    VECTOR(&_estack), /* initial stack pointer */
+    VECTOR(Reset_Handler),
+    VECTOR(Fault_Handler), /* NMI */
+    VECTOR(Fault_Handler), /* HardFault */
+    VECTOR(Fault_Handler), /* MemManage */
+    VECTOR(Fault_Handler), /* BusFault */
+    VECTOR(Fault_Handler), /* UsageFault */
     0, 0, 0, 0,
-    Fault_Handler, /* SVC */
-    Fault_Handler, /* DebugMon */
+    VECTOR(Fault_Handler), /* SVC */
+    VECTOR(Fault_Handler), /* DebugMon */
     0,
-    Fault_Handler, /* PendSV */
-    Fault_Handler, /* SysTick (never enabled as an interrupt) */
+    VECTOR(Fault_Handler), /* PendSV */
+    VECTOR(Fault_Handler), /* SysTick (never enabled as an interrupt) */
 };
 
 void Reset_Handler(void) {

@@ -1,0 +1,68 @@
+"""Rung 6: the loop cross-compiled for Cortex-M4F (float) and Cortex-M7 (double), run on qemu's
+emulated cores (processor-in-the-loop) against the host build of the same precision."""
+
+from __future__ import annotations
+
+import pytest
+
+from codegen import spec as specmod
+from codegen import targets as tg
+
+missing = tg.toolchain_missing()
+pytestmark = pytest.mark.skipif(missing is not None, reason=f"ARM toolchain or qemu missing: {missing}")
+
+
+@pytest.fixture(scope="module")
+def inputs(generated_dirs):
+    return {v: tg.record_inputs(generated_dirs[v]) for v in specmod.shipped_vehicles()}
+
+
+@pytest.mark.parametrize("target", list(tg.TARGETS))
+def test_pil_matches_host(generated_dirs, inputs, vehicle, target, tmp_path):
+    r = tg.pil_check(generated_dirs[vehicle], tg.TARGETS[target], tmp_path, inputs[vehicle])
+    print(f"{vehicle} on {target}: {r.ticks} ticks, {r.identical:.2%} of outputs bit-identical, "
+          f"max scaled ULP {r.max_ulp}, flag mismatches {r.flag_mismatches}")
+    assert r.ticks == tg.PIL_WINDOW[1] - tg.PIL_WINDOW[0]
+    assert r.ok, r
+    assert r.identical > 0.99  # nearly all bit for bit; the rest are newlib vs glibc last bits
+
+
+def _flip(bit: int, tick: int = 250, column: int = 3):
+    def perturb(lines):
+        out = [list(l) for l in lines]
+        value = int(out[tick][column], 16) ^ (1 << bit)
+        out[tick][column] = f"{value:0{len(lines[tick][column])}x}"
+        return out
+    return perturb
+
+
+@pytest.mark.parametrize("target,bit", [("cortex-m7", 40), ("cortex-m4f", 16)])
+def test_pil_comparison_catches_a_perturbed_output(generated_dirs, inputs, target, bit, tmp_path):
+    vehicle = specmod.DEFAULT_VEHICLE
+    r = tg.pil_check(generated_dirs[vehicle], tg.TARGETS[target], tmp_path, inputs[vehicle],
+                     perturb=_flip(bit))
+    assert not r.ok and r.max_ulp["tau"] > tg.PIL_ULP_BOUND[tg.TARGETS[target].precision]
+
+
+def test_pil_comparison_catches_a_wrong_flag(generated_dirs, inputs, tmp_path):
+    def perturb(lines):
+        out = [list(l) for l in lines]
+        out[42][-1] = "9999"
+        return out
+    r = tg.pil_check(generated_dirs[specmod.DEFAULT_VEHICLE], tg.TARGETS["cortex-m7"], tmp_path,
+                     inputs[specmod.DEFAULT_VEHICLE], perturb=perturb)
+    assert r.flag_mismatches == 1 and not r.ok
+
+
+def test_faulting_firmware_fails_the_run(generated_dirs, tmp_path):
+    """A run that dies (here: a missing END line) raises, it does not pass silently."""
+    with pytest.raises(tg.TargetError, match="did not finish"):
+        tg.parse_outputs("0 00 00 0\n")
+
+
+def test_report(generated_dirs, tmp_path):
+    text = tg.report(generated_dirs[specmod.DEFAULT_VEHICLE], tmp_path)
+    print(text)
+    for name in tg.TARGETS:
+        assert f"| {name} (" in text
+    assert "control_step" in text and "instructions / tick" in text
