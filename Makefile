@@ -11,7 +11,7 @@ VEHICLE ?= bluerov2_heavy
 # them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
-.PHONY: run test golden verify report clean venv system-deps
+.PHONY: run test golden verify report bench clean venv system-deps
 
 venv: $(STAMP)
 
@@ -61,6 +61,11 @@ verify: $(STAMP)
 ## report: flash, RAM, stack and instructions per tick on Cortex-M4F / M7 (qemu) -> out/<vehicle>/report.md
 report: $(STAMP) system-deps
 	$(BIN)/uvac report $(VEHICLE)
+
+## bench: the tick against CasADi, numpy and Pinocchio and the op-count floor -> out/bench/report.md
+bench: $(STAMP) system-deps
+	$(BIN)/pip install --quiet 'pin>=3'
+	$(BIN)/python tests/bench/run_bench.py
 
 clean:
 	rm -rf $(VENV) generated/*/build out .pytest_cache

@@ -1,0 +1,75 @@
+/* Benchmark of the embedded tick in C: step() called in a loop inside C (no ctypes per call),
+ * and a scalar flop-rate probe for the op-count floor. Prints one line per measurement:
+ *   TICK <repeat> <ns per tick>
+ *   ID <repeat> <ns per inverse_dynamics call>
+ *   FLOPS <repeat> <flops per ns>
+ * The inputs vary from call to call (a slow sweep) so nothing is hoisted out of the loop. */
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "uvac_loop.h"
+
+static double now_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+/* independent multiply-add chains (no FMA with -ffp-contract=off): 2 flops per chain per step */
+static double flop_probe(long n, double *sink) {
+  volatile double seed = 1.0000001;
+  double a0 = seed, a1 = seed, a2 = seed, a3 = seed, a4 = seed, a5 = seed, a6 = seed, a7 = seed;
+  const double m = 0.9999999, c = 1e-7;
+  long i;
+  double t0 = now_ns();
+  for (i = 0; i < n; ++i) {
+    a0 = a0 * m + c; a1 = a1 * m + c; a2 = a2 * m + c; a3 = a3 * m + c;
+    a4 = a4 * m + c; a5 = a5 * m + c; a6 = a6 * m + c; a7 = a7 * m + c;
+  }
+  *sink += a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7;
+  return 16.0 * (double)n / (now_ns() - t0);
+}
+
+int main(int argc, char **argv) {
+  static UVAC_PREFIX(state) st;
+  UVAC_PREFIX(config) cfg;
+  UVAC_PREFIX(measurement) m;
+  UVAC_PREFIX(setpoint) sp;
+  UVAC_PREFIX(output) out;
+  long n = argc > 1 ? atol(argv[1]) : 200000, k;
+  int repeats = argc > 2 ? atoi(argv[2]) : 9, r, i;
+  double sink = 0;
+  uvac_real tau[6];
+  UVAC_PREFIX(default_config)(&cfg);
+  cfg.start_at_setpoint = 1;
+  if (UVAC_PREFIX(init)(&st, &cfg) != 0) return 2;
+  for (i = 0; i < 6; ++i) m.eta[i] = m.nu[i] = sp.x_d[i] = 0;
+  m.eta[2] = sp.x_d[2] = 2;
+  for (r = 0; r < repeats; ++r) {
+    double t0 = now_ns();
+    for (k = 0; k < n; ++k) {
+      uvac_real s = (uvac_real)(k % 1000) * UVAC_R(1e-4);
+      m.eta[0] = s;
+      m.eta[5] = UVAC_R(0.5) * s;
+      m.nu[0] = UVAC_R(0.1) + s;
+      sp.x_d[0] = UVAC_R(1.0);
+      UVAC_PREFIX(step)(&st, &m, &sp, &out);
+      sink += (double)out.n[0];
+    }
+    printf("TICK %d %.3f\n", r, (now_ns() - t0) / (double)n);
+  }
+  for (r = 0; r < repeats; ++r) {
+    double t0 = now_ns();
+    for (k = 0; k < n; ++k) {
+      m.nu[1] = (uvac_real)(k % 1000) * UVAC_R(1e-4);
+      UVAC_PREFIX(inverse_dynamics)(m.eta, m.nu, m.nu, 0, 0, tau);
+      sink += (double)tau[1];
+    }
+    printf("ID %d %.3f\n", r, (now_ns() - t0) / (double)n);
+  }
+  for (r = 0; r < repeats; ++r) printf("FLOPS %d %.4f\n", r, flop_probe(20000000L, &sink));
+  printf("SINK %g\n", sink);
+  return 0;
+}

@@ -1,0 +1,223 @@
+"""`make bench`: what one control tick costs, against baselines measured in the same run.
+
+Writes out/bench/report.md and prints it. Timings are medians over repeats, with the min-max
+spread; every ratio compares numbers from this run only (these machines are noisy).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from codegen import spec as specmod  # noqa: E402
+from codegen.export.generate import render, write_files  # noqa: E402
+
+VEHICLE = specmod.DEFAULT_VEHICLE
+BENCH = Path(__file__).resolve().parent
+OUT = ROOT / "out" / "bench"
+
+
+def stats(values):
+    values = sorted(values)
+    return statistics.median(values), values[0], values[-1]
+
+
+def fmt(ns):
+    med, lo, hi = ns
+    unit, k = ("µs", 1e3) if med >= 1e4 else ("ns", 1.0)
+    return f"{med / k:.3g} {unit} ({lo / k:.3g}–{hi / k:.3g})"
+
+
+def c_bench(gen: Path, precision: str, opt: str, build: Path) -> dict:
+    exe = build / f"bench_{precision}_{opt.strip('-')}"
+    src = [*(gen / precision).glob("*.c"), ROOT / "c_runtime" / "src" / "uvac_loop.c", BENCH / "bench_tick.c"]
+    subprocess.run(["gcc", "-std=c99", opt, "-ffp-contract=off", f"-I{gen / precision}",
+                    f"-I{ROOT / 'c_runtime' / 'include'}", *map(str, src), "-o", str(exe), "-lm"], check=True)
+    out = subprocess.run([str(exe), "200000", "9"], capture_output=True, text=True, check=True).stdout
+    rows = {}
+    for line in out.splitlines():
+        key, _, value = line.split()[0], line.split()[1], line.split()[-1]
+        rows.setdefault(key, []).append(float(value))
+    return rows
+
+
+def pinocchio_rnea(build: Path) -> tuple | None:
+    """Pinocchio's RNEA of one free-flying rigid body, in C++ (-O3) against the pip `pin` package."""
+    try:
+        import cmeel  # noqa: F401
+        prefix = Path(__import__("site").getsitepackages()[0]) / "cmeel.prefix"
+    except ImportError:
+        prefix = Path(sys.prefix) / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages" / "cmeel.prefix"
+    if not (prefix / "include" / "pinocchio").is_dir():
+        return None
+    exe = build / "rnea"
+    defs = ["-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
+            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DNDEBUG"]
+    subprocess.run(["g++", "-std=c++17", "-O3", *defs, f"-I{prefix / 'include'}", "-I/usr/include/eigen3",
+                    str(BENCH / "bench_rnea.cpp"), "-o", str(exe), f"-L{prefix / 'lib'}",
+                    "-lpinocchio_default", f"-Wl,-rpath,{prefix / 'lib'}"], check=True)
+    out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
+    return stats([float(l.split()[-1]) for l in out.splitlines() if l.startswith("RNEA")])
+
+
+def per_call(fn, n: int, repeats: int = 7) -> tuple:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter_ns()
+        for _ in range(n):
+            fn()
+        times.append((time.perf_counter_ns() - t0) / n)
+    return stats(times)
+
+
+def tick_ops(gen: Path) -> tuple[int, str]:
+    """Arithmetic operations of one tick: the generated CasADi functions it calls (instruction
+    lists) plus the allocation, saturation and inversion loops counted from their source."""
+    import json
+    man = json.loads((gen / "manifest.json").read_text())
+    ops = {f["name"]: f["ops"] for f in man["functions"]}
+    m = len(man["allocation"]["thrusters"])
+    k = len(man["allocation"]["controlled_dofs"])
+    n_b = len(man["control"]["theta_b"])
+    # allocate 2mk, wrench 12m, saturate ~4m, inversion per thruster: Hermite 14 + 2 Newton
+    # steps of (F: 10, F': 10, update: 3) = 60, Euler 2 n_b, diagnostics ~30
+    loops = 2 * m * k + 12 * m + 4 * m + 60 * m + 2 * n_b + 30
+    total = ops["control_step"] + ops["reference_model"] + loops
+    return total, (f"control_step {ops['control_step']} + reference_model {ops['reference_model']} "
+                   f"+ allocation/saturation/inversion/Euler loops ~{loops}")
+
+
+def pipeline_seconds() -> float:
+    """spec -> generated -> compiled (both precisions) -> verified (500 samples), in a fresh folder."""
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        for cmd in (["generate", VEHICLE, "-o", tmp], ["build", VEHICLE, "-o", tmp],
+                    ["verify", VEHICLE, "-o", tmp, "--samples", "500"]):
+            subprocess.run([sys.executable, "-m", "codegen.cli", *cmd], check=True, cwd=ROOT,
+                           capture_output=True)
+        return time.perf_counter() - t0
+
+
+def main() -> int:
+    import casadi as ca
+
+    from codegen.control.functions import control_functions
+    from codegen.control.law import ControlModel
+    from codegen.loop import LoopLibrary
+    from codegen.oracle import tick as oracle_tick
+    from codegen.sim import SCENARIOS, SimConfig, Simulator
+
+    OUT.mkdir(parents=True, exist_ok=True)
+    build = OUT / "build"
+    build.mkdir(exist_ok=True)
+    spec = specmod.load_spec(VEHICLE)
+    gen = build / VEHICLE
+    write_files(render(spec), gen)
+    print("C tick loops ...", file=sys.stderr)
+    c = {(p, o): c_bench(gen, p, o, build) for p in ("double", "float") for o in ("-O2", "-O3")}
+    tick_c = stats(c["double", "-O2"]["TICK"])
+    flops = statistics.median(c["double", "-O2"]["FLOPS"])
+    ops, ops_text = tick_ops(gen)
+    floor = ops / flops
+
+    print("ctypes and batch ...", file=sys.stderr)
+    lp = LoopLibrary(gen, "double")
+    state = lp.new_state(lp.config(start_at_setpoint=1))
+    eta, nu, x_d = np.array([0, 0, 2.0, 0, 0, 0]), np.zeros(6), np.array([1.0, 0, 2.0, 0, 0, 0])
+    ctypes_call = per_call(lambda: lp.step(state, eta, nu, x_d), 5000)
+    T = lp.period
+    ticks = 12001
+    setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(ticks)])
+    batch = []
+    for _ in range(5):
+        st = lp.new_state(lp.config(start_at_setpoint=1))
+        plant = lp.plant(setpoints[0])
+        t0 = time.perf_counter_ns()
+        lp.sil_run(st, plant, setpoints, 5)
+        batch.append((time.perf_counter_ns() - t0) / ticks)
+    batch = stats(batch)
+    sil_steps = 5 / (batch[0] * 1e-9)
+
+    print("CasADi Function and numpy oracle ...", file=sys.stderr)
+    cm = ControlModel(spec)
+    fn = {f.name: f.function for f in control_functions(cm, VEHICLE)}["control_step"]
+    buf, buf_eval = fn.buffer()
+    args = [np.array(eta), np.array(nu), np.array(eta), np.zeros(6), np.zeros(6), cm.theta_b_nominal.copy()]
+    outs = [np.zeros(fn.size1_out(i) * fn.size2_out(i)) for i in range(fn.n_out())]
+    for i, a in enumerate(args):
+        buf.set_arg(i, memoryview(a))
+    for i, o in enumerate(outs):
+        buf.set_res(i, memoryview(o))
+    casadi_buffer = per_call(buf_eval, 20000)
+    dm_args = [ca.DM(a) for a in args]
+    casadi_dm = per_call(lambda: fn(*dm_args), 2000)
+    oracle = oracle_tick.OracleLoop(lp.manifest, {"start_at_setpoint": True})
+    oracle.step(eta, nu, x_d)
+    numpy_tick = per_call(lambda: oracle.step(eta, nu, x_d), 100, repeats=5)
+
+    print("Pinocchio RNEA (C++) ...", file=sys.stderr)
+    rnea = pinocchio_rnea(build)
+    id_c = stats(c["double", "-O2"]["ID"])
+    id_c3 = stats(c["double", "-O3"]["ID"])
+
+    print("pipeline ...", file=sys.stderr)
+    pipe = [pipeline_seconds() for _ in range(3)]
+
+    def target(ok, text):
+        return f"{'met' if ok else 'MISSED'}: {text}"
+
+    lines = [f"# Benchmark of the `{VEHICLE}` tick", "",
+             f"Machine: {os.cpu_count()} cores; timings are medians (min–max) over repeats in one "
+             f"run, {time.strftime('%Y-%m-%d')}. The tick is the embedded `step()`: reference model, "
+             "control law, adaptation, allocation, saturation, command inversion and diagnostics "
+             "(8 thrusters).", "",
+             "| measurement | time per tick/call | notes |", "| --- | --- | --- |"]
+    for (p, o), rows in c.items():
+        lines.append(f"| C tick, {p}, {o}, loop inside C | {fmt(stats(rows['TICK']))} | gcc, -ffp-contract=off |")
+    lines += [
+        f"| C tick through ctypes, one call per tick | {fmt(ctypes_call)} | Python loop |",
+        f"| C batch `sil_run` per tick (tick + 5 RK4 plant steps) | {fmt(batch)} | {sil_steps / 1e6:.2f} M plant steps/s |",
+        f"| CasADi Function `control_step`, `buffer()` call from Python | {fmt(casadi_buffer)} | the law + adaptation + V, L only |",
+        f"| CasADi Function `control_step`, DM arguments | {fmt(casadi_dm)} | |",
+        f"| numpy oracle tick (`OracleLoop.step`) | {fmt(numpy_tick)} | independent reference |",
+        f"| inverse dynamics τ(η, ν, ν̇), generated C, -O2 | {fmt(id_c)} | with added mass, C_A, damping, restoring |",
+        f"| inverse dynamics, generated C, -O3 | {fmt(id_c3)} | |",
+        f"| Pinocchio RNEA, free-flying rigid body, C++ -O3 | {fmt(rnea) if rnea else 'not available'} | pip `pin`, rigid body only |",
+        f"| op-count floor of the tick | {floor:.0f} ns | {ops} ops / {flops:.2f} flops per ns (this core) |",
+        f"| spec -> generated -> compiled -> verified | {statistics.median(pipe):.2f} s ({min(pipe):.2f}–{max(pipe):.2f}) | generate, build both precisions, verify 500 samples |",
+        "", f"Operations of the tick: {ops_text}.", "", "## Targets", ""]
+    t = tick_c[0]
+    lines += [
+        f"- full tick, double, -O2 ≤ 200 ns: {target(t <= 200, f'{t:.0f} ns')}; "
+        f"≤ 1.5× the op-count floor: {target(t <= 1.5 * floor, f'{t / floor:.2f}× ({floor:.0f} ns floor)')}",
+        f"- ≥ 20× faster than the CasADi Function call: {target(casadi_buffer[0] / t >= 20, f'{casadi_buffer[0] / t:.1f}× (buffer), {casadi_dm[0] / t:.0f}× (DM)')}",
+        f"- ≥ 500× faster than the numpy oracle: {target(numpy_tick[0] / t >= 500, f'{numpy_tick[0] / t:.0f}×')}",
+        (f"- inverse dynamics no slower than Pinocchio's RNEA: {target(id_c[0] <= rnea[0], f'{id_c[0]:.0f} ns vs {rnea[0]:.0f} ns ({rnea[0] / id_c[0]:.1f}× faster)')}"
+         if rnea else "- inverse dynamics vs Pinocchio: Pinocchio not available"),
+        f"- pipeline ≤ 10 s: {target(statistics.median(pipe) <= 10, f'{statistics.median(pipe):.1f} s')}",
+        f"- SIL ≥ 1,000,000 steps/s: {target(sil_steps >= 1e6, f'{sil_steps / 1e6:.2f} M plant steps/s (each with its share of the tick)')}",
+    ]
+    if t > 200 or t > 1.5 * floor:
+        lines += ["", f"What limits the tick: the op-count floor alone is {floor:.0f} ns on this core "
+                  f"({ops} scalar operations at {flops:.1f} per ns); the straight-line code of "
+                  "`control_step` dominates, then libm's sin/cos and the divisions of the thrust "
+                  "inversion (two Newton steps per thruster)."]
+    text = "\n".join(lines) + "\n"
+    (OUT / "report.md").write_text(text)
+    print(text)
+    print(f"wrote {OUT / 'report.md'}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
