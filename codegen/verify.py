@@ -22,7 +22,7 @@ DOUBLE_BOUND = 1e-12
 # the worst error is ~1.2e-6 (forward dynamics, large velocities) and ~6e-5 for d/dt J^-1 within
 # 1e-6 rad of pitch +-90 deg, where the Euler rates grow as 1/cos(theta). Bounds leave ~5-8x.
 FLOAT_BOUND = 1e-5
-FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4}
+FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4}  # J: 1/cos(pitch) terms
 CONTROL_FUNCTIONS = {
     "control_law": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("tau", "sigma", "s_q")),
     "regressor": (("eta", "nu", "x_r", "xr_dot", "xr_ddot"), ("psi",)),
@@ -32,7 +32,8 @@ CONTROL_FUNCTIONS = {
     "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
                      ("tau", "sigma", "theta_hat_dot", "V", "L")),
 }
-ALL_FUNCTIONS = {**oracle.FUNCTIONS, **CONTROL_FUNCTIONS}
+MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
+ALL_FUNCTIONS = {**oracle.FUNCTIONS, **MODEL_EXTRAS, **CONTROL_FUNCTIONS}
 # Below this output norm the relative error is meaningless; compare absolutely against it.
 NORM_FLOOR = 1e-9
 
@@ -56,6 +57,7 @@ class Report:
     samples: int
     rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
     bounds: dict[str, float] = field(default_factory=lambda: {"double": DOUBLE_BOUND, "float": FLOAT_BOUND})
+    near_singular: int = 0  # model samples with pitch within 1e-3 rad of +-90 deg
 
     def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
         return self.rows.setdefault((precision, fn, out), ErrorStat())
@@ -153,7 +155,9 @@ def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: 
             eta[3:] = rng.uniform(-50, 50, 3)
         elif kind == 4:  # zero velocity, zero current
             nu, nu_c = np.zeros(6), np.zeros(6)
-        yield {"eta": eta, "nu": nu, "nu_dot": nu_dot, "nu_c": nu_c, "tau": tau, "theta": theta}
+        v_c = rng.normal(0, 0.5, 3)
+        yield {"eta": eta, "nu": nu, "nu_dot": nu_dot, "nu_c": nu_c, "tau": tau, "theta": theta,
+               "v_c": v_c}
 
 
 def control_oracle(control: dict):
@@ -227,12 +231,23 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     nominal = np.array([p["nominal"] for p in manifest["theta"]])
     control = manifest.get("control")
     checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
+
+    def plant(x):  # eta_dot = J nu; nu_dot with the NED current seen in the body frame
+        R = oracle.Rzyx(*x["eta"][3:6])
+        nu_c = np.r_[R.T @ x["v_c"], 0.0, 0.0, 0.0]
+        return {"eta_dot": oracle.J(x["eta"]) @ x["nu"],
+                "nu_dot": oracle.evaluate("forward_dynamics", {"eta": x["eta"], "nu": x["nu"], "tau": x["tau"],
+                                                               "nu_c": nu_c, "theta": x["theta"]}, names)["nu_dot"]}
+
+    if "plant_dynamics" in {f["name"] for f in manifest["functions"]}:
+        checks["plant_dynamics"] = plant
     if control:
         checks.update(control_oracle(control))
         theta_b_nominal = np.array([p["nominal"] for p in control["theta_b"]])
     report = Report(samples)
     rng = np.random.default_rng(seed)
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
+        report.near_singular += int(abs(np.cos(x["eta"][4])) < 1e-3)
         # the controller gets its own inputs (pitch kept off +-90 deg); the model keeps x
         xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal)} if control else x
         for precision, lib in libs.items():

@@ -14,8 +14,8 @@ def test_generated_c_matches_oracle(generated_dirs, vehicle):
     report = verify(generated_dirs[vehicle], samples=400, seed=11)
     print(report.table())
     assert report.ok, report.table()
-    # the near-singular attitudes reach the model functions: J grows as 1/cos(pitch)
-    assert report.rows[("double", "kinematics", "J")].max_abs > 1e-12
+    # the near-singular attitudes reach the model functions
+    assert report.near_singular >= 40
     # the float build is really float and really bounded
     worst_float = max(s.max_rel for (p, fn, _), s in report.rows.items() if p == "float" and fn != "kinematics")
     worst_double = max(s.max_rel for (p, _, _), s in report.rows.items() if p == "double")

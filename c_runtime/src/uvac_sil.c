@@ -3,18 +3,7 @@
 
 static void plant_rhs(const UVAC_PREFIX(plant) *p, const uvac_real *eta, const uvac_real *nu,
                       const uvac_real *tau, uvac_real *eta_dot, uvac_real *nu_dot) {
-  uvac_real J[36], nu_c[6] = {0, 0, 0, 0, 0, 0};
-  int i, j;
-  UVAC_PREFIX(kinematics)(eta, 0, J, 0, 0);
-  for (i = 0; i < 6; ++i) {
-    eta_dot[i] = 0;
-    for (j = 0; j < 6; ++j) eta_dot[i] += J[6 * i + j] * nu[j];
-  }
-  /* body-frame current of a current constant in NED: R^T v_c */
-  for (i = 0; i < 3; ++i) {
-    for (j = 0; j < 3; ++j) nu_c[i] += J[6 * j + i] * p->current[j];
-  }
-  UVAC_PREFIX(forward_dynamics)(eta, nu, tau, nu_c, p->theta, nu_dot);
+  UVAC_PREFIX(plant_dynamics)(eta, nu, tau, p->current, p->theta, eta_dot, nu_dot);
 }
 
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {

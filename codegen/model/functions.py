@@ -49,6 +49,7 @@ def _inputs(n_theta: int) -> dict[str, Port]:
                      "zeros"),
         "tau": Port("tau", (6, 1), "N, N m", "generalised force [X Y Z K M N] on the body"),
         "theta": Port("theta", (n_theta, 1), "see theta layout", "parameter vector", "nominal"),
+        "v_c": Port("v_c", (3, 1), "m/s", "ocean current in NED (constant)", "zeros"),
     }
 
 
@@ -57,7 +58,7 @@ def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
     n = layout.size
     ports = _inputs(n)
     sym = {name: ca.SX.sym(name, *p.shape) for name, p in ports.items()}
-    eta, nu, nu_dot, nu_c, tau, theta = (sym[k] for k in ("eta", "nu", "nu_dot", "nu_c", "tau", "theta"))
+    eta, nu, nu_dot, nu_c, tau, theta, v_c = (sym[k] for k in ("eta", "nu", "nu_dot", "nu_c", "tau", "theta", "v_c"))
     p = unpack(layout, theta)
     mat = lambda name, desc, unit="": Port(name, (6, 6), unit, desc)  # noqa: E731
     vec = lambda name, desc, unit="": Port(name, (6, 1), unit, desc)  # noqa: E731
@@ -89,6 +90,13 @@ def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
         ("forward_dynamics", "nu_dot(eta, nu, tau)", ("eta", "nu", "tau", "nu_c", "theta"),
          [(vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"),
            dynamics.forward_dynamics(p, eta, nu, tau, nu_c))]),
+        ("plant_dynamics", "state derivative of the plant: eta_dot = J nu and nu_dot under tau, with "
+         "a current given in NED (nu_c = [R^T v_c; 0]): what a simulator integrates",
+         ("eta", "nu", "tau", "v_c", "theta"),
+         [(vec("eta_dot", "pose rate", "m/s, rad/s"), ca.mtimes(kinematics.J(eta), nu)),
+          (vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"),
+           dynamics.forward_dynamics(p, eta, nu, tau, ca.vertcat(
+               ca.mtimes(kinematics.Rzyx(eta[3], eta[4], eta[5]).T, v_c), ca.SX.zeros(3))))]),
     ]
     out = []
     for short, description, in_names, outs in table:

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy_wu2018` instead.
  * vehicle spec sha256 34679220831402120be9dfd19bc2496672915cc9d634b2b4f61c3768f7998110; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
  */
 #include "bluerov2_heavy_wu2018.h"
 #include "bluerov2_heavy_wu2018_model.h"
@@ -214,6 +214,24 @@ int bluerov2_heavy_wu2018_forward_dynamics(const bluerov2_heavy_wu2018_real *eta
   (void)iw;
   (void)w;
   return bluerov2_heavy_wu2018_forward_dynamics_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_wu2018_plant_dynamics(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *tau, const bluerov2_heavy_wu2018_real *v_c, const bluerov2_heavy_wu2018_real *theta, bluerov2_heavy_wu2018_real *eta_dot, bluerov2_heavy_wu2018_real *nu_dot) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[5] = {0};
+  casadi_real *res[2] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = eta;
+  arg[1] = nu;
+  arg[2] = tau;
+  arg[3] = v_c;
+  arg[4] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
+  res[0] = eta_dot;
+  res[1] = nu_dot;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_wu2018_plant_dynamics_casadi(arg, res, iw, w, 0);
 }
 
 int bluerov2_heavy_wu2018_control_law(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *xr_ddot, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *tau, bluerov2_heavy_wu2018_real *sigma, bluerov2_heavy_wu2018_real *s_q) {

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy_wu2018` instead.
  * vehicle spec sha256 34679220831402120be9dfd19bc2496672915cc9d634b2b4f61c3768f7998110; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
  */
 #ifndef BLUEROV2_HEAVY_WU2018_H
 #define BLUEROV2_HEAVY_WU2018_H
@@ -212,6 +212,17 @@ int bluerov2_heavy_wu2018_inverse_dynamics(const bluerov2_heavy_wu2018_real *eta
  *   out nu_dot     [6] body acceleration (m/s^2, rad/s^2)
  */
 int bluerov2_heavy_wu2018_forward_dynamics(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *tau, const bluerov2_heavy_wu2018_real *nu_c, const bluerov2_heavy_wu2018_real *theta, bluerov2_heavy_wu2018_real *nu_dot);
+
+/* plant_dynamics: state derivative of the plant: eta_dot = J nu and nu_dot under tau, with a current given in NED (nu_c = [R^T v_c; 0]): what a simulator integrates
+ *   in  eta        [6] NED position and Euler angles [x y z phi theta psi] (m, rad)
+ *   in  nu         [6] body velocity [u v w p q r] (m/s, rad/s); may be NULL: zeros
+ *   in  tau        [6] generalised force [X Y Z K M N] on the body (N, N m)
+ *   in  v_c        [3] ocean current in NED (constant) (m/s); may be NULL: zeros
+ *   in  theta      [47] parameter vector (see theta layout); may be NULL: bluerov2_heavy_wu2018_theta_nominal
+ *   out eta_dot    [6] pose rate (m/s, rad/s)
+ *   out nu_dot     [6] body acceleration (m/s^2, rad/s^2)
+ */
+int bluerov2_heavy_wu2018_plant_dynamics(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *tau, const bluerov2_heavy_wu2018_real *v_c, const bluerov2_heavy_wu2018_real *theta, bluerov2_heavy_wu2018_real *eta_dot, bluerov2_heavy_wu2018_real *nu_dot);
 
 /* control_law: (19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma
  *   in  eta        [6] NED position and Euler angles (measured) (m, rad)
