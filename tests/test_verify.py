@@ -40,7 +40,7 @@ def test_verifier_catches_a_model_bug(tmp_path, monkeypatch):
     report = verify(tmp_path / spec.name, samples=40, precisions=("double",))
     failed = {fn for _, fn, _ in report.failures}
     assert failed == {"restoring", "inverse_dynamics", "forward_dynamics",
-                      "control_law", "regressor", "adaptation", "control_step"}, report.table()
+                      "control_law", "regressor", "adaptation", "control_step", "plant_dynamics"}, report.table()
 
 
 def test_samples_cover_the_edge_cases():
