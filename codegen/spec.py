@@ -67,6 +67,7 @@ _PSD_RTOL = 1e-9      # smallest eigenvalue >= -_PSD_RTOL * largest |eigenvalue|
 _TRIANGLE_RTOL = 1e-9
 _UNIT_TOL = 1e-6      # | |d| - 1 | of a thruster direction
 _RANK_RTOL = 1e-9     # singular values below _RANK_RTOL * sigma_max count as zero
+_MAX_MAGNITUDE = 1e12  # |any number| in a spec
 _GRID = 10001         # points on n_range where a thrust curve's derivative is checked
 
 
@@ -342,6 +343,9 @@ def _number(p, v, where, *, positive=False):
         p.add(where, f"must be a number (got {_fmt(v)})")
     elif not math.isfinite(float(v)):
         p.add(where, f"must be finite (got {float(v)})")
+    elif abs(float(v)) > _MAX_MAGNITUDE:
+        # no SI quantity of an underwater vehicle is this large; products would overflow
+        p.add(where, f"must be within +-{_MAX_MAGNITUDE:g} (got {float(v):g})")
     elif positive and v <= 0:
         p.add(where, f"must be > 0 (got {float(v)})")
     else:

@@ -367,6 +367,8 @@ BAD_SPECS = [
                  "min must be < max", id="control-bounds-reversed"),
     pytest.param(_set("control", "bounds", {"DQ_1": [1.0]}), "control.bounds.DQ_1",
                  "list of 2 numbers", id="control-bounds-shape"),
+    pytest.param(_set("rigid_body", "r_g", [1e308, 0.0, 0.0]), "rigid_body.r_g[0]",
+                 "must be within", id="magnitude-overflows"),
     pytest.param(_delete("restoring"), "restoring", "missing required table",
                  id="table-missing"),
     pytest.param(_set("rigid_body", 5), "rigid_body", "must be a table", id="table-is-number"),
