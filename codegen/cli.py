@@ -255,6 +255,39 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_campaign(args) -> int:
+    import time
+
+    from .campaign import CampaignConfig, run_campaign, write_outputs
+
+    spec = specmod.load_spec(args.vehicle)
+    if spec.control is None:
+        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to fly")
+    if args.runs < 1:
+        raise UsageError(f"--runs: must be >= 1 (got {args.runs})")
+    if not 0 <= args.param_spread < 1:
+        raise UsageError(f"--param-spread: must be in [0, 1) (got {args.param_spread})")
+    cfg = CampaignConfig(runs=args.runs, param_spread=args.param_spread,
+                         noise=tuple(_floats(args.noise, 4, "--noise")), current=args.current,
+                         duration=args.duration, seed=args.seed)
+    gen_dir = _gen_dir(args, spec)
+    ensure_generated(spec, gen_dir)
+    out_dir = Path(args.out) if args.out else Path("out") / spec.name / "campaign"
+
+    def progress(done, total):
+        print(f"\r  {done}/{total} runs", end="", file=sys.stderr, flush=True)
+
+    t0 = time.perf_counter()
+    runs = run_campaign(gen_dir, cfg, args.dask, args.workers, progress)
+    print(file=sys.stderr)
+    text = write_outputs(runs, cfg, out_dir, spec.name)
+    print(text)
+    where = f"Dask at {args.dask}" if args.dask else f"{args.workers or 'all'} local cores"
+    print(f"{len(runs)} runs in {time.perf_counter() - t0:.1f} s on {where}; wrote {out_dir}/runs.csv, "
+          "summary.md, campaign.png")
+    return 0
+
+
 def cmd_golden(args) -> int:
     from .export.generate import render, write_files
 
@@ -368,6 +401,23 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
     s.set_defaults(run=cmd_report)
+
+    s = sub.add_parser("campaign", help="Monte-Carlo campaign of the C loop over sampled plants")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("--runs", type=int, default=100, metavar="N", help="missions (default 100)")
+    s.add_argument("--param-spread", type=float, default=0.3, metavar="X",
+                   help="true parameters within +-X (relative, uniform) of nominal (default 0.3)")
+    s.add_argument("--noise", default="0.02,0.005,0.02,0.005", metavar="POS,ANG,VEL,RATE",
+                   help="measurement noise std [m, rad, m/s, rad/s] (default 0.02,0.005,0.02,0.005)")
+    s.add_argument("--current", type=float, default=0.2, metavar="SPEED",
+                   help="maximum current [m/s], random direction per run (default 0.2)")
+    s.add_argument("--duration", type=float, default=120.0, metavar="T", help="mission length [s]")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
+    s.add_argument("--dask", metavar="ADDRESS", help="submit to a Dask distributed scheduler instead")
+    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>/campaign)")
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_campaign)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
     s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")

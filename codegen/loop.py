@@ -79,7 +79,7 @@ class LoopLibrary:
 
         class Plant(ctypes.Structure):
             _fields_ = [("eta", R * 6), ("nu", R * 6), ("current", R * 3), ("theta", R * n_theta),
-                        ("theta_b", R * n_b)]
+                        ("theta_b", R * n_b), ("noise", R * 12), ("rng", ctypes.c_ulonglong)]
 
         self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
         self.Output, self.State, self.Plant = Output, State, Plant
@@ -190,10 +190,15 @@ class LoopLibrary:
         _, pn = self._vec(n, self.m)
         return int(self._plant_step(ctypes.byref(plant), pn, h))
 
-    def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None):
+    def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None):
+        """SIL plant at rest at eta0; noise: std devs of the measurement noise (12: eta, nu)."""
         p = self.Plant()
         self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))
         p.current[:] = list(map(float, current))
+        if noise is not None:
+            p.noise[:] = list(map(float, noise))
+        if seed is not None:
+            p.rng = (int(seed) * 0x9E3779B97F4A7C15 + 1) % 2**64 or 1
         if theta is not None:
             p.theta[:] = list(map(float, theta))
         if theta_b is not None:

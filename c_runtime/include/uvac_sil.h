@@ -19,6 +19,8 @@ typedef struct {
   uvac_real current[3];                 /* m/s, ocean current in NED (constant) */
   uvac_real theta[UVAC_N_THETA];        /* true parameters of the plant */
   uvac_real theta_b[UVAC_N_THETA_B];    /* true base parameters (for V, L, V_e in the log) */
+  uvac_real noise[12];                  /* std dev of the measurement noise on eta (6), nu (6) */
+  unsigned long long rng;               /* state of the noise generator (xorshift64*), not 0 */
 } UVAC_PREFIX(plant);
 
 /* log row of sil_run(): t, eta[6], nu[6], x_r[6], e[6] (eta - x_r, yaw wrapped), tau[6], V, L, V_e
@@ -32,7 +34,8 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *plant, const uvac_real *eta0);
  * became non-finite. */
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *plant, const uvac_real *n, uvac_real h);
 
-/* Run n_ticks control ticks: measurement = plant state, set-point k = setpoints[6k..6k+5];
+/* Run n_ticks control ticks: measurement = plant state (+ Gaussian noise of std plant->noise),
+ * set-point k = setpoints[6k..6k+5];
  * the plant advances substeps RK4 steps per tick. log (n_ticks x UVAC_SIL_LOG_COLS, row-major)
  * may be NULL. Returns the number of ticks run (n_ticks unless the plant diverged). */
 long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *state, UVAC_PREFIX(plant) *plant,

@@ -15,6 +15,24 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   for (i = 0; i < 3; ++i) p->current[i] = 0;
   for (i = 0; i < UVAC_N_THETA; ++i) p->theta[i] = UVAC_PREFIX(theta_nominal)[i];
   for (i = 0; i < UVAC_N_THETA_B; ++i) p->theta_b[i] = UVAC_PREFIX(theta_b_nominal)[i];
+  for (i = 0; i < 12; ++i) p->noise[i] = 0;
+  p->rng = 0x9E3779B97F4A7C15ull;
+}
+
+/* xorshift64* uniform in (0, 1) with 24-bit resolution, then Box-Muller, in the build's own
+ * precision: host simulation only, the generator state lives in the plant */
+static uvac_real uniform(unsigned long long *s) {
+  unsigned long long x = *s;
+  x ^= x >> 12;
+  x ^= x << 25;
+  x ^= x >> 27;
+  *s = x;
+  return ((uvac_real)((x * 0x2545F4914F6CDD1Dull) >> 40) + UVAC_R(0.5)) / UVAC_R(16777216.0);
+}
+
+static uvac_real gaussian(unsigned long long *s) {
+  uvac_real u1 = uniform(s), u2 = uniform(s);
+  return UVAC_SQRT(UVAC_R(-2.0) * UVAC_LOG(u1)) * UVAC_COS(UVAC_R(2.0) * UVAC_PI * u2);
 }
 
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h) {
@@ -56,8 +74,8 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
   int i, s;
   for (k = 0; k < n_ticks; ++k) {
     for (i = 0; i < 6; ++i) {
-      m.eta[i] = p->eta[i];
-      m.nu[i] = p->nu[i];
+      m.eta[i] = p->eta[i] + (p->noise[i] != 0 ? p->noise[i] * gaussian(&p->rng) : 0);
+      m.nu[i] = p->nu[i] + (p->noise[6 + i] != 0 ? p->noise[6 + i] * gaussian(&p->rng) : 0);
       sp.x_d[i] = setpoints[6 * k + i];
     }
     for (i = 0; i < UVAC_N_THETA_B; ++i) theta_used[i] = st->theta_hat[i];

@@ -28,8 +28,8 @@ TEMPLATE_DIR = Path(__file__).parent / "templates"
 PER_PRECISION_TEMPLATES = {"vehicle.h.j2": "{p}/{prefix}.h", "vehicle.c.j2": "{p}/{prefix}.c",
                            "allocation.c.j2": "{p}/{prefix}_allocation.c"}
 CONTROL_TEMPLATES = {"uvac_vehicle.h.j2": "{p}/uvac_vehicle.h"}  # only with a [control] table
-MATH = {"double": {f: f for f in ("sqrt", "fabs", "cos", "sin", "floor")},
-        "float": {f: f + "f" for f in ("sqrt", "fabs", "cos", "sin", "floor")}}
+MATH = {"double": {f: f for f in ("sqrt", "fabs", "cos", "sin", "floor", "log")},
+        "float": {f: f + "f" for f in ("sqrt", "fabs", "cos", "sin", "floor", "log")}}
 SHARED_TEMPLATES = {"Makefile.j2": "Makefile", "CMakeLists.txt.j2": "CMakeLists.txt",
                     "README.md.j2": "README.md"}
 
@@ -172,6 +172,7 @@ def control_manifest(cm) -> dict:
                         b.names, b.groups, b.combinations, cm.theta_b_nominal, cm.scale, cm.gamma,
                         cm.lower, cm.upper))],
         "base_rank": b.rank,
+        "P": b.P.tolist(),  # theta_b = P theta (rows: theta_b, columns: theta)
     }
 
 

@@ -32,6 +32,7 @@ typedef bluerov2_heavy_wu2018_real uvac_real;
 #define UVAC_COS cos
 #define UVAC_SIN sin
 #define UVAC_FLOOR floor
+#define UVAC_LOG log
 #define UVAC_PI UVAC_R(3.14159265358979323846)
 
 #endif /* UVAC_VEHICLE_H */

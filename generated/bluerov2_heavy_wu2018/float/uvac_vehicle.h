@@ -32,6 +32,7 @@ typedef bluerov2_heavy_wu2018_real uvac_real;
 #define UVAC_COS cosf
 #define UVAC_SIN sinf
 #define UVAC_FLOOR floorf
+#define UVAC_LOG logf
 #define UVAC_PI UVAC_R(3.14159265358979323846)
 
 #endif /* UVAC_VEHICLE_H */
