@@ -11,7 +11,7 @@ VEHICLE ?= bluerov2_heavy
 # them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
-.PHONY: run test golden verify report bench clean venv system-deps
+.PHONY: run test golden verify report bench fuzz clean venv system-deps
 
 venv: $(STAMP)
 
@@ -66,6 +66,11 @@ report: $(STAMP) system-deps
 bench: $(STAMP) system-deps
 	$(BIN)/pip install --quiet 'pin>=3'
 	$(BIN)/python tests/bench/run_bench.py
+
+## fuzz: 50,000 cases per property (model functions, step()) and 20,000 spec mutations
+fuzz: $(STAMP)
+	UVAC_FUZZ_CASES=50000 $(BIN)/python -m pytest -q -p no:warnings tests/test_fuzz.py
+	UVAC_FUZZ_CASES=20000 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_fuzz.py
 
 clean:
 	rm -rf $(VENV) generated/*/build out .pytest_cache
