@@ -365,7 +365,11 @@ class EigenTick:
     def configure(self, config: Optional[Mapping] = None) -> None:
         """Apply a loop config and reset the state (like the C loop's init())."""
         cfg = _config(config)
-        safe = {"zero": 0, "hold": 1}.get(cfg["safe_output"], cfg["safe_output"])
+        safe = cfg["safe_output"]
+        if isinstance(safe, str):
+            if safe not in ("zero", "hold"):
+                raise ValueError(f'safe_output: must be "zero" or "hold", got {safe!r}')
+            safe = {"zero": 0, "hold": 1}[safe]
         th0 = cfg["theta_hat0"]
         self._theta0 = None
         if th0 is not None:
