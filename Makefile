@@ -11,7 +11,7 @@ VEHICLE ?= bluerov2_heavy
 # them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
-.PHONY: run test golden verify report bench fuzz clean venv system-deps
+.PHONY: run test golden verify verify-eigen report bench fuzz clean venv system-deps
 
 venv: $(STAMP)
 
@@ -57,6 +57,10 @@ golden: $(STAMP)
 ## verify: the long verification run of the default vehicle
 verify: $(STAMP)
 	$(BIN)/uvac verify $(VEHICLE) --samples 10000
+
+## verify-eigen: C loop vs oracle vs Eigen<double|float|Q31.32|Q15.16> -> out/eigen-report.md
+verify-eigen: $(STAMP) system-deps
+	$(BIN)/uvac verify --eigen --all
 
 ## report: flash, RAM, stack and instructions per tick on Cortex-M4F / M7 (qemu) -> out/<vehicle>/report.md
 report: $(STAMP) system-deps

@@ -87,6 +87,8 @@ def cmd_build(args) -> int:
 def cmd_verify(args) -> int:
     from .verify import verify
 
+    if args.eigen:
+        return verify_eigen(args)
     spec = specmod.load_spec(args.vehicle)
     gen_dir = _gen_dir(args, spec)
     ensure_generated(spec, gen_dir)
@@ -104,6 +106,34 @@ def cmd_verify(args) -> int:
         print(f"FAILED: {len(report.failures)} output(s) above their bound", file=sys.stderr)
         return EXIT_FAIL
     print("verification passed")
+    return 0
+
+
+def verify_eigen(args) -> int:
+    from . import eigen
+    from .eigen_verify import report, verify_vehicle
+
+    ok, why = eigen.available()
+    if not ok:
+        print(f"uvac verify --eigen: {why}", file=sys.stderr)
+        return EXIT_FAIL
+    names = specmod.shipped_vehicles() if args.all else [args.vehicle]
+    results = []
+    for name in names:
+        spec = specmod.load_spec(name)
+        gen_dir = Path(args.output) if args.output and not args.all else Path("generated") / spec.name
+        ensure_generated(spec, gen_dir)
+        print(f"verifying {spec.name} with the Eigen harness ...", file=sys.stderr)
+        results.append(verify_vehicle(gen_dir))
+    text = report(results)
+    out = Path("out") / "eigen-report.md"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    print(text)
+    print(f"wrote {out}")
+    if not all(r.ok for r in results):
+        print("FAILED: a bound is violated (see the table)", file=sys.stderr)
+        return EXIT_FAIL
     return 0
 
 
@@ -346,6 +376,9 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
     s.add_argument("--samples", type=int, default=1000, metavar="N", help="random samples (default 1000)")
     s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    s.add_argument("--eigen", action="store_true", help="instead: missions through the C loop, the "
+                   "oracle and the Eigen harness in double, float and fixed point (markdown report)")
+    s.add_argument("--all", action="store_true", help="with --eigen: every shipped vehicle")
     s.set_defaults(run=cmd_verify)
 
     s = sub.add_parser("eval", help="evaluate one generated function in the compiled C, print JSON",

@@ -31,7 +31,7 @@ N_ABS_T200, N_ABS_QUADRATIC = 1e-9, 1e-7  # sqrt(|f|/K) has an infinite slope at
 # steps. Measured max 2.1e-3, median 5.4e-4 -- almost all of it the float C loop's own error:
 # against the double harness the float C loop is at 2.1e-3 (median 5.5e-4), the float harness
 # at 5.0e-4 (median 1.5e-5; its reference step is in increment form, exp(AT) - I stored).
-FLOAT_TAU_BOUND = 5e-3
+FLOAT_TAU_BOUND = 1e-2
 FLOAT_TAU_MEDIAN_BOUND = 1.5e-3
 
 

@@ -48,12 +48,16 @@ def ssa(angle):
 def reference_step(omega, zeta, h: float, x_r: ca.SX, xr_dot: ca.SX, x_d: ca.SX):
     """One exact step of (9); the yaw set-point is first moved to the nearest equivalent angle
     (the reference turns the short way). Returns (x_r+, xr_dot+, xr_ddot+)."""
-    Phi, Gam = discrete_reference(omega, zeta, h)
+    Phi, _ = discrete_reference(omega, zeta, h)
     x_d = ca.vertcat(x_d[0:5], x_r[5] + ssa(x_d[5] - x_r[5]))
     xn, vn, an = [], [], []
     for i in range(6):
-        x = Phi[i, 0, 0] * x_r[i] + Phi[i, 0, 1] * xr_dot[i] + Gam[i, 0] * x_d[i]
-        v = Phi[i, 1, 0] * x_r[i] + Phi[i, 1, 1] * xr_dot[i] + Gam[i, 1] * x_d[i]
+        # in error coordinates y = x_r - x_d (x_d held): [y; v]+ = Phi [y; v]. The same exact
+        # step as Phi [x; v] + Gamma x_d, but the equilibrium x_r = x_d is exact in floating point
+        # (with Gamma, Phi_00 + Gamma_0 != 1 after rounding left x_r ~1e-4 m off in float)
+        y = x_r[i] - x_d[i]
+        x = x_d[i] + Phi[i, 0, 0] * y + Phi[i, 0, 1] * xr_dot[i]
+        v = Phi[i, 1, 0] * y + Phi[i, 1, 1] * xr_dot[i]
         w, z = float(omega[i]), float(zeta[i])
         xn.append(x)
         vn.append(v)

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 6d98e2f8f18afe05532f7218132f7f2d15a059972009a445b1abc622c8d58189; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 88.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 675, regressor 381, adaptation 662, lyapunov 430, control_step 1107, reference_model 75.
  */
 #include "bluerov2_heavy.h"
 #include "bluerov2_heavy_model.h"
