@@ -127,10 +127,15 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
         res.add("Q64 closed loop: RMS |e| (double closed loop: %.5g)" % rms_d, rms_q, None)
         res.add("Q64 closed loop: |RMS_q64 - RMS_double|", abs(rms_q - rms_d), Q64_TRACKING_ABS + 0.01 * rms_d)
         res.add("Q64 closed loop overflows", float(ovf), 0)
-        q32 = eigen.replay(gen_dir, "q32", meas[:500], sps[:500], config)
-        detected = q32["overflows"][-1] + len(q32["saturated_constants"])
-        res.add("Q32 (Q15.16, too narrow): overflows + saturated constants detected", float(detected), None,
-                ok=detected > 0)
+        # a deliberately too-narrow format: Q15.16 holds |x| < 32768, the mission is moved 40 km
+        # north (within the loop's position limit, raised for this check)
+        far_m, far_s = meas[:50].copy(), sps[:50].copy()
+        far_m[:, 0] += 40000.0
+        far_s[:, 0] += 40000.0
+        q32 = eigen.replay(gen_dir, "q32", far_m, far_s, dict(config, max_position=1e5))
+        detected = int(q32["overflows"][-1])
+        res.add("Q32 (Q15.16) 40 km from the origin: overflows counted (must be > 0)", float(detected),
+                None, ok=detected > 0)
     return res
 
 
@@ -159,6 +164,6 @@ def report(results: list[VehicleResult]) -> str:
                   "missions (tightest signals listed per vehicle), with a resolution of 2.3e-10, below "
                   "float's relative precision at the magnitudes of the tick. Q15.16 cannot hold the "
                   "adaptation gains (up to ~2.4e5) and loses the small reference increments: the check "
-                  "above shows that its overflows are counted, not wrapped. For a new vehicle: run "
+                  "above shows that overflows are counted, not wrapped. For a new vehicle: run "
                   "`make verify-eigen`, read the tightest headroom, and keep a few bits of margin on it."]
     return "\n".join(lines) + "\n"

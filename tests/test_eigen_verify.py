@@ -18,7 +18,7 @@ def test_eigen_verification_of_the_default_vehicle(default_dir):
     print(text)
     assert res.ok, text
     assert res.headroom and min(res.headroom.values()) > 8  # Q31.32 has room to spare
-    assert "Q32 (Q15.16, too narrow)" in text
+    assert "Q32 (Q15.16) 40 km" in text
 
 
 def test_a_violated_bound_fails_the_verdict():
