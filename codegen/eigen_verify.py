@@ -152,10 +152,13 @@ def report(results: list[VehicleResult]) -> str:
             b = "—" if bound is None else f"{bound:.3g}"
             lines.append(f"| {check} | {value:.3g} | {b} | {'ok' if ok else 'FAIL'} |")
         if res.headroom:
-            tight = sorted(res.headroom.items(), key=lambda kv: kv[1])[:8]
-            lines += ["", "Q64 headroom (bits between the largest |value| seen and 2^31), tightest signals:", "",
-                      "| signal | headroom [bits] |", "| --- | --- |"]
-            lines += [f"| {s} | {h:.1f} |" for s, h in tight]
+            ordered = sorted(res.headroom.items(), key=lambda kv: kv[1])
+            lines += ["", "Q64 headroom per signal (bits between the largest |value| seen over the "
+                      "mission and 2^31), tightest first:", "",
+                      "| signal | headroom [bits] | signal | headroom [bits] |", "| --- | --- | --- | --- |"]
+            half = (len(ordered) + 1) // 2
+            for (a, ha), b in zip(ordered[:half], ordered[half:] + [("", None)]):
+                lines.append(f"| {a} | {ha:.1f} | {b[0]} | {'' if b[1] is None else f'{b[1]:.1f}'} |")
         lines.append("")
     heads = [min(r.headroom.values()) for r in results if r.headroom]
     if heads:
