@@ -11,7 +11,7 @@ VEHICLE ?= bluerov2_heavy
 # them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
-.PHONY: run test golden verify verify-eigen report bench fuzz clean venv system-deps
+.PHONY: run test golden verify verify-eigen report bench fuzz longrun clean venv system-deps
 
 venv: $(STAMP)
 
@@ -75,6 +75,10 @@ bench: $(STAMP) system-deps
 fuzz: $(STAMP)
 	UVAC_FUZZ_CASES=50000 $(BIN)/python -m pytest -q -p no:warnings tests/test_fuzz.py
 	UVAC_FUZZ_CASES=20000 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_fuzz.py
+
+## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/longrun/report.md
+longrun: $(STAMP)
+	$(BIN)/python -m codegen.longrun $(VEHICLE) 1
 
 clean:
 	rm -rf $(VENV) generated/*/build out .pytest_cache
