@@ -31,19 +31,11 @@ from .clib import CLibError, read_manifest
 
 EIGEN_DIR = Path(__file__).resolve().parents[1] / "c_runtime" / "eigen"
 SCALARS = ("double", "float", "q64", "q32")
-DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+from .spec import DOF_NAMES  # noqa: E402
 CXXFLAGS = ["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC"]
 
-DEFAULT_CONFIG = {
-    "pitch_margin": 0.17453292519943295,   # 10 deg
-    "max_position": 1000.0,
-    "max_linear_speed": 5.0,
-    "max_angular_speed": 5.0,
-    "safe_output": "zero",                  # "zero" | "hold"
-    "adaptive": True,
-    "start_at_setpoint": False,
-    "theta_hat0": None,                     # None: the nominal theta_b of the manifest
-}
+# the loop's config fields and defaults, as documented in c_runtime/README.md (one table)
+from .oracle.tick import DEFAULT_CONFIG  # noqa: E402
 
 
 class EigenUnavailable(CLibError):
