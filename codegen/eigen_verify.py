@@ -88,6 +88,7 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     from . import eigen
     from .loop import LoopLibrary
     from .oracle import tick as oracle_tick
+    from .oracle.vehicle import folder_setup
     from .sim import Simulator
 
     sim = Simulator(gen_dir)
@@ -103,7 +104,7 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     res.add("Eigen<double> vs C loop, flag mismatches", float((d["flags"] != r["flags"].astype(int)).sum()), 0)
 
     k = int(round(oracle_seconds / sim.control["period"])) + 1
-    o = oracle_tick.replay(sim.lib.manifest, meas[:k], sps[:k], config)
+    o = oracle_tick.replay(folder_setup(gen_dir), meas[:k], sps[:k], config)
     res.add(f"oracle vs C loop ({oracle_seconds:g} s), max rel tau", _rel(o["tau"], r.stacked("tau")[:k]), BOUNDS["oracle"])
 
     rf, meas_f, sps_f, _ = _mission(sim, 60.0, LoopLibrary(gen_dir, "float"))

@@ -226,8 +226,11 @@ class Simulator:
     def _run_python(self, setpoints, n_sub, eta0, v_c, loop_config, progress):
         from .oracle import tick
 
-        loop = tick.OracleLoop(self.lib.manifest, loop_config)
-        thrusters = self.lib.manifest["allocation"]["thrusters"]
+        from .oracle.vehicle import folder_setup
+
+        setup = folder_setup(self.lib.gen_dir)   # the oracle reads the folder's spec.toml
+        loop = tick.OracleLoop(setup, loop_config)
+        thrusters = setup.thrusters
         B = tick.allocation_matrix(thrusters)
         T = self.control["period"]
         h = T / n_sub

@@ -201,6 +201,7 @@ class VehicleSpec:
     allocation_weights: np.ndarray
     data: dict
     control: ControlSpec | None = None
+    source: str | None = None   # the file's text, copied verbatim into generated/<vehicle>/spec.toml
 
     @property
     def W(self) -> float:
@@ -839,7 +840,8 @@ def _canonical(obj, key=None):
 # Public API
 
 
-def parse_spec(data: dict, path: str | pathlib.Path | None = None) -> VehicleSpec:
+def parse_spec(data: dict, path: str | pathlib.Path | None = None,
+               source: str | None = None) -> VehicleSpec:
     """Validate already-parsed spec data and build a :class:`VehicleSpec`.
 
     Parameters
@@ -848,6 +850,8 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None) -> VehicleSpe
         The parsed TOML document (not modified).
     path : str or pathlib.Path, optional
         The file it came from, kept as ``VehicleSpec.path``.
+    source : str, optional
+        The file's text, kept as ``VehicleSpec.source`` (default: written from ``data``).
 
     Returns
     -------
@@ -905,7 +909,8 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None) -> VehicleSpe
         M_A=_frozen(M_A), M_A_diagonal=M_A_diag, D_L=_frozen(D_L), D_L_diagonal=D_L_diag,
         d_Q=_frozen(d_Q), rho=rho, g=g, volume=volume, r_b=_frozen(r_b),
         thrusters=tuple(thrusters), controlled_dofs=dofs, allocation_weights=_frozen(weights),
-        data=_canonical(data), control=control)
+        data=_canonical(data), control=control,
+        source=source if source is not None else dump_toml(data))
 
 
 def _vehicles_dir():
@@ -955,7 +960,43 @@ def load_spec(name_or_path: str | pathlib.Path = DEFAULT_VEHICLE) -> VehicleSpec
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise SpecError(f"{path}: TOML syntax error: {exc}", path) from exc
-    return parse_spec(data, path)
+    return parse_spec(data, path, text)
+
+
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+\Z")
+
+
+def dump_toml(data: dict) -> str:
+    """A spec as TOML text (for specs built in memory): tables, ``[thrust_models.X]`` and
+    ``[[thrusters]]``; ``tomllib.loads(dump_toml(d)) == d`` for every valid spec."""
+    def key(k):
+        return k if _BARE_KEY.match(k) else json.dumps(k)
+
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, (int, float)):
+            return repr(v)
+        if isinstance(v, str):
+            return json.dumps(v, ensure_ascii=False)
+        if isinstance(v, dict):
+            return "{ " + ", ".join(f"{key(k)} = {value(x)}" for k, x in v.items()) + " }"
+        return "[" + ", ".join(value(x) for x in v) + "]"
+
+    def body(t):
+        return [f"{key(k)} = {value(v)}" for k, v in t.items()]
+
+    lines = []
+    for name, t in data.items():
+        if _is_list(t):
+            for entry in t:
+                lines += ["", f"[[{key(name)}]]", *body(entry)]
+        elif t and all(isinstance(v, dict) for v in t.values()) and name == "thrust_models":
+            for sub, entry in t.items():
+                lines += ["", f"[{key(name)}.{key(sub)}]", *body(entry)]
+        else:
+            lines += ["", f"[{key(name)}]", *body(t)]
+    return "\n".join(lines).lstrip("\n") + "\n"
 
 
 def summary(spec: VehicleSpec) -> str:

@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from codegen import oracle
 from codegen.oracle import tick
+from codegen.oracle.vehicle import folder_setup
 from codegen.spec import DEFAULT_VEHICLE
 
 CASES = int(os.environ.get("UVAC_FUZZ_CASES", "200"))
@@ -78,7 +79,7 @@ def test_step_never_emits_bad_commands(loop, eta, nu, x_d, nan_at):
     lo = np.array([t["model"]["n_min"] for t in man["allocation"]["thrusters"]])
     hi = np.array([t["model"]["n_max"] for t in man["allocation"]["thrusters"]])
     state = loop.new_state(loop.config(start_at_setpoint=0))
-    ref = tick.OracleLoop(man, {"start_at_setpoint": False})
+    ref = tick.OracleLoop(folder_setup(loop.gen_dir), {"start_at_setpoint": False})
     for _ in range(2):  # the start tick and a regular tick
         out = loop.step(state, eta, nu, x_d)
         with np.errstate(all="ignore"):

@@ -11,6 +11,7 @@ README's fault / restart semantics. The manifests are generated fresh for each s
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import math
 
@@ -23,30 +24,43 @@ from codegen.oracle import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANG
                             FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED,
                             OracleLoop, adaptation, allocation_matrix, command, lyapunov,
                             min_norm_allocation, reference_step, replay, saturate, ssa, thrust)
+from codegen.oracle.vehicle import folder_setup, theta_values
 
 VEHICLES = specmod.shipped_vehicles()
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
 @pytest.fixture(scope="module")
-def manifests(tmp_path_factory):
-    """{vehicle: manifest dict}, generated from the shipped specs into a temporary folder."""
+def generated(tmp_path_factory):
+    """{vehicle: (manifest dict, ControllerSetup)}: generated from the shipped specs into a
+    temporary folder; the setup is the oracle's own reading of the folder's spec.toml."""
     root = tmp_path_factory.mktemp("tick_manifests")
     out = {}
     for name in VEHICLES:
         spec = specmod.load_spec(name)
         write_files(render(spec), root / spec.name)
-        out[name] = json.loads((root / spec.name / "manifest.json").read_text())
+        out[name] = (json.loads((root / spec.name / "manifest.json").read_text()),
+                     folder_setup(root / spec.name))
     return out
 
 
 @pytest.fixture(params=VEHICLES)
-def manifest(request, manifests):
-    return copy.deepcopy(manifests[request.param])
+def vehicle_name(request):
+    return request.param
 
 
-def _dof_idx(manifest):
-    return [DOFS.index(d) for d in manifest["allocation"]["controlled_dofs"]]
+@pytest.fixture
+def setup(vehicle_name, generated):
+    return copy.deepcopy(generated[vehicle_name][1])
+
+
+@pytest.fixture
+def manifest(vehicle_name, generated):
+    return copy.deepcopy(generated[vehicle_name][0])
+
+
+def _dof_idx(setup):
+    return list(setup.dofs)
 
 
 def _skew(a):
@@ -62,8 +76,8 @@ def _weighted_pinv(B_S, w):
 # Allocation matrix and allocation
 # ---------------------------------------------------------------------------------------------
 
-def test_allocation_matrix_columns_are_force_and_moment(manifest):
-    ths = manifest["allocation"]["thrusters"]
+def test_allocation_matrix_columns_are_force_and_moment(setup, manifest):
+    ths = setup.thrusters
     B = allocation_matrix(ths)
     assert B.shape == (6, len(ths))
     for i, t in enumerate(ths):
@@ -74,16 +88,15 @@ def test_allocation_matrix_columns_are_force_and_moment(manifest):
         assert abs(B[3:, i] @ d) < 1e-15 and abs(B[3:, i] @ r) < 1e-15
     # the generated constant (which the C uses) agrees with the independent computation
     assert np.max(np.abs(B - np.array(manifest["allocation"]["B"]))) <= 1e-15
-    assert np.linalg.matrix_rank(B[_dof_idx(manifest), :]) == len(_dof_idx(manifest))
+    assert np.linalg.matrix_rank(B[_dof_idx(setup), :]) == len(_dof_idx(setup))
 
 
-@pytest.mark.parametrize("weights", ["manifest", "skewed"])
-def test_unsaturated_allocation_is_the_minimum_weighted_norm_solution(manifest, weights):
-    a = manifest["allocation"]
-    B = allocation_matrix(a["thrusters"])
-    S = _dof_idx(manifest)
+@pytest.mark.parametrize("weights", ["spec", "skewed"])
+def test_unsaturated_allocation_is_the_minimum_weighted_norm_solution(setup, manifest, weights):
+    B = allocation_matrix(setup.thrusters)
+    S = _dof_idx(setup)
     m = B.shape[1]
-    w = (np.array(a["weights"], float) if weights == "manifest"
+    w = (np.array(setup.weights, float) if weights == "spec"
          else np.linspace(0.5, 3.0, m))
     B_S = B[S, :]
     U, sv, Vt = np.linalg.svd(B_S)
@@ -92,7 +105,7 @@ def test_unsaturated_allocation_is_the_minimum_weighted_norm_solution(manifest, 
     for scale in (1e-3, 1.0, 40.0):
         for _ in range(20):
             tau = scale * rng.standard_normal(6)
-            f = min_norm_allocation(B, a["controlled_dofs"], w, tau)
+            f = min_norm_allocation(B, setup.dofs, w, tau)
             res = np.linalg.norm(B_S @ f - tau[S])
             assert res <= 1e-12 * np.linalg.norm(tau)
             closed = _weighted_pinv(B_S, w) @ tau[S]
@@ -103,24 +116,23 @@ def test_unsaturated_allocation_is_the_minimum_weighted_norm_solution(manifest, 
             for _ in range(5):
                 g = f + N @ (scale * 1e-3 * rng.standard_normal(N.shape[1]))
                 assert g @ (w * g) > cost
-    if weights == "manifest":
+    if weights == "spec":
         # and the generated T (the C's closed-form pseudo-inverse) matches the KKT route
-        T = np.array(a["T"])
+        T = np.array(manifest["allocation"]["T"])
         for _ in range(10):
             tau = rng.standard_normal(6)
-            f = min_norm_allocation(B, a["controlled_dofs"], w, tau)
+            f = min_norm_allocation(B, setup.dofs, w, tau)
             assert np.linalg.norm(T @ tau[S] - f) <= 1e-12 * np.linalg.norm(f)
 
 
-def test_uncontrolled_dof_is_ignored_by_the_six_thruster_vehicle(manifests):
-    m = manifests["bluerov2"]
-    a = m["allocation"]
-    assert "pitch" not in a["controlled_dofs"] and len(a["thrusters"]) == 6
-    B = allocation_matrix(a["thrusters"])
+def test_uncontrolled_dof_is_ignored_by_the_six_thruster_vehicle(generated):
+    m = generated["bluerov2"][1]
+    assert 4 not in m.dofs and len(m.thrusters) == 6
+    B = allocation_matrix(m.thrusters)
     tau = np.array([3.0, -2.0, 5.0, 0.4, 0.0, -0.7])
-    f0 = min_norm_allocation(B, a["controlled_dofs"], a["weights"], tau)
+    f0 = min_norm_allocation(B, m.dofs, m.weights, tau)
     tau[4] = 123.0
-    f1 = min_norm_allocation(B, a["controlled_dofs"], a["weights"], tau)
+    f1 = min_norm_allocation(B, m.dofs, m.weights, tau)
     assert np.array_equal(f0, f1)
     # in the loop: a pitched vehicle needs a pitch moment that the allocation does not deliver
     loop = OracleLoop(m)
@@ -138,8 +150,8 @@ def test_uncontrolled_dof_is_ignored_by_the_six_thruster_vehicle(manifests):
 # Saturation
 # ---------------------------------------------------------------------------------------------
 
-def test_saturation_properties(manifest):
-    ths = manifest["allocation"]["thrusters"]
+def test_saturation_properties(setup):
+    ths = setup.thrusters
     lo = np.array([t["thrust_min"] for t in ths])
     hi = np.array([t["thrust_max"] for t in ths])
     rng = np.random.default_rng(3)
@@ -175,15 +187,15 @@ def test_saturation_asymmetric_limits():
 # Command inversion
 # ---------------------------------------------------------------------------------------------
 
-def _models(manifest):
+def _models(setup):
     seen = {}
-    for t in manifest["allocation"]["thrusters"]:
+    for t in setup.thrusters:
         seen.setdefault(t["model"]["name"], (t["model"], t["thrust_min"], t["thrust_max"]))
     return list(seen.values())
 
 
-def test_command_inverts_the_thrust_curve(manifest):
-    for model, f_lo, f_hi in _models(manifest):
+def test_command_inverts_the_thrust_curve(setup):
+    for model, f_lo, f_hi in _models(setup):
         f = np.concatenate([np.linspace(f_lo, f_hi, 2001), [0.0, 1e-9, -1e-9, f_lo, f_hi]])
         n = command(model, f)
         assert np.all(n >= model["n_min"]) and np.all(n <= model["n_max"])
@@ -216,13 +228,13 @@ def test_thrust_formulas():
 # The loop
 # ---------------------------------------------------------------------------------------------
 
-def _theta(manifest):
-    return {p["name"]: p["nominal"] for p in manifest["theta"]}
+def _theta(setup):
+    return theta_values(setup.vehicle)
 
 
-def _g_by_hand(manifest, eta):
+def _g_by_hand(setup, eta):
     """Restoring force g(eta) of Fossen (2011) eq. (4.6), from the physical theta."""
-    th = _theta(manifest)
+    th = _theta(setup)
     WB = th["W_minus_B"]
     X, Y, Z = th["xgW_minus_xbB"], th["ygW_minus_ybB"], th["zgW_minus_zbB"]
     phi, tht = eta[3], eta[4]
@@ -242,12 +254,12 @@ def _same_state(a, b):
     return all(np.array_equal(x, y) for x, y in zip(a[:4], b[:4])) and a[4] == b[4]
 
 
-def test_equilibrium_returns_the_restoring_force(manifest):
-    loop = OracleLoop(manifest)
+def test_equilibrium_returns_the_restoring_force(setup):
+    loop = OracleLoop(setup)
     eta = np.array([1.0, -2.0, 3.0, 0.1, -0.2, 2.5])
     theta0 = loop.theta_hat.copy()
-    S = _dof_idx(manifest)
-    g = _g_by_hand(manifest, eta)
+    S = _dof_idx(setup)
+    g = _g_by_hand(setup, eta)
     for k in range(4):
         out = loop.step(eta, np.zeros(6), eta)
         assert np.all(np.abs(out["tau"] - g) <= 1e-12 * max(1.0, np.abs(g).max())), k
@@ -257,13 +269,13 @@ def test_equilibrium_returns_the_restoring_force(manifest):
         assert out["flags"] == (FLAG_RECOVERED if k == 0 else 0)
         assert out["scale"] == 1.0
         assert np.linalg.norm(out["tau_achieved"][S] - g[S]) <= 1e-12 * np.linalg.norm(g)
-        for model, fi, ni in zip((t["model"] for t in manifest["allocation"]["thrusters"]),
+        for model, fi, ni in zip((t["model"] for t in setup.thrusters),
                                  out["f"], out["n"]):
             assert abs(thrust(model, ni) - fi) <= 1e-12 * 40
 
 
-def test_nominal_theta_b_matches_physical_restoring_entries(manifest):
-    th = _theta(manifest)
+def test_nominal_theta_b_matches_physical_restoring_entries(setup, manifest):
+    th = _theta(setup)
     tb = {p["name"]: p["nominal"] for p in manifest["control"]["theta_b"]}
     for k in ("W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB"):
         assert tb[k] == pytest.approx(th[k], rel=1e-15, abs=1e-15)
@@ -276,42 +288,39 @@ def _moving_inputs():
     return eta, nu, x_d
 
 
-def test_regular_tick_takes_one_exact_reference_step_and_an_euler_update(manifest):
-    c = manifest["control"]
-    loop = OracleLoop(manifest)
+def test_regular_tick_takes_one_exact_reference_step_and_an_euler_update(setup):
+    c = setup
+    loop = OracleLoop(setup)
     eta, nu, x_d = _moving_inputs()
     loop.step(eta, nu, x_d)
     x_r, v, th = loop.x_r.copy(), loop.xr_dot.copy(), loop.theta_hat.copy()
     eta2 = eta + 0.01 * np.arange(6)
     out = loop.step(eta2, nu, x_d)
     assert not out["flags"] & FLAG_RECOVERED
-    xn, vn, an = reference_step(c["omega"], c["zeta"], c["period"], x_r, v, x_d)
+    xn, vn, an = reference_step(c.omega, c.zeta, c.period, x_r, v, x_d)
     assert np.array_equal(loop.x_r, xn) and np.array_equal(loop.xr_dot, vn)
     assert np.array_equal(loop.xr_ddot, an)
-    names = [p["name"] for p in c["theta_b"]]
-    gamma = np.array([p["gamma"] for p in c["theta_b"]])
-    rate = adaptation(eta2, nu, xn, vn, an, th, names, c["t11"], c["T12"], gamma)
+    names, gamma = c.names, c.gamma
+    rate = adaptation(eta2, nu, xn, vn, an, th, names, c.t11, c.T12, gamma)
     assert np.any(rate != 0)
-    assert np.allclose(loop.theta_hat, th + c["period"] * rate, rtol=1e-15, atol=0)
-    ly = lyapunov(eta2, nu, xn, vn, th, th, names, c["t11"], c["T12"], c["K"], c["r"], c["q1"],
-                  c["q2"], gamma)
+    assert np.allclose(loop.theta_hat, th + c.period * rate, rtol=1e-15, atol=0)
+    ly = lyapunov(eta2, nu, xn, vn, th, th, names, c.t11, c.T12, c.K, c.r, c.q1, c.q2, gamma)
     assert out["V"] == ly["V"] and out["L"] == ly["L"] and out["V"] > 0 and out["L"] > 0
 
 
-def test_reference_start_wraps_the_yaw_set_point(manifest):
-    c = manifest["control"]
-    loop = OracleLoop(manifest)
+def test_reference_start_wraps_the_yaw_set_point(setup):
+    loop = OracleLoop(setup)
     eta = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 3.0])
     x_d = np.array([1.0, 0.0, 1.0, 0.0, 0.0, -3.0])
     out = loop.step(eta, np.zeros(6), x_d)
     assert out["flags"] & FLAG_RECOVERED
-    w = np.array(c["omega"])
+    w = setup.omega
     assert np.array_equal(loop.x_r, eta) and np.array_equal(loop.xr_dot, np.zeros(6))
     assert loop.xr_ddot[0] == pytest.approx(w[0] ** 2 * 1.0, rel=1e-15)
     assert loop.xr_ddot[5] == pytest.approx(w[5] ** 2 * (2 * math.pi - 6.0), rel=1e-14)
     assert loop.xr_ddot[5] > 0                                  # the short way round
     # start at the set point: x_r = x_d, the law then only sees the tracking of x_d
-    loop2 = OracleLoop(manifest, {"start_at_setpoint": True})
+    loop2 = OracleLoop(setup, {"start_at_setpoint": True})
     loop2.step(eta, np.zeros(6), x_d)
     assert np.array_equal(loop2.x_r, x_d)
     assert np.allclose(loop2.xr_ddot, 0.0, atol=1e-15)
@@ -332,10 +341,9 @@ FAULTS = {
 
 @pytest.mark.parametrize("safe", ["zero", "hold"])
 @pytest.mark.parametrize("kind", sorted(FAULTS))
-def test_fault_gives_safe_output_keeps_state_and_recovers_bumplessly(manifest, kind, safe):
-    c = manifest["control"]
-    loop = OracleLoop(manifest, {"safe_output": safe, "start_at_setpoint": True})
-    B = allocation_matrix(manifest["allocation"]["thrusters"])
+def test_fault_gives_safe_output_keeps_state_and_recovers_bumplessly(setup, kind, safe):
+    loop = OracleLoop(setup, {"safe_output": safe, "start_at_setpoint": True})
+    B = allocation_matrix(setup.thrusters)
     eta, nu, x_d = _moving_inputs()
     for _ in range(3):
         last = loop.step(eta, nu, x_d)
@@ -363,15 +371,15 @@ def test_fault_gives_safe_output_keeps_state_and_recovers_bumplessly(manifest, k
     assert np.array_equal(loop.x_r, eta2) and np.array_equal(loop.xr_dot, np.zeros(6))
     wd = x_d.copy()
     wd[5] = eta2[5] + ssa(x_d[5] - eta2[5])
-    assert np.allclose(loop.xr_ddot, np.array(c["omega"]) ** 2 * (wd - eta2), rtol=1e-15,
+    assert np.allclose(loop.xr_ddot, setup.omega ** 2 * (wd - eta2), rtol=1e-15,
                        atol=1e-15)
     assert not np.array_equal(loop.theta_hat, before[3])    # the restart tick adapts too
     # and the following tick is a regular one
     assert not loop.step(eta2, nu, x_d)["flags"] & FLAG_RECOVERED
 
 
-def test_fault_before_the_first_valid_tick(manifest):
-    loop = OracleLoop(manifest, {"start_at_setpoint": True})
+def test_fault_before_the_first_valid_tick(setup):
+    loop = OracleLoop(setup, {"start_at_setpoint": True})
     eta, nu, x_d = _moving_inputs()
     out = loop.step(eta, nu, x_d * np.nan)
     assert out["flags"] == FAULT_SETPOINT | FLAG_SAFE_OUTPUT and not loop.started
@@ -380,9 +388,9 @@ def test_fault_before_the_first_valid_tick(manifest):
     assert np.array_equal(loop.x_r, x_d)            # the first valid tick uses the start rule
 
 
-def test_combined_faults_and_limits_are_configurable(manifest):
+def test_combined_faults_and_limits_are_configurable(setup):
     eta, nu, x_d = _moving_inputs()
-    loop = OracleLoop(manifest)
+    loop = OracleLoop(setup)
     bad = eta.copy()
     bad[0] = np.nan
     assert loop.step(bad, nu, x_d * np.nan)["flags"] == (FAULT_INPUT | FAULT_SETPOINT
@@ -391,19 +399,19 @@ def test_combined_faults_and_limits_are_configurable(manifest):
     pitched = eta.copy()
     pitched[4] = -math.radians(85.0)
     assert loop.step(pitched, nu, x_d)["flags"] == FAULT_PITCH | FLAG_SAFE_OUTPUT
-    wide = OracleLoop(manifest, {"pitch_margin": math.radians(4.0), "max_linear_speed": 1e3,
+    wide = OracleLoop(setup, {"pitch_margin": math.radians(4.0), "max_linear_speed": 1e3,
                                  "max_angular_speed": 1e3, "max_position": 1e4})
     assert wide.step(pitched, nu, x_d)["flags"] & FLAG_SAFE_OUTPUT == 0
     far = eta + np.array([5000.0, 0, 0, 0, 0, 0])
     assert wide.step(far, nu * 100, x_d)["flags"] & FLAG_SAFE_OUTPUT == 0
     with pytest.raises(ValueError):
-        OracleLoop(manifest, {"safe_output": "coast"})
+        OracleLoop(setup, {"safe_output": "coast"})
     with pytest.raises(ValueError):
-        OracleLoop(manifest, {"max_position": -1.0})
+        OracleLoop(setup, {"max_position": -1.0})
 
 
-def test_internal_fault_on_non_finite_estimate(manifest):
-    loop = OracleLoop(manifest, {"safe_output": "hold"})
+def test_internal_fault_on_non_finite_estimate(setup):
+    loop = OracleLoop(setup, {"safe_output": "hold"})
     eta, nu, x_d = _moving_inputs()
     last = loop.step(eta, nu, x_d)
     loop.theta_hat = loop.theta_hat.copy()
@@ -415,19 +423,19 @@ def test_internal_fault_on_non_finite_estimate(manifest):
     assert np.array_equal(out["n"], last["n"]) and np.all(np.isfinite(out["tau_achieved"]))
 
 
-def test_saturation_in_the_loop(manifest):
-    loop = OracleLoop(manifest, {"start_at_setpoint": True})
+def test_saturation_in_the_loop(setup):
+    loop = OracleLoop(setup, {"start_at_setpoint": True})
     eta = np.zeros(6)
     eta[2] = 1.0
     x_d = np.array([100.0, -80.0, 60.0, 0.0, 0.0, 0.0])
     out = loop.step(eta, np.zeros(6), x_d)
-    ths = manifest["allocation"]["thrusters"]
+    ths = setup.thrusters
     assert out["flags"] & FLAG_SATURATED and 0 < out["scale"] < 1
     assert np.all(out["f"] <= np.array([t["thrust_max"] for t in ths]) * (1 + 1e-15))
     assert np.all(out["f"] >= np.array([t["thrust_min"] for t in ths]) * (1 + 1e-15))
     assert np.all(out["n"] <= [t["model"]["n_max"] for t in ths])
     assert np.all(out["n"] >= [t["model"]["n_min"] for t in ths])
-    S = _dof_idx(manifest)
+    S = _dof_idx(setup)
     # uniform scaling: the achieved wrench is s * tau_S and the error is (1 - s) |tau_S|
     assert np.allclose(out["tau_achieved"][S], out["scale"] * out["tau"][S], rtol=0,
                        atol=1e-12 * np.linalg.norm(out["tau"]))
@@ -435,15 +443,9 @@ def test_saturation_in_the_loop(manifest):
         out["tau"][S]), rel=1e-10)
 
 
-def test_projection_clamps_the_estimate(manifest):
-    m = copy.deepcopy(manifest)
-    m["control"]["projection"] = True
-    tb = m["control"]["theta_b"]
-    lo = np.array([p["lower"] for p in tb])
-    hi = np.array([p["upper"] for p in tb])
-    gamma = np.array([p["gamma"] for p in tb])
-    for p in tb:
-        p["gamma"] = p["gamma"] * 1e6                # huge gains: one Euler step overshoots
+def test_projection_clamps_the_estimate(setup):
+    lo, hi, gamma = setup.lower, setup.upper, setup.gamma
+    m = dataclasses.replace(setup, projection=True, gamma=gamma * 1e6)  # one step overshoots
     loop = OracleLoop(m, {"start_at_setpoint": True})
     eta, nu, x_d = _moving_inputs()
     for _ in range(3):
@@ -453,7 +455,7 @@ def test_projection_clamps_the_estimate(manifest):
     assert np.any((loop.theta_hat[adapted] == lo[adapted])
                   | (loop.theta_hat[adapted] == hi[adapted]))
     # without projection the same gains leave the box; without adaptation nothing moves
-    m["control"]["projection"] = False
+    m = dataclasses.replace(m, projection=False)
     free = OracleLoop(m, {"start_at_setpoint": True})
     for _ in range(3):
         free.step(eta, nu, x_d)
@@ -465,7 +467,7 @@ def test_projection_clamps_the_estimate(manifest):
     assert np.array_equal(frozen.theta_hat, th0)
 
 
-def test_replay_matches_step_by_step(manifest):
+def test_replay_matches_step_by_step(setup):
     rng = np.random.default_rng(11)
     N = 12
     eta, nu, x_d = _moving_inputs()
@@ -473,8 +475,8 @@ def test_replay_matches_step_by_step(manifest):
     meas[4, 2] = np.nan                                  # one faulted tick
     sps = np.tile(x_d, (N, 1))
     cfg = {"safe_output": "hold"}
-    rec = replay(manifest, meas, sps, cfg)
-    loop = OracleLoop(manifest, cfg)
+    rec = replay(setup, meas, sps, cfg)
+    loop = OracleLoop(setup, cfg)
     for k in range(N):
         out = loop.step(meas[k, :6], meas[k, 6:], sps[k])
         for key, val in out.items():
@@ -483,4 +485,4 @@ def test_replay_matches_step_by_step(manifest):
         assert np.array_equal(rec["x_r"][k], loop.x_r)
     assert rec["flags"][4] == FAULT_INPUT | FLAG_SAFE_OUTPUT
     assert rec["flags"][5] & FLAG_RECOVERED and rec["flags"][0] & FLAG_RECOVERED
-    assert rec["f"].shape == (N, len(manifest["allocation"]["thrusters"]))
+    assert rec["f"].shape == (N, len(setup.thrusters))

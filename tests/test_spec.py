@@ -538,3 +538,17 @@ def test_invalid_file_reports_all_problems(tmp_path):
         load_spec(path)
     assert [p.split(":")[0] for p in info.value.problems] == ["units.length", "rigid_body.mass"]
     assert info.value.path == path
+
+
+@pytest.mark.parametrize("name", S.shipped_vehicles())
+def test_dump_toml_round_trips(name):
+    """A spec built in memory is written to generated/<vehicle>/spec.toml as TOML that reads
+    back to the same data (the oracle reads that file)."""
+    import tomllib
+
+    data = tomllib.loads(S.resolve(name).read_text())
+    data["control"]["bounds"] = {"M_11": [1.0, 30.0]}
+    text = S.dump_toml(data)
+    assert tomllib.loads(text) == data
+    assert S.parse_spec(data).source == text
+    assert S.load_spec(name).source == S.resolve(name).read_text()

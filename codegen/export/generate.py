@@ -260,6 +260,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     for template, target in SHARED_TEMPLATES.items():
         files[target] = env.get_template(template).render(shared)
     files["manifest.json"] = json.dumps(man, indent=2, sort_keys=True) + "\n"
+    # the spec itself, verbatim: the independent oracle reads its numbers from this file
+    files["spec.toml"] = spec.source
     return files
 
 

@@ -3,7 +3,9 @@
 The witness against which the CasADi model and the generated C are judged (DESIGN.md sec. 5,
 rung 1). It imports nothing from the rest of ``codegen`` and never imports casadi.
 
-Entry point for verifiers: :func:`evaluate` with the signatures listed in :data:`FUNCTIONS`.
+Entry points for verifiers: :func:`evaluate` with the signatures listed in :data:`FUNCTIONS`,
+and :func:`read_vehicle` / :func:`controller_setup`, which read the vehicle spec file itself
+(never the generator's numbers).
 The named building blocks (``Smtrx``, ``Rzyx``, ``Tzyx``, ``J``, ``m2c``, ``gvect``, ...) are
 re-exported for tests and notebooks.
 """
@@ -27,6 +29,8 @@ from .tick import (DEFAULT_CONFIG, FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAUL
                    FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED,
                    OracleLoop, allocation_matrix, command, min_norm_allocation, replay, saturate,
                    thrust)
+from .vehicle import (ControllerSetup, Vehicle, allocation_matrices, base_map, controller_setup,
+                      folder_setup, read_vehicle, regressor_rank, theta_nominal)
 
 __all__ = [
     "FUNCTIONS", "evaluate", "OracleInputError",
@@ -43,6 +47,8 @@ __all__ = [
     "FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED", "DEFAULT_CONFIG",
     "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop",
     "replay",
+    "Vehicle", "ControllerSetup", "read_vehicle", "theta_nominal", "base_map", "regressor_rank",
+    "allocation_matrices", "controller_setup", "folder_setup",
 ]
 
 #: function name -> (input names, output names); the verifier codes against this table.

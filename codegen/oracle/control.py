@@ -517,16 +517,33 @@ def control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12,
             "e_dot": st["e_dot"]}
 
 
+@lru_cache(maxsize=64)
+def _unit_parameters(names: tuple[str, ...]):
+    """(M, D_L, d_Q, restoring) decoded from every unit vector e_k, stacked on a first axis."""
+    decoded = [unpack_base(unit, names) for unit in np.eye(len(names))]
+    return tuple(np.array([d[i] for d in decoded]) for i in range(4))
+
+
+def _h_batch(M, D_L, d_Q, rest, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
+    """:func:`_h_from` for a stack of parameter sets (first axis k), the same formula vectorised:
+    ``C(nu) s = [[0, -S(a)], [-S(a), -S(b)]] s`` (m2c, Fossen Theorem 3.2) with ``S(a) x = a x x``."""
+    M = 0.5 * (M + M.transpose(0, 2, 1))
+    a = M[:, :3, :3] @ nu[:3] + M[:, :3, 3:] @ nu[3:]
+    b = M[:, 3:, :3] @ nu[:3] + M[:, 3:, 3:] @ nu[3:]
+    Cs = np.concatenate([-np.cross(a, s_q[3:]), -np.cross(a, s_q[:3]) - np.cross(b, s_q[3:])],
+                        axis=1)
+    Ds = D_L @ s_q + d_Q * (np.abs(nu) * s_q)
+    # g is linear in (W - B, r_g W - r_b B): gvect at the four unit coefficient sets
+    phi, theta = float(eta[3]), float(eta[4])
+    G = np.column_stack([gvect(1.0, np.zeros(3), phi, theta),
+                         *(gvect(0.0, e, phi, theta) for e in np.eye(3))])
+    return (M @ s_q_dot + Cs + Ds) / t11 + rest @ G.T
+
+
 def _regressor_from(eta, nu, s_q, s_q_dot, names, t11) -> np.ndarray:
-    n = len(base_layout(names).names)
-    psi = np.empty((6, n))
-    unit = np.zeros(n)
-    for k in range(n):
-        unit[k] = 1.0
-        M, D_L, d_Q, rest = unpack_base(unit, names)
-        psi[:, k] = _h_from(M, D_L, d_Q, rest, eta, nu, s_q, s_q_dot, t11)
-        unit[k] = 0.0
-    return psi
+    """Columns h(e_k) of the regressor: h evaluated at each unit vector of theta_b (batched)."""
+    names = tuple(base_layout(names).names)
+    return _h_batch(*_unit_parameters(names), eta, nu, s_q, s_q_dot, t11).T
 
 
 def regressor(eta, nu, x_r, xr_dot, xr_ddot, names, t11: float, T12) -> np.ndarray:

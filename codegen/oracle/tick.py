@@ -3,11 +3,11 @@
 This is the independent witness of the hand-written C loop: input checks, reference model (9)
 with start / bumpless restart, control law (19)-(21), Euler adaptation (27) with the optional
 clamp, thrust allocation (22) over the controlled DOFs, direction-preserving saturation, command
-inversion, diagnostics (11)-(12), faults, safe output and flags. It reads the vehicle only from
-the generated manifest (a dict) and recomputes every derived quantity itself:
+inversion, diagnostics (11)-(12), faults, safe output and flags. It takes the vehicle from
+the oracle's reading of the spec file (:mod:`codegen.oracle.vehicle`) and computes every derived
+quantity itself:
 
-* the allocation matrix ``B`` from the thruster positions and directions (the manifest's ``B``
-  and ``T`` are what is checked, so they are never read here);
+* the allocation matrix ``B`` from the thruster positions and directions;
 * the allocation by a KKT solve (not the closed-form pseudo-inverse the C uses);
 * the command inversion by bisection on ``[n_min, n_max]`` (not the C's table).
 
@@ -54,7 +54,7 @@ DEFAULT_CONFIG = {
     "safe_output": "zero",                  # "zero" | "hold"
     "adaptive": True,
     "start_at_setpoint": False,
-    "theta_hat0": None,                     # None: the nominal theta_b of the manifest
+    "theta_hat0": None,                     # None: the nominal theta_b (from the spec)
 }
 
 
@@ -82,7 +82,7 @@ def _dof_indices(dofs) -> list[int]:
 def allocation_matrix(thrusters: Sequence[Mapping]) -> np.ndarray:
     """Thruster configuration matrix ``B`` (6 x m), column i = ``[d_i; r_i x d_i]``.
 
-    ``thrusters`` are manifest entries with ``position`` r_i [m] and unit ``direction`` d_i (body
+    ``thrusters`` are entries (dicts) with ``position`` r_i [m] and unit ``direction`` d_i (body
     frame). A thrust f_i along d_i at r_i gives the body force d_i f_i and moment
     (r_i x d_i) f_i about the origin CO.
     """
@@ -161,32 +161,45 @@ def saturate(f, f_min, f_max):
 # ---------------------------------------------------------------------------------------------
 
 def thrust(model: Mapping, n):
-    """Thrust F(n) [N] of a manifest thrust model: ``K |n| n`` (quadratic) or
+    """Thrust F(n) [N] of a thrust model (dict): ``K |n| n`` (quadratic) or
     ``sum_k c_k n^p_k`` (polynomial). Scalar in, float out; array in, array out."""
     x = np.asarray(n, dtype=float)
     kind = model["kind"]
     if kind == "quadratic":
         f = float(model["K"]) * np.abs(x) * x
     elif kind == "polynomial":
-        f = np.zeros_like(x)
+        dense = np.zeros(max(int(p) for p in model["powers"]) + 1)
         for p, c in zip(model["powers"], model["coefficients"]):
-            f = f + float(c) * x ** int(p)
+            dense[int(p)] += float(c)
+        f = np.full_like(x, dense[-1])
+        for c in dense[-2::-1]:          # Horner, highest power first
+            f = f * x + c
     else:
         raise ValueError(f"unknown thrust model kind {kind!r}")
     return float(f) if np.ndim(n) == 0 else f
 
 
-def _command_scalar(model: Mapping, f: float) -> float:
+def _dense(model: Mapping) -> tuple[float, ...]:
+    """Polynomial coefficients c_0 .. c_P (dense, by power) of a polynomial model."""
+    dense = [0.0] * (max(int(p) for p in model["powers"]) + 1)
+    for p, c in zip(model["powers"], model["coefficients"]):
+        dense[int(p)] += float(c)
+    return tuple(dense)
+
+
+def _command_scalar(model: Mapping, dense, f: float) -> float:
     lo, hi = float(model["n_min"]), float(model["n_max"])
     if not math.isfinite(f):
         return math.nan
     if model["kind"] == "quadratic":
-        K = float(model["K"])
-        return math.copysign(math.sqrt(abs(f) / K), f) if f != 0 else 0.0
-    terms = [(int(p), float(c)) for p, c in zip(model["powers"], model["coefficients"])]
+        n = math.sqrt(abs(f) / float(model["K"]))
+        return -n if f < 0 else n
 
-    def F(x: float) -> float:
-        return sum(c * x ** p for p, c in terms)
+    def F(x: float) -> float:          # Horner in plain floats (the hot loop of the oracle)
+        acc = dense[-1]
+        for c in dense[-2::-1]:
+            acc = acc * x + c
+        return acc
 
     # bisection of the strictly increasing F on [n_min, n_max] down to adjacent doubles
     if f <= F(lo):
@@ -214,10 +227,11 @@ def command(model: Mapping, f):
     ``[n_min, n_max]`` down to adjacent doubles (|n error| ~ 1e-16), clamped to the ends for f
     outside ``[F(n_min), F(n_max)]``. Non-finite f gives NaN. Scalar in, float out.
     """
+    dense = _dense(model) if model["kind"] == "polynomial" else None
     if np.ndim(f) == 0:
-        return _command_scalar(model, float(f))
+        return _command_scalar(model, dense, float(f))
     arr = np.asarray(f, dtype=float)
-    return np.array([_command_scalar(model, float(v)) for v in arr.reshape(-1)]).reshape(
+    return np.array([_command_scalar(model, dense, float(v)) for v in arr.reshape(-1)]).reshape(
         arr.shape)
 
 
@@ -254,8 +268,9 @@ class OracleLoop:
 
     Parameters
     ----------
-    manifest : dict
-        The generated ``manifest.json`` (``control`` and ``allocation`` sections are read).
+    setup : ControllerSetup
+        The controller as the oracle derives it from the spec file
+        (:func:`codegen.oracle.vehicle.controller_setup`; only names come from a manifest).
     config : dict, optional
         Keys of :data:`DEFAULT_CONFIG`.
 
@@ -274,33 +289,34 @@ class OracleLoop:
     * On a faulted tick ``V, L, sigma_norm, wrench_error`` are 0 and ``scale`` is 1.
     """
 
-    def __init__(self, manifest: Mapping, config: Optional[Mapping] = None):
+    def __init__(self, setup, config: Optional[Mapping] = None):
         self.config = _config(config)
-        c = manifest["control"]
-        a = manifest["allocation"]
-        self.period = float(c["period"])
-        self.names = [p["name"] for p in c["theta_b"]]
-        self.t11 = float(c["t11"])
-        self.T12 = np.asarray(c["T12"], dtype=float)
-        self.K = np.asarray(c["K"], dtype=float)
-        self.r = np.asarray(c["r"], dtype=float)
-        self.q1 = float(c["q1"])
-        self.q2 = np.asarray(c["q2"], dtype=float)
-        self.omega = np.asarray(c["omega"], dtype=float)
-        self.zeta = np.asarray(c["zeta"], dtype=float)
-        self.projection = bool(c["projection"])
-        self.gamma = np.array([float(p["gamma"]) for p in c["theta_b"]])
-        self.lower = np.array([float(p["lower"]) for p in c["theta_b"]])
-        self.upper = np.array([float(p["upper"]) for p in c["theta_b"]])
-        self.theta_nominal = np.array([float(p["nominal"]) for p in c["theta_b"]])
+        self.period = float(setup.period)
+        self.names = list(setup.names)
+        self.t11 = float(setup.t11)
+        self.T12 = np.asarray(setup.T12, dtype=float)
+        self.K = np.asarray(setup.K, dtype=float)
+        self.r = np.asarray(setup.r, dtype=float)
+        self.q1 = float(setup.q1)
+        self.q2 = np.asarray(setup.q2, dtype=float)
+        self.omega = np.asarray(setup.omega, dtype=float)
+        self.zeta = np.asarray(setup.zeta, dtype=float)
+        self.projection = bool(setup.projection)
+        self.gamma = np.asarray(setup.gamma, dtype=float)
+        self.lower = np.asarray(setup.lower, dtype=float)
+        self.upper = np.asarray(setup.upper, dtype=float)
+        self.theta_nominal = np.asarray(setup.theta_b_nominal, dtype=float)
 
-        self.thrusters = list(a["thrusters"])
-        self.dofs = _dof_indices(a["controlled_dofs"])
+        self.thrusters = list(setup.thrusters)
+        self.dofs = _dof_indices(setup.dofs)
         self.m = len(self.thrusters)
-        self.weights = (np.asarray(a["weights"], dtype=float) if a.get("weights") is not None
-                        else np.ones(self.m))
+        self.weights = np.asarray(setup.weights, dtype=float)
         self.B = allocation_matrix(self.thrusters)
         self.models = [t["model"] for t in self.thrusters]
+        groups = {}
+        for i, mod in enumerate(self.models):
+            groups.setdefault(mod.get("name", id(mod)), (mod, []))[1].append(i)
+        self._model_groups = [(mod, np.array(idx)) for mod, idx in groups.values()]
         self.f_min = np.array([float(t["thrust_min"]) for t in self.thrusters])
         self.f_max = np.array([float(t["thrust_max"]) for t in self.thrusters])
         self.n_min = np.array([float(t["model"]["n_min"]) for t in self.thrusters])
@@ -405,7 +421,9 @@ class OracleLoop:
             tau_achieved = self.B @ f_sat
             wrench_error = float(np.linalg.norm(tau[self.dofs] - tau_achieved[self.dofs]))
             # 7. command inversion
-            n = np.array([command(mod, fi) for mod, fi in zip(self.models, f_sat)])
+            n = np.empty(self.m)
+            for model, idx in self._model_groups:
+                n[idx] = command(model, f_sat[idx])
             # 8. diagnostics (estimate stands in for the truth)
             ly = lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11,
                           self.T12, self.K, self.r, self.q1, self.q2, self.gamma)
@@ -432,7 +450,7 @@ class OracleLoop:
 _SCALARS = ("V", "L", "sigma_norm", "wrench_error", "scale")
 
 
-def replay(manifest: Mapping, measurements, setpoints, config: Optional[Mapping] = None) -> dict:
+def replay(setup, measurements, setpoints, config: Optional[Mapping] = None) -> dict:
     """Run :class:`OracleLoop` over a recorded sequence, tick by tick.
 
     Parameters
@@ -453,7 +471,7 @@ def replay(manifest: Mapping, measurements, setpoints, config: Optional[Mapping]
         raise ValueError(f"measurements must be (N, 12), got {meas.shape}")
     if sps.shape != (meas.shape[0], 6):
         raise ValueError(f"setpoints must be ({meas.shape[0]}, 6), got {sps.shape}")
-    loop = OracleLoop(manifest, config)
+    loop = OracleLoop(setup, config)
     N, m, nb = meas.shape[0], loop.m, loop.theta_hat.size
     out = {"tau": np.zeros((N, 6)), "tau_achieved": np.zeros((N, 6)), "f": np.zeros((N, m)),
            "n": np.zeros((N, m)), **{k: np.zeros(N) for k in _SCALARS},
