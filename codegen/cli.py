@@ -97,13 +97,15 @@ def cmd_verify(args) -> int:
         print(f"\r  {done}/{total} samples", end="", file=sys.stderr, flush=True)
 
     report = verify(gen_dir, samples=args.samples, seed=args.seed,
-                    progress=progress if sys.stderr.isatty() else None)
+                    progress=progress if sys.stderr.isatty() else None,
+                    spec_path=spec.path)   # the oracle reads the spec file itself
     if sys.stderr.isatty():
         print(file=sys.stderr)
     print(f"vehicle {spec.name} ({gen_dir})")
     print(report.table())
     if not report.ok:
-        print(f"FAILED: {len(report.failures)} output(s) above their bound", file=sys.stderr)
+        print(f"FAILED: {len(report.spec_failures)} spec-level check(s) and "
+              f"{len(report.failures)} output(s) above their bound", file=sys.stderr)
         return EXIT_FAIL
     print("verification passed")
     return 0

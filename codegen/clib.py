@@ -103,6 +103,25 @@ class Library:
         arr = (self._real * n).in_dll(self._lib, f"{self.prefix}_theta_nominal")
         return np.array(arr[:], dtype=np.float64)
 
+    def constant(self, symbol: str, n: int, integer: bool = False) -> np.ndarray:
+        """The exported constant array ``<prefix>_<symbol>[n]`` as float64 (or int) values."""
+        ctype = ctypes.c_int if integer else self._real
+        try:
+            arr = (ctype * n).in_dll(self._lib, f"{self.prefix}_{symbol}")
+        except ValueError:
+            raise CLibError(f"{self.prefix}_{symbol}: constant missing from the {self.precision} "
+                            f"library of {self.prefix}") from None
+        return np.array(arr[:], dtype=np.int64 if integer else np.float64)
+
+    def map_vector(self, function: str, x, n_out: int) -> np.ndarray:
+        """Call ``<prefix>_<function>(const real *x, real *y)`` (allocation, thrust maps): y."""
+        fn = self._symbol(f"{self.prefix}_{function}")
+        fn.argtypes = [ctypes.POINTER(self._real)] * 2
+        arr = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1), dtype=self._dtype)
+        out = np.zeros(n_out, dtype=self._dtype)
+        fn(arr.ctypes.data_as(ctypes.POINTER(self._real)), out.ctypes.data_as(ctypes.POINTER(self._real)))
+        return out.astype(np.float64)
+
     def bind(self, name: str) -> "BoundFunction":
         """A low-overhead callable of one function (see BoundFunction)."""
         if name not in self.functions:

@@ -11,6 +11,7 @@ measures the arithmetic of the float code, not the rounding of its inputs.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -58,6 +59,7 @@ class Report:
     rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
     bounds: dict[str, float] = field(default_factory=lambda: {"double": DOUBLE_BOUND, "float": FLOAT_BOUND})
     near_singular: int = 0  # model samples with pitch within 1e-3 rad of +-90 deg
+    spec: list = field(default_factory=list)  # SpecCheck rows (codegen.verify_spec)
 
     def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
         return self.rows.setdefault((precision, fn, out), ErrorStat())
@@ -72,10 +74,19 @@ class Report:
         return [k for k, s in self.rows.items() if not s.max_rel <= self.bound(k[0], k[1])]
 
     @property
+    def spec_failures(self) -> list:
+        return [ch for ch in self.spec if not ch.ok]
+
+    @property
     def ok(self) -> bool:
-        return not self.failures
+        return not self.failures and not self.spec_failures and self.samples > 0
 
     def table(self) -> str:
+        from .verify_spec import table as spec_table
+
+        return spec_table(self.spec) + "\n\n" + self.function_table()
+
+    def function_table(self) -> str:
         head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
                 f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
         lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
@@ -160,18 +171,15 @@ def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: 
                "v_c": v_c}
 
 
-def control_oracle(control: dict):
-    """{function: callable(inputs) -> outputs} of the oracle, configured from the manifest's
-    control section (weights and layouts are data; the code is the oracle's own)."""
+def control_oracle(setup):
+    """{function: callable(inputs) -> outputs} of the oracle, configured from the oracle's own
+    reading of the spec (:func:`codegen.oracle.vehicle.controller_setup`): gains, adaptation
+    gains, bounds and the reference model never come from the manifest."""
     from .oracle import control as oc
 
-    names = [p["name"] for p in control["theta_b"]]
-    t11, T12, r = control["t11"], np.array(control["T12"]), np.array(control["r"])
-    gamma = np.array([p["gamma"] for p in control["theta_b"]])
-    bounds = {}
-    if control["projection"]:
-        bounds = {"lower": np.array([p["lower"] for p in control["theta_b"]]),
-                  "upper": np.array([p["upper"] for p in control["theta_b"]])}
+    names, t11, T12, r = setup.names, setup.t11, setup.T12, setup.r
+    gamma = setup.gamma
+    bounds = {"lower": setup.lower, "upper": setup.upper} if setup.projection else {}
     state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
 
     def law(x):
@@ -180,12 +188,12 @@ def control_oracle(control: dict):
 
     def lyap(x):
         out = oc.lyapunov(*(x[k] for k in state[:4]), x["theta_b"], x["theta_hat"], names, t11, T12,
-                          np.array(control["K"]), r, control["q1"], np.array(control["q2"]), gamma)
+                          setup.K, r, setup.q1, setup.q2, gamma)
         return {k: np.atleast_1d(out[k]) for k in ("V", "L", "V_e")}
 
     def ref(x):
-        xn, vn, an = oc.reference_step(np.array(control["omega"]), np.array(control["zeta"]),
-                                       control["period"], x["x_r"], x["xr_dot"], x["x_d"])
+        xn, vn, an = oc.reference_step(setup.omega, setup.zeta, setup.period, x["x_r"],
+                                       x["xr_dot"], x["x_d"])
         return {"x_r_next": xn, "xr_dot_next": vn, "xr_ddot_next": an}
 
     def step(x):
@@ -223,12 +231,22 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
 
 
 def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
-           progress=None) -> Report:
-    """Compare every generated function with the oracle over `samples` random inputs."""
+           progress=None, spec_path=None) -> Report:
+    """Compare every generated function with the oracle over `samples` random inputs, after the
+    spec-level checks (:mod:`codegen.verify_spec`).
+
+    The oracle takes every number from the spec file (default: the folder's verbatim copy
+    ``spec.toml``) and only the names of theta and theta_b from the manifest.
+    """
+    from .oracle import vehicle as ov
+    from .verify_spec import spec_checks
+
+    gen_dir = Path(gen_dir)
+    spec_path = Path(spec_path) if spec_path else gen_dir / "spec.toml"
     libs = {p: Library(gen_dir, p) for p in precisions}
     manifest = next(iter(libs.values())).manifest
     names = [p["name"] for p in manifest["theta"]]
-    nominal = np.array([p["nominal"] for p in manifest["theta"]])
+    nominal = ov.theta_nominal(ov.read_vehicle(spec_path), names)
     control = manifest.get("control")
     checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
 
@@ -242,9 +260,10 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     if "plant_dynamics" in {f["name"] for f in manifest["functions"]}:
         checks["plant_dynamics"] = plant
     if control:
-        checks.update(control_oracle(control))
-        theta_b_nominal = np.array([p["nominal"] for p in control["theta_b"]])
-    report = Report(samples)
+        setup = ov.controller_setup(spec_path, [p["name"] for p in control["theta_b"]], names)
+        checks.update(control_oracle(setup))
+        theta_b_nominal = setup.theta_b_nominal
+    report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
     rng = np.random.default_rng(seed)
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
         report.near_singular += int(abs(np.cos(x["eta"][4])) < 1e-3)
