@@ -12,6 +12,7 @@ from codegen import spec as specmod
 from codegen.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
                           FLAG_RECOVERED, FLAG_SAFE_OUTPUT, LoopLibrary, build_loop)
 from codegen.oracle import tick
+from codegen.oracle.vehicle import folder_setup
 from codegen.sim import SCENARIOS, SimConfig, Simulator
 
 VEHICLES = specmod.shipped_vehicles()
@@ -112,7 +113,7 @@ def _replay(sim, r):
     setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
     config = {"adaptive": True, "start_at_setpoint": True,
               "theta_hat0": sim.initial_estimate(SimConfig(param_error=0.3))}
-    return tick.replay(sim.lib.manifest, measurements, setpoints, config)
+    return tick.replay(folder_setup(sim.lib.gen_dir), measurements, setpoints, config)
 
 
 def _rel(a, b, floor):
@@ -178,6 +179,103 @@ FAULTS = {
     "rate-range": (FAULT_RANGE, lambda m, sp: m["nu"].__setitem__(5, -9.0)),
     "pitch": (FAULT_PITCH, lambda m, sp: m["eta"].__setitem__(4, np.radians(85.0))),
 }
+
+
+def _lockstep(lp, setup, config, ticks, label):
+    """Feed the same (eta, nu, x_d) ticks to the C loop and the oracle tick; compare every output
+    of every tick. Returns [(C output, C yaw reference (x_r, xr_ddot))] per tick."""
+    state = lp.new_state(lp.config(**config))
+    ref = tick.OracleLoop(setup, config)
+    quadratic = any(t["model"]["kind"] == "quadratic" for t in setup.thrusters)
+    out = []
+    for k, (eta, nu, x_d) in enumerate(ticks):
+        c = lp.step(state, eta, nu, x_d)
+        with np.errstate(all="ignore"):
+            o = ref.step(eta, nu, x_d)
+        where = f"{label}, tick {k}"
+        assert c["flags"] == o["flags"], f"{where}: flags C {c['flags']:#x}, oracle {o['flags']:#x}"
+        assert np.all(np.isfinite(c["n"])) and np.all(np.isfinite(c["f"])), where
+        tau_scale = max(np.linalg.norm(o["tau"]), 1.0)
+        assert np.linalg.norm(c["tau"] - o["tau"]) <= 1e-9 * tau_scale, where
+        assert np.linalg.norm(c["f"] - o["f"]) <= 1e-9 * max(np.linalg.norm(o["f"]), 1.0), where
+        assert np.abs(c["n"] - o["n"]).max() <= (1e-7 if quadratic else 1e-9), where
+        np.testing.assert_allclose(np.array(state.x_r[:]), ref.x_r, rtol=1e-12, atol=1e-12,
+                                   err_msg=where)
+        np.testing.assert_allclose(np.array(state.xr_ddot[:]), ref.xr_ddot, rtol=1e-9, atol=1e-12,
+                                   err_msg=where)
+        out.append((c, (state.x_r[5], state.xr_ddot[5])))
+    return out
+
+
+def _moving_ticks(n, x_d):
+    """n valid ticks of a slowly moving vehicle near the set point (deterministic)."""
+    eta0 = np.array([0.3, -0.2, 1.5, 0.05, -0.04, 0.6])
+    nu0 = np.array([0.1, -0.05, 0.02, 0.01, -0.02, 0.03])
+    return [(eta0 + 0.002 * k * np.arange(1, 7), nu0 * (1 + 0.01 * k), x_d.copy()) for k in range(n)]
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf], ids=["nan", "+inf", "-inf"])
+def test_every_input_element_faults_like_the_oracle(loops, generated_dirs, vehicle, value):
+    """Every element of eta, nu and x_d, made NaN / +Inf / -Inf for two ticks in the middle of a
+    run: C and oracle agree tick by tick (flags, outputs, the reference restart after it)."""
+    lp = loops(vehicle)
+    setup = folder_setup(generated_dirs[vehicle])
+    x_d = np.array([1.0, 0.5, 2.0, 0.0, 0.0, 0.8])
+    expect = {"eta": FAULT_INPUT, "nu": FAULT_INPUT, "x_d": FAULT_SETPOINT}
+    for field, slot in (("eta", 0), ("nu", 1), ("x_d", 2)):
+        for i in range(6):
+            ticks = [list(t) for t in _moving_ticks(12, x_d)]
+            for k in (5, 6):
+                bad = ticks[k][slot].copy()
+                bad[i] = value
+                ticks[k][slot] = bad
+            label = f"{vehicle}: {field}[{i}] = {value}"
+            res = _lockstep(lp, setup, {"start_at_setpoint": True}, ticks, label)
+            for k in (5, 6):
+                assert res[k][0]["flags"] & 0xFF == expect[field], label
+                assert res[k][0]["flags"] & FLAG_SAFE_OUTPUT, label
+            assert res[7][0]["flags"] & FLAG_RECOVERED, label
+
+
+_YAW_CASES = {"3.0 to -3.0": (3.0, -3.0), "4.7 to -pi/2": (4.7, -np.pi / 2), "-7 to +3": (-7.0, 3.0)}
+_RESTART_FAULTS = {
+    "first-tick": None,
+    "input": lambda e, n, d: (np.r_[e[:2], np.nan, e[3:]], n, d),
+    "range": lambda e, n, d: (e, np.r_[n[:3], n[3:5], 9.0], d),
+    "pitch": lambda e, n, d: (np.r_[e[:4], np.radians(86.0), e[5]], n, d),
+    "setpoint": lambda e, n, d: (e, n, np.r_[d[:5], np.inf]),
+    "internal": lambda e, n, d: (np.r_[1e300, e[1:]], np.r_[1e300, n[1:]], d),
+}
+
+
+@pytest.mark.parametrize("case", list(_YAW_CASES))
+@pytest.mark.parametrize("kind", list(_RESTART_FAULTS))
+def test_reference_restart_turns_the_short_way(loops, generated_dirs, vehicle, kind, case):
+    """At the first tick and after each fault kind, the reference restarts at the measured yaw
+    and turns toward the set point the short way across +-pi: C = oracle tick by tick, and the
+    restart's yaw acceleration has the sign and size of omega^2 ssa(psi_d - psi)."""
+    lp = loops(vehicle)
+    setup = folder_setup(generated_dirs[vehicle])
+    psi, psi_d = _YAW_CASES[case]
+    x_d = np.array([0.5, -0.5, 2.0, 0.0, 0.0, psi_d])
+    eta = np.array([0.4, -0.4, 1.9, 0.02, -0.03, psi])
+    nu = np.array([0.05, 0.0, 0.01, 0.0, 0.01, 0.0])
+    config = {"start_at_setpoint": False}
+    if kind == "internal":
+        config.update(max_position=1e308, max_linear_speed=1e308)
+    corrupt = _RESTART_FAULTS[kind]
+    before = [] if corrupt is None else [(eta + [0, 0, 0, 0, 0, 0.3], nu, x_d)] * 3 + \
+        [corrupt(eta, nu, x_d)] * 2
+    after = [(eta + 0.001 * k * np.r_[1, 1, 1, 0, 0, 1], nu, x_d) for k in range(20)]
+    res = _lockstep(lp, setup, config, before + after, f"{vehicle}: {kind}, yaw {case}")
+    restart = len(before)
+    out, (x_r5, xr_ddot5) = res[restart]
+    assert out["flags"] & FLAG_RECOVERED and out["flags"] & 0xFF == 0
+    short = (psi_d - psi + np.pi) % (2 * np.pi) - np.pi        # the short way, |short| < pi
+    assert x_r5 == eta[5]
+    assert xr_ddot5 == pytest.approx(setup.omega[5] ** 2 * short, rel=1e-9)
+    # and the reference keeps turning that way: it approaches psi + short, not psi_d itself
+    assert np.sign(res[-1][1][0] - psi) == np.sign(short)
 
 
 @pytest.mark.parametrize("safe", ["zero", "hold"])
@@ -250,7 +348,7 @@ def test_float_loop_uses_float_maths_only(generated_dirs, tmp_path):
     gen = generated_dirs[specmod.DEFAULT_VEHICLE] / "float"
     for src in ("uvac_loop.c", "uvac_sil.c"):
         obj = tmp_path / (src + ".o")
-        subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion",
+        subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion", "-Wfloat-conversion",
                         "-O2", f"-I{gen}", f"-I{RUNTIME_DIR / 'include'}", "-c",
                         str(RUNTIME_DIR / "src" / src), "-o", str(obj)], check=True)
         assert not _undefined_symbols(obj) & DOUBLE_LIBM
