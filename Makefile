@@ -11,7 +11,7 @@ VEHICLE ?= bluerov2_heavy
 # them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
-.PHONY: run test golden verify verify-eigen report bench fuzz longrun clean venv system-deps
+.PHONY: run test golden verify verify-eigen report bench fuzz longrun mutate clean venv system-deps
 
 venv: $(STAMP)
 
@@ -79,6 +79,10 @@ fuzz: $(STAMP)
 ## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/longrun/report.md
 longrun: $(STAMP)
 	$(BIN)/python -m codegen.longrun $(VEHICLE) 1
+
+## mutate: plant each bug of tests/mutation/mutants.py in a scratch copy, run its tests (caught/survived)
+mutate: $(STAMP) system-deps
+	$(BIN)/python tests/mutation/run_mutants.py
 
 clean:
 	rm -rf $(VENV) generated/*/build out .pytest_cache

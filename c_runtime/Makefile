@@ -6,7 +6,7 @@ GEN       ?= ../generated/bluerov2_heavy
 PRECISION ?= double
 CC        ?= cc
 CFLAGS    ?= -O2
-WARNINGS  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -ffp-contract=off
+WARNINGS  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wfloat-conversion -ffp-contract=off
 HERE      := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 GEN_DIR   := $(abspath $(GEN))/$(PRECISION)
 BUILD_DIR ?= $(abspath $(GEN))/build/$(PRECISION)/loop

@@ -21,7 +21,8 @@ import numpy as np
 from .loop import RUNTIME_DIR
 
 TARGET_DIR = RUNTIME_DIR / "targets"
-COMMON_FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-ffp-contract=off"]
+COMMON_FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion",
+                "-Wfloat-conversion", "-ffp-contract=off"]
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ DOUBLE_LIBM = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "co
 def test_compiles_with_strict_flags(generated_dirs, vehicle, precision, tmp_path):
     src = generated_dirs[vehicle] / precision
     for c_file in sorted(src.glob("*.c")):
-        cmd = ["gcc", *STRICT, "-Wdouble-promotion", "-O2", f"-I{src}", "-c", str(c_file),
+        cmd = ["gcc", *STRICT, "-Wdouble-promotion", "-Wfloat-conversion", "-O2", f"-I{src}", "-c", str(c_file),
                "-o", str(tmp_path / (c_file.stem + ".o"))]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         assert proc.returncode == 0, f"{' '.join(cmd)}\n{proc.stderr}"

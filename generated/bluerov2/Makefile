@@ -14,7 +14,7 @@ CC        ?= cc
 CFLAGS    ?= -O2
 BUILD_DIR ?= build
 # -ffp-contract=off: no fused multiply-add, so host and target results can match bit for bit
-WARNINGS  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -ffp-contract=off
+WARNINGS  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wfloat-conversion -ffp-contract=off
 
 SRC := $(PRECISION)/bluerov2_model.c $(PRECISION)/bluerov2.c $(PRECISION)/bluerov2_allocation.c
 OUT := $(BUILD_DIR)/$(PRECISION)

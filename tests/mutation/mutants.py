@@ -1,0 +1,103 @@
+"""Planted bugs for the mutation check (``make mutate``, tests/mutation/run_mutants.py).
+
+Each mutant is one small, plausible edit: ``old`` must occur exactly once in ``file`` (so the list
+cannot silently go stale), ``tests`` are the pytest arguments of the tests that guard against it,
+and ``verify`` says that ``uvac verify`` on a fresh generation must fail too. The golden-file test
+is left out on purpose: it notices every change to generated text by construction, and the point
+here is whether the *verification* notices.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Mutant:
+    name: str
+    layer: str
+    what: str
+    file: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+    verify: bool = False
+
+
+VERIFY = ("tests/test_verify.py", "-k", "matches_oracle")
+LOOP = "tests/test_loop.py"
+
+MUTANTS = (
+    # --- the six of the issue -----------------------------------------------------------------
+    Mutant("cg-cb-swapped", "model", "CG and CB swapped in the nominal restoring entries of theta",
+           "codegen/model/parameters.py",
+           "spec.r_g[k] * W - spec.r_b[k] * B)", "spec.r_b[k] * W - spec.r_g[k] * B)",
+           VERIFY, verify=True),
+    Mutant("t11-no-sqrt", "control", "t11 = r1 q1 (the square root of (13) dropped)",
+           "codegen/control/gains.py",
+           "t11 = float(np.sqrt(r1 * q1))", "t11 = float(r1 * q1)", VERIFY, verify=True),
+    Mutant("restart-yaw-unwrapped", "loop", "reference restart takes ssa(x_d[5]) instead of "
+           "x_r[5] + ssa(x_d[5] - x_r[5])", "c_runtime/src/uvac_loop.c",
+           "i == 5 ? x_r[5] + ssa(x_d[5] - x_r[5]) : x_d[i]", "i == 5 ? ssa(x_d[5]) : x_d[i]",
+           (LOOP, "-k", "restart")),
+    Mutant("nan-check-skips-nu5", "loop", "the NaN/Inf input check skips nu[5]",
+           "c_runtime/src/uvac_loop.c", "!all_finite(m->nu, 6)", "!all_finite(m->nu, 5)",
+           (LOOP, "-k", "every_input")),
+    Mutant("allocation-weights-ignored", "allocation", "allocation weights ignored (W = I)",
+           "codegen/control/allocation.py",
+           "W_inv = np.diag(1.0 / np.asarray(spec.allocation_weights, float))",
+           "W_inv = np.eye(len(spec.thrusters))",
+           ("tests/test_variety.py", "-k", "verifies")),
+    Mutant("float-build-double-sin", "export", "a leftover double sin() in the float build",
+           "codegen/export/casadi_backend.py", '_MATH = ("sin", "cos", ', '_MATH = ("cos", ',
+           ("tests/test_generated_c.py", "-k", "strict_flags")),
+    # --- our own ------------------------------------------------------------------------------
+    Mutant("parallel-axis-sign", "spec", "parallel-axis theorem with the wrong sign",
+           "codegen/spec.py", "I_co = I_cg - mass * _skew(r_g) @ _skew(r_g)",
+           "I_co = I_cg + mass * _skew(r_g) @ _skew(r_g)",
+           ("tests/test_variety.py", "-k", "verifies")),
+    Mutant("coriolis-block-sign", "model", "one block of m2c with the wrong sign",
+           "codegen/model/dynamics.py",
+           "ca.horzcat(Z, -Smtrx(a)), ca.horzcat(-Smtrx(a), -Smtrx(b))",
+           "ca.horzcat(Z, -Smtrx(a)), ca.horzcat(Smtrx(a), -Smtrx(b))", VERIFY),
+    Mutant("damping-ignores-current", "model", "quadratic damping at nu instead of nu - nu_c",
+           "codegen/model/dynamics.py", "return (ca.mtimes(C_RB, nu) + ca.mtimes(C_A, nu_r)\n"
+           "            + ca.mtimes(damping(p, nu_r), nu_r)",
+           "return (ca.mtimes(C_RB, nu) + ca.mtimes(C_A, nu_r)\n"
+           "            + ca.mtimes(damping(p, nu), nu_r)", VERIFY),
+    Mutant("adaptation-without-t11", "control", "adaptive law (27) without its t11 factor",
+           "codegen/control/law.py", "rate = -self.gains.t11 * ca.DM(self.gamma)",
+           "rate = -ca.DM(self.gamma)", VERIFY),
+    Mutant("reference-half-period", "control", "reference model discretised for half the period",
+           "codegen/control/reference.py", "Phi, _ = discrete_reference(omega, zeta, h)",
+           "Phi, _ = discrete_reference(omega, zeta, h / 2)", VERIFY),
+    Mutant("float-double-literals", "export", "float build keeps double literals",
+           "codegen/export/casadi_backend.py",
+           'line = _DOUBLE_LITERAL.sub(lambda m: m.group(1) + "F", line)',
+           "line = _DOUBLE_LITERAL.sub(lambda m: m.group(1), line)",
+           ("tests/test_generated_c.py", "-k", "strict_flags or double_literals")),
+    Mutant("column-major-outputs", "export", "matrix outputs left column-major",
+           "codegen/export/casadi_backend.py", "[ca.densify(o.T) for o in outs]",
+           "[ca.densify(o) for o in outs]", VERIFY),
+    Mutant("projection-clamp-missing", "loop", "projection: the lower clamp dropped",
+           "c_runtime/src/uvac_loop.c",
+           "if (theta[i] < UVAC_PREFIX(theta_b_lower)[i]) theta[i] = UVAC_PREFIX(theta_b_lower)[i];",
+           "", ("tests/test_variety.py", "-k", "tick_by_tick")),
+    Mutant("safe-hold-gives-zero", "loop", "SAFE_HOLD outputs zero thrust instead of the last",
+           "c_runtime/src/uvac_loop.c", "out->f[i] = hold ? st->f_last[i] : 0;",
+           "out->f[i] = 0;", (LOOP, "-k", "fault_injection")),
+    Mutant("euler-step-doubled", "loop", "adaptation Euler step of two periods",
+           "c_runtime/src/uvac_loop.c", "theta[i] += UVAC_PERIOD * rate[i];",
+           "theta[i] += 2 * UVAC_PERIOD * rate[i];", (LOOP, "-k", "tick_by_tick")),
+    Mutant("saturation-ignores-min", "allocation", "saturation ignores the negative limits",
+           "codegen/export/templates/allocation.c.j2",
+           "if (f[i] < {{ prefix }}_thrust_min[i] && {{ prefix }}_thrust_min[i] / f[i] < s) s = "
+           "{{ prefix }}_thrust_min[i] / f[i];", "",
+           (LOOP, "-k", "saturation_keeps_limits")),
+    Mutant("inversion-no-newton", "allocation", "thrust inversion without its Newton steps",
+           "codegen/control/allocation.py", "NEWTON_STEPS = 2 ", "NEWTON_STEPS = 0 ", VERIFY),
+    Mutant("eigen-restoring-pitch", "eigen", "the Eigen harness's pitch restoring moment with "
+           "cos instead of sin", "c_runtime/eigen/uvac_tick.hpp",
+           "Z * sth + X * cth * cphi, -X * cth * sphi", "Z * cth + X * cth * cphi, -X * cth * sphi",
+           ("tests/test_eigen.py", "-k", "double_equals_c_loop")),
+)
