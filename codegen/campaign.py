@@ -27,6 +27,8 @@ class CampaignConfig:
     current: float = 0.2                 # m/s, maximum horizontal current (random direction)
     duration: float = 120.0              # s, the `mission` scenario
     seed: int = 0
+    thrust_lag: float | None = None      # s, every thruster's lag (None: the spec's)
+    delay: int = 0                       # measurement delay [ticks]
 
 
 @dataclass
@@ -65,7 +67,7 @@ _LOOPS: dict = {}  # per worker process: the loop library of a generated folder
 
 def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     """One mission in C (batch), returning the run with its metrics."""
-    from .loop import LoopLibrary
+    from .loop import LoopLibrary, thruster_dynamics
     from .sim import SCENARIOS
 
     lp = _LOOPS.get(gen_dir)
@@ -79,15 +81,15 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     pos, ang, vel, rate = cfg.noise
     noise = [pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3
     state = lp.new_state(lp.config(start_at_setpoint=1))
-    plant = lp.plant(setpoints[0], run.current, run.theta, P @ np.array(run.theta), noise, run.seed)
-    log = lp.sil_run(state, plant, setpoints, 5)
-    m = len(man["allocation"]["thrusters"])
-    n_b = len(man["control"]["theta_b"])
-    e = log[:, 19:25]
-    f = log[:, 34 + n_b:34 + n_b + m]
-    n = log[:, 34 + n_b + m:34 + n_b + 2 * m]
-    flags = log[:, 34 + n_b + 2 * m].astype(int)
-    last = log[:, 0] >= cfg.duration - 30.0
+    dyn = thruster_dynamics(man)
+    if cfg.thrust_lag is not None:
+        dyn["time_constant"] = [cfg.thrust_lag] * len(dyn["time_constant"])
+    plant = lp.plant(setpoints[0], run.current, run.theta, P @ np.array(run.theta), noise, run.seed,
+                     thrusters=dyn, delay=cfg.delay)
+    cols = lp.columns(lp.sil_run(state, plant, setpoints, 5))
+    e, f, n = cols["e"], cols["f"], cols["n"]
+    flags = cols["flags"].astype(int)
+    last = cols["t"] >= cfg.duration - 30.0
     run.metrics = {
         "rms": float(np.sqrt(np.mean(np.sum(e * e, axis=1)))),
         "rms_last30": float(np.sqrt(np.mean(np.sum(e[last] ** 2, axis=1)))),
@@ -96,7 +98,7 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
         "saturated_s": float((flags & 0x100 > 0).sum() * T),
         "fault_ticks": int((flags & 0xFF > 0).sum()),
         "finite": bool(np.all(np.isfinite(n))),
-        "ticks": int(len(log)),
+        "ticks": int(len(e)),
     }
     return run
 

@@ -60,10 +60,8 @@ def long_run(gen_dir: Path, seconds: float = 3600.0, seed: int = 1, progress=Non
     truth = np.array([p["nominal"] for p in control["theta_b"]])
     scale = np.array([p["scale"] for p in control["theta_b"]])
     adapted = np.array([p["gamma"] > 0 for p in control["theta_b"]])
-    m = len(man["allocation"]["thrusters"])
     n_lo = np.array([t["model"]["n_min"] for t in man["allocation"]["thrusters"]])
     n_hi = np.array([t["model"]["n_max"] for t in man["allocation"]["thrusters"]])
-    n_b = truth.size
     T = lp.period
     state = lp.new_state(lp.config(start_at_setpoint=1))
     pos, ang, vel, rate = NOISE
@@ -79,21 +77,21 @@ def long_run(gen_dir: Path, seconds: float = 3600.0, seed: int = 1, progress=Non
         angle = 2 * np.pi * t0 / CURRENT_PERIOD
         plant.current[:] = [CURRENT * np.cos(angle), CURRENT * np.sin(angle), 0.0]
         sps = np.array([SCENARIOS["square"].setpoint(t0 + k * T) for k in range(per_chunk)])
-        log = lp.sil_run(state, plant, sps, 5)
-        theta = log[:, 34:34 + n_b][:, adapted]
+        cols = lp.columns(lp.sil_run(state, plant, sps, 5))
+        theta = cols["theta_hat"][:, adapted]
         span = (upper - lower)[adapted]
         margin = np.minimum(theta - lower[adapted], upper[adapted] - theta) / span
         min_margin = min(min_margin, float(margin.min()))
         drift_t = np.abs(theta - truth[adapted]) / scale[adapted]
         drift = float(drift_t[-1].max())
         max_drift = max(max_drift, float(drift_t.max()))
-        n = log[:, 34 + n_b + m:34 + n_b + 2 * m]
+        n = cols["n"]
         ok &= bool(np.all(np.isfinite(n)) and np.all(n >= n_lo) and np.all(n <= n_hi))
-        flags = log[:, 34 + n_b + 2 * m].astype(int)
+        flags = cols["flags"].astype(int)
         sat += int((flags & 0x100 > 0).sum())
         faults += int((flags & 0xFF > 0).sum())
         if t0 >= seconds - 600.0:
-            e = log[:, 19:25]
+            e = cols["e"]
             sq_err += float(np.sum(e * e))
             n_err += len(e)
         if progress:

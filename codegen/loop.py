@@ -21,6 +21,23 @@ FAULT_INPUT, FAULT_RANGE, FAULT_PITCH, FAULT_SETPOINT, FAULT_INTERNAL = 0x01, 0x
 FAULT_MASK = 0xFF
 FLAG_SATURATED, FLAG_SAFE_OUTPUT, FLAG_RECOVERED = 0x100, 0x200, 0x400
 SAFE_ZERO, SAFE_HOLD = 0, 1
+MAX_DELAY = 64   # UVAC_SIL_MAX_DELAY of uvac_sil.h: ticks of measurement delay the plant holds
+
+
+def LOG_FIELDS(n_b: int, m: int) -> list[tuple[str, int]]:
+    """(name, width) of the columns of a sil_run() log row, in order (uvac_sil.h)."""
+    return [("t", 1), ("eta", 6), ("nu", 6), ("x_r", 6), ("e", 6), ("tau", 6), ("V", 1), ("L", 1),
+            ("V_e", 1), ("theta_hat", n_b), ("f", m), ("n", m), ("flags", 1),
+            ("wrench_error", 1), ("scale", 1), ("eta_meas", 6), ("nu_meas", 6), ("f_actual", m)]
+
+
+def log_layout(n_b: int, m: int) -> dict[str, slice]:
+    """{field: column slice} of a sil_run() log."""
+    out, col = {}, 0
+    for name, width in LOG_FIELDS(n_b, m):
+        out[name] = slice(col, col + width)
+        col += width
+    return out
 
 
 def build_loop(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
@@ -33,6 +50,13 @@ def build_loop(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
     if proc.returncode != 0:
         raise CLibError(f"building the loop for {gen_dir} ({precision}) failed:\n{proc.stdout}{proc.stderr}")
     return out / "libuvac_loop.so"
+
+
+def thruster_dynamics(manifest: dict) -> dict[str, list[float]]:
+    """Per-thruster ``time_constant``, ``rate_limit``, ``deadband`` from a manifest's models."""
+    models = [t["model"] for t in manifest["allocation"]["thrusters"]]
+    return {k: [float(mo.get(k, 0.0)) for mo in models]
+            for k in ("time_constant", "rate_limit", "deadband")}
 
 
 class LoopLibrary:
@@ -78,12 +102,16 @@ class LoopLibrary:
                         ("ticks", ctypes.c_ulong)]
 
         class Plant(ctypes.Structure):
-            _fields_ = [("eta", R * 6), ("nu", R * 6), ("current", R * 3), ("theta", R * n_theta),
-                        ("theta_b", R * n_b), ("noise", R * 12), ("rng", ctypes.c_ulonglong)]
+            _fields_ = [("eta", R * 6), ("nu", R * 6), ("f", R * m), ("current", R * 3),
+                        ("theta", R * n_theta), ("theta_b", R * n_b), ("time_constant", R * m),
+                        ("rate_limit", R * m), ("deadband", R * m), ("noise", R * 12),
+                        ("delay", ctypes.c_int), ("ticks", ctypes.c_long),
+                        ("past", R * (12 * (MAX_DELAY + 1))), ("rng", ctypes.c_ulonglong)]
 
         self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
         self.Output, self.State, self.Plant = Output, State, Plant
-        self.log_cols = 1 + 30 + 3 + n_b + 2 * m + 3
+        self.log_layout = log_layout(n_b, m)
+        self.log_cols = sum(w for _, w in LOG_FIELDS(n_b, m))
         self._check_sizes()
         p, P = self.prefix, ctypes.POINTER
         self._default_config = self._fn(f"{p}_default_config", None, [P(Config)])
@@ -185,15 +213,31 @@ class LoopLibrary:
         self._to_thrust(pn, pf)
         return f.astype(float)
 
+    def columns(self, log: np.ndarray) -> dict[str, np.ndarray]:
+        """A sil_run() log split by field (see :func:`log_layout`); 1-wide fields as vectors."""
+        return {k: log[:, sl] if sl.stop - sl.start > 1 else log[:, sl.start]
+                for k, sl in self.log_layout.items()}
+
     # -- SIL ---------------------------------------------------------------------------------
     def plant_step(self, plant, n, h: float) -> int:
         _, pn = self._vec(n, self.m)
         return int(self._plant_step(ctypes.byref(plant), pn, h))
 
-    def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None):
-        """SIL plant at rest at eta0; noise: std devs of the measurement noise (12: eta, nu)."""
+    def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None,
+              thrusters=None, delay: int = 0):
+        """SIL plant at rest at eta0.
+
+        noise: std devs of the measurement noise (12: eta, nu); thrusters: the thrusters'
+        dynamics, a dict of per-thruster sequences ``time_constant`` [s], ``rate_limit`` [N/s],
+        ``deadband`` (default: the manifest's thrust models); delay: measurement delay [ticks]."""
         p = self.Plant()
         self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))
+        dyn = thrusters if thrusters is not None else thruster_dynamics(self.manifest)
+        for key in ("time_constant", "rate_limit", "deadband"):
+            getattr(p, key)[:] = [float(v) for v in dyn[key]]
+        if not 0 <= int(delay) <= MAX_DELAY:
+            raise ValueError(f"delay: must be 0..{MAX_DELAY} ticks (got {delay})")
+        p.delay = int(delay)
         p.current[:] = list(map(float, current))
         if noise is not None:
             p.noise[:] = list(map(float, noise))
@@ -212,4 +256,6 @@ class LoopLibrary:
         P = ctypes.POINTER(self._R)
         done = self._sil_run(ctypes.byref(state), ctypes.byref(plant), sp.ctypes.data_as(P),
                              sp.shape[0], int(substeps), log.ctypes.data_as(P))
+        if done < 0:
+            raise CLibError(f"{self.prefix}_sil_run: plant delay {plant.delay} outside 0..{MAX_DELAY}")
         return log[:done].astype(np.float64)

@@ -91,7 +91,23 @@ class SimConfig:
     initial_error: np.ndarray = field(default_factory=lambda: np.zeros(6))  # eta(0) - x_d(0)
     current: np.ndarray = field(default_factory=lambda: np.zeros(3))        # m/s, NED
     log_every: int = 1                     # log every n-th tick (plant step when continuous)
-    seed: int = 0                          # sign pattern of the parameter error
+    seed: int = 0                          # sign pattern of the parameter error, noise seed
+    # the SIL plant's realism (None: the spec's thrust models; not for the continuous law)
+    thrust_lag: float | None = None        # s, first-order lag of every thruster
+    rate_limit: float | None = None        # N/s, largest |df/dt| of every thruster (0: none)
+    deadband: float | None = None          # |n| below it gives no thrust
+    delay: int = 0                         # measurement delay [control ticks]
+    noise: tuple = (0.0, 0.0, 0.0, 0.0)    # std: position [m], angle [rad], velocity [m/s], rate [rad/s]
+
+    def noise_std(self) -> np.ndarray:
+        """The 12 std devs of the measurement noise on eta and nu."""
+        pos, ang, vel, rate = (float(x) for x in self.noise)
+        return np.array([pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3)
+
+    @property
+    def ideal_sensors_and_thrusters(self) -> bool:
+        return (self.thrust_lag in (None, 0) and not self.rate_limit and not self.deadband
+                and self.delay == 0 and not any(self.noise))
 
 
 @dataclass
@@ -182,6 +198,11 @@ class Simulator:
         if period == 0:
             if engine == "c":
                 raise ValueError("the continuous law (control period 0) runs in the python engine only")
+            if (cfg.thrust_lag or cfg.rate_limit or cfg.deadband or cfg.delay
+                    or any(cfg.noise)):
+                raise ValueError("the continuous law (control period 0) has ideal actuators and "
+                                 "sensors: thrust lag, rate limit, deadband, delay and noise "
+                                 "need a control period")
             log = _Log(self.base_names, self.adapted_mask)
             self._run_continuous(scenario, cfg, eta0, np.zeros(6), scenario.setpoint(0.0).copy(),
                                  np.zeros(6), theta_hat, v_c, log, progress)
@@ -197,48 +218,72 @@ class Simulator:
         ticks = int(round(cfg.duration / period)) + 1
         setpoints = np.array([scenario.setpoint(k * period) for k in range(ticks)])
         loop_config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
+        realism = self.realism(cfg)
         if engine == "c":
-            rows = self._run_c(setpoints, n_sub, eta0, v_c, loop_config, progress)
+            rows = self._run_c(setpoints, n_sub, eta0, v_c, loop_config, realism, progress)
         else:
-            rows = self._run_python(setpoints, n_sub, eta0, v_c, loop_config, progress)
+            rows = self._run_python(setpoints, n_sub, eta0, v_c, loop_config, realism, progress)
         return self._result(rows)
 
+    def realism(self, cfg: SimConfig) -> dict:
+        """The plant's thruster dynamics (the spec's, overridden by cfg), delay, noise and seed."""
+        from .loop import MAX_DELAY, thruster_dynamics
+
+        dyn = thruster_dynamics(self.lib.manifest)
+        for key, value, low in (("time_constant", cfg.thrust_lag, 0.0),
+                                ("rate_limit", cfg.rate_limit, 0.0),
+                                ("deadband", cfg.deadband, 0.0)):
+            if value is not None:
+                if not (np.isfinite(value) and value >= low):
+                    raise ValueError(f"{key.replace('_', ' ')}: must be >= 0 (got {value})")
+                dyn[key] = [float(value)] * len(dyn[key])
+        if not 0 <= int(cfg.delay) <= MAX_DELAY or int(cfg.delay) != cfg.delay:
+            raise ValueError(f"delay: must be a whole number of ticks in 0..{MAX_DELAY} (got {cfg.delay})")
+        noise = cfg.noise_std()
+        if not (np.all(np.isfinite(noise)) and np.all(noise >= 0)):
+            raise ValueError(f"noise: std devs must be >= 0 (got {cfg.noise})")
+        return {"thrusters": dyn, "delay": int(cfg.delay), "noise": noise, "seed": cfg.seed}
+
     # -- engines -------------------------------------------------------------------------------
-    def _run_c(self, setpoints, n_sub, eta0, v_c, loop_config, progress):
+    def _run_c(self, setpoints, n_sub, eta0, v_c, loop_config, realism, progress):
         from .loop import LoopLibrary
 
         if self._loop is None:
             self._loop = LoopLibrary(self.lib.gen_dir, "double")
         lp = self._loop
         state = lp.new_state(lp.config(**loop_config))
-        plant = lp.plant(eta0, v_c, self.theta, self.theta_b)
+        plant = lp.plant(eta0, v_c, self.theta, self.theta_b, noise=realism["noise"],
+                         seed=realism["seed"], thrusters=realism["thrusters"],
+                         delay=realism["delay"])
         T = self.control["period"]
         logs = []
         for chunk in np.array_split(np.arange(len(setpoints)), 50):
             if len(chunk):
-                log = lp.sil_run(state, plant, setpoints[chunk], n_sub)
-                log[:, 0] += chunk[0] * T  # sil_run counts time from its first tick
-                logs.append(log)
+                logs.append(lp.sil_run(state, plant, setpoints[chunk], n_sub))
                 if progress:
                     progress(chunk[-1] * T, (len(setpoints) - 1) * T)
         return np.vstack(logs)
 
-    def _run_python(self, setpoints, n_sub, eta0, v_c, loop_config, progress):
+    def _run_python(self, setpoints, n_sub, eta0, v_c, loop_config, realism, progress):
         from .oracle import tick
-
         from .oracle.vehicle import folder_setup
+        from .plant import Measurements, Thrusters, seed_state
 
         setup = folder_setup(self.lib.gen_dir)   # the oracle reads the folder's spec.toml
         loop = tick.OracleLoop(setup, loop_config)
         thrusters = setup.thrusters
         B = tick.allocation_matrix(thrusters)
+        actuators = Thrusters(**realism["thrusters"])
+        sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]))
         T = self.control["period"]
         h = T / n_sub
         eta, nu = eta0.copy(), np.zeros(6)
         rows = []
         for k, x_d in enumerate(setpoints):
+            m_eta, m_nu = sensors.measure(eta, nu)
             theta_used = np.array(loop.theta_hat, dtype=float)
-            out = loop.step(eta, nu, x_d)
+            f_actual = actuators.f.copy()
+            out = loop.step(m_eta, m_nu, x_d)
             x_r = np.array(loop.x_r, dtype=float)
             V, L, V_e = (float(v[0]) for v in self.lyapunov(
                 eta=eta, nu=nu, x_r=x_r, xr_dot=loop.xr_dot, xr_ddot=loop.xr_ddot,
@@ -247,35 +292,45 @@ class Simulator:
             e[5] = ssa(e[5])
             rows.append(np.concatenate([[k * T], eta, nu, x_r, e, out["tau"], [V, L, V_e], theta_used,
                                         out["f"], out["n"],
-                                        [out["flags"], out["wrench_error"], out["scale"]]]))
-            f = np.array([tick.thrust(t["model"], n) for t, n in zip(thrusters, out["n"])])
-            tau = B @ f
+                                        [out["flags"], out["wrench_error"], out["scale"]],
+                                        m_eta, m_nu, f_actual]))
+            target = np.array([tick.thrust(t["model"], n) for t, n in zip(thrusters, out["n"])])
             for _ in range(n_sub):
+                tau = B @ actuators.step(out["n"], target, h)
                 eta, nu = _rk4(lambda e_, n_: self._plant_rhs(e_, n_, tau, v_c), eta, nu, h)
             if progress and k % max(1, len(setpoints) // 50) == 0:
                 progress(k * T, (len(setpoints) - 1) * T)
         return np.array(rows)
 
     def _result(self, rows: np.ndarray) -> SimResult:
-        """Columns of a tick log (the row layout of uvac_sil.h)."""
+        """Columns of a tick log (the row layout of uvac_sil.h, codegen.loop.LOG_FIELDS)."""
+        from .loop import log_layout
+
         names = [t["name"] for t in self.lib.manifest["allocation"]["thrusters"]]
-        n_b, m = self.theta_b.size, len(names)
-        keys = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
-                + ["V", "L", "V_e"])
-        cols = {k: rows[:, i] for i, k in enumerate(keys)}
-        theta = rows[:, len(keys):len(keys) + n_b]
+        lay = log_layout(self.theta_b.size, len(names))
+        cols = {"t": rows[:, 0]}
+        for field, prefix in (("eta", "eta"), ("nu", "nu"), ("x_r", "xr"), ("e", "e"),
+                              ("tau", "tau")):
+            for i, c in enumerate(range(lay[field].start, lay[field].stop)):
+                cols[f"{prefix}_{i}"] = rows[:, c]
+        for key in ("V", "L", "V_e"):
+            cols[key] = rows[:, lay[key].start]
+        theta = rows[:, lay["theta_hat"]]
         adapted = [n for n, a in zip(self.base_names, self.adapted_mask) if a]
         for j, (n, a) in enumerate(zip(self.base_names, self.adapted_mask)):
             if a:
                 cols[f"theta_hat_{n}"] = theta[:, j]
-        base = len(keys) + n_b
+        for field, prefix in (("f", "f"), ("n", "n")):
+            for j, n in enumerate(names):
+                cols[f"{prefix}_{n}"] = rows[:, lay[field].start + j]
+        cols["flags"] = rows[:, lay["flags"].start]
+        cols["wrench_error"] = rows[:, lay["wrench_error"].start]
+        cols["saturation_scale"] = rows[:, lay["scale"].start]
+        for field in ("eta_meas", "nu_meas"):
+            for i in range(6):
+                cols[f"{field.split('_')[0]}_meas_{i}"] = rows[:, lay[field].start + i]
         for j, n in enumerate(names):
-            cols[f"f_{n}"] = rows[:, base + j]
-        for j, n in enumerate(names):
-            cols[f"n_{n}"] = rows[:, base + m + j]
-        cols["flags"] = rows[:, base + 2 * m]
-        cols["wrench_error"] = rows[:, base + 2 * m + 1]
-        cols["saturation_scale"] = rows[:, base + 2 * m + 2]
+            cols[f"thrust_{n}"] = rows[:, lay["f_actual"].start + j]
         return SimResult(cols, adapted, names)
 
     def _record(self, log, t, eta, nu, x_r, xr_dot, xr_ddot, tau, theta_hat):

@@ -43,6 +43,8 @@ THRUST_KINDS = ("polynomial", "quadratic")
 _TABLES = {"vehicle": True, "units": True, "rigid_body": True, "added_mass": True,
            "damping": True, "restoring": True, "thrust_models": True, "thrusters": True,
            "allocation": False, "control": False}
+# Optional keys of every thrust model: the command range and the thruster's dynamics (SIL plant)
+_DYNAMICS_KEYS = ("n_range", "time_constant", "rate_limit", "deadband")
 # Keys of each table: (required, optional).
 _KEYS = {
     "vehicle": (("name", "sources"), ("description",)),
@@ -51,8 +53,8 @@ _KEYS = {
     "added_mass": (("M_A",), ()),
     "damping": (("linear", "quadratic"), ()),
     "restoring": (("rho", "g", "volume", "r_b"), ()),
-    "polynomial": (("kind", "powers", "coefficients"), ("n_range",)),
-    "quadratic": (("kind", "K"), ("n_range",)),
+    "polynomial": (("kind", "powers", "coefficients"), _DYNAMICS_KEYS),
+    "quadratic": (("kind", "K"), _DYNAMICS_KEYS),
     "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
     "allocation": ((), ("controlled_dofs", "weights")),
     "control": (("period", "R", "q1", "q2", "omega", "zeta"),
@@ -89,6 +91,8 @@ class ThrustModel:
 
     ``kind = "polynomial"``: :math:`F(n) = \\sum_k c_k n^{p_k}`; ``kind = "quadratic"``:
     :math:`F(n) = K |n| n`. Validated strictly increasing on [n_min, n_max] with F(0) = 0.
+    ``time_constant``, ``rate_limit`` and ``deadband`` describe the thruster's dynamics for the
+    SIL plant (the controller does not model them).
     """
 
     name: str
@@ -98,6 +102,9 @@ class ThrustModel:
     K: float | None
     n_min: float = -1.0
     n_max: float = 1.0
+    time_constant: float = 0.0   # s, first-order lag of the thrust (0: instantaneous)
+    rate_limit: float = 0.0      # N/s, largest |dF/dt| (0: none)
+    deadband: float = 0.0        # |n| below this gives no thrust
 
     def thrust(self, n: float | np.ndarray) -> float | np.ndarray:
         """Thrust F(n) in N for the command n (scalar in, float out; array in, array out)."""
@@ -529,7 +536,7 @@ def _parse_thrust_model(p, name, t, where):
         if "kind" in t:
             p.add(f"{where}.kind", f'must be one of "polynomial", "quadratic" (got {_fmt(kind)})'
                                    f"{_hint(str(kind), THRUST_KINDS)}")
-        _check_keys(p, t, where, ("kind",), ("powers", "coefficients", "K", "n_range"))
+        _check_keys(p, t, where, ("kind",), ("powers", "coefficients", "K", *_DYNAMICS_KEYS))
         return None
     other = "quadratic" if kind == "polynomial" else "polynomial"
     foreign = {k: f'only used by kind = "{other}", not "{kind}"'
@@ -544,9 +551,10 @@ def _parse_thrust_model(p, name, t, where):
                   f"must satisfy -1 <= n_min < 0 < n_max <= 1 (got {r.tolist()})")
         elif r is not None:
             n_min, n_max = float(r[0]), float(r[1])
+    dyn = _thruster_dynamics(p, t, where, n_min, n_max)
     if kind == "quadratic":
         K = _get_number(p, t, "K", f"{where}.K", positive=True)
-        model = ThrustModel(name, kind, (), (), K, n_min, n_max)
+        model = ThrustModel(name, kind, (), (), K, n_min, n_max, **dyn)
         return model if len(p) == before else None
     powers, coeffs = t.get("powers"), t.get("coefficients")
     if powers is None or coeffs is None:       # missing: reported by _check_keys
@@ -562,9 +570,31 @@ def _parse_thrust_model(p, name, t, where):
     else:
         vals = [_number(p, c, f"{where}.coefficients[{i}]") for i, c in enumerate(coeffs)]
         if None not in vals and len(p) == before:
-            model = ThrustModel(name, kind, tuple(powers), tuple(vals), None, n_min, n_max)
+            model = ThrustModel(name, kind, tuple(powers), tuple(vals), None, n_min, n_max, **dyn)
             return model if _thrust_curve_ok(p, model, where) else None
     return None
+
+
+def _thruster_dynamics(p, t, where, n_min, n_max) -> dict:
+    """time_constant [s] (0 <= T <= 10), rate_limit [N/s] (> 0) and deadband (0 <= d < the
+    smaller end of n_range) of a thrust model; absent keys take 0 (ideal)."""
+    out = {}
+    T = _get_number(p, t, "time_constant", f"{where}.time_constant")
+    if T is not None and not 0.0 <= T <= 10.0:
+        p.add(f"{where}.time_constant", f"must be in [0, 10] s (first-order lag of the thrust; "
+              f"0 = instantaneous) (got {T})")
+    elif T is not None:
+        out["time_constant"] = T
+    r = _get_number(p, t, "rate_limit", f"{where}.rate_limit", positive=True)
+    if r is not None:
+        out["rate_limit"] = r
+    d = _get_number(p, t, "deadband", f"{where}.deadband")
+    if d is not None and not 0.0 <= d < min(-n_min, n_max):
+        p.add(f"{where}.deadband", f"must be >= 0 and below the command range "
+              f"{min(-n_min, n_max):g} (|n| under it gives no thrust) (got {d})")
+    elif d is not None:
+        out["deadband"] = d
+    return out
 
 
 def _thrust_curve_ok(p, model, where) -> bool:
@@ -795,6 +825,10 @@ def _parse_control(p, t, D_L_diagonal=None):
     percent = 50.0
     if "bounds_percent" in t:
         percent = _number(p, t["bounds_percent"], f"{w}.bounds_percent", positive=True)
+        if percent is not None and not percent < 100.0:
+            p.add(f"{w}.bounds_percent", "must be < 100: a bound of nominal - 100 % would let "
+                  f"a mass or damping estimate reach zero (got {percent:g})")
+            percent = None
     bounds = {}
     if "bounds" in t:
         bounds = _parse_bounds(p, t["bounds"], f"{w}.bounds", D_L_diagonal)

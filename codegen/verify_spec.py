@@ -39,10 +39,11 @@ class SpecCheck:
     error: float       # norm-wise relative unless `unit` says otherwise
     bound: float
     unit: str = "rel"
+    at_least: bool = False   # the value must be >= bound (a margin), not <= bound (an error)
 
     @property
     def ok(self) -> bool:
-        return bool(self.error <= self.bound)
+        return bool(self.error >= self.bound if self.at_least else self.error <= self.bound)
 
 
 def _rel(got, want) -> float:
@@ -116,6 +117,18 @@ def _control_checks(c, v, spec_path, names, theta, libs, man, const, out) -> Non
                          float(bool(c["projection"]) != setup.projection), 0.0, "count"))
     const("projection lower bounds", "theta_b_lower", setup.lower)
     const("projection upper bounds", "theta_b_upper", setup.upper)
+    box = ov.box_is_physical(base, setup.lower, setup.upper)
+    out.append(SpecCheck("projection box: min eig(M) / max eig(M), sampled (> 0)", "spec",
+                         box["min_eig_M"], 1e-9, "value", at_least=True))
+    out.append(SpecCheck("projection box: min eig of (D_L + D_L^T)/2, sampled (>= 0)", "spec",
+                         box["min_eig_D"], -1e-12, "value", at_least=True))
+    out.append(SpecCheck("projection box: lowest damping bound (>= 0)", "spec",
+                         box["min_damping"], 0.0, "value", at_least=True))
+    nominal = setup.theta_b_nominal
+    flips = int(np.sum((nominal != 0) & ((np.sign(setup.lower) != np.sign(nominal))
+                                          | (np.sign(setup.upper) != np.sign(nominal)))))
+    out.append(SpecCheck("projection box: nonzero nominals whose sign may flip", "spec",
+                         float(flips), 0.0, "count"))
 
 
 def _allocation_checks(a, v, libs, man, const, out) -> None:

@@ -109,7 +109,7 @@ def _mission_log(sim, duration, precision="double"):
 
 def _replay(sim, r):
     T = sim.control["period"]
-    measurements = np.column_stack([r.stacked("eta"), r.stacked("nu")])
+    measurements = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas")])  # what the loop saw
     setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
     config = {"adaptive": True, "start_at_setpoint": True,
               "theta_hat0": sim.initial_estimate(SimConfig(param_error=0.3))}
@@ -156,9 +156,22 @@ def test_float_loop_within_documented_bound(generated_dirs):
     assert abs(rms_f - rms_d) <= 0.01 * rms_d
 
 
-def test_engines_agree(generated_dirs):
+REALISM = {
+    "ideal": {},
+    # thrust lag 0.1 s, rate limit, deadband, 2 ticks of delay and noise: every branch of the
+    # thrusters' dynamics and of the measurement path
+    "lag-delay-noise": dict(thrust_lag=0.1, rate_limit=150.0, deadband=0.03, delay=2,
+                            noise=(0.02, 0.005, 0.02, 0.005), seed=3),
+}
+
+
+@pytest.mark.parametrize("realism", list(REALISM))
+def test_engines_agree(generated_dirs, realism):
+    """The C loop + SIL plant and the oracle's tick + the Python plant (codegen/plant.py) give
+    the same run tick for tick, with thruster dynamics, delay and noise too."""
     sim = Simulator(generated_dirs[specmod.DEFAULT_VEHICLE])
-    cfg = SimConfig(duration=10.0, adaptive=True, param_error=0.3, current=np.array([0.15, -0.1, 0.0]))
+    cfg = SimConfig(duration=10.0, adaptive=True, param_error=0.3, current=np.array([0.15, -0.1, 0.0]),
+                    **REALISM[realism])
     c = sim.run(SCENARIOS["mission"], cfg, engine="c")
     p = sim.run(SCENARIOS["mission"], cfg, engine="python")
     assert list(c.columns) == list(p.columns)
@@ -166,6 +179,10 @@ def test_engines_agree(generated_dirs):
         a, b = c[key], p[key]
         scale = max(np.abs(b).max(), 1.0)
         assert np.abs(a - b).max() <= 1e-9 * scale, key
+    if realism != "ideal":   # the realism is really there
+        lag = np.abs(c.stacked("eta_meas") - c.stacked("eta")).max()
+        thrust_gap = max(np.abs(c[f"thrust_{n}"] - c[f"f_{n}"]).max() for n in c.thrusters)
+        assert lag > 0.01 and thrust_gap > 1.0
 
 
 # --- faults ----------------------------------------------------------------------------------
@@ -304,15 +321,16 @@ def test_fault_injection(loops, vehicle, kind, safe):
         if k in faulty:
             assert out["flags"] & 0xFF == flag and out["flags"] & FLAG_SAFE_OUTPUT
             if safe == "zero":
-                assert not out["n"].any()
+                assert not out["n"].any() and not out["f"].any()
             else:
-                np.testing.assert_array_equal(out["n"], last_valid)
+                np.testing.assert_array_equal(out["n"], last_valid[0])
+                np.testing.assert_array_equal(out["f"], last_valid[1])   # thrusts held too
         else:
             assert out["flags"] & 0xFF == 0
             if k - 1 in faulty:
                 assert out["flags"] & FLAG_RECOVERED
                 np.testing.assert_allclose(np.array(state.x_r[:]), m["eta"])  # bumpless restart
-            last_valid = out["n"].copy()
+            last_valid = (out["n"].copy(), out["f"].copy())
         assert lp.plant_step(plant, out["n"], T) == 0
     # and the mission went on: the vehicle tracks the reference at the end
     assert np.abs(np.array(plant.eta[:3]) - np.array(state.x_r[:3])).max() < 0.2

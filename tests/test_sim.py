@@ -35,7 +35,8 @@ def test_theorem1_along_a_simulation(sim):
 
 
 def test_zero_error_exact_parameters_keeps_V_zero(sim):
-    r = sim.run(SCENARIOS["station"], SimConfig(duration=10.0, adaptive=False))
+    # ideal thrusters: with the spec's lag the thrust needs 20 ms to reach the hover trim
+    r = sim.run(SCENARIOS["station"], SimConfig(duration=10.0, adaptive=False, thrust_lag=0.0))
     assert np.abs(r["V"]).max() <= 1e-20
     assert np.abs(r.stacked("e")).max() <= 1e-12
 
@@ -105,7 +106,9 @@ def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
     expected = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
                 + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in adapted]
                 + [f"f_{n}" for n in thrusters] + [f"n_{n}" for n in thrusters]
-                + ["flags", "wrench_error", "saturation_scale"])
+                + ["flags", "wrench_error", "saturation_scale"]
+                + [f"{p}_meas_{i}" for p in ("eta", "nu") for i in range(6)]
+                + [f"thrust_{n}" for n in thrusters])
     assert header == expected
     assert len(rows) == 1 + 801  # 8 s at the 0.01 s period, both ends
     first = dict(zip(header, map(float, rows[1])))

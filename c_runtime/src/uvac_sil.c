@@ -1,21 +1,24 @@
 /* SIL plant and batch runner (see uvac_sil.h). */
 #include "uvac_sil.h"
 
-static void plant_rhs(const UVAC_PREFIX(plant) *p, const uvac_real *eta, const uvac_real *nu,
-                      const uvac_real *tau, uvac_real *eta_dot, uvac_real *nu_dot) {
-  UVAC_PREFIX(plant_dynamics)(eta, nu, tau, p->current, p->theta, eta_dot, nu_dot);
-}
+#define N_F UVAC_N_THRUSTERS
+#define RING (UVAC_SIL_MAX_DELAY + 1)
 
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
-  int i;
+  int i, k;
   for (i = 0; i < 6; ++i) {
     p->eta[i] = eta0[i];
     p->nu[i] = 0;
   }
+  for (i = 0; i < N_F; ++i) p->f[i] = p->time_constant[i] = p->rate_limit[i] = p->deadband[i] = 0;
   for (i = 0; i < 3; ++i) p->current[i] = 0;
   for (i = 0; i < UVAC_N_THETA; ++i) p->theta[i] = UVAC_PREFIX(theta_nominal)[i];
   for (i = 0; i < UVAC_N_THETA_B; ++i) p->theta_b[i] = UVAC_PREFIX(theta_b_nominal)[i];
   for (i = 0; i < 12; ++i) p->noise[i] = 0;
+  for (k = 0; k < RING; ++k)
+    for (i = 0; i < 12; ++i) p->past[k][i] = 0;
+  p->delay = 0;
+  p->ticks = 0;
   p->rng = 0x9E3779B97F4A7C15ull;
 }
 
@@ -35,19 +38,46 @@ static uvac_real gaussian(unsigned long long *s) {
   return UVAC_SQRT(UVAC_R(-2.0) * UVAC_LOG(u1)) * UVAC_COS(UVAC_R(2.0) * UVAC_PI * u2);
 }
 
+/* thrust of each thruster over a step of h: the state f moves toward the target F(n) (0 inside
+ * the deadband) by the exact first-order lag, then at most rate_limit * h; fbar is its mean over
+ * the step (exact for the lag and for a ramp) */
+static void thrusters_step(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h, uvac_real *fbar) {
+  uvac_real target[N_F];
+  int i;
+  UVAC_PREFIX(command_to_thrust)(n, target);
+  for (i = 0; i < N_F; ++i) {
+    uvac_real f = p->f[i], T = p->time_constant[i], r = p->rate_limit[i], f_new, mean;
+    if (UVAC_FABS(n[i]) < p->deadband[i]) target[i] = 0;
+    if (T > 0) {
+      uvac_real x = h / T, decay = -UVAC_EXPM1(-x); /* 1 - e^{-h/T} */
+      f_new = target[i] + (f - target[i]) * (1 - decay);
+      mean = target[i] + (f - target[i]) * decay / x;
+    } else {
+      f_new = mean = target[i];
+    }
+    if (r > 0 && UVAC_FABS(f_new - f) > r * h) {
+      uvac_real step = f_new > f ? r * h : -r * h;
+      f_new = f + step;
+      mean = f + step / 2;
+    }
+    p->f[i] = f_new;
+    fbar[i] = mean;
+  }
+}
+
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h) {
-  uvac_real f[UVAC_N_THRUSTERS], tau[6], k_eta[4][6], k_nu[4][6], eta[6], nu[6];
+  uvac_real fbar[N_F], tau[6], k_eta[4][6], k_nu[4][6], eta[6], nu[6];
   const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
   int s, i;
-  UVAC_PREFIX(command_to_thrust)(n, f);
-  UVAC_PREFIX(wrench)(f, tau);
+  thrusters_step(p, n, h, fbar);
+  UVAC_PREFIX(wrench)(fbar, tau);
   for (s = 0; s < 4; ++s) {
     uvac_real a = s == 0 ? 0 : (s == 3 ? h : half);
     for (i = 0; i < 6; ++i) {
       eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
       nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
     }
-    plant_rhs(p, eta, nu, tau, k_eta[s], k_nu[s]);
+    UVAC_PREFIX(plant_dynamics)(eta, nu, tau, p->current, p->theta, k_eta[s], k_nu[s]);
   }
   for (i = 0; i < 6; ++i) {
     p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);
@@ -63,43 +93,62 @@ static uvac_real wrap(uvac_real a) {
   return a + UVAC_R(2.0) * UVAC_PI * UVAC_FLOOR((UVAC_PI - a) / (UVAC_R(2.0) * UVAC_PI));
 }
 
+/* the measurement of this tick: the plant state `delay` ticks ago (the oldest one held before
+ * that many ticks have run), plus noise drawn eta[i], nu[i] in turn where its std is non-zero */
+static void measure(UVAC_PREFIX(plant) *p, UVAC_PREFIX(measurement) *m) {
+  long back = p->ticks < p->delay ? p->ticks : p->delay;
+  const uvac_real *seen = p->past[(p->ticks - back) % RING];
+  int i;
+  for (i = 0; i < 6; ++i) {
+    p->past[p->ticks % RING][i] = p->eta[i];
+    p->past[p->ticks % RING][6 + i] = p->nu[i];
+  }
+  for (i = 0; i < 6; ++i) {
+    m->eta[i] = seen[i] + (p->noise[i] != 0 ? p->noise[i] * gaussian(&p->rng) : 0);
+    m->nu[i] = seen[6 + i] + (p->noise[6 + i] != 0 ? p->noise[6 + i] * gaussian(&p->rng) : 0);
+  }
+}
+
 long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const uvac_real *setpoints,
                           long n_ticks, int substeps, uvac_real *log) {
   UVAC_PREFIX(measurement) m;
   UVAC_PREFIX(setpoint) sp;
   UVAC_PREFIX(output) out;
-  uvac_real theta_used[UVAC_N_THETA_B], V, L, V_e;
+  uvac_real theta_used[UVAC_N_THETA_B], f_actual[N_F], V, L, V_e;
   const uvac_real h = UVAC_PERIOD / (uvac_real)substeps;
   long k;
   int i, s;
+  if (p->delay < 0 || p->delay > UVAC_SIL_MAX_DELAY) return -1;
   for (k = 0; k < n_ticks; ++k) {
-    for (i = 0; i < 6; ++i) {
-      m.eta[i] = p->eta[i] + (p->noise[i] != 0 ? p->noise[i] * gaussian(&p->rng) : 0);
-      m.nu[i] = p->nu[i] + (p->noise[6 + i] != 0 ? p->noise[6 + i] * gaussian(&p->rng) : 0);
-      sp.x_d[i] = setpoints[6 * k + i];
-    }
+    measure(p, &m);
+    for (i = 0; i < 6; ++i) sp.x_d[i] = setpoints[6 * k + i];
     for (i = 0; i < UVAC_N_THETA_B; ++i) theta_used[i] = st->theta_hat[i];
+    for (i = 0; i < N_F; ++i) f_actual[i] = p->f[i];
     UVAC_PREFIX(step)(st, &m, &sp, &out);
     if (log) {
       uvac_real *row = log + k * UVAC_SIL_LOG_COLS;
-      UVAC_PREFIX(lyapunov)(m.eta, m.nu, st->x_r, st->xr_dot, st->xr_ddot, p->theta_b, theta_used,
+      UVAC_PREFIX(lyapunov)(p->eta, p->nu, st->x_r, st->xr_dot, st->xr_ddot, p->theta_b, theta_used,
                             &V, &L, &V_e);
-      *row++ = (uvac_real)k * UVAC_PERIOD;
-      for (i = 0; i < 6; ++i) *row++ = m.eta[i];
-      for (i = 0; i < 6; ++i) *row++ = m.nu[i];
+      *row++ = (uvac_real)p->ticks * UVAC_PERIOD;
+      for (i = 0; i < 6; ++i) *row++ = p->eta[i];
+      for (i = 0; i < 6; ++i) *row++ = p->nu[i];
       for (i = 0; i < 6; ++i) *row++ = st->x_r[i];
-      for (i = 0; i < 6; ++i) *row++ = i == 5 ? wrap(m.eta[5] - st->x_r[5]) : m.eta[i] - st->x_r[i];
+      for (i = 0; i < 6; ++i) *row++ = i == 5 ? wrap(p->eta[5] - st->x_r[5]) : p->eta[i] - st->x_r[i];
       for (i = 0; i < 6; ++i) *row++ = out.tau[i];
       *row++ = V;
       *row++ = L;
       *row++ = V_e;
       for (i = 0; i < UVAC_N_THETA_B; ++i) *row++ = theta_used[i];
-      for (i = 0; i < UVAC_N_THRUSTERS; ++i) *row++ = out.f[i];
-      for (i = 0; i < UVAC_N_THRUSTERS; ++i) *row++ = out.n[i];
+      for (i = 0; i < N_F; ++i) *row++ = out.f[i];
+      for (i = 0; i < N_F; ++i) *row++ = out.n[i];
       *row++ = (uvac_real)out.flags;
       *row++ = out.wrench_error;
       *row++ = out.scale;
+      for (i = 0; i < 6; ++i) *row++ = m.eta[i];
+      for (i = 0; i < 6; ++i) *row++ = m.nu[i];
+      for (i = 0; i < N_F; ++i) *row++ = f_actual[i];
     }
+    p->ticks++;
     for (s = 0; s < substeps; ++s) {
       if (UVAC_PREFIX(plant_step)(p, out.n, h) != 0) return k + 1;
     }

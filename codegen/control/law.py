@@ -23,6 +23,7 @@ import numpy as np
 from ..model import dynamics, kinematics
 from ..model.parameters import ThetaLayout, theta_layout, unpack
 from .base import BaseParameters, base_parameters
+from .bounds import physical_bounds
 from .gains import Gains, optimal_gains
 from .reference import ssa
 
@@ -90,30 +91,31 @@ class ControlModel:
         # so one number per group serves parameters of very different size (kg vs kg m^2).
         self.gamma = np.array([s * s / c.K_theta[g] if g in c.adapt else 0.0
                                for s, g in zip(self.scale, self.base.groups)])
-        width = c.bounds_percent / 100.0 * self.scale
-        self.lower, self.upper = self.theta_b_nominal - width, self.theta_b_nominal + width
-        self._apply_bounds(c.bounds or {})
+        self.lower, self.upper = self._bounds(c.bounds or {})
 
     # -- parameters ---------------------------------------------------------------------------
-    def _apply_bounds(self, bounds: dict) -> None:
-        """Per-parameter [min, max] of the spec; the nominal (true) value must lie inside, or
-        projection would pull the estimate away from the truth (and void V_e's decrease)."""
+    def _bounds(self, user: dict):
+        """Projection bounds that keep the estimates physical (control/bounds.py), with the
+        spec's per-parameter [min, max]; the nominal (true) value must lie inside, or projection
+        would pull the estimate away from the truth (and void V_e's decrease)."""
         from ..spec import SpecError
 
-        problems = []
-        for name, (lo, hi) in sorted(bounds.items()):
-            k = self.base.names.index(name)
-            v = self.theta_b_nominal[k]
+        lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal,
+                                                 self.spec.W, self.spec.control.bounds_percent,
+                                                 user)
+        for name, (lo, hi) in sorted(user.items()):
+            v = self.theta_b_nominal[self.base.names.index(name)]
             if not lo <= v <= hi:
                 problems.append(f"control.bounds.{name}: must contain the nominal value {v:.6g} "
                                 f"(got [{lo:g}, {hi:g}])")
-            self.lower[k], self.upper[k] = lo, hi
         if problems:
             raise SpecError(problems, self.spec.path)
+        return lower, upper
 
     def _scales(self) -> np.ndarray:
-        """Size of each base parameter: |nominal|, or a tenth of its group's largest entry for
-        entries that are zero (couplings) or much smaller than their group."""
+        """Size of each base parameter for the gain normalisation of (26): max(|nominal|, a
+        tenth of the largest |nominal| of its group), so a zero or tiny entry (a coupling, a
+        small damping) adapts on the scale of its group."""
         nominal = np.abs(self.theta_b_nominal)
         groups = np.array(self.base.groups)
         return np.array([max(nominal[k], 0.1 * nominal[groups == g].max())

@@ -28,8 +28,8 @@ TEMPLATE_DIR = Path(__file__).parent / "templates"
 PER_PRECISION_TEMPLATES = {"vehicle.h.j2": "{p}/{prefix}.h", "vehicle.c.j2": "{p}/{prefix}.c",
                            "allocation.c.j2": "{p}/{prefix}_allocation.c"}
 CONTROL_TEMPLATES = {"uvac_vehicle.h.j2": "{p}/uvac_vehicle.h"}  # only with a [control] table
-MATH = {"double": {f: f for f in ("sqrt", "fabs", "cos", "sin", "floor", "log")},
-        "float": {f: f + "f" for f in ("sqrt", "fabs", "cos", "sin", "floor", "log")}}
+_LIBM = ("sqrt", "fabs", "cos", "sin", "floor", "log", "expm1")
+MATH = {"double": {f: f for f in _LIBM}, "float": {f: f + "f" for f in _LIBM}}
 SHARED_TEMPLATES = {"Makefile.j2": "Makefile", "CMakeLists.txt.j2": "CMakeLists.txt",
                     "README.md.j2": "README.md"}
 
@@ -152,7 +152,10 @@ def allocation_manifest(spec, alloc) -> dict:
                        "model": {"name": t.model.name, "kind": t.model.kind,
                                  "powers": list(t.model.powers),
                                  "coefficients": list(t.model.coefficients), "K": t.model.K,
-                                 "n_min": t.model.n_min, "n_max": t.model.n_max}}
+                                 "n_min": t.model.n_min, "n_max": t.model.n_max,
+                                 "time_constant": t.model.time_constant,
+                                 "rate_limit": t.model.rate_limit,
+                                 "deadband": t.model.deadband}}
                       for t in spec.thrusters],
     }
 

@@ -14,6 +14,7 @@ to compute (shapes, known kinds) and raises ``ValueError`` naming the field othe
 
 from __future__ import annotations
 
+import math
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +22,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .control import _h_from, base_from_parameters, base_layout, optimal_gains
+from .control import _h_from, base_from_parameters, base_layout, optimal_gains, unpack_base
 from .dynamics import M_RB_matrix
 from .kinematics import Smtrx
 from .parameters import VehicleParameters, pack_theta, unpack_theta
@@ -102,15 +103,16 @@ def _square(value, n: int, where: str) -> tuple[np.ndarray, bool]:
 
 
 def _thrust_model(name: str, t: Mapping) -> dict:
+    """A thrust model: curve, command range and the thruster's dynamics (0 = ideal)."""
     kind = t.get("kind")
     n_min, n_max = (float(x) for x in t.get("n_range", (-1.0, 1.0)))
+    model = {"name": name, "kind": kind, "n_min": n_min, "n_max": n_max,
+             **{k: float(t.get(k, 0.0)) for k in ("time_constant", "rate_limit", "deadband")}}
     if kind == "quadratic":
-        return {"name": name, "kind": kind, "powers": [], "coefficients": [], "K": float(t["K"]),
-                "n_min": n_min, "n_max": n_max}
+        return dict(model, powers=[], coefficients=[], K=float(t["K"]))
     if kind == "polynomial":
-        return {"name": name, "kind": kind, "powers": [int(p) for p in t["powers"]],
-                "coefficients": [float(c) for c in t["coefficients"]], "K": None,
-                "n_min": n_min, "n_max": n_max}
+        return dict(model, powers=[int(p) for p in t["powers"]],
+                    coefficients=[float(c) for c in t["coefficients"]], K=None)
     raise ValueError(f"thrust_models.{name}.kind: unknown kind {kind!r}")
 
 
@@ -243,19 +245,27 @@ def base_group(name: str) -> str:
     raise ValueError(f"base parameter {name!r}: not an M_ij, DL_*, DQ_* or restoring name")
 
 
-def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.ndarray):
+def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.ndarray,
+                     weight: float):
     """Scale s_i, gain Gamma_i = K_theta_i^-1 and projection bounds of every base parameter.
 
-    Rule (README, "The controller"): s_i = max(|theta_b_i|, a tenth of the largest |theta_b| of
-    its group); Gamma_i = s_i^2 / K_group for adapted groups, else 0; bounds nominal +-
-    bounds_percent % of s_i, replaced per parameter by ``control.bounds``.
+    Rules (README, "The controller"), written here from the text:
+
+    * s_i = max(|theta_b_i|, a tenth of the largest |theta_b| of its group); Gamma_i =
+      s_i^2 / K_group for adapted groups, else 0;
+    * bounds with p = bounds_percent / 100: a diagonal entry of M, D_L, d_Q gets
+      theta (1 -+ p), or [0, p / 10 * the largest entry of its kind] when it is zero; any other
+      entry theta +- p |theta|, or when zero +- p * (5 % of sqrt(diag_i diag_j) for a coupling,
+      1 % of the weight W for W - B, W * 1 cm for a restoring moment); ``control.bounds``
+      replaces a parameter's box.
 
     Returns
     -------
     (scale, gamma, lower, upper) : four (n_b,) ndarrays
     """
     groups = np.array([base_group(n) for n in base_names])
-    nominal = np.abs(np.asarray(theta_b, dtype=float))
+    theta_b = np.asarray(theta_b, dtype=float)
+    nominal = np.abs(theta_b)
     scale = np.array([max(nominal[k], 0.1 * nominal[groups == g].max())
                       for k, g in enumerate(groups)])
     adapt = control.get("adapt", list(GROUPS))
@@ -263,12 +273,59 @@ def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.nd
     K = {g: float(K) for g in GROUPS} if not isinstance(K, Mapping) else \
         {g: float(K.get(g, 1.0)) for g in GROUPS}
     gamma = np.array([s * s / K[g] if g in adapt else 0.0 for s, g in zip(scale, groups)])
-    width = float(control.get("bounds_percent", 50.0)) / 100.0 * scale
-    lower, upper = theta_b - width, theta_b + width
+    p = float(control.get("bounds_percent", 50.0)) / 100.0
+    value = dict(zip(base_names, theta_b))
+
+    def diagonal(kind: str, i: int) -> float:
+        return value.get(f"{kind}_{i}{i}" if kind == "M" else f"{kind}_{i}",
+                         value.get(f"{kind}_{i}{i}", 0.0))
+
+    lower, upper = np.empty_like(theta_b), np.empty_like(theta_b)
+    for k, name in enumerate(base_names):
+        x = theta_b[k]
+        kind, _, digits = name.partition("_")
+        if name in _RESTORING:
+            # zero: 1 % of W for W - B, W times a 1 cm arm for a moment (both 0.01 W)
+            half = p * abs(x) if x else p * 0.01 * weight
+            lower[k], upper[k] = x - half, x + half
+        elif len(digits) == 1 or digits[0] == digits[1]:          # a diagonal entry, >= 0
+            if x > 0:
+                lower[k], upper[k] = x * (1 - p), x * (1 + p)
+            else:
+                kin = [abs(value[n]) for n in base_names if n.partition("_")[0] == kind
+                       and (len(n) == 4 or n[3] == n[4])]
+                lower[k], upper[k] = 0.0, p * 0.1 * max(kin)
+        else:                                                      # a coupling
+            i, j = int(digits[0]), int(digits[1])
+            half = p * abs(x) if x else \
+                p * 0.05 * math.sqrt(max(diagonal(kind, i), 0.0) * max(diagonal(kind, j), 0.0))
+            lower[k], upper[k] = x - half, x + half
     for name, (lo, hi) in control.get("bounds", {}).items():
         k = list(base_names).index(name)
         lower[k], upper[k] = float(lo), float(hi)
     return scale, gamma, lower, upper
+
+
+def box_is_physical(base_names: Sequence[str], lower, upper, samples: int = 2000,
+                    seed: int = 3) -> dict:
+    """How physical the projection box is, by sampling it (random vertices and random interior
+    points): the smallest eigenvalue of M and of (D_L + D_L^T)/2, each relative to its largest,
+    and the smallest lower bound of the damping diagonals."""
+    rng = np.random.default_rng(seed)
+    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    worst_M, worst_D = np.inf, np.inf
+    for s in range(samples):
+        pick = rng.integers(0, 2, lower.size).astype(bool) if s % 2 == 0 else \
+            rng.uniform(0, 1, lower.size)
+        theta = np.where(pick, upper, lower) if s % 2 == 0 else lower + pick * (upper - lower)
+        M, D_L, d_Q, _ = unpack_base(theta, base_names)
+        e = np.linalg.eigvalsh(M)
+        worst_M = min(worst_M, e[0] / e[-1])
+        d = np.linalg.eigvalsh(0.5 * (D_L + D_L.T))
+        worst_D = min(worst_D, d[0] / max(abs(d[-1]), 1e-300))
+    damping_low = [lower[k] for k, n in enumerate(base_names) if n.startswith("DQ_")
+                   or (n.startswith("DL_") and (len(n) == 4 or n[3] == n[4]))]
+    return {"min_eig_M": worst_M, "min_eig_D": worst_D, "min_damping": min(damping_low)}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -347,7 +404,7 @@ def controller_setup(spec_path: str | Path, base_names: Sequence[str],
     R = c["R"]
     r = np.asarray(R if isinstance(R, list) else [R] * 6, dtype=float)
     t11, T12, K = optimal_gains(r, float(c["q1"]), np.asarray(c["q2"], dtype=float))
-    scale, gamma, lower, upper = adaptation_setup(c, base_names, theta_b)
+    scale, gamma, lower, upper = adaptation_setup(c, base_names, theta_b, v.W)
     return ControllerSetup(
         period=float(c["period"]), names=base_names, theta_b_nominal=theta_b, t11=t11, T12=T12,
         K=K, r=r, q1=float(c["q1"]), q2=np.asarray(c["q2"], dtype=float),
