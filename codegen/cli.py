@@ -179,6 +179,39 @@ def _floats(text: str, n: int, option: str) -> np.ndarray:
     return np.array(values)
 
 
+def _realism(args) -> dict:
+    """SimConfig fields of the SIL plant's realism options (absent options: the spec's)."""
+    out = {}
+    for option, key in (("thrust_lag", "thrust_lag"), ("rate_limit", "rate_limit"),
+                        ("deadband", "deadband")):
+        value = getattr(args, option, None)
+        if value is not None:
+            if not value >= 0:
+                raise UsageError(f"--{option.replace('_', '-')}: must be >= 0 (got {value})")
+            out[key] = value
+    delay = getattr(args, "delay", 0) or 0
+    if not 0 <= delay <= 64:
+        raise UsageError(f"--delay: must be 0..64 control ticks (got {delay})")
+    out["delay"] = delay
+    if getattr(args, "noise", None):
+        noise = _floats(args.noise, 4, "--noise")
+        if np.any(noise < 0):
+            raise UsageError(f"--noise: std devs must be >= 0 (got {args.noise})")
+        out["noise"] = tuple(float(x) for x in noise)
+    return out
+
+
+def _add_realism(s, noise_default=None) -> None:
+    """The SIL plant's realism options of simulate, mission and campaign."""
+    s.add_argument("--thrust-lag", type=float, metavar="SECONDS",
+                   help="first-order lag of every thruster (default: the spec's time_constant)")
+    s.add_argument("--delay", type=int, default=0, metavar="TICKS",
+                   help="measurement delay in control ticks, 0..64 (default 0)")
+    if noise_default is None:
+        s.add_argument("--noise", metavar="POS,ANG,VEL,RATE",
+                       help="measurement noise std [m, rad, m/s, rad/s] (default none)")
+
+
 def cmd_simulate(args) -> int:
     from .sim import SCENARIOS, SimConfig, Simulator, plot
 
@@ -197,7 +230,7 @@ def cmd_simulate(args) -> int:
     cfg = SimConfig(duration=args.duration, control_period=args.control_period,
                     plant_step=args.plant_step, adaptive=args.adaptive, param_error=args.param_error,
                     initial_error=_floats(args.initial_error, 6, "--initial-error"),
-                    current=_floats(args.current, 3, "--current"))
+                    current=_floats(args.current, 3, "--current"), **_realism(args))
     gen_dir = _gen_dir(args, spec)
     ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
     sim = Simulator(gen_dir)
@@ -222,6 +255,13 @@ def cmd_simulate(args) -> int:
         f"{d} {v:.3g}" for d, v in zip(("x", "y", "z", "phi", "theta", "psi"), per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
           f"{np.abs(result.stacked('tau')).max():.4g}")
+    from .health import estimates_outside
+
+    outside = estimates_outside(result, sim.control)
+    if outside:
+        print("estimates outside their physical range: "
+              + "; ".join(e.describe() for e in outside[:5])
+              + (f"; and {len(outside) - 5} more" if len(outside) > 5 else ""))
     if args.csv:
         result.write_csv(Path(args.csv))
         print(f"wrote {args.csv}")
@@ -253,7 +293,7 @@ def cmd_mission(args) -> int:
             print(f"  mission {label}: {pct} %", file=sys.stderr, flush=True)
 
     print(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...", file=sys.stderr)
-    table, _ = run_mission(gen_dir, out_dir, progress)
+    table, _ = run_mission(gen_dir, out_dir, progress, realism=_realism(args))
     if tty:
         print(file=sys.stderr)
     print(table)
@@ -299,9 +339,11 @@ def cmd_campaign(args) -> int:
         raise UsageError(f"--runs: must be >= 1 (got {args.runs})")
     if not 0 <= args.param_spread < 1:
         raise UsageError(f"--param-spread: must be in [0, 1) (got {args.param_spread})")
+    realism = _realism(args)
     cfg = CampaignConfig(runs=args.runs, param_spread=args.param_spread,
                          noise=tuple(_floats(args.noise, 4, "--noise")), current=args.current,
-                         duration=args.duration, seed=args.seed)
+                         duration=args.duration, seed=args.seed,
+                         thrust_lag=realism.get("thrust_lag"), delay=realism["delay"])
     gen_dir = _gen_dir(args, spec)
     ensure_generated(spec, gen_dir)
     out_dir = Path(args.out) if args.out else Path("out") / spec.name / "campaign"
@@ -317,6 +359,25 @@ def cmd_campaign(args) -> int:
     where = f"Dask at {args.dask}" if args.dask else f"{args.workers or 'all'} local cores"
     print(f"{len(runs)} runs in {time.perf_counter() - t0:.1f} s on {where}; wrote {out_dir}/runs.csv, "
           "summary.md, campaign.png")
+    return 0
+
+
+def cmd_margins(args) -> int:
+    from . import margins as mg
+
+    spec = specmod.load_spec(args.vehicle)
+    if spec.control is None:
+        raise UsageError(f"{spec.name}: the spec has no [control] table: no loop to measure")
+    out_dir = Path(args.out) if args.out else Path("out") / spec.name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    print(f"bisecting the thrust-lag and delay margins of {spec.name} (3 loops) ...", file=sys.stderr)
+    results = mg.margins(spec.path, out_dir / "margins-build",
+                         progress=lambda loop: print(f"  {loop}", file=sys.stderr))
+    text = mg.report(spec.name, spec.control.period, results)
+    (out_dir / "margins.md").write_text(text)
+    mg.plot(results, out_dir / "margins.png", f"{spec.name}: stability margins (C loop, SIL plant)")
+    print(text)
+    print(f"wrote {out_dir / 'margins.md'}, {out_dir / 'margins.png'}")
     return 0
 
 
@@ -419,6 +480,11 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--engine", choices=("c", "python"), default=None,
                    help="c: the embedded loop and SIL plant in C (default); python: the oracle's "
                    "tick around the plant in Python (default for --control-period 0)")
+    _add_realism(s)
+    s.add_argument("--rate-limit", type=float, metavar="N_PER_S",
+                   help="largest |df/dt| of every thruster (default: the spec's; 0 none)")
+    s.add_argument("--deadband", type=float, metavar="COMMAND",
+                   help="|n| below which a thruster gives no thrust (default: the spec's)")
     s.add_argument("--csv", metavar="FILE", help="write the log as CSV")
     s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
@@ -429,6 +495,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
     s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    _add_realism(s)
     s.set_defaults(run=cmd_mission)
 
     s = sub.add_parser("report", help="footprint and cost on Cortex-M4F / Cortex-M7 (cross build, qemu)")
@@ -450,9 +517,16 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     s.add_argument("--dask", metavar="ADDRESS", help="submit to a Dask distributed scheduler instead")
+    _add_realism(s, noise_default="campaign")
     s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>/campaign)")
     s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
     s.set_defaults(run=cmd_campaign)
+
+    s = sub.add_parser("margins", help="thrust-lag and delay limits of the non-adaptive, adaptive "
+                       "and projected loops (bisection), table and plot")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=vehicle_help)
+    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
+    s.set_defaults(run=cmd_margins)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
     s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")

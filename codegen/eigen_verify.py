@@ -54,7 +54,7 @@ def _mission(sim, duration, loop=None):
     finally:
         sim._loop = None
     T = sim.control["period"]
-    meas = np.column_stack([r.stacked("eta"), r.stacked("nu")])
+    meas = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas")])
     sps = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
     config = {"adaptive": True, "start_at_setpoint": True, "theta_hat0": sim.initial_estimate(cfg)}
     return r, meas, sps, config

@@ -37,14 +37,29 @@ class RunSummary:
                    float((flags & 0x100 > 0).sum() * period), int((flags & 0xFF > 0).sum()))
 
 
-def summary_table(vehicle: str, runs: list[RunSummary]) -> str:
+def describe_realism(realism: dict) -> str:
+    """", thrust lag 0.1 s, 1 tick delay, ..." for the SimConfig realism fields that are set."""
+    units = {"thrust_lag": ("thrust lag", "s"), "rate_limit": ("thrust rate limit", "N/s"),
+             "deadband": ("command deadband", "")}
+    parts = [f"{units[k][0]} {v:g} {units[k][1]}".rstrip() for k, v in realism.items()
+             if k in units and v is not None]
+    if realism.get("delay"):
+        parts.append(f"{realism['delay']} tick{'s' if realism['delay'] > 1 else ''} of measurement delay")
+    if any(realism.get("noise", ())):
+        pos, ang, vel, rate = realism["noise"]
+        parts.append(f"noise std {pos:g} m, {ang:g} rad, {vel:g} m/s, {rate:g} rad/s")
+    return (", with " + ", ".join(parts)) if parts else ""
+
+
+def summary_table(vehicle: str, runs: list[RunSummary], realism: dict | None = None) -> str:
     head = ["run", "RMS ‖e‖"] + [f"RMS {d}" for d in ERROR_LABELS] + \
         ["energy [N s]", "max thrust [N]", "saturated [s]", "fault ticks"]
     lines = [f"# Mission of {vehicle}", "",
              f"{MISSION['duration']:g} s, scenario `mission` ({SCENARIOS['mission'].description}), "
              f"{MISSION['param_error']:.0%} error in the adapted parameters, current "
              f"{MISSION['current'][0]:g} / {MISSION['current'][1]:g} m/s (N / E); embedded C loop "
-             "with thrust allocation and saturation, SIL plant with the true parameters.", "",
+             "with thrust allocation and saturation, SIL plant with the true parameters"
+             + describe_realism(realism or {}) + ".", "",
              "| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for s in runs:
         cells = [s.label, f"{s.rms_total:.4g}"] + [f"{v:.3g}" for v in s.rms_dof] + \
@@ -92,8 +107,13 @@ def plot_mission(runs: dict[str, SimResult], path: Path, title: str, theta_true:
     plt.close(fig)
 
 
-def run_mission(gen_dir: Path, out_dir: Path, progress=None) -> tuple[str, dict[str, SimResult]]:
-    """Run the mission with adaptation on and off; write CSVs, plot and summary into out_dir."""
+def run_mission(gen_dir: Path, out_dir: Path, progress=None,
+                realism: dict | None = None) -> tuple[str, dict[str, SimResult]]:
+    """Run the mission with adaptation on and off; write CSVs, plot and summary into out_dir.
+
+    ``realism``: SimConfig fields of the SIL plant (thrust_lag, delay, noise, ...)."""
+    from .health import estimates_outside
+
     sim = Simulator(gen_dir)
     vehicle = sim.lib.manifest["vehicle"]
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -101,13 +121,18 @@ def run_mission(gen_dir: Path, out_dir: Path, progress=None) -> tuple[str, dict[
     results, summaries = {}, []
     for label, adaptive in (("adaptive", True), ("non-adaptive", False)):
         cfg = SimConfig(duration=MISSION["duration"], adaptive=adaptive,
-                        param_error=MISSION["param_error"], current=np.array(MISSION["current"]))
+                        param_error=MISSION["param_error"], current=np.array(MISSION["current"]),
+                        **(realism or {}))
         step = (lambda t, total, label=label: progress(label, t, total)) if progress else None
         r = sim.run(SCENARIOS["mission"], cfg, engine="c", progress=step)
         r.write_csv(out_dir / f"mission_{label}.csv")
         results[label] = r
         summaries.append(RunSummary.of(label, r, period))
-    table = summary_table(vehicle, summaries)
+    table = summary_table(vehicle, summaries, realism or {})
+    outside = estimates_outside(results["adaptive"], sim.control)
+    table += "\n" + ("Estimates outside their physical range (adaptive run): "
+                     + "; ".join(e.describe() for e in outside) + ".\n" if outside else
+                     "Every estimate stayed within its physical range.\n")
     (out_dir / "summary.md").write_text(table)
     truth = {p["name"]: p["nominal"] for p in sim.control["theta_b"]}
     plot_mission(results, out_dir / "mission.png", f"{vehicle}: mission (C loop)", truth)

@@ -255,7 +255,7 @@ def record_inputs(gen_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     r = sim.run(SCENARIOS["mission"], cfg, engine="c")
     T = sim.control["period"]
     setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
-    rows = np.column_stack([r.stacked("eta"), r.stacked("nu"), setpoints])[PIL_WINDOW[0]:PIL_WINDOW[1]]
+    rows = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas"), setpoints])[PIL_WINDOW[0]:PIL_WINDOW[1]]
     for tick, (what, i, value) in PIL_FAULTS.items():
         rows[tick, {"eta": 0, "nu": 6, "x_d": 12}[what] + i] = value
     return rows, sim.initial_estimate(cfg)

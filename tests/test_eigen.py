@@ -53,7 +53,7 @@ def missions(generated_dirs):
                 sim._loop = LoopLibrary(sim.lib.gen_dir, "float")
             r = sim.run(SCENARIOS["mission"], _mission_cfg(duration), engine="c")
             T = sim.control["period"]
-            meas = np.column_stack([r.stacked("eta"), r.stacked("nu")])
+            meas = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas")])
             sps = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
             config = {"adaptive": True, "start_at_setpoint": True,
                       "theta_hat0": sim.initial_estimate(SimConfig(param_error=0.3))}
@@ -156,7 +156,7 @@ def _variant_spec(tmp_dir):
            [0, 0.1, 0, 0.9, 0, 0], [0, 0, 0.3, 0, 0.8, 0], [0.2, 0, 0, 0, 0, 0.6]]
     for pattern, repl in [(r'^name = "bluerov2_heavy"', 'name = "eigen_variant"'),
                           (r"^linear = \[.*?\]", f"linear = {D_L}"),
-                          (r"^projection = false", "projection = true"),
+                          (r"^projection = \w+", "projection = true"),
                           (r"^bounds_percent = 50.0", "bounds_percent = 20.0"),
                           (r"^zeta = \[.*?\]", "zeta = [0.7, 1.0, 1.3, 0.9, 1.0, 2.0]"),
                           (r"^adapt = \[.*?\]", 'adapt = ["mass", "damping"]')]:
@@ -178,7 +178,7 @@ def test_projection_and_full_damping_equal_c_loop(tmp_path_factory):
     assert sim.control["projection"] and len(names) == 67 and "DL_12" in names
     r = sim.run(SCENARIOS["mission"], _mission_cfg(40.0), engine="c")
     T = sim.control["period"]
-    meas = np.column_stack([r.stacked("eta"), r.stacked("nu")])
+    meas = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas")])
     sps = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
     config = {"adaptive": True, "start_at_setpoint": True,
               "theta_hat0": sim.initial_estimate(SimConfig(param_error=0.3))}

@@ -301,9 +301,13 @@ def test_regular_tick_takes_one_exact_reference_step_and_an_euler_update(setup):
     assert np.array_equal(loop.x_r, xn) and np.array_equal(loop.xr_dot, vn)
     assert np.array_equal(loop.xr_ddot, an)
     names, gamma = c.names, c.gamma
-    rate = adaptation(eta2, nu, xn, vn, an, th, names, c.t11, c.T12, gamma)
+    bounds = {"lower": c.lower, "upper": c.upper} if c.projection else {}
+    rate = adaptation(eta2, nu, xn, vn, an, th, names, c.t11, c.T12, gamma, **bounds)
     assert np.any(rate != 0)
-    assert np.allclose(loop.theta_hat, th + c.period * rate, rtol=1e-15, atol=0)
+    step = th + c.period * rate
+    if c.projection:                              # Euler, then the clamp to the box
+        step = np.minimum(np.maximum(step, c.lower), c.upper)
+    assert np.allclose(loop.theta_hat, step, rtol=1e-15, atol=0)
     ly = lyapunov(eta2, nu, xn, vn, th, th, names, c.t11, c.T12, c.K, c.r, c.q1, c.q2, gamma)
     assert out["V"] == ly["V"] and out["L"] == ly["L"] and out["V"] > 0 and out["L"] > 0
 

@@ -41,9 +41,21 @@ def test_zero_error_exact_parameters_keeps_V_zero(sim):
     assert np.abs(r.stacked("e")).max() <= 1e-12
 
 
-def test_theorem2_along_a_simulation(sim):
-    """Parameter error, adaptation on: V_e non-increasing, estimates bounded."""
+@pytest.fixture(scope="module")
+def pure_sim(tmp_path_factory):
+    """The default vehicle with the paper's pure adaptive law (the shipped spec projects)."""
+    from codegen.margins import variant
+    return Simulator(variant(specmod.resolve(specmod.DEFAULT_VEHICLE), False,
+                             tmp_path_factory.mktemp("pure")))
+
+
+@pytest.mark.parametrize("law", ["pure", "projection"])
+def test_theorem2_along_a_simulation(sim, pure_sim, law):
+    """Parameter error, adaptation on: V_e non-increasing, estimates bounded; pointwise
+    dV_e/dt = -L for the pure law and <= -L with projection."""
     h = 0.002
+    sim = pure_sim if law == "pure" else sim
+    assert sim.control["projection"] == (law == "projection")
     r = sim.run(SCENARIOS["station"], SimConfig(duration=30.0, control_period=0.0, plant_step=h,
                                                 adaptive=True, param_error=0.3, initial_error=OFFSET))
     V_e = r["V_e"]
@@ -54,10 +66,19 @@ def test_theorem2_along_a_simulation(sim):
     estimates = np.column_stack([r[f"theta_hat_{n}"] for n in r.adapted])
     assert np.all(np.isfinite(estimates))
     assert np.abs(estimates).max() <= 10 * np.abs(sim.theta_b).max()
-    # pointwise along the run: dV_e/dt + L = 0 (pure law)
+    # pointwise along the run: dV_e/dt + L = 0 (pure law), <= 0 (projection)
     dVe = (V_e[2:] - V_e[:-2]) / (2 * h)
     L = r["L"][1:-1]
-    assert np.all(np.abs(dVe + L) <= 1e-3 * L + 1e-9 * V_e[0])
+    tol = 1e-3 * L + 1e-9 * V_e[0]
+    if law == "pure":
+        assert np.all(np.abs(dVe + L) <= tol)
+    else:
+        assert np.all(dVe + L <= tol)
+        lower = np.array([p["lower"] for p in sim.control["theta_b"] if p["gamma"] > 0])
+        upper = np.array([p["upper"] for p in sim.control["theta_b"] if p["gamma"] > 0])
+        stopped = (estimates <= lower) | (estimates >= upper)
+        assert stopped.any()           # the projection did act during the run
+        print(f"estimates that reached a bound: {stopped.any(axis=0).sum()}")
 
 
 @pytest.mark.parametrize("vehicle", specmod.shipped_vehicles())
@@ -70,9 +91,10 @@ def test_converges_to_the_fixed_point(generated_dirs, vehicle):
     sim = Simulator(generated_dirs[vehicle])
     dofs = [DOF_NAMES.index(d) for d in sim.lib.manifest["allocation"]["controlled_dofs"]]
     scenario = SCENARIOS["station"]
-    r = sim.run(scenario, SimConfig(duration=60.0, adaptive=True, initial_error=OFFSET))
+    # 180 s: with the restoring terms adapting slowly the last millimetre of heave takes time
+    r = sim.run(scenario, SimConfig(duration=180.0, adaptive=True, initial_error=OFFSET))
     eta_end = r.stacked("eta")[-1]
-    err = (eta_end - scenario.setpoint(60.0))[dofs]
+    err = (eta_end - scenario.setpoint(180.0))[dofs]
     assert np.linalg.norm(err) < 1e-3 * np.linalg.norm(OFFSET)
     assert np.abs(r.stacked("nu")[-1]).max() < 1e-4
     assert not (r["flags"].astype(int) & 0xFF).any()
@@ -81,14 +103,15 @@ def test_converges_to_the_fixed_point(generated_dirs, vehicle):
 
 
 def test_adaptation_pays(sim):
-    """50 % error in the adapted parameters, 120 s square: adaptive RMS <= 1/10 of non-adaptive."""
+    """50 % error in the adapted parameters, 120 s square: adaptive RMS <= 1/5 of non-adaptive
+    (the restoring terms adapt 10x slower than mass and damping, for the lag margin)."""
     rms = {}
     for adaptive in (False, True):
         r = sim.run(SCENARIOS["square"], SimConfig(duration=120.0, adaptive=adaptive, param_error=0.5))
         rms[adaptive] = r.rms_error(90.0)[0]
     print(f"RMS |e| over the last 30 s: non-adaptive {rms[False]:.4g}, adaptive {rms[True]:.4g}, "
           f"ratio {rms[True] / rms[False]:.3f}")
-    assert rms[True] <= rms[False] / 10
+    assert rms[True] <= rms[False] / 5
 
 
 def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):

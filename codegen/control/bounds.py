@@ -1,17 +1,24 @@
-"""Projection bounds of the base parameters that keep every estimate physical.
+"""Size and projection bounds of each base parameter, in the parameter's own units.
 
-With p = bounds_percent / 100 (< 1), each base parameter theta_b,k of nominal v gets:
+**Size** s_k (the gain normalisation of (26), Gamma_k = s_k^2 / K_group, and the width of the
+bounds of entries that are zero), with M_ii, D_ii the nominal diagonals of the same DOFs:
 
-* a diagonal entry of M, D_L or d_Q (physically >= 0): [v (1 - p), v (1 + p)]; a damping entry
-  that is zero gets [0, p s] with s a tenth of the largest nominal entry of its kind;
-* a coupling (off-diagonal of M or D_L) or a restoring term: v +- p |v| when v != 0, so its sign
-  is kept; a zero one gets +- p s with s = 5 % of sqrt(M_ii M_jj) (of D_ii D_jj) for
-  couplings, 1 % of the weight W for W - B, and W times 1 cm for the restoring moments;
+* M_ii: |M_ii|;  D_L,ii: max(|D_ii|, 0.1 M_ii / 1 s);  d_Q,i: max(|d_Q,i|, 0.1 M_ii / 1 m);
+* a coupling X_ij (off-diagonal of M or D_L): max(|X_ij|, 0.1 sqrt(s(X_ii) s(X_jj)));
+* W - B: max(|W - B|, 0.01 W);  a restoring moment r_g W - r_b B: max(|.|, W * 1 cm).
+
+So a zero or tiny entry is sized by the DOFs it belongs to, never by entries of other units.
+
+**Bounds** with p = bounds_percent / 100 (< 1), keeping each estimate physical:
+
+* a diagonal entry of M, D_L or d_Q: [v (1 - p), v (1 + p)] when v > 0, [0, p s] when v = 0;
+* any other entry (coupling, restoring term): v +- p |v| when v != 0 (its sign is kept),
+  +- p s / 2 when v = 0;
 * ``control.bounds`` replaces the box of a parameter by the user's [min, max].
 
-The box is then checked to be physical as a whole: every M in it is positive definite and every
-D_L in it dissipative (symmetric part >= 0), by Gershgorin's theorem on the matrix scaled by its
-smallest diagonal, which is sufficient. A box that fails is an error naming the row.
+The box is then checked physical as a whole: every M in it positive definite and every D_L in it
+dissipative (symmetric part >= 0), by Gershgorin's theorem on the matrix scaled by the lower
+bounds of its diagonal (sufficient). A box that fails is an error naming the row.
 """
 
 from __future__ import annotations
@@ -19,10 +26,9 @@ from __future__ import annotations
 import numpy as np
 
 RESTORING = ("W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB")
-COUPLING_SHARE = 0.05   # zero coupling: +- p * 0.05 * sqrt(diag_i diag_j)
-ZERO_SHARE = 0.1        # zero damping entry: [0, p * 0.1 * the largest entry of its kind]
-BUOYANCY_SHARE = 0.01   # zero W - B: +- p * 1 % of the weight
-MOMENT_ARM = 0.01       # m: zero restoring moment: +- p * W * 1 cm
+SMALL = 0.1             # share of the DOF's scale that sizes a zero entry
+BUOYANCY_SHARE = 0.01   # zero W - B: sized by 1 % of the weight
+MOMENT_ARM = 0.01       # m: zero restoring moment: sized by W times 1 cm
 
 
 def _entry(name: str):
@@ -35,46 +41,44 @@ def _entry(name: str):
     return kind, i, j
 
 
+def sizes(names, nominal, weight: float) -> np.ndarray:
+    """s_k of every base parameter (module docstring), in its own units."""
+    entries = [_entry(n) for n in names]
+    value = {e: x for e, x in zip(entries, np.abs(np.asarray(nominal, dtype=float)))}
+    mass = [value["M", i, i] for i in range(6)]
+
+    def diagonal(kind, i):
+        if kind == "M":
+            return mass[i]
+        x = value.get((kind, i, i), 0.0)
+        return max(x, SMALL * mass[i])        # per 1 s (D_L) or per 1 m (d_Q)
+
+    out = np.empty(len(names))
+    for k, (kind, i, j) in enumerate(entries):
+        x = value[kind, i, j]
+        if kind == "R":
+            out[k] = max(x, weight * (BUOYANCY_SHARE if i == 0 else MOMENT_ARM))
+        elif i == j:
+            out[k] = diagonal(kind, i)
+        else:
+            out[k] = max(x, SMALL * np.sqrt(diagonal(kind, i) * diagonal(kind, j)))
+    return out
+
+
 def physical_bounds(names, nominal, weight: float, percent: float, user: dict | None = None):
-    """(lower, upper) per base parameter by the rule of the module docstring.
-
-    Parameters
-    ----------
-    names : base-parameter names (M_ij, DL_i or DL_ij, DQ_i, restoring)
-    nominal : their nominal values
-    weight : W = m g [N] of the vehicle
-    percent : bounds_percent, 0 < percent < 100
-    user : {name: (min, max)} overriding the rule
-
-    Returns
-    -------
-    (lower, upper, problems) : two (n,) arrays and a list of "field: rule" problems (empty when
-    the box is physical)
-    """
+    """(lower, upper, problems): the box of the module docstring and why it may be unphysical
+    (an empty list when every matrix in it is)."""
     p = percent / 100.0
     v = np.asarray(nominal, dtype=float)
-    entries = [_entry(n) for n in names]
-    diag = {}
-    for (kind, i, j), x in zip(entries, v):
-        if kind in ("M", "DL", "DQ") and i == j:
-            diag[kind, i] = x
-    largest = {k: max((abs(x) for (kk, _), x in diag.items() if kk == k), default=0.0)
-               for k in ("M", "DL", "DQ")}
+    size = sizes(names, v, weight)
     lower, upper = np.empty_like(v), np.empty_like(v)
-    for k, ((kind, i, j), x) in enumerate(zip(entries, v)):
+    for k, (name, x) in enumerate(zip(names, v)):
+        kind, i, j = _entry(name)
         if kind in ("M", "DL", "DQ") and i == j:
-            width = p * x if x > 0 else p * ZERO_SHARE * largest[kind]
-            lo, hi = (x - width, x + width) if x > 0 else (0.0, width)
+            lower[k], upper[k] = (x * (1 - p), x * (1 + p)) if x > 0 else (0.0, p * size[k])
         else:
-            if x != 0:
-                width = p * abs(x)
-            elif kind == "R":
-                width = p * weight * (BUOYANCY_SHARE if i == 0 else MOMENT_ARM)
-            else:
-                width = p * COUPLING_SHARE * np.sqrt(max(diag.get((kind, i), 0.0), 0.0)
-                                                     * max(diag.get((kind, j), 0.0), 0.0))
-            lo, hi = x - width, x + width
-        lower[k], upper[k] = lo, hi
+            half = p * abs(x) if x != 0 else p * size[k] / 2
+            lower[k], upper[k] = x - half, x + half
     for name, (lo, hi) in (user or {}).items():
         k = list(names).index(name)
         lower[k], upper[k] = lo, hi

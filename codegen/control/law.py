@@ -23,7 +23,7 @@ import numpy as np
 from ..model import dynamics, kinematics
 from ..model.parameters import ThetaLayout, theta_layout, unpack
 from .base import BaseParameters, base_parameters
-from .bounds import physical_bounds
+from .bounds import physical_bounds, sizes
 from .gains import Gains, optimal_gains
 from .reference import ssa
 
@@ -113,13 +113,9 @@ class ControlModel:
         return lower, upper
 
     def _scales(self) -> np.ndarray:
-        """Size of each base parameter for the gain normalisation of (26): max(|nominal|, a
-        tenth of the largest |nominal| of its group), so a zero or tiny entry (a coupling, a
-        small damping) adapts on the scale of its group."""
-        nominal = np.abs(self.theta_b_nominal)
-        groups = np.array(self.base.groups)
-        return np.array([max(nominal[k], 0.1 * nominal[groups == g].max())
-                         for k, g in enumerate(groups)])
+        """Size of each base parameter in its own units (control/bounds.py): the gain
+        normalisation of (26) and the width of the bounds of zero entries."""
+        return sizes(self.base.names, self.theta_b_nominal, self.spec.W)
 
     def unpack_base(self, theta_b):
         """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""

@@ -245,60 +245,61 @@ def base_group(name: str) -> str:
     raise ValueError(f"base parameter {name!r}: not an M_ij, DL_*, DQ_* or restoring name")
 
 
+def _kind_ij(name: str):
+    """("M" | "DL" | "DQ" | "R", i, j) of a base name, 1-based DOF digits (restoring: 0, 0)."""
+    if name in _RESTORING:
+        return "R", 0, 0
+    kind, _, digits = name.partition("_")
+    return kind, int(digits[0]), int(digits[-1])
+
+
 def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.ndarray,
                      weight: float):
-    """Scale s_i, gain Gamma_i = K_theta_i^-1 and projection bounds of every base parameter.
+    """Size s_i, gain Gamma_i = K_theta_i^-1 and projection bounds of every base parameter.
 
-    Rules (README, "The controller"), written here from the text:
-
-    * s_i = max(|theta_b_i|, a tenth of the largest |theta_b| of its group); Gamma_i =
-      s_i^2 / K_group for adapted groups, else 0;
-    * bounds with p = bounds_percent / 100: a diagonal entry of M, D_L, d_Q gets
-      theta (1 -+ p), or [0, p / 10 * the largest entry of its kind] when it is zero; any other
-      entry theta +- p |theta|, or when zero +- p * (5 % of sqrt(diag_i diag_j) for a coupling,
-      1 % of the weight W for W - B, W * 1 cm for a restoring moment); ``control.bounds``
-      replaces a parameter's box.
+    Rules (README, "The controller"), written here from the text. Size: M_ii; linear damping
+    max(|D_ii|, M_ii / 10 per second); quadratic max(|d_Q,i|, M_ii / 10 per metre); a coupling
+    max(|X_ij|, sqrt(s_ii s_jj) / 10); W - B max(|W - B|, W / 100); a restoring moment
+    max(|.|, W * 1 cm). Gamma_i = s_i^2 / K_group for adapted groups, else 0. Bounds with
+    p = bounds_percent / 100: a diagonal of M, D_L, d_Q within v (1 -+ p), or [0, p s] when
+    zero; any other entry v +- p |v|, or +- p s / 2 when zero; ``control.bounds`` replaces a box.
 
     Returns
     -------
     (scale, gamma, lower, upper) : four (n_b,) ndarrays
     """
-    groups = np.array([base_group(n) for n in base_names])
     theta_b = np.asarray(theta_b, dtype=float)
-    nominal = np.abs(theta_b)
-    scale = np.array([max(nominal[k], 0.1 * nominal[groups == g].max())
-                      for k, g in enumerate(groups)])
+    value = {_kind_ij(n): abs(x) for n, x in zip(base_names, theta_b)}
+    mass = {i: value["M", i, i] for i in range(1, 7)}
+
+    def diag_size(kind: str, i: int) -> float:
+        return mass[i] if kind == "M" else max(value.get((kind, i, i), 0.0), 0.1 * mass[i])
+
+    scale = np.empty_like(theta_b)
+    for k, name in enumerate(base_names):
+        kind, i, j = _kind_ij(name)
+        x = abs(theta_b[k])
+        if kind == "R":
+            scale[k] = max(x, weight * 0.01)      # 1 % of W, or W times a 1 cm arm
+        elif i == j:
+            scale[k] = diag_size(kind, i)
+        else:
+            scale[k] = max(x, 0.1 * math.sqrt(diag_size(kind, i) * diag_size(kind, j)))
     adapt = control.get("adapt", list(GROUPS))
     K = control.get("K_theta", 1.0)
     K = {g: float(K) for g in GROUPS} if not isinstance(K, Mapping) else \
         {g: float(K.get(g, 1.0)) for g in GROUPS}
+    groups = [base_group(n) for n in base_names]
     gamma = np.array([s * s / K[g] if g in adapt else 0.0 for s, g in zip(scale, groups)])
     p = float(control.get("bounds_percent", 50.0)) / 100.0
-    value = dict(zip(base_names, theta_b))
-
-    def diagonal(kind: str, i: int) -> float:
-        return value.get(f"{kind}_{i}{i}" if kind == "M" else f"{kind}_{i}",
-                         value.get(f"{kind}_{i}{i}", 0.0))
-
     lower, upper = np.empty_like(theta_b), np.empty_like(theta_b)
     for k, name in enumerate(base_names):
+        kind, i, j = _kind_ij(name)
         x = theta_b[k]
-        kind, _, digits = name.partition("_")
-        if name in _RESTORING:
-            # zero: 1 % of W for W - B, W times a 1 cm arm for a moment (both 0.01 W)
-            half = p * abs(x) if x else p * 0.01 * weight
-            lower[k], upper[k] = x - half, x + half
-        elif len(digits) == 1 or digits[0] == digits[1]:          # a diagonal entry, >= 0
-            if x > 0:
-                lower[k], upper[k] = x * (1 - p), x * (1 + p)
-            else:
-                kin = [abs(value[n]) for n in base_names if n.partition("_")[0] == kind
-                       and (len(n) == 4 or n[3] == n[4])]
-                lower[k], upper[k] = 0.0, p * 0.1 * max(kin)
-        else:                                                      # a coupling
-            i, j = int(digits[0]), int(digits[1])
-            half = p * abs(x) if x else \
-                p * 0.05 * math.sqrt(max(diagonal(kind, i), 0.0) * max(diagonal(kind, j), 0.0))
+        if kind != "R" and i == j:
+            lower[k], upper[k] = (x * (1 - p), x * (1 + p)) if x > 0 else (0.0, p * scale[k])
+        else:
+            half = p * abs(x) if x else p * scale[k] / 2
             lower[k], upper[k] = x - half, x + half
     for name, (lo, hi) in control.get("bounds", {}).items():
         k = list(base_names).index(name)
