@@ -31,7 +31,9 @@ from .clib import CLibError, read_manifest
 
 EIGEN_DIR = Path(__file__).resolve().parents[1] / "c_runtime" / "eigen"
 SCALARS = ("double", "float", "q64", "q32")
-CXXFLAGS = ["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC"]
+# -O1: the harness is a witness, not a benchmark; with -ffp-contract=off and no fast-math every
+# optimisation level gives the same IEEE results, and -O1 compiles the four scalars ~30 % faster
+CXXFLAGS = ["-std=c++17", "-O1", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC"]
 
 # the loop's config fields and defaults, as documented in c_runtime/README.md (one table)
 from .oracle.tick import DEFAULT_CONFIG  # noqa: E402

@@ -17,7 +17,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 EIGEN_DIR = ROOT / "c_runtime" / "eigen"
 SOURCE = EIGEN_DIR / "test_fixed_point.cpp"
-CXXFLAGS = ["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror"]
+CXXFLAGS = ["-std=c++17", "-O1", "-Wall", "-Wextra", "-Werror"]   # -O1: compile time (results alike)
 FORMATS = ("Q64", "Q32", "Q8_24", "Q7_8")
 
 
