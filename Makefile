@@ -76,9 +76,9 @@ fuzz: $(STAMP)
 	UVAC_FUZZ_CASES=50000 $(BIN)/python -m pytest -q -p no:warnings tests/test_fuzz.py
 	UVAC_FUZZ_CASES=20000 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_fuzz.py
 
-## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/longrun/report.md
+## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/<vehicle>/longrun/report.md
 longrun: $(STAMP)
-	$(BIN)/python -m codegen.longrun $(VEHICLE) 1
+	$(BIN)/uvac longrun $(VEHICLE) --hours 1
 
 ## mutate: plant each bug of tests/mutation/mutants.py in a scratch copy, run its tests (caught/survived)
 mutate: $(STAMP) system-deps

@@ -7,7 +7,7 @@ import shutil
 import pytest
 
 from codegen import spec as specmod
-from codegen.clib import Library
+from codegen.bindings.clib import Library
 from codegen.export.generate import render, write_files
 
 VEHICLES = specmod.shipped_vehicles()

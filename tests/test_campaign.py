@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from codegen.campaign import CampaignConfig, run_campaign, sample_runs, write_outputs
+from codegen.sim.campaign import CampaignConfig, run_campaign, sample_runs, write_outputs
 from codegen.spec import DEFAULT_VEHICLE
 
 CFG = CampaignConfig(runs=6, param_spread=0.3, duration=20.0, seed=3)

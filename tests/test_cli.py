@@ -12,7 +12,7 @@ import pytest
 
 from codegen import oracle
 from codegen import spec as specmod
-from codegen.cli import main
+from codegen.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = specmod.DEFAULT_VEHICLE
@@ -118,7 +118,7 @@ def test_eval_theta_changes_result(default_dir, capsys):
 
 
 def test_eval_controller_matches_oracle(default_dir, capsys):
-    from codegen.oracle import control as oc
+    from codegen import oracle as oc
 
     given = {"eta": [1.0, -2.0, 3.0, 0.1, -0.2, 2.5], "nu": [0.3, -0.1, 0.2, 0.05, -0.02, 0.1],
              "x_r": [1.2, -1.8, 2.9, 0.0, 0.0, 2.9], "xr_dot": [0.1, 0.0, -0.1, 0, 0, 0.05],

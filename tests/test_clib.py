@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pytest
 
-from codegen.clib import CLibError, Library
+from codegen.bindings.clib import CLibError, Library
 
 
 @pytest.fixture

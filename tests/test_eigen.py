@@ -8,18 +8,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from codegen import eigen
+from codegen.bindings import eigen
 from codegen import spec as specmod
 
 _OK, _WHY = eigen.available()
 if not _OK:
     pytest.skip(f"Eigen harness not buildable here: {_WHY}", allow_module_level=True)
 
-from codegen.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE,  # noqa: E402
+from codegen.bindings.loop import (FAULT_INPUT, FAULT_PITCH, FAULT_RANGE,  # noqa: E402
                           FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED,
                           LoopLibrary)
-from codegen.oracle import tick as oracle_tick  # noqa: E402
-from codegen.sim import SCENARIOS, SimConfig, Simulator  # noqa: E402
+from codegen import oracle as oracle_tick  # noqa: E402
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator  # noqa: E402
 
 DEFAULT = specmod.DEFAULT_VEHICLE
 MISSIONS = [("bluerov2_heavy", 120.0), ("bluerov2_heavy_wu2018", 30.0), ("bluerov2", 30.0)]

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from codegen import eigen
+from codegen.bindings import eigen
 
 ok, why = eigen.available()
 pytestmark = pytest.mark.skipif(not ok, reason=f"Eigen harness unavailable: {why}")
 
 
 def test_eigen_verification_of_the_default_vehicle(default_dir):
-    from codegen.eigen_verify import report, verify_vehicle
+    from codegen.verify.eigen import report, verify_vehicle
 
     res = verify_vehicle(default_dir, duration=40.0, oracle_seconds=10.0)
     text = report([res])
@@ -22,7 +22,7 @@ def test_eigen_verification_of_the_default_vehicle(default_dir):
 
 
 def test_a_violated_bound_fails_the_verdict():
-    from codegen.eigen_verify import VehicleResult
+    from codegen.verify.eigen import VehicleResult
     res = VehicleResult("x")
     res.add("something", 2e-10, 1e-10)
     assert not res.ok

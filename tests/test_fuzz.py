@@ -16,8 +16,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from codegen import oracle
-from codegen.oracle import tick
-from codegen.oracle.vehicle import folder_setup
+from codegen import oracle as tick
+from codegen.oracle import folder_setup
 from codegen.spec import DEFAULT_VEHICLE
 
 CASES = int(os.environ.get("UVAC_FUZZ_CASES", "200"))
@@ -66,7 +66,7 @@ def test_model_functions_against_oracle(lib, eta, nu, nu_dot, tau):
 
 @pytest.fixture(scope="module")
 def loop(generated_dirs):
-    from codegen.loop import LoopLibrary
+    from codegen.bindings.loop import LoopLibrary
     return LoopLibrary(generated_dirs[DEFAULT_VEHICLE], "double")
 
 

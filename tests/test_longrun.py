@@ -3,7 +3,8 @@ the paper's pure law drifts; commands stay finite and within limits throughout."
 
 from __future__ import annotations
 
-from codegen.longrun import generate_variant, long_run
+from codegen.export.pipeline import generate_variant
+from codegen.sim.longrun import long_run
 from codegen.spec import DEFAULT_VEHICLE
 
 

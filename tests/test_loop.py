@@ -9,16 +9,16 @@ import numpy as np
 import pytest
 
 from codegen import spec as specmod
-from codegen.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
-                          FLAG_RECOVERED, FLAG_SAFE_OUTPUT, LoopLibrary, build_loop)
-from codegen.oracle import tick
-from codegen.oracle.vehicle import folder_setup
-from codegen.sim import SCENARIOS, SimConfig, Simulator
+from codegen.bindings.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
+                          FLAG_RECOVERED, FLAG_SAFE_OUTPUT, LoopLibrary)
+from codegen import oracle as tick
+from codegen.oracle import folder_setup
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 
 VEHICLES = specmod.shipped_vehicles()
 # float loop vs the double oracle replaying the float run's measurements over a 60 s mission:
 # the float estimates and reference drift from the double ones by rounding accumulated over
-# thousands of Euler steps (measured max 5.2e-3, median 7.4e-4; README, "C loop")
+# thousands of Euler steps (measured max 5.2e-3, median 7.4e-4; docs/verification.md)
 FLOAT_TAU_BOUND = 1e-2
 
 
@@ -99,7 +99,7 @@ def _mission_log(sim, duration, precision="double"):
                     current=np.array([0.15, -0.1, 0.0]))
     if precision == "double":
         return sim.run(SCENARIOS["mission"], cfg, engine="c")
-    from codegen.loop import LoopLibrary
+    from codegen.bindings.loop import LoopLibrary
     sim._loop = LoopLibrary(sim.lib.gen_dir, "float")
     try:
         return sim.run(SCENARIOS["mission"], cfg, engine="c")
@@ -353,7 +353,7 @@ def test_internal_fault_from_overflow(loops):
     ("adaptive", 2, "adaptive"), ("start_at_setpoint", -1, "start_at_setpoint"),
 ])
 def test_init_rejects_bad_config(loops, field, value, message):
-    from codegen.clib import CLibError
+    from codegen.bindings.clib import CLibError
     lp = loops(specmod.DEFAULT_VEHICLE)
     with pytest.raises(CLibError, match=message):
         lp.new_state(lp.config(**{field: value}))
@@ -361,7 +361,7 @@ def test_init_rejects_bad_config(loops, field, value, message):
 
 def test_float_loop_uses_float_maths_only(generated_dirs, tmp_path):
     from test_generated_c import DOUBLE_LIBM, _undefined_symbols
-    from codegen.loop import RUNTIME_DIR
+    from codegen.bindings.loop import RUNTIME_DIR
 
     gen = generated_dirs[specmod.DEFAULT_VEHICLE] / "float"
     for src in ("uvac_loop.c", "uvac_sil.c"):

@@ -5,7 +5,7 @@ least-norm problem (residual, closed form, optimality along the null space), the
 its defining properties (limits, direction, tightness), the command inversion by F(F^-1(f)) = f
 and monotonicity, the loop by its fixed point (at rest on the set point with the exact
 parameters the law must return the restoring force g(eta), written out here by hand) and by the
-README's fault / restart semantics. The manifests are generated fresh for each shipped vehicle.
+fault / restart semantics of c_runtime/README.md. The manifests are generated fresh for each shipped vehicle.
 """
 
 from __future__ import annotations
@@ -20,11 +20,11 @@ import pytest
 
 from codegen import spec as specmod
 from codegen.export.generate import render, write_files
-from codegen.oracle import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE,
-                            FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED,
-                            OracleLoop, adaptation, allocation_matrix, command, lyapunov,
+from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE,
+                           FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED)
+from codegen.oracle import (OracleLoop, adaptation, allocation_matrix, command, lyapunov,
                             min_norm_allocation, reference_step, replay, saturate, ssa, thrust)
-from codegen.oracle.vehicle import folder_setup, theta_values
+from codegen.oracle import folder_setup, theta_values
 
 VEHICLES = specmod.shipped_vehicles()
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")

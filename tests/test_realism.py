@@ -7,10 +7,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from codegen import margins, spec as specmod
-from codegen.health import estimates_outside
-from codegen.mission import MISSION
-from codegen.sim import SCENARIOS, SimConfig, Simulator
+from codegen.sim import margins
+from codegen import spec as specmod
+from codegen.export.pipeline import generate_variant
+from codegen.sim.health import estimates_outside
+from codegen.sim.mission import MISSION
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 
 REALISTIC = dict(thrust_lag=0.1, delay=1, noise=(0.02, 0.005, 0.02, 0.005))
 
@@ -19,7 +21,7 @@ REALISTIC = dict(thrust_lag=0.1, delay=1, noise=(0.02, 0.005, 0.02, 0.005))
 def variants(tmp_path_factory):
     root = tmp_path_factory.mktemp("realism")
     path = specmod.resolve(specmod.DEFAULT_VEHICLE)
-    return {p: Simulator(margins.variant(path, p, root)) for p in (True, False)}
+    return {p: Simulator(generate_variant(path, p, root)) for p in (True, False)}
 
 
 def _mission(sim, adaptive):

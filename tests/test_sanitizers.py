@@ -8,8 +8,8 @@ import subprocess
 
 import pytest
 
-from codegen import targets as tg
-from codegen.loop import RUNTIME_DIR
+from codegen.verify import targets as tg
+from codegen.bindings.loop import RUNTIME_DIR
 
 
 @pytest.fixture(scope="module")

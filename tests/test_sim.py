@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from codegen import spec as specmod
-from codegen.cli import main
-from codegen.sim import SCENARIOS, SimConfig, Simulator
+from codegen.cli.main import main
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 
 OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])
 
@@ -44,8 +44,8 @@ def test_zero_error_exact_parameters_keeps_V_zero(sim):
 @pytest.fixture(scope="module")
 def pure_sim(tmp_path_factory):
     """The default vehicle with the paper's pure adaptive law (the shipped spec projects)."""
-    from codegen.margins import variant
-    return Simulator(variant(specmod.resolve(specmod.DEFAULT_VEHICLE), False,
+    from codegen.export.pipeline import generate_variant
+    return Simulator(generate_variant(specmod.resolve(specmod.DEFAULT_VEHICLE), False,
                              tmp_path_factory.mktemp("pure")))
 
 

@@ -7,7 +7,6 @@ import math
 import os
 import tomllib
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -77,7 +76,7 @@ def test_mutated_specs_give_clean_errors(data):
 
 def test_cli_exit_status_on_fuzzed_file(tmp_path, capsys):
     """One mutated file through the command line: exit 2 and a message, no traceback."""
-    from codegen.cli import main
+    from codegen.cli.main import main
     text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text().replace("mass = 13.5", 'mass = "heavy"', 1)
     bad = tmp_path / "fuzz.toml"
     bad.write_text(text)

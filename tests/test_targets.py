@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from codegen import spec as specmod
-from codegen import targets as tg
+from codegen.verify import targets as tg
 
 missing = tg.toolchain_missing()
 pytestmark = pytest.mark.skipif(missing is not None, reason=f"ARM toolchain or qemu missing: {missing}")

@@ -12,9 +12,9 @@ import pytest
 
 from codegen import spec as specmod
 from codegen.export.generate import render, write_files
-from codegen.oracle.vehicle import folder_setup
-from codegen.sim import Simulator
-from codegen.verify import verify
+from codegen.oracle import folder_setup
+from codegen.sim.simulator import Simulator
+from codegen.verify.functions import verify
 from test_loop import _mission_log, _rel, _replay
 
 VARIETY = sorted(p.stem for p in (Path(__file__).parent / "vehicles").glob("variety_*.toml"))

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from codegen import spec as specmod
 from codegen.export.generate import render, write_files
-from codegen.verify import DOUBLE_BOUND, FLOAT_BOUND, verify
+from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, verify
 
 
 def test_generated_c_matches_oracle(generated_dirs, vehicle):
@@ -44,7 +43,7 @@ def test_verifier_catches_a_model_bug(tmp_path, monkeypatch):
 
 
 def test_samples_cover_the_edge_cases():
-    from codegen.verify import sample_inputs
+    from codegen.verify.functions import sample_inputs
 
     spec = specmod.load_spec(specmod.DEFAULT_VEHICLE)
     from codegen.model.parameters import theta_layout

@@ -50,8 +50,7 @@
 #include <string>
 #include <vector>
 
-#include "uvac_tick.hpp"
-#include "uvac_eigen_vehicle.hpp"
+#include "uvac_eigen_vehicle.hpp"  // generated: the flag bits, then uvac_tick.hpp, then the vehicle
 
 namespace {
 

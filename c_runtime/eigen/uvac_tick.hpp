@@ -1,7 +1,7 @@
 // uvac Eigen harness: an independent C++17 re-implementation of the embedded tick
 // (c_runtime/README.md, "The tick, in order"), templated on the scalar type.
 //
-// Written from the equations (DESIGN.md sec. 3-4, README "The controller"), not from the
+// Written from the equations (docs/design.md, docs/controller.md), not from the
 // generated C: kinematics J, J^-1 = blkdiag(R^T, T^-1) in closed form and d/dt J^-1 by hand
 // (d/dt R^T = -S(omega) R^T; d/dt T^-1 = dT^-1/dphi phi_dot + dT^-1/dtheta theta_dot with
 // [phi_dot theta_dot psi_dot] = T omega), m2c, D, g from the base parameters interpreted by
@@ -43,7 +43,7 @@
 // fixed-point format can be sized and its failures located.
 //
 // Header only; no global state (the fixed-point overflow counter is fixed_point.hpp's
-// thread_local). Units SI, angles rad; eta NED pose, nu body velocity (README "Conventions").
+// thread_local). Units SI, angles rad; eta NED pose, nu body velocity (docs/design.md, "Conventions").
 #ifndef UVAC_EIGEN_TICK_HPP
 #define UVAC_EIGEN_TICK_HPP
 
@@ -75,15 +75,20 @@ namespace eigen {
 // Flags and loop configuration (c_runtime/README.md, "Flags")
 // ------------------------------------------------------------------------------------------
 
-constexpr unsigned FAULT_INPUT = 0x01u;       // eta or nu has NaN/Inf
-constexpr unsigned FAULT_RANGE = 0x02u;       // a position or speed beyond the limits
-constexpr unsigned FAULT_PITCH = 0x04u;       // pitch within pitch_margin of +-90 deg
-constexpr unsigned FAULT_SETPOINT = 0x08u;    // x_d has NaN/Inf
-constexpr unsigned FAULT_INTERNAL = 0x10u;    // a non-finite intermediate
+// the flag bits come from the generated vehicle header (the manifest's "loop" section), which
+// defines them before it includes this file: one definition for C, manifest and witnesses
+#ifndef UVAC_EIGEN_FAULT_INPUT
+#error "include the generated uvac_eigen_vehicle.hpp, which defines the flag bits, not this file"
+#endif
+constexpr unsigned FAULT_INPUT = UVAC_EIGEN_FAULT_INPUT;          // eta or nu has NaN/Inf
+constexpr unsigned FAULT_RANGE = UVAC_EIGEN_FAULT_RANGE;          // a position or speed beyond the limits
+constexpr unsigned FAULT_PITCH = UVAC_EIGEN_FAULT_PITCH;          // pitch within pitch_margin of +-90 deg
+constexpr unsigned FAULT_SETPOINT = UVAC_EIGEN_FAULT_SETPOINT;    // x_d has NaN/Inf
+constexpr unsigned FAULT_INTERNAL = UVAC_EIGEN_FAULT_INTERNAL;    // a non-finite intermediate
 constexpr unsigned FAULT_MASK = 0xFFu;
-constexpr unsigned FLAG_SATURATED = 0x100u;   // thrusts scaled to the limits (s < 1)
-constexpr unsigned FLAG_SAFE_OUTPUT = 0x200u; // the output is the safe output
-constexpr unsigned FLAG_RECOVERED = 0x400u;   // the reference was (re)started at this tick
+constexpr unsigned FLAG_SATURATED = UVAC_EIGEN_FLAG_SATURATED;    // thrusts scaled to the limits (s < 1)
+constexpr unsigned FLAG_SAFE_OUTPUT = UVAC_EIGEN_FLAG_SAFE_OUTPUT; // the output is the safe output
+constexpr unsigned FLAG_RECOVERED = UVAC_EIGEN_FLAG_RECOVERED;    // the reference was (re)started at this tick
 
 constexpr int SAFE_ZERO = 0;  // safe output: all thrusts and commands 0
 constexpr int SAFE_HOLD = 1;  // safe output: the last valid thrusts and commands

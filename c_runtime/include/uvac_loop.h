@@ -13,20 +13,23 @@
 extern "C" {
 #endif
 
-/* out.flags bits */
-#define UVAC_FAULT_INPUT     0x01u  /* eta or nu has NaN/Inf */
-#define UVAC_FAULT_RANGE     0x02u  /* a position or speed beyond the configured limits */
-#define UVAC_FAULT_PITCH     0x04u  /* pitch within pitch_margin of +-90 deg */
-#define UVAC_FAULT_SETPOINT  0x08u  /* x_d has NaN/Inf */
-#define UVAC_FAULT_INTERNAL  0x10u  /* a non-finite intermediate (law, adaptation, allocation) */
-#define UVAC_FAULT_MASK      0xFFu
-#define UVAC_FLAG_SATURATED  0x100u /* thrusts scaled down to the limits */
-#define UVAC_FLAG_SAFE_OUTPUT 0x200u /* output is the safe output (a fault bit is set) */
-#define UVAC_FLAG_RECOVERED  0x400u /* the reference was (re)started at this tick */
+/* out.flags bits (UVAC_FAULT_*, UVAC_FLAG_*) and config.safe_output values (UVAC_SAFE_ZERO,
+ * UVAC_SAFE_HOLD) come with uvac_vehicle.h, generated from codegen/facts.py: one definition for
+ * the C, the manifest and the witnesses. */
 
-/* safe output on a fault */
-#define UVAC_SAFE_ZERO 0 /* all thrusts and commands zero */
-#define UVAC_SAFE_HOLD 1 /* the last valid thrusts and commands */
+/* init() result: 0, or the negative code of the first invalid config field
+ * (config_error() gives its "field: rule" text) */
+enum {
+  UVAC_INIT_OK = 0,
+  UVAC_INIT_PITCH_MARGIN = -1,      /* finite, > 0 and < pi/2 rad */
+  UVAC_INIT_MAX_POSITION = -2,      /* finite and > 0 m */
+  UVAC_INIT_MAX_LINEAR_SPEED = -3,  /* finite and > 0 m/s */
+  UVAC_INIT_MAX_ANGULAR_SPEED = -4, /* finite and > 0 rad/s */
+  UVAC_INIT_SAFE_OUTPUT = -5,       /* UVAC_SAFE_ZERO or UVAC_SAFE_HOLD */
+  UVAC_INIT_ADAPTIVE = -6,          /* 0 or 1 */
+  UVAC_INIT_START_AT_SETPOINT = -7, /* 0 or 1 */
+  UVAC_INIT_THETA_HAT0 = -8         /* every entry finite */
+};
 
 typedef struct {
   uvac_real pitch_margin;      /* rad, fault when |pitch| is within this of 90 deg (default 10 deg) */
@@ -73,8 +76,8 @@ typedef struct {
 /* Fill a config with the defaults above. */
 void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config);
 
-/* Validate the config and reset the state. Returns 0, or a negative code naming the field
- * (see config_error()); the state is then untouched. */
+/* Validate the config and reset the state. Returns UVAC_INIT_OK (0), or the negative
+ * UVAC_INIT_* code of the first invalid field (see config_error()); the state is then untouched. */
 int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *config);
 
 /* "field: rule" text of an init() error code. */
@@ -83,6 +86,9 @@ const char *UVAC_PREFIX(config_error)(int code);
 /* One control tick. Returns out->flags: zero fault bits means the commands are the law's. */
 unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(measurement) *measurement,
                            const UVAC_PREFIX(setpoint) *setpoint, UVAC_PREFIX(output) *out);
+
+/* Smallest signed angle: a wrapped to (-pi, pi] (yaw errors and the yaw set-point). */
+uvac_real UVAC_PREFIX(ssa)(uvac_real a);
 
 /* sizeof of each struct, so foreign callers (ctypes) can check their layout */
 int UVAC_PREFIX(loop_sizes)(int *config, int *state, int *measurement, int *setpoint, int *output);

@@ -41,6 +41,9 @@ typedef struct {
  *   eta_meas[6], nu_meas[6] (what the loop saw: delayed, noisy), f_actual[N] (delivered thrust) */
 #define UVAC_SIL_LOG_COLS (1 + 30 + 3 + UVAC_N_THETA_B + 2 * UVAC_N_THRUSTERS + 3 + 12 + UVAC_N_THRUSTERS)
 
+/* UVAC_SIL_LOG_COLS, so foreign callers (ctypes) can check their row layout */
+int UVAC_PREFIX(sil_log_cols)(void);
+
 /* Nominal parameters, zero current, ideal thrusters, no delay or noise, at rest at eta0. */
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *plant, const uvac_real *eta0);
 

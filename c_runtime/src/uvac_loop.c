@@ -17,8 +17,7 @@ static void copy(uvac_real *dst, const uvac_real *src, int n) {
   for (i = 0; i < n; ++i) dst[i] = src[i];
 }
 
-/* smallest signed angle in (-pi, pi] */
-static uvac_real ssa(uvac_real a) {
+uvac_real UVAC_PREFIX(ssa)(uvac_real a) {
   return a + UVAC_R(2.0) * UVAC_PI * UVAC_FLOOR((UVAC_PI - a) / (UVAC_R(2.0) * UVAC_PI));
 }
 
@@ -27,17 +26,17 @@ static void reference_accel(const uvac_real *x_r, const uvac_real *xr_dot, const
                             uvac_real *xr_ddot) {
   int i;
   for (i = 0; i < 6; ++i) {
-    uvac_real target = i == 5 ? x_r[5] + ssa(x_d[5] - x_r[5]) : x_d[i];
+    uvac_real target = i == 5 ? x_r[5] + UVAC_PREFIX(ssa)(x_d[5] - x_r[5]) : x_d[i];
     uvac_real w = UVAC_PREFIX(ref_omega)[i], z = UVAC_PREFIX(ref_zeta)[i];
     xr_ddot[i] = w * w * (target - x_r[i]) - UVAC_R(2.0) * z * w * xr_dot[i];
   }
 }
 
 void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
-  config->pitch_margin = UVAC_R(0.17453292519943295);
-  config->max_position = UVAC_R(1000.0);
-  config->max_linear_speed = UVAC_R(5.0);
-  config->max_angular_speed = UVAC_R(5.0);
+  config->pitch_margin = UVAC_DEFAULT_PITCH_MARGIN;
+  config->max_position = UVAC_DEFAULT_MAX_POSITION;
+  config->max_linear_speed = UVAC_DEFAULT_MAX_LINEAR_SPEED;
+  config->max_angular_speed = UVAC_DEFAULT_MAX_ANGULAR_SPEED;
   config->safe_output = UVAC_SAFE_ZERO;
   config->adaptive = 1;
   config->start_at_setpoint = 0;
@@ -64,14 +63,16 @@ const char *UVAC_PREFIX(config_error)(int code) {
 
 int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   int i;
-  if (!(isfinite(c->pitch_margin) && c->pitch_margin > 0 && c->pitch_margin < UVAC_PI / 2)) return -1;
-  if (!(isfinite(c->max_position) && c->max_position > 0)) return -2;
-  if (!(isfinite(c->max_linear_speed) && c->max_linear_speed > 0)) return -3;
-  if (!(isfinite(c->max_angular_speed) && c->max_angular_speed > 0)) return -4;
-  if (c->safe_output != UVAC_SAFE_ZERO && c->safe_output != UVAC_SAFE_HOLD) return -5;
-  if (c->adaptive != 0 && c->adaptive != 1) return -6;
-  if (c->start_at_setpoint != 0 && c->start_at_setpoint != 1) return -7;
-  if (!all_finite(c->theta_hat0, N_B)) return -8;
+  if (!(isfinite(c->pitch_margin) && c->pitch_margin > 0 && c->pitch_margin < UVAC_PI / 2))
+    return UVAC_INIT_PITCH_MARGIN;
+  if (!(isfinite(c->max_position) && c->max_position > 0)) return UVAC_INIT_MAX_POSITION;
+  if (!(isfinite(c->max_linear_speed) && c->max_linear_speed > 0)) return UVAC_INIT_MAX_LINEAR_SPEED;
+  if (!(isfinite(c->max_angular_speed) && c->max_angular_speed > 0))
+    return UVAC_INIT_MAX_ANGULAR_SPEED;
+  if (c->safe_output != UVAC_SAFE_ZERO && c->safe_output != UVAC_SAFE_HOLD) return UVAC_INIT_SAFE_OUTPUT;
+  if (c->adaptive != 0 && c->adaptive != 1) return UVAC_INIT_ADAPTIVE;
+  if (c->start_at_setpoint != 0 && c->start_at_setpoint != 1) return UVAC_INIT_START_AT_SETPOINT;
+  if (!all_finite(c->theta_hat0, N_B)) return UVAC_INIT_THETA_HAT0;
   state->config = *c;
   for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
   copy(state->theta_hat, c->theta_hat0, N_B);
@@ -79,7 +80,7 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   state->started = 0;
   state->faulted = 0;
   state->ticks = 0;
-  return 0;
+  return UVAC_INIT_OK;
 }
 
 static unsigned safe_output(UVAC_PREFIX(state) *st, UVAC_PREFIX(output) *out, unsigned flags) {
@@ -119,7 +120,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], achieved[6];
   uvac_real theta[N_B], rate[N_B], f[N_F], f_sat[N_F], n[N_F], scale, V, L, s2, e2;
   unsigned flags;
-  int i, saturated;
+  int i, saturated, rc = 0;
 
   st->ticks++;
   /* 1. input checks */
@@ -135,12 +136,13 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     reference_accel(x_r, xr_dot, sp->x_d, xr_ddot);
     flags |= UVAC_FLAG_RECOVERED;
   } else {
-    UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
+    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
   }
 
-  /* 3.-4. control law (19)-(21), adaptation rate (27) and diagnostics (12), (11) in one
-   * generated function (shared subexpressions once), with the estimates of this tick */
-  UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma, rate, &V, &L);
+  /* 3. control law (19)-(21), adaptation rate (27) and V (12), L (11) in one generated
+   * function (shared subexpressions once), with the estimates of this tick */
+  rc |= UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
+                                  rate, &V, &L);
 
   /* 4. adaptation: explicit Euler over the period, then the projection bounds */
   copy(theta, st->theta_hat, N_B);
@@ -154,8 +156,8 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     }
   }
 
-  /* 5.-7. allocation (22), direction-preserving saturation, command inversion */
-  UVAC_PREFIX(allocate)(tau, f);
+  /* 5. allocation (22); 6. direction-preserving saturation; 7. command inversion, clamped */
+  rc |= UVAC_PREFIX(allocate)(tau, f);
   saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
   UVAC_PREFIX(thrust_to_command)(f_sat, n);
   for (i = 0; i < N_F; ++i) {
@@ -164,11 +166,12 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   }
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
-  /* 9. guard before anything leaves the tick */
-  if (!all_finite(tau, 6) || !all_finite(theta, N_B) || !all_finite(f_sat, N_F) || !all_finite(n, N_F))
+  /* 8. guard before anything leaves the tick: a failed generated call or a non-finite value */
+  if (rc != 0 || !all_finite(tau, 6) || !all_finite(theta, N_B) || !all_finite(f_sat, N_F) ||
+      !all_finite(n, N_F))
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
-  /* 8. diagnostics (V and L came with the law) */
+  /* 9. diagnostics (V and L came with the law) */
   s2 = e2 = 0;
   for (i = 0; i < 6; ++i) s2 += sigma[i] * sigma[i];
   for (i = 0; i < UVAC_N_CONTROLLED; ++i) {
@@ -176,7 +179,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     e2 += (tau[k] - achieved[k]) * (tau[k] - achieved[k]);
   }
 
-  /* commit */
+  /* 10. commit the state and the output */
   copy(st->x_r, x_r, 6);
   copy(st->xr_dot, xr_dot, 6);
   copy(st->xr_ddot, xr_ddot, 6);

@@ -4,6 +4,8 @@
 #define N_F UVAC_N_THRUSTERS
 #define RING (UVAC_SIL_MAX_DELAY + 1)
 
+int UVAC_PREFIX(sil_log_cols)(void) { return UVAC_SIL_LOG_COLS; }
+
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   int i, k;
   for (i = 0; i < 6; ++i) {
@@ -89,10 +91,6 @@ int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real
   return 0;
 }
 
-static uvac_real wrap(uvac_real a) {
-  return a + UVAC_R(2.0) * UVAC_PI * UVAC_FLOOR((UVAC_PI - a) / (UVAC_R(2.0) * UVAC_PI));
-}
-
 /* the measurement of this tick: the plant state `delay` ticks ago (the oldest one held before
  * that many ticks have run), plus noise drawn eta[i], nu[i] in turn where its std is non-zero */
 static void measure(UVAC_PREFIX(plant) *p, UVAC_PREFIX(measurement) *m) {
@@ -133,7 +131,7 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
       for (i = 0; i < 6; ++i) *row++ = p->eta[i];
       for (i = 0; i < 6; ++i) *row++ = p->nu[i];
       for (i = 0; i < 6; ++i) *row++ = st->x_r[i];
-      for (i = 0; i < 6; ++i) *row++ = i == 5 ? wrap(p->eta[5] - st->x_r[5]) : p->eta[i] - st->x_r[i];
+      for (i = 0; i < 6; ++i) *row++ = i == 5 ? UVAC_PREFIX(ssa)(p->eta[5] - st->x_r[5]) : p->eta[i] - st->x_r[i];
       for (i = 0; i < 6; ++i) *row++ = out.tau[i];
       *row++ = V;
       *row++ = L;

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..model.functions import ModelFunction, Port
-from .law import ControlModel
-from .reference import reference_step
+from codegen.model.functions import ModelFunction, Port
+from codegen.control.law import ControlModel
+from codegen.control.reference import reference_step
 
 
 def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:

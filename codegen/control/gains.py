@@ -13,9 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-class GainError(ValueError):
-    """Weights for which (13) has no solution with T11 = t11 I, or K not symmetric PD."""
+from codegen.errors import GainError
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """The paper's control law, regressor, adaptive law and Lyapunov functions in CasADi SX.
 
-Body-frame form of (19)-(21) (DESIGN.md section 4), e = eta - x_r (yaw wrapped):
+Body-frame form of (19)-(21) (docs/design.md, "The control law"), e = eta - x_r (yaw wrapped):
     sigma   = t11 e_dot + T12 e                         inertial sliding vector, e_dot = J nu - xr_dot
     s_q     = J^-1(eta) (t11 xr_dot - T12 e)             (21)
     s_q_dot = d/dt s_q, exact through eta_dot = J nu (no acceleration measurement needed)
@@ -20,12 +20,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..model import dynamics, kinematics
-from ..model.parameters import ThetaLayout, theta_layout, unpack
-from .base import BaseParameters, base_parameters
-from .bounds import physical_bounds, sizes
-from .gains import Gains, optimal_gains
-from .reference import ssa
+from codegen.model import dynamics, kinematics
+from codegen.model.parameters import ThetaLayout, theta_layout, unpack
+from codegen.control.base import BaseParameters, base_parameters
+from codegen.control.bounds import physical_bounds, sizes
+from codegen.control.gains import Gains, optimal_gains
+from codegen.facts import ssa
 
 
 @dataclass(frozen=True)
@@ -44,7 +44,7 @@ def tracking_errors(gains: Gains, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
     J_inv_dot = kinematics.J_inv_dot(eta, nu)
     T12 = ca.diag(ca.DM(gains.T12))
     d = eta - x_r
-    e = ca.vertcat(d[0:5], ssa(d[5]))
+    e = ca.vertcat(d[0:5], ssa(d[5], ca))
     e_dot = ca.mtimes(J, nu) - xr_dot
     sigma = gains.t11 * e_dot + ca.mtimes(T12, e)
     a = gains.t11 * xr_dot - ca.mtimes(T12, e)
@@ -98,7 +98,7 @@ class ControlModel:
         """Projection bounds that keep the estimates physical (control/bounds.py), with the
         spec's per-parameter [min, max]; the nominal (true) value must lie inside, or projection
         would pull the estimate away from the truth (and void V_e's decrease)."""
-        from ..spec import SpecError
+        from codegen.spec import SpecError
 
         lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal,
                                                  self.spec.W, self.spec.control.bounds_percent,

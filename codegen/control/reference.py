@@ -9,6 +9,8 @@ import math
 import casadi as ca
 import numpy as np
 
+from codegen.facts import ssa
+
 
 def _expm(A: np.ndarray) -> np.ndarray:
     """Matrix exponential by scaling and squaring of a Taylor series (small dense matrices)."""
@@ -40,16 +42,11 @@ def discrete_reference(omega, zeta, h: float) -> tuple[np.ndarray, np.ndarray]:
     return Phi, Gam
 
 
-def ssa(angle):
-    """Smallest signed angle, wrapped to (-pi, pi]: x - 2 pi ceil((x - pi) / (2 pi))."""
-    return angle - 2 * ca.pi * ca.ceil((angle - ca.pi) / (2 * ca.pi))
-
-
 def reference_step(omega, zeta, h: float, x_r: ca.SX, xr_dot: ca.SX, x_d: ca.SX):
     """One exact step of (9); the yaw set-point is first moved to the nearest equivalent angle
     (the reference turns the short way). Returns (x_r+, xr_dot+, xr_ddot+)."""
     Phi, _ = discrete_reference(omega, zeta, h)
-    x_d = ca.vertcat(x_d[0:5], x_r[5] + ssa(x_d[5] - x_r[5]))
+    x_d = ca.vertcat(x_d[0:5], x_r[5] + ssa(x_d[5] - x_r[5], ca))
     xn, vn, an = [], [], []
     for i in range(6):
         # in error coordinates y = x_r - x_d (x_d held): [y; v]+ = Phi [y; v]. The same exact

@@ -16,11 +16,12 @@ from pathlib import Path
 import casadi as ca
 import jinja2
 
-from .. import __version__
-from ..model.functions import ModelFunction, model_functions
-from ..control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
-from ..model.parameters import theta_layout
-from .casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
+from codegen import __version__
+from codegen.facts import DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, SAFE_OUTPUTS, manifest_section
+from codegen.model.functions import ModelFunction, model_functions
+from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
+from codegen.model.parameters import theta_layout
+from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
                              uses_work_vector, work_sizes)
 
 TEMPLATE_DIR = Path(__file__).parent / "templates"
@@ -60,12 +61,12 @@ class ExportedFunction:
 
 def control_model(spec):
     """The symbolic controller of a spec with a [control] table, else None."""
-    from ..control.law import ControlModel
+    from codegen.control.law import ControlModel
     return ControlModel(spec) if spec.control is not None else None
 
 
 def exported_functions(spec, cm=None) -> list[ExportedFunction]:
-    from ..control.functions import control_functions
+    from codegen.control.functions import control_functions
 
     layout = theta_layout(spec)
     functions = model_functions(layout, spec.name)
@@ -125,7 +126,6 @@ def allocation_context(spec, alloc, precision: str) -> dict:
                          formula="F = " + " + ".join(f"{c:g} n^{p}" for p, c in zip(mo.powers, mo.coefficients)))
         models.append(entry)
     cname = {m["name"]: m["cname"] for m in models}
-    from ..spec import DOF_NAMES
     return {"m": alloc.B.shape[1], "k": len(alloc.dofs), "square": alloc.square,
             "condition": alloc.condition, "dofs": list(alloc.dofs),
             "dof_names": [DOF_NAMES[i] for i in alloc.dofs],
@@ -140,7 +140,6 @@ def allocation_context(spec, alloc, precision: str) -> dict:
 
 
 def allocation_manifest(spec, alloc) -> dict:
-    from ..spec import DOF_NAMES
     return {
         "controlled_dofs": [DOF_NAMES[i] for i in alloc.dofs], "weights": alloc.weights.tolist(),
         "B": alloc.B.tolist(), "T": alloc.T.tolist(), "square": alloc.square,
@@ -185,6 +184,7 @@ def manifest(spec, ctx: list[dict], cm=None) -> dict:
     return {
         "allocation": allocation_manifest(spec, allocation(spec)),
         "control": control_manifest(cm) if cm is not None else None,
+        "loop": manifest_section(),   # the embedded loop's flag bits and config defaults
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,
         "vehicle": spec.name, "prefix": spec.name, "spec_hash": spec.spec_hash(),
         "sources": list(spec.sources),
@@ -234,7 +234,13 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
 
     def context(precision: str) -> dict:
         literal_precision = precision if precision in PRECISIONS else "double"
-        return dict(base, precision=precision, real=literal_precision,
+        loop = {"flags": [{"name": k, "value": f"0x{v[0]:02X}u", "meaning": v[1]}
+                          for k, v in FLAGS.items()],
+                "safe_outputs": SAFE_OUTPUTS,
+                "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
+                             for k, v in LOOP_CONFIG_DEFAULTS.items()
+                             if isinstance(v, float)}}
+        return dict(base, precision=precision, real=literal_precision, loop=loop,
                     alloc=allocation_context(spec, alloc, literal_precision),
                     control=control_context(literal_precision),
                     math=MATH[literal_precision], zero=_c_literal(0.0, literal_precision),

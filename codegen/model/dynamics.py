@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from .kinematics import Smtrx
-from .parameters import SymbolicParameters
+from codegen.model.kinematics import Smtrx
+from codegen.model.parameters import SymbolicParameters
 
 
 def m2c(M: ca.SX, nu: ca.SX) -> ca.SX:

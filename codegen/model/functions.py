@@ -10,8 +10,9 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
-from . import dynamics, kinematics
-from .parameters import ThetaLayout, unpack
+from codegen.model import dynamics
+from codegen.model import kinematics
+from codegen.model.parameters import ThetaLayout, unpack
 
 
 @dataclass(frozen=True)

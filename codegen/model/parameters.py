@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .kinematics import Smtrx
+from codegen.model.kinematics import Smtrx
 
 # unit strings per 3x3 block of a 6x6 matrix that maps velocities to forces
 _MASS_BLOCK_UNITS = (("kg", "kg m"), ("kg m", "kg m^2"))

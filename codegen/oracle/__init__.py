@@ -1,6 +1,6 @@
 """Independent numpy (+ sympy) oracle of the 6-DOF vehicle model, written from the equations.
 
-The witness against which the CasADi model and the generated C are judged (DESIGN.md sec. 5,
+The witness against which the CasADi model and the generated C are judged (docs/design.md,
 rung 1). It imports nothing from the rest of ``codegen`` and never imports casadi.
 
 Entry points for verifiers: :func:`evaluate` with the signatures listed in :data:`FUNCTIONS`,
@@ -16,24 +16,25 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from .control import (BaseLayout, adaptation, base_from_parameters, base_layout, base_names,
-                      closed_loop_rhs, control_law, h_term, lyapunov, optimal_gains, pack_base,
-                      reference_rhs, reference_step, regressor, riccati_residual, sliding_terms,
-                      tracking_errors, unpack_base, wrap_setpoint)
-from .dynamics import (M_RB_matrix, coriolis, damping, damping_matrix, forward_dynamics,
-                       gvect, inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
-from .kinematics import J, J_inv, J_inv_dot, Rzyx, Smtrx, Tzyx, ssa
-from .parameters import (ThetaLayout, ThetaNameError, VehicleParameters, pack_theta,
-                         theta_layout, unpack_theta)
-from .tick import (DEFAULT_CONFIG, FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,
-                   FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT, FLAG_SATURATED,
-                   OracleLoop, allocation_matrix, command, min_norm_allocation, replay, saturate,
-                   thrust)
-from .vehicle import (ControllerSetup, Vehicle, allocation_matrices, base_map, controller_setup,
-                      folder_setup, read_vehicle, regressor_rank, theta_nominal)
+from .allocation import allocation_matrix, command, min_norm_allocation, saturate, thrust
+from .base import (BaseLayout, base_from_parameters, base_layout, base_names, pack_base,
+                   unpack_base)
+from .dynamics import (coriolis, damping, damping_matrix, forward_dynamics, gvect,
+                       inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
+from .gains import optimal_gains, riccati_residual
+from .kinematics import DOF_NAMES, J, J_inv, J_inv_dot, Rzyx, Smtrx, Tzyx, ssa
+from .law import (adaptation, closed_loop_rhs, control_law, h_term, lyapunov, regressor,
+                  sliding_terms, tracking_errors)
+from .parameters import (M_RB_matrix, ThetaLayout, ThetaNameError, VehicleParameters,
+                         pack_theta, theta_layout, unpack_theta)
+from .reference import reference_rhs, reference_step, wrap_setpoint
+from .setup import ControllerSetup, box_is_physical, controller_setup, folder_setup
+from .tick import OracleLoop, replay
+from .vehicle import (Vehicle, allocation_matrices, base_map, read_vehicle, regressor_rank,
+                      theta_nominal, theta_values)
 
 __all__ = [
-    "FUNCTIONS", "evaluate", "OracleInputError",
+    "FUNCTIONS", "evaluate", "OracleInputError", "DOF_NAMES",
     "Smtrx", "Rzyx", "Tzyx", "J", "J_inv", "J_inv_dot", "ssa",
     "M_RB_matrix", "mass_matrix", "m2c", "nu_c_dot", "coriolis", "damping_matrix", "damping",
     "gvect", "restoring", "inverse_dynamics", "forward_dynamics",
@@ -43,12 +44,11 @@ __all__ = [
     "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
     "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
     "lyapunov", "closed_loop_rhs",
-    "FAULT_INPUT", "FAULT_RANGE", "FAULT_PITCH", "FAULT_SETPOINT", "FAULT_INTERNAL", "FAULT_MASK",
-    "FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED", "DEFAULT_CONFIG",
     "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop",
     "replay",
-    "Vehicle", "ControllerSetup", "read_vehicle", "theta_nominal", "base_map", "regressor_rank",
-    "allocation_matrices", "controller_setup", "folder_setup",
+    "Vehicle", "ControllerSetup", "read_vehicle", "theta_values", "theta_nominal", "base_map",
+    "regressor_rank", "allocation_matrices", "controller_setup", "folder_setup",
+    "box_is_physical",
 ]
 
 #: function name -> (input names, output names); the verifier codes against this table.

@@ -26,7 +26,7 @@ from .kinematics import Smtrx
 if TYPE_CHECKING:  # pragma: no cover
     from .parameters import VehicleParameters
 
-__all__ = ["M_RB_matrix", "mass_matrix", "m2c", "nu_c_dot", "coriolis", "damping_matrix",
+__all__ = ["mass_matrix", "m2c", "nu_c_dot", "coriolis", "damping_matrix",
            "damping", "gvect", "restoring", "inverse_dynamics", "forward_dynamics"]
 
 
@@ -35,29 +35,6 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array([a[1] * b[2] - a[2] * b[1],
                      a[2] * b[0] - a[0] * b[2],
                      a[0] * b[1] - a[1] * b[0]])
-
-
-def M_RB_matrix(m: float, m_rg: np.ndarray, I_O: np.ndarray) -> np.ndarray:
-    """Rigid-body mass matrix about the body origin CO.
-
-    .. math:: M_{RB} = \\begin{bmatrix} m I_3 & -S(m r_g) \\\\ S(m r_g) & I_O \\end{bmatrix}
-
-    Fossen (2011) sec. 3.3.1 (M_RB about CO), with the parallel-axis theorem
-    ``I_O = I_g - m S^2(r_g)`` already applied to the inertia tensor.
-
-    Parameters
-    ----------
-    m : float          mass [kg]
-    m_rg : (3,)        ``m r_g``, mass times CG position in the body frame [kg m]
-    I_O : (3, 3)       inertia tensor about CO [kg m^2]
-    """
-    S = Smtrx(m_rg)
-    out = np.empty((6, 6))
-    out[0:3, 0:3] = m * np.eye(3)
-    out[0:3, 3:6] = -S
-    out[3:6, 0:3] = S
-    out[3:6, 3:6] = I_O
-    return out
 
 
 def mass_matrix(params: VehicleParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

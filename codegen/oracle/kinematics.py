@@ -22,7 +22,10 @@ from typing import Callable
 import numpy as np
 import sympy as sp
 
-__all__ = ["Smtrx", "Rzyx", "Tzyx", "J", "J_inv", "J_inv_dot", "ssa"]
+__all__ = ["DOF_NAMES", "Smtrx", "Rzyx", "Tzyx", "J", "J_inv", "J_inv_dot", "ssa"]
+
+#: the six degrees of freedom in SNAME order: the order of eta, nu and tau
+DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
 def Smtrx(a: np.ndarray) -> np.ndarray:

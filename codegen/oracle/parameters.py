@@ -28,10 +28,10 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .dynamics import M_RB_matrix
+from .kinematics import Smtrx
 
 __all__ = ["ThetaNameError", "ThetaLayout", "VehicleParameters", "theta_layout",
-           "unpack_theta", "pack_theta"]
+           "unpack_theta", "pack_theta", "M_RB_matrix"]
 
 
 class ThetaNameError(ValueError):
@@ -263,3 +263,26 @@ def pack_theta(values: Mapping[str, float], names: Sequence[str]) -> np.ndarray:
         raise ThetaNameError(f"pack_theta: missing values for {missing}, values without a name "
                              f"slot {extra}")
     return np.array([float(values[n]) for n in layout.names])
+
+
+def M_RB_matrix(m: float, m_rg: np.ndarray, I_O: np.ndarray) -> np.ndarray:
+    """Rigid-body mass matrix about the body origin CO.
+
+    .. math:: M_{RB} = \\begin{bmatrix} m I_3 & -S(m r_g) \\\\ S(m r_g) & I_O \\end{bmatrix}
+
+    Fossen (2011) sec. 3.3.1 (M_RB about CO), with the parallel-axis theorem
+    ``I_O = I_g - m S^2(r_g)`` already applied to the inertia tensor.
+
+    Parameters
+    ----------
+    m : float          mass [kg]
+    m_rg : (3,)        ``m r_g``, mass times CG position in the body frame [kg m]
+    I_O : (3, 3)       inertia tensor about CO [kg m^2]
+    """
+    S = Smtrx(m_rg)
+    out = np.empty((6, 6))
+    out[0:3, 0:3] = m * np.eye(3)
+    out[0:3, 3:6] = -S
+    out[3:6, 0:3] = S
+    out[3:6, 3:6] = I_O
+    return out

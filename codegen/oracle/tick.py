@@ -20,232 +20,23 @@ Units: SI, angles in rad; ``eta`` NED pose, ``nu`` body velocity, thrusts ``f`` 
 from __future__ import annotations
 
 import math
-from typing import Mapping, Optional, Sequence
+from typing import Mapping, Optional
 
 import numpy as np
 
-from .control import adaptation, control_law, lyapunov, reference_rhs, reference_step
+from .allocation import _dof_indices, allocation_matrix, command, min_norm_allocation, saturate
+from .law import adaptation, control_law, lyapunov
+from .reference import reference_rhs, reference_step
 
-__all__ = [
-    "DOF_NAMES", "FAULT_INPUT", "FAULT_RANGE", "FAULT_PITCH", "FAULT_SETPOINT", "FAULT_INTERNAL",
-    "FAULT_MASK", "FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED", "DEFAULT_CONFIG",
-    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command",
-    "OracleLoop", "replay",
-]
-
-DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
-
-# Flags of ``out.flags`` (README table)
-FAULT_INPUT = 0x01        #: eta or nu has NaN/Inf
-FAULT_RANGE = 0x02        #: a position or speed beyond the configured limits
-FAULT_PITCH = 0x04        #: pitch within pitch_margin of +-90 deg
-FAULT_SETPOINT = 0x08     #: x_d has NaN/Inf
-FAULT_INTERNAL = 0x10     #: a non-finite intermediate (law, adaptation, allocation, command)
-FAULT_MASK = 0xFF         #: all fault bits
-FLAG_SATURATED = 0x100    #: thrusts were scaled to the limits (s < 1)
-FLAG_SAFE_OUTPUT = 0x200  #: the output is the safe output (some fault bit is set)
-FLAG_RECOVERED = 0x400    #: the reference was (re)started at this tick
-
-DEFAULT_CONFIG = {
-    "pitch_margin": 0.17453292519943295,   # 10 deg
-    "max_position": 1000.0,
-    "max_linear_speed": 5.0,
-    "max_angular_speed": 5.0,
-    "safe_output": "zero",                  # "zero" | "hold"
-    "adaptive": True,
-    "start_at_setpoint": False,
-    "theta_hat0": None,                     # None: the nominal theta_b (from the spec)
-}
+__all__ = ["OracleLoop", "replay"]
 
 
-# ---------------------------------------------------------------------------------------------
-# Allocation (22)
-# ---------------------------------------------------------------------------------------------
-
-def _dof_indices(dofs) -> list[int]:
-    out = []
-    for d in dofs:
-        if isinstance(d, str):
-            if d not in DOF_NAMES:
-                raise ValueError(f"unknown DOF name {d!r}; expected one of {DOF_NAMES}")
-            out.append(DOF_NAMES.index(d))
-        else:
-            k = int(d)
-            if not 0 <= k < 6:
-                raise ValueError(f"DOF index {k} outside 0..5")
-            out.append(k)
-    if len(set(out)) != len(out) or not out:
-        raise ValueError(f"controlled DOFs must be distinct and non-empty, got {list(dofs)}")
-    return out
-
-
-def allocation_matrix(thrusters: Sequence[Mapping]) -> np.ndarray:
-    """Thruster configuration matrix ``B`` (6 x m), column i = ``[d_i; r_i x d_i]``.
-
-    ``thrusters`` are entries (dicts) with ``position`` r_i [m] and unit ``direction`` d_i (body
-    frame). A thrust f_i along d_i at r_i gives the body force d_i f_i and moment
-    (r_i x d_i) f_i about the origin CO.
-    """
-    cols = []
-    for t in thrusters:
-        r = np.asarray(t["position"], dtype=float).reshape(3)
-        d = np.asarray(t["direction"], dtype=float).reshape(3)
-        moment = np.array([r[1] * d[2] - r[2] * d[1],
-                           r[2] * d[0] - r[0] * d[2],
-                           r[0] * d[1] - r[1] * d[0]])
-        cols.append(np.concatenate([d, moment]))
-    if not cols:
-        raise ValueError("allocation_matrix: no thrusters")
-    return np.column_stack(cols)
-
-
-def min_norm_allocation(B, dofs, weights, tau) -> np.ndarray:
-    """Minimum W-norm thrusts with ``B_S f = tau_S`` (W = diag(weights) > 0).
-
-    Solved as the KKT system of ``min 1/2 f^T W f  s.t.  B_S f = tau_S``:
-
-    .. math:: \\begin{bmatrix} W & B_S^T \\\\ B_S & 0 \\end{bmatrix}
-              \\begin{bmatrix} f \\\\ \\lambda \\end{bmatrix} =
-              \\begin{bmatrix} 0 \\\\ \\tau_S \\end{bmatrix}
-
-    with one step of iterative refinement. ``tau`` is the full (6,) wrench (rows outside
-    ``dofs`` are ignored) or already the (k,) restriction ``tau_S``.
-    """
-    B = np.asarray(B, dtype=float)
-    idx = _dof_indices(dofs)
-    B_S = B[idx, :]
-    k, m = B_S.shape
-    w = np.asarray(weights, dtype=float).reshape(-1)
-    if w.shape != (m,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
-        raise ValueError(f"weights must be {m} positive numbers, got {w.tolist()}")
-    tau = np.asarray(tau, dtype=float).reshape(-1)
-    if tau.shape == (6,):
-        tau_S = tau[idx]
-    elif tau.shape == (k,):
-        tau_S = tau
-    else:
-        raise ValueError(f"tau has shape {tau.shape}, expected (6,) or ({k},)")
-    A = np.zeros((m + k, m + k))
-    A[:m, :m] = np.diag(w)
-    A[:m, m:] = B_S.T
-    A[m:, :m] = B_S
-    rhs = np.concatenate([np.zeros(m), tau_S])
-    with np.errstate(all="ignore"):
-        x = np.linalg.solve(A, rhs)
-        x = x + np.linalg.solve(A, rhs - A @ x)     # iterative refinement
-    return x[:m].copy()
-
-
-def saturate(f, f_min, f_max):
-    """Direction-preserving saturation: ``(s f, s)`` with
-
-    .. math:: s = \\min\\Big(1,\\ \\min_{f_i > f_{max,i}} f_{max,i}/f_i,\\
-              \\min_{f_i < f_{min,i}} f_{min,i}/f_i\\Big)
-
-    (``f_min <= 0 <= f_max``, so each ratio lies in [0, 1)). ``s = 1`` when f is inside.
-    """
-    f = np.asarray(f, dtype=float).reshape(-1)
-    f_min = np.broadcast_to(np.asarray(f_min, dtype=float), f.shape)
-    f_max = np.broadcast_to(np.asarray(f_max, dtype=float), f.shape)
-    s = 1.0
-    for fi, lo, hi in zip(f, f_min, f_max):
-        if fi > hi:
-            s = min(s, hi / fi)
-        elif fi < lo:
-            s = min(s, lo / fi)
-    return s * f, float(s)
-
-
-# ---------------------------------------------------------------------------------------------
-# Thrust curves and their inverse
-# ---------------------------------------------------------------------------------------------
-
-def thrust(model: Mapping, n):
-    """Thrust F(n) [N] of a thrust model (dict): ``K |n| n`` (quadratic) or
-    ``sum_k c_k n^p_k`` (polynomial). Scalar in, float out; array in, array out."""
-    x = np.asarray(n, dtype=float)
-    kind = model["kind"]
-    if kind == "quadratic":
-        f = float(model["K"]) * np.abs(x) * x
-    elif kind == "polynomial":
-        dense = np.zeros(max(int(p) for p in model["powers"]) + 1)
-        for p, c in zip(model["powers"], model["coefficients"]):
-            dense[int(p)] += float(c)
-        f = np.full_like(x, dense[-1])
-        for c in dense[-2::-1]:          # Horner, highest power first
-            f = f * x + c
-    else:
-        raise ValueError(f"unknown thrust model kind {kind!r}")
-    return float(f) if np.ndim(n) == 0 else f
-
-
-def _dense(model: Mapping) -> tuple[float, ...]:
-    """Polynomial coefficients c_0 .. c_P (dense, by power) of a polynomial model."""
-    dense = [0.0] * (max(int(p) for p in model["powers"]) + 1)
-    for p, c in zip(model["powers"], model["coefficients"]):
-        dense[int(p)] += float(c)
-    return tuple(dense)
-
-
-def _command_scalar(model: Mapping, dense, f: float) -> float:
-    lo, hi = float(model["n_min"]), float(model["n_max"])
-    if not math.isfinite(f):
-        return math.nan
-    if model["kind"] == "quadratic":
-        n = math.sqrt(abs(f) / float(model["K"]))
-        return -n if f < 0 else n
-
-    def F(x: float) -> float:          # Horner in plain floats (the hot loop of the oracle)
-        acc = dense[-1]
-        for c in dense[-2::-1]:
-            acc = acc * x + c
-        return acc
-
-    # bisection of the strictly increasing F on [n_min, n_max] down to adjacent doubles
-    if f <= F(lo):
-        return lo
-    if f >= F(hi):
-        return hi
-    for _ in range(2200):
-        mid = 0.5 * (lo + hi)
-        if not lo < mid < hi:
-            break
-        fm = F(mid)
-        if fm == f:
-            return mid
-        if fm < f:
-            lo = mid
-        else:
-            hi = mid
-    return lo if abs(F(lo) - f) <= abs(F(hi) - f) else hi
-
-
-def command(model: Mapping, f):
-    """Command n with F(n) = f (inverse thrust curve).
-
-    Quadratic: ``n = sign(f) sqrt(|f|/K)`` (closed form, unclamped). Polynomial: bisection on
-    ``[n_min, n_max]`` down to adjacent doubles (|n error| ~ 1e-16), clamped to the ends for f
-    outside ``[F(n_min), F(n_max)]``. Non-finite f gives NaN. Scalar in, float out.
-    """
-    dense = _dense(model) if model["kind"] == "polynomial" else None
-    if np.ndim(f) == 0:
-        return _command_scalar(model, dense, float(f))
-    arr = np.asarray(f, dtype=float)
-    return np.array([_command_scalar(model, dense, float(v)) for v in arr.reshape(-1)]).reshape(
-        arr.shape)
-
-
-# ---------------------------------------------------------------------------------------------
-# The loop
-# ---------------------------------------------------------------------------------------------
-
-def _config(config: Optional[Mapping]) -> dict:
-    cfg = dict(DEFAULT_CONFIG)
+def _config(config: Optional[Mapping], defaults: Mapping) -> dict:
+    cfg = dict(defaults)
     if config:
-        unknown = sorted(set(config) - set(DEFAULT_CONFIG))
+        unknown = sorted(set(config) - set(defaults))
         if unknown:
-            raise ValueError(f"unknown loop config key(s) {unknown}; known: "
-                             f"{sorted(DEFAULT_CONFIG)}")
+            raise ValueError(f"unknown loop config key(s) {unknown}; known: {sorted(defaults)}")
         cfg.update(config)
     pm = float(cfg["pitch_margin"])
     if not (math.isfinite(pm) and 0.0 < pm < math.pi / 2):
@@ -272,7 +63,7 @@ class OracleLoop:
         The controller as the oracle derives it from the spec file
         (:func:`codegen.oracle.vehicle.controller_setup`; only names come from a manifest).
     config : dict, optional
-        Keys of :data:`DEFAULT_CONFIG`.
+        Keys of the setup's ``loop['config_defaults']`` (the C loop's default_config()).
 
     State attributes (committed only by fault-free ticks): ``x_r, xr_dot, xr_ddot`` (6,),
     ``theta_hat`` (n_b,), ``started`` (bool), ``f_last, n_last`` (m,) (last valid output, the
@@ -290,7 +81,11 @@ class OracleLoop:
     """
 
     def __init__(self, setup, config: Optional[Mapping] = None):
-        self.config = _config(config)
+        if not setup.loop:
+            raise ValueError("the setup carries no loop conventions (flags, config defaults): "
+                             "build it with folder_setup() or pass the manifest's loop section")
+        self.bits = dict(setup.loop["flags"])          # the C loop's flag bits, by name
+        self.config = _config(config, setup.loop["config_defaults"])
         self.period = float(setup.period)
         self.names = list(setup.names)
         self.t11 = float(setup.t11)
@@ -348,16 +143,16 @@ class OracleLoop:
         cfg = self.config
         flags = 0
         if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(nu))):
-            flags |= FAULT_INPUT
+            flags |= self.bits["FAULT_INPUT"]
         else:
             if (np.any(np.abs(eta[:3]) > cfg["max_position"])
                     or np.any(np.abs(nu[:3]) > cfg["max_linear_speed"])
                     or np.any(np.abs(nu[3:]) > cfg["max_angular_speed"])):
-                flags |= FAULT_RANGE
+                flags |= self.bits["FAULT_RANGE"]
             if abs(math.cos(float(eta[4]))) < math.sin(cfg["pitch_margin"]):
-                flags |= FAULT_PITCH
+                flags |= self.bits["FAULT_PITCH"]
         if not np.all(np.isfinite(x_d)):
-            flags |= FAULT_SETPOINT
+            flags |= self.bits["FAULT_SETPOINT"]
         return flags
 
     def _safe(self, flags: int) -> dict:
@@ -368,7 +163,7 @@ class OracleLoop:
             f, n = np.zeros(self.m), np.zeros(self.m)
         return {"tau": np.zeros(6), "tau_achieved": self.B @ f, "f": f, "n": n,
                 "V": 0.0, "L": 0.0, "sigma_norm": 0.0, "wrench_error": 0.0, "scale": 1.0,
-                "flags": int(flags | FLAG_SAFE_OUTPUT)}
+                "flags": int(flags | self.bits["FLAG_SAFE_OUTPUT"])}
 
     def step(self, eta, nu, x_d) -> dict:
         """One control tick. Returns ``tau`` (6), ``tau_achieved`` (6, B f), ``f`` (m, after
@@ -392,7 +187,7 @@ class OracleLoop:
                     x_r = eta.copy()
                 xr_dot = np.zeros(6)
                 _, xr_ddot = reference_rhs(self.omega, self.zeta, x_r, xr_dot, x_d)
-                flags |= FLAG_RECOVERED
+                flags |= self.bits["FLAG_RECOVERED"]
             else:
                 x_r, xr_dot, xr_ddot = reference_step(self.omega, self.zeta, self.period,
                                                       self.x_r, self.xr_dot, x_d)
@@ -417,7 +212,7 @@ class OracleLoop:
             # 6. saturation
             f_sat, s = saturate(f_alloc, self.f_min, self.f_max)
             if s < 1.0:
-                flags |= FLAG_SATURATED
+                flags |= self.bits["FLAG_SATURATED"]
             tau_achieved = self.B @ f_sat
             wrench_error = float(np.linalg.norm(tau[self.dofs] - tau_achieved[self.dofs]))
             # 7. command inversion
@@ -433,7 +228,7 @@ class OracleLoop:
                       and np.all(np.isfinite(f_alloc)) and np.all(np.isfinite(f_sat))
                       and np.all(np.isfinite(n)))
         if not finite:
-            return self._safe(FAULT_INTERNAL)
+            return self._safe(self.bits["FAULT_INTERNAL"])
         n = np.minimum(np.maximum(n, self.n_min), self.n_max)
 
         # commit

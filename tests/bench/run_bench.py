@@ -113,9 +113,9 @@ def main() -> int:
 
     from codegen.control.functions import control_functions
     from codegen.control.law import ControlModel
-    from codegen.loop import LoopLibrary
-    from codegen.oracle import tick as oracle_tick
-    from codegen.sim import SCENARIOS, SimConfig, Simulator
+    from codegen.bindings.loop import LoopLibrary
+    from codegen import oracle as oracle_tick
+    from codegen.sim.simulator import SCENARIOS
 
     OUT.mkdir(parents=True, exist_ok=True)
     build = OUT / "build"

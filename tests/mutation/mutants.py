@@ -38,7 +38,8 @@ MUTANTS = (
            "t11 = float(np.sqrt(r1 * q1))", "t11 = float(r1 * q1)", VERIFY, verify=True),
     Mutant("restart-yaw-unwrapped", "loop", "reference restart takes ssa(x_d[5]) instead of "
            "x_r[5] + ssa(x_d[5] - x_r[5])", "c_runtime/src/uvac_loop.c",
-           "i == 5 ? x_r[5] + ssa(x_d[5] - x_r[5]) : x_d[i]", "i == 5 ? ssa(x_d[5]) : x_d[i]",
+           "i == 5 ? x_r[5] + UVAC_PREFIX(ssa)(x_d[5] - x_r[5]) : x_d[i]",
+           "i == 5 ? UVAC_PREFIX(ssa)(x_d[5]) : x_d[i]",
            (LOOP, "-k", "restart")),
     Mutant("nan-check-skips-nu5", "loop", "the NaN/Inf input check skips nu[5]",
            "c_runtime/src/uvac_loop.c", "!all_finite(m->nu, 6)", "!all_finite(m->nu, 5)",
@@ -53,7 +54,7 @@ MUTANTS = (
            ("tests/test_generated_c.py", "-k", "strict_flags")),
     # --- our own ------------------------------------------------------------------------------
     Mutant("parallel-axis-sign", "spec", "parallel-axis theorem with the wrong sign",
-           "codegen/spec.py", "I_co = I_cg - mass * _skew(r_g) @ _skew(r_g)",
+           "codegen/spec/tables.py", "I_co = I_cg - mass * _skew(r_g) @ _skew(r_g)",
            "I_co = I_cg + mass * _skew(r_g) @ _skew(r_g)",
            ("tests/test_variety.py", "-k", "verifies")),
     Mutant("coriolis-block-sign", "model", "one block of m2c with the wrong sign",

@@ -36,4 +36,25 @@ typedef bluerov2_real uvac_real;
 #define UVAC_EXPM1 expm1f
 #define UVAC_PI UVAC_R(3.14159265358979323846)
 
+/* out.flags bits of the loop (codegen/facts.py, also in manifest.json "loop") */
+#define UVAC_FAULT_INPUT 0x01u /* eta or nu has NaN/Inf */
+#define UVAC_FAULT_RANGE 0x02u /* a position or speed beyond the configured limits (a sensor glitch) */
+#define UVAC_FAULT_PITCH 0x04u /* pitch within pitch_margin of +-90 deg (Euler-angle singularity) */
+#define UVAC_FAULT_SETPOINT 0x08u /* x_d has NaN/Inf */
+#define UVAC_FAULT_INTERNAL 0x10u /* a non-finite intermediate or a failed generated call: estimates not updated */
+#define UVAC_FLAG_SATURATED 0x100u /* thrusts were scaled down to the limits (not a fault) */
+#define UVAC_FLAG_SAFE_OUTPUT 0x200u /* the output is the safe output (some fault bit is set) */
+#define UVAC_FLAG_RECOVERED 0x400u /* the reference was (re)started at this tick (first tick, or after a fault) */
+#define UVAC_FAULT_MASK 0xFFu
+
+/* config.safe_output: the commands on a fault */
+#define UVAC_SAFE_ZERO 0 /* all thrusts and commands zero */
+#define UVAC_SAFE_HOLD 1 /* the last valid thrusts and commands */
+
+/* default_config() values */
+#define UVAC_DEFAULT_PITCH_MARGIN UVAC_R(0.17453292519943295)
+#define UVAC_DEFAULT_MAX_POSITION UVAC_R(1000.0)
+#define UVAC_DEFAULT_MAX_LINEAR_SPEED UVAC_R(5.0)
+#define UVAC_DEFAULT_MAX_ANGULAR_SPEED UVAC_R(5.0)
+
 #endif /* UVAC_VEHICLE_H */

@@ -1,0 +1,198 @@
+"""ctypes loader of a compiled generated library.
+
+Builds the library with the generated folder's own Makefile (make decides what is stale), checks
+that the compiled real/int sizes and symbol prefix agree with manifest.json, declares every
+argtypes/restype in one place and turns a non-zero return code into CLibError.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from codegen.errors import CLibError
+
+_CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
+_NUMPY = {"double": np.float64, "float": np.float32}
+
+
+def read_manifest(gen_dir: Path) -> dict:
+    path = Path(gen_dir) / "manifest.json"
+    if not path.is_file():
+        raise CLibError(f"{path}: no manifest; run `uvac generate` first")
+    return json.loads(path.read_text())
+
+
+def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
+    """Compile the shared library of one precision with the generated Makefile; returns its path."""
+    gen_dir = Path(gen_dir)
+    manifest = read_manifest(gen_dir)
+    if precision not in manifest["precisions"]:
+        raise CLibError(f"precision: {precision!r} was not generated in {gen_dir} "
+                        f"(have {sorted(manifest['precisions'])})")
+    cmd = ["make", "-s", "-C", str(gen_dir), f"PRECISION={precision}", f"CFLAGS={cflags}", "shared"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{proc.stdout}{proc.stderr}")
+    return gen_dir / manifest["precisions"][precision]["library"]
+
+
+class Library:
+    """A compiled generated library of one vehicle and one precision.
+
+    `call(name, **inputs)` evaluates a generated function with numpy inputs and returns its
+    outputs as float64 arrays shaped as in the manifest (matrices (rows, cols)).
+    """
+
+    def __init__(self, gen_dir: Path, precision: str = "double", *, build_first: bool = True):
+        self.gen_dir = Path(gen_dir)
+        self.precision = precision
+        self.manifest = read_manifest(self.gen_dir)
+        self.prefix = self.manifest["prefix"]
+        path = build(self.gen_dir, precision) if build_first else \
+            self.gen_dir / self.manifest["precisions"][precision]["library"]
+        try:
+            self._lib = ctypes.CDLL(str(path.resolve()))
+        except OSError as exc:
+            raise CLibError(f"loading {path}: {exc}") from exc
+        self._real = _CTYPE[precision]
+        self._dtype = _NUMPY[precision]
+        self._check_sizes()
+        self.functions = {f["name"]: f for f in self.manifest["functions"]}
+        self._entry = {name: self._declare(f) for name, f in self.functions.items()}
+
+    def _symbol(self, name: str):
+        try:
+            return getattr(self._lib, name)
+        except AttributeError:
+            raise CLibError(f"{name}: symbol missing from the {self.precision} library of "
+                            f"{self.prefix} (stale build or wrong prefix?)") from None
+
+    def _check_sizes(self) -> None:
+        expected = self.manifest["precisions"][self.precision]["real_size"]
+        checks = [(f"{self.prefix}_real_size", expected),
+                  (f"{self.prefix}_model_casadi_real_size", expected),
+                  (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"])]
+        for symbol, want in checks:
+            fn = self._symbol(symbol)
+            fn.restype, fn.argtypes = ctypes.c_int, []
+            got = fn()
+            if got != want:
+                raise CLibError(f"{symbol}() = {got}, manifest says {want}: library and manifest disagree")
+        n_theta = self._symbol(f"{self.prefix}_n_theta")
+        n_theta.restype, n_theta.argtypes = ctypes.c_int, []
+        if n_theta() != len(self.manifest["theta"]):
+            raise CLibError(f"{self.prefix}_n_theta() = {n_theta()}, manifest has {len(self.manifest['theta'])}")
+
+    def _declare(self, f: dict):
+        fn = self._symbol(f["c_symbol"])
+        ptr = ctypes.POINTER(self._real)
+        fn.argtypes = [ptr] * (len(f["inputs"]) + len(f["outputs"]))
+        fn.restype = ctypes.c_int
+        return fn
+
+    @property
+    def theta_nominal(self) -> np.ndarray:
+        n = len(self.manifest["theta"])
+        arr = (self._real * n).in_dll(self._lib, f"{self.prefix}_theta_nominal")
+        return np.array(arr[:], dtype=np.float64)
+
+    def constant(self, symbol: str, n: int, integer: bool = False) -> np.ndarray:
+        """The exported constant array ``<prefix>_<symbol>[n]`` as float64 (or int) values."""
+        ctype = ctypes.c_int if integer else self._real
+        try:
+            arr = (ctype * n).in_dll(self._lib, f"{self.prefix}_{symbol}")
+        except ValueError:
+            raise CLibError(f"{self.prefix}_{symbol}: constant missing from the {self.precision} "
+                            f"library of {self.prefix}") from None
+        return np.array(arr[:], dtype=np.int64 if integer else np.float64)
+
+    def map_vector(self, function: str, x, n_out: int) -> np.ndarray:
+        """Call ``<prefix>_<function>(const real *x, real *y)`` (allocation, thrust maps): y."""
+        fn = self._symbol(f"{self.prefix}_{function}")
+        fn.argtypes = [ctypes.POINTER(self._real)] * 2
+        arr = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1), dtype=self._dtype)
+        out = np.zeros(n_out, dtype=self._dtype)
+        fn(arr.ctypes.data_as(ctypes.POINTER(self._real)), out.ctypes.data_as(ctypes.POINTER(self._real)))
+        return out.astype(np.float64)
+
+    def bind(self, name: str) -> "BoundFunction":
+        """A low-overhead callable of one function (see BoundFunction)."""
+        if name not in self.functions:
+            raise CLibError(f"function: {name!r} is not in the manifest (have {sorted(self.functions)})")
+        return BoundFunction(self, name)
+
+    def call(self, name: str, **inputs) -> dict[str, np.ndarray]:
+        if name not in self.functions:
+            raise CLibError(f"function: {name!r} is not in the manifest (have {sorted(self.functions)})")
+        f = self.functions[name]
+        known = {p["name"] for p in f["inputs"]}
+        unknown = set(inputs) - known
+        if unknown:
+            raise CLibError(f"{name}: unknown input(s) {sorted(unknown)} (takes {sorted(known)})")
+        keep, args = [], []
+        for p in f["inputs"]:
+            value = inputs.get(p["name"])
+            if value is None:
+                if p["default"] is None:
+                    raise CLibError(f"{name}: input {p['name']!r} is required")
+                args.append(None)  # the C wrapper applies the default for NULL
+                continue
+            arr = np.ascontiguousarray(np.asarray(value, dtype=np.float64).reshape(-1), dtype=self._dtype)
+            want = p["shape"][0] * p["shape"][1]
+            if arr.size != want:
+                raise CLibError(f"{name}: input {p['name']!r} must have {want} elements (got {arr.size})")
+            keep.append(arr)
+            args.append(arr.ctypes.data_as(ctypes.POINTER(self._real)))
+        outs = {}
+        for p in f["outputs"]:
+            arr = np.zeros(p["shape"][0] * p["shape"][1], dtype=self._dtype)
+            outs[p["name"]] = arr
+            args.append(arr.ctypes.data_as(ctypes.POINTER(self._real)))
+        rc = self._entry[name](*args)
+        if rc != 0:
+            raise CLibError(f"{f['c_symbol']} returned {rc}")
+        return {p["name"]: _shaped(outs[p["name"]], p["shape"]) for p in f["outputs"]}
+
+
+class BoundFunction:
+    """A generated function with preallocated buffers, for loops (simulation): inputs are
+    copied into fixed arrays, outputs come back as views of fixed arrays (copy to keep them).
+    Inputs not given are NULL, i.e. the C default (zeros or nominal)."""
+
+    def __init__(self, lib: Library, name: str):
+        f = lib.functions[name]
+        self._fn = lib._entry[name]
+        ptr = ctypes.POINTER(lib._real)
+        self._in = {p["name"]: np.zeros(p["shape"][0] * p["shape"][1], lib._dtype) for p in f["inputs"]}
+        self._in_ptr = {k: v.ctypes.data_as(ptr) for k, v in self._in.items()}
+        self._order = [p["name"] for p in f["inputs"]]
+        self._out = [np.zeros(p["shape"][0] * p["shape"][1], lib._dtype) for p in f["outputs"]]
+        self._out_ptr = [a.ctypes.data_as(ptr) for a in self._out]
+        self._shapes = [tuple(p["shape"]) for p in f["outputs"]]
+        self.output_names = [p["name"] for p in f["outputs"]]
+        self.name = f["c_symbol"]
+
+    def __call__(self, **inputs) -> list[np.ndarray]:
+        args = []
+        for k in self._order:
+            v = inputs.get(k)
+            if v is None:
+                args.append(None)
+            else:
+                self._in[k][:] = v
+                args.append(self._in_ptr[k])
+        rc = self._fn(*args, *self._out_ptr)
+        if rc != 0:
+            raise CLibError(f"{self.name} returned {rc}")
+        return [a.reshape(s) if s[1] > 1 else a for a, s in zip(self._out, self._shapes)]
+
+
+def _shaped(arr: np.ndarray, shape) -> np.ndarray:
+    rows, cols = shape
+    out = arr.astype(np.float64)
+    return out.reshape(rows, cols) if cols > 1 else out

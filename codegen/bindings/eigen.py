@@ -1,0 +1,309 @@
+"""The Eigen harness (c_runtime/eigen/): an independent C++ re-implementation of the tick,
+templated on the scalar (double, float, and the fixed-point Q64 / Q32 of fixed_point.hpp).
+
+eigen_build.py builds it per generated folder; this module wraps it with ctypes:
+
+* :class:`EigenTick` -- one loop instance of one scalar: ``step(eta, nu, x_d) -> dict``,
+  ``state()``, ``ranges()`` (min / max per signal), ``overflows()``;
+* :func:`replay` -- a recorded sequence of measurements and set points through a fresh instance
+  (the batch runs inside C), the same keys as :func:`codegen.oracle.replay`.
+
+The loop config takes the keys of :data:`codegen.facts.LOOP_CONFIG_DEFAULTS`.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from pathlib import Path
+from typing import Mapping, Optional
+
+import numpy as np
+
+from codegen.bindings.clib import read_manifest
+from codegen.bindings.eigen_build import (EIGEN_DIR, available, build, find_compiler,  # noqa: F401
+                                          find_eigen, has_fixed_point)
+from codegen.errors import CLibError, EigenUnavailable
+from codegen.facts import LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG
+
+SCALARS = ("double", "float", "q64", "q32")
+
+
+# --- build -----------------------------------------------------------------------------------
+
+
+# --- ctypes wrapper --------------------------------------------------------------------------
+
+_P = ctypes.POINTER
+_D = ctypes.c_double
+_PD = _P(ctypes.c_double)
+
+
+def _ptr(arr: np.ndarray):
+    return arr.ctypes.data_as(_PD)
+
+
+def _config(config: Optional[Mapping]) -> dict:
+    cfg = dict(DEFAULT_CONFIG)
+    if config:
+        unknown = sorted(set(config) - set(DEFAULT_CONFIG))
+        if unknown:
+            raise ValueError(f"unknown loop config key(s) {unknown}; known: "
+                             f"{sorted(DEFAULT_CONFIG)}")
+        cfg.update(config)
+    return cfg
+
+
+class EigenTick:
+    """One instance of the Eigen tick of a generated vehicle, in one scalar.
+
+    Parameters
+    ----------
+    gen_dir : folder written by ``uvac generate`` (with a [control] table)
+    scalar : "double", "float", "q64" or "q32" (the last two need fixed_point.hpp)
+    config : loop config, keys of :data:`DEFAULT_CONFIG`
+
+    All values cross the interface as float64; the harness converts them to its scalar.
+    """
+
+    def __init__(self, gen_dir: Path, scalar: str = "double",
+                 config: Optional[Mapping] = None):
+        if scalar not in SCALARS:
+            raise ValueError(f"scalar: must be one of {SCALARS}, got {scalar!r}")
+        self.gen_dir = Path(gen_dir)
+        self.scalar = scalar
+        self.manifest = read_manifest(self.gen_dir)
+        self._lib = ctypes.CDLL(str(build(self.gen_dir)))
+        lib = self._lib
+        self._declare_common()
+        if not lib.uvac_eigen_has_scalar(scalar.encode()):
+            raise EigenUnavailable(f"scalar {scalar!r} is not compiled into the harness "
+                                   "(fixed_point.hpp missing from c_runtime/eigen/)")
+        if lib.uvac_eigen_spec_hash().decode() != self.manifest.get("spec_hash", ""):
+            raise CLibError(f"{self.gen_dir}: the Eigen harness was built for another spec")
+        nb, nt, nc, nlog = (ctypes.c_int() for _ in range(4))
+        lib.uvac_eigen_sizes(ctypes.byref(nb), ctypes.byref(nt), ctypes.byref(nc),
+                             ctypes.byref(nlog))
+        self.n_b, self.m, self.n_controlled, self.n_log = nb.value, nt.value, nc.value, nlog.value
+        if self.n_b != len(self.manifest["control"]["theta_b"]) or \
+                self.m != len(self.manifest["allocation"]["thrusters"]):
+            raise CLibError("Eigen harness sizes disagree with the manifest (stale build?)")
+        s = scalar
+        self._fn = {}
+        for name, res, args in [
+            ("create", ctypes.c_void_p, []),
+            ("destroy", None, [ctypes.c_void_p]),
+            ("configure", ctypes.c_int, [ctypes.c_void_p, _D, _D, _D, _D, ctypes.c_int,
+                                         ctypes.c_int, ctypes.c_int, _PD]),
+            ("step", ctypes.c_uint, [ctypes.c_void_p, _PD, _PD, _PD, _PD, _PD, _PD, _PD, _PD]),
+            ("last_output", None, [ctypes.c_void_p, _PD, _PD, _PD, _PD]),
+            ("state", None, [ctypes.c_void_p, _PD, _PD, _PD, _PD, _P(ctypes.c_int),
+                             _P(ctypes.c_int)]),
+            ("run", ctypes.c_long, [ctypes.c_void_p, ctypes.c_long, _PD, _PD, _PD]),
+            ("range", ctypes.c_int, [ctypes.c_void_p, ctypes.c_int, _PD, _PD,
+                                     _P(ctypes.c_longlong), _P(ctypes.c_longlong),
+                                     _P(ctypes.c_longlong)]),
+            ("reset_ranges", None, [ctypes.c_void_p]),
+            ("record_ranges", None, [ctypes.c_void_p, ctypes.c_int]),
+            ("overflows", ctypes.c_longlong, []),
+            ("reset_overflows", None, []),
+            ("bisection_iterations", ctypes.c_int, [ctypes.c_void_p]),
+            ("command", ctypes.c_double, [ctypes.c_void_p, ctypes.c_int, _D]),
+            ("thrust", ctypes.c_double, [ctypes.c_void_p, ctypes.c_int, _D]),
+            ("n_constants", ctypes.c_int, [ctypes.c_void_p]),
+            ("constant", ctypes.c_char_p, [ctypes.c_void_p, ctypes.c_int, _PD, _PD,
+                                           _P(ctypes.c_int)]),
+        ]:
+            fn = getattr(lib, f"uvac_eigen_{name}_{s}")
+            fn.restype, fn.argtypes = res, args
+            self._fn[name] = fn
+        self._h = self._fn["create"]()
+        if not self._h:
+            raise CLibError(f"Eigen harness ({scalar}): {lib.uvac_eigen_last_error().decode()}")
+        self.signals = [lib.uvac_eigen_signal_name(i).decode()
+                        for i in range(lib.uvac_eigen_n_signals())]
+        self.configure(config)
+
+    def _declare_common(self) -> None:
+        lib = self._lib
+        for name, res, args in [
+            ("uvac_eigen_n_signals", ctypes.c_int, []),
+            ("uvac_eigen_signal_name", ctypes.c_char_p, [ctypes.c_int]),
+            ("uvac_eigen_sizes", None, [_P(ctypes.c_int)] * 4),
+            ("uvac_eigen_vehicle_name", ctypes.c_char_p, []),
+            ("uvac_eigen_spec_hash", ctypes.c_char_p, []),
+            ("uvac_eigen_has_scalar", ctypes.c_int, [ctypes.c_char_p]),
+            ("uvac_eigen_last_error", ctypes.c_char_p, []),
+            ("uvac_eigen_config_error", ctypes.c_char_p, [ctypes.c_int]),
+        ]:
+            fn = getattr(lib, name)
+            fn.restype, fn.argtypes = res, args
+
+    def __del__(self):
+        h = getattr(self, "_h", None)
+        if h:
+            self._fn["destroy"](h)
+            self._h = None
+
+    # -- config and state ---------------------------------------------------------------------
+    def configure(self, config: Optional[Mapping] = None) -> None:
+        """Apply a loop config and reset the state (like the C loop's init())."""
+        cfg = _config(config)
+        safe = cfg["safe_output"]
+        if isinstance(safe, str):
+            if safe not in ("zero", "hold"):
+                raise ValueError(f'safe_output: must be "zero" or "hold", got {safe!r}')
+            safe = {"zero": 0, "hold": 1}[safe]
+        th0 = cfg["theta_hat0"]
+        self._theta0 = None
+        if th0 is not None:
+            self._theta0 = np.ascontiguousarray(np.asarray(th0, dtype=float).reshape(-1))
+            if self._theta0.size != self.n_b:
+                raise ValueError(f"theta_hat0 must have {self.n_b} entries")
+        rc = self._fn["configure"](
+            self._h, float(cfg["pitch_margin"]), float(cfg["max_position"]),
+            float(cfg["max_linear_speed"]), float(cfg["max_angular_speed"]), int(safe),
+            int(cfg["adaptive"]), int(cfg["start_at_setpoint"]),
+            _ptr(self._theta0) if self._theta0 is not None else None)
+        if rc != 0:
+            raise ValueError(f"Eigen harness config: {self._lib.uvac_eigen_config_error(rc).decode()}")
+        self.config = cfg
+
+    def state(self) -> dict:
+        """``x_r, xr_dot, xr_ddot`` (6,), ``theta_hat`` (n_b,), ``started``, ``faulted``."""
+        x_r, xr_dot, xr_ddot = np.zeros(6), np.zeros(6), np.zeros(6)
+        th = np.zeros(self.n_b)
+        started, faulted = ctypes.c_int(), ctypes.c_int()
+        self._fn["state"](self._h, _ptr(x_r), _ptr(xr_dot), _ptr(xr_ddot), _ptr(th),
+                          ctypes.byref(started), ctypes.byref(faulted))
+        return {"x_r": x_r, "xr_dot": xr_dot, "xr_ddot": xr_ddot, "theta_hat": th,
+                "started": bool(started.value), "faulted": bool(faulted.value)}
+
+    @property
+    def bisection_iterations(self) -> int:
+        """Halvings of the command range in the polynomial inversion (0: no polynomial)."""
+        return int(self._fn["bisection_iterations"](self._h))
+
+    # -- the tick -----------------------------------------------------------------------------
+    def step(self, eta, nu, x_d) -> dict:
+        """One tick: ``tau, tau_achieved`` (6,), ``f, n`` (m,), ``V, L, sigma_norm,
+        wrench_error, scale`` (floats), ``flags`` (int) -- the keys of the C loop's output."""
+        eta = np.ascontiguousarray(np.asarray(eta, dtype=float).reshape(6))
+        nu = np.ascontiguousarray(np.asarray(nu, dtype=float).reshape(6))
+        x_d = np.ascontiguousarray(np.asarray(x_d, dtype=float).reshape(6))
+        tau, f, n, ach = np.zeros(6), np.zeros(self.m), np.zeros(self.m), np.zeros(6)
+        V, L, sn, we, sc = (ctypes.c_double() for _ in range(5))
+        flags = self._fn["step"](self._h, _ptr(eta), _ptr(nu), _ptr(x_d), _ptr(tau), _ptr(f),
+                                 _ptr(n), ctypes.byref(V), ctypes.byref(L))
+        self._fn["last_output"](self._h, _ptr(ach), ctypes.byref(sn), ctypes.byref(we),
+                                ctypes.byref(sc))
+        return {"tau": tau, "tau_achieved": ach, "f": f, "n": n, "V": V.value, "L": L.value,
+                "sigma_norm": sn.value, "wrench_error": we.value, "scale": sc.value,
+                "flags": int(flags)}
+
+    def run(self, measurements, setpoints) -> dict:
+        """Batch of ticks inside C (the instance keeps its state); see :func:`replay`."""
+        meas = np.ascontiguousarray(np.asarray(measurements, dtype=float))
+        sps = np.ascontiguousarray(np.asarray(setpoints, dtype=float))
+        if meas.ndim != 2 or meas.shape[1] != 12:
+            raise ValueError(f"measurements must be (N, 12), got {meas.shape}")
+        if sps.shape != (meas.shape[0], 6):
+            raise ValueError(f"setpoints must be ({meas.shape[0]}, 6), got {sps.shape}")
+        N, m, nb = meas.shape[0], self.m, self.n_b
+        log = np.zeros((N, self.n_log))
+        done = self._fn["run"](self._h, N, _ptr(meas), _ptr(sps), _ptr(log))
+        log = log[:done]
+        out, col = {}, 0
+        for key, width in (("tau", 6), ("tau_achieved", 6), ("f", m), ("n", m), ("V", 1),
+                           ("L", 1), ("sigma_norm", 1), ("wrench_error", 1), ("scale", 1),
+                           ("flags", 1), ("x_r", 6), ("xr_dot", 6), ("xr_ddot", 6),
+                           ("theta_hat", nb), ("started", 1), ("overflows", 1)):
+            block = log[:, col:col + width]
+            out[key] = block[:, 0].copy() if width == 1 else block.copy()
+            col += width
+        out["flags"] = out["flags"].astype(np.int64)
+        out["started"] = out["started"].astype(bool)
+        out["overflows"] = out["overflows"].astype(np.int64)
+        return out
+
+    def command(self, i: int, f: float) -> float:
+        """Command of thruster i for the thrust f [N] (the tick's inversion, unclamped)."""
+        if not 0 <= i < self.m:
+            raise IndexError(f"thruster index {i} outside 0..{self.m - 1}")
+        return float(self._fn["command"](self._h, int(i), float(f)))
+
+    def thrust(self, i: int, n: float) -> float:
+        """Thrust F_i(n) [N] of thruster i, in the scalar of this instance."""
+        if not 0 <= i < self.m:
+            raise IndexError(f"thruster index {i} outside 0..{self.m - 1}")
+        return float(self._fn["thrust"](self._h, int(i), float(n)))
+
+    def constants(self) -> list[dict]:
+        """Every constant of the tick as stored in the scalar (construction and config):
+        ``{"name", "exact", "stored", "overflow"}``; for fixed point, ``overflow`` marks a
+        constant that saturated and ``stored`` vs ``exact`` shows the rounding."""
+        out = []
+        exact, stored, ovf = ctypes.c_double(), ctypes.c_double(), ctypes.c_int()
+        for i in range(self._fn["n_constants"](self._h)):
+            name = self._fn["constant"](self._h, i, ctypes.byref(exact), ctypes.byref(stored),
+                                        ctypes.byref(ovf))
+            out.append({"name": name.decode(), "exact": exact.value, "stored": stored.value,
+                        "overflow": bool(ovf.value)})
+        return out
+
+    # -- ranges and overflows -----------------------------------------------------------------
+    def range_table(self) -> dict:
+        """{signal: {"min", "max", "count", "nonfinite", "overflows"}} since the last reset;
+        signals not computed yet have count 0 (min +inf, max -inf)."""
+        table = {}
+        mn, mx = ctypes.c_double(), ctypes.c_double()
+        cnt, nonf, ovf = ctypes.c_longlong(), ctypes.c_longlong(), ctypes.c_longlong()
+        for i, name in enumerate(self.signals):
+            self._fn["range"](self._h, i, ctypes.byref(mn), ctypes.byref(mx), ctypes.byref(cnt),
+                              ctypes.byref(nonf), ctypes.byref(ovf))
+            table[name] = {"min": mn.value, "max": mx.value, "count": cnt.value,
+                           "nonfinite": nonf.value, "overflows": ovf.value}
+        return table
+
+    def ranges(self) -> dict:
+        """{signal: (min, max)} as doubles, over every value the tick computed."""
+        return {k: (v["min"], v["max"]) for k, v in self.range_table().items()}
+
+    def reset_ranges(self) -> None:
+        self._fn["reset_ranges"](self._h)
+
+    def record_ranges(self, on: bool = True) -> None:
+        self._fn["record_ranges"](self._h, int(bool(on)))
+
+    def overflows(self) -> int:
+        """Fixed-point overflow (saturation) count of this thread (0 for double/float)."""
+        return int(self._fn["overflows"]())
+
+    def reset_overflows(self) -> None:
+        self._fn["reset_overflows"]()
+
+
+def replay(gen_dir: Path, scalar: str, measurements, setpoints,
+           config: Optional[Mapping] = None) -> dict:
+    """Run a fresh :class:`EigenTick` over a recorded sequence (like
+    :func:`codegen.oracle.replay`).
+
+    Parameters
+    ----------
+    measurements : (N, 12) rows ``[eta | nu]``;  setpoints : (N, 6) rows ``x_d``
+
+    Returns
+    -------
+    dict of arrays over the N ticks: ``tau, tau_achieved`` (N, 6), ``f, n`` (N, m), ``V, L,
+    sigma_norm, wrench_error, scale`` (N,), ``flags`` (N,) int64, the state after each tick
+    ``x_r, xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b), ``started`` (N,) bool, and
+    ``overflows`` (N,) the fixed-point overflow count of the ticks so far (the counter is reset
+    after construction: constants that saturate are in ``saturated_constants``);
+    plus ``ranges``: {signal: (min, max)} over the run, and ``saturated_constants``: the names
+    of the constants whose conversion to the scalar saturated.
+    """
+    tick = EigenTick(gen_dir, scalar, config)
+    tick.reset_overflows()
+    out = tick.run(measurements, setpoints)
+    out["ranges"] = tick.ranges()
+    out["saturated_constants"] = [c["name"] for c in tick.constants() if c["overflow"]]
+    return out

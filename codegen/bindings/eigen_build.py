@@ -1,0 +1,134 @@
+"""Building the Eigen harness of a generated folder: find Eigen and a C++17 compiler, write the
+vehicle header (export/templates/eigen_vehicle.hpp.j2 filled from the oracle's reading of the
+folder's spec.toml), compile c_runtime/eigen/shim.cpp into <gen_dir>/build/eigen/libuvac_eigen.so
+when that is older than any of its inputs."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+from codegen import oracle
+from codegen.bindings.clib import read_manifest
+from codegen.errors import CLibError, EigenUnavailable
+from codegen.export.eigen_header import render_eigen_vehicle
+from codegen.facts import RUNTIME_DIR
+
+EIGEN_DIR = RUNTIME_DIR / "eigen"
+# -O1: the harness is a witness, not a benchmark; with -ffp-contract=off and no fast-math every
+# optimisation level gives the same IEEE results, and -O1 compiles the four scalars ~30 % faster
+CXXFLAGS = ["-std=c++17", "-O1", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC"]
+
+
+def find_eigen() -> list[str]:
+    """Compiler flags that put Eigen on the include path (as -isystem, so that -Werror only
+    judges our own code): ``pkg-config --cflags eigen3``, else /usr/include/eigen3."""
+    candidates = []
+    if shutil.which("pkg-config"):
+        proc = subprocess.run(["pkg-config", "--cflags", "eigen3"], capture_output=True,
+                              text=True)
+        if proc.returncode == 0:
+            candidates += [tok[2:] for tok in proc.stdout.split() if tok.startswith("-I")]
+    candidates += ["/usr/include/eigen3", "/usr/local/include/eigen3"]
+    for inc in candidates:
+        if (Path(inc) / "Eigen" / "Dense").is_file():
+            return ["-isystem", inc]
+    raise EigenUnavailable(
+        "Eigen 3 headers not found: tried `pkg-config --cflags eigen3`, /usr/include/eigen3 and "
+        "/usr/local/include/eigen3 (install libeigen3-dev, or set PKG_CONFIG_PATH)")
+
+
+def find_compiler() -> str:
+    """The C++ compiler: $CXX, else g++, else c++."""
+    for cand in (os.environ.get("CXX"), "g++", "c++"):
+        if cand and shutil.which(cand):
+            return cand
+    raise EigenUnavailable("no C++ compiler found (set CXX, or install g++)")
+
+
+def available() -> tuple[bool, str]:
+    """(True, "") when the harness can be built here, else (False, the reason)."""
+    try:
+        find_eigen()
+        find_compiler()
+    except EigenUnavailable as exc:
+        return False, str(exc)
+    return True, ""
+
+
+def has_fixed_point() -> bool:
+    """fixed_point.hpp (uvac::Q64, uvac::Q32) is present next to uvac_tick.hpp."""
+    return (EIGEN_DIR / "fixed_point.hpp").is_file()
+
+
+def _write_if_changed(path: Path, text: str) -> None:
+    if path.is_file() and path.read_text() == text:
+        return
+    tmp = path.with_name(path.name + f".{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def build(gen_dir: Path, force: bool = False) -> Path:
+    """Build (if stale) the harness of a generated folder; returns the shared library's path.
+
+    Inputs: shim.cpp, uvac_tick.hpp, fixed_point.hpp (when present) and the vehicle header
+    (rewritten only when the manifest's content changes it). The library is compiled into a
+    temporary file and moved into place, so concurrent builds never load a partial file.
+    """
+    gen_dir = Path(gen_dir).resolve()
+    manifest = read_manifest(gen_dir)
+    if not manifest.get("control"):
+        raise CLibError(f"{gen_dir}: generated without a [control] table: no tick to build")
+    eigen_flags = find_eigen()
+    cxx = find_compiler()
+    out_dir = gen_dir / "build" / "eigen"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    header = out_dir / "uvac_eigen_vehicle.hpp"
+    _write_if_changed(header, render_eigen_vehicle(manifest["prefix"], manifest["spec_hash"],
+                                                   manifest["loop"]["flags"],
+                                                   oracle.folder_setup(gen_dir)))
+    lib = out_dir / "libuvac_eigen.so"
+    inputs = [EIGEN_DIR / "shim.cpp", EIGEN_DIR / "uvac_tick.hpp", header]
+    if has_fixed_point():
+        inputs.append(EIGEN_DIR / "fixed_point.hpp")
+    flags_file = out_dir / "cxxflags.txt"
+    flags_text = " ".join([cxx, *CXXFLAGS, *eigen_flags]) + "\n"
+    _write_if_changed(flags_file, flags_text)
+    inputs.append(flags_file)
+    if not force and lib.is_file():
+        built = lib.stat().st_mtime_ns
+        if all(p.stat().st_mtime_ns <= built for p in inputs):
+            return lib
+    fd, tmp = tempfile.mkstemp(prefix="libuvac_eigen.", suffix=".so", dir=out_dir)
+    os.close(fd)
+    base = [cxx, *CXXFLAGS, *eigen_flags, f"-I{EIGEN_DIR}", f"-I{out_dir}"]
+    # two translation units (double + float + common, q64 + q32) compiled in parallel
+    parts = [1, 2] if has_fixed_point() else [1]
+    objs = [f"{tmp}.part{p}.o" for p in parts]
+    procs = [(cmd, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                    text=True))
+             for cmd in ([*base, f"-DUVAC_EIGEN_PART={p}", "-c", str(EIGEN_DIR / "shim.cpp"),
+                          "-o", obj] for p, obj in zip(parts, objs))]
+    failures = []
+    for cmd, proc in procs:
+        output, _ = proc.communicate()
+        if proc.returncode != 0:
+            failures.append(f"{' '.join(cmd)}\n{output}")
+    if not failures:
+        cmd = [cxx, "-shared", "-fPIC", *objs, "-o", tmp]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            failures.append(f"{' '.join(cmd)}\n{proc.stdout}{proc.stderr}")
+    for obj in objs:
+        if os.path.exists(obj):
+            os.unlink(obj)
+    if failures:
+        os.unlink(tmp)
+        raise CLibError(f"building the Eigen harness for {gen_dir} failed:\n" +
+                        "\n".join(failures))
+    os.replace(tmp, lib)
+    return lib

@@ -1,0 +1,266 @@
+"""ctypes access to the embedded loop (c_runtime/) built with one vehicle's generated code.
+
+The struct layouts are declared here once, from the manifest's sizes, and checked against the
+C sizeof of each struct (loop_sizes()) before anything is called.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from codegen.bindings.clib import read_manifest
+from codegen.errors import CLibError
+from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,  # noqa: F401
+                           FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT,
+                           FLAG_SATURATED, RUNTIME_DIR, SAFE_OUTPUTS)
+
+
+_CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
+
+SAFE_ZERO, SAFE_HOLD = SAFE_OUTPUTS["zero"], SAFE_OUTPUTS["hold"]
+MAX_DELAY = 64   # UVAC_SIL_MAX_DELAY of uvac_sil.h: ticks of measurement delay the plant holds
+
+
+def LOG_FIELDS(n_b: int, m: int) -> list[tuple[str, int]]:
+    """(name, width) of the columns of a sil_run() log row, in order (uvac_sil.h)."""
+    return [("t", 1), ("eta", 6), ("nu", 6), ("x_r", 6), ("e", 6), ("tau", 6), ("V", 1), ("L", 1),
+            ("V_e", 1), ("theta_hat", n_b), ("f", m), ("n", m), ("flags", 1),
+            ("wrench_error", 1), ("scale", 1), ("eta_meas", 6), ("nu_meas", 6), ("f_actual", m)]
+
+
+def log_layout(n_b: int, m: int) -> dict[str, slice]:
+    """{field: column slice} of a sil_run() log."""
+    out, col = {}, 0
+    for name, width in LOG_FIELDS(n_b, m):
+        out[name] = slice(col, col + width)
+        col += width
+    return out
+
+
+def build_loop(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
+    """Compile generated code + runtime into one shared library; returns its path."""
+    gen_dir = Path(gen_dir).resolve()
+    out = gen_dir / "build" / precision / "loop"
+    cmd = ["make", "-s", "-C", str(RUNTIME_DIR), f"GEN={gen_dir}", f"PRECISION={precision}",
+           f"CFLAGS={cflags}", f"BUILD_DIR={out}", "shared"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise CLibError(f"building the loop for {gen_dir} ({precision}) failed:\n{proc.stdout}{proc.stderr}")
+    return out / "libuvac_loop.so"
+
+
+def thruster_dynamics(manifest: dict) -> dict[str, list[float]]:
+    """Per-thruster ``time_constant``, ``rate_limit``, ``deadband`` from a manifest's models."""
+    models = [t["model"] for t in manifest["allocation"]["thrusters"]]
+    return {k: [float(mo.get(k, 0.0)) for mo in models]
+            for k in ("time_constant", "rate_limit", "deadband")}
+
+
+class LoopLibrary:
+    """The loop of one vehicle and precision: structs, init/step and the SIL batch runner."""
+
+    def __init__(self, gen_dir: Path, precision: str = "double"):
+        self.gen_dir = Path(gen_dir)
+        self.manifest = read_manifest(self.gen_dir)
+        if not self.manifest.get("control"):
+            raise CLibError(f"{gen_dir}: generated without a [control] table: no loop to build")
+        self.prefix = self.manifest["prefix"]
+        self.precision = precision
+        self.dtype = np.float64 if precision == "double" else np.float32
+        self._lib = ctypes.CDLL(str(build_loop(self.gen_dir, precision)))
+        R = _CTYPE[precision]
+        n_b = len(self.manifest["control"]["theta_b"])
+        m = len(self.manifest["allocation"]["thrusters"])
+        n_theta = len(self.manifest["theta"])
+        self.n_b, self.m, self.n_theta = n_b, m, n_theta
+        self.period = self.manifest["control"]["period"]
+
+        class Config(ctypes.Structure):
+            _fields_ = [("pitch_margin", R), ("max_position", R), ("max_linear_speed", R),
+                        ("max_angular_speed", R), ("safe_output", ctypes.c_int),
+                        ("adaptive", ctypes.c_int), ("start_at_setpoint", ctypes.c_int),
+                        ("theta_hat0", R * n_b)]
+
+        class Measurement(ctypes.Structure):
+            _fields_ = [("eta", R * 6), ("nu", R * 6)]
+
+        class Setpoint(ctypes.Structure):
+            _fields_ = [("x_d", R * 6)]
+
+        class Output(ctypes.Structure):
+            _fields_ = [("tau", R * 6), ("tau_achieved", R * 6), ("f", R * m), ("n", R * m),
+                        ("V", R), ("L", R), ("sigma_norm", R), ("wrench_error", R), ("scale", R),
+                        ("flags", ctypes.c_uint)]
+
+        class State(ctypes.Structure):
+            _fields_ = [("config", Config), ("x_r", R * 6), ("xr_dot", R * 6), ("xr_ddot", R * 6),
+                        ("theta_hat", R * n_b), ("f_last", R * m), ("n_last", R * m),
+                        ("started", ctypes.c_int), ("faulted", ctypes.c_int),
+                        ("ticks", ctypes.c_ulong)]
+
+        class Plant(ctypes.Structure):
+            _fields_ = [("eta", R * 6), ("nu", R * 6), ("f", R * m), ("current", R * 3),
+                        ("theta", R * n_theta), ("theta_b", R * n_b), ("time_constant", R * m),
+                        ("rate_limit", R * m), ("deadband", R * m), ("noise", R * 12),
+                        ("delay", ctypes.c_int), ("ticks", ctypes.c_long),
+                        ("past", R * (12 * (MAX_DELAY + 1))), ("rng", ctypes.c_ulonglong)]
+
+        self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
+        self.Output, self.State, self.Plant = Output, State, Plant
+        self.log_layout = log_layout(n_b, m)
+        self.log_cols = sum(w for _, w in LOG_FIELDS(n_b, m))
+        self._check_sizes()
+        p, P = self.prefix, ctypes.POINTER
+        self._default_config = self._fn(f"{p}_default_config", None, [P(Config)])
+        self._init = self._fn(f"{p}_init", ctypes.c_int, [P(State), P(Config)])
+        self._config_error = self._fn(f"{p}_config_error", ctypes.c_char_p, [ctypes.c_int])
+        self._step = self._fn(f"{p}_step", ctypes.c_uint, [P(State), P(Measurement), P(Setpoint), P(Output)])
+        self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
+        self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
+                                 [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
+        self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
+        PR = P(R)
+        self._allocate = self._fn(f"{p}_allocate", ctypes.c_int, [PR, PR])
+        self._saturate = self._fn(f"{p}_saturate", ctypes.c_int, [PR, PR, PR])
+        self._wrench = self._fn(f"{p}_wrench", None, [PR, PR])
+        self._to_command = self._fn(f"{p}_thrust_to_command", None, [PR, PR])
+        self._to_thrust = self._fn(f"{p}_command_to_thrust", None, [PR, PR])
+        self._R = R
+
+    def _fn(self, name, restype, argtypes):
+        try:
+            fn = getattr(self._lib, name)
+        except AttributeError:
+            raise CLibError(f"{name}: missing from the loop library of {self.prefix}") from None
+        fn.restype, fn.argtypes = restype, argtypes
+        return fn
+
+    def _check_sizes(self) -> None:
+        cols = self._fn(f"{self.prefix}_sil_log_cols", ctypes.c_int, [])()
+        if cols != self.log_cols:
+            raise CLibError(f"{self.prefix}_sil_log_cols() = {cols}, LOG_FIELDS has {self.log_cols}: "
+                            "uvac_sil.h and codegen/bindings/loop.py disagree on the log row")
+        fn = self._fn(f"{self.prefix}_loop_sizes", ctypes.c_int, [ctypes.POINTER(ctypes.c_int)] * 5)
+        sizes = [ctypes.c_int() for _ in range(5)]
+        fn(*sizes)
+        for (name, cls), got in zip((("config", self.Config), ("state", self.State),
+                                     ("measurement", self.Measurement), ("setpoint", self.Setpoint),
+                                     ("output", self.Output)), sizes):
+            if ctypes.sizeof(cls) != got.value:
+                raise CLibError(f"{self.prefix}_{name}: C sizeof {got.value} != ctypes {ctypes.sizeof(cls)}")
+
+    # -- the loop ----------------------------------------------------------------------------
+    def config(self, **fields):
+        """A default config with the given fields changed (theta_hat0 as an array)."""
+        cfg = self.Config()
+        self._default_config(ctypes.byref(cfg))
+        for key, value in fields.items():
+            if key == "theta_hat0":
+                cfg.theta_hat0[:] = [float(v) for v in value]
+            elif key == "safe_output":
+                cfg.safe_output = SAFE_OUTPUTS.get(value, value)
+            else:
+                setattr(cfg, key, type(getattr(cfg, key))(value) if isinstance(getattr(cfg, key), int) else value)
+        return cfg
+
+    def new_state(self, config=None):
+        state = self.State()
+        rc = self._init(ctypes.byref(state), ctypes.byref(config if config is not None else self.config()))
+        if rc != 0:
+            raise CLibError(f"{self.prefix}_init: {self._config_error(rc).decode()}")
+        return state
+
+    def step(self, state, eta, nu, x_d) -> dict:
+        m, sp, out = self.Measurement(), self.Setpoint(), self.Output()
+        m.eta[:], m.nu[:], sp.x_d[:] = list(map(float, eta)), list(map(float, nu)), list(map(float, x_d))
+        self._step(ctypes.byref(state), ctypes.byref(m), ctypes.byref(sp), ctypes.byref(out))
+        res = {k: np.array(getattr(out, k)[:]) for k in ("tau", "tau_achieved", "f", "n")}
+        res.update({k: float(getattr(out, k)) for k in ("V", "L", "sigma_norm", "wrench_error", "scale")})
+        res["flags"] = int(out.flags)
+        return res
+
+    # -- allocation (generated) ---------------------------------------------------------------
+    def _vec(self, x, n):
+        arr = np.ascontiguousarray(np.asarray(x, float).reshape(n), dtype=self.dtype)
+        return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
+
+    def _out(self, n):
+        arr = np.zeros(n, dtype=self.dtype)
+        return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
+
+    def allocate(self, tau) -> np.ndarray:
+        (_, t), (f, pf) = self._vec(tau, 6), self._out(self.m)
+        self._allocate(t, pf)
+        return f.astype(float)
+
+    def saturate(self, f) -> tuple[np.ndarray, float, bool]:
+        (_, pf), (fs, pfs) = self._vec(f, self.m), self._out(self.m)
+        scale = self._R()
+        saturated = self._saturate(pf, pfs, ctypes.byref(scale))
+        return fs.astype(float), float(scale.value), bool(saturated)
+
+    def wrench(self, f) -> np.ndarray:
+        (_, pf), (tau, pt) = self._vec(f, self.m), self._out(6)
+        self._wrench(pf, pt)
+        return tau.astype(float)
+
+    def thrust_to_command(self, f) -> np.ndarray:
+        (_, pf), (n, pn) = self._vec(f, self.m), self._out(self.m)
+        self._to_command(pf, pn)
+        return n.astype(float)
+
+    def command_to_thrust(self, n) -> np.ndarray:
+        (_, pn), (f, pf) = self._vec(n, self.m), self._out(self.m)
+        self._to_thrust(pn, pf)
+        return f.astype(float)
+
+    def columns(self, log: np.ndarray) -> dict[str, np.ndarray]:
+        """A sil_run() log split by field (see :func:`log_layout`); 1-wide fields as vectors."""
+        return {k: log[:, sl] if sl.stop - sl.start > 1 else log[:, sl.start]
+                for k, sl in self.log_layout.items()}
+
+    # -- SIL ---------------------------------------------------------------------------------
+    def plant_step(self, plant, n, h: float) -> int:
+        _, pn = self._vec(n, self.m)
+        return int(self._plant_step(ctypes.byref(plant), pn, h))
+
+    def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None,
+              thrusters=None, delay: int = 0):
+        """SIL plant at rest at eta0.
+
+        noise: std devs of the measurement noise (12: eta, nu); thrusters: the thrusters'
+        dynamics, a dict of per-thruster sequences ``time_constant`` [s], ``rate_limit`` [N/s],
+        ``deadband`` (default: the manifest's thrust models); delay: measurement delay [ticks]."""
+        p = self.Plant()
+        self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))
+        dyn = thrusters if thrusters is not None else thruster_dynamics(self.manifest)
+        for key in ("time_constant", "rate_limit", "deadband"):
+            getattr(p, key)[:] = [float(v) for v in dyn[key]]
+        if not 0 <= int(delay) <= MAX_DELAY:
+            raise ValueError(f"delay: must be 0..{MAX_DELAY} ticks (got {delay})")
+        p.delay = int(delay)
+        p.current[:] = list(map(float, current))
+        if noise is not None:
+            p.noise[:] = list(map(float, noise))
+        if seed is not None:
+            p.rng = (int(seed) * 0x9E3779B97F4A7C15 + 1) % 2**64 or 1
+        if theta is not None:
+            p.theta[:] = list(map(float, theta))
+        if theta_b is not None:
+            p.theta_b[:] = list(map(float, theta_b))
+        return p
+
+    def sil_run(self, state, plant, setpoints: np.ndarray, substeps: int) -> np.ndarray:
+        """Run len(setpoints) ticks inside C; returns the log (ticks x log_cols)."""
+        sp = np.ascontiguousarray(setpoints, dtype=self.dtype).reshape(-1, 6)
+        log = np.zeros((sp.shape[0], self.log_cols), dtype=self.dtype)
+        P = ctypes.POINTER(self._R)
+        done = self._sil_run(ctypes.byref(state), ctypes.byref(plant), sp.ctypes.data_as(P),
+                             sp.shape[0], int(substeps), log.ctypes.data_as(P))
+        if done < 0:
+            raise CLibError(f"{self.prefix}_sil_run: plant delay {plant.delay} outside 0..{MAX_DELAY}")
+        return log[:done].astype(np.float64)

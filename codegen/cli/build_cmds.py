@@ -1,0 +1,144 @@
+"""`uvac check | generate | build | eval | golden`: the spec and the generated code."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from codegen import spec as specmod
+from codegen.bindings.clib import Library, build, read_manifest
+from codegen.cli.common import EXIT_FAIL, VEHICLE_HELP, gen_dir_of
+from codegen.errors import CLibError, UsageError
+from codegen.export.pipeline import ensure_generated, golden_differences
+
+
+def cmd_check(args) -> int:
+    spec = specmod.load_spec(args.spec)
+    print(specmod.summary(spec))
+    from codegen.model.parameters import theta_layout
+    print(f"theta      {theta_layout(spec).size} parameters (see `uvac generate` manifest for the layout)")
+    if spec.control is not None:
+        from codegen.control.law import ControlModel
+        cm = ControlModel(spec)  # checks what needs the base set (bounds around the nominal)
+        c, g = spec.control, cm.gains
+        print(f"control    t11 {g.t11:.4g}, T12 {np.round(g.T12, 4).tolist()}, residual of (13) "
+              f"{g.residual:.1e}; base set {cm.base.rank} parameters, adapted groups "
+              f"{', '.join(c.adapt) or 'none'}; projection {'on' if c.projection else 'off'}")
+    print("spec OK")
+    return 0
+
+
+def cmd_generate(args) -> int:
+    from codegen.export.casadi_backend import PRECISIONS
+    from codegen.export.generate import render, write_files
+
+    spec = specmod.load_spec(args.vehicle)
+    gen_dir = gen_dir_of(args, spec)
+    precisions = (args.precision,) if args.precision else PRECISIONS
+    files = render(spec, precisions)  # everything rendered before anything is written
+    changed = write_files(files, gen_dir)
+    print(f"{gen_dir}: {len(files)} files ({len(changed)} changed), precision {', '.join(precisions)}")
+    return 0
+
+
+def cmd_build(args) -> int:
+    spec = specmod.load_spec(args.vehicle)
+    gen_dir = gen_dir_of(args, spec)
+    ensure_generated(spec, gen_dir)
+    for precision in read_manifest(gen_dir)["precisions"]:
+        lib = build(gen_dir, precision)
+        print(f"built {lib}")
+    return 0
+
+
+def cmd_eval(args) -> int:
+    spec = specmod.load_spec(args.vehicle)
+    gen_dir = gen_dir_of(args, spec)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+    try:
+        inputs = json.loads(args.input)
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"--input: not valid JSON ({exc})") from None
+    if not isinstance(inputs, dict):
+        raise UsageError("--input: must be a JSON object mapping input names to numbers or lists")
+    lib = Library(gen_dir, args.precision)
+    if args.function not in lib.functions:
+        raise UsageError(f"FUNCTION: {args.function!r} is not generated for {spec.name} "
+                         f"(choose from {', '.join(lib.functions)})")
+    arrays = {}
+    for name, value in inputs.items():
+        try:
+            arrays[name] = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise UsageError(f"--input: {name!r} must be a number or a nested list of numbers") from None
+        if not np.all(np.isfinite(arrays[name])):
+            raise UsageError(f"--input: {name!r} holds NaN or Inf")
+    try:
+        out = lib.call(args.function, **arrays)
+    except CLibError as exc:
+        raise UsageError(str(exc)) from None
+    print(json.dumps({k: v.tolist() for k, v in out.items()}, indent=2))
+    return 0
+
+
+def cmd_golden(args) -> int:
+    from codegen.export.generate import render, write_files
+
+    root = Path(args.root)
+    stale = 0
+    for name in args.vehicles or specmod.shipped_vehicles():
+        spec = specmod.load_spec(name)
+        gen_dir = root / spec.name
+        if args.update:
+            changed = write_files(render(spec), gen_dir)
+            print(f"{gen_dir}: {len(changed)} file(s) updated")
+            continue
+        differences = golden_differences(spec, gen_dir)
+        for _, diff in differences:
+            sys.stdout.writelines(diff[:60])
+        stale += len(differences)
+        print(f"{gen_dir}: {'up to date' if not differences else 'STALE'}")
+    if stale:
+        print("generated files differ from a regeneration: run `make golden` and commit", file=sys.stderr)
+        return EXIT_FAIL
+    return 0
+
+
+def register(sub) -> None:
+    s = sub.add_parser("check", help="validate a vehicle spec and print a summary")
+    s.add_argument("spec", metavar="SPEC_OR_NAME", help="shipped vehicle name or path to a spec .toml")
+    s.set_defaults(run=cmd_check)
+
+    s = sub.add_parser("generate", help="generate C code, header, manifest and build files")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default generated/<vehicle>)")
+    s.add_argument("--precision", choices=("double", "float"), help="only this precision (default both)")
+    s.set_defaults(run=cmd_generate)
+
+    s = sub.add_parser("build", help="compile the generated code for the host (both precisions)")
+    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_build)
+
+    s = sub.add_parser("eval", help="evaluate one generated function in the compiled C, print JSON",
+                       description="Evaluate one generated function in the compiled C. Example: "
+                       "uvac eval bluerov2_heavy restoring --input '{\"eta\": [0,0,0,0.1,0,0]}'")
+    s.add_argument("vehicle", metavar="VEHICLE", help=VEHICLE_HELP)
+    s.add_argument("function", metavar="FUNCTION", help="kinematics, mass_matrix, coriolis, damping, "
+                   "restoring, inverse_dynamics, forward_dynamics; with a [control] table also "
+                   "control_law, regressor, adaptation, lyapunov, reference_model")
+    s.add_argument("--precision", choices=("double", "float"), default="double")
+    s.add_argument("--input", required=True, metavar="JSON", help="JSON object: eta, nu, nu_dot, tau, "
+                   "nu_c, theta (controller: x_r, xr_dot, xr_ddot, x_d, theta_hat, theta_b) as numbers "
+                   "or row-major (nested) lists; omitted inputs take defaults")
+    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    s.set_defaults(run=cmd_eval)
+
+    s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
+    s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")
+    s.add_argument("--root", default="generated", help="folder holding generated/<vehicle> (default generated)")
+    s.add_argument("--update", action="store_true", help="rewrite the files instead of comparing")
+    s.set_defaults(run=cmd_golden)

@@ -1,0 +1,69 @@
+"""Pipeline policy of the export stage: when a generated folder is stale, and how the committed
+golden files differ from a regeneration."""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import json
+import sys
+from pathlib import Path
+
+from codegen import __version__
+from codegen import spec as specmod
+from codegen.export.casadi_backend import PRECISIONS
+from codegen.export.generate import render, write_files
+
+
+def read_manifest_or_none(gen_dir: Path):
+    """The folder's manifest.json as a dict, or None when it is missing or unreadable."""
+    path = Path(gen_dir) / "manifest.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+
+
+def ensure_generated(spec, gen_dir: Path, precisions=None, log=print) -> None:
+    """Generate gen_dir when it is missing or was generated from another spec or tool version."""
+    precisions = tuple(precisions or PRECISIONS)
+    man = read_manifest_or_none(gen_dir)
+    try:
+        fresh = (man is not None and man["spec_hash"] == spec.spec_hash()
+                 and man["tool_version"] == __version__
+                 and set(precisions) <= set(man["precisions"]))
+    except KeyError:
+        fresh = False
+    if not fresh:
+        log(f"generating {gen_dir} ({', '.join(precisions)})")
+        write_files(render(spec, precisions), gen_dir)
+
+
+def golden_differences(spec, gen_dir: Path, context: int = 2) -> list[tuple[Path, list[str]]]:
+    """[(path, unified diff lines)] of every file of a regeneration that differs from gen_dir."""
+    out = []
+    for rel, text in sorted(render(spec).items()):
+        path = Path(gen_dir) / rel
+        old = path.read_text() if path.is_file() else ""
+        if old != text:
+            out.append((path, list(difflib.unified_diff(
+                old.splitlines(True), text.splitlines(True), f"{path} (committed)",
+                f"{path} (regenerated)", n=context))))
+    return out
+
+
+
+def generate_variant(spec, projection: bool, root: Path) -> Path:
+    """The spec (name or path) generated in double with projection on or off, under root
+    (``<name>_projection`` or ``<name>_pure``): the loops that margins and long runs compare."""
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+
+    data = copy.deepcopy(tomllib.loads(specmod.resolve(spec).read_text()))
+    data["control"]["projection"] = projection
+    variant = specmod.parse_spec(data)
+    out = Path(root) / f"{variant.name}_{'projection' if projection else 'pure'}"
+    write_files(render(variant, ("double",)), out)
+    return out

@@ -1,0 +1,183 @@
+"""Oracle of the thrust allocation (22), the saturation and the thrust curves with their
+inverse: a KKT solve where the C uses a closed-form pseudo-inverse, bisection where the C uses a
+table and Newton steps. Units: thrusts in N, commands normalised, positions in m."""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from .kinematics import DOF_NAMES
+
+__all__ = ["allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command"]
+
+
+def _dof_indices(dofs) -> list[int]:
+    out = []
+    for d in dofs:
+        if isinstance(d, str):
+            if d not in DOF_NAMES:
+                raise ValueError(f"unknown DOF name {d!r}; expected one of {DOF_NAMES}")
+            out.append(DOF_NAMES.index(d))
+        else:
+            k = int(d)
+            if not 0 <= k < 6:
+                raise ValueError(f"DOF index {k} outside 0..5")
+            out.append(k)
+    if len(set(out)) != len(out) or not out:
+        raise ValueError(f"controlled DOFs must be distinct and non-empty, got {list(dofs)}")
+    return out
+
+
+def allocation_matrix(thrusters: Sequence[Mapping]) -> np.ndarray:
+    """Thruster configuration matrix ``B`` (6 x m), column i = ``[d_i; r_i x d_i]``.
+
+    ``thrusters`` are entries (dicts) with ``position`` r_i [m] and unit ``direction`` d_i (body
+    frame). A thrust f_i along d_i at r_i gives the body force d_i f_i and moment
+    (r_i x d_i) f_i about the origin CO.
+    """
+    cols = []
+    for t in thrusters:
+        r = np.asarray(t["position"], dtype=float).reshape(3)
+        d = np.asarray(t["direction"], dtype=float).reshape(3)
+        moment = np.array([r[1] * d[2] - r[2] * d[1],
+                           r[2] * d[0] - r[0] * d[2],
+                           r[0] * d[1] - r[1] * d[0]])
+        cols.append(np.concatenate([d, moment]))
+    if not cols:
+        raise ValueError("allocation_matrix: no thrusters")
+    return np.column_stack(cols)
+
+
+def min_norm_allocation(B, dofs, weights, tau) -> np.ndarray:
+    """Minimum W-norm thrusts with ``B_S f = tau_S`` (W = diag(weights) > 0).
+
+    Solved as the KKT system of ``min 1/2 f^T W f  s.t.  B_S f = tau_S``:
+
+    .. math:: \\begin{bmatrix} W & B_S^T \\\\ B_S & 0 \\end{bmatrix}
+              \\begin{bmatrix} f \\\\ \\lambda \\end{bmatrix} =
+              \\begin{bmatrix} 0 \\\\ \\tau_S \\end{bmatrix}
+
+    with one step of iterative refinement. ``tau`` is the full (6,) wrench (rows outside
+    ``dofs`` are ignored) or already the (k,) restriction ``tau_S``.
+    """
+    B = np.asarray(B, dtype=float)
+    idx = _dof_indices(dofs)
+    B_S = B[idx, :]
+    k, m = B_S.shape
+    w = np.asarray(weights, dtype=float).reshape(-1)
+    if w.shape != (m,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError(f"weights must be {m} positive numbers, got {w.tolist()}")
+    tau = np.asarray(tau, dtype=float).reshape(-1)
+    if tau.shape == (6,):
+        tau_S = tau[idx]
+    elif tau.shape == (k,):
+        tau_S = tau
+    else:
+        raise ValueError(f"tau has shape {tau.shape}, expected (6,) or ({k},)")
+    A = np.zeros((m + k, m + k))
+    A[:m, :m] = np.diag(w)
+    A[:m, m:] = B_S.T
+    A[m:, :m] = B_S
+    rhs = np.concatenate([np.zeros(m), tau_S])
+    with np.errstate(all="ignore"):
+        x = np.linalg.solve(A, rhs)
+        x = x + np.linalg.solve(A, rhs - A @ x)     # iterative refinement
+    return x[:m].copy()
+
+
+def saturate(f, f_min, f_max):
+    """Direction-preserving saturation: ``(s f, s)`` with
+
+    .. math:: s = \\min\\Big(1,\\ \\min_{f_i > f_{max,i}} f_{max,i}/f_i,\\
+              \\min_{f_i < f_{min,i}} f_{min,i}/f_i\\Big)
+
+    (``f_min <= 0 <= f_max``, so each ratio lies in [0, 1)). ``s = 1`` when f is inside.
+    """
+    f = np.asarray(f, dtype=float).reshape(-1)
+    f_min = np.broadcast_to(np.asarray(f_min, dtype=float), f.shape)
+    f_max = np.broadcast_to(np.asarray(f_max, dtype=float), f.shape)
+    s = 1.0
+    for fi, lo, hi in zip(f, f_min, f_max):
+        if fi > hi:
+            s = min(s, hi / fi)
+        elif fi < lo:
+            s = min(s, lo / fi)
+    return s * f, float(s)
+
+
+def thrust(model: Mapping, n):
+    """Thrust F(n) [N] of a thrust model (dict): ``K |n| n`` (quadratic) or
+    ``sum_k c_k n^p_k`` (polynomial). Scalar in, float out; array in, array out."""
+    x = np.asarray(n, dtype=float)
+    kind = model["kind"]
+    if kind == "quadratic":
+        f = float(model["K"]) * np.abs(x) * x
+    elif kind == "polynomial":
+        dense = np.zeros(max(int(p) for p in model["powers"]) + 1)
+        for p, c in zip(model["powers"], model["coefficients"]):
+            dense[int(p)] += float(c)
+        f = np.full_like(x, dense[-1])
+        for c in dense[-2::-1]:          # Horner, highest power first
+            f = f * x + c
+    else:
+        raise ValueError(f"unknown thrust model kind {kind!r}")
+    return float(f) if np.ndim(n) == 0 else f
+
+
+def _dense(model: Mapping) -> tuple[float, ...]:
+    """Polynomial coefficients c_0 .. c_P (dense, by power) of a polynomial model."""
+    dense = [0.0] * (max(int(p) for p in model["powers"]) + 1)
+    for p, c in zip(model["powers"], model["coefficients"]):
+        dense[int(p)] += float(c)
+    return tuple(dense)
+
+
+def _command_scalar(model: Mapping, dense, f: float) -> float:
+    lo, hi = float(model["n_min"]), float(model["n_max"])
+    if not math.isfinite(f):
+        return math.nan
+    if model["kind"] == "quadratic":
+        n = math.sqrt(abs(f) / float(model["K"]))
+        return -n if f < 0 else n
+
+    def F(x: float) -> float:          # Horner in plain floats (the hot loop of the oracle)
+        acc = dense[-1]
+        for c in dense[-2::-1]:
+            acc = acc * x + c
+        return acc
+
+    # bisection of the strictly increasing F on [n_min, n_max] down to adjacent doubles
+    if f <= F(lo):
+        return lo
+    if f >= F(hi):
+        return hi
+    for _ in range(2200):
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            break
+        fm = F(mid)
+        if fm == f:
+            return mid
+        if fm < f:
+            lo = mid
+        else:
+            hi = mid
+    return lo if abs(F(lo) - f) <= abs(F(hi) - f) else hi
+
+
+def command(model: Mapping, f):
+    """Command n with F(n) = f (inverse thrust curve).
+
+    Quadratic: ``n = sign(f) sqrt(|f|/K)`` (closed form, unclamped). Polynomial: bisection on
+    ``[n_min, n_max]`` down to adjacent doubles (|n error| ~ 1e-16), clamped to the ends for f
+    outside ``[F(n_min), F(n_max)]``. Non-finite f gives NaN. Scalar in, float out.
+    """
+    dense = _dense(model) if model["kind"] == "polynomial" else None
+    if np.ndim(f) == 0:
+        return _command_scalar(model, dense, float(f))
+    arr = np.asarray(f, dtype=float)
+    return np.array([_command_scalar(model, dense, float(v)) for v in arr.reshape(-1)]).reshape(
+        arr.shape)

@@ -1,0 +1,182 @@
+"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents.
+
+Each run samples true parameters (every physical parameter scaled by 1 + spread U(-1, 1), kept
+physical: masses and damping >= 0, M positive definite), a current of random direction and a
+noise seed. The controller starts from the nominal estimates and adapts. Runs go to the local
+cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
+function either way.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CampaignConfig:
+    runs: int = 100
+    param_spread: float = 0.3            # relative, uniform
+    noise: tuple = (0.02, 0.005, 0.02, 0.005)  # std: position [m], angle [rad], velocity [m/s], rate [rad/s]
+    current: float = 0.2                 # m/s, maximum horizontal current (random direction)
+    duration: float = 120.0              # s, the `mission` scenario
+    seed: int = 0
+    thrust_lag: float | None = None      # s, every thruster's lag (None: the spec's)
+    delay: int = 0                       # measurement delay [ticks]
+
+
+@dataclass
+class Run:
+    index: int
+    theta: list          # true physical parameters
+    current: list        # NED m/s
+    seed: int
+    metrics: dict = field(default_factory=dict)
+
+
+def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
+    from codegen.oracle import evaluate
+
+    names = [p["name"] for p in manifest["theta"]]
+    nominal = np.array([p["nominal"] for p in manifest["theta"]])
+    keep_sign = [k for k, n in enumerate(names) if n == "m" or n.startswith(("DL_", "DQ_", "MA_"))
+                 and (len(n) == 4 or n[3] == n[4])]
+    rng = np.random.default_rng(cfg.seed)
+    runs = []
+    while len(runs) < cfg.runs:
+        theta = nominal * (1 + cfg.param_spread * rng.uniform(-1, 1, nominal.size))
+        theta[keep_sign] = np.abs(theta[keep_sign])
+        M = evaluate("mass_matrix", {"theta": theta}, names)["M"]
+        if np.linalg.eigvalsh(M).min() <= 0:
+            continue
+        angle = rng.uniform(0, 2 * np.pi)
+        speed = cfg.current * rng.uniform(0, 1)
+        runs.append(Run(len(runs), theta.tolist(), [speed * np.cos(angle), speed * np.sin(angle), 0.0],
+                        int(rng.integers(1, 2**62))))
+    return runs
+
+
+_LOOPS: dict = {}  # per worker process: the loop library of a generated folder
+
+
+def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
+    """One mission in C (batch), returning the run with its metrics."""
+    from codegen.bindings.loop import LoopLibrary, thruster_dynamics
+    from codegen.sim.simulator import SCENARIOS
+
+    lp = _LOOPS.get(gen_dir)
+    if lp is None:
+        lp = _LOOPS[gen_dir] = LoopLibrary(Path(gen_dir), "double")
+    man = lp.manifest
+    T = lp.period
+    ticks = int(round(cfg.duration / T)) + 1
+    setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(ticks)])
+    P = np.array(man["control"]["P"])
+    pos, ang, vel, rate = cfg.noise
+    noise = [pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3
+    state = lp.new_state(lp.config(start_at_setpoint=1))
+    dyn = thruster_dynamics(man)
+    if cfg.thrust_lag is not None:
+        dyn["time_constant"] = [cfg.thrust_lag] * len(dyn["time_constant"])
+    plant = lp.plant(setpoints[0], run.current, run.theta, P @ np.array(run.theta), noise, run.seed,
+                     thrusters=dyn, delay=cfg.delay)
+    cols = lp.columns(lp.sil_run(state, plant, setpoints, 5))
+    e, f, n = cols["e"], cols["f"], cols["n"]
+    flags = cols["flags"].astype(int)
+    last = cols["t"] >= cfg.duration - 30.0
+    run.metrics = {
+        "rms": float(np.sqrt(np.mean(np.sum(e * e, axis=1)))),
+        "rms_last30": float(np.sqrt(np.mean(np.sum(e[last] ** 2, axis=1)))),
+        "energy": float(np.abs(f).sum() * T),
+        "max_thrust": float(np.abs(f).max()),
+        "saturated_s": float((flags & 0x100 > 0).sum() * T),
+        "fault_ticks": int((flags & 0xFF > 0).sum()),
+        "finite": bool(np.all(np.isfinite(n))),
+        "ticks": int(len(e)),
+    }
+    return run
+
+
+def _run_many(args) -> list[Run]:
+    gen_dir, runs, cfg = args
+    return [run_one(gen_dir, r, cfg) for r in runs]
+
+
+def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = None,
+                 workers: int | None = None, progress=None) -> list[Run]:
+    """Run every sampled mission, locally in parallel or on a Dask cluster."""
+    gen_dir = str(Path(gen_dir).resolve())
+    manifest = json.loads((Path(gen_dir) / "manifest.json").read_text())
+    runs = sample_runs(manifest, cfg)
+    workers = workers or os.cpu_count() or 1
+    chunks = [runs[i::max(1, workers * 4)] for i in range(max(1, workers * 4))]
+    chunks = [c for c in chunks if c]
+    done: list[Run] = []
+    if dask_address:
+        from distributed import Client, as_completed
+
+        with Client(dask_address) as client:
+            futures = client.map(_run_many, [(gen_dir, c, cfg) for c in chunks], pure=False)
+            for fut in as_completed(futures):
+                done.extend(fut.result())
+                if progress:
+                    progress(len(done), len(runs))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for part in pool.map(_run_many, [(gen_dir, c, cfg) for c in chunks]):
+                done.extend(part)
+                if progress:
+                    progress(len(done), len(runs))
+    return sorted(done, key=lambda r: r.index)
+
+
+def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path, vehicle: str) -> str:
+    """runs.csv, summary.md (percentiles, worst cases) and campaign.png (histograms)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    keys = list(runs[0].metrics)
+    with open(out_dir / "runs.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["run", "seed", "current_n", "current_e"] + keys)
+        for r in runs:
+            w.writerow([r.index, r.seed, f"{r.current[0]:.4f}", f"{r.current[1]:.4f}"]
+                       + [r.metrics[k] for k in keys])
+    table = ["| metric | median | p95 | max |", "| --- | --- | --- | --- |"]
+    for k in ("rms", "rms_last30", "energy", "max_thrust", "saturated_s", "fault_ticks"):
+        v = np.array([r.metrics[k] for r in runs], float)
+        table.append(f"| {k} | {np.median(v):.4g} | {np.percentile(v, 95):.4g} | {v.max():.4g} |")
+    worst = sorted(runs, key=lambda r: -r.metrics["rms_last30"])[:5]
+    lines = [f"# Monte-Carlo campaign of `{vehicle}`", "",
+             f"{len(runs)} runs of the {cfg.duration:g} s mission in the C loop; true parameters "
+             f"±{cfg.param_spread:.0%} (uniform) around nominal, controller starting from nominal "
+             f"and adapting; measurement noise std (position, angle, velocity, rate) {cfg.noise}; "
+             f"current up to {cfg.current:g} m/s in a random direction. Settings: "
+             f"{json.dumps(asdict(cfg))}.", "", *table, "",
+             f"Runs with non-finite commands: {sum(not r.metrics['finite'] for r in runs)}.", "",
+             "Worst runs by RMS tracking error over the last 30 s:", "",
+             "| run | rms_last30 | saturated [s] | current [m/s] |", "| --- | --- | --- | --- |"]
+    lines += [f"| {r.index} | {r.metrics['rms_last30']:.4g} | {r.metrics['saturated_s']:.2f} | "
+              f"{np.hypot(*r.current[:2]):.3f} |" for r in worst]
+    text = "\n".join(lines) + "\n"
+    (out_dir / "summary.md").write_text(text)
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4))
+    for a, (k, label) in zip(ax, (("rms_last30", "RMS |e| last 30 s"), ("energy", "energy [N s]"),
+                                  ("saturated_s", "time saturated [s]"))):
+        a.hist([r.metrics[k] for r in runs], bins=30)
+        a.set_xlabel(label)
+        a.grid(alpha=0.3)
+    ax[0].set_ylabel("runs")
+    fig.suptitle(f"{vehicle}: {len(runs)} runs")
+    fig.tight_layout()
+    fig.savefig(out_dir / "campaign.png", dpi=80)
+    plt.close(fig)
+    return text

@@ -1,0 +1,160 @@
+"""Stability margins of the C loop against thruster lag and measurement delay (`uvac margins`).
+
+For each loop -- non-adaptive, adaptive (the paper's pure law) and adaptive with projection --
+the largest thrust lag and the largest measurement delay at which the closed loop still settles,
+found by bisection: the lag without delay, the delay with the spec's own thruster lag, and both
+combined (the lag at one tick of delay, the delay at a 0.1 s lag).
+
+**Test run.** Station keeping at 2 m depth from an initial offset ``OFFSET`` (m, rad), with a
+30 % error in the adapted parameters (the simulator's fixed sign pattern), for ``DURATION`` s in
+the C loop against the SIL plant (spec thrust models with the swept lag; no current, no noise).
+
+**Criterion.** A run is *stable* when no tick faults and, over its last ``WINDOW`` s, every
+DOF's tracking error varies (peak to peak) by less than ``SETTLE`` of the initial error norm: the
+loop has settled on its (possibly offset) equilibrium instead of oscillating or diverging.
+
+**Bisection.** The margin is assumed monotone (stable below it, not above). For the lag the
+interval [0, LAG_MAX] is halved until it is shorter than ``LAG_TOL``; the reported limit is the
+largest lag shown stable. The delay is bisected over whole ticks in [0, MAX_DELAY]. A limit at
+the top of its range is reported as "at least".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from codegen.export.pipeline import generate_variant
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+
+OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])   # initial pose error [m, rad]
+PARAM_ERROR = 0.3
+DURATION = 60.0      # s
+WINDOW = 20.0        # s, the final window that must be settled
+SETTLE = 0.01        # peak-to-peak of each DOF's error in the window, relative to |e(0)|
+LAG_MAX, LAG_TOL = 2.0, 0.005      # s
+COMBINED_DELAY = 1                 # ticks, for the lag limit with delay
+COMBINED_LAG = 0.1                 # s, for the delay limit with lag
+LOOPS = {"non-adaptive": (False, False), "adaptive": (True, False), "projection": (True, True)}
+
+
+@dataclass
+class Margin:
+    loop: str
+    sweep: str            # "lag", "delay", "lag @ 1 tick", "delay @ 0.1 s"
+    limit: float          # largest stable value (s or ticks)
+    at_least: bool        # the limit is the top of the range (it may be larger)
+    runs: int             # simulations the bisection needed
+    curve: list = field(default_factory=list)   # (value, settling metric) of every run
+
+
+def settling(sim: Simulator, adaptive: bool, lag: float | None, delay: int) -> float:
+    """The criterion's metric of one test run: max over DOFs of the error's peak-to-peak over
+    the final window, relative to |e(0)| (inf when a tick faulted)."""
+    cfg = SimConfig(duration=DURATION, adaptive=adaptive, param_error=PARAM_ERROR,
+                    initial_error=OFFSET, thrust_lag=lag, delay=delay)
+    r = sim.run(SCENARIOS["station"], cfg, engine="c")
+    if np.any(r["flags"].astype(int) & 0xFF) or len(r.t) < DURATION / sim.control["period"]:
+        return float("inf")
+    e = r.stacked("e")
+    last = r.t >= r.t[-1] - WINDOW
+    return float((e[last].max(axis=0) - e[last].min(axis=0)).max() / np.linalg.norm(e[0]))
+
+
+def _bisect(stable, lo, hi, tol, integer=False):
+    """Largest value in [lo, hi] with stable(value), assuming stable(lo) and monotonicity;
+    returns (limit, at_least)."""
+    if stable(hi):
+        return hi, True
+    while hi - lo > tol:
+        mid = (lo + hi) // 2 if integer else 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return lo, False
+
+
+def loop_margins(sim: Simulator, loop: str, max_delay: int = 64) -> list[Margin]:
+    adaptive = LOOPS[loop][0]
+    out = []
+    for sweep, integer, fixed in (("lag", False, {"delay": 0}), ("delay (spec lag)", True, {"lag": None}),
+                                  (f"lag @ {COMBINED_DELAY} tick", False, {"delay": COMBINED_DELAY}),
+                                  (f"delay @ {COMBINED_LAG:g} s", True, {"lag": COMBINED_LAG})):
+        curve = []
+
+        def stable(x, fixed=fixed, integer=integer, curve=curve):
+            args = dict(fixed, **({"delay": int(x)} if integer else {"lag": float(x)}))
+            metric = settling(sim, adaptive, args["lag"], args["delay"])
+            curve.append((float(x), metric))
+            return metric < SETTLE
+
+        lo, hi, tol = (0, max_delay, 1) if integer else (0.0, LAG_MAX, LAG_TOL)
+        if not stable(lo):
+            out.append(Margin(loop, sweep, float("nan"), False, len(curve), sorted(curve)))
+            continue
+        limit, at_least = _bisect(stable, lo, hi, tol, integer)
+        out.append(Margin(loop, sweep, float(limit), at_least, len(curve), sorted(curve)))
+    return out
+
+
+def margins(spec_path, root: Path, progress=None) -> list[Margin]:
+    """Every margin of every loop of a spec (variants generated under root)."""
+    folders = {p: generate_variant(spec_path, p, root) for p in (False, True)}
+    sims = {p: Simulator(d) for p, d in folders.items()}
+    out = []
+    for loop, (_, projection) in LOOPS.items():
+        if progress:
+            progress(loop)
+        out += loop_margins(sims[projection], loop)
+    return out
+
+
+def _fmt(m: Margin) -> str:
+    if np.isnan(m.limit):
+        return "unstable at 0"
+    text = f"{m.limit:.3f} s" if m.sweep.startswith("lag") else f"{int(m.limit)} ticks"
+    return ("≥ " if m.at_least else "") + text
+
+
+def report(vehicle: str, period: float, results: list[Margin]) -> str:
+    sweeps = list(dict.fromkeys(m.sweep for m in results))
+    head = "| loop | " + " | ".join(f"max {s}" for s in sweeps) + " |"
+    lines = [f"# Stability margins of `{vehicle}`", "",
+             f"Station keeping from an offset {OFFSET.tolist()} (m, rad), {PARAM_ERROR:.0%} error in "
+             f"the adapted parameters, {DURATION:g} s in the C loop against the SIL plant. Stable: no "
+             f"fault and every DOF's error settled to a peak-to-peak below {SETTLE:.0%} of |e(0)| over "
+             f"the last {WINDOW:g} s. Bisection to {LAG_TOL * 1000:g} ms (lag) and 1 tick "
+             f"({period * 1000:g} ms) (delay).", "", head, "|" + " --- |" * (len(sweeps) + 1)]
+    for loop in LOOPS:
+        row = {m.sweep: m for m in results if m.loop == loop}
+        lines.append(f"| {loop} | " + " | ".join(_fmt(row[s]) for s in sweeps) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(results: list[Margin], path: Path, title: str) -> None:
+    """The settling metric of every bisection run against lag and delay, per loop."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sweeps = list(dict.fromkeys(m.sweep for m in results))
+    fig, axes = plt.subplots(1, len(sweeps), figsize=(4 * len(sweeps), 3.8))
+    for ax, sweep in zip(axes, sweeps):
+        for m in (m for m in results if m.sweep == sweep):
+            x, y = zip(*m.curve) if m.curve else ((), ())
+            y = np.minimum(np.array(y, dtype=float), 10.0)
+            line, = ax.semilogy(x, np.maximum(y, 1e-6), "o-", ms=3, label=f"{m.loop}: {_fmt(m)}")
+            if np.isfinite(m.limit):
+                ax.axvline(m.limit, color=line.get_color(), lw=0.8, ls=":")
+        ax.axhline(SETTLE, color="k", lw=0.8, ls="--")
+        ax.set_xlabel("thrust lag [s]" if sweep.startswith("lag") else "delay [ticks]")
+        ax.set_title(f"max {sweep}", fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel(f"error peak-to-peak / |e(0)|, last {WINDOW:g} s\n(stable below the dashed line)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

@@ -1,0 +1,122 @@
+"""A simulation's configuration and its result: the per-tick columns, CSV and RMS errors."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from codegen.facts import ssa
+
+__all__ = ["SimConfig", "SimResult", "result_from_log"]
+
+
+@dataclass
+class SimConfig:
+    duration: float = 60.0                 # s
+    control_period: float | None = None    # s; None: the spec's period; 0: continuous
+    plant_step: float = 0.002              # s, RK4 step (divides the control period)
+    adaptive: bool = True
+    param_error: float = 0.0               # fraction: theta_hat(0) = theta_b (1 +- error), adapted groups
+    initial_error: np.ndarray = field(default_factory=lambda: np.zeros(6))  # eta(0) - x_d(0)
+    current: np.ndarray = field(default_factory=lambda: np.zeros(3))        # m/s, NED
+    log_every: int = 1                     # log every n-th tick (plant step when continuous)
+    seed: int = 0                          # sign pattern of the parameter error, noise seed
+    # the SIL plant's realism (None: the spec's thrust models; not for the continuous law)
+    thrust_lag: float | None = None        # s, first-order lag of every thruster
+    rate_limit: float | None = None        # N/s, largest |df/dt| of every thruster (0: none)
+    deadband: float | None = None          # |n| below it gives no thrust
+    delay: int = 0                         # measurement delay [control ticks]
+    noise: tuple = (0.0, 0.0, 0.0, 0.0)    # std: position [m], angle [rad], velocity [m/s], rate [rad/s]
+
+    def noise_std(self) -> np.ndarray:
+        """The 12 std devs of the measurement noise on eta and nu."""
+        pos, ang, vel, rate = (float(x) for x in self.noise)
+        return np.array([pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3)
+
+    @property
+    def ideal_sensors_and_thrusters(self) -> bool:
+        return (self.thrust_lag in (None, 0) and not self.rate_limit and not self.deadband
+                and self.delay == 0 and not any(self.noise))
+
+
+@dataclass
+class SimResult:
+    columns: dict[str, np.ndarray]
+    adapted: list[str]
+    thrusters: list[str] = field(default_factory=list)  # empty for ideal actuators (continuous)
+
+    def __getitem__(self, key):
+        return self.columns[key]
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.columns["t"]
+
+    def stacked(self, prefix: str, n: int = 6) -> np.ndarray:
+        return np.column_stack([self.columns[f"{prefix}_{i}"] for i in range(n)])
+
+    def rms_error(self, t_from: float = 0.0) -> tuple[float, np.ndarray]:
+        """(sqrt(mean |e|^2), per-DOF RMS) of e = eta - x_r over t >= t_from (m and rad mixed)."""
+        e = self.stacked("e")[self.t >= t_from]
+        return float(np.sqrt(np.mean(np.sum(e * e, axis=1)))), np.sqrt(np.mean(e * e, axis=0))
+
+    def write_csv(self, path: Path) -> None:
+        keys = list(self.columns)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(keys)
+            for row in zip(*(self.columns[k] for k in keys)):
+                w.writerow([f"{v:.17g}" for v in row])
+
+
+class _Log:
+    def __init__(self, base_names, adapted_mask):
+        self.names = [n for n, a in zip(base_names, adapted_mask) if a]
+        self.mask = adapted_mask
+        self.rows = []
+
+    def add(self, t, eta, nu, x_r, tau, V, L, V_e, theta_hat):
+        e = eta - x_r
+        e[5] = ssa(e[5])
+        self.rows.append(np.concatenate([[t], eta, nu, x_r, e, tau, [V, L, V_e], theta_hat[self.mask]]))
+
+    def result(self) -> SimResult:
+        data = np.array(self.rows)
+        keys = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
+                + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in self.names])
+        return SimResult({k: data[:, i] for i, k in enumerate(keys)}, self.names)
+
+
+def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:
+    """The columns of a tick log (the row layout of uvac_sil.h, codegen.bindings.loop.LOG_FIELDS):
+    both engines write their rows in that layout."""
+    from codegen.bindings.loop import log_layout
+
+    names = [t["name"] for t in manifest["allocation"]["thrusters"]]
+    lay = log_layout(len(base_names), len(names))
+    cols = {"t": rows[:, 0]}
+    for key, prefix in (("eta", "eta"), ("nu", "nu"), ("x_r", "xr"), ("e", "e"), ("tau", "tau")):
+        for i, c in enumerate(range(lay[key].start, lay[key].stop)):
+            cols[f"{prefix}_{i}"] = rows[:, c]
+    for key in ("V", "L", "V_e"):
+        cols[key] = rows[:, lay[key].start]
+    theta = rows[:, lay["theta_hat"]]
+    adapted = [n for n, a in zip(base_names, adapted_mask) if a]
+    for j, (n, a) in enumerate(zip(base_names, adapted_mask)):
+        if a:
+            cols[f"theta_hat_{n}"] = theta[:, j]
+    for key in ("f", "n"):
+        for j, n in enumerate(names):
+            cols[f"{key}_{n}"] = rows[:, lay[key].start + j]
+    cols["flags"] = rows[:, lay["flags"].start]
+    cols["wrench_error"] = rows[:, lay["wrench_error"].start]
+    cols["saturation_scale"] = rows[:, lay["scale"].start]
+    for key, prefix in (("eta_meas", "eta"), ("nu_meas", "nu")):
+        for i in range(6):
+            cols[f"{prefix}_meas_{i}"] = rows[:, lay[key].start + i]
+    for j, n in enumerate(names):
+        cols[f"thrust_{n}"] = rows[:, lay["f_actual"].start + j]
+    return SimResult(cols, adapted, names)

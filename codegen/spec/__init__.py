@@ -1,0 +1,29 @@
+"""Vehicle spec: a TOML file -> a validated, immutable :class:`VehicleSpec`.
+
+The spec is the single description of a vehicle (rigid body, added mass, damping, restoring,
+thrusters, allocation, controller). Conventions (docs/design.md): SI units, angles in rad, body
+frame x forward / y starboard / z down (SNAME), earth frame NED, added mass and damping in
+*matrix* sign (``M_A = -[X_udot ...] >= 0``, ``D_L = -[X_u ...] >= 0``). The format is
+documented key by key in docs/spec.md.
+
+Validation collects every problem before raising one :class:`SpecError`; each problem names the
+field and the rule, says what was expected and what was found, and suggests a fix where one is
+obvious. Validation is pure: it reads, it never writes.
+
+Modules: schema (tables, keys, tolerances), readers (values and their problems), tables,
+thrusters, control_table (the parsers), physics (M_RB, B), types (VehicleSpec), files (parse,
+load, resolve, dump), summary.
+"""
+
+from codegen.errors import SpecError
+from codegen.facts import DOF_NAMES
+from codegen.spec.files import dump_toml, load_spec, parse_spec, resolve, shipped_vehicles
+from codegen.spec.schema import ADAPT_GROUPS, DEFAULT_VEHICLE, SI_UNITS, THRUST_KINDS, schema_keys
+from codegen.spec.summary import summary
+from codegen.spec.types import (ControlSpec, Thruster, ThrustModel, VehicleSpec,
+                                base_parameter_names)
+
+__all__ = ["SpecError", "DOF_NAMES", "DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS",
+           "ControlSpec", "Thruster", "ThrustModel", "VehicleSpec", "base_parameter_names",
+           "parse_spec", "load_spec", "resolve", "shipped_vehicles", "dump_toml", "summary",
+           "schema_keys"]

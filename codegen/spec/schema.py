@@ -1,0 +1,94 @@
+"""The spec's schema: its tables and keys (required, optional), constants and tolerances.
+
+To add a table: register it in _TABLES, give its keys in _KEYS, write its parser (tables.py,
+thrusters.py or control_table.py), call it from files.parse_spec() and add its fields to
+types.VehicleSpec. Unregistered tables and keys are reported as errors.
+"""
+
+from __future__ import annotations
+
+import re
+
+__all__ = ["DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS", "schema_keys"]
+
+
+DEFAULT_VEHICLE = "bluerov2_heavy"
+
+
+SI_UNITS = {"length": "m", "mass": "kg", "time": "s", "angle": "rad", "force": "N",
+            "body_frame": "x forward, y starboard, z down (SNAME)", "earth_frame": "NED"}
+
+
+THRUST_KINDS = ("polynomial", "quadratic")
+
+
+# Top-level tables, name -> required
+_TABLES = {"vehicle": True, "units": True, "rigid_body": True, "added_mass": True,
+           "damping": True, "restoring": True, "thrust_models": True, "thrusters": True,
+           "allocation": False, "control": False}
+
+
+# Optional keys of every thrust model: the command range and the thruster's dynamics (SIL plant)
+_DYNAMICS_KEYS = ("n_range", "time_constant", "rate_limit", "deadband")
+
+
+# Keys of each table: (required, optional).
+_KEYS = {
+    "vehicle": (("name", "sources"), ("description",)),
+    "units": (tuple(SI_UNITS), ()),
+    "rigid_body": (("mass", "r_g", "inertia", "inertia_about"), ()),
+    "added_mass": (("M_A",), ()),
+    "damping": (("linear", "quadratic"), ()),
+    "restoring": (("rho", "g", "volume", "r_b"), ()),
+    "polynomial": (("kind", "powers", "coefficients"), _DYNAMICS_KEYS),
+    "quadratic": (("kind", "K"), _DYNAMICS_KEYS),
+    "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
+    "allocation": ((), ("controlled_dofs", "weights")),
+    "control": (("period", "R", "q1", "q2", "omega", "zeta"),
+                ("adapt", "K_theta", "projection", "bounds_percent", "bounds")),
+}
+
+
+ADAPT_GROUPS = ("mass", "damping", "restoring")   # groups of the base parameter set
+
+
+_C_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")        # vehicle name: prefix of every C symbol
+
+
+_THRUSTER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+
+
+_SYM_RTOL = 1e-9      # symmetry, relative to the largest |entry|
+
+
+_PSD_RTOL = 1e-9      # smallest eigenvalue >= -_PSD_RTOL * largest |eigenvalue|
+
+
+_TRIANGLE_RTOL = 1e-9
+
+
+_UNIT_TOL = 1e-6      # | |d| - 1 | of a thruster direction
+
+
+_RANK_RTOL = 1e-9     # singular values below _RANK_RTOL * sigma_max count as zero
+
+
+_MAX_MAGNITUDE = 1e12  # |any number| in a spec
+
+
+_GRID = 10001         # points on n_range where a thrust curve's derivative is checked
+
+
+def schema_keys() -> list[str]:
+    """Every documented key of the schema as ``table.key`` (``thrust_models.<name>.key`` for the
+    thrust models, ``thrusters[].key`` for each thruster)."""
+    out = []
+    for table in _TABLES:
+        if table == "thrust_models":
+            keys = {k for kind in THRUST_KINDS for group in _KEYS[kind] for k in group}
+            out += [f"thrust_models.<name>.{k}" for k in sorted(keys)]
+        elif table == "thrusters":
+            out += [f"thrusters[].{k}" for group in _KEYS[table] for k in group]
+        else:
+            out += [f"{table}.{k}" for group in _KEYS[table] for k in group]
+    return out

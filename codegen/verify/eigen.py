@@ -1,0 +1,173 @@
+"""`uvac verify --eigen` / `make verify-eigen`: the missions through the C loop, the oracle and
+the Eigen harness in double, float and fixed point; a markdown report; a verdict.
+
+- Eigen<double> vs the C loop (double): tau, f, n at every tick of every shipped mission.
+- Eigen<float> vs the float C loop, replaying the float run's measurements.
+- the oracle (numpy) vs the C loop over the first 30 s of each mission.
+- Eigen<Q64> (Q31.32): replay error against Eigen<double> in relative terms and in LSB, overflow
+  count, range headroom in bits per signal; and its own closed loop (the fixed-point controller
+  flying the SIL plant) against the double closed loop: tracking RMS and its difference.
+- Eigen<Q32> (Q15.16) as the deliberately narrow format: its overflows must be detected.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+BOUNDS = {"double": 1e-10, "float": 1e-2, "oracle": 1e-9}
+Q64_FRAC = 32
+Q64_MAX = 2.0 ** 31
+# fixed-point closed loop vs double closed loop: |RMS_q64 - RMS_double| <= this + 1 % of RMS
+Q64_TRACKING_ABS = 1e-4  # m and rad: a tenth of a millimetre, far below any sensor's noise
+
+
+@dataclass
+class VehicleResult:
+    vehicle: str
+    rows: list = field(default_factory=list)  # (check, value, bound, ok)
+    headroom: dict = field(default_factory=dict)
+
+    def add(self, check: str, value: float, bound: float | None, ok: bool | None = None):
+        ok = (value <= bound) if ok is None and bound is not None else ok
+        self.rows.append((check, value, bound, True if ok is None else ok))
+
+    @property
+    def ok(self) -> bool:
+        return all(r[3] for r in self.rows)
+
+
+def _rel(a, b, floor=1.0):
+    return float((np.linalg.norm(a - b, axis=1) / np.maximum(np.linalg.norm(b, axis=1), floor)).max())
+
+
+def _mission(sim, duration, loop=None):
+    from codegen.sim.simulator import SCENARIOS, SimConfig
+    cfg = SimConfig(duration=duration, adaptive=True, param_error=0.3, current=np.array([0.15, -0.1, 0.0]))
+    if loop is not None:
+        sim._loop = loop
+    try:
+        r = sim.run(SCENARIOS["mission"], cfg, engine="c")
+    finally:
+        sim._loop = None
+    T = sim.control["period"]
+    meas = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas")])
+    sps = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
+    config = {"adaptive": True, "start_at_setpoint": True, "theta_hat0": sim.initial_estimate(cfg)}
+    return r, meas, sps, config
+
+
+def _fixed_closed_loop(gen_dir, sim, scalar, duration, config, sps):
+    """The Eigen controller in `scalar` flying the C SIL plant (double), tick by tick."""
+    from codegen.bindings.eigen import EigenTick
+    from codegen.bindings.loop import LoopLibrary
+
+    lp = LoopLibrary(gen_dir, "double")
+    tick = EigenTick(gen_dir, scalar, config)
+    tick.reset_overflows()
+    plant = lp.plant(sps[0], (0.15, -0.1, 0.0), sim.theta, sim.theta_b)
+    T = lp.period
+    errors = []
+    for k in range(len(sps)):
+        eta, nu = np.array(plant.eta[:]), np.array(plant.nu[:])
+        out = tick.step(eta, nu, sps[k])
+        x_r = tick.state()["x_r"]
+        e = eta - np.asarray(x_r)
+        e[5] = (e[5] + math.pi) % (2 * math.pi) - math.pi
+        errors.append(e)
+        for _ in range(5):
+            lp.plant_step(plant, out["n"], T / 5)
+    e = np.array(errors)
+    return float(np.sqrt(np.mean(np.sum(e * e, axis=1)))), tick.overflows()
+
+
+def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float = 30.0) -> VehicleResult:
+    from codegen.bindings import eigen
+    from codegen.bindings.loop import LoopLibrary
+    from codegen import oracle as oracle_tick
+    from codegen.oracle import folder_setup
+    from codegen.sim.simulator import Simulator
+
+    sim = Simulator(gen_dir)
+    res = VehicleResult(sim.lib.manifest["vehicle"])
+    names = [t for t in sim.lib.manifest["allocation"]["thrusters"]]
+    r, meas, sps, config = _mission(sim, duration)
+    f_c = np.column_stack([r[f"f_{t['name']}"] for t in names])
+    n_c = np.column_stack([r[f"n_{t['name']}"] for t in names])
+    d = eigen.replay(gen_dir, "double", meas, sps, config)
+    res.add("Eigen<double> vs C loop, max rel tau", _rel(d["tau"], r.stacked("tau")), BOUNDS["double"])
+    res.add("Eigen<double> vs C loop, max rel f", _rel(d["f"], f_c), BOUNDS["double"])
+    res.add("Eigen<double> vs C loop, max |n|", float(np.abs(d["n"] - n_c).max()), 1e-7)
+    res.add("Eigen<double> vs C loop, flag mismatches", float((d["flags"] != r["flags"].astype(int)).sum()), 0)
+
+    k = int(round(oracle_seconds / sim.control["period"])) + 1
+    o = oracle_tick.replay(folder_setup(gen_dir), meas[:k], sps[:k], config)
+    res.add(f"oracle vs C loop ({oracle_seconds:g} s), max rel tau", _rel(o["tau"], r.stacked("tau")[:k]), BOUNDS["oracle"])
+
+    rf, meas_f, sps_f, _ = _mission(sim, 60.0, LoopLibrary(gen_dir, "float"))
+    fl = eigen.replay(gen_dir, "float", meas_f, sps_f, config)
+    res.add("Eigen<float> vs float C loop (60 s), max rel tau", _rel(fl["tau"], rf.stacked("tau")), BOUNDS["float"])
+
+    if eigen.has_fixed_point():
+        q = eigen.replay(gen_dir, "q64", meas, sps, config)
+        rel = _rel(q["tau"], d["tau"])
+        lsb = float(np.abs(q["tau"] - d["tau"]).max() * 2 ** Q64_FRAC)
+        res.add("Eigen<Q64> vs Eigen<double>, max rel tau", rel, 1e-3)
+        res.add("Eigen<Q64> vs Eigen<double>, max |tau| error in LSB (2^-32)", lsb, None)
+        res.add("Eigen<Q64> overflows (replay)", float(q["overflows"][-1]), 0)
+        res.add("Eigen<Q64> constants that saturate", float(len(q["saturated_constants"])), 0)
+        res.headroom = {s: math.log2(Q64_MAX / max(abs(lo), abs(hi), 2.0 ** -Q64_FRAC))
+                        for s, (lo, hi) in q["ranges"].items() if np.isfinite(lo) and np.isfinite(hi)}
+        rms_d, _ = _fixed_closed_loop(gen_dir, sim, "double", min(duration, 60.0), config,
+                                      sps[:int(round(min(duration, 60.0) / sim.control["period"])) + 1])
+        rms_q, ovf = _fixed_closed_loop(gen_dir, sim, "q64", min(duration, 60.0), config,
+                                        sps[:int(round(min(duration, 60.0) / sim.control["period"])) + 1])
+        res.add("Q64 closed loop: RMS |e| (double closed loop: %.5g)" % rms_d, rms_q, None)
+        res.add("Q64 closed loop: |RMS_q64 - RMS_double|", abs(rms_q - rms_d), Q64_TRACKING_ABS + 0.01 * rms_d)
+        res.add("Q64 closed loop overflows", float(ovf), 0)
+        # a deliberately too-narrow format: Q15.16 holds |x| < 32768, the mission is moved 40 km
+        # north (within the loop's position limit, raised for this check)
+        far_m, far_s = meas[:50].copy(), sps[:50].copy()
+        far_m[:, 0] += 40000.0
+        far_s[:, 0] += 40000.0
+        q32 = eigen.replay(gen_dir, "q32", far_m, far_s, dict(config, max_position=1e5))
+        detected = int(q32["overflows"][-1])
+        res.add("Q32 (Q15.16) 40 km from the origin: overflows counted (must be > 0)", float(detected),
+                None, ok=detected > 0)
+    return res
+
+
+def report(results: list[VehicleResult]) -> str:
+    lines = ["# Eigen verification", "",
+             "Missions: the `mission` scenario (120 s) with 30 % parameter error and a current, in "
+             "the C loop; its measurements and set-points replayed through the Eigen harness "
+             "(independent C++ re-implementation, `c_runtime/eigen/`) and the numpy oracle. "
+             "Relative errors are ‖Δ‖/max(‖ref‖, 1 N) per tick. Q64 = Q31.32 in int64 "
+             "(LSB 2^-32 ≈ 2.3e-10, range ±2^31); Q32 = Q15.16.", ""]
+    for res in results:
+        lines += [f"## {res.vehicle}", "", "| check | value | bound | |", "| --- | --- | --- | --- |"]
+        for check, value, bound, ok in res.rows:
+            b = "—" if bound is None else f"{bound:.3g}"
+            lines.append(f"| {check} | {value:.3g} | {b} | {'ok' if ok else 'FAIL'} |")
+        if res.headroom:
+            ordered = sorted(res.headroom.items(), key=lambda kv: kv[1])
+            lines += ["", "Q64 headroom per signal (bits between the largest |value| seen over the "
+                      "mission and 2^31), tightest first:", "",
+                      "| signal | headroom [bits] | signal | headroom [bits] |", "| --- | --- | --- | --- |"]
+            half = (len(ordered) + 1) // 2
+            for (a, ha), b in zip(ordered[:half], ordered[half:] + [("", None)]):
+                lines.append(f"| {a} | {ha:.1f} | {b[0]} | {'' if b[1] is None else f'{b[1]:.1f}'} |")
+        lines.append("")
+    heads = [min(r.headroom.values()) for r in results if r.headroom]
+    if heads:
+        lines += [f"Choosing the Q-format: the largest signal fixes the integer bits, the resolution "
+                  f"the fraction bits. Q31.32 keeps at least {min(heads):.1f} bits of headroom over these "
+                  "missions (tightest signals listed per vehicle), with a resolution of 2.3e-10, below "
+                  "float's relative precision at the magnitudes of the tick. Q15.16 cannot hold the "
+                  "adaptation gains (up to ~2.4e5) and loses the small reference increments: the check "
+                  "above shows that overflows are counted, not wrapped. For a new vehicle: run "
+                  "`make verify-eigen`, read the tightest headroom, and keep a few bits of margin on it."]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,287 @@
+"""Rung 1 of the verification ladder: generated C (double and float) against the oracle.
+
+Inputs are random and adversarial: attitudes anywhere (also far outside (-pi, pi]), pitch within
+1e-3 rad of +-90 deg, zero states, large velocities and currents, and parameter vectors perturbed
+around the nominal one (with non-zero couplings), kept physical (M positive definite).
+
+The float build is judged against the oracle evaluated at the float-rounded inputs, so the bound
+measures the arithmetic of the float code, not the rounding of its inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from codegen import oracle
+from codegen.bindings.clib import Library
+
+DOUBLE_BOUND = 1e-12
+# Float bounds, measured over 10,000 samples of each shipped vehicle (docs/verification.md):
+# the worst error is ~1.2e-6 (forward dynamics, large velocities) and ~6e-5 for d/dt J^-1 within
+# 1e-6 rad of pitch +-90 deg, where the Euler rates grow as 1/cos(theta). Bounds leave ~5-8x.
+FLOAT_BOUND = 1e-5
+FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4}  # J: 1/cos(pitch) terms
+CONTROL_FUNCTIONS = {
+    "control_law": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("tau", "sigma", "s_q")),
+    "regressor": (("eta", "nu", "x_r", "xr_dot", "xr_ddot"), ("psi",)),
+    "adaptation": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("theta_hat_dot",)),
+    "lyapunov": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_b", "theta_hat"), ("V", "L", "V_e")),
+    "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
+    "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
+                     ("tau", "sigma", "theta_hat_dot", "V", "L")),
+}
+MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
+ALL_FUNCTIONS = {**oracle.FUNCTIONS, **MODEL_EXTRAS, **CONTROL_FUNCTIONS}
+# Below this output norm the relative error is meaningless; compare absolutely against it.
+NORM_FLOOR = 1e-9
+
+
+@dataclass
+class ErrorStat:
+    max_abs: float = 0.0
+    max_rel: float = 0.0
+    worst_sample: int = -1
+
+    def add(self, got: np.ndarray, want: np.ndarray, sample: int) -> None:
+        diff = float(np.linalg.norm(got - want))
+        rel = diff / max(float(np.linalg.norm(want)), NORM_FLOOR)
+        self.max_abs = max(self.max_abs, diff)
+        if rel > self.max_rel:
+            self.max_rel, self.worst_sample = rel, sample
+
+
+@dataclass
+class Report:
+    samples: int
+    rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
+    bounds: dict[str, float] = field(default_factory=lambda: {"double": DOUBLE_BOUND, "float": FLOAT_BOUND})
+    near_singular: int = 0  # model samples with pitch within 1e-3 rad of +-90 deg
+    spec: list = field(default_factory=list)  # SpecCheck rows (codegen.verify_spec)
+
+    def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
+        return self.rows.setdefault((precision, fn, out), ErrorStat())
+
+    def bound(self, precision: str, fn: str) -> float:
+        if precision == "float":
+            return FLOAT_BOUND_BY_FUNCTION.get(fn, self.bounds["float"])
+        return self.bounds[precision]
+
+    @property
+    def failures(self) -> list[tuple[str, str, str]]:
+        return [k for k, s in self.rows.items() if not s.max_rel <= self.bound(k[0], k[1])]
+
+    @property
+    def spec_failures(self) -> list:
+        return [ch for ch in self.spec if not ch.ok]
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures and not self.spec_failures and self.samples > 0
+
+    def table(self) -> str:
+        from codegen.verify.spec_checks import table as spec_table
+
+        return spec_table(self.spec) + "\n\n" + self.function_table()
+
+    def function_table(self) -> str:
+        head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
+                f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
+        lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
+                 f"|c - o| / |o|; double bound {self.bounds['double']:.0e}", head, "-" * len(head)]
+        present = {(fn, out) for _, fn, out in self.rows}
+        keys = [(fn, out) for fn, (_, outs) in ALL_FUNCTIONS.items() for out in outs if (fn, out) in present]
+        for fn, out in keys:
+            d = self.rows.get(("double", fn, out), ErrorStat())
+            f = self.rows.get(("float", fn, out), ErrorStat())
+            bad = [p for p in ("double", "float") if (p, fn, out) in self.failures]
+            lines.append(f"{fn:<18} {out:<10} {d.max_abs:11.2e} {d.max_rel:11.2e} {f.max_abs:11.2e} "
+                         f"{f.max_rel:11.2e} {self.bound('float', fn):11.0e}  {'FAIL ' + ','.join(bad) if bad else 'ok'}")
+        return "\n".join(lines)
+
+
+def _coupling_scale(names: list[str], nominal: np.ndarray) -> np.ndarray:
+    """Typical magnitude of each parameter, used to size random couplings where nominal is 0."""
+    val = dict(zip(names, nominal))
+    m = abs(val["m"])
+    inertia = [abs(val[f"I_{a}{a}"]) for a in "xyz"]
+    diag_M = [m + abs(val.get(f"MA_{i}{i}", 0.0)) for i in (1, 2, 3)] + \
+             [inertia[i] + abs(val.get(f"MA_{i + 4}{i + 4}", 0.0)) for i in range(3)]
+    weight = abs(val.get("W_minus_B", 0.0)) + 9.81 * m
+    out = np.empty(len(names))
+    for k, name in enumerate(names):
+        if name.startswith("m_"):
+            out[k] = 0.02 * m  # CG a couple of centimetres off CO
+        elif name.startswith("I_"):
+            i, j = "xyz".index(name[2]), "xyz".index(name[3])
+            out[k] = 0.05 * np.sqrt(inertia[i] * inertia[j])
+        elif name.startswith("MA_"):
+            i, j = int(name[3]) - 1, int(name[4]) - 1
+            out[k] = 0.05 * np.sqrt(diag_M[i] * diag_M[j])
+        elif name.startswith(("DL_", "DQ_")):
+            group = [abs(v) for n, v in val.items() if n.startswith(name[:3])]
+            out[k] = 0.1 * max(group) if len(name) == 4 else 0.02 * max(group)
+        else:  # restoring moments: a centimetre of metacentric offset
+            out[k] = 0.01 * weight
+    return out
+
+
+def _random_theta(rng, nominal: np.ndarray, names: list[str]) -> np.ndarray:
+    """Nominal theta scaled by factors in [0.5, 1.5], with random couplings where the nominal
+    entry is zero (so off-diagonal code paths are exercised), resampled until M is PD."""
+    scale = _coupling_scale(names, nominal)
+    signed_positive = [k for k, n in enumerate(names)
+                       if n == "m" or n.startswith("DQ_") or (n.startswith("DL_") and len(n) == 4)]
+    for _ in range(100):
+        theta = nominal * rng.uniform(0.5, 1.5, nominal.size)
+        zero = nominal == 0
+        theta[zero] = rng.uniform(-1.0, 1.0, zero.sum()) * scale[zero]
+        theta[signed_positive] = np.abs(theta[signed_positive])
+        M = oracle.evaluate("mass_matrix", {"theta": theta}, names)["M"]
+        if np.linalg.eigvalsh(0.5 * (M + M.T)).min() > 1e-3 * np.abs(np.diag(M)).min():
+            return theta
+    raise RuntimeError("could not sample a positive-definite mass matrix")
+
+
+def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: list[str]):
+    """Yield n input dicts (eta, nu, nu_dot, nu_c, tau, theta) covering the edge cases first."""
+    for k in range(n):
+        kind = k % 8
+        eta = np.concatenate([rng.uniform(-50, 50, 3), rng.uniform(-np.pi, np.pi, 3)])
+        nu = np.concatenate([rng.normal(0, 1.0, 3), rng.normal(0, 1.0, 3)])
+        nu_dot = rng.normal(0, 1.0, 6)
+        nu_c = np.concatenate([rng.normal(0, 0.5, 3), np.zeros(3)])
+        tau = rng.normal(0, 30.0, 6)
+        theta = _random_theta(rng, nominal, names)
+        if kind == 0 and k < 8:
+            eta, nu, nu_dot, nu_c, theta = np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(6), nominal.copy()
+        elif kind == 1:  # pitch within 1e-3 rad of +-90 deg
+            eta[4] = rng.choice([-1.0, 1.0]) * (np.pi / 2 - rng.uniform(1e-6, 1e-3))
+        elif kind == 2:  # large velocities and current
+            nu = rng.normal(0, 1, 6) * np.array([10, 10, 10, 10, 10, 10])
+            nu_c = np.concatenate([rng.normal(0, 3, 3), np.zeros(3)])
+        elif kind == 3:  # angles far outside (-pi, pi]
+            eta[3:] = rng.uniform(-50, 50, 3)
+        elif kind == 4:  # zero velocity, zero current
+            nu, nu_c = np.zeros(6), np.zeros(6)
+        v_c = rng.normal(0, 0.5, 3)
+        yield {"eta": eta, "nu": nu, "nu_dot": nu_dot, "nu_c": nu_c, "tau": tau, "theta": theta,
+               "v_c": v_c}
+
+
+def control_oracle(setup):
+    """{function: callable(inputs) -> outputs} of the oracle, configured from the oracle's own
+    reading of the spec (:func:`codegen.oracle.controller_setup`): gains, adaptation
+    gains, bounds and the reference model never come from the manifest."""
+    oc = oracle
+
+    names, t11, T12, r = setup.names, setup.t11, setup.T12, setup.r
+    gamma = setup.gamma
+    bounds = {"lower": setup.lower, "upper": setup.upper} if setup.projection else {}
+    state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
+
+    def law(x):
+        out = oc.control_law(*(x[k] for k in state), x["theta_hat"], names, t11, T12, r)
+        return {k: out[k] for k in ("tau", "sigma", "s_q")}
+
+    def lyap(x):
+        out = oc.lyapunov(*(x[k] for k in state[:4]), x["theta_b"], x["theta_hat"], names, t11, T12,
+                          setup.K, r, setup.q1, setup.q2, gamma)
+        return {k: np.atleast_1d(out[k]) for k in ("V", "L", "V_e")}
+
+    def ref(x):
+        xn, vn, an = oc.reference_step(setup.omega, setup.zeta, setup.period, x["x_r"],
+                                       x["xr_dot"], x["x_d"])
+        return {"x_r_next": xn, "xr_dot_next": vn, "xr_ddot_next": an}
+
+    def step(x):
+        out = law(x)
+        rate = oc.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma, **bounds)
+        lv = lyap(dict(x, theta_b=x["theta_hat"]))
+        return {"tau": out["tau"], "sigma": out["sigma"], "theta_hat_dot": rate, "V": lv["V"], "L": lv["L"]}
+
+    return {
+        "control_step": step,
+        "control_law": law,
+        "regressor": lambda x: {"psi": oc.regressor(*(x[k] for k in state), names, t11, T12)},
+        "adaptation": lambda x: {"theta_hat_dot": oc.adaptation(*(x[k] for k in state), x["theta_hat"],
+                                                                names, t11, T12, gamma, **bounds)},
+        "lyapunov": lyap,
+        "reference_model": ref,
+    }
+
+
+def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
+    """Controller inputs around a model sample: reference near the pose, estimates +-50 %.
+
+    Pitch is kept within +-80 deg: near +-90 deg the law's sums cancel at the 1/cos(theta)
+    scale of J (condition ~1e6 at 1e-6 rad), so its outputs are ill-conditioned in any
+    arithmetic, and the embedded loop refuses such attitudes (a fault) before the law runs.
+    """
+    eta = x["eta"].copy()
+    if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
+        eta[4] = rng.uniform(-np.radians(80), np.radians(80))
+    x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
+    return {"eta": eta, "nu": x["nu"], "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
+            "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
+            "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size)}
+
+
+def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
+           progress=None, spec_path=None) -> Report:
+    """Compare every generated function with the oracle over `samples` random inputs, after the
+    spec-level checks (:mod:`codegen.verify_spec`).
+
+    The oracle takes every number from the spec file (default: the folder's verbatim copy
+    ``spec.toml``) and only the names of theta and theta_b from the manifest.
+    """
+    ov = oracle
+    from codegen.verify.spec_checks import spec_checks
+
+    gen_dir = Path(gen_dir)
+    spec_path = Path(spec_path) if spec_path else gen_dir / "spec.toml"
+    libs = {p: Library(gen_dir, p) for p in precisions}
+    manifest = next(iter(libs.values())).manifest
+    names = [p["name"] for p in manifest["theta"]]
+    nominal = ov.theta_nominal(ov.read_vehicle(spec_path), names)
+    control = manifest.get("control")
+    checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
+
+    def plant(x):  # eta_dot = J nu; nu_dot with the NED current seen in the body frame
+        R = oracle.Rzyx(*x["eta"][3:6])
+        nu_c = np.r_[R.T @ x["v_c"], 0.0, 0.0, 0.0]
+        return {"eta_dot": oracle.J(x["eta"]) @ x["nu"],
+                "nu_dot": oracle.evaluate("forward_dynamics", {"eta": x["eta"], "nu": x["nu"], "tau": x["tau"],
+                                                               "nu_c": nu_c, "theta": x["theta"]}, names)["nu_dot"]}
+
+    if "plant_dynamics" in {f["name"] for f in manifest["functions"]}:
+        checks["plant_dynamics"] = plant
+    if control:
+        setup = ov.controller_setup(spec_path, [p["name"] for p in control["theta_b"]], names)
+        checks.update(control_oracle(setup))
+        theta_b_nominal = setup.theta_b_nominal
+    report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
+    rng = np.random.default_rng(seed)
+    for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
+        report.near_singular += int(abs(np.cos(x["eta"][4])) < 1e-3)
+        # the controller gets its own inputs (pitch kept off +-90 deg); the model keeps x
+        xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal)} if control else x
+        for precision, lib in libs.items():
+            rounded = {}
+            for tag, values in (("model", x), ("control", xc)):
+                rounded[tag] = values if precision == "double" else \
+                    {n: v.astype(np.float32).astype(np.float64) for n, v in values.items()}
+            for fn, check in checks.items():
+                in_names, out_names = ALL_FUNCTIONS[fn]
+                xin = rounded["control" if fn in CONTROL_FUNCTIONS else "model"]
+                args = {n: xin[n] for n in in_names}
+                want = check(args)
+                got = lib.call(fn, **args)
+                for out in out_names:
+                    report.stat(precision, fn, out).add(got[out], want[out], k)
+        if progress and (k + 1) % max(1, samples // 20) == 0:
+            progress(k + 1, samples)
+    return report
