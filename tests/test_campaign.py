@@ -17,7 +17,7 @@ def test_local_campaign_writes_outputs(default_dir, tmp_path):
     assert all(r.metrics["finite"] and r.metrics["ticks"] == 2001 for r in runs)
     # the sampled plants differ, so do the results
     assert len({round(r.metrics["energy"], 6) for r in runs}) == CFG.runs
-    text = write_outputs(runs, CFG, tmp_path, DEFAULT_VEHICLE)
+    text, unhealthy = write_outputs(runs, CFG, tmp_path, DEFAULT_VEHICLE)
     assert "| rms_last30 |" in text
     for name in ("runs.csv", "summary.md", "campaign.png"):
         assert (tmp_path / name).stat().st_size > 200

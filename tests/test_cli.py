@@ -22,7 +22,7 @@ def _default_toml() -> str:
     return specmod.resolve(DEFAULT).read_text()
 
 
-@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "simulate", "mission", "report", "campaign", "golden"])
+@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "simulate", "mission", "report", "campaign", "golden", "margins", "longrun"])
 def test_every_command_has_help(command, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "--help"])
@@ -79,7 +79,7 @@ def test_eval_matches_oracle(function, default_dir, capsys):
               "nu_c": [0.3, -0.2, 0.1, 0, 0, 0]}
     ins, outs = oracle.FUNCTIONS[function]
     given = {k: v for k, v in values.items() if k in ins}
-    assert main(["eval", DEFAULT, function, "-o", str(default_dir), "--input", json.dumps(given)]) == 0
+    assert main(["eval", DEFAULT, function, "--gen", str(default_dir), "--input", json.dumps(given)]) == 0
     got = json.loads(capsys.readouterr().out)
     manifest = json.loads((default_dir / "manifest.json").read_text())
     names = [p["name"] for p in manifest["theta"]]
@@ -98,12 +98,12 @@ def test_eval_matches_oracle(function, default_dir, capsys):
     ("[1, 2]", "must be a JSON object"),
 ], ids=["syntax", "shape", "unknown", "non-number", "not-object"])
 def test_eval_bad_input(payload, message, default_dir, capsys):
-    assert main(["eval", DEFAULT, "restoring", "-o", str(default_dir), "--input", payload]) == 2
+    assert main(["eval", DEFAULT, "restoring", "--gen", str(default_dir), "--input", payload]) == 2
     assert message in capsys.readouterr().err
 
 
 def test_eval_unknown_function(default_dir, capsys):
-    assert main(["eval", DEFAULT, "warp_drive", "-o", str(default_dir), "--input", "{}"]) == 2
+    assert main(["eval", DEFAULT, "warp_drive", "--gen", str(default_dir), "--input", "{}"]) == 2
     assert "forward_dynamics" in capsys.readouterr().err
 
 
@@ -112,7 +112,7 @@ def test_eval_theta_changes_result(default_dir, capsys):
     theta = [p["nominal"] for p in manifest["theta"]]
     k = [p["name"] for p in manifest["theta"]].index("W_minus_B")
     theta[k] = 10.0
-    assert main(["eval", DEFAULT, "restoring", "-o", str(default_dir), "--input",
+    assert main(["eval", DEFAULT, "restoring", "--gen", str(default_dir), "--input",
                  json.dumps({"eta": [0] * 6, "theta": theta})]) == 0
     assert json.loads(capsys.readouterr().out)["g"][2] == pytest.approx(-10.0)
 
@@ -123,7 +123,7 @@ def test_eval_controller_matches_oracle(default_dir, capsys):
     given = {"eta": [1.0, -2.0, 3.0, 0.1, -0.2, 2.5], "nu": [0.3, -0.1, 0.2, 0.05, -0.02, 0.1],
              "x_r": [1.2, -1.8, 2.9, 0.0, 0.0, 2.9], "xr_dot": [0.1, 0.0, -0.1, 0, 0, 0.05],
              "xr_ddot": [0.01, 0.02, 0.0, 0, 0, -0.01]}
-    assert main(["eval", DEFAULT, "control_law", "-o", str(default_dir), "--input", json.dumps(given)]) == 0
+    assert main(["eval", DEFAULT, "control_law", "--gen", str(default_dir), "--input", json.dumps(given)]) == 0
     got = json.loads(capsys.readouterr().out)
     control = json.loads((default_dir / "manifest.json").read_text())["control"]
     names = [p["name"] for p in control["theta_b"]]

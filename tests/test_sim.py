@@ -116,7 +116,7 @@ def test_adaptation_pays(sim):
 
 def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
     csv_path, png = tmp_path / "run.csv", tmp_path / "run.png"
-    assert main(["simulate", "-o", str(default_dir), "--scenario", "depth-step", "--duration", "8",
+    assert main(["simulate", "--gen", str(default_dir), "--scenario", "depth-step", "--duration", "8",
                  "--param-error", "0.2", "--initial-error", "0.1,0,0,0,0,0.2",
                  "--csv", str(csv_path), "--plot", str(png)]) == 0
     assert "RMS" in capsys.readouterr().out
@@ -145,17 +145,17 @@ def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
     (["--duration", "-1"], "--duration"),
     (["--plant-step", "0.003"], "multiple of the plant step"),
     (["--control-period", "0.02"], "the generated code runs at 0.01 s"),
-    (["--engine", "c", "--control-period", "0"], "python engine only"),
+    (["--engine", "c", "--control-period", "0"], "runs in python only"),
 ], ids=["scenario", "initial-error", "duration", "plant-step", "period", "continuous-in-c"])
 def test_simulate_cli_bad_arguments(default_dir, args, message, capsys):
-    assert main(["simulate", "-o", str(default_dir), *args]) == 2
+    assert main(["simulate", "--gen", str(default_dir), *args]) == 2
     assert message in capsys.readouterr().err
 
 
 def test_mission_main_job_writes_outputs(default_dir, tmp_path, capsys):
     """`uvac mission` (make run): CSVs, plot and table; adaptation beats no adaptation."""
     out = tmp_path / "out"
-    assert main(["mission", "-o", str(default_dir), "--out", str(out)]) == 0
+    assert main(["mission", "--gen", str(default_dir), "--out", str(out)]) == 0
     text = capsys.readouterr().out
     for name in ("mission_adaptive.csv", "mission_non-adaptive.csv", "mission.png", "summary.md"):
         assert (out / name).stat().st_size > 500, name

@@ -10,15 +10,35 @@ import numpy as np
 
 from codegen import spec as specmod
 from codegen.bindings.clib import Library, build, read_manifest
-from codegen.cli.common import EXIT_FAIL, VEHICLE_HELP, gen_dir_of
+from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, add_vehicle, finish,
+                                gen_dir_of, output_dir, warn)
 from codegen.errors import CLibError, UsageError
 from codegen.export.pipeline import ensure_generated, golden_differences
 
 
+# what `uvac eval` can call, known before anything is generated (tests/test_cli_errors.py
+# compares them with a manifest)
+MODEL_FUNCTIONS = ("kinematics", "mass_matrix", "coriolis", "damping", "restoring",
+                   "inverse_dynamics", "forward_dynamics", "plant_dynamics")
+CONTROL_FUNCTIONS = ("control_law", "regressor", "adaptation", "lyapunov", "reference_model",
+                     "control_step")
+
+
+def _scenario_programs(spec) -> dict:
+    """{scenario: (N, 6) set points at the control period} of the shipped scenarios."""
+    from codegen.sim.scenarios import DURATIONS, SCENARIOS
+
+    T = spec.control.period
+    return {name: np.array([sc.setpoint(k * T) for k in range(int(round(DURATIONS[name] / T)) + 1)])
+            for name, sc in SCENARIOS.items()}
+
+
 def cmd_check(args) -> int:
+    from codegen.control import authority as au
+    from codegen.model.parameters import theta_layout
+
     spec = specmod.load_spec(args.spec)
     print(specmod.summary(spec))
-    from codegen.model.parameters import theta_layout
     print(f"theta      {theta_layout(spec).size} parameters (see `uvac generate` manifest for the layout)")
     if spec.control is not None:
         from codegen.control.law import ControlModel
@@ -27,8 +47,16 @@ def cmd_check(args) -> int:
         print(f"control    t11 {g.t11:.4g}, T12 {np.round(g.T12, 4).tolist()}, residual of (13) "
               f"{g.residual:.1e}; base set {cm.base.rank} parameters, adapted groups "
               f"{', '.join(c.adapt) or 'none'}; projection {'on' if c.projection else 'off'}")
-    print("spec OK")
-    return 0
+    a = au.authority(spec, _scenario_programs(spec) if spec.control is not None else None)
+    print("\n".join(au.table(spec, a)))
+    if spec.control is None:
+        print("no [control] table: generate, build, verify and eval work for the model functions; "
+              "simulate, mission, margins, campaign, longrun, report and the embedded loop need "
+              "the controller (add [control], docs/controller.md)")
+    warnings = warn(a.warnings)
+    print("spec OK" + (f" ({warnings} warning(s): the spec is valid, the thrusters may not "
+                       "follow its reference)" if warnings else ""))
+    return finish(warnings, args.strict)
 
 
 def cmd_generate(args) -> int:
@@ -36,7 +64,7 @@ def cmd_generate(args) -> int:
     from codegen.export.generate import render, write_files
 
     spec = specmod.load_spec(args.vehicle)
-    gen_dir = gen_dir_of(args, spec)
+    gen_dir = output_dir(args.out, "--out") if args.out else Path("generated") / spec.name
     precisions = (args.precision,) if args.precision else PRECISIONS
     files = render(spec, precisions)  # everything rendered before anything is written
     changed = write_files(files, gen_dir)
@@ -47,27 +75,21 @@ def cmd_generate(args) -> int:
 def cmd_build(args) -> int:
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
     for precision in read_manifest(gen_dir)["precisions"]:
-        lib = build(gen_dir, precision)
-        print(f"built {lib}")
+        print(f"compiling {gen_dir}/{precision}/*.c (make -C {gen_dir} PRECISION={precision}) ...",
+              file=sys.stderr, flush=True)
+        print(f"built {build(gen_dir, precision)}")
     return 0
 
 
-def cmd_eval(args) -> int:
-    spec = specmod.load_spec(args.vehicle)
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+def _eval_inputs(text: str) -> dict:
     try:
-        inputs = json.loads(args.input)
+        inputs = json.loads(text)
     except json.JSONDecodeError as exc:
         raise UsageError(f"--input: not valid JSON ({exc})") from None
     if not isinstance(inputs, dict):
         raise UsageError("--input: must be a JSON object mapping input names to numbers or lists")
-    lib = Library(gen_dir, args.precision)
-    if args.function not in lib.functions:
-        raise UsageError(f"FUNCTION: {args.function!r} is not generated for {spec.name} "
-                         f"(choose from {', '.join(lib.functions)})")
     arrays = {}
     for name, value in inputs.items():
         try:
@@ -76,6 +98,20 @@ def cmd_eval(args) -> int:
             raise UsageError(f"--input: {name!r} must be a number or a nested list of numbers") from None
         if not np.all(np.isfinite(arrays[name])):
             raise UsageError(f"--input: {name!r} holds NaN or Inf")
+    return arrays
+
+
+def cmd_eval(args) -> int:
+    spec = specmod.load_spec(args.vehicle)
+    arrays = _eval_inputs(args.input)          # bad input is reported before anything is built
+    known = MODEL_FUNCTIONS + (CONTROL_FUNCTIONS if spec.control is not None else ())
+    if args.function not in known:
+        why = " (it needs a [control] table)" if args.function in CONTROL_FUNCTIONS else ""
+        raise UsageError(f"FUNCTION: {args.function!r} is not generated for {spec.name}{why}; "
+                         f"choose from {', '.join(known)}")
+    gen_dir = gen_dir_of(args, spec)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+    lib = Library(gen_dir, args.precision)
     try:
         out = lib.call(args.function, **arrays)
     except CLibError as exc:
@@ -93,7 +129,8 @@ def cmd_golden(args) -> int:
         spec = specmod.load_spec(name)
         gen_dir = root / spec.name
         if args.update:
-            changed = write_files(render(spec), gen_dir)
+            out = output_dir(gen_dir, "--root")       # checked before the (slow) rendering
+            changed = write_files(render(spec), out)
             print(f"{gen_dir}: {len(changed)} file(s) updated")
             continue
         differences = golden_differences(spec, gen_dir)
@@ -108,33 +145,35 @@ def cmd_golden(args) -> int:
 
 
 def register(sub) -> None:
-    s = sub.add_parser("check", help="validate a vehicle spec and print a summary")
+    s = sub.add_parser("check", help="validate a vehicle spec, print a summary and its thrust "
+                       "authority (warnings where the reference asks more than the thrusters give)")
     s.add_argument("spec", metavar="SPEC_OR_NAME", help="shipped vehicle name or path to a spec .toml")
+    add_strict(s)
     s.set_defaults(run=cmd_check)
 
     s = sub.add_parser("generate", help="generate C code, header, manifest and build files")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default generated/<vehicle>)")
+    add_vehicle(s)
+    add_out(s, "generated/<vehicle>")
     s.add_argument("--precision", choices=("double", "float"), help="only this precision (default both)")
     s.set_defaults(run=cmd_generate)
 
     s = sub.add_parser("build", help="compile the generated code for the host (both precisions)")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    add_vehicle(s)
+    add_gen(s)
     s.set_defaults(run=cmd_build)
 
     s = sub.add_parser("eval", help="evaluate one generated function in the compiled C, print JSON",
                        description="Evaluate one generated function in the compiled C. Example: "
                        "uvac eval bluerov2_heavy restoring --input '{\"eta\": [0,0,0,0.1,0,0]}'")
-    s.add_argument("vehicle", metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("function", metavar="FUNCTION", help="kinematics, mass_matrix, coriolis, damping, "
-                   "restoring, inverse_dynamics, forward_dynamics; with a [control] table also "
-                   "control_law, regressor, adaptation, lyapunov, reference_model")
-    s.add_argument("--precision", choices=("double", "float"), default="double")
+    add_vehicle(s, required=True)
+    s.add_argument("function", metavar="FUNCTION", help=f"{', '.join(MODEL_FUNCTIONS)}; with a "
+                   f"[control] table also {', '.join(CONTROL_FUNCTIONS)}")
+    s.add_argument("--precision", choices=("double", "float"), default="double",
+                   help="the build to call (default double)")
     s.add_argument("--input", required=True, metavar="JSON", help="JSON object: eta, nu, nu_dot, tau, "
                    "nu_c, theta (controller: x_r, xr_dot, xr_ddot, x_d, theta_hat, theta_b) as numbers "
                    "or row-major (nested) lists; omitted inputs take defaults")
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    add_gen(s)
     s.set_defaults(run=cmd_eval)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")

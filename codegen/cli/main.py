@@ -1,6 +1,12 @@
 """`uvac`: the command line. Library code raises; only the command modules print, and main()
-turns every UvacError into its exit status (0 success, 1 a check, build or C call failed,
-2 bad input: spec or arguments)."""
+turns every UvacError into its exit status:
+
+    0  success (warnings may have been printed; --strict turns them into 1)
+    1  a check, build, C call or target failed; a file could not be read or written;
+       --strict with warnings
+    2  bad input: the spec or the command-line arguments
+  130  interrupted (Ctrl-C)
+"""
 
 from __future__ import annotations
 
@@ -12,12 +18,33 @@ from codegen.cli import build_cmds, sim_cmds, verify_cmds
 from codegen.errors import UvacError
 
 
+def version() -> str:
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as dist_version
+
+    import casadi
+    try:
+        own = dist_version("uvac")
+    except PackageNotFoundError:
+        own = "unknown"
+    return f"uvac {own} (casadi {casadi.__version__}, python {sys.version.split()[0]})"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: the message and where to read more, no usage block."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
 def parser() -> argparse.ArgumentParser:
     vehicles = ", ".join(specmod.shipped_vehicles())
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="uvac", description="Optimal and adaptive underwater-vehicle control: vehicle spec -> "
         "CasADi model -> generated embedded C, verified against an independent oracle.",
         epilog=f"shipped vehicles: {vehicles}. Frames: NED / SNAME body axes; SI units.")
+    p.add_argument("--version", action="version", version=version(),
+                   help="the versions of uvac, casadi and python, then exit")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in (build_cmds, verify_cmds, sim_cmds):
         group.register(sub)
@@ -29,13 +56,23 @@ def main(argv=None) -> int:
     try:
         return args.run(args)
     except specmod.SpecError as exc:
-        print(f"uvac {args.command}: invalid vehicle spec:", file=sys.stderr)
-        for problem in exc.problems:
-            print(f"  - {problem}", file=sys.stderr)
+        if len(exc.problems) == 1:
+            print(f"uvac {args.command}: invalid vehicle spec: {exc.problems[0]}", file=sys.stderr)
+        else:
+            print(f"uvac {args.command}: invalid vehicle spec:", file=sys.stderr)
+            for problem in exc.problems:
+                print(f"  - {problem}", file=sys.stderr)
         return exc.exit_code
     except UvacError as exc:        # usage, build, C call, target: each knows its exit status
         print(f"uvac {args.command}: {exc}", file=sys.stderr)
         return exc.exit_code
+    except OSError as exc:          # a file that could not be read or written, anywhere
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"uvac {args.command}: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"uvac {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

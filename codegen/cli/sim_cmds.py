@@ -1,27 +1,28 @@
-"""`uvac simulate | mission | campaign | margins`: closed loops and experiments."""
+"""`uvac simulate | mission | campaign | margins | longrun`: closed loops and experiments."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
-from codegen import spec as specmod
-from codegen.cli.common import (VEHICLE_HELP, add_realism_options, floats, gen_dir_of,
-                                realism_options)
+from codegen.cli.common import (add_gen, add_out, add_realism_options, add_strict, add_vehicle,
+                                control_spec, finish, floats, gen_dir_of, output_dir,
+                                output_file, realism_options, warn)
 from codegen.errors import UsageError
 from codegen.export.pipeline import ensure_generated
 
 
-def cmd_simulate(args) -> int:
-    from codegen.sim.plots import plot
-    from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+def _stderr(msg: str) -> None:
+    print(msg, file=sys.stderr)
 
-    spec = specmod.load_spec(args.vehicle)
-    if spec.control is None:
-        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to simulate")
+
+def _simulate_config(args):
+    from codegen.sim.simulator import SCENARIOS, SimConfig
+
     if args.scenario not in SCENARIOS:
         raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SCENARIOS)}")
     for option, value in (("--duration", args.duration), ("--plant-step", args.plant_step)):
@@ -29,14 +30,28 @@ def cmd_simulate(args) -> int:
             raise UsageError(f"{option}: must be > 0 (got {value})")
     if args.control_period is not None and not args.control_period >= 0:
         raise UsageError(f"--control-period: must be >= 0 (got {args.control_period})")
+    if args.control_period == 0 and args.engine == "c":
+        raise UsageError("--engine c: the continuous law (--control-period 0) runs in python only")
     if not args.param_error >= 0:
         raise UsageError(f"--param-error: must be >= 0 (got {args.param_error})")
-    cfg = SimConfig(duration=args.duration, control_period=args.control_period,
-                    plant_step=args.plant_step, adaptive=args.adaptive, param_error=args.param_error,
-                    initial_error=floats(args.initial_error, 6, "--initial-error"),
-                    current=floats(args.current, 3, "--current"), **realism_options(args))
+    return SimConfig(duration=args.duration, control_period=args.control_period,
+                     plant_step=args.plant_step, adaptive=args.adaptive,
+                     param_error=args.param_error,
+                     initial_error=floats(args.initial_error, 6, "--initial-error"),
+                     current=floats(args.current, 3, "--current"), **realism_options(args))
+
+
+def cmd_simulate(args) -> int:
+    from codegen.sim.health import run_health
+    from codegen.sim.plots import plot_runs
+    from codegen.sim.simulator import SCENARIOS, Simulator
+
+    spec = control_spec(args.vehicle, "simulate")
+    cfg = _simulate_config(args)
+    csv_path = output_file(args.csv, "--csv", ".csv") if args.csv else None
+    png_path = output_file(args.plot, "--plot", ".png") if args.plot else None
     gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+    ensure_generated(spec, gen_dir, log=_stderr)
     sim = Simulator(gen_dir)
 
     def progress(t, total):
@@ -49,7 +64,7 @@ def cmd_simulate(args) -> int:
         raise UsageError(str(exc)) from None
     if sys.stderr.isatty():
         print(file=sys.stderr)
-    total, per_dof = result.rms_error()
+    total, _ = result.rms_error()
     last, per_dof_last = result.rms_error(max(0.0, args.duration - 30.0))
     print(f"{spec.name}, scenario {args.scenario}, {args.duration:g} s, engine "
           f"{args.engine or ('python' if cfg.control_period == 0 else 'c')}, "
@@ -59,34 +74,20 @@ def cmd_simulate(args) -> int:
         f"{d} {v:.3g}" for d, v in zip(("x", "y", "z", "phi", "theta", "psi"), per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
           f"{np.abs(result.stacked('tau')).max():.4g}")
-    from codegen.sim.health import estimates_outside
-
-    outside = estimates_outside(result, sim.control)
-    if outside:
-        print("estimates outside their physical range: "
-              + "; ".join(e.describe() for e in outside[:5])
-              + (f"; and {len(outside) - 5} more" if len(outside) > 5 else ""))
-    if args.csv:
-        result.write_csv(Path(args.csv))
-        print(f"wrote {args.csv}")
-    if args.plot:
-        truth = {p["name"]: p["nominal"] for p in sim.control["theta_b"]}
-        plot(result, Path(args.plot), f"{spec.name}: {args.scenario}", truth)
-        print(f"wrote {args.plot}")
-    return 0
+    warnings = warn(run_health(result, sim.control).warnings)
+    if csv_path:
+        result.write_csv(csv_path)
+        print(f"wrote {csv_path}")
+    if png_path:
+        plot_runs({"adaptive" if args.adaptive else "non-adaptive": result}, png_path,
+                  f"{spec.name}: {args.scenario}, {args.duration:g} s, parameter error "
+                  f"{args.param_error:g}", sim.lib.manifest, SCENARIOS[args.scenario].setpoint)
+        print(f"wrote {png_path}")
+    return finish(warnings, args.strict)
 
 
-def cmd_mission(args) -> int:
-    from codegen.sim.mission import run_mission
-
-    spec = specmod.load_spec(args.vehicle)
-    if spec.control is None:
-        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to fly")
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir)
-    out_dir = Path(args.out) if args.out else Path("out") / spec.name
-    tty = sys.stderr.isatty()
-    shown = {}
+def _progress_printer():
+    tty, shown = sys.stderr.isatty(), {}
 
     def progress(label, t, total):
         pct = int(100 * t / total) if total else 100
@@ -96,35 +97,48 @@ def cmd_mission(args) -> int:
             shown[label] = pct // 25
             print(f"  mission {label}: {pct} %", file=sys.stderr, flush=True)
 
-    print(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...", file=sys.stderr)
-    table, _ = run_mission(gen_dir, out_dir, progress, realism=realism_options(args))
-    if tty:
+    return progress
+
+
+def cmd_mission(args) -> int:
+    from codegen.sim.mission import run_mission
+
+    spec = control_spec(args.vehicle, "mission")
+    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
+    realism = realism_options(args)
+    gen_dir = gen_dir_of(args, spec)
+    ensure_generated(spec, gen_dir, log=_stderr)
+    _stderr(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...")
+    table, _, health = run_mission(gen_dir, out_dir, _progress_printer(), realism=realism)
+    if sys.stderr.isatty():
         print(file=sys.stderr)
     print(table)
     print(f"wrote {out_dir}/mission_adaptive.csv, mission_non-adaptive.csv, mission.png, summary.md")
-    return 0
+    return finish(warn(health), args.strict)
 
 
 def cmd_campaign(args) -> int:
-    import time
-
     from codegen.sim.campaign import CampaignConfig, run_campaign, write_outputs
 
-    spec = specmod.load_spec(args.vehicle)
-    if spec.control is None:
-        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to fly")
+    spec = control_spec(args.vehicle, "campaign")
     if args.runs < 1:
         raise UsageError(f"--runs: must be >= 1 (got {args.runs})")
     if not 0 <= args.param_spread < 1:
         raise UsageError(f"--param-spread: must be in [0, 1) (got {args.param_spread})")
+    if not (args.current >= 0 and args.duration > 0):
+        raise UsageError("--current must be >= 0 m/s and --duration > 0 s")
+    if args.dask and args.workers:
+        raise UsageError("--workers: the local process count has no effect with --dask")
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers: must be >= 1 (got {args.workers})")
     realism = realism_options(args)
     cfg = CampaignConfig(runs=args.runs, param_spread=args.param_spread,
                          noise=tuple(floats(args.noise, 4, "--noise")), current=args.current,
                          duration=args.duration, seed=args.seed,
                          thrust_lag=realism.get("thrust_lag"), delay=realism["delay"])
+    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name / "campaign"
     gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir)
-    out_dir = Path(args.out) if args.out else Path("out") / spec.name / "campaign"
+    ensure_generated(spec, gen_dir, log=_stderr)
 
     def progress(done, total):
         print(f"\r  {done}/{total} runs", end="", file=sys.stderr, flush=True)
@@ -132,25 +146,24 @@ def cmd_campaign(args) -> int:
     t0 = time.perf_counter()
     runs = run_campaign(gen_dir, cfg, args.dask, args.workers, progress)
     print(file=sys.stderr)
-    text = write_outputs(runs, cfg, out_dir, spec.name)
+    text, unhealthy = write_outputs(runs, cfg, out_dir, spec.name)
     print(text)
     where = f"Dask at {args.dask}" if args.dask else f"{args.workers or 'all'} local cores"
     print(f"{len(runs)} runs in {time.perf_counter() - t0:.1f} s on {where}; wrote {out_dir}/runs.csv, "
           "summary.md, campaign.png")
-    return 0
+    warnings = warn([f"{unhealthy} of {len(runs)} runs unhealthy (see summary.md, Health)"]
+                    if unhealthy else [])
+    return finish(warnings, args.strict)
 
 
 def cmd_margins(args) -> int:
     from codegen.sim import margins as mg
 
-    spec = specmod.load_spec(args.vehicle)
-    if spec.control is None:
-        raise UsageError(f"{spec.name}: the spec has no [control] table: no loop to measure")
-    out_dir = Path(args.out) if args.out else Path("out") / spec.name
+    spec = control_spec(args.vehicle, "margins")
+    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
+    _stderr(f"bisecting the thrust-lag and delay margins of {spec.name} (3 loops) ...")
     out_dir.mkdir(parents=True, exist_ok=True)
-    print(f"bisecting the thrust-lag and delay margins of {spec.name} (3 loops) ...", file=sys.stderr)
-    results = mg.margins(spec.path, out_dir / "margins-build",
-                         progress=lambda loop: print(f"  {loop}", file=sys.stderr))
+    results = mg.margins(spec.path, out_dir / "margins-build", progress=lambda loop: _stderr(f"  {loop}"))
     text = mg.report(spec.name, spec.control.period, results)
     (out_dir / "margins.md").write_text(text)
     mg.plot(results, out_dir / "margins.png", f"{spec.name}: stability margins (C loop, SIL plant)")
@@ -163,12 +176,10 @@ def cmd_longrun(args) -> int:
     from codegen.export.pipeline import generate_variant
     from codegen.sim.longrun import long_run, report
 
-    spec = specmod.load_spec(args.vehicle)
-    if spec.control is None:
-        raise UsageError(f"{spec.name}: the spec has no [control] table, nothing to fly")
+    spec = control_spec(args.vehicle, "longrun")
     if not args.hours > 0:
         raise UsageError(f"--hours: must be > 0 (got {args.hours})")
-    out = Path(args.out) if args.out else Path("out") / spec.name / "longrun"
+    out = output_dir(args.out, "--out") if args.out else Path("out") / spec.name / "longrun"
     results = []
     for projection in (False, True):
         gen = generate_variant(spec.path, projection, out / "generated")
@@ -187,14 +198,17 @@ def cmd_longrun(args) -> int:
     return 1 if bad else 0
 
 
-def register(sub) -> None:
-    from codegen.sim.simulator import SCENARIOS
-    s = sub.add_parser("simulate", help="closed-loop simulation in Python around the generated C",
+def _register_simulate(sub) -> None:
+    from codegen.sim.scenarios import SCENARIOS
+
+    s = sub.add_parser("simulate", help="closed-loop simulation: the C loop against the SIL plant "
+                       "(default), or the oracle's tick in Python; CSV and PNG",
                        description="Closed-loop simulation: plant = generated forward dynamics "
-                       "with the true parameters (RK4), controller = generated control and "
-                       "adaptive laws. Scenarios: " + "; ".join(
+                       "with the true parameters (RK4) and the thrusters' dynamics, controller = "
+                       "the embedded C loop (engine c, default) or the independent oracle's tick "
+                       "(engine python). Scenarios: " + "; ".join(
                            f"{k}: {v.description}" for k, v in SCENARIOS.items()))
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
+    add_vehicle(s)
     s.add_argument("--scenario", default="square", metavar="NAME", help=f"{', '.join(SCENARIOS)} (default square)")
     s.add_argument("--duration", type=float, default=120.0, metavar="T", help="seconds (default 120)")
     s.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True,
@@ -204,7 +218,7 @@ def register(sub) -> None:
     s.add_argument("--initial-error", default="0,0,0,0,0,0", metavar="DX,DY,DZ,DPHI,DTHETA,DPSI",
                    help="vehicle pose minus reference at t = 0 [m, rad] (default zero)")
     s.add_argument("--control-period", type=float, default=None, metavar="SECONDS",
-                   help="controller period (default: the spec's; 0 = continuous law)")
+                   help="controller period (default: the spec's; 0 = continuous law, python engine)")
     s.add_argument("--plant-step", type=float, default=0.002, metavar="SECONDS", help="RK4 step (default 0.002)")
     s.add_argument("--current", default="0,0,0", metavar="VX,VY,VZ", help="ocean current in NED [m/s]")
     s.add_argument("--engine", choices=("c", "python"), default=None,
@@ -215,21 +229,26 @@ def register(sub) -> None:
                    help="largest |df/dt| of every thruster (default: the spec's; 0 none)")
     s.add_argument("--deadband", type=float, metavar="COMMAND",
                    help="|n| below which a thruster gives no thrust (default: the spec's)")
-    s.add_argument("--csv", metavar="FILE", help="write the log as CSV")
+    s.add_argument("--csv", metavar="FILE", help="write the log as CSV (floats with 9 digits)")
     s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    add_gen(s)
+    add_strict(s)
     s.set_defaults(run=cmd_simulate)
 
+
+def register(sub) -> None:
+    _register_simulate(sub)
     s = sub.add_parser("mission", help="the main job: a 120 s mission of the C loop, adaptive and "
-                       "non-adaptive, with CSV, plot and summary table")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+                       "non-adaptive, with CSV, plot, summary table and run health")
+    add_vehicle(s)
+    add_out(s, "out/<vehicle>")
+    add_gen(s)
     add_realism_options(s)
+    add_strict(s)
     s.set_defaults(run=cmd_mission)
 
     s = sub.add_parser("campaign", help="Monte-Carlo campaign of the C loop over sampled plants")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
+    add_vehicle(s)
     s.add_argument("--runs", type=int, default=100, metavar="N", help="missions (default 100)")
     s.add_argument("--param-spread", type=float, default=0.3, metavar="X",
                    help="true parameters within +-X (relative, uniform) of nominal (default 0.3)")
@@ -241,20 +260,21 @@ def register(sub) -> None:
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     s.add_argument("--dask", metavar="ADDRESS", help="submit to a Dask distributed scheduler instead")
-    add_realism_options(s, noise_default="campaign")
-    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>/campaign)")
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    add_realism_options(s, noise=False)
+    add_out(s, "out/<vehicle>/campaign")
+    add_gen(s)
+    add_strict(s)
     s.set_defaults(run=cmd_campaign)
 
     s = sub.add_parser("margins", help="thrust-lag and delay limits of the non-adaptive, adaptive "
                        "and projected loops (bisection), table and plot")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
+    add_vehicle(s)
+    add_out(s, "out/<vehicle>")
     s.set_defaults(run=cmd_margins)
 
     s = sub.add_parser("longrun", help="hours of noisy square runs, the pure adaptive law against "
                        "projection (estimate drift, margins to the bounds)")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
+    add_vehicle(s)
     s.add_argument("--hours", type=float, default=1.0, help="length of each run (default 1)")
-    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>/longrun)")
+    add_out(s, "out/<vehicle>/longrun")
     s.set_defaults(run=cmd_longrun)

@@ -6,7 +6,8 @@ import sys
 from pathlib import Path
 
 from codegen import spec as specmod
-from codegen.cli.common import EXIT_FAIL, VEHICLE_HELP, gen_dir_of
+from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_vehicle, control_spec,
+                                gen_dir_of, output_dir)
 from codegen.errors import UsageError
 from codegen.export.pipeline import ensure_generated
 
@@ -16,14 +17,22 @@ def cmd_verify(args) -> int:
 
     if args.eigen:
         return verify_eigen(args)
+    if args.all:
+        raise UsageError("--all: only with --eigen (the function comparison verifies one vehicle)")
+    if args.out:
+        raise UsageError("--out: only with --eigen (the function comparison writes no file)")
+    samples = 1000 if args.samples is None else args.samples
+    if samples < 1:
+        raise UsageError(f"--samples: must be >= 1 (got {samples}): a verification that compares "
+                         "nothing proves nothing")
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
 
     def progress(done, total):
         print(f"\r  {done}/{total} samples", end="", file=sys.stderr, flush=True)
 
-    report = verify(gen_dir, samples=args.samples, seed=args.seed,
+    report = verify(gen_dir, samples=samples, seed=args.seed,
                     progress=progress if sys.stderr.isatty() else None,
                     spec_path=spec.path)   # the oracle reads the spec file itself
     if sys.stderr.isatty():
@@ -34,7 +43,7 @@ def cmd_verify(args) -> int:
         print(f"FAILED: {len(report.spec_failures)} spec-level check(s) and "
               f"{len(report.failures)} output(s) above their bound", file=sys.stderr)
         return EXIT_FAIL
-    print("verification passed")
+    print(f"verification passed ({report.samples} samples)")
     return 0
 
 
@@ -42,6 +51,11 @@ def verify_eigen(args) -> int:
     from codegen.bindings import eigen
     from codegen.verify.eigen import report, verify_vehicle
 
+    if args.samples is not None:
+        raise UsageError("--samples: has no effect with --eigen (it replays whole missions)")
+    if args.all and args.gen:
+        raise UsageError("--gen: names one generated folder, not one per vehicle (--all)")
+    out = output_dir(args.out, "--out") if args.out else Path("out")
     ok, why = eigen.available()
     if not ok:
         print(f"uvac verify --eigen: {why}", file=sys.stderr)
@@ -50,16 +64,15 @@ def verify_eigen(args) -> int:
     results = []
     for name in names:
         spec = specmod.load_spec(name)
-        gen_dir = Path(args.output) if args.output and not args.all else Path("generated") / spec.name
-        ensure_generated(spec, gen_dir)
+        gen_dir = gen_dir_of(args, spec)
+        ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
         print(f"verifying {spec.name} with the Eigen harness ...", file=sys.stderr)
         results.append(verify_vehicle(gen_dir))
     text = report(results)
-    out = Path("out") / "eigen-report.md"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "eigen-report.md").write_text(text)
     print(text)
-    print(f"wrote {out}")
+    print(f"wrote {out / 'eigen-report.md'}")
     if not all(r.ok for r in results):
         print("FAILED: a bound is violated (see the table)", file=sys.stderr)
         return EXIT_FAIL
@@ -69,23 +82,17 @@ def verify_eigen(args) -> int:
 def cmd_report(args) -> int:
     from codegen.verify import targets as tg
 
-    spec = specmod.load_spec(args.vehicle)
-    if spec.control is None:
-        raise UsageError(f"{spec.name}: the spec has no [control] table: no loop to measure")
+    spec = control_spec(args.vehicle, "report")
+    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
     missing = tg.toolchain_missing()
     if missing:
         print(f"uvac report: cannot build for the targets: {missing}", file=sys.stderr)
         return EXIT_FAIL
     gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir)
-    out_dir = Path(args.out) if args.out else Path("out") / spec.name
-    out_dir.mkdir(parents=True, exist_ok=True)
+    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
     print(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...", file=sys.stderr)
-    try:
-        text = tg.report(gen_dir, gen_dir / "build" / "targets")
-    except tg.TargetError as exc:
-        print(f"uvac report: {exc}", file=sys.stderr)
-        return EXIT_FAIL
+    text = tg.report(gen_dir, gen_dir / "build" / "targets")
+    out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "report.md").write_text(text)
     print(text)
     print(f"wrote {out_dir / 'report.md'}")
@@ -93,18 +100,21 @@ def cmd_report(args) -> int:
 
 
 def register(sub) -> None:
-    s = sub.add_parser("verify", help="generated C (double and float) vs the independent oracle")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
-    s.add_argument("--samples", type=int, default=1000, metavar="N", help="random samples (default 1000)")
+    s = sub.add_parser("verify", help="generated C (double and float) vs the independent oracle; "
+                       "with --eigen the C loop vs the oracle vs the Eigen harness")
+    add_vehicle(s)
+    add_gen(s)
+    s.add_argument("--samples", type=int, default=None, metavar="N",
+                   help="random samples, >= 1 (default 1000)")
     s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     s.add_argument("--eigen", action="store_true", help="instead: missions through the C loop, the "
                    "oracle and the Eigen harness in double, float and fixed point (markdown report)")
     s.add_argument("--all", action="store_true", help="with --eigen: every shipped vehicle")
+    add_out(s, "out (with --eigen: eigen-report.md)")
     s.set_defaults(run=cmd_verify)
 
     s = sub.add_parser("report", help="footprint and cost on Cortex-M4F / Cortex-M7 (cross build, qemu)")
-    s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE", help=VEHICLE_HELP)
-    s.add_argument("--out", metavar="DIR", help="output folder (default out/<vehicle>)")
-    s.add_argument("-o", "--output", metavar="DIR", help="generated folder (default generated/<vehicle>)")
+    add_vehicle(s)
+    add_gen(s)
+    add_out(s, "out/<vehicle>")
     s.set_defaults(run=cmd_report)

@@ -20,6 +20,7 @@ from codegen import __version__
 from codegen.facts import DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, SAFE_OUTPUTS, manifest_section
 from codegen.model.functions import ModelFunction, model_functions
 from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
+from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
 from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
                              uses_work_vector, work_sizes)
@@ -183,6 +184,7 @@ def manifest(spec, ctx: list[dict], cm=None) -> dict:
     layout = theta_layout(spec)
     return {
         "allocation": allocation_manifest(spec, allocation(spec)),
+        "authority": authority(spec).as_manifest(),   # what the thrusters can do (uvac check)
         "control": control_manifest(cm) if cm is not None else None,
         "loop": manifest_section(),   # the embedded loop's flag bits and config defaults
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.facts import DOF_NAMES
+
 
 @dataclass(frozen=True)
 class CampaignConfig:
@@ -68,6 +70,8 @@ _LOOPS: dict = {}  # per worker process: the loop library of a generated folder
 def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     """One mission in C (batch), returning the run with its metrics."""
     from codegen.bindings.loop import LoopLibrary, thruster_dynamics
+    from codegen.sim.health import run_health
+    from codegen.sim.results import result_from_log
     from codegen.sim.simulator import SCENARIOS
 
     lp = _LOOPS.get(gen_dir)
@@ -86,10 +90,16 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
         dyn["time_constant"] = [cfg.thrust_lag] * len(dyn["time_constant"])
     plant = lp.plant(setpoints[0], run.current, run.theta, P @ np.array(run.theta), noise, run.seed,
                      thrusters=dyn, delay=cfg.delay)
-    cols = lp.columns(lp.sil_run(state, plant, setpoints, 5))
+    log = lp.sil_run(state, plant, setpoints, 5)
+    cols = lp.columns(log)
     e, f, n = cols["e"], cols["f"], cols["n"]
     flags = cols["flags"].astype(int)
     last = cols["t"] >= cfg.duration - 30.0
+    control = man["control"]
+    adapted = [p["gamma"] > 0 for p in control["theta_b"]]
+    health = run_health(result_from_log(log, man, [p["name"] for p in control["theta_b"]], adapted),
+                        control, truth=P @ np.array(run.theta))
+    rms_dof = np.sqrt(np.mean(e[last] ** 2, axis=0))
     run.metrics = {
         "rms": float(np.sqrt(np.mean(np.sum(e * e, axis=1)))),
         "rms_last30": float(np.sqrt(np.mean(np.sum(e[last] ** 2, axis=1)))),
@@ -99,6 +109,11 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
         "fault_ticks": int((flags & 0xFF > 0).sum()),
         "finite": bool(np.all(np.isfinite(n))),
         "ticks": int(len(e)),
+        **{f"rms_last30_{d}": float(v) for d, v in zip(DOF_NAMES, rms_dof)},
+        "drift": health.drift,
+        "outside": len(health.outside),
+        "growth": health.growth,
+        "warnings": health.warnings,
     }
     return run
 
@@ -136,18 +151,23 @@ def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = 
     return sorted(done, key=lambda r: r.index)
 
 
-def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path, vehicle: str) -> str:
-    """runs.csv, summary.md (percentiles, worst cases) and campaign.png (histograms)."""
+def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path,
+                  vehicle: str) -> tuple[str, int]:
+    """runs.csv, summary.md (percentiles, worst cases, health) and campaign.png (distributions).
+    Returns the summary and the number of unhealthy runs (see codegen.sim.health)."""
+    from codegen.sim.health import DRIFT, GROWTH, SATURATED
+
     out_dir.mkdir(parents=True, exist_ok=True)
-    keys = list(runs[0].metrics)
+    keys = [k for k in runs[0].metrics if k != "warnings"]
     with open(out_dir / "runs.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["run", "seed", "current_n", "current_e"] + keys)
+        w.writerow(["run", "seed", "current_n", "current_e"] + keys + ["warnings"])
         for r in runs:
             w.writerow([r.index, r.seed, f"{r.current[0]:.4f}", f"{r.current[1]:.4f}"]
-                       + [r.metrics[k] for k in keys])
+                       + [r.metrics[k] for k in keys] + [len(r.metrics["warnings"])])
     table = ["| metric | median | p95 | max |", "| --- | --- | --- | --- |"]
-    for k in ("rms", "rms_last30", "energy", "max_thrust", "saturated_s", "fault_ticks"):
+    for k in ("rms", "rms_last30", "energy", "max_thrust", "saturated_s", "fault_ticks",
+              "drift", "growth"):
         v = np.array([r.metrics[k] for r in runs], float)
         table.append(f"| {k} | {np.median(v):.4g} | {np.percentile(v, 95):.4g} | {v.max():.4g} |")
     worst = sorted(runs, key=lambda r: -r.metrics["rms_last30"])[:5]
@@ -162,21 +182,68 @@ def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path, vehicle: 
              "| run | rms_last30 | saturated [s] | current [m/s] |", "| --- | --- | --- | --- |"]
     lines += [f"| {r.index} | {r.metrics['rms_last30']:.4g} | {r.metrics['saturated_s']:.2f} | "
               f"{np.hypot(*r.current[:2]):.3f} |" for r in worst]
+    unhealthy = [r for r in runs if r.metrics["warnings"]]
+    lines += ["", "## Health", "",
+              f"A run is unhealthy when a tick faulted, the thrusters were saturated more than "
+              f"{SATURATED:.0%} of it, an estimate drifted more than {DRIFT:g}x its size from "
+              f"the true value or left its physical range, or the last quarter's RMS error is above "
+              f"{GROWTH:g}x that of the three quarters before (docs/simulation.md).", "",
+              f"Unhealthy runs: {len(unhealthy)} of {len(runs)}."]
+    if unhealthy:
+        lines += ["", "| run | warnings |", "| --- | --- |"]
+        lines += [f"| {r.index} | {'; '.join(r.metrics['warnings'])} |" for r in unhealthy[:20]]
+        if len(unhealthy) > 20:
+            lines.append(f"| ... | and {len(unhealthy) - 20} more runs |")
     text = "\n".join(lines) + "\n"
     (out_dir / "summary.md").write_text(text)
 
+    plot_campaign(runs, out_dir / "campaign.png", f"{vehicle}: {len(runs)} runs of the "
+                  f"{cfg.duration:g} s mission, parameters ±{cfg.param_spread:.0%}")
+    return text, len(unhealthy)
+
+
+def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
+    """The distributions over the runs: per-DOF RMS errors of the last 30 s (position in m, angles
+    in degrees), the total RMS, the time saturated and the largest estimate drift, with the
+    health thresholds drawn where they apply."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(1, 3, figsize=(14, 4))
-    for a, (k, label) in zip(ax, (("rms_last30", "RMS |e| last 30 s"), ("energy", "energy [N s]"),
-                                  ("saturated_s", "time saturated [s]"))):
-        a.hist([r.metrics[k] for r in runs], bins=30)
-        a.set_xlabel(label)
+
+    from codegen.sim.health import DRIFT
+
+    def values(key):
+        return np.array([r.metrics[key] for r in runs], float)
+
+    fig, ax = plt.subplots(2, 3, figsize=(14, 7.5))
+    ax = ax.ravel()
+    ax[0].boxplot([values(f"rms_last30_{d}") for d in DOF_NAMES[:3]], tick_labels=DOF_NAMES[:3])
+    ax[0].set_ylabel("RMS error, last 30 s [m]")
+    ax[0].set_title("position error per DOF (NED)")
+    ax[1].boxplot([np.degrees(values(f"rms_last30_{d}")) for d in DOF_NAMES[3:]],
+                  tick_labels=DOF_NAMES[3:])
+    ax[1].set_ylabel("RMS error, last 30 s [deg]")
+    ax[1].set_title("attitude error per DOF")
+    histograms = (
+        (2, "rms_last30", "RMS |e| last 30 s [m, rad mixed]", None, "total tracking error"),
+        (3, "saturated_s", "time saturated [s]", None, "saturation"),
+        (4, "drift", "largest |theta_hat - theta| / size", DRIFT, "estimate drift from the truth"),
+        (5, "energy", "thrust integral sum |f| dt [N s]", None, "thrust effort"))
+    for i, key, label, threshold, name in histograms:
+        v = values(key)
+        ax[i].hist(v, bins=min(30, max(5, len(v) // 3)), color="tab:blue", alpha=0.8)
+        ax[i].axvline(np.median(v), color="k", lw=1, label=f"median {np.median(v):.3g}")
+        ax[i].axvline(np.percentile(v, 95), color="k", lw=1, ls="--",
+                      label=f"p95 {np.percentile(v, 95):.3g}")
+        if threshold is not None:
+            ax[i].axvline(threshold, color="tab:red", lw=1.5, label=f"warning above {threshold:g}")
+        ax[i].set_xlabel(label)
+        ax[i].set_ylabel("runs")
+        ax[i].set_title(name)
+        ax[i].legend(fontsize=8)
+    for a in ax:
         a.grid(alpha=0.3)
-    ax[0].set_ylabel("runs")
-    fig.suptitle(f"{vehicle}: {len(runs)} runs")
+    fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(out_dir / "campaign.png", dpi=80)
+    fig.savefig(path, dpi=80)
     plt.close(fig)
-    return text

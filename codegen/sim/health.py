@@ -1,15 +1,28 @@
 """Run health: what a closed-loop run did that an operator must know about.
 
-For now: the parameter estimates that left their physical range (the projection box of the
-spec, docs/controller.md "Projection": positive masses and damping, kept signs, a positive definite M),
-whether or not the loop ran with projection.
+A run is unhealthy when any of these holds (the thresholds, documented in docs/simulation.md):
+
+* it faulted: a tick with a fault bit (the loop gave its safe output);
+* the thrusters were saturated more than ``SATURATED`` of the run (the loop could not do what
+  it was asked: the reference model is too fast for the thrusters, see ``uvac check``);
+* an estimate drifted more than ``DRIFT`` times its size away from the plant's value
+  (|theta_hat - theta| / s, theta the plant's, s the size of docs/controller.md);
+* an estimate left its physical range (the projection box: positive masses and damping, kept
+  signs, a positive definite M), whether or not the loop ran with projection;
+* the tracking error grew: the RMS of the last quarter of the run above ``GROWTH`` times the RMS
+  of the three quarters before it (a loop that settles, or follows the set-point changes of a
+  scenario, stays well below; one that diverges does not).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+
+SATURATED = 0.20      # fraction of the ticks
+DRIFT = 1.0           # |theta_hat - theta| / size
+GROWTH = 3.0          # RMS |e| last quarter / the three quarters before
 
 
 @dataclass(frozen=True)
@@ -42,3 +55,69 @@ def estimates_outside(result, control: dict) -> list[EstimateExcursion]:
             out.append(EstimateExcursion(p["name"], float(v.min()), float(v.max()), lo, hi))
     width = {e.name: max(e.upper - e.lower, 1e-300) for e in out}
     return sorted(out, key=lambda e: -max(e.lower - e.lowest, e.highest - e.upper) / width[e.name])
+
+
+@dataclass
+class Health:
+    fault_ticks: int
+    saturated: float                 # fraction of the ticks
+    drift: float                     # the largest |theta_hat - theta| / size
+    drift_name: str
+    growth: float                    # RMS |e| last quarter / the three quarters before
+    outside: list = field(default_factory=list)
+
+    @property
+    def warnings(self) -> list[str]:
+        out = []
+        if self.fault_ticks:
+            out.append(f"{self.fault_ticks} tick(s) faulted (safe output)")
+        if self.saturated > SATURATED:
+            out.append(f"thrusters saturated {self.saturated:.0%} of the run (above "
+                       f"{SATURATED:.0%}): the reference asks more than they give (uvac check)")
+        if self.drift > DRIFT:
+            out.append(f"estimate {self.drift_name} drifted {self.drift:.3g}x its size from "
+                       f"the plant's value (above {DRIFT:g}x)")
+        if self.outside:
+            out.append("estimates outside their physical range: "
+                       + "; ".join(e.describe() for e in self.outside[:3])
+                       + (f"; and {len(self.outside) - 3} more" if len(self.outside) > 3 else ""))
+        if self.growth > GROWTH:
+            out.append(f"tracking error grows: the last quarter's RMS is {self.growth:.3g}x that "
+                       f"of the three quarters before (above {GROWTH:g}x)")
+        return out
+
+    def lines(self) -> list[str]:
+        """The health section of a summary (markdown lines)."""
+        return [f"- fault ticks: {self.fault_ticks}",
+                f"- time saturated: {self.saturated:.1%} of the run (warning above {SATURATED:.0%})",
+                f"- largest estimate drift: {self.drift_name} {self.drift:.3g}x its size "
+                f"(warning above {DRIFT:g}x)",
+                f"- estimates outside their physical range: {len(self.outside)}",
+                f"- error growth, RMS last quarter / the three before: {self.growth:.3g} "
+                f"(warning above {GROWTH:g})",
+                "- verdict: " + ("unhealthy: " + "; ".join(self.warnings) if self.warnings
+                                 else "healthy")]
+
+
+def run_health(result, control: dict, truth=None) -> Health:
+    """The health of one run (SimResult) of a loop whose manifest control section is given.
+    truth: the plant's base parameters theta_b (default: the spec's nominal values)."""
+    truth = [p["nominal"] for p in control["theta_b"]] if truth is None else list(truth)
+    flags = np.asarray(result["flags"], dtype=int) if "flags" in result.columns else np.zeros(1, int)
+    faults = int(np.count_nonzero(flags & 0xFF))
+    saturated = float(np.count_nonzero(flags & 0x100)) / max(len(flags), 1)
+    drift, drift_name = 0.0, "-"
+    for p, true in zip(control["theta_b"], truth):
+        key = f"theta_hat_{p['name']}"
+        if key in result.columns:
+            d = float(np.max(np.abs(np.asarray(result[key]) - true)) / p["scale"])
+            if d > drift:
+                drift, drift_name = d, p["name"]
+    e = np.linalg.norm(result.stacked("e"), axis=1)
+    q = len(e) // 4
+    growth = 0.0
+    if q > 0:
+        second = np.sqrt(np.mean(e[:-q] ** 2))
+        last = np.sqrt(np.mean(e[-q:] ** 2))
+        growth = float(last / second) if second > 0 else (np.inf if last > 0 else 0.0)
+    return Health(faults, saturated, drift, drift_name, growth, estimates_outside(result, control))

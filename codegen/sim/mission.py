@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.sim.plots import plot_mission
+from codegen.sim.plots import plot_runs
 from codegen.sim.simulator import SCENARIOS, SimConfig, SimResult, Simulator
 
 MISSION = dict(duration=120.0, param_error=0.3, current=(0.15, -0.10, 0.0))
@@ -66,24 +66,35 @@ def summary_table(vehicle: str, runs: list[RunSummary], realism: dict | None = N
         cells = [s.label, f"{s.rms_total:.4g}"] + [f"{v:.3g}" for v in s.rms_dof] + \
             [f"{s.energy:.1f}", f"{s.max_thrust:.2f}", f"{s.time_saturated:.2f}", str(s.faults)]
         lines.append("| " + " | ".join(cells) + " |")
-    if len(runs) == 2 and runs[1].rms_total > 0:
-        lines += ["", f"Adaptation reduces the RMS tracking error by a factor "
-                      f"{runs[1].rms_total / runs[0].rms_total:.2f}."]
+    if len(runs) == 2 and runs[0].rms_total > 0 and runs[1].rms_total > 0:
+        lines += ["", comparison(runs[0].rms_total, runs[1].rms_total)]
     return "\n".join(lines) + "\n"
 
 
+def comparison(adaptive: float, fixed: float) -> str:
+    """The effect of adaptation on the RMS error, worded the right way round."""
+    if adaptive < fixed:
+        return (f"Adaptation reduces the RMS tracking error by a factor {fixed / adaptive:.2f} "
+                f"({adaptive:.4g} instead of {fixed:.4g}).")
+    if adaptive > fixed:
+        return (f"Adaptation increases the RMS tracking error x{adaptive / fixed:.2f} "
+                f"({adaptive:.4g} instead of {fixed:.4g}).")
+    return f"Adaptation leaves the RMS tracking error unchanged ({adaptive:.4g})."
+
+
 def run_mission(gen_dir: Path, out_dir: Path, progress=None,
-                realism: dict | None = None) -> tuple[str, dict[str, SimResult]]:
+                realism: dict | None = None) -> tuple[str, dict[str, SimResult], list[str]]:
     """Run the mission with adaptation on and off; write CSVs, plot and summary into out_dir.
 
-    ``realism``: SimConfig fields of the SIL plant (thrust_lag, delay, noise, ...)."""
-    from codegen.sim.health import estimates_outside
+    ``realism``: SimConfig fields of the SIL plant (thrust_lag, delay, noise, ...). Returns the
+    summary, the results and the health warnings ("<run>: <warning>")."""
+    from codegen.sim.health import run_health
 
     sim = Simulator(gen_dir)
     vehicle = sim.lib.manifest["vehicle"]
     out_dir.mkdir(parents=True, exist_ok=True)
     period = sim.control["period"]
-    results, summaries = {}, []
+    results, summaries, health = {}, [], {}
     for label, adaptive in (("adaptive", True), ("non-adaptive", False)):
         cfg = SimConfig(duration=MISSION["duration"], adaptive=adaptive,
                         param_error=MISSION["param_error"], current=np.array(MISSION["current"]),
@@ -93,12 +104,15 @@ def run_mission(gen_dir: Path, out_dir: Path, progress=None,
         r.write_csv(out_dir / f"mission_{label}.csv")
         results[label] = r
         summaries.append(RunSummary.of(label, r, period))
+        health[label] = run_health(r, sim.control)
     table = summary_table(vehicle, summaries, realism or {})
-    outside = estimates_outside(results["adaptive"], sim.control)
-    table += "\n" + ("Estimates outside their physical range (adaptive run): "
-                     + "; ".join(e.describe() for e in outside) + ".\n" if outside else
-                     "Every estimate stayed within its physical range.\n")
+    table += "\n## Health\n"
+    for label, h in health.items():
+        table += f"\n{label}:\n\n" + "\n".join(h.lines()) + "\n"
     (out_dir / "summary.md").write_text(table)
-    truth = {p["name"]: p["nominal"] for p in sim.control["theta_b"]}
-    plot_mission(results, out_dir / "mission.png", f"{vehicle}: mission (C loop)", truth)
-    return table, results
+    plot_runs(results, out_dir / "mission.png", f"{vehicle}: mission of the C loop, "
+              f"{MISSION['param_error']:.0%} parameter error, current "
+              f"{MISSION['current'][0]:g} / {MISSION['current'][1]:g} m/s (N / E)"
+              + describe_realism(realism or {}), sim.lib.manifest, SCENARIOS["mission"].setpoint)
+    warnings = [f"{label} run: {w}" for label, h in health.items() for w in h.warnings]
+    return table, results, warnings

@@ -1,84 +1,216 @@
-"""Plots of closed-loop runs (PNG, matplotlib's Agg backend)."""
+"""The picture of a closed-loop run (PNG, matplotlib's Agg backend), laid out in the order an
+engineer looks: where the vehicle went (top view), depth and heading against the reference, the
+error per DOF with its unit, the Lyapunov functions, the estimates, the thrusters.
+
+One picture serves `uvac simulate --plot` (one run) and the mission (adaptive and non-adaptive:
+solid and dashed lines). Axes follow NED: the top view has north up and east to the right,
+depth grows downwards.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
-from codegen.facts import DOF_NAMES as DOF
+from codegen.facts import DOF_NAMES, ssa
 from codegen.sim.results import SimResult
 
-__all__ = ["plot", "plot_mission"]
+__all__ = ["plot_runs", "top_movers"]
+
+STYLES = ("-", "--", ":", "-.")
+LABELLED_ESTIMATES = 5      # the estimates that moved most get a legend entry
+START_UP = 0.05             # V's useful scale: the range after this share of the run
 
 
-def plot(result: SimResult, path: Path, title: str, theta_b_true: dict[str, float]) -> None:
-    """Tracking errors, V(t), relative estimates and tau(t) in one PNG."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t = result.t
-    fig, ax = plt.subplots(4, 1, figsize=(10, 12), sharex=True)
-    e = result.stacked("e")
-    for i, name in enumerate(DOF):
-        ax[0].plot(t, e[:, i], label=f"{name} [{'m' if i < 3 else 'rad'}]")
-    ax[0].set_ylabel("e = eta - x_r")
-    ax[0].legend(ncol=3, fontsize=8)
-    ax[1].semilogy(t, np.maximum(result["V"], 1e-16), label="V")
-    ax[1].semilogy(t, np.maximum(result["V_e"], 1e-16), label="V_e", alpha=0.7)
-    ax[1].set_ylabel("Lyapunov")
-    ax[1].legend(fontsize=8)
-    for name in result.adapted:
-        true = theta_b_true[name]
-        if abs(true) > 1e-9:
-            ax[2].plot(t, result[f"theta_hat_{name}"] / true, lw=0.8)
-    ax[2].set_ylabel("theta_hat / theta (nonzero)")
-    tau = result.stacked("tau")
-    for i, name in enumerate("XYZKMN"):
-        ax[3].plot(t, tau[:, i], label=name)
-    ax[3].set_ylabel("tau [N, N m]")
-    ax[3].set_xlabel("t [s]")
-    ax[3].legend(ncol=6, fontsize=8)
-    for a in ax:
-        a.grid(alpha=0.3)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+def top_movers(result: SimResult, control: dict, truth, count: int = LABELLED_ESTIMATES):
+    """The adapted estimates as (name, relative error over time), the ones that moved most
+    first, split into the ``count`` to label and the rest; relative error =
+    (theta_hat - theta) / size, size the parameter's scale."""
+    out = []
+    for p, true in zip(control["theta_b"], truth):
+        key = f"theta_hat_{p['name']}"
+        if key in result.columns:
+            out.append((p["name"], (np.asarray(result[key]) - true) / p["scale"]))
+    out.sort(key=lambda item: -float(np.ptp(item[1])))
+    moved = [item for item in out[:count] if np.ptp(item[1]) > 0]
+    return moved, out[len(moved):]
 
 
-def plot_mission(runs: dict[str, SimResult], path: Path, title: str, theta_true: dict) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def _setpoints(result: SimResult, setpoint: Callable | None) -> np.ndarray | None:
+    """The set points along a run, their yaw unwrapped onto the reference's (which turns the
+    short way and so runs on past +-180 deg)."""
+    if setpoint is None:
+        return None
+    xd = np.array([setpoint(t) for t in result.t])
+    xr_yaw = np.asarray(result["xr_5"])
+    xd[:, 5] = xr_yaw + ssa(xd[:, 5] - xr_yaw)
+    return xd
 
-    fig, ax = plt.subplots(5, 1, figsize=(11, 15), sharex=True)
-    styles = {"adaptive": "-", "non-adaptive": "--"}
+
+def _useful_log_limits(values: list[np.ndarray], t: np.ndarray) -> tuple[float, float]:
+    """Log-axis limits that show the run after its start-up, not ten decades of the start."""
+    after = t >= t[0] + START_UP * (t[-1] - t[0])
+    tail = np.concatenate([np.asarray(v)[after] for v in values])
+    tail = tail[np.isfinite(tail) & (tail > 0)]
+    if tail.size == 0:
+        return 1e-12, 1.0
+    return float(tail.min()) / 3.0, float(tail.max()) * 3.0
+
+
+def _top_view(top, runs, first, xd, styles) -> None:
+    """Where the vehicle went: north up, east right."""
+    if xd is not None:
+        top.plot(xd[:, 1], xd[:, 0], "s", color="tab:red", ms=9, mfc="none", label="set point x_d")
+    top.plot(first["xr_1"], first["xr_0"], color="k", lw=1.2, label="reference x_r")
     for label, r in runs.items():
-        e = r.stacked("e")
-        ax[0].plot(r.t, np.linalg.norm(e[:, 0:3], axis=1), styles[label], label=f"|position error| {label}")
-        ax[0].plot(r.t, np.abs(e[:, 5]), styles[label], label=f"|yaw error| {label}", alpha=0.7)
-        ax[1].semilogy(r.t, np.maximum(r["V"], 1e-12), styles[label], label=f"V {label}")
-        ax[4].plot(r.t, 1 - r["saturation_scale"], styles[label], label=f"1 - saturation scale, {label}")
-    ax[0].set_ylabel("tracking error [m, rad]")
-    ax[1].set_ylabel("V")
-    adaptive = runs["adaptive"]
-    for name in adaptive.adapted:
-        true = theta_true[name]
-        if abs(true) > 1e-9:
-            ax[2].plot(adaptive.t, adaptive[f"theta_hat_{name}"] / true, lw=0.8)
-    ax[2].set_ylabel("theta_hat / theta (adaptive)")
-    for name in adaptive.thrusters:
-        ax[3].plot(adaptive.t, adaptive[f"n_{name}"], lw=0.8, label=name)
-    ax[3].set_ylabel("thruster command n (adaptive)")
-    ax[4].set_ylabel("saturation")
-    ax[4].set_xlabel("t [s]")
-    for a in ax:
-        a.grid(alpha=0.3)
-        if a is not ax[2]:
-            a.legend(fontsize=7, ncol=4)
-    fig.suptitle(title)
-    fig.tight_layout()
+        top.plot(r["eta_1"], r["eta_0"], styles[label], color="tab:blue", lw=1.5,
+                 label=f"vehicle ({label})")
+    top.plot(first["eta_1"][0], first["eta_0"][0], "o", color="tab:green", label="start")
+    top.set_xlabel("east y [m]")
+    top.set_ylabel("north x [m]")
+    top.set_title("top view")
+    top.set_aspect("equal", adjustable="datalim")
+    top.legend(fontsize=8, loc="best")
+
+
+def _against_reference(depth, heading, runs, first, xd, styles) -> None:
+    """Depth and heading against the set point and the reference."""
+    for ax, idx, scale, unit, name in ((depth, 2, 1.0, "m", "depth z"),
+                                        (heading, 5, 180 / np.pi, "deg", "heading psi")):
+        if xd is not None:
+            ax.step(first.t, xd[:, idx] * scale, where="post", color="tab:red", lw=1, alpha=0.7,
+                    label="set point")
+        ax.plot(first.t, first[f"xr_{idx}"] * scale, color="k", lw=1.2, label="reference")
+        for label, r in runs.items():
+            ax.plot(r.t, r[f"eta_{idx}"] * scale, styles[label], color="tab:blue",
+                    label=f"vehicle ({label})")
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.legend(fontsize=8, loc="best")
+    depth.invert_yaxis()          # NED: down is positive, drawn downwards
+    depth.set_title("depth and heading against the reference")
+
+
+def _errors(pos_err, ang_err, runs, styles, colours) -> None:
+    """The tracking error per DOF, with its unit."""
+    for ax, dofs, scale, unit in ((pos_err, range(3), 1.0, "m"),
+                                  (ang_err, range(3, 6), 180 / np.pi, "deg")):
+        for c, i in enumerate(dofs):
+            for label, r in runs.items():
+                ax.plot(r.t, r[f"e_{i}"] * scale, styles[label], color=colours[c], lw=1,
+                        label=f"{DOF_NAMES[i]}" + (f" ({label})" if len(runs) > 1 else ""))
+        ax.set_ylabel(f"e = eta - x_r [{unit}]")
+        ax.legend(fontsize=7, ncol=3 if len(runs) == 1 else 2, loc="best")
+    pos_err.set_title("position error (north, east, down)")
+    ang_err.set_title("attitude error (roll, pitch, yaw)")
+
+
+def _lyapunov(lyap, runs, first, styles) -> None:
+    """V and V_e on the scale of the run after its start."""
+    shown = []
+    for label, r in runs.items():
+        for key, colour in (("V", "tab:purple"), ("V_e", "tab:orange")):
+            v = np.asarray(r[key], dtype=float)
+            lyap.semilogy(r.t, np.maximum(v, 1e-300), styles[label], color=colour,
+                          label=f"{key} ({label})")
+            shown.append(v)
+    lyap.set_ylim(*_useful_log_limits(shown, first.t))
+    lyap.set_ylabel("Lyapunov function")
+    lyap.set_title(f"V and V_e (scale of the run after its first {START_UP:.0%})")
+    lyap.legend(fontsize=7, ncol=2, loc="best")
+
+
+def _estimates(estimates, first, first_label, control, truth, colours) -> None:
+    """The estimate errors: all in grey, the ones that moved most labelled."""
+    moved, rest = top_movers(first, control, truth)
+    for _, rel in rest:
+        estimates.plot(first.t, rel, color="0.75", lw=0.6)
+    for c, (name, rel) in enumerate(moved):
+        estimates.plot(first.t, rel, color=colours[c], lw=1.2, label=name)
+    estimates.axhline(0.0, color="k", lw=0.6)
+    estimates.set_ylabel("(theta_hat - theta) / size")
+    estimates.set_title(f"estimate errors ({first_label}; the {len(moved)} that moved most "
+                        f"labelled, {len(rest)} more in grey)")
+    if moved:
+        estimates.legend(fontsize=7, ncol=2, loc="best")
+
+
+def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours) -> None:
+    """The thrust commands against their limits, and saturation (tau for ideal actuators)."""
+    names = first.thrusters
+    if names:
+        limits = {t["name"]: (t["thrust_min"], t["thrust_max"]) for t in manifest["allocation"]["thrusters"]}
+        for c, name in enumerate(names):
+            thrust.plot(first.t, first[f"f_{name}"], color=colours[c % len(colours)], lw=0.8,
+                        label=name)
+        lo = min(v[0] for v in limits.values())
+        hi = max(v[1] for v in limits.values())
+        for bound in (lo, hi):
+            thrust.axhline(bound, color="tab:red", lw=1, ls="--")
+        thrust.set_ylabel("thrust command f [N]")
+        thrust.set_title(f"thrust commands ({first_label}; dashed: the limits {lo:g} / {hi:g} N)")
+        thrust.legend(fontsize=7, ncol=4, loc="best")
+        for label, r in runs.items():
+            sat = (np.asarray(r["flags"], dtype=int) & 0x100) > 0
+            saturation.plot(r.t, 1.0 - np.asarray(r["saturation_scale"]), styles[label],
+                            color="tab:red", lw=1,
+                            label=f"1 - scale ({label}), saturated {sat.mean():.0%} of the run")
+        saturation.set_ylim(-0.05, 1.05)
+        saturation.set_ylabel("1 - saturation scale")
+        saturation.set_title("saturation: 0 = the thrusters deliver the wrench, 1 = none of it")
+        saturation.legend(fontsize=7, loc="best")
+    else:   # the continuous law in python: ideal actuators, the wrench itself
+        tau = first.stacked("tau")
+        for i, name in enumerate("XYZKMN"):
+            thrust.plot(first.t, tau[:, i], lw=0.8, label=name)
+        thrust.set_ylabel("tau [N, N m]")
+        thrust.set_title("body wrench (ideal actuators: no thrusters in this run)")
+        thrust.legend(fontsize=7, ncol=6, loc="best")
+        saturation.text(0.5, 0.5, "ideal actuators: no saturation", ha="center", va="center",
+                        transform=saturation.transAxes)
+
+
+def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict,
+              setpoint: Callable | None = None, truth=None) -> None:
+    """One PNG of one or more runs of the same scenario (the first run gives the estimates and
+    the thrusters). setpoint: t -> x_d of the scenario; truth: the plant's theta_b (default the
+    nominal values)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    control = manifest["control"]
+    truth = [p["nominal"] for p in control["theta_b"]] if truth is None else list(truth)
+    first_label, first = next(iter(runs.items()))
+    styles = dict(zip(runs, STYLES))
+    xd = _setpoints(first, setpoint)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+
+    fig = plt.figure(figsize=(15, 17))
+    grid = fig.add_gridspec(5, 2, height_ratios=[1, 1, 1, 1, 1])
+    top = fig.add_subplot(grid[0:2, 0])
+    depth = fig.add_subplot(grid[0, 1])
+    heading = fig.add_subplot(grid[1, 1], sharex=depth)
+    pos_err = fig.add_subplot(grid[2, 0])
+    ang_err = fig.add_subplot(grid[2, 1], sharex=pos_err)
+    lyap = fig.add_subplot(grid[3, 0], sharex=pos_err)
+    estimates = fig.add_subplot(grid[3, 1], sharex=pos_err)
+    thrust = fig.add_subplot(grid[4, 0], sharex=pos_err)
+    saturation = fig.add_subplot(grid[4, 1], sharex=pos_err)
+
+    _top_view(top, runs, first, xd, styles)
+    _against_reference(depth, heading, runs, first, xd, styles)
+    _errors(pos_err, ang_err, runs, styles, colours)
+    _lyapunov(lyap, runs, first, styles)
+    _estimates(estimates, first, first_label, control, truth, colours)
+    _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours)
+
+    for ax in (top, depth, heading, pos_err, ang_err, lyap, estimates, thrust, saturation):
+        ax.grid(alpha=0.3)
+        if ax is not top:
+            ax.set_xlabel("t [s]")
+    fig.suptitle(title, fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
     fig.savefig(path, dpi=80)
     plt.close(fig)

@@ -64,12 +64,15 @@ class SimResult:
         return float(np.sqrt(np.mean(np.sum(e * e, axis=1)))), np.sqrt(np.mean(e * e, axis=0))
 
     def write_csv(self, path: Path) -> None:
+        """One row per logged tick, floats with 9 significant digits (%.9g): enough to round-trip
+        every float32 output, and the double columns (tracking errors included) to ~1e-9
+        relative, at half the size of full double precision."""
         keys = list(self.columns)
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(keys)
             for row in zip(*(self.columns[k] for k in keys)):
-                w.writerow([f"{v:.17g}" for v in row])
+                w.writerow([f"{v:.9g}" for v in row])
 
 
 class _Log:

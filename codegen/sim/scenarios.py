@@ -53,3 +53,6 @@ SCENARIOS = {
     "mission": Scenario("mission", "1 m depth, then at t = 5 s down to 3 m and round the 5 m "
                         "square with yaw turns (the main job of `make run`)", _mission),
 }
+
+# how long each scenario runs by default [s] (its reference has settled by then)
+DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 120.0}

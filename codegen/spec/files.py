@@ -138,6 +138,9 @@ def resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
     path = pathlib.Path(s).expanduser()
     if path.is_file():
         return path
+    if path.is_dir():
+        raise SpecError(f"{s}: is a folder; give the spec's .toml file (or a shipped vehicle "
+                        "name)", path)
     if "/" in s or "\\" in s or s.endswith(".toml"):
         raise SpecError(f"{s}: no such file", path)
     raise SpecError(f"{s}: not a shipped vehicle{_hint(s, shipped)} and not an existing file; "
@@ -160,8 +163,33 @@ def load_spec(name_or_path: str | pathlib.Path = DEFAULT_VEHICLE) -> VehicleSpec
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise SpecError(f"{path}: TOML syntax error: {exc}", path) from exc
+        raise SpecError(f"{path}: TOML syntax error: {_decode_error(exc, text)}", path) from exc
     return parse_spec(data, path, text)
+
+
+def _decode_error(exc: Exception, text: str) -> str:
+    """The parser's message, with the key's name when it is a key or table given twice (the
+    parser names only the line)."""
+    msg = str(exc)
+    where = re.search(r"\(at line (\d+), column \d+\)", msg)
+    if "Cannot overwrite a value" in msg and where:
+        lines = text.splitlines()
+        line_no = int(where.group(1))
+        line = lines[line_no - 1] if 0 < line_no <= len(lines) else ""
+        key = line.split("=", 1)[0].strip()
+        if key:
+            table = ""
+            for previous in reversed(lines[:line_no - 1]):
+                header = re.match(r"\s*\[\[?\s*([^\]]+?)\s*\]\]?", previous)
+                if header:
+                    table = header.group(1) + "."
+                    break
+            return f"key '{table}{key}' is given twice (line {line_no})"
+    twice = re.match(r"Cannot declare \((.*)\) twice", msg)
+    if twice and where:
+        names = ".".join(n.strip().strip("'\"") for n in twice.group(1).split(",") if n.strip())
+        return f"table [{names}] is declared twice (line {where.group(1)})"
+    return msg
 
 
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+\Z")

@@ -1,0 +1,303 @@
+"""Thrust authority: what the thrusters can deliver through the allocation the loop uses, and
+what the reference model asks of them, before the first dive (``uvac check``, the manifest).
+
+* **Pure wrench per DOF and sign**: the largest a with f = a T e_j inside every thruster's
+  limits (T the loop's allocation over the controlled DOFs, saturation by uniform scaling).
+* **Top speed per DOF and sign** from the damping at that force, d_Q v^2 + D_L v = F
+  (rotational DOFs: the top rate).
+* **Demand of the reference model (9)**: its exact steps (the generated discretisation) driven by
+  a set-point program, and per DOF the force the feedforward of the law asks along it,
+  M_ii a + D_L,ii v + d_Q,i |v| v, plus the hover force -(W - B) in heave and the restoring moment
+  Z sin(angle) in roll and pitch (Z = z_g W - z_b B); the horizontal motion is turned into the
+  body axes by the reference yaw, roll and pitch are taken small (an estimate: the Coriolis
+  terms and the feedback are left out). Where it exceeds the authority, the scale of every omega
+  that would fit is found by bisection.
+* **Hover margin**: |W - B| against the vertical authority it needs, and the largest static tilt
+  the roll and pitch authority can hold against the restoring moment.
+
+Warnings, not errors: the spec stays valid. Thresholds: a demand above the authority; W - B above
+HOVER_SHARE of the vertical authority; a holdable tilt below MIN_TILT.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from codegen.control.allocation import allocation
+from codegen.facts import DOF_NAMES, ssa
+
+HOVER_SHARE = 0.5            # W - B may take at most half of the vertical authority
+MIN_TILT = math.radians(30)  # the loop should hold at least this roll / pitch
+UNITS = ("N", "N", "N", "N m", "N m", "N m")
+SPEED_UNITS = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
+ACCEL_UNITS = ("m/s^2", "m/s^2", "m/s^2", "rad/s^2", "rad/s^2", "rad/s^2")
+
+
+@dataclass
+class Authority:
+    """Per DOF (None where not controlled): the largest pure force/moment of each sign and the
+    top speed it holds against damping; the hover margins; warnings."""
+
+    positive: list
+    negative: list
+    top_positive: list
+    top_negative: list
+    hover_share: float          # |W - B| / the vertical authority it needs
+    max_tilt: list              # [roll, pitch] rad the thrusters can hold (pi/2: any)
+    demands: dict = field(default_factory=dict)     # case -> [Demand per DOF]
+    warnings: list = field(default_factory=list)
+
+    def as_manifest(self) -> dict:
+        return {"dofs": list(DOF_NAMES), "units": list(UNITS), "positive": self.positive,
+                "negative": self.negative, "top_speed_positive": self.top_positive,
+                "top_speed_negative": self.top_negative, "hover_share": self.hover_share,
+                "max_tilt_rad": self.max_tilt,
+                "unit_step": [d.as_dict() for d in self.demands.get("unit step", [])],
+                "warnings": list(self.warnings)}
+
+
+@dataclass
+class Demand:
+    dof: str
+    peak_speed: float       # max |x_r'|
+    peak_accel: float       # max |x_r''|
+    force_max: float        # max of the demanded force (signed: the largest upward one)
+    force_min: float        # min of it
+    ratio: float            # worst demand / authority of its sign (inf: none available)
+    fit_omega: float | None  # the scale of every omega that would fit (None: fits, or none does)
+
+    def as_dict(self) -> dict:
+        return {k: (None if v is None or (isinstance(v, float) and not math.isfinite(v)) else v)
+                for k, v in self.__dict__.items()}
+
+
+def pure_wrench(spec, alloc=None) -> tuple[list, list]:
+    """(positive, negative) largest pure wrench per DOF through the loop's allocation."""
+    alloc = alloc or allocation(spec)
+    lo = np.array([t.thrust_min for t in spec.thrusters])
+    hi = np.array([t.thrust_max for t in spec.thrusters])
+    pos, neg = [None] * 6, [None] * 6
+    for j, dof in enumerate(alloc.dofs):
+        col = alloc.T[:, j]
+        for sign, out in ((1.0, pos), (-1.0, neg)):
+            d = sign * col
+            with np.errstate(divide="ignore"):
+                a = np.where(d > 1e-15, hi / d, np.where(d < -1e-15, lo / d, np.inf))
+            out[dof] = float(a.min())
+    return pos, neg
+
+
+def top_speed(D_L: float, d_Q: float, force: float | None) -> float | None:
+    """v > 0 with d_Q v^2 + D_L v = force (inf without damping)."""
+    if force is None:
+        return None
+    if d_Q > 0:
+        return float((-D_L + math.sqrt(D_L * D_L + 4 * d_Q * force)) / (2 * d_Q))
+    return float(force / D_L) if D_L > 0 else math.inf
+
+
+def transition(omega, zeta, t):
+    """The reference model's state transition over a time t, per DOF: the entries (p00, p01,
+    p10, p11) of e^{A t}, A = [[0, 1], [-omega^2, -2 zeta omega]], for arrays of t (broadcast
+    against omega). From e^{A t} = e^{s t} (cosh(q t) I + sinh(q t) / q (A - s I)), s = -zeta
+    omega, q^2 = omega^2 (zeta^2 - 1), written with exponents of real part <= 0 (no overflow)."""
+    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+    s = -zeta * omega
+    q = np.sqrt((omega * omega * (zeta * zeta - 1.0)).astype(complex))
+    up, down = np.exp((s + q) * t), np.exp((s - q) * t)
+    cosh = (0.5 * (up + down)).real                              # e^{st} cosh(qt)
+    tiny = np.abs(q) < 1e-9 * np.maximum(omega, 1e-300)
+    sinh = np.where(tiny, t * np.exp(s * t), ((up - down) / (2 * np.where(tiny, 1.0, q))).real)
+    zw = zeta * omega
+    return cosh + zw * sinh, sinh, -omega * omega * sinh, cosh - zw * sinh
+
+
+def reference_run(omega, zeta, period: float, setpoints: np.ndarray):
+    """(x_r, x_r', x_r'') of the reference model (9) over a set-point program (N, 6), started at
+    the first set point, at the control period: the exact (zero-order-hold) steps of the
+    generated code, each constant stretch of set points in closed form, and the yaw set point
+    moved to the nearest equivalent angle where it changes (the reference turns the short way).
+    omega may be (K, 6), K reference models side by side: then every output is (N, K, 6)."""
+    omega = np.asarray(omega, dtype=float)
+    batch = omega.reshape(-1, 6)
+    zeta = np.asarray(zeta, dtype=float)
+    w2, d = batch ** 2, 2 * zeta * batch
+    setpoints = np.asarray(setpoints, dtype=float)
+    n = len(setpoints)
+    changes = np.flatnonzero(np.any(setpoints[1:] != setpoints[:-1], axis=1)) + 1
+    starts = np.concatenate([[0], changes]).astype(int)
+    stops = np.concatenate([changes, [n]]).astype(int)
+    xs, vs, acc = (np.empty((n,) + batch.shape) for _ in range(3))
+    x = np.repeat(setpoints[:1], len(batch), axis=0)
+    v = np.zeros_like(x)
+    for k0, k1 in zip(starts, stops):
+        target = np.repeat(setpoints[k0][None, :], len(batch), axis=0)
+        target[:, 5] = x[:, 5] + ssa(target[:, 5] - x[:, 5])
+        y0 = x - target
+        t = (np.arange(1, k1 - k0 + 1) * period)[:, None, None]
+        p00, p01, p10, p11 = transition(batch, zeta, t)
+        xs[k0:k1] = target + p00 * y0 + p01 * v
+        vs[k0:k1] = p10 * y0 + p11 * v
+        acc[k0:k1] = w2 * (target - xs[k0:k1]) - d * vs[k0:k1]
+        x, v = xs[k1 - 1].copy(), vs[k1 - 1].copy()
+    out = xs, vs, acc
+    return out if omega.ndim == 2 else tuple(a[:, 0, :] for a in out)
+
+
+def _forces(spec, x, v, a) -> np.ndarray:
+    """The feedforward's force per DOF along a reference run (arrays (..., 6)); the horizontal
+    velocity and acceleration turned into the body axes by the reference yaw (roll and pitch
+    taken small)."""
+    M, D_L, d_Q = np.diag(spec.M), np.diag(spec.D_L), spec.d_Q
+    c, s = np.cos(x[..., 5]), np.sin(x[..., 5])
+    v, a = v.copy(), a.copy()
+    v[..., 0], v[..., 1] = c * v[..., 0] + s * v[..., 1], -s * v[..., 0] + c * v[..., 1]
+    a[..., 0], a[..., 1] = c * a[..., 0] + s * a[..., 1], -s * a[..., 0] + c * a[..., 1]
+    F = M * a + D_L * v + d_Q * np.abs(v) * v
+    Z = spec.r_g[2] * spec.W - spec.r_b[2] * spec.B
+    F[..., 2] -= spec.W - spec.B
+    F[..., 3] += Z * np.sin(x[..., 3])
+    F[..., 4] += Z * np.sin(x[..., 4])
+    return F
+
+
+def _ratios(F, pos, neg) -> np.ndarray:
+    """Per DOF (last axis) the largest demand over the run (axis 0) / the authority of its
+    sign; 0 where the DOF is not controlled."""
+    out = np.zeros(F.shape[1:])
+    for i in range(6):
+        if pos[i] is not None:
+            up = np.maximum(F[..., i].max(axis=0), 0.0) / pos[i]
+            down = np.maximum(-F[..., i].min(axis=0), 0.0) / neg[i]
+            out[..., i] = np.maximum(up, down)
+    return out
+
+
+def demand(spec, setpoints: np.ndarray, pos, neg, omega=None) -> list:
+    """[Demand] per DOF of a set-point program (N, 6), sampled at the control period."""
+    c = spec.control
+    omega = np.array(c.omega if omega is None else omega, dtype=float)
+    x, v, a = reference_run(omega, c.zeta, c.period, setpoints)
+    F = _forces(spec, x, v, a)
+    ratios = _ratios(F, pos, neg)
+    return [Demand(DOF_NAMES[i], float(np.abs(v[:, i]).max()), float(np.abs(a[:, i]).max()),
+                   float(F[:, i].max()), float(F[:, i].min()), float(ratios[i]), None)
+            for i in range(6)]
+
+
+def fitting_scale(spec, setpoints, pos, neg) -> float | None:
+    """The largest k <= 1 (to under 1 %) with every DOF's demand inside the authority when every
+    omega is scaled by k (None: not even a slow reference fits, the static load alone is too
+    much). Three passes over a grid of scales, each grid run side by side."""
+    c = spec.control
+    omega = np.array(c.omega, dtype=float)
+    # what no slower reference removes: holding the set points against W - B and the restoring
+    zero = np.zeros(setpoints.shape)
+    if np.any(_ratios(_forces(spec, setpoints.astype(float), zero, zero)[:, None, :], pos, neg) > 1):
+        return None
+
+    def fitting(scales):
+        x, v, a = reference_run(scales[:, None] * omega, c.zeta, c.period, setpoints)
+        return np.all(_ratios(_forces(spec, x, v, a), pos, neg) <= 1.0, axis=-1)
+
+    grid = np.geomspace(1e-3, 1.0, 12)
+    for _ in range(3):                  # each pass narrows to 1/11 of a grid step
+        ok = fitting(grid)
+        if not ok[0]:
+            return None
+        if ok.all():
+            return float(grid[-1])
+        i = int(np.argmin(ok)) - 1      # the last scale that fits before the first that does not
+        grid = np.linspace(grid[i], grid[i + 1], 12)
+    return float(grid[0])
+
+
+def unit_steps(spec, seconds: float | None = None) -> np.ndarray:
+    """A set-point program that steps every DOF by 1 (m or rad) at once, from rest (the
+    reference model is decoupled per DOF, so each DOF sees its own unit step)."""
+    c = spec.control
+    seconds = seconds or 10.0 / float(np.min(c.omega))
+    prog = np.ones((int(round(seconds / c.period)), 6))
+    prog[0] = 0.0
+    return prog
+
+
+def authority(spec, scenarios: dict | None = None) -> Authority:
+    """The authority of a spec; with a [control] table also the demand of a unit step in each
+    DOF and of each given scenario ({name: (N, 6) set points at the control period})."""
+    alloc = allocation(spec)
+    pos, neg = pure_wrench(spec, alloc)
+    D_L, d_Q = np.diag(spec.D_L), spec.d_Q
+    tops = [[top_speed(D_L[i], d_Q[i], f[i]) for i in range(6)] for f in (pos, neg)]
+    W_B = spec.W - spec.B
+    needed = neg[2] if W_B > 0 else pos[2]        # sinking: upward force, which is -Z
+    hover = abs(W_B) / needed if needed else (math.inf if W_B else 0.0)
+    Z = abs(spec.r_g[2] * spec.W - spec.r_b[2] * spec.B)
+    tilt = [None if pos[i] is None else
+            (math.pi / 2 if Z == 0 else math.asin(min(1.0, min(pos[i], neg[i]) / Z)))
+            for i in (3, 4)]
+    out = Authority(pos, neg, tops[0], tops[1], float(hover), tilt)
+    cases = {} if spec.control is None else {"unit step": unit_steps(spec), **(scenarios or {})}
+    for name, prog in cases.items():
+        out.demands[name] = demand(spec, prog, pos, neg)
+        over = [(i, d) for i, d in enumerate(out.demands[name]) if d.ratio > 1.0]
+        if not over:
+            continue
+        k = fitting_scale(spec, prog, pos, neg)
+        for _, d in over:
+            d.fit_omega = None if k is None else k
+        parts = ", ".join(
+            f"{d.dof} x{d.ratio:.2f} ({max(d.force_max, -d.force_min):.3g} of "
+            f"{(pos[i] if d.force_max >= -d.force_min else neg[i]):.3g} {UNITS[i]})"
+            for i, d in over)
+        fit = (f"every omega x {k:.2f} would fit ({', '.join(f'{w * k:.3g}' for w in spec.control.omega)} rad/s)"
+               if k is not None else "no omega fits: holding the set points against W - B and "
+               "the restoring moment alone needs more")
+        out.warnings.append(f"{name}: the reference asks more than the thrusters give in {parts}; "
+                            f"{fit}")
+    if hover > HOVER_SHARE:
+        out.warnings.append(f"heave: W - B = {W_B:+.3g} N takes {hover:.0%} of the vertical "
+                            f"authority it needs ({needed:.3g} N): little is left to manoeuvre")
+    for axis, t in zip(("roll", "pitch"), tilt):
+        if t is not None and t < MIN_TILT:
+            out.warnings.append(f"{axis}: the thrusters hold at most {math.degrees(t):.1f} deg "
+                                f"against the restoring moment ({Z:.3g} N m at 90 deg)")
+    return out
+
+
+def _tilt(t) -> str:
+    if t is None:
+        return "not controlled"
+    return "any" if t >= math.pi / 2 - 1e-12 else f"{math.degrees(t):.1f} deg"
+
+
+def table(spec, a: Authority) -> list[str]:
+    """Lines for `uvac check`: the authority per DOF and the demand of each case."""
+    lines = ["authority  largest pure force/moment through the allocation (+ / -), top speed "
+             "from damping"]
+    for i, dof in enumerate(DOF_NAMES):
+        if a.positive[i] is None:
+            lines.append(f"  {dof:<6} not controlled")
+            continue
+        lines.append(f"  {dof:<6} +{a.positive[i]:<8.3g} -{a.negative[i]:<8.3g} {UNITS[i]:<4} "
+                     f"top speed +{a.top_positive[i]:.3g} / -{a.top_negative[i]:.3g} "
+                     f"{SPEED_UNITS[i]}")
+    lines.append(f"  hover: |W - B| is {a.hover_share:.0%} of the vertical authority it needs; "
+                 f"max static tilt roll {_tilt(a.max_tilt[0])}, pitch {_tilt(a.max_tilt[1])}")
+    if not a.demands:
+        return lines
+    names = list(a.demands)
+    lines.append("demand     of the reference model: peak force / authority per case (above 1: "
+                 "the thrusters cannot follow), and the unit step's peak speed and acceleration")
+    lines.append(f"  {'':<6} " + " ".join(f"{n:>10}" for n in names)
+                 + f"  {'speed':>14}  {'accel':>16}")
+    for i, dof in enumerate(DOF_NAMES):
+        step = a.demands["unit step"][i]
+        ratios = " ".join(f"{'-' if a.positive[i] is None else f'{a.demands[n][i].ratio:.2f}':>10}"
+                          for n in names)
+        lines.append(f"  {dof:<6} {ratios}  {step.peak_speed:>8.3g} {SPEED_UNITS[i]:<5}  "
+                     f"{step.peak_accel:>8.3g} {ACCEL_UNITS[i]}")
+    return lines
