@@ -18,6 +18,11 @@ import numpy as np
 
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
+# The constant bias b of the "bias" group, entering the dynamics as psi_b(eta) b with
+# psi_b = blkdiag(R(Theta)^T, I3): a force along north, east, down [N] and a moment about the
+# body axes [N m] (docs/controller.md, "Adaptive bias").
+BIAS_NAMES = ("b_north", "b_east", "b_down", "b_K", "b_M", "b_N")
+
 # out.flags of the embedded loop: name -> (bit, meaning); FAULT_* bits mean "safe output"
 FLAGS = {
     "FAULT_INPUT": (0x01, "eta or nu has NaN/Inf"),

@@ -608,3 +608,85 @@ def test_closed_loop_simulation_converges_and_V_decreases(w):
     err[5] = (err[5] + math.pi) % (2 * math.pi) - math.pi
     assert np.abs(err).max() < 1e-2
     assert s[0][5] > 3.0   # went through +pi, the short way
+
+
+# ---------------------------------------------------------------------------------------------
+# The bias group: a constant b in the plant (force NED, moment body), estimated like theta
+# ---------------------------------------------------------------------------------------------
+
+BIAS = ["b_north", "b_east", "b_down", "b_K", "b_M", "b_N"]
+NAMES_BIAS = list(np.random.default_rng(8).permutation(NAMES + BIAS))
+B_TRUE = np.array([4.0, -3.0, 2.5, 0.3, -0.2, 0.5])    # N, N m
+
+
+def _with_bias(theta, bias):
+    values = dict(zip(NAMES, theta), **dict(zip(BIAS, bias)))
+    return np.array([values[n] for n in NAMES_BIAS])
+
+
+THETA_BIAS = _with_bias(THETA, B_TRUE)
+
+
+def _bias_rhs(w, state, x_d, gamma, lower=None, upper=None):
+    eta, nu, x_r, xr_dot, th = state
+    return closed_loop_rhs(eta, nu, x_r, xr_dot, x_d, THETA_BIAS, th, NAMES_BIAS, w.t11, w.T12,
+                           w.r, OMEGA, ZETA, gamma, lower, upper)
+
+
+def _bias_lyap(w, state, gamma):
+    eta, nu, x_r, xr_dot, th = state
+    return lyapunov(eta, nu, x_r, xr_dot, THETA_BIAS, th, NAMES_BIAS, w.t11, w.T12, w.K, w.r,
+                    w.q1, w.q2, gamma)
+
+
+def test_bias_in_the_plant_dVe_dt_equals_minus_L(rng, w):
+    """The plant feels + blkdiag(R^T, I) b; the law adapts b_hat with the rest: dV_e/dt = -L."""
+    gamma = rng.uniform(0.05, 2.0, len(NAMES_BIAS))
+    worst, ignored = 0.0, []
+    for _ in range(100):
+        eta, nu, x_r, xr_dot, x_d = _random_state(rng)
+        theta_hat = _with_bias(_perturbed_theta(rng), B_TRUE + rng.uniform(-3, 3, 6))
+        state = [eta, nu, x_r, xr_dot, theta_hat]
+        rhs = _bias_rhs(w, state, x_d, gamma)
+        dVe = _fd_along(lambda s: _bias_lyap(w, s, gamma)["V_e"], state, rhs)
+        L = _bias_lyap(w, state, gamma)["L"]
+        worst = max(worst, abs(dVe + L) / L)
+        # the check can tell: a plant whose bias is not the one V_e measures b_hat against
+        wrong = closed_loop_rhs(eta, nu, x_r, xr_dot, x_d, _with_bias(THETA, 2 * B_TRUE),
+                                theta_hat, NAMES_BIAS, w.t11, w.T12, w.r, OMEGA, ZETA, gamma)
+        dVe_wrong = _fd_along(lambda s: _bias_lyap(w, s, gamma)["V_e"], state, wrong)
+        ignored.append(abs(dVe_wrong + L) / L)
+    assert worst < 1e-6, worst
+    assert np.median(ignored) > 1e-3, np.median(ignored)
+    print(f"bias: dV_e/dt = -L worst relative residual {worst:.2e}")
+
+
+def test_bias_in_the_plant_along_a_continuous_run(w):
+    """RK4 of the closed loop with the bias in the plant and b_hat starting at 0: V_e(t) + int L
+    stays V_e(0) (trapezoid over the RK4 steps), and b_hat converges towards b."""
+    gamma = np.where(np.isin(NAMES_BIAS, BIAS), 4.0, 0.0)        # adapt the bias only
+    eta = np.array([1.0, -0.5, 0.4, 0.1, -0.1, 0.5])
+    s = [eta, np.zeros(6), eta.copy(), np.zeros(6), _with_bias(THETA, np.zeros(6))]
+    x_d = np.zeros(6)
+
+    def f(state):
+        return list(_bias_rhs(w, state, x_d, gamma))
+
+    dt, t_end = 0.01, 20.0
+    V0 = _bias_lyap(w, s, gamma)["V_e"]
+    L_prev, integral, worst = _bias_lyap(w, s, gamma)["L"], 0.0, 0.0
+    for _ in range(int(t_end / dt)):
+        k1 = f(s)
+        k2 = f([a + dt / 2 * b for a, b in zip(s, k1)])
+        k3 = f([a + dt / 2 * b for a, b in zip(s, k2)])
+        k4 = f([a + dt * b for a, b in zip(s, k3)])
+        s = [a + dt / 6 * (b1 + 2 * b2 + 2 * b3 + b4) for a, b1, b2, b3, b4 in
+             zip(s, k1, k2, k3, k4)]
+        lv = _bias_lyap(w, s, gamma)
+        integral += 0.5 * dt * (L_prev + lv["L"])
+        L_prev = lv["L"]
+        worst = max(worst, abs(lv["V_e"] + integral - V0) / V0)
+    b_hat = s[4][[NAMES_BIAS.index(n) for n in BIAS]]
+    print(f"bias run: max |V_e + int L - V_e(0)| / V_e(0) = {worst:.2e}; b_hat {b_hat.round(3)}")
+    assert worst < 1e-4, worst
+    assert np.abs(b_hat - B_TRUE).max() < 0.5 * np.abs(B_TRUE).max()

@@ -11,16 +11,19 @@ import numpy as np
 import pytest
 
 from codegen import spec as specmod
-from codegen.control.law import ControlModel
+from codegen.control.law import ControlModel, psi_b
 from codegen.model import dynamics, kinematics
 from codegen.model.parameters import unpack
 
 
-def _closed_loop(cm: ControlModel, theta_hat_sym, projection=False, adapt=True):
+def _closed_loop(cm: ControlModel, theta_hat_sym, projection=False, adapt=True, bias=None):
+    """bias: a constant the plant feels as + psi_b(eta) b (force NED, moment body), or none."""
     sx = cm.sym
     theta_true = ca.DM(cm.layout.nominal)
     p = unpack(cm.layout, theta_true)
     tau = cm.tau(theta_hat_sym)
+    if bias is not None:
+        tau = tau + ca.mtimes(psi_b(sx["eta"]), ca.DM(bias))
     nu_dot = dynamics.forward_dynamics(p, sx["eta"], sx["nu"], tau, ca.SX.zeros(6))
     eta_dot = ca.mtimes(kinematics.J(sx["eta"]), sx["nu"])
     jerk = ca.SX.zeros(6)  # xr_ddot held constant along the instant: V does not depend on it
@@ -34,7 +37,9 @@ def _random_states(rng, n, cm, theta_hat_spread=0.0):
     for _ in range(n):
         eta = np.r_[rng.normal(0, 2, 3), rng.uniform(-1.2, 1.2, 2), rng.uniform(-np.pi, np.pi)]
         x_r = eta + np.r_[rng.normal(0, 0.5, 3), rng.normal(0, 0.2, 3)]
-        th = cm.theta_b_nominal * (1 + theta_hat_spread * rng.uniform(-1, 1, cm.base.rank))
+        th = cm.theta_b_nominal * (1 + theta_hat_spread * rng.uniform(-1, 1, len(cm.base.names)))
+        bias = np.array([g == "bias" for g in cm.base.groups])
+        th[bias] = theta_hat_spread * cm.scale[bias] * rng.uniform(-1, 1, bias.sum())
         yield np.r_[eta, rng.normal(0, 0.5, 6), x_r, rng.normal(0, 0.3, 6), rng.normal(0, 0.3, 6), th]
 
 
@@ -44,7 +49,7 @@ def cm(request):
 
 
 def test_theorem1_dV_dt_equals_minus_L_pointwise(cm):
-    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
     state, rhs = _closed_loop(cm, theta_hat, adapt=False)
     V, L, _ = cm.lyapunov(theta_hat, theta_hat)  # exact parameters: theta_hat = theta_true
     f = ca.Function("f", [state], [ca.jtimes(V, state, rhs), L, V])
@@ -59,7 +64,7 @@ def test_theorem1_dV_dt_equals_minus_L_pointwise(cm):
 
 def test_theorem1_fails_with_half_damping_term(cm):
     """The check can tell: with 1/2 sigma_q^T D sigma_q the identity breaks."""
-    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
     state, rhs = _closed_loop(cm, theta_hat, adapt=False)
     V, L, _ = cm.lyapunov(theta_hat, theta_hat)
     M, D_L, d_Q = cm.unpack_base(theta_hat)
@@ -74,7 +79,7 @@ def test_theorem1_fails_with_half_damping_term(cm):
 @pytest.mark.parametrize("projection", [False, True], ids=["pure-law", "projection"])
 def test_theorem2_dVe_dt(cm, projection):
     """theta_hat != theta: dV_e/dt = -L for the pure law, <= -L with projection."""
-    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
     state, rhs = _closed_loop(cm, theta_hat, projection)
     V, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
     f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
@@ -87,6 +92,49 @@ def test_theorem2_dVe_dt(cm, projection):
         else:
             assert abs(dVe + L_val) <= 1e-9 * L_val
     print(f"max (dV_e/dt + L) / L = {worst:.2e}")
+
+
+def _bias_vehicle():
+    """The shipped default adapts the bias (its spec says why)."""
+    cm = ControlModel(specmod.load_spec(specmod.DEFAULT_VEHICLE))
+    assert cm.base.groups[-6:] == ("bias",) * 6
+    return cm
+
+
+@pytest.mark.parametrize("projection", [False, True], ids=["pure-law", "projection"])
+def test_theorem2_with_a_bias_in_the_plant(projection):
+    """A constant bias b in the plant (force NED, moment body), estimated by the bias group:
+    dV_e/dt = -L exactly (<= -L with projection), theta_tilde including b_hat - b."""
+    cm = _bias_vehicle()
+    rng = np.random.default_rng(5)
+    bias = 0.4 * cm.scale[-6:] * rng.uniform(-1, 1, 6)
+    truth = np.r_[cm.theta_b_nominal[:-6], bias]
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
+    state, rhs = _closed_loop(cm, theta_hat, projection, bias=bias)
+    V, L, V_e = cm.lyapunov(ca.DM(truth), theta_hat)
+    f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
+    worst = -np.inf
+    for x in _random_states(rng, 1000, cm, theta_hat_spread=0.8):
+        dVe, L_val = (float(v) for v in f(x))
+        worst = max(worst, abs(dVe + L_val) / L_val)
+        assert (dVe + L_val <= 1e-12 * L_val) if projection else (abs(dVe + L_val) <= 1e-12 * L_val)
+    print(f"max |dV_e/dt + L| / L = {worst:.2e}")
+
+
+def test_theorem2_fails_when_the_law_ignores_the_bias():
+    """The check can tell: with the bias in the plant but b_hat's columns dropped from the law,
+    the identity breaks."""
+    cm = _bias_vehicle()
+    rng = np.random.default_rng(6)
+    bias = 0.4 * cm.scale[-6:] * rng.uniform(-1, 1, 6)
+    truth = np.r_[cm.theta_b_nominal[:-6], bias]
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
+    state, rhs = _closed_loop(cm, theta_hat, bias=2 * bias)   # the plant's bias is not truth's
+    V, L, V_e = cm.lyapunov(ca.DM(truth), theta_hat)
+    f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
+    residuals = [abs(float(a) + float(b)) / float(b) for a, b in
+                 (f(x) for x in _random_states(rng, 50, cm, theta_hat_spread=0.8))]
+    assert np.median(residuals) > 1e-3
 
 
 def test_regressor_is_linear_in_theta(cm):
@@ -110,7 +158,7 @@ def test_base_set_rank(cm):
 def test_equilibrium(cm):
     """eta = x_r = x_d, nu = 0, settled reference, exact theta: tau = g(eta), theta_hat_dot = 0."""
     sx = cm.sym
-    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
     p = unpack(cm.layout, ca.DM(cm.layout.nominal))
     f = ca.Function("f", [sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"], theta_hat],
                     [cm.tau(theta_hat), dynamics.gvect(p, sx["eta"]), cm.theta_hat_dot(theta_hat, False)])
@@ -137,14 +185,14 @@ def test_known_groups_and_per_parameter_bounds():
     assert (cm.lower[k], cm.upper[k]) == (15.0, 25.0)
     restoring = [i for i, g in enumerate(cm.base.groups) if g == "restoring"]
     assert len(restoring) == 4 and np.all(cm.gamma[restoring] == 0)
-    theta_hat = ca.SX.sym("theta_hat", cm.base.rank)
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
     for projection in (False, True):
         state, rhs = _closed_loop(cm, theta_hat, projection)
         _, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
-        f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L, rhs[-cm.base.rank:]])
+        f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L, rhs[-len(cm.base.names):]])
         rng = np.random.default_rng(5)
         for x in _random_states(rng, 200, cm, theta_hat_spread=0.8):
-            x[-cm.base.rank:][restoring] = cm.theta_b_nominal[restoring]  # known part exact
+            x[-len(cm.base.names):][restoring] = cm.theta_b_nominal[restoring]  # known part exact
             dVe, L_val, rate = f(x)
             dVe, L_val = float(dVe), float(L_val)
             assert np.all(np.array(rate).ravel()[restoring] == 0)

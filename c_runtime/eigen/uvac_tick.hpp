@@ -310,8 +310,8 @@ inline Eigen::Matrix2d expm2_minus_identity(const Eigen::Matrix2d& A) {
 
 // Parsed base-parameter name: where theta_b[k] goes.
 struct BaseSlot {
-  enum Kind { MASS, DL, DQ, RESTORING } kind;
-  int i, j;  // 0-based row/col (MASS, DL), DOF (DQ), 0..3 (RESTORING: W-B, X, Y, Z)
+  enum Kind { MASS, DL, DQ, RESTORING, BIAS } kind;
+  int i, j;  // 0-based row/col (MASS, DL), DOF (DQ), 0..3 (RESTORING: W-B, X, Y, Z), 0..5 (BIAS)
 };
 
 inline bool digit16(char c) { return c >= '1' && c <= '6'; }
@@ -319,8 +319,12 @@ inline bool digit16(char c) { return c >= '1' && c <= '6'; }
 inline BaseSlot parse_base_name(const std::string& n) {
   static const char* const restoring[] = {"W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB",
                                           "zgW_minus_zbB"};
+  // the bias: a force along north, east, down and a moment about the body axes
+  static const char* const bias[] = {"b_north", "b_east", "b_down", "b_K", "b_M", "b_N"};
   for (int a = 0; a < 4; ++a)
     if (n == restoring[a]) return {BaseSlot::RESTORING, a, 0};
+  for (int a = 0; a < 6; ++a)
+    if (n == bias[a]) return {BaseSlot::BIAS, a, 0};
   if (n.size() == 4 && n.compare(0, 2, "M_") == 0 && digit16(n[2]) && digit16(n[3])) {
     int i = n[2] - '1', j = n[3] - '1';
     if (i <= j) return {BaseSlot::MASS, i, j};
@@ -333,7 +337,8 @@ inline BaseSlot parse_base_name(const std::string& n) {
     return {BaseSlot::DQ, n[3] - '1', 0};
   throw std::invalid_argument("theta_b: unknown base parameter name '" + n +
                               "' (expected M_ij with i <= j, DL_i or DL_ij, DQ_i, W_minus_B, "
-                              "xgW_minus_xbB, ygW_minus_ybB, zgW_minus_zbB)");
+                              "xgW_minus_xbB, ygW_minus_ybB, zgW_minus_zbB, b_north, b_east, "
+                              "b_down, b_K, b_M, b_N)");
 }
 
 }  // namespace detail
@@ -371,6 +376,7 @@ class Tick {
     V6 dQ;
     S W_minus_B;
     V3 rW;  // x_g W - x_b B, y_g W - y_b B, z_g W - z_b B
+    V6 bias;  // b: force along north, east, down; moment about the body axes (zero when absent)
   };
 
   struct Kinematics {
@@ -696,6 +702,7 @@ class Tick {
     P.dQ.setZero();
     P.W_minus_B = zero_;
     P.rW.setZero();
+    P.bias.setZero();
     for (int k = 0; k < NB; ++k) {
       const detail::BaseSlot& s = slots_[k];
       switch (s.kind) {
@@ -715,13 +722,18 @@ class Tick {
           else
             P.rW[s.i - 1] = th[k];
           break;
+        case detail::BaseSlot::BIAS:
+          P.bias[s.i] = th[k];
+          break;
       }
     }
     return P;
   }
 
-  // h(theta) = (1/t11)[M s_q_dot + C(nu) s_q + D(nu) s_q] + g(eta), linear in theta
-  V6 h_of(const Params& P, const V6& eta, const V6& nu, const V6& s_q, const V6& s_q_dot,
+  // h(theta) = (1/t11)[M s_q_dot + C(nu) s_q + D(nu) s_q] + g(eta) - blkdiag(R^T, I) b, linear
+  // in theta (the plant feels the bias b as + blkdiag(R^T, I) b, the law cancels it)
+  V6 h_of(const Params& P, const M3& R, const V6& eta, const V6& nu, const V6& s_q,
+          const V6& s_q_dot,
           V6* M_s_dot = nullptr, M6* C_out = nullptr, V6* C_s = nullptr, M6* D_out = nullptr,
           V6* D_s = nullptr, V6* g_out = nullptr) {
     using std::cos;
@@ -734,6 +746,8 @@ class Tick {
     V6 Ds = D * s_q;
     V6 g = restoring(P, cos(eta[3]), sin(eta[3]), cos(eta[4]), sin(eta[4]));
     V6 h = inv_t11_ * (Ms + Cs + Ds) + g;
+    h.template head<3>() -= R.transpose() * P.bias.template head<3>();
+    h.template tail<3>() -= P.bias.template tail<3>();
     if (rec) {
       *M_s_dot = Ms;
       *C_out = C;
@@ -769,7 +783,7 @@ class Tick {
     rec_.record(SIG_s_q, law.s_q);
     rec_.record(SIG_s_q_dot, law.s_q_dot);
     rec_.record(SIG_M, P.M);
-    law.h = h_of(P, eta, nu, law.s_q, law.s_q_dot, &law.M_s_dot, &law.C, &law.C_s, &law.D,
+    law.h = h_of(P, law.kin.R, eta, nu, law.s_q, law.s_q_dot, &law.M_s_dot, &law.C, &law.C_s, &law.D,
                  &law.D_s, &law.g);
     rec_.record(SIG_M_s_dot, law.M_s_dot);
     rec_.record(SIG_C, law.C);
@@ -785,12 +799,12 @@ class Tick {
   }
 
   // Regressor psi (6 x NB), h(theta) = psi theta: column k is h at the unit vector e_k.
-  Psi regressor(const V6& eta, const V6& nu, const V6& s_q, const V6& s_q_dot) {
+  Psi regressor(const M3& R, const V6& eta, const V6& nu, const V6& s_q, const V6& s_q_dot) {
     Psi psi;
     VB unit = VB::Zero();
     for (int k = 0; k < NB; ++k) {
       unit[k] = one_;
-      psi.col(k) = h_of(decode(unit), eta, nu, s_q, s_q_dot);
+      psi.col(k) = h_of(decode(unit), R, eta, nu, s_q, s_q_dot);
       unit[k] = zero_;
     }
     rec_.record(SIG_psi, psi);
@@ -800,7 +814,7 @@ class Tick {
   // Adaptive law (27): theta_hat_dot = -t11 Gamma psi^T sigma_q; with projection a component
   // on a bound that would leave it is stopped.
   VB adaptation_rate(const V6& eta, const V6& nu, const Law& law) {
-    Psi psi = regressor(eta, nu, law.s_q, law.s_q_dot);
+    Psi psi = regressor(law.kin.R, eta, nu, law.s_q, law.s_q_dot);
     VB pts = psi.transpose() * law.sigma_q;
     rec_.record(SIG_psi_T_sigma_q, pts);
     VB rate;
@@ -1025,9 +1039,9 @@ class Tick {
     if (v.theta_b.size() != static_cast<size_t>(NB))
       throw std::invalid_argument("vehicle: " + std::to_string(v.theta_b.size()) +
                                   " base parameters, compiled for " + std::to_string(NB));
-    int n_mass = 0, n_dq = 0, n_rest = 0, n_dl_diag = 0, n_dl_full = 0;
+    int n_mass = 0, n_dq = 0, n_rest = 0, n_dl_diag = 0, n_dl_full = 0, n_bias = 0;
     std::array<bool, 36> mass_seen{}, dl_seen{};
-    std::array<bool, 6> dq_seen{};
+    std::array<bool, 6> dq_seen{}, bias_seen{};
     std::array<bool, 4> rest_seen{};
     for (int k = 0; k < NB; ++k) {
       const BaseParameter& b = v.theta_b[k];
@@ -1054,6 +1068,11 @@ class Tick {
           rest_seen[s.i] = true;
           ++n_rest;
           break;
+        case detail::BaseSlot::BIAS:
+          dup = bias_seen[s.i];
+          bias_seen[s.i] = true;
+          ++n_bias;
+          break;
       }
       if (dup) throw std::invalid_argument("theta_b: duplicate base parameter '" + b.name + "'");
       slots_[k] = s;
@@ -1064,9 +1083,11 @@ class Tick {
     }
     if (n_dl_diag && n_dl_full)
       throw std::invalid_argument("theta_b: mixes diagonal DL_i and full DL_ij names");
-    if (n_mass != 21 || n_dq != 6 || n_rest != 4 || (n_dl_diag != 6 && n_dl_full != 36))
+    if (n_mass != 21 || n_dq != 6 || n_rest != 4 || (n_dl_diag != 6 && n_dl_full != 36) ||
+        (n_bias != 0 && n_bias != 6))
       throw std::invalid_argument(
-          "theta_b: expected the 21 M_ij, 6 DL_i (or 36 DL_ij), 6 DQ_i and 4 restoring names");
+          "theta_b: expected the 21 M_ij, 6 DL_i (or 36 DL_ij), 6 DQ_i and 4 restoring names "
+          "(and the 6 bias names or none)");
 
     // allocation (22) in double: B columns [d; r x d], T = W^-1 B_S^T (B_S W^-1 B_S^T)^-1
     if (v.thrusters.size() != static_cast<size_t>(NT))

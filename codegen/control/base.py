@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from codegen.facts import BIAS_NAMES
+
 _PREFERENCE = ("MA_", "DL_", "DQ_", "W_", "xg", "yg", "zg", "m", "I_")
 _RANK_TOL = 1e-9
 
@@ -25,7 +27,7 @@ class BaseParameters:
     P: np.ndarray                   # (n_b, n_theta): theta_b = P theta
     groups: tuple[str, ...]         # "mass", "damping" or "restoring" per base parameter
     combinations: tuple[str, ...]   # human-readable definition of each base parameter
-    rank: int
+    rank: int                       # rank of theta's part (the bias group comes on top)
 
 
 def _group(name: str) -> str:
@@ -72,3 +74,18 @@ def base_parameters(psi_of_theta_columns: ca.Function, theta_names: list[str],
     return BaseParameters(names=names, columns=tuple(chosen), P=beta,
                           groups=tuple(_group(theta_names[k]) for k in chosen),
                           combinations=tuple(combos), rank=len(chosen))
+
+
+BIAS_DEFINITIONS = ("bias force along north [N]", "bias force along east [N]",
+                    "bias force along down [N]", "bias moment about body x [N m]",
+                    "bias moment about body y [N m]", "bias moment about body z [N m]")
+
+
+def with_bias(base: BaseParameters) -> BaseParameters:
+    """The base set with the bias group appended: six constants that no theta explains (their
+    rows of P are zero, so their nominal value is 0), rank unchanged (the rank of theta's part)."""
+    n_theta = base.P.shape[1]
+    return BaseParameters(names=base.names + BIAS_NAMES, columns=base.columns,
+                          P=np.vstack([base.P, np.zeros((len(BIAS_NAMES), n_theta))]),
+                          groups=base.groups + ("bias",) * len(BIAS_NAMES),
+                          combinations=base.combinations + BIAS_DEFINITIONS, rank=base.rank)

@@ -8,12 +8,16 @@ bounds of entries that are zero), with M_ii, D_ii the nominal diagonals of the s
 * W - B: max(|W - B|, 0.01 W);  a restoring moment r_g W - r_b B: max(|.|, W * 1 cm).
 
 So a zero or tiny entry is sized by the DOFs it belongs to, never by entries of other units.
+A bias entry (group "bias", nominal 0) is sized by the thrust it may take, h_k below.
 
 **Bounds** with p = bounds_percent / 100 (< 1), keeping each estimate physical:
 
 * a diagonal entry of M, D_L or d_Q: [v (1 - p), v (1 + p)] when v > 0, [0, p s] when v = 0;
 * any other entry (coupling, restoring term): v +- p |v| when v != 0 (its sign is kept),
   +- p s / 2 when v = 0;
+* a bias entry: [-h_k, h_k], h_k the smaller of the pure thrust of either sign along its DOF
+  (``uvac check``'s authority; the horizontal NED forces take the smaller of surge and sway, as
+  the vehicle may face any way): never estimate a bias the thrusters cannot cancel;
 * ``control.bounds`` replaces the box of a parameter by the user's [min, max].
 
 The box is then checked physical as a whole: every M in it positive definite and every D_L in it
@@ -25,6 +29,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from codegen.facts import BIAS_NAMES
+
 RESTORING = ("W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB")
 SMALL = 0.1             # share of the DOF's scale that sizes a zero entry
 BUOYANCY_SHARE = 0.01   # zero W - B: sized by 1 % of the weight
@@ -35,17 +41,28 @@ def _entry(name: str):
     """(kind, i, j) of a base name: kind M, DL, DQ or R (restoring); 0-based indices."""
     if name in RESTORING:
         return "R", RESTORING.index(name), None
+    if name in BIAS_NAMES:
+        return "B", BIAS_NAMES.index(name), None
     kind, _, idx = name.partition("_")
     i = int(idx[0]) - 1
     j = int(idx[1]) - 1 if len(idx) == 2 else i
     return kind, i, j
 
 
-def sizes(names, nominal, weight: float) -> np.ndarray:
-    """s_k of every base parameter (module docstring), in its own units."""
+def bias_box(positive, negative) -> np.ndarray:
+    """h_k of the six bias entries from the pure wrench per DOF and sign (None: not controlled,
+    h = 0, so the entry is not adapted)."""
+    per_dof = [min(p, n) if p is not None and n is not None else 0.0
+               for p, n in zip(positive, negative)]
+    return np.array([min(per_dof[0], per_dof[1])] * 2 + per_dof[2:])
+
+
+def sizes(names, nominal, weight: float, bias=None) -> np.ndarray:
+    """s_k of every base parameter (module docstring), in its own units; bias: bias_box()."""
     entries = [_entry(n) for n in names]
     value = {e: x for e, x in zip(entries, np.abs(np.asarray(nominal, dtype=float)))}
     mass = [value["M", i, i] for i in range(6)]
+    bias = np.zeros(6) if bias is None else np.asarray(bias, dtype=float)
 
     def diagonal(kind, i):
         if kind == "M":
@@ -56,7 +73,9 @@ def sizes(names, nominal, weight: float) -> np.ndarray:
     out = np.empty(len(names))
     for k, (kind, i, j) in enumerate(entries):
         x = value[kind, i, j]
-        if kind == "R":
+        if kind == "B":
+            out[k] = bias[i]
+        elif kind == "R":
             out[k] = max(x, weight * (BUOYANCY_SHARE if i == 0 else MOMENT_ARM))
         elif i == j:
             out[k] = diagonal(kind, i)
@@ -65,16 +84,19 @@ def sizes(names, nominal, weight: float) -> np.ndarray:
     return out
 
 
-def physical_bounds(names, nominal, weight: float, percent: float, user: dict | None = None):
+def physical_bounds(names, nominal, weight: float, percent: float, user: dict | None = None,
+                    bias=None):
     """(lower, upper, problems): the box of the module docstring and why it may be unphysical
-    (an empty list when every matrix in it is)."""
+    (an empty list when every matrix in it is); bias: bias_box()."""
     p = percent / 100.0
     v = np.asarray(nominal, dtype=float)
-    size = sizes(names, v, weight)
+    size = sizes(names, v, weight, bias)
     lower, upper = np.empty_like(v), np.empty_like(v)
     for k, (name, x) in enumerate(zip(names, v)):
         kind, i, j = _entry(name)
-        if kind in ("M", "DL", "DQ") and i == j:
+        if kind == "B":
+            lower[k], upper[k] = -size[k], size[k]
+        elif kind in ("M", "DL", "DQ") and i == j:
             lower[k], upper[k] = (x * (1 - p), x * (1 + p)) if x > 0 else (0.0, p * size[k])
         else:
             half = p * abs(x) if x != 0 else p * size[k] / 2

@@ -11,7 +11,7 @@ from codegen.control.reference import reference_step
 
 
 def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
-    n_b = cm.base.rank
+    n_b = len(cm.base.names)
     c = cm.spec.control
     sx = cm.sym
     ports = {

@@ -7,6 +7,9 @@ Body-frame form of (19)-(21) (docs/design.md, "The control law"), e = eta - x_r 
     tau     = psi_q theta_b + u_q*,  psi_q theta_b = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(eta)   (18), (19)
     u_q*    = -(1/t11) J^T R^-1 sigma                    (20)
 Adaptive law (27), scaled so that dV_e/dt = -L exactly:  theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma.
+Adaptive bias (group "bias"): a constant b = [b_f (NED force); b_m (body moment)] entering the
+dynamics as psi_b(eta) b, psi_b = blkdiag(R^T, I3); the law cancels it with the extra regressor
+columns -psi_b, so theta_b gets six entries whose rows of P are zero and (27) adapts them as the rest.
 Lyapunov functions (12), (11), (26):
     V   = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e,   sigma_q = J^-1 sigma
     L   = 1/2 z^T Q z + 1/2 u^T R u + sigma_q^T D(nu) sigma_q,   z = [e_dot; e], u = -R^-1 sigma
@@ -22,8 +25,9 @@ import numpy as np
 
 from codegen.model import dynamics, kinematics
 from codegen.model.parameters import ThetaLayout, theta_layout, unpack
-from codegen.control.base import BaseParameters, base_parameters
-from codegen.control.bounds import physical_bounds, sizes
+from codegen.control.authority import pure_wrench
+from codegen.control.base import BaseParameters, base_parameters, with_bias
+from codegen.control.bounds import bias_box, physical_bounds, sizes
 from codegen.control.gains import Gains, optimal_gains
 from codegen.facts import ssa
 
@@ -51,6 +55,12 @@ def tracking_errors(gains: Gains, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
     s_q = ca.mtimes(J_inv, a)
     s_q_dot = ca.mtimes(J_inv_dot, a) + ca.mtimes(J_inv, gains.t11 * xr_ddot - ca.mtimes(T12, e_dot))
     return Errors(e, e_dot, sigma, ca.mtimes(J_inv, sigma), s_q, s_q_dot)
+
+
+def psi_b(eta) -> ca.SX:
+    """blkdiag(R(Theta)^T, I3): how the bias b (NED force, body moment) enters the body dynamics."""
+    R = kinematics.Rzyx(eta[3], eta[4], eta[5])
+    return ca.diagcat(R.T, ca.SX.eye(3))
 
 
 def _h(gains: Gains, layout: ThetaLayout, theta, eta, nu, err: Errors):
@@ -85,6 +95,9 @@ class ControlModel:
         self.base: BaseParameters = base_parameters(ca.Function("psi_full", states, [psi_full]),
                                                     self.layout.names)
         self.psi = psi_full[:, list(self.base.columns)]
+        if "bias" in c.adapt:
+            self.base = with_bias(self.base)
+            self.psi = ca.horzcat(self.psi, -psi_b(sx["eta"]))
         self.theta_b_nominal = self.base.P @ self.layout.nominal
         self.scale = self._scales()
         # K_theta = diag(K_group / scale^2): K_group is the gain on the relative error theta_i/scale_i,
@@ -100,9 +113,14 @@ class ControlModel:
         would pull the estimate away from the truth (and void V_e's decrease)."""
         from codegen.spec import SpecError
 
+        missing = sorted(n for n in user if n not in self.base.names)
+        if missing:
+            raise SpecError([f"control.bounds.{n}: not a base parameter of this spec (bias "
+                             "bounds need \"bias\" in control.adapt)" for n in missing],
+                            self.spec.path)
         lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal,
                                                  self.spec.W, self.spec.control.bounds_percent,
-                                                 user)
+                                                 user, self._authority())
         for name, (lo, hi) in sorted(user.items()):
             v = self.theta_b_nominal[self.base.names.index(name)]
             if not lo <= v <= hi:
@@ -115,7 +133,12 @@ class ControlModel:
     def _scales(self) -> np.ndarray:
         """Size of each base parameter in its own units (control/bounds.py): the gain
         normalisation of (26) and the width of the bounds of zero entries."""
-        return sizes(self.base.names, self.theta_b_nominal, self.spec.W)
+        return sizes(self.base.names, self.theta_b_nominal, self.spec.W, self._authority())
+
+    def _authority(self) -> np.ndarray:
+        """The bias box half-widths (control/bounds.py bias_box): never estimate a bias the
+        thrusters cannot cancel."""
+        return bias_box(*pure_wrench(self.spec))
 
     def unpack_base(self, theta_b):
         """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""

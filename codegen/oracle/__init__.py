@@ -17,8 +17,8 @@ from typing import Mapping, Optional, Sequence
 import numpy as np
 
 from .allocation import allocation_matrix, command, min_norm_allocation, saturate, thrust
-from .base import (BaseLayout, base_from_parameters, base_layout, base_names, pack_base,
-                   unpack_base)
+from .base import (BIAS_NAMES, BaseLayout, base_from_parameters, base_layout, base_names,
+                   bias_of, pack_base, unpack_base)
 from .dynamics import (coriolis, damping, damping_matrix, forward_dynamics, gvect,
                        inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
 from .gains import optimal_gains, riccati_residual
@@ -40,7 +40,7 @@ __all__ = [
     "gvect", "restoring", "inverse_dynamics", "forward_dynamics",
     "ThetaLayout", "ThetaNameError", "VehicleParameters", "theta_layout", "unpack_theta",
     "pack_theta",
-    "BaseLayout", "base_names", "base_layout", "unpack_base", "pack_base", "base_from_parameters",
+    "BIAS_NAMES", "BaseLayout", "bias_of", "base_names", "base_layout", "unpack_base", "pack_base", "base_from_parameters",
     "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
     "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
     "lyapunov", "closed_loop_rhs",

@@ -11,6 +11,9 @@ name                       meaning
 ``DQ_i``                   quadratic damping diagonal ``d_Q``
 ``W_minus_B``              W - B [N]
 ``xgW_minus_xbB`` etc.     x_g W - x_b B, y_g W - y_b B, z_g W - z_b B [N m]
+``b_north b_east b_down``  optional bias (all six or none): a constant force along north, east,
+``b_K b_M b_N``            down [N] and moment about the body axes [N m], entering the dynamics
+                           as blkdiag(R^T, I3) b (not a function of the physical parameters)
 =========================  =====================================================================
 """
 
@@ -26,11 +29,12 @@ import numpy as np
 from .parameters import (ThetaNameError, VehicleParameters, classify_damping, damping_entries,
                          group_names)
 
-__all__ = ["BaseLayout", "base_names", "base_layout", "unpack_base", "pack_base",
-           "base_from_parameters"]
+__all__ = ["BaseLayout", "BIAS_NAMES", "base_names", "base_layout", "unpack_base", "bias_of",
+           "pack_base", "base_from_parameters"]
 
 
 _RESTORING_NAMES = ("W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB")
+BIAS_NAMES = ("b_north", "b_east", "b_down", "b_K", "b_M", "b_N")
 
 
 _RE_M = re.compile(r"M_([1-6])([1-6])")
@@ -67,11 +71,14 @@ class BaseLayout:
     DL_full: bool
     DQ: tuple[int, ...]
     restoring: tuple[int, int, int, int]
+    bias: tuple[int, ...] = ()          # indices of b_north ... b_N, or empty
 
 
 def _classify(name: str):
     if name in _RESTORING_NAMES:
         return "restoring", _RESTORING_NAMES.index(name)
+    if name in BIAS_NAMES:
+        return "bias", BIAS_NAMES.index(name)
     if mt := _RE_M.fullmatch(name):
         i, j = int(mt.group(1)) - 1, int(mt.group(2)) - 1
         return ("M", (i, j)) if i <= j else None
@@ -83,7 +90,11 @@ def _base_layout(names: tuple[str, ...]) -> BaseLayout:
     groups, DL_full = group_names(
         names, _classify, "base parameter",
         "M_ij (1<=i<=j<=6, total mass matrix M_RB + M_A), DL_i or DL_ij, DQ_i, W_minus_B, "
-        "xgW_minus_xbB/ygW_minus_ybB/zgW_minus_zbB", base_names)
+        "xgW_minus_xbB/ygW_minus_ybB/zgW_minus_zbB, optionally b_north b_east b_down b_K b_M b_N", base_names)
+    bias = groups.get("bias", {})
+    if bias and len(bias) != len(BIAS_NAMES):
+        raise ThetaNameError(f"base parameter names: the bias comes whole ({', '.join(BIAS_NAMES)}), "
+                             f"got only {sorted(names[k] for k in bias.values())}")
     DL_entries = damping_entries(groups, DL_full)
     return BaseLayout(
         names=names,
@@ -91,6 +102,7 @@ def _base_layout(names: tuple[str, ...]) -> BaseLayout:
         DL_entries=DL_entries, DL_full=DL_full,
         DQ=tuple(groups["DQ"][a] for a in range(6)),
         restoring=tuple(groups["restoring"][a] for a in range(4)),
+        bias=tuple(bias[a] for a in range(len(bias))),
     )
 
 
@@ -136,6 +148,13 @@ def unpack_base(theta_b, names: Sequence[str]):
     for k, i, j in layout.DL_entries:
         D_L[i, j] = theta_b[k]
     return M, D_L, theta_b[list(layout.DQ)].copy(), theta_b[list(layout.restoring)].copy()
+
+
+def bias_of(theta_b, names: Sequence[str]) -> np.ndarray:
+    """The bias b = [b_north, b_east, b_down, b_K, b_M, b_N] of ``theta_b`` (zeros when the names have none)."""
+    layout = base_layout(names)
+    theta_b = np.asarray(theta_b, dtype=float).reshape(len(layout.names))
+    return theta_b[list(layout.bias)].copy() if layout.bias else np.zeros(6)
 
 
 def pack_base(values: Mapping[str, float], names: Sequence[str]) -> np.ndarray:

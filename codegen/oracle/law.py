@@ -46,9 +46,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from .base import base_layout, unpack_base
+from .base import base_layout, bias_of, unpack_base
 from .dynamics import gvect, m2c
-from .kinematics import J, J_inv, J_inv_dot, ssa
+from .kinematics import J, J_inv, J_inv_dot, Rzyx, ssa
 from .reference import YAW, reference_rhs
 from .shapes import as_diag6, as_vec6
 
@@ -98,11 +98,20 @@ def sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11: float, T12) -> dict[str, n
             "s_q_dot": s_q_dot, "J": Jm, "J_inv": Ji}
 
 
-def _h_from(M, D_L, d_Q, restoring, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
-    """``(1/t11)[M s_q_dot + C(nu) s_q + D(nu) s_q] + g(eta)``, C = m2c(M, nu)."""
+def psi_b(eta) -> np.ndarray:
+    """``blkdiag(R(Theta)^T, I3)``: a bias of NED force and body moment in the body dynamics."""
+    out = np.eye(6)
+    out[:3, :3] = Rzyx(float(eta[3]), float(eta[4]), float(eta[5])).T
+    return out
+
+
+def _h_from(M, D_L, d_Q, restoring, eta, nu, s_q, s_q_dot, t11, bias=None) -> np.ndarray:
+    """``(1/t11)[M s_q_dot + C(nu) s_q + D(nu) s_q] + g(eta) - psi_b(eta) b``, C = m2c(M, nu)
+    (the law cancels the bias b the plant feels as + psi_b b)."""
     D = D_L + np.diag(d_Q * np.abs(nu))
-    return ((M @ s_q_dot + m2c(M, nu) @ s_q + D @ s_q) / t11
-            + gvect(float(restoring[0]), restoring[1:4], float(eta[3]), float(eta[4])))
+    h = ((M @ s_q_dot + m2c(M, nu) @ s_q + D @ s_q) / t11
+         + gvect(float(restoring[0]), restoring[1:4], float(eta[3]), float(eta[4])))
+    return h if bias is None else h - psi_b(eta) @ bias
 
 
 def h_term(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12) -> np.ndarray:
@@ -114,7 +123,7 @@ def h_term(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12) -> np
     st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
     M, D_L, d_Q, rest = unpack_base(theta_b, names)
     return _h_from(M, D_L, d_Q, rest, as_vec6("eta", eta), as_vec6("nu", nu), st["s_q"],
-                   st["s_q_dot"], t11)
+                   st["s_q_dot"], t11, bias_of(theta_b, names))
 
 
 def control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12,
@@ -136,7 +145,7 @@ def control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12,
     eta, nu = as_vec6("eta", eta), as_vec6("nu", nu)
     st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
     M, D_L, d_Q, rest = unpack_base(theta_b, names)
-    h = _h_from(M, D_L, d_Q, rest, eta, nu, st["s_q"], st["s_q_dot"], t11)
+    h = _h_from(M, D_L, d_Q, rest, eta, nu, st["s_q"], st["s_q_dot"], t11, bias_of(theta_b, names))
     u_star = -(st["J"].T @ (st["sigma"] / r)) / t11
     return {"tau": h + u_star, "sigma": st["sigma"], "s_q": st["s_q"], "s_q_dot": st["s_q_dot"],
             "h": h, "u_star": u_star, "sigma_q": st["sigma_q"], "e": st["e"],
@@ -145,12 +154,12 @@ def control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12,
 
 @lru_cache(maxsize=64)
 def _unit_parameters(names: tuple[str, ...]):
-    """(M, D_L, d_Q, restoring) decoded from every unit vector e_k, stacked on a first axis."""
-    decoded = [unpack_base(unit, names) for unit in np.eye(len(names))]
-    return tuple(np.array([d[i] for d in decoded]) for i in range(4))
+    """(M, D_L, d_Q, restoring, bias) decoded from every unit vector e_k, stacked on a first axis."""
+    decoded = [(*unpack_base(unit, names), bias_of(unit, names)) for unit in np.eye(len(names))]
+    return tuple(np.array([d[i] for d in decoded]) for i in range(5))
 
 
-def _h_batch(M, D_L, d_Q, rest, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
+def _h_batch(M, D_L, d_Q, rest, bias, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
     """:func:`_h_from` for a stack of parameter sets (first axis k), the same formula vectorised:
     ``C(nu) s = [[0, -S(a)], [-S(a), -S(b)]] s`` (m2c, Fossen Theorem 3.2) with ``S(a) x = a x x``."""
     M = 0.5 * (M + M.transpose(0, 2, 1))
@@ -163,7 +172,7 @@ def _h_batch(M, D_L, d_Q, rest, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
     phi, theta = float(eta[3]), float(eta[4])
     G = np.column_stack([gvect(1.0, np.zeros(3), phi, theta),
                          *(gvect(0.0, e, phi, theta) for e in np.eye(3))])
-    return (M @ s_q_dot + Cs + Ds) / t11 + rest @ G.T
+    return (M @ s_q_dot + Cs + Ds) / t11 + rest @ G.T - bias @ psi_b(eta).T
 
 
 def _regressor_from(eta, nu, s_q, s_q_dot, names, t11) -> np.ndarray:
@@ -323,8 +332,8 @@ def closed_loop_rhs(eta, nu, x_r, xr_dot, x_d, theta_true_b, theta_hat_b, names,
     law = control_law(eta, nu, x_r, xr_vel, xr_acc, theta_hat_b, names, t11, T12, r)
     M, D_L, d_Q, rest = unpack_base(theta_true_b, names)
     D = D_L + np.diag(d_Q * np.abs(nu))
-    n_terms = (m2c(M, nu) + D) @ nu + gvect(float(rest[0]), rest[1:4], float(eta[3]),
-                                             float(eta[4]))
+    n_terms = ((m2c(M, nu) + D) @ nu + gvect(float(rest[0]), rest[1:4], float(eta[3]), float(eta[4]))
+               - psi_b(eta) @ bias_of(theta_true_b, names))    # the plant feels + psi_b b
     nu_dot = np.linalg.solve(M, law["tau"] - n_terms)
     theta_hat_dot = adaptation(eta, nu, x_r, xr_vel, xr_acc, theta_hat_b, names, t11, T12,
                                gamma, lower, upper)

@@ -14,23 +14,46 @@ import numpy as np
 
 from .base import base_layout, unpack_base
 from .gains import optimal_gains
-from .vehicle import (_RESTORING, GROUPS, Vehicle, base_group, base_map, read_vehicle,
-                      theta_nominal)
+from .base import BIAS_NAMES
+from .vehicle import (_RESTORING, DEFAULT_ADAPT, GROUPS, Vehicle, allocation_matrices,
+                      base_group, base_map, read_vehicle, theta_nominal)
 
 __all__ = ["ControllerSetup", "adaptation_setup", "box_is_physical", "controller_setup",
            "canonical_theta_names", "folder_setup"]
 
 
 def _kind_ij(name: str):
-    """("M" | "DL" | "DQ" | "R", i, j) of a base name, 1-based DOF digits (restoring: 0, 0)."""
+    """("M" | "DL" | "DQ" | "R" | "B", i, j) of a base name, 1-based DOF digits (restoring: 0, 0;
+    bias: its DOF 1..6)."""
     if name in _RESTORING:
         return "R", 0, 0
+    if name in BIAS_NAMES:
+        return "B", BIAS_NAMES.index(name) + 1, BIAS_NAMES.index(name) + 1
     kind, _, digits = name.partition("_")
     return kind, int(digits[0]), int(digits[-1])
 
 
+def bias_half_widths(v: Vehicle) -> np.ndarray:
+    """How large a bias the thrusters can cancel, per bias entry [N, N m]: along each controlled
+    DOF the largest pure wrench a T e_j with every thrust inside its limits, the smaller of the two
+    signs; north and east both take the smaller of surge and sway (the vehicle may face any way);
+    0 for a DOF the allocation leaves out."""
+    _, T, _ = allocation_matrices(v)
+    lo = np.array([t["thrust_min"] for t in v.thrusters])
+    hi = np.array([t["thrust_max"] for t in v.thrusters])
+    per_dof = np.zeros(6)
+    for col, dof in zip(T.T, v.dofs):
+        reach = []
+        for f in (col, -col):
+            a = [h / x if x > 1e-15 else (l_ / x if x < -1e-15 else np.inf)
+                 for x, l_, h in zip(f, lo, hi)]
+            reach.append(min(a))
+        per_dof[dof] = min(reach)
+    return np.r_[min(per_dof[0], per_dof[1]), min(per_dof[0], per_dof[1]), per_dof[2:]]
+
+
 def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.ndarray,
-                     weight: float):
+                     weight: float, bias=None):
     """Size s_i, gain Gamma_i = K_theta_i^-1 and projection bounds of every base parameter.
 
     Rules (docs/controller.md, "Adaptation" and "Projection"), written here from the text. Size: M_ii; linear damping
@@ -38,7 +61,9 @@ def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.nd
     max(|X_ij|, sqrt(s_ii s_jj) / 10); W - B max(|W - B|, W / 100); a restoring moment
     max(|.|, W * 1 cm). Gamma_i = s_i^2 / K_group for adapted groups, else 0. Bounds with
     p = bounds_percent / 100: a diagonal of M, D_L, d_Q within v (1 -+ p), or [0, p s] when
-    zero; any other entry v +- p |v|, or +- p s / 2 when zero; ``control.bounds`` replaces a box.
+    zero; any other entry v +- p |v|, or +- p s / 2 when zero; a bias entry: size and half-width
+    of its box are ``bias`` (:func:`bias_half_widths`), box [-h, h]; ``control.bounds`` replaces
+    a box.
 
     Returns
     -------
@@ -55,13 +80,15 @@ def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.nd
     for k, name in enumerate(base_names):
         kind, i, j = _kind_ij(name)
         x = abs(theta_b[k])
-        if kind == "R":
+        if kind == "B":
+            scale[k] = bias[i - 1]
+        elif kind == "R":
             scale[k] = max(x, weight * 0.01)      # 1 % of W, or W times a 1 cm arm
         elif i == j:
             scale[k] = diag_size(kind, i)
         else:
             scale[k] = max(x, 0.1 * math.sqrt(diag_size(kind, i) * diag_size(kind, j)))
-    adapt = control.get("adapt", list(GROUPS))
+    adapt = control.get("adapt", list(DEFAULT_ADAPT))
     K = control.get("K_theta", 1.0)
     K = {g: float(K) for g in GROUPS} if not isinstance(K, Mapping) else \
         {g: float(K.get(g, 1.0)) for g in GROUPS}
@@ -72,7 +99,9 @@ def adaptation_setup(control: Mapping, base_names: Sequence[str], theta_b: np.nd
     for k, name in enumerate(base_names):
         kind, i, j = _kind_ij(name)
         x = theta_b[k]
-        if kind != "R" and i == j:
+        if kind == "B":
+            lower[k], upper[k] = -scale[k], scale[k]
+        elif kind != "R" and i == j:
             lower[k], upper[k] = (x * (1 - p), x * (1 + p)) if x > 0 else (0.0, p * scale[k])
         else:
             half = p * abs(x) if x else p * scale[k] / 2
@@ -159,7 +188,7 @@ def controller_setup(spec_path: str | Path, base_names: Sequence[str],
     R = c["R"]
     r = np.asarray(R if isinstance(R, list) else [R] * 6, dtype=float)
     t11, T12, K = optimal_gains(r, float(c["q1"]), np.asarray(c["q2"], dtype=float))
-    scale, gamma, lower, upper = adaptation_setup(c, base_names, theta_b, v.W)
+    scale, gamma, lower, upper = adaptation_setup(c, base_names, theta_b, v.W, bias_half_widths(v))
     return ControllerSetup(
         period=float(c["period"]), names=base_names, theta_b_nominal=theta_b, t11=t11, T12=T12,
         K=K, r=r, q1=float(c["q1"]), q2=np.asarray(c["q2"], dtype=float),

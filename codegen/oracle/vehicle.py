@@ -22,7 +22,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from .allocation import min_norm_allocation, thrust
-from .base import base_from_parameters
+from .base import BIAS_NAMES, base_from_parameters
 from .kinematics import DOF_NAMES, Smtrx
 from .law import _h_from
 from .parameters import M_RB_matrix, VehicleParameters, pack_theta, unpack_theta
@@ -35,7 +35,8 @@ else:  # pragma: no cover
 __all__ = ["GROUPS", "Vehicle", "read_vehicle", "theta_values", "theta_nominal", "base_map",
            "regressor_rank", "base_group", "allocation_matrices", "rigid_body_matrix"]
 
-GROUPS = ("mass", "damping", "restoring")   #: adaptation groups of the base parameters
+GROUPS = ("mass", "damping", "restoring", "bias")   #: adaptation groups of the base parameters
+DEFAULT_ADAPT = ("mass", "damping", "restoring")    #: adapted when the spec does not say
 _RESTORING = ("W_minus_B", "xgW_minus_xbB", "ygW_minus_ybB", "zgW_minus_zbB")
 
 
@@ -239,7 +240,9 @@ def base_group(name: str) -> str:
         return "damping"
     if name.startswith("M_"):
         return "mass"
-    raise ValueError(f"base parameter {name!r}: not an M_ij, DL_*, DQ_* or restoring name")
+    if name in BIAS_NAMES:
+        return "bias"
+    raise ValueError(f"base parameter {name!r}: not an M_ij, DL_*, DQ_*, restoring or bias name")
 
 
 # ---------------------------------------------------------------------------------------------

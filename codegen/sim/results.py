@@ -55,6 +55,11 @@ class SimResult:
     def t(self) -> np.ndarray:
         return self.columns["t"]
 
+    def head(self, rows: int) -> "SimResult":
+        """The first ``rows`` rows of the log."""
+        return SimResult({k: v[:rows] for k, v in self.columns.items()}, self.adapted,
+                         self.thrusters)
+
     def stacked(self, prefix: str, n: int = 6) -> np.ndarray:
         return np.column_stack([self.columns[f"{prefix}_{i}"] for i in range(n)])
 

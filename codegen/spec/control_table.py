@@ -7,7 +7,8 @@ import numpy as np
 
 from codegen.spec.readers import (_fmt, _frozen, _get_number, _get_vector, _hint, _is_list,
                                       _number, _vector)
-from codegen.spec.schema import ADAPT_GROUPS
+from codegen.facts import BIAS_NAMES
+from codegen.spec.schema import ADAPT_GROUPS, DEFAULT_ADAPT
 from codegen.spec.types import ControlSpec, base_parameter_names
 
 
@@ -16,13 +17,14 @@ def _parse_bounds(p, v, where, D_L_diagonal):
     if not isinstance(v, dict):
         p.add(where, f"must be a table of base parameter = [min, max] (got {_fmt(v)})")
         return None
-    names = base_parameter_names(True if D_L_diagonal is None else D_L_diagonal)
+    names = base_parameter_names(True if D_L_diagonal is None else D_L_diagonal) + BIAS_NAMES
     out = {}
     for key, pair in v.items():
         w = f"{where}.{key}"
         if key not in names:
             p.add(w, f"unknown base parameter{_hint(key, names)}; valid: M_ij (i <= j), DL_*, "
-                  "DQ_i, W_minus_B, xgW_minus_xbB, ygW_minus_ybB, zgW_minus_zbB")
+                  "DQ_i, W_minus_B, xgW_minus_xbB, ygW_minus_ybB, zgW_minus_zbB, "
+                  f"{', '.join(BIAS_NAMES)}")
             out = None
             continue
         lo_hi = _vector(p, pair, w, 2, " [min, max]")
@@ -81,7 +83,7 @@ def _parse_K_theta(p, t, w):
 
 def _parse_adaptation(p, t, w, D_L_diagonal):
     """(adapt, K_theta, projection, bounds_percent, bounds) of (26)-(27); None where invalid."""
-    adapt = ADAPT_GROUPS
+    adapt = DEFAULT_ADAPT
     if "adapt" in t:
         v = t["adapt"]
         if not _is_list(v) or any(x not in ADAPT_GROUPS for x in v) or len(set(v)) != len(v):

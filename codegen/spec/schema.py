@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS", "schema_keys"]
+__all__ = ["DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS", "DEFAULT_ADAPT", "schema_keys"]
 
 
 DEFAULT_VEHICLE = "bluerov2_heavy"
@@ -49,7 +49,8 @@ _KEYS = {
 }
 
 
-ADAPT_GROUPS = ("mass", "damping", "restoring")   # groups of the base parameter set
+ADAPT_GROUPS = ("mass", "damping", "restoring", "bias")   # groups of the base parameter set
+DEFAULT_ADAPT = ("mass", "damping", "restoring")          # adapted when `adapt` is not given
 
 
 _C_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")        # vehicle name: prefix of every C symbol

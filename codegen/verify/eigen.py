@@ -18,7 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-BOUNDS = {"double": 1e-10, "float": 1e-2, "oracle": 1e-9}
+# An open-loop replay integrates the estimates from the C loop's measurements: the bias (an
+# integral action) sums each implementation's own rounding of x_r without the closed loop to pull
+# it back, so the float replay is compared over its first FLOAT_REPLAY seconds tick by tick and
+# over the whole run as a closed loop (RMS), and the double bound allows 120 s of that sum.
+BOUNDS = {"double": 1e-9, "float": 1e-2, "oracle": 1e-9}
+FLOAT_REPLAY = 10.0   # s
 Q64_FRAC = 32
 Q64_MAX = 2.0 ** 31
 # fixed-point closed loop vs double closed loop: |RMS_q64 - RMS_double| <= this + 1 % of RMS
@@ -108,8 +113,15 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     res.add(f"oracle vs C loop ({oracle_seconds:g} s), max rel tau", _rel(o["tau"], r.stacked("tau")[:k]), BOUNDS["oracle"])
 
     rf, meas_f, sps_f, _ = _mission(sim, 60.0, LoopLibrary(gen_dir, "float"))
-    fl = eigen.replay(gen_dir, "float", meas_f, sps_f, config)
-    res.add("Eigen<float> vs float C loop (60 s), max rel tau", _rel(fl["tau"], rf.stacked("tau")), BOUNDS["float"])
+    kf = int(round(FLOAT_REPLAY / sim.control["period"])) + 1
+    fl = eigen.replay(gen_dir, "float", meas_f[:kf], sps_f[:kf], config)
+    res.add(f"Eigen<float> vs float C loop ({FLOAT_REPLAY:g} s replay), max rel tau",
+            _rel(fl["tau"], rf.stacked("tau")[:kf]), BOUNDS["float"])
+    e_f = rf.stacked("e")
+    rms_c = float(np.sqrt(np.mean(np.sum(e_f * e_f, axis=1))))
+    rms_e, _ = _fixed_closed_loop(gen_dir, sim, "float", 60.0, config, sps_f)
+    res.add(f"Eigen<float> closed loop (60 s): |RMS - RMS of the float C loop| (C: {rms_c:.4g})",
+            abs(rms_e - rms_c), Q64_TRACKING_ABS + 0.01 * rms_c)
 
     if eigen.has_fixed_point():
         q = eigen.replay(gen_dir, "q64", meas, sps, config)

@@ -91,7 +91,8 @@ def _control_checks(c, v, spec_path, names, theta, libs, man, const, out) -> Non
     man("base map P (theta_b = P theta)", c["P"], P)
     rank = oracle.regressor_rank(names)
     out.append(SpecCheck(f"base rank (oracle: regressor rank {rank})", "manifest",
-                         float(abs(c["base_rank"] - rank) + abs(len(base) - rank)), 0.0, "count"))
+                         float(abs(c["base_rank"] - rank)
+                               + abs(sum(n not in oracle.BIAS_NAMES for n in base) - rank)), 0.0, "count"))
     man("theta_b nominal", [p["nominal"] for p in c["theta_b"]], setup.theta_b_nominal)
     const("theta_b nominal", "theta_b_nominal", setup.theta_b_nominal)
     man("gain t11 of (13)", c["t11"], setup.t11)
