@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import subprocess
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -168,6 +170,8 @@ REALISM = {
     # thrusters' dynamics and of the measurement path
     "lag-delay-noise": dict(thrust_lag=0.1, rate_limit=150.0, deadband=0.03, delay=2,
                             noise=(0.02, 0.005, 0.02, 0.005), seed=3),
+    # a tether-like constant wrench: force along north, east, down [N], moment body [N m]
+    "external-wrench": dict(external=np.array([3.0, -2.0, 4.0, 0.2, -0.1, 0.3])),
 }
 
 
@@ -185,7 +189,10 @@ def test_engines_agree(generated_dirs, realism):
         a, b = c[key], p[key]
         scale = max(np.abs(b).max(), 1.0)
         assert np.abs(a - b).max() <= 1e-9 * scale, key
-    if realism != "ideal":   # the realism is really there
+    if realism == "external-wrench":   # the wrench is really there
+        free = sim.run(SCENARIOS["mission"], replace(cfg, external=np.zeros(6)), engine="c")
+        assert np.abs(free.stacked("eta") - c.stacked("eta")).max() > 1e-3
+    elif realism != "ideal":   # the realism is really there
         lag = np.abs(c.stacked("eta_meas") - c.stacked("eta")).max()
         thrust_gap = max(np.abs(c[f"thrust_{n}"] - c[f"f_{n}"]).max() for n in c.thrusters)
         assert lag > 0.01 and thrust_gap > 1.0

@@ -1,7 +1,7 @@
 /* Software-in-the-loop plant and batch runner for host simulation and tests.
  *
  * The plant integrates the generated forward dynamics with RK4, the true parameters and an
- * optional ocean current constant in NED. Each thruster has its own dynamics: the thrust f_i is
+ * optional ocean current constant in NED and an optional constant external wrench. Each thruster has its own dynamics: the thrust f_i is
  * a state that follows the target F_i(n_i) (zero inside the command deadband) with a first-order
  * lag and an optional rate limit. The controller sees the plant state of `delay` ticks ago, with
  * optional Gaussian noise. sil_run() runs whole missions inside C, so a caller pays one call
@@ -22,6 +22,9 @@ typedef struct {
   uvac_real eta[6], nu[6];              /* state: NED pose, body velocity */
   uvac_real f[UVAC_N_THRUSTERS];        /* state: thrust of each thruster [N] */
   uvac_real current[3];                 /* m/s, ocean current in NED (constant) */
+  uvac_real external[6];                /* constant external wrench (a tether, a ballast error):
+                                           force along north, east, down [N], moment about the
+                                           body axes [N m] */
   uvac_real theta[UVAC_N_THETA];        /* true parameters of the plant */
   uvac_real theta_b[UVAC_N_THETA_B];    /* true base parameters (for V, L, V_e in the log) */
   uvac_real time_constant[UVAC_N_THRUSTERS]; /* s, first-order lag of the thrust (0: instantaneous) */
@@ -44,7 +47,7 @@ typedef struct {
 /* UVAC_SIL_LOG_COLS, so foreign callers (ctypes) can check their row layout */
 int UVAC_PREFIX(sil_log_cols)(void);
 
-/* Nominal parameters, zero current, ideal thrusters, no delay or noise, at rest at eta0. */
+/* Nominal parameters, zero current and external wrench, ideal thrusters, no delay or noise, at rest at eta0. */
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *plant, const uvac_real *eta0);
 
 /* One step of h seconds under the commands n[N_THRUSTERS]: the thrusters' dynamics (exact for

@@ -14,6 +14,7 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   }
   for (i = 0; i < N_F; ++i) p->f[i] = p->time_constant[i] = p->rate_limit[i] = p->deadband[i] = 0;
   for (i = 0; i < 3; ++i) p->current[i] = 0;
+  for (i = 0; i < 6; ++i) p->external[i] = 0;
   for (i = 0; i < UVAC_N_THETA; ++i) p->theta[i] = UVAC_PREFIX(theta_nominal)[i];
   for (i = 0; i < UVAC_N_THETA_B; ++i) p->theta_b[i] = UVAC_PREFIX(theta_b_nominal)[i];
   for (i = 0; i < 12; ++i) p->noise[i] = 0;
@@ -67,8 +68,26 @@ static void thrusters_step(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real 
   }
 }
 
+/* tau_s = tau + [R(eta)^T F; M]: the external force F is given in NED, its moment M in body axes */
+static void external_wrench(const UVAC_PREFIX(plant) *p, const uvac_real *eta, const uvac_real *tau,
+                            uvac_real *tau_s) {
+  const uvac_real cphi = UVAC_COS(eta[3]), sphi = UVAC_SIN(eta[3]);
+  const uvac_real cth = UVAC_COS(eta[4]), sth = UVAC_SIN(eta[4]);
+  const uvac_real cpsi = UVAC_COS(eta[5]), spsi = UVAC_SIN(eta[5]);
+  const uvac_real *F = p->external;
+  /* rows of R^T = columns of R = Rz(psi) Ry(theta) Rx(phi) */
+  tau_s[0] = tau[0] + cpsi * cth * F[0] + spsi * cth * F[1] - sth * F[2];
+  tau_s[1] = tau[1] + (cpsi * sth * sphi - spsi * cphi) * F[0] +
+             (spsi * sth * sphi + cpsi * cphi) * F[1] + cth * sphi * F[2];
+  tau_s[2] = tau[2] + (cpsi * sth * cphi + spsi * sphi) * F[0] +
+             (spsi * sth * cphi - cpsi * sphi) * F[1] + cth * cphi * F[2];
+  tau_s[3] = tau[3] + F[3];
+  tau_s[4] = tau[4] + F[4];
+  tau_s[5] = tau[5] + F[5];
+}
+
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h) {
-  uvac_real fbar[N_F], tau[6], k_eta[4][6], k_nu[4][6], eta[6], nu[6];
+  uvac_real fbar[N_F], tau[6], tau_s[6], k_eta[4][6], k_nu[4][6], eta[6], nu[6];
   const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
   int s, i;
   thrusters_step(p, n, h, fbar);
@@ -79,7 +98,8 @@ int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real
       eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
       nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
     }
-    UVAC_PREFIX(plant_dynamics)(eta, nu, tau, p->current, p->theta, k_eta[s], k_nu[s]);
+    external_wrench(p, eta, tau, tau_s);
+    UVAC_PREFIX(plant_dynamics)(eta, nu, tau_s, p->current, p->theta, k_eta[s], k_nu[s]);
   }
   for (i = 0; i < 6; ++i) {
     p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);

@@ -104,7 +104,7 @@ class LoopLibrary:
 
         class Plant(ctypes.Structure):
             _fields_ = [("eta", R * 6), ("nu", R * 6), ("f", R * m), ("current", R * 3),
-                        ("theta", R * n_theta), ("theta_b", R * n_b), ("time_constant", R * m),
+                        ("external", R * 6), ("theta", R * n_theta), ("theta_b", R * n_b), ("time_constant", R * m),
                         ("rate_limit", R * m), ("deadband", R * m), ("noise", R * 12),
                         ("delay", ctypes.c_int), ("ticks", ctypes.c_long),
                         ("past", R * (12 * (MAX_DELAY + 1))), ("rng", ctypes.c_ulonglong)]
@@ -229,12 +229,13 @@ class LoopLibrary:
         return int(self._plant_step(ctypes.byref(plant), pn, h))
 
     def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None,
-              thrusters=None, delay: int = 0):
+              thrusters=None, delay: int = 0, external=None):
         """SIL plant at rest at eta0.
 
         noise: std devs of the measurement noise (12: eta, nu); thrusters: the thrusters'
         dynamics, a dict of per-thruster sequences ``time_constant`` [s], ``rate_limit`` [N/s],
-        ``deadband`` (default: the manifest's thrust models); delay: measurement delay [ticks]."""
+        ``deadband`` (default: the manifest's thrust models); delay: measurement delay [ticks];
+        external: a constant wrench, force along north, east, down [N], moment body [N m]."""
         p = self.Plant()
         self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))
         dyn = thrusters if thrusters is not None else thruster_dynamics(self.manifest)
@@ -244,6 +245,8 @@ class LoopLibrary:
             raise ValueError(f"delay: must be 0..{MAX_DELAY} ticks (got {delay})")
         p.delay = int(delay)
         p.current[:] = list(map(float, current))
+        if external is not None:
+            p.external[:] = list(map(float, external))
         if noise is not None:
             p.noise[:] = list(map(float, noise))
         if seed is not None:

@@ -38,7 +38,8 @@ def _simulate_config(args):
                      plant_step=args.plant_step, adaptive=args.adaptive,
                      param_error=args.param_error,
                      initial_error=floats(args.initial_error, 6, "--initial-error"),
-                     current=floats(args.current, 3, "--current"), **realism_options(args))
+                     current=floats(args.current, 3, "--current"),
+                     external=floats(args.external, 6, "--external"), **realism_options(args))
 
 
 def cmd_simulate(args) -> int:
@@ -127,6 +128,8 @@ def cmd_campaign(args) -> int:
         raise UsageError(f"--param-spread: must be in [0, 1) (got {args.param_spread})")
     if not (args.current >= 0 and args.duration > 0):
         raise UsageError("--current must be >= 0 m/s and --duration > 0 s")
+    if not args.ballast >= 0:
+        raise UsageError(f"--ballast: must be >= 0 N (got {args.ballast})")
     if args.dask and args.workers:
         raise UsageError("--workers: the local process count has no effect with --dask")
     if args.workers is not None and args.workers < 1:
@@ -134,7 +137,7 @@ def cmd_campaign(args) -> int:
     realism = realism_options(args)
     cfg = CampaignConfig(runs=args.runs, param_spread=args.param_spread,
                          noise=tuple(floats(args.noise, 4, "--noise")), current=args.current,
-                         duration=args.duration, seed=args.seed,
+                         ballast=args.ballast, duration=args.duration, seed=args.seed,
                          thrust_lag=realism.get("thrust_lag"), delay=realism["delay"])
     out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name / "campaign"
     gen_dir = gen_dir_of(args, spec)
@@ -221,6 +224,9 @@ def _register_simulate(sub) -> None:
                    help="controller period (default: the spec's; 0 = continuous law, python engine)")
     s.add_argument("--plant-step", type=float, default=0.002, metavar="SECONDS", help="RK4 step (default 0.002)")
     s.add_argument("--current", default="0,0,0", metavar="VX,VY,VZ", help="ocean current in NED [m/s]")
+    s.add_argument("--external", default="0,0,0,0,0,0", metavar="FN,FE,FD,MK,MM,MN",
+                   help="constant external wrench on the plant (a tether, a ballast error): force "
+                        "along north, east, down [N], moment about the body axes [N m]")
     s.add_argument("--engine", choices=("c", "python"), default=None,
                    help="c: the embedded loop and SIL plant in C (default); python: the oracle's "
                    "tick around the plant in Python (default for --control-period 0)")
@@ -256,6 +262,9 @@ def register(sub) -> None:
                    help="measurement noise std [m, rad, m/s, rad/s] (default 0.02,0.005,0.02,0.005)")
     s.add_argument("--current", type=float, default=0.2, metavar="SPEED",
                    help="maximum current [m/s], random direction per run (default 0.2)")
+    s.add_argument("--ballast", type=float, default=2.0, metavar="NEWTON",
+                   help="largest ballast error: a constant extra down force, uniform in "
+                        "+-NEWTON per run (default 2)")
     s.add_argument("--duration", type=float, default=120.0, metavar="T", help="mission length [s]")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")

@@ -27,6 +27,7 @@ class CampaignConfig:
     param_spread: float = 0.3            # relative, uniform
     noise: tuple = (0.02, 0.005, 0.02, 0.005)  # std: position [m], angle [rad], velocity [m/s], rate [rad/s]
     current: float = 0.2                 # m/s, maximum horizontal current (random direction)
+    ballast: float = 2.0                 # N, largest ballast error: a constant extra down force
     duration: float = 120.0              # s, the `mission` scenario
     seed: int = 0
     thrust_lag: float | None = None      # s, every thruster's lag (None: the spec's)
@@ -39,6 +40,7 @@ class Run:
     theta: list          # true physical parameters
     current: list        # NED m/s
     seed: int
+    external: list = field(default_factory=lambda: [0.0] * 6)   # N, N m: the ballast error
     metrics: dict = field(default_factory=dict)
 
 
@@ -59,8 +61,10 @@ def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
             continue
         angle = rng.uniform(0, 2 * np.pi)
         speed = cfg.current * rng.uniform(0, 1)
+        seed = int(rng.integers(1, 2**62))
+        ballast = cfg.ballast * rng.uniform(-1, 1)
         runs.append(Run(len(runs), theta.tolist(), [speed * np.cos(angle), speed * np.sin(angle), 0.0],
-                        int(rng.integers(1, 2**62))))
+                        seed, [0.0, 0.0, ballast, 0.0, 0.0, 0.0]))
     return runs
 
 
@@ -89,7 +93,7 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     if cfg.thrust_lag is not None:
         dyn["time_constant"] = [cfg.thrust_lag] * len(dyn["time_constant"])
     plant = lp.plant(setpoints[0], run.current, run.theta, P @ np.array(run.theta), noise, run.seed,
-                     thrusters=dyn, delay=cfg.delay)
+                     thrusters=dyn, delay=cfg.delay, external=run.external)
     log = lp.sil_run(state, plant, setpoints, 5)
     cols = lp.columns(log)
     e, f, n = cols["e"], cols["f"], cols["n"]
@@ -161,9 +165,10 @@ def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path,
     keys = [k for k in runs[0].metrics if k != "warnings"]
     with open(out_dir / "runs.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["run", "seed", "current_n", "current_e"] + keys + ["warnings"])
+        w.writerow(["run", "seed", "current_n", "current_e", "ballast_N"] + keys + ["warnings"])
         for r in runs:
-            w.writerow([r.index, r.seed, f"{r.current[0]:.4f}", f"{r.current[1]:.4f}"]
+            w.writerow([r.index, r.seed, f"{r.current[0]:.4f}", f"{r.current[1]:.4f}",
+                        f"{r.external[2]:.4f}"]
                        + [r.metrics[k] for k in keys] + [len(r.metrics["warnings"])])
     table = ["| metric | median | p95 | max |", "| --- | --- | --- | --- |"]
     for k in ("rms", "rms_last30", "energy", "max_thrust", "saturated_s", "fault_ticks",
@@ -175,7 +180,8 @@ def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path,
              f"{len(runs)} runs of the {cfg.duration:g} s mission in the C loop; true parameters "
              f"±{cfg.param_spread:.0%} (uniform) around nominal, controller starting from nominal "
              f"and adapting; measurement noise std (position, angle, velocity, rate) {cfg.noise}; "
-             f"current up to {cfg.current:g} m/s in a random direction. Settings: "
+             f"current up to {cfg.current:g} m/s in a random direction; a ballast error (constant "
+             f"down force) up to ±{cfg.ballast:g} N. Settings: "
              f"{json.dumps(asdict(cfg))}.", "", *table, "",
              f"Runs with non-finite commands: {sum(not r.metrics['finite'] for r in runs)}.", "",
              "Worst runs by RMS tracking error over the last 30 s:", "",

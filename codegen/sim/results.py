@@ -22,6 +22,9 @@ class SimConfig:
     param_error: float = 0.0               # fraction: theta_hat(0) = theta_b (1 +- error), adapted groups
     initial_error: np.ndarray = field(default_factory=lambda: np.zeros(6))  # eta(0) - x_d(0)
     current: np.ndarray = field(default_factory=lambda: np.zeros(3))        # m/s, NED
+    # a constant external wrench on the plant (a tether, a ballast error): force along north,
+    # east, down [N], moment about the body axes [N m]
+    external: np.ndarray = field(default_factory=lambda: np.zeros(6))
     log_every: int = 1                     # log every n-th tick (plant step when continuous)
     seed: int = 0                          # sign pattern of the parameter error, noise seed
     # the SIL plant's realism (None: the spec's thrust models; not for the continuous law)

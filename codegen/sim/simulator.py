@@ -59,9 +59,13 @@ class Simulator:
         x_d[5] = x_r[5] + ssa(x_d[5] - x_r[5])
         return self.omega ** 2 * (x_d - x_r) - 2 * self.zeta * self.omega * xr_dot, x_d
 
-    def _plant_rhs(self, eta, nu, tau, v_c):
+    def _plant_rhs(self, eta, nu, tau, env):
+        """env = (current NED [m/s], external wrench: force NED [N], moment body [N m])."""
+        v_c, external = env
         J = self.kinematics(eta=eta)[0]
         nu_c = np.r_[J[0:3, 0:3].T @ v_c, 0.0, 0.0, 0.0] if v_c.any() else None
+        if external.any():
+            tau = tau + np.r_[J[0:3, 0:3].T @ external[:3], external[3:]]
         nu_dot = self.forward(eta=eta, nu=nu, tau=tau, nu_c=nu_c, theta=self.theta)[0].copy()
         return J @ nu, nu_dot
 
@@ -80,7 +84,10 @@ class Simulator:
             raise ValueError("plant step and duration must be > 0")
         eta0 = scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float)
         theta_hat = self.initial_estimate(cfg)
-        v_c = np.asarray(cfg.current, float)
+        env = (np.asarray(cfg.current, float), np.asarray(cfg.external, float))
+        if env[1].shape != (6,) or not np.all(np.isfinite(env[1])):
+            raise ValueError(f"external: must be 6 finite numbers, force NED [N] and moment body "
+                             f"[N m] (got {cfg.external})")
         if period == 0:
             if engine == "c":
                 raise ValueError("the continuous law (control period 0) runs in the python engine only")
@@ -91,7 +98,7 @@ class Simulator:
                                  "need a control period")
             log = _Log(self.base_names, self.adapted_mask)
             self._run_continuous(scenario, cfg, eta0, np.zeros(6), scenario.setpoint(0.0).copy(),
-                                 np.zeros(6), theta_hat, v_c, log, progress)
+                                 np.zeros(6), theta_hat, env, log, progress)
             return log.result()
         if abs(period - self.control["period"]) > 1e-12:
             raise ValueError(f"control period {period} s: the generated code runs at "
@@ -106,9 +113,9 @@ class Simulator:
         loop_config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
         realism = self.realism(cfg)
         if engine == "c":
-            rows = self._run_c(setpoints, n_sub, eta0, v_c, loop_config, realism, progress)
+            rows = self._run_c(setpoints, n_sub, eta0, env, loop_config, realism, progress)
         else:
-            rows = self._run_python(setpoints, n_sub, eta0, v_c, loop_config, realism, progress)
+            rows = self._run_python(setpoints, n_sub, eta0, env, loop_config, realism, progress)
         return self._result(rows)
 
     def realism(self, cfg: SimConfig) -> dict:
@@ -131,16 +138,16 @@ class Simulator:
         return {"thrusters": dyn, "delay": int(cfg.delay), "noise": noise, "seed": cfg.seed}
 
     # -- engines -------------------------------------------------------------------------------
-    def _run_c(self, setpoints, n_sub, eta0, v_c, loop_config, realism, progress):
+    def _run_c(self, setpoints, n_sub, eta0, env, loop_config, realism, progress):
         from codegen.bindings.loop import LoopLibrary
 
         if self._loop is None:
             self._loop = LoopLibrary(self.lib.gen_dir, "double")
         lp = self._loop
         state = lp.new_state(lp.config(**loop_config))
-        plant = lp.plant(eta0, v_c, self.theta, self.theta_b, noise=realism["noise"],
+        plant = lp.plant(eta0, env[0], self.theta, self.theta_b, noise=realism["noise"],
                          seed=realism["seed"], thrusters=realism["thrusters"],
-                         delay=realism["delay"])
+                         delay=realism["delay"], external=env[1])
         T = self.control["period"]
         logs = []
         for chunk in np.array_split(np.arange(len(setpoints)), 50):
@@ -150,7 +157,7 @@ class Simulator:
                     progress(chunk[-1] * T, (len(setpoints) - 1) * T)
         return np.vstack(logs)
 
-    def _run_python(self, setpoints, n_sub, eta0, v_c, loop_config, realism, progress):
+    def _run_python(self, setpoints, n_sub, eta0, env, loop_config, realism, progress):
         from codegen import oracle as tick
         from codegen.sim.plant import Measurements, Thrusters, seed_state
 
@@ -182,7 +189,7 @@ class Simulator:
             target = np.array([tick.thrust(t["model"], n) for t, n in zip(thrusters, out["n"])])
             for _ in range(n_sub):
                 tau = B @ actuators.step(out["n"], target, h)
-                eta, nu = _rk4(lambda e_, n_: self._plant_rhs(e_, n_, tau, v_c), eta, nu, h)
+                eta, nu = _rk4(lambda e_, n_: self._plant_rhs(e_, n_, tau, env), eta, nu, h)
             if progress and k % max(1, len(setpoints) // 50) == 0:
                 progress(k * T, (len(setpoints) - 1) * T)
         return np.array(rows)
@@ -196,14 +203,14 @@ class Simulator:
             theta_hat=theta_hat))
         log.add(t, eta, nu, x_r, tau, V, L, V_e, theta_hat)
 
-    def _run_continuous(self, scenario, cfg, eta, nu, x_r, xr_dot, theta_hat, v_c, log, progress):
+    def _run_continuous(self, scenario, cfg, eta, nu, x_r, xr_dot, theta_hat, env, log, progress):
         n_b = theta_hat.size
 
         def rhs(t, y):
             eta, nu, x_r, xr_dot, th = y[0:6], y[6:12], y[12:18], y[18:24], y[24:]
             xr_ddot, _ = self._reference_accel(x_r, xr_dot, scenario.setpoint(t))
             tau = self.law(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot, theta_hat=th)[0]
-            eta_dot, nu_dot = self._plant_rhs(eta, nu, tau, v_c)
+            eta_dot, nu_dot = self._plant_rhs(eta, nu, tau, env)
             rate = (self.adaptation(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot,
                                     theta_hat=th)[0] if cfg.adaptive else np.zeros(n_b))
             return np.concatenate([eta_dot, nu_dot, xr_dot, xr_ddot, rate]), tau.copy(), xr_ddot
