@@ -7,9 +7,10 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 VEHICLE ?= bluerov2_heavy
 
-# Debian packages some tests need (Eigen headers, ARM cross compiler, qemu). `make test` installs
-# them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
-DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+# Debian packages some tests need (Eigen headers, ARM cross compiler, qemu, clang for the second
+# host compiler). `make test` installs them when it can (root + apt-get); otherwise those tests
+# are skipped with the reason shown.
+DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang
 
 .PHONY: run test golden verify verify-eigen report bench fuzz longrun mutate clean venv system-deps
 

@@ -4,6 +4,7 @@ of the model hold in the compiled code (verification ladder rung 2)."""
 from __future__ import annotations
 
 import re
+import shutil
 import subprocess
 
 import numpy as np
@@ -23,6 +24,18 @@ def test_compiles_with_strict_flags(generated_dirs, vehicle, precision, tmp_path
                "-o", str(tmp_path / (c_file.stem + ".o"))]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         assert proc.returncode == 0, f"{' '.join(cmd)}\n{proc.stderr}"
+
+
+@pytest.mark.skipif(shutil.which("clang") is None, reason="clang not installed (Debian: clang)")
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_compiles_with_clang_strict_flags(generated_dirs, vehicle, precision):
+    """clang's -Wfloat-conversion also rejects a real used as a truth value (CasADi's `a&&b`)."""
+    src = generated_dirs[vehicle] / precision
+    for c_file in sorted(src.glob("*.c")):
+        cmd = ["clang", *STRICT, "-Wdouble-promotion", "-Wfloat-conversion", "-ffp-contract=off",
+               "-fsyntax-only", f"-I{src}", str(c_file)]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        assert proc.returncode == 0, f"{' '.join(cmd)}\n{proc.stderr[:3000]}"
 
 
 def _undefined_symbols(obj) -> set[str]:

@@ -1,9 +1,12 @@
 """Drive CasADi's CodeGenerator and make its output fit embedded use.
 
-Two things CasADi does not do for us (see the project's CasADi notes):
+Three things CasADi does not do for us (see the project's CasADi notes):
 - with casadi_real=float it still calls double maths (sin, cos, fabs, sqrt) and writes double
   literals, which pulls software double maths into a Cortex-M4F build. `floatify` rewrites the
   text: f-suffixed maths and literals, so the float build uses float maths only.
+- its logical operations (if_else, the projection's conditions) use reals as truth values,
+  `a=(b&&c)`, which clang's -Wfloat-conversion rejects; `explicit_truth_values` writes the
+  comparison with 0 that C implies, so gcc and clang both compile the code with -Werror.
 - its output is column-major; the exported Functions transpose matrix outputs so the C buffers
   are row-major, as C users expect (`J[6*i + j]` is J(i, j)).
 """
@@ -44,6 +47,25 @@ def silence_unused_parameters(code: str) -> str:
         if m and m.group(1).strip() not in ("", "void"):
             names = [_PARAM_NAME.search(p).group(1) for p in m.group(1).split(",")]
             out.append("  " + " ".join(f"(void){n};" for n in names) + "\n")
+    return "".join(out)
+
+
+_OPERAND = r"[A-Za-z_]\w*(?:\[\d+\])?"
+_LOGICAL = re.compile(rf"\(({_OPERAND})(&&|\|\|)({_OPERAND})\)")
+_NOT = re.compile(rf"\(!({_OPERAND})\)")
+_TERNARY = re.compile(rf"\(({_OPERAND})\?")
+
+
+def explicit_truth_values(code: str) -> str:
+    """`(a&&b)` -> `((a!=0)&&(b!=0))`, `(!a)` -> `(a==0)`, `(a?` -> `(a!=0?`: what C means by a
+    real used as a truth value (NaN counts as true either way), spelt out."""
+    out = []
+    for line in code.splitlines(keepends=True):
+        if not line.lstrip().startswith("#"):
+            line = _LOGICAL.sub(lambda m: f"(({m.group(1)}!=0){m.group(2)}({m.group(3)}!=0))", line)
+            line = _NOT.sub(lambda m: f"({m.group(1)}==0)", line)
+            line = _TERNARY.sub(lambda m: f"({m.group(1)}!=0?", line)
+        out.append(line)
     return "".join(out)
 
 
@@ -101,7 +123,7 @@ def generate_c(functions: list[ca.Function], basename: str, precision: str) -> t
         cg.generate(tmp + os.sep)
         c_text = (Path(tmp) / (basename + ".c")).read_text()
         h_text = (Path(tmp) / (basename + ".h")).read_text()
-    c_text = silence_unused_parameters(c_text)
+    c_text = explicit_truth_values(silence_unused_parameters(c_text))
     if precision == "float":
         c_text = floatify(c_text)
     return c_text, h_text
