@@ -230,6 +230,32 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
             "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size)}
 
 
+def plant_oracle(x: dict, names) -> dict:
+    """The oracle of plant_dynamics: eta_dot = J nu; nu_dot with the NED current v_c seen in the
+    body frame."""
+    R = oracle.Rzyx(*x["eta"][3:6])
+    nu_c = np.r_[R.T @ x["v_c"], 0.0, 0.0, 0.0]
+    return {"eta_dot": oracle.J(x["eta"]) @ x["nu"],
+            "nu_dot": oracle.evaluate("forward_dynamics", {"eta": x["eta"], "nu": x["nu"], "tau": x["tau"],
+                                                           "nu_c": nu_c, "theta": x["theta"]}, names)["nu_dot"]}
+
+
+def function_oracles(manifest: dict, spec_path):
+    """({function: callable(inputs) -> outputs} of the oracle for every generated function of the
+    manifest, the oracle's ControllerSetup or None). Numbers from the spec file, names only from
+    the manifest."""
+    names = [p["name"] for p in manifest["theta"]]
+    checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
+    if "plant_dynamics" in {f["name"] for f in manifest["functions"]}:
+        checks["plant_dynamics"] = lambda x: plant_oracle(x, names)
+    setup = None
+    if manifest.get("control"):
+        setup = oracle.controller_setup(spec_path, [p["name"] for p in manifest["control"]["theta_b"]], names)
+        setup.loop = manifest["loop"]
+        checks.update(control_oracle(setup))
+    return checks, setup
+
+
 def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
            progress=None, spec_path=None) -> Report:
     """Compare every generated function with the oracle over `samples` random inputs, after the
@@ -238,7 +264,6 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     The oracle takes every number from the spec file (default: the folder's verbatim copy
     ``spec.toml``) and only the names of theta and theta_b from the manifest.
     """
-    ov = oracle
     from codegen.verify.spec_checks import spec_checks
 
     gen_dir = Path(gen_dir)
@@ -246,23 +271,10 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     libs = {p: Library(gen_dir, p) for p in precisions}
     manifest = next(iter(libs.values())).manifest
     names = [p["name"] for p in manifest["theta"]]
-    nominal = ov.theta_nominal(ov.read_vehicle(spec_path), names)
+    nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
     control = manifest.get("control")
-    checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
-
-    def plant(x):  # eta_dot = J nu; nu_dot with the NED current seen in the body frame
-        R = oracle.Rzyx(*x["eta"][3:6])
-        nu_c = np.r_[R.T @ x["v_c"], 0.0, 0.0, 0.0]
-        return {"eta_dot": oracle.J(x["eta"]) @ x["nu"],
-                "nu_dot": oracle.evaluate("forward_dynamics", {"eta": x["eta"], "nu": x["nu"], "tau": x["tau"],
-                                                               "nu_c": nu_c, "theta": x["theta"]}, names)["nu_dot"]}
-
-    if "plant_dynamics" in {f["name"] for f in manifest["functions"]}:
-        checks["plant_dynamics"] = plant
-    if control:
-        setup = ov.controller_setup(spec_path, [p["name"] for p in control["theta_b"]], names)
-        checks.update(control_oracle(setup))
-        theta_b_nominal = setup.theta_b_nominal
+    checks, setup = function_oracles(manifest, spec_path)
+    theta_b_nominal = setup.theta_b_nominal if setup is not None else None
     report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
     rng = np.random.default_rng(seed)
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
