@@ -8,19 +8,20 @@ import pytest
 
 from codegen import spec as specmod
 from codegen.bindings.clib import Library
-from codegen.export.generate import render, write_files
+from codegen.verify.generation import generate
 
 VEHICLES = specmod.shipped_vehicles()
 
 
 @pytest.fixture(scope="session")
 def generated_dirs(tmp_path_factory):
-    """{vehicle: folder} regenerated from the shipped specs into a temporary folder, once."""
+    """{vehicle: folder} regenerated from the shipped specs into a temporary folder, once (with
+    the oracle's reference vectors, as `uvac generate` writes it)."""
     root = tmp_path_factory.mktemp("generated")
     dirs = {}
     for name in VEHICLES:
         spec = specmod.load_spec(name)
-        write_files(render(spec), root / spec.name)
+        generate(spec, root / spec.name)
         dirs[name] = root / spec.name
     return dirs
 

@@ -11,14 +11,14 @@ from pathlib import Path
 import pytest
 
 from codegen import spec as specmod
-from codegen.export.generate import render
+from codegen.verify.generation import render_folder
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.parametrize("name", specmod.shipped_vehicles())
 def test_committed_generated_folder_is_current(name):
-    files = render(specmod.load_spec(name))
+    files = render_folder(specmod.load_spec(name))   # the code and the oracle's vectors
     committed = ROOT / "generated" / name
     problems = []
     for rel, text in sorted(files.items()):

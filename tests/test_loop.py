@@ -14,12 +14,14 @@ from codegen.bindings.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAU
 from codegen import oracle as tick
 from codegen.oracle import folder_setup
 from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+from codegen.verify.vectors import LOOP_FLOAT_BOUND
 
 VEHICLES = specmod.shipped_vehicles()
 # float loop vs the double oracle replaying the float run's measurements over a 60 s mission:
 # the float estimates and reference drift from the double ones by rounding accumulated over
-# thousands of Euler steps (measured max 5.2e-3, median 7.4e-4; docs/verification.md)
-FLOAT_TAU_BOUND = 1e-2
+# thousands of Euler steps (measured max 5.2e-3, median 7.4e-4; docs/verification.md). One
+# definition, shared with the reference vectors of `make check`.
+FLOAT_TAU_BOUND = LOOP_FLOAT_BOUND
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ from codegen import spec as specmod
 from codegen.bindings.clib import Library, build, read_manifest
 from codegen.cli.common import EXIT_FAIL, VEHICLE_HELP, gen_dir_of
 from codegen.errors import CLibError, UsageError
-from codegen.export.pipeline import ensure_generated, golden_differences
+from codegen.verify.generation import ensure_generated, golden_differences
 
 
 def cmd_check(args) -> int:
@@ -33,13 +33,12 @@ def cmd_check(args) -> int:
 
 def cmd_generate(args) -> int:
     from codegen.export.casadi_backend import PRECISIONS
-    from codegen.export.generate import render, write_files
+    from codegen.verify.generation import generate
 
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
     precisions = (args.precision,) if args.precision else PRECISIONS
-    files = render(spec, precisions)  # everything rendered before anything is written
-    changed = write_files(files, gen_dir)
+    files, changed = generate(spec, gen_dir, precisions)  # rendered (vectors too) before written
     print(f"{gen_dir}: {len(files)} files ({len(changed)} changed), precision {', '.join(precisions)}")
     return 0
 
@@ -85,7 +84,7 @@ def cmd_eval(args) -> int:
 
 
 def cmd_golden(args) -> int:
-    from codegen.export.generate import render, write_files
+    from codegen.verify.generation import generate
 
     root = Path(args.root)
     stale = 0
@@ -93,7 +92,7 @@ def cmd_golden(args) -> int:
         spec = specmod.load_spec(name)
         gen_dir = root / spec.name
         if args.update:
-            changed = write_files(render(spec), gen_dir)
+            changed = generate(spec, gen_dir)[1]
             print(f"{gen_dir}: {len(changed)} file(s) updated")
             continue
         differences = golden_differences(spec, gen_dir)

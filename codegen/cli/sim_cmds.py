@@ -12,7 +12,7 @@ from codegen import spec as specmod
 from codegen.cli.common import (VEHICLE_HELP, add_realism_options, floats, gen_dir_of,
                                 realism_options)
 from codegen.errors import UsageError
-from codegen.export.pipeline import ensure_generated
+from codegen.verify.generation import ensure_generated
 
 
 def cmd_simulate(args) -> int:

@@ -8,7 +8,7 @@ from pathlib import Path
 from codegen import spec as specmod
 from codegen.cli.common import EXIT_FAIL, VEHICLE_HELP, gen_dir_of
 from codegen.errors import UsageError
-from codegen.export.pipeline import ensure_generated
+from codegen.verify.generation import ensure_generated
 
 
 def cmd_verify(args) -> int:

@@ -21,6 +21,7 @@ from codegen.facts import DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, SAFE_OUTPUTS, 
 from codegen.model.functions import ModelFunction, model_functions
 from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from codegen.model.parameters import theta_layout
+from codegen.export.check_program import check_files
 from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
                              uses_work_vector, work_sizes)
 
@@ -271,6 +272,9 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     files["manifest.json"] = json.dumps(man, indent=2, sort_keys=True) + "\n"
     # the spec itself, verbatim: the independent oracle reads its numbers from this file
     files["spec.toml"] = spec.source
+    # the self-test program and the loop it needs; its data (test/vectors.h) come from the
+    # oracle, which a higher layer adds (codegen.verify.generation.render_folder)
+    files.update(check_files(env, man))
     return files
 
 

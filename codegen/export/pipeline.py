@@ -24,25 +24,32 @@ def read_manifest_or_none(gen_dir: Path):
         return None
 
 
-def ensure_generated(spec, gen_dir: Path, precisions=None, log=print) -> None:
-    """Generate gen_dir when it is missing or was generated from another spec or tool version."""
+def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, render_files=render,
+                     required=()) -> None:
+    """Generate gen_dir when it is missing, was generated from another spec or tool version, or
+    lacks one of the ``required`` files. ``render_files(spec, precisions)`` renders the folder
+    (default: the generator's code alone; codegen.verify.generation passes the one that adds the
+    oracle's reference vectors)."""
     precisions = tuple(precisions or PRECISIONS)
     man = read_manifest_or_none(gen_dir)
     try:
         fresh = (man is not None and man["spec_hash"] == spec.spec_hash()
                  and man["tool_version"] == __version__
-                 and set(precisions) <= set(man["precisions"]))
+                 and set(precisions) <= set(man["precisions"])
+                 and all((Path(gen_dir) / rel).is_file() for rel in required))
     except KeyError:
         fresh = False
     if not fresh:
         log(f"generating {gen_dir} ({', '.join(precisions)})")
-        write_files(render(spec, precisions), gen_dir)
+        write_files(render_files(spec, precisions), gen_dir)
 
 
-def golden_differences(spec, gen_dir: Path, context: int = 2) -> list[tuple[Path, list[str]]]:
-    """[(path, unified diff lines)] of every file of a regeneration that differs from gen_dir."""
+def golden_differences(spec, gen_dir: Path, context: int = 2,
+                       files: dict[str, str] | None = None) -> list[tuple[Path, list[str]]]:
+    """[(path, unified diff lines)] of every file of a regeneration (``files``, default
+    ``render(spec)``) that differs from gen_dir."""
     out = []
-    for rel, text in sorted(render(spec).items()):
+    for rel, text in sorted((files if files is not None else render(spec)).items()):
         path = Path(gen_dir) / rel
         old = path.read_text() if path.is_file() else ""
         if old != text:

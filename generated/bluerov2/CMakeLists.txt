@@ -5,8 +5,20 @@
 # Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 675, regressor 381, adaptation 995, lyapunov 430, control_step 1440, reference_model 75.
 #
 # add_subdirectory() this folder, then link bluerov2_double or bluerov2_float.
+# Built on its own (the top-level project), it also builds the self-test bluerov2_check_<precision>
+# and registers it with CTest: cmake -S . -B build-cmake && cmake --build build-cmake && ctest --test-dir build-cmake
 cmake_minimum_required(VERSION 3.13)
 project(bluerov2 C)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  set(BLUEROV2_CHECK_DEFAULT ON)
+else()
+  set(BLUEROV2_CHECK_DEFAULT OFF)
+endif()
+option(BLUEROV2_CHECK "build the make-check program (test/check.c) and register it with CTest" ${BLUEROV2_CHECK_DEFAULT})
+if(BLUEROV2_CHECK)
+  enable_testing()
+endif()
 
 foreach(precision double float)
   add_library(bluerov2_${precision} STATIC
@@ -19,5 +31,13 @@ foreach(precision double float)
   find_library(MATH_LIBRARY m)
   if(MATH_LIBRARY)
     target_link_libraries(bluerov2_${precision} PUBLIC ${MATH_LIBRARY})
+  endif()
+  if(BLUEROV2_CHECK)
+    add_executable(bluerov2_check_${precision} test/check.c runtime/uvac_loop.c)
+    target_include_directories(bluerov2_check_${precision} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test ${CMAKE_CURRENT_SOURCE_DIR}/runtime)
+    set_target_properties(bluerov2_check_${precision} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    target_compile_options(bluerov2_check_${precision} PRIVATE -Wall -Wextra -pedantic -Wdouble-promotion -Wfloat-conversion -ffp-contract=off)
+    target_link_libraries(bluerov2_check_${precision} PRIVATE bluerov2_${precision})
+    add_test(NAME bluerov2_check_${precision} COMMAND bluerov2_check_${precision})
   endif()
 endforeach()

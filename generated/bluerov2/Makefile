@@ -8,7 +8,11 @@
 #   make                      double build: build/double/libbluerov2.a and .so
 #   make PRECISION=float      float build (float maths only)
 #   make CC=arm-none-eabi-gcc CFLAGS="-O2 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16" PRECISION=float static
-
+#   make check                every precision: replay the reference vectors of test/vectors.h (computed
+#                             by uvac's oracle) through the code and the loop; exit 1 on any failure
+#   make check PRECISION=float one precision; CC=, CFLAGS= as above; RUN="qemu-arm ..." runs the
+#                             test program through an emulator; RUNTIME=dir takes uvac_loop.h/.c from
+#                             dir instead of the copy in runtime/
 PRECISION ?= double
 CC        ?= cc
 CFLAGS    ?= -O2
@@ -21,7 +25,7 @@ OUT := $(BUILD_DIR)/$(PRECISION)
 OBJ := $(patsubst $(PRECISION)/%.c,$(OUT)/%.o,$(SRC))
 PIC_OBJ := $(OBJ:.o=.pic.o)
 
-.PHONY: all static shared clean
+.PHONY: all static shared check clean
 
 all: static shared
 
@@ -41,6 +45,20 @@ $(OUT)/libbluerov2.a: $(OBJ)
 
 $(OUT)/libbluerov2.so: $(PIC_OBJ)
 	$(CC) -shared -o $@ $^ -lm
+
+# the self-test: one program per precision, built from the sources (not the library objects)
+CHECK_PRECISIONS := $(if $(filter command line environment,$(origin PRECISION)),$(PRECISION),double float)
+RUNTIME   ?= runtime
+CHECK_SRC  = $(RUNTIME)/uvac_loop.c test/check.c
+CHECK_INC  = -I$(RUNTIME) -Itest
+RUN       ?=
+
+$(BUILD_DIR)/%/check/bluerov2_check: %/bluerov2_model.c %/bluerov2.c %/bluerov2_allocation.c %/bluerov2.h %/bluerov2_model.h %/uvac_vehicle.h $(RUNTIME)/uvac_loop.h $(CHECK_SRC) test/vectors.h
+	@mkdir -p $(@D)
+	$(CC) $(WARNINGS) $(CFLAGS) -I$* $(CHECK_INC) $(filter %.c,$^) -o $@ -lm
+
+check: $(foreach p,$(CHECK_PRECISIONS),$(BUILD_DIR)/$(p)/check/bluerov2_check)
+	@status=0; for p in $(CHECK_PRECISIONS); do $(RUN) $(BUILD_DIR)/$$p/check/bluerov2_check || status=1; done; exit $$status
 
 clean:
 	rm -rf $(BUILD_DIR)

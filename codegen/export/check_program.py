@@ -1,0 +1,160 @@
+"""The self-test of a generated folder (`make check`): the test program ``test/check.c``, the
+copy of the embedded loop in ``runtime/``, and the layout and text of the reference vectors
+``test/vectors.h`` that the program replays.
+
+The vectors' *numbers* come from the independent oracle, which the generator's layers must not
+call: a higher layer (``codegen.verify.vectors``) computes them and hands them to
+:func:`render_vectors`, as the Eigen harness's header is rendered from the oracle's numbers
+(``eigen_header.py``). The layout of the data is defined here once, for both the program and
+the data:
+
+* ``vec_<fn>_in[VEC_SAMPLES][n_in]``: the inputs of function ``<fn>`` in the order of its C
+  signature, each row-major, concatenated; ``vec_<fn>_out[VEC_SAMPLES][n_out]`` its outputs;
+* ``vec_loop_in[VEC_LOOP_TICKS][18]``: eta, nu, x_d of each tick; ``vec_loop_out[..][6 + m + 1]``:
+  tau, n, scale of the oracle's tick; ``vec_loop_flags[..]``: its flags;
+* ``vec_segments[VEC_LOOP_SEGMENTS]``: runs of ticks from a fresh ``init()`` with their config,
+  and whether only the double build replays them (inputs beyond float's range).
+
+Every number is a double constant, exact (the shorter of Python's shortest round-trip decimal and
+the C99 hexadecimal form); the program converts it to the build's precision.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from codegen import __version__
+from codegen.facts import RUNTIME_DIR
+
+VECTORS_FILE = "test/vectors.h"
+CHECK_FILE = "test/check.c"
+# verbatim copies of the embedded loop, so that the folder checks (and builds) on its own
+RUNTIME_FILES = {"runtime/uvac_loop.h": RUNTIME_DIR / "include" / "uvac_loop.h",
+                 "runtime/uvac_loop.c": RUNTIME_DIR / "src" / "uvac_loop.c"}
+LOOP_INPUTS = (("eta", 6), ("nu", 6), ("x_d", 6))
+# vec_segment fields after first/ticks: the loop config of uvac_loop.h (theta_hat0 last)
+SEGMENT_INTS = ("safe_output", "adaptive", "start_at_setpoint")
+SEGMENT_REALS = ("pitch_margin", "max_position", "max_linear_speed", "max_angular_speed")
+LOOP_CHECKS = ("tau", "n", "scale")   # bound names of the loop (scale: the saturation flag)
+
+
+def _size(port: dict) -> int:
+    rows, cols = port["shape"]
+    return rows * cols
+
+
+def _ports(ports: list[dict]) -> list[dict]:
+    out, offset = [], 0
+    for p in ports:
+        out.append({"name": p["name"], "offset": offset, "size": _size(p)})
+        offset += _size(p)
+    return out
+
+
+def function_layout(manifest: dict) -> list[dict]:
+    """Per generated function: name, inputs and outputs as [{name, offset, size}], n_in, n_out."""
+    out = []
+    for f in manifest["functions"]:
+        ins, outs = _ports(f["inputs"]), _ports(f["outputs"])
+        out.append({"name": f["name"], "inputs": ins, "outputs": outs,
+                    "n_in": sum(p["size"] for p in ins), "n_out": sum(p["size"] for p in outs)})
+    return out
+
+
+def loop_layout(manifest: dict) -> dict | None:
+    """Columns of the loop's vectors, None without a [control] table (no loop)."""
+    if not manifest.get("control"):
+        return None
+    m = len(manifest["allocation"]["thrusters"])
+    outputs = [("tau", 0, 6), ("n", 6, m), ("scale", 6 + m, 1)]
+    return {"m": m, "n_b": len(manifest["control"]["theta_b"]), "n_in": 18, "n_out": 7 + m,
+            "outputs": [{"name": n, "offset": o, "size": s} for n, o, s in outputs]}
+
+
+@dataclass
+class ReferenceVectors:
+    """The numbers of test/vectors.h (computed by the oracle, see ``codegen.verify.vectors``).
+
+    ``functions``: {name: (input rows, output rows)} in the layout of :func:`function_layout`;
+    ``bounds``: {"double" | "float": {function or "loop_<check>": bound}}; ``loop_*`` are empty
+    without a loop; ``segments``: dicts with first, ticks, the config fields and theta_hat0;
+    ``notes``: lines for the header comment (what the samples and the ticks cover)."""
+
+    functions: dict
+    bounds: dict
+    segments: list = field(default_factory=list)
+    loop_inputs: list = field(default_factory=list)
+    loop_outputs: list = field(default_factory=list)
+    loop_flags: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+
+
+def c_double(x) -> str:
+    """An exact C double constant: the shorter of repr() and the C99 hex form."""
+    x = float(x)
+    if math.isnan(x):
+        return "VEC_NAN"
+    if math.isinf(x):
+        return "VEC_INF" if x > 0 else "-VEC_INF"
+    text = x.hex()                      # e.g. -0x1.8000000000000p+3
+    mantissa, _, exponent = text.partition("p")
+    mantissa = mantissa.rstrip("0").rstrip(".")
+    hexa = f"{mantissa}p{exponent}"
+    decimal = repr(x)
+    return hexa if len(hexa) < len(decimal) else decimal
+
+
+def _rows(rows, indent: str = "  ") -> str:
+    return ",\n".join(indent + "{" + ", ".join(c_double(v) for v in row) + "}" for row in rows)
+
+
+def _context(manifest: dict) -> dict:
+    return {"prefix": manifest["prefix"], "PREFIX": manifest["prefix"].upper(),
+            "vehicle": manifest["vehicle"], "tool_version": __version__,
+            "casadi_version": manifest["casadi_version"], "spec_hash": manifest["spec_hash"],
+            "precision": " and ".join(manifest["precisions"]),
+            "functions": [{"name": f["name"], "ops": f["ops"]} for f in manifest["functions"]]}
+
+
+def check_files(env, manifest: dict) -> dict[str, str]:
+    """test/check.c and (with a loop) the runtime/ copies, as {relative path: text}."""
+    loop = loop_layout(manifest)
+    ctx = dict(_context(manifest), layout=function_layout(manifest), loop=loop,
+               segment_ints=SEGMENT_INTS, segment_reals=SEGMENT_REALS, vectors_file=VECTORS_FILE)
+    files = {CHECK_FILE: env.get_template("check.c.j2").render(ctx)}
+    if loop is not None:
+        for rel, source in RUNTIME_FILES.items():
+            files[rel] = (f"/* {rel}: a verbatim copy of c_runtime/{source.parent.name}/"
+                          f"{source.name}, written by uvac {__version__} with the generated code "
+                          "(do not edit here). */\n" + source.read_text())
+    return files
+
+
+def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
+    """Text of test/vectors.h from the oracle's numbers, in the layout of this module."""
+    from codegen.export.generate import _environment   # generate imports this module
+
+    layout = function_layout(manifest)
+    functions = []
+    for f in layout:
+        ins, outs = vectors.functions[f["name"]]
+        if any(len(r) != f["n_in"] for r in ins) or any(len(r) != f["n_out"] for r in outs):
+            raise ValueError(f"reference vectors of {f['name']}: rows do not match the layout")
+        functions.append(dict(f, in_rows=_rows(ins), out_rows=_rows(outs)))
+    samples = {len(v[0]) for v in vectors.functions.values()}
+    if len(samples) != 1:
+        raise ValueError("reference vectors: every function needs the same number of samples")
+    segments = [{"head": ", ".join([str(int(s[k])) for k in ("first", "ticks", "double_only")]
+                                   + [str(int(s[k])) for k in SEGMENT_INTS]
+                                   + [c_double(s[k]) for k in SEGMENT_REALS]),
+                 "theta": ", ".join(c_double(v) for v in s["theta_hat0"])}
+                for s in vectors.segments]
+    ctx = dict(_context(manifest), functions_layout=functions, samples=samples.pop(),
+               bounds=vectors.bounds, loop=loop_layout(manifest), segments=segments,
+               segment_ints=SEGMENT_INTS, segment_reals=SEGMENT_REALS,
+               loop_in=_rows(vectors.loop_inputs), loop_out=_rows(vectors.loop_outputs),
+               loop_flags=[f"0x{int(v):04X}u" for v in vectors.loop_flags],
+               ticks=len(vectors.loop_inputs), checks=LOOP_CHECKS, notes=vectors.notes,
+               c_double=c_double)
+    return _environment().get_template("vectors.h.j2").render(ctx)

@@ -1,0 +1,48 @@
+"""Generation of a complete folder: the generator's code (codegen.export) plus the reference
+vectors that the oracle computes for it (test/vectors.h, replayed by `make check`).
+
+The generator's layers may not call the oracle (docs/design.md, "Layers"), so the composition
+lives here, one layer above both: :func:`render_folder` is ``export.render`` plus the vectors,
+and the freshness policy and golden check of ``export.pipeline`` run on it. Every command that
+generates a folder for the user (``uvac generate``, ``uvac golden``, and the commands that
+regenerate a missing or stale folder) goes through this module.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from codegen.export import pipeline
+from codegen.export.casadi_backend import PRECISIONS
+from codegen.export.check_program import VECTORS_FILE, render_vectors
+from codegen.export.generate import render, write_files
+from codegen.verify.vectors import vectors_of_files
+
+__all__ = ["render_folder", "generate", "ensure_generated", "golden_differences", "VECTORS_FILE"]
+
+
+def render_folder(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
+    """All files of generated/<vehicle>/, the reference vectors included; writes nothing."""
+    import json
+
+    files = render(spec, precisions)
+    files[VECTORS_FILE] = render_vectors(json.loads(files["manifest.json"]), vectors_of_files(files))
+    return files
+
+
+def generate(spec, gen_dir: Path, precisions: tuple[str, ...] = PRECISIONS):
+    """Render everything, then write what changed: (files, changed paths)."""
+    files = render_folder(spec, precisions)
+    return files, write_files(files, gen_dir)
+
+
+def ensure_generated(spec, gen_dir: Path, precisions=None, log=print) -> None:
+    """Generate gen_dir (with its vectors) when it is missing, stale or has no vectors."""
+    pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_folder,
+                              required=(VECTORS_FILE,))
+
+
+def golden_differences(spec, gen_dir: Path, context: int = 2):
+    """[(path, unified diff lines)] of every file of a regeneration (vectors included) that
+    differs from gen_dir."""
+    return pipeline.golden_differences(spec, gen_dir, context, files=render_folder(spec))

@@ -1,0 +1,211 @@
+"""The reference vectors of a generated folder (test/vectors.h, replayed by `make check`),
+computed by the independent oracle from the folder's manifest (names) and spec.toml (numbers).
+
+* **Functions:** every generated function at :data:`SAMPLES` inputs drawn like rung 1's
+  (:func:`codegen.verify.functions.sample_inputs`: the zero state at the nominal parameters,
+  pitch within 1e-3 rad of +-90 deg, large velocities and current, angles far outside (-pi, pi],
+  zero velocity, a generic state), rounded to float so that both builds see the same inputs.
+  Bounds: the measured ones of rung 1 (``DOUBLE_BOUND``, ``FLOAT_BOUND``,
+  ``FLOAT_BOUND_BY_FUNCTION``).
+* **Loop:** a short closed loop of the oracle's tick (:class:`codegen.oracle.OracleLoop`) and the
+  oracle's plant (RK4 of plant_dynamics, 30 % parameter error, a current), measured in float,
+  with set-point steps that saturate the thrusters and every fault kind injected into the
+  measurements; two segments with different configs (safe output zero, then hold with the range
+  limits opened so that huge inputs reach the law and fault internally). The FAULT_INTERNAL ticks
+  need inputs beyond float's range: only the double build replays that segment.
+
+Deterministic: fixed seed and schedule, no clock, no C.
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from codegen import oracle
+from codegen.export.check_program import (LOOP_CHECKS, SEGMENT_INTS, SEGMENT_REALS,
+                                          ReferenceVectors, function_layout, loop_layout)
+from codegen.verify.functions import (CONTROL_FUNCTIONS, DOUBLE_BOUND, FLOAT_BOUND,
+                                      FLOAT_BOUND_BY_FUNCTION, function_oracles, plant_oracle,
+                                      sample_control_inputs, sample_inputs)
+
+SAMPLES, SEED = 6, 14
+# The loop's bounds (tests/test_loop.py measures them over whole missions): double = the
+# oracle to 1e-9 (n: 1e-7 absolute with quadratic thrusters, whose n = sqrt(f/K) has an infinite
+# slope at f = 0); float against the double oracle: 1e-2 (measured max 5.2e-3 over 60 s, the
+# estimates drifting by accumulated rounding).
+LOOP_FLOAT_BOUND = 1e-2
+LOOP_DOUBLE_BOUND, LOOP_DOUBLE_N_QUADRATIC = 1e-9, 1e-7
+PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
+CURRENT = np.array([0.15, -0.1, 0.0])   # NED current [m/s]
+INF, NAN = float("inf"), float("nan")
+
+
+def f32(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.float64).astype(np.float32).astype(np.float64)
+
+
+# --- the functions ----------------------------------------------------------------------------
+
+def function_vectors(manifest: dict, spec_path: Path):
+    """({function: (input rows, output rows)}, bounds {precision: {function: bound}})."""
+    checks, setup = function_oracles(manifest, spec_path)
+    names = [p["name"] for p in manifest["theta"]]
+    nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
+    rng = np.random.default_rng(SEED)
+    rows = {f["name"]: ([], []) for f in function_layout(manifest)}
+    missing = sorted(set(rows) - set(checks))
+    if missing:
+        raise ValueError(f"no oracle for generated function(s) {missing}")
+    for x in sample_inputs(rng, SAMPLES, nominal, names):
+        xc = {**x, **sample_control_inputs(rng, x, setup.theta_b_nominal)} if setup else x
+        x, xc = ({k: f32(v) for k, v in d.items()} for d in (x, xc))
+        for f in function_layout(manifest):
+            xin = xc if f["name"] in CONTROL_FUNCTIONS else x
+            args = {p["name"]: xin[p["name"]] for p in f["inputs"]}
+            want = checks[f["name"]](args)
+            rows[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
+            rows[f["name"]][1].append(np.concatenate([np.ravel(want[p["name"]]) for p in f["outputs"]]))
+    bounds = {"double": {fn: DOUBLE_BOUND for fn in rows},
+              "float": {fn: FLOAT_BOUND_BY_FUNCTION.get(fn, FLOAT_BOUND) for fn in rows}}
+    return rows, bounds
+
+
+# --- the loop ---------------------------------------------------------------------------------
+
+def _set(what: str, i: int, value: float):
+    return (what, i, value)
+
+
+# tick -> corruptions of the measurement / set-point (what, index, value)
+FAULTS_ZERO = {
+    20: [_set("eta", 1, NAN)], 21: [_set("nu", 4, INF)],                      # FAULT_INPUT
+    35: [_set("x_d", 5, NAN)],                                                # FAULT_SETPOINT
+    36: [_set("eta", 2, -INF), _set("x_d", 0, NAN)],                         # both
+    50: [_set("eta", 0, 5000.0)], 60: [_set("nu", 0, 12.0)],                 # FAULT_RANGE
+    70: [_set("nu", 5, -9.0)],
+    95: [_set("eta", 4, np.radians(85.0))], 96: [_set("eta", 4, -np.radians(88.0))],  # PITCH
+    120: [_set("nu", 1, 6.0), _set("eta", 4, np.radians(86.0))],             # RANGE + PITCH
+}
+FAULTS_HOLD = {10: [_set("eta", 4, np.radians(85.0))], 11: [_set("eta", 3, NAN)],
+               20: [_set("nu", 3, 7.0)]}
+HUGE = [_set("eta", 0, 1e300), _set("nu", 0, 1e300)]   # finite, in range: the law overflows
+OPEN = {"max_position": 1e308, "max_linear_speed": 1e308}
+SEGMENTS = (
+    # name, ticks, double only, config, initial pose, set-points {first tick: x_d}, faults
+    ("mission, safe output zero", 160, False, {"start_at_setpoint": True, "safe_output": "zero"},
+     [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+     {0: [1.5, -1.0, 2.0, 0.0, 0.0, 1.0], 80: [0.5, 0.5, 1.0, 0.0, 0.0, -2.8]}, FAULTS_ZERO),
+    ("safe output hold", 30, False, {"safe_output": "hold"},
+     [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, FAULTS_HOLD),
+    # FAULT_INTERNAL needs inputs beyond float's range, with the range limits opened to 1e308
+    ("internal fault, limits opened, hold", 20, True, dict(OPEN, safe_output="hold"),
+     [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, {10: HUGE, 11: HUGE}),
+)
+
+
+def _rk4(x, tau, T, theta, names):
+    def rhs(s):
+        out = plant_oracle({"eta": s[:6], "nu": s[6:], "tau": tau, "v_c": CURRENT, "theta": theta},
+                           names)
+        return np.r_[out["eta_dot"], out["nu_dot"]]
+
+    k1 = rhs(x)
+    k2 = rhs(x + 0.5 * T * k1)
+    k3 = rhs(x + 0.5 * T * k2)
+    k4 = rhs(x + T * k3)
+    nxt = x + T / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return nxt if np.all(np.isfinite(nxt)) else x
+
+
+def _segment(setup, theta, names, ticks, config, eta0, setpoints, faults):
+    """Closed loop of the oracle's tick and plant: (inputs, outputs, flags) per tick."""
+    loop = oracle.OracleLoop(setup, config)
+    B = oracle.allocation_matrix(setup.thrusters)
+    x = np.r_[np.asarray(eta0, dtype=float), np.zeros(6)]
+    x_d = None
+    inputs, outputs, flags = [], [], []
+    for k in range(ticks):
+        x_d = np.asarray(setpoints.get(k, x_d), dtype=float)
+        row = np.r_[f32(x), f32(x_d)]              # what a float sensor and planner deliver
+        for what, i, value in faults.get(k, ()):
+            row[{"eta": 0, "nu": 6, "x_d": 12}[what] + i] = value
+        with np.errstate(all="ignore"):
+            out = loop.step(row[:6], row[6:12], row[12:])
+        inputs.append(row)
+        outputs.append(np.r_[out["tau"], out["n"], out["scale"]])
+        flags.append(out["flags"])
+        x = _rk4(x, B @ out["f"], setup.period, theta, names)
+    return inputs, outputs, flags
+
+
+def loop_vectors(manifest: dict, spec_path: Path, setup):
+    """(segments, inputs, outputs, flags, bounds, notes) of the loop's vectors."""
+    names = [p["name"] for p in manifest["theta"]]
+    theta = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
+    theta_hat0 = (1.0 - PARAM_ERROR) * setup.theta_b_nominal
+    segments, inputs, outputs, flags, notes = [], [], [], [], []
+    for name, ticks, double_only, config, eta0, setpoints, faults in SEGMENTS:
+        cfg = dict(config, theta_hat0=theta_hat0)
+        ins, outs, fl = _segment(setup, theta, names, ticks, cfg, eta0, setpoints, faults)
+        full = oracle.OracleLoop(setup, cfg).config
+        seg = {"first": len(inputs), "ticks": ticks, "double_only": int(double_only),
+               "theta_hat0": theta_hat0,
+               **{k: full[k] for k in SEGMENT_REALS},
+               **{k: int(manifest["loop"]["safe_outputs"][full[k]]) if k == "safe_output"
+                  else int(full[k]) for k in SEGMENT_INTS}}
+        segments.append(seg)
+        inputs += ins
+        outputs += outs
+        flags += fl
+        notes.append(f"loop segment {len(segments) - 1} ({name}{', double only' if double_only else ''}): "
+                     f"{ticks} ticks, " + _coverage(manifest, fl))
+    quadratic = any(t["model"]["kind"] == "quadratic" for t in setup.thrusters)
+    bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND,
+                         "loop_n": LOOP_DOUBLE_N_QUADRATIC if quadratic else LOOP_DOUBLE_BOUND,
+                         "loop_scale": LOOP_DOUBLE_BOUND},
+              "float": {f"loop_{k}": LOOP_FLOAT_BOUND for k in LOOP_CHECKS}}
+    return segments, inputs, outputs, flags, bounds, notes
+
+
+def _coverage(manifest: dict, flags) -> str:
+    bits = manifest["loop"]["flags"]
+    counts = {name: sum(1 for f in flags if f & bit) for name, bit in bits.items()}
+    return ", ".join(f"{n.lower()} {c}" for n, c in counts.items() if c)
+
+
+def coverage(vectors: ReferenceVectors, manifest: dict, double_only: bool | None = None) -> dict[str, int]:
+    """Number of loop ticks with each flag bit set (tests check every fault kind is there), over
+    every segment or (double_only False / True) those both builds replay / only double does."""
+    flags = [f for s in vectors.segments if double_only is None or bool(s["double_only"]) == double_only
+             for f in vectors.loop_flags[s["first"]:s["first"] + s["ticks"]]]
+    return {name: sum(1 for f in flags if f & bit) for name, bit in manifest["loop"]["flags"].items()}
+
+
+# --- everything -------------------------------------------------------------------------------
+
+def reference_vectors(manifest: dict, spec_text: str) -> ReferenceVectors:
+    """The reference vectors of a folder with this manifest and spec (the text of spec.toml)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        spec_path = Path(tmp) / "spec.toml"
+        spec_path.write_text(spec_text, encoding="utf-8")
+        rows, bounds = function_vectors(manifest, spec_path)
+        vec = ReferenceVectors(functions=rows, bounds=bounds,
+                               notes=[f"functions: {SAMPLES} samples (seed {SEED}), inputs rounded "
+                                      "to float"])
+        if loop_layout(manifest) is not None:
+            _, setup = function_oracles(manifest, spec_path)
+            segs, ins, outs, fl, loop_bounds, notes = loop_vectors(manifest, spec_path, setup)
+            for p in bounds:
+                bounds[p].update(loop_bounds[p])
+            vec.segments, vec.loop_inputs, vec.loop_outputs, vec.loop_flags = segs, ins, outs, fl
+            vec.notes += notes
+    return vec
+
+
+def vectors_of_files(files: dict[str, str]) -> ReferenceVectors:
+    """The reference vectors of a rendered folder ({relative path: text}, before writing)."""
+    return reference_vectors(json.loads(files["manifest.json"]), files["spec.toml"])

@@ -1,0 +1,213 @@
+/* runtime/uvac_loop.c: a verbatim copy of c_runtime/src/uvac_loop.c, written by uvac 0.1.0 with the generated code (do not edit here). */
+/* uvac embedded control loop: the tick of c_runtime/README.md. */
+#include "uvac_loop.h"
+
+#define N_B UVAC_N_THETA_B
+#define N_F UVAC_N_THRUSTERS
+
+static int all_finite(const uvac_real *x, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!isfinite(x[i])) return 0;
+  }
+  return 1;
+}
+
+static void copy(uvac_real *dst, const uvac_real *src, int n) {
+  int i;
+  for (i = 0; i < n; ++i) dst[i] = src[i];
+}
+
+uvac_real UVAC_PREFIX(ssa)(uvac_real a) {
+  return a + UVAC_R(2.0) * UVAC_PI * UVAC_FLOOR((UVAC_PI - a) / (UVAC_R(2.0) * UVAC_PI));
+}
+
+/* continuous reference model (9) acceleration, yaw set-point moved next to the reference */
+static void reference_accel(const uvac_real *x_r, const uvac_real *xr_dot, const uvac_real *x_d,
+                            uvac_real *xr_ddot) {
+  int i;
+  for (i = 0; i < 6; ++i) {
+    uvac_real target = i == 5 ? x_r[5] + UVAC_PREFIX(ssa)(x_d[5] - x_r[5]) : x_d[i];
+    uvac_real w = UVAC_PREFIX(ref_omega)[i], z = UVAC_PREFIX(ref_zeta)[i];
+    xr_ddot[i] = w * w * (target - x_r[i]) - UVAC_R(2.0) * z * w * xr_dot[i];
+  }
+}
+
+void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
+  config->pitch_margin = UVAC_DEFAULT_PITCH_MARGIN;
+  config->max_position = UVAC_DEFAULT_MAX_POSITION;
+  config->max_linear_speed = UVAC_DEFAULT_MAX_LINEAR_SPEED;
+  config->max_angular_speed = UVAC_DEFAULT_MAX_ANGULAR_SPEED;
+  config->safe_output = UVAC_SAFE_ZERO;
+  config->adaptive = 1;
+  config->start_at_setpoint = 0;
+  copy(config->theta_hat0, UVAC_PREFIX(theta_b_nominal), N_B);
+}
+
+static const char *const config_errors[] = {
+    "ok",
+    "pitch_margin: must be finite, > 0 and < pi/2 rad",
+    "max_position: must be finite and > 0 m",
+    "max_linear_speed: must be finite and > 0 m/s",
+    "max_angular_speed: must be finite and > 0 rad/s",
+    "safe_output: must be UVAC_SAFE_ZERO or UVAC_SAFE_HOLD",
+    "adaptive: must be 0 or 1",
+    "start_at_setpoint: must be 0 or 1",
+    "theta_hat0: must be finite",
+};
+
+const char *UVAC_PREFIX(config_error)(int code) {
+  int k = -code;
+  return k >= 0 && k < (int)(sizeof config_errors / sizeof config_errors[0]) ? config_errors[k]
+                                                                             : "unknown error code";
+}
+
+int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
+  int i;
+  if (!(isfinite(c->pitch_margin) && c->pitch_margin > 0 && c->pitch_margin < UVAC_PI / 2))
+    return UVAC_INIT_PITCH_MARGIN;
+  if (!(isfinite(c->max_position) && c->max_position > 0)) return UVAC_INIT_MAX_POSITION;
+  if (!(isfinite(c->max_linear_speed) && c->max_linear_speed > 0)) return UVAC_INIT_MAX_LINEAR_SPEED;
+  if (!(isfinite(c->max_angular_speed) && c->max_angular_speed > 0))
+    return UVAC_INIT_MAX_ANGULAR_SPEED;
+  if (c->safe_output != UVAC_SAFE_ZERO && c->safe_output != UVAC_SAFE_HOLD) return UVAC_INIT_SAFE_OUTPUT;
+  if (c->adaptive != 0 && c->adaptive != 1) return UVAC_INIT_ADAPTIVE;
+  if (c->start_at_setpoint != 0 && c->start_at_setpoint != 1) return UVAC_INIT_START_AT_SETPOINT;
+  if (!all_finite(c->theta_hat0, N_B)) return UVAC_INIT_THETA_HAT0;
+  state->config = *c;
+  for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
+  copy(state->theta_hat, c->theta_hat0, N_B);
+  for (i = 0; i < N_F; ++i) state->f_last[i] = state->n_last[i] = 0;
+  state->started = 0;
+  state->faulted = 0;
+  state->ticks = 0;
+  return UVAC_INIT_OK;
+}
+
+static unsigned safe_output(UVAC_PREFIX(state) *st, UVAC_PREFIX(output) *out, unsigned flags) {
+  int i, hold = st->config.safe_output == UVAC_SAFE_HOLD;
+  for (i = 0; i < N_F; ++i) {
+    out->f[i] = hold ? st->f_last[i] : 0;
+    out->n[i] = hold ? st->n_last[i] : 0;
+  }
+  for (i = 0; i < 6; ++i) out->tau[i] = 0;
+  UVAC_PREFIX(wrench)(out->f, out->tau_achieved);
+  out->V = out->L = out->sigma_norm = out->wrench_error = 0;
+  out->scale = 1;
+  st->faulted = 1;
+  out->flags = flags | UVAC_FLAG_SAFE_OUTPUT;
+  return out->flags;
+}
+
+static unsigned check_inputs(const UVAC_PREFIX(config) *c, const UVAC_PREFIX(measurement) *m,
+                             const UVAC_PREFIX(setpoint) *sp) {
+  unsigned flags = 0;
+  int i;
+  if (!all_finite(m->eta, 6) || !all_finite(m->nu, 6)) flags |= UVAC_FAULT_INPUT;
+  if (!all_finite(sp->x_d, 6)) flags |= UVAC_FAULT_SETPOINT;
+  if (flags & UVAC_FAULT_INPUT) return flags;
+  for (i = 0; i < 3; ++i) {
+    if (UVAC_FABS(m->eta[i]) > c->max_position || UVAC_FABS(m->nu[i]) > c->max_linear_speed ||
+        UVAC_FABS(m->nu[i + 3]) > c->max_angular_speed)
+      flags |= UVAC_FAULT_RANGE;
+  }
+  if (UVAC_FABS(UVAC_COS(m->eta[4])) < UVAC_SIN(c->pitch_margin)) flags |= UVAC_FAULT_PITCH;
+  return flags;
+}
+
+unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement) *m,
+                           const UVAC_PREFIX(setpoint) *sp, UVAC_PREFIX(output) *out) {
+  const UVAC_PREFIX(config) *c = &st->config;
+  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], achieved[6];
+  uvac_real theta[N_B], rate[N_B], f[N_F], f_sat[N_F], n[N_F], scale, V, L, s2, e2;
+  unsigned flags;
+  int i, saturated, rc = 0;
+
+  st->ticks++;
+  /* 1. input checks */
+  flags = check_inputs(c, m, sp);
+  if (flags) return safe_output(st, out, flags);
+
+  /* 2. reference model (9): (re)start bumplessly, else one exact step */
+  if (!st->started || st->faulted) {
+    for (i = 0; i < 6; ++i) {
+      x_r[i] = (!st->started && c->start_at_setpoint) ? sp->x_d[i] : m->eta[i];
+      xr_dot[i] = 0;
+    }
+    reference_accel(x_r, xr_dot, sp->x_d, xr_ddot);
+    flags |= UVAC_FLAG_RECOVERED;
+  } else {
+    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
+  }
+
+  /* 3. control law (19)-(21), adaptation rate (27) and V (12), L (11) in one generated
+   * function (shared subexpressions once), with the estimates of this tick */
+  rc |= UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
+                                  rate, &V, &L);
+
+  /* 4. adaptation: explicit Euler over the period, then the projection bounds */
+  copy(theta, st->theta_hat, N_B);
+  if (c->adaptive) {
+    for (i = 0; i < N_B; ++i) {
+      theta[i] += UVAC_PERIOD * rate[i];
+#if UVAC_PROJECTION
+      if (theta[i] < UVAC_PREFIX(theta_b_lower)[i]) theta[i] = UVAC_PREFIX(theta_b_lower)[i];
+      if (theta[i] > UVAC_PREFIX(theta_b_upper)[i]) theta[i] = UVAC_PREFIX(theta_b_upper)[i];
+#endif
+    }
+  }
+
+  /* 5. allocation (22); 6. direction-preserving saturation; 7. command inversion, clamped */
+  rc |= UVAC_PREFIX(allocate)(tau, f);
+  saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
+  UVAC_PREFIX(thrust_to_command)(f_sat, n);
+  for (i = 0; i < N_F; ++i) {
+    if (n[i] < UVAC_PREFIX(command_min)[i]) n[i] = UVAC_PREFIX(command_min)[i];
+    if (n[i] > UVAC_PREFIX(command_max)[i]) n[i] = UVAC_PREFIX(command_max)[i];
+  }
+  UVAC_PREFIX(wrench)(f_sat, achieved);
+
+  /* 8. guard before anything leaves the tick: a failed generated call or a non-finite value */
+  if (rc != 0 || !all_finite(tau, 6) || !all_finite(theta, N_B) || !all_finite(f_sat, N_F) ||
+      !all_finite(n, N_F))
+    return safe_output(st, out, UVAC_FAULT_INTERNAL);
+
+  /* 9. diagnostics (V and L came with the law) */
+  s2 = e2 = 0;
+  for (i = 0; i < 6; ++i) s2 += sigma[i] * sigma[i];
+  for (i = 0; i < UVAC_N_CONTROLLED; ++i) {
+    int k = UVAC_PREFIX(controlled_dofs)[i];
+    e2 += (tau[k] - achieved[k]) * (tau[k] - achieved[k]);
+  }
+
+  /* 10. commit the state and the output */
+  copy(st->x_r, x_r, 6);
+  copy(st->xr_dot, xr_dot, 6);
+  copy(st->xr_ddot, xr_ddot, 6);
+  copy(st->theta_hat, theta, N_B);
+  copy(st->f_last, f_sat, N_F);
+  copy(st->n_last, n, N_F);
+  st->started = 1;
+  st->faulted = 0;
+
+  copy(out->tau, tau, 6);
+  copy(out->tau_achieved, achieved, 6);
+  copy(out->f, f_sat, N_F);
+  copy(out->n, n, N_F);
+  out->V = V;
+  out->L = L;
+  out->sigma_norm = UVAC_SQRT(s2);
+  out->wrench_error = UVAC_SQRT(e2);
+  out->scale = scale;
+  out->flags = flags | (saturated ? UVAC_FLAG_SATURATED : 0u);
+  return out->flags;
+}
+
+int UVAC_PREFIX(loop_sizes)(int *config, int *state, int *measurement, int *setpoint, int *output) {
+  *config = (int)sizeof(UVAC_PREFIX(config));
+  *state = (int)sizeof(UVAC_PREFIX(state));
+  *measurement = (int)sizeof(UVAC_PREFIX(measurement));
+  *setpoint = (int)sizeof(UVAC_PREFIX(setpoint));
+  *output = (int)sizeof(UVAC_PREFIX(output));
+  return 0;
+}

@@ -1,0 +1,178 @@
+"""`make check` in the generated folder: the oracle's reference vectors (test/vectors.h) replayed
+by a plain C99 program (test/check.c) through the generated functions and the embedded loop,
+with any C compiler, from a copy of the folder outside the repository, and under CTest; it
+names a planted wrong coefficient, and its vectors come from the oracle, not the model."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from codegen import spec as specmod
+from codegen.export.generate import write_files
+from codegen.facts import FLAGS
+from codegen.verify.generation import render_folder
+from codegen.verify.target_check import parse_check_output
+from codegen.verify.vectors import coverage, reference_vectors
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = specmod.DEFAULT_VEHICLE
+LOOP_CHECKS = ["loop.tau", "loop.n", "loop.flags"]
+
+
+def _copy(src: Path, dst: Path) -> Path:
+    shutil.copytree(src, dst, ignore=shutil.ignore_patterns("build", "build-*"))
+    return dst
+
+
+def _make_check(folder: Path, **variables):
+    env = {k: v for k, v in os.environ.items() if k not in ("PRECISION", "CFLAGS", "CC")}
+    cmd = ["make", "-C", str(folder), "check", *(f"{k}={v}" for k, v in variables.items())]
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    return proc, parse_check_output(proc.stdout)
+
+
+def _checks(folder: Path) -> list[str]:
+    manifest = json.loads((folder / "manifest.json").read_text())
+    return [f["name"] for f in manifest["functions"]] + (LOOP_CHECKS if manifest["control"] else [])
+
+
+@pytest.mark.parametrize("cc,cflags", [("gcc", None), ("clang", "-O1")])
+def test_make_check_passes_on_a_copy_outside_the_repository(tmp_path, cc, cflags):
+    """The committed folder, copied out of the tree: `make check` builds and passes, double and
+    float, with gcc (default flags) and clang (CFLAGS override); nothing points back in."""
+    if shutil.which(cc) is None:
+        pytest.skip(f"{cc} not installed")
+    folder = _copy(ROOT / "generated" / DEFAULT, tmp_path / "vendor" / DEFAULT)
+    for path in folder.rglob("*"):
+        if path.is_file():
+            assert str(ROOT) not in path.read_text(errors="replace"), path
+    proc, runs = _make_check(folder, CC=cc, **({"CFLAGS": cflags} if cflags else {}))
+    print(proc.stdout)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert re.search(rf"^{cc} .*{re.escape(cflags or '-O2')} ", proc.stdout, re.M)  # the override took
+    assert [r.precision for r in runs] == ["double", "float"]
+    for r in runs:
+        assert list(r.rows) == _checks(folder) and not r.failures
+        assert (r.passed, r.failed) == (len(_checks(folder)), 0)
+    errors = {r.precision: max(e for n, (e, *_) in r.rows.items() if not n.startswith("loop."))
+              for r in runs}
+    assert errors["double"] <= 1e-12 < 1e-8 < errors["float"]   # really two precisions
+
+
+@pytest.mark.parametrize("name", [v for v in specmod.shipped_vehicles() if v != DEFAULT])
+def test_make_check_passes_for_every_shipped_vehicle(tmp_path, name):
+    folder = _copy(ROOT / "generated" / name, tmp_path / name)
+    proc, runs = _make_check(folder, CFLAGS="-O0")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert len(runs) == 2 and all(r.failed == 0 and r.passed > 0 for r in runs)
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None or shutil.which("ctest") is None,
+                    reason="cmake/ctest not installed")
+def test_make_check_runs_under_ctest(tmp_path):
+    folder = _copy(ROOT / "generated" / DEFAULT, tmp_path / DEFAULT)
+    build = tmp_path / "build-cmake"
+    for cmd in (["cmake", "-S", str(folder), "-B", str(build)], ["cmake", "--build", str(build), "-j", "2"]):
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    proc = subprocess.run(["ctest", "--output-on-failure"], cwd=build, capture_output=True, text=True)
+    print(proc.stdout)
+    assert proc.returncode == 0
+    assert "100% tests passed, 0 tests failed out of 2" in proc.stdout
+
+
+def _flip_first_constant(code: str, prefix: str, function: str) -> str:
+    """Negate the first non-zero numeric constant in the CasADi body of one function."""
+    static = re.search(rf"int {prefix}_{function}_casadi\([^)]*\)\s*\{{[^}}]*?return (casadi_f\d+)\(", code)
+    start = code.index(f"static int {static.group(1)}(")
+    end = code.index("\n}\n", start)
+    body = code[start:end]
+    m = re.search(r"(a\d+)=(-?\d[\d.]*(?:e[+-]?\d+)?F?);", body)
+    while m and float(m.group(2).rstrip("F")) == 0:
+        m = re.search(r"(a\d+)=(-?\d[\d.]*(?:e[+-]?\d+)?F?);", body[m.end():])
+    value = m.group(2)
+    flipped = value[1:] if value.startswith("-") else "-" + value
+    body = body.replace(m.group(0), f"{m.group(1)}={flipped};", 1)
+    return code[:start] + body + code[end:]
+
+
+def test_make_check_names_a_flipped_coefficient(generated_dirs, tmp_path):
+    """One constant of reference_model negated in both precisions: make check fails and names
+    reference_model (and the loop, which calls it); every other function still passes."""
+    folder = _copy(generated_dirs[DEFAULT], tmp_path / DEFAULT)
+    for precision in ("double", "float"):
+        path = folder / precision / f"{DEFAULT}_model.c"
+        before = path.read_text()
+        path.write_text(_flip_first_constant(before, DEFAULT, "reference_model"))
+        assert path.read_text() != before
+    proc, runs = _make_check(folder, CFLAGS="-O0")
+    print(proc.stdout)
+    assert proc.returncode != 0
+    assert len(runs) == 2
+    for r in runs:
+        assert "reference_model" in r.failures
+        assert {n for n in r.failures if not n.startswith("loop.")} == {"reference_model"}
+        assert re.search(r"^reference_model\s+\S+\s+\S+\s+FAIL", r.output, re.M)
+        assert r.failed == len(r.failures) > 0
+
+
+def test_vectors_come_from_the_oracle_not_the_model(tmp_path, monkeypatch):
+    """A wrong CasADi model (one sign of the restoring forces flipped, as in
+    test_verify.py::test_verifier_catches_a_model_bug): the code is wrong, the vectors written
+    with it are the oracle's and disagree, on exactly the functions that use g(eta)."""
+    from codegen.model import dynamics
+
+    original = dynamics.gvect
+
+    def wrong_gvect(p, eta):
+        g = original(p, eta)
+        g[4] = -g[4]
+        return g
+
+    monkeypatch.setattr(dynamics, "gvect", wrong_gvect)
+    folder = tmp_path / DEFAULT
+    write_files(render_folder(specmod.load_spec(DEFAULT), ("double",)), folder)
+    proc, runs = _make_check(folder, CFLAGS="-O0")
+    print(proc.stdout)
+    assert proc.returncode != 0 and len(runs) == 1
+    failed = {n for n in runs[0].failures if not n.startswith("loop.")}
+    assert failed == {"restoring", "inverse_dynamics", "forward_dynamics", "plant_dynamics",
+                      "control_law", "regressor", "adaptation", "control_step"}
+    assert "loop.tau" in runs[0].failures      # the loop runs the wrong law too
+
+
+def test_vectors_are_small_and_cover_saturation_and_every_fault(generated_dirs):
+    sizes = {v: (ROOT / "generated" / v / "test" / "vectors.h").stat().st_size
+             for v in specmod.shipped_vehicles()}
+    print("vectors.h bytes:", sizes)
+    assert all(0 < s < 1_000_000 for s in sizes.values())
+    folder = generated_dirs[DEFAULT]
+    manifest = json.loads((folder / "manifest.json").read_text())
+    vec = reference_vectors(manifest, (folder / "spec.toml").read_text())
+    both, double_only = coverage(vec, manifest, False), coverage(vec, manifest, True)
+    print("loop ticks per flag, both builds:", both, "double only:", double_only)
+    for name in FLAGS:
+        if name != "FAULT_INTERNAL":
+            assert both[name] > 0, name
+    assert double_only["FAULT_INTERNAL"] > 0     # needs inputs beyond float's range
+    assert {s["safe_output"] for s in vec.segments if not s["double_only"]} == {0, 1}
+
+
+def test_make_check_without_a_controller(tmp_path):
+    """A spec without [control]: no loop, no runtime copy; the functions are still checked."""
+    text = (ROOT / "codegen" / "spec" / "vehicles" / f"{DEFAULT}.toml").read_text()
+    path = tmp_path / "model_only.toml"
+    path.write_text(text[:text.index("[control]")])
+    folder = tmp_path / "model_only"
+    write_files(render_folder(specmod.load_spec(path), ("double",)), folder)
+    assert not (folder / "runtime").exists()
+    proc, runs = _make_check(folder, CFLAGS="-O0")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert list(runs[0].rows) == _checks(folder) and not any(n.startswith("loop") for n in runs[0].rows)
