@@ -66,3 +66,15 @@ def test_report(generated_dirs, tmp_path):
     for name in tg.TARGETS:
         assert f"| {name} (" in text
     assert "control_step" in text and "instructions / tick" in text
+
+
+@pytest.mark.parametrize("target", list(tg.TARGETS))
+def test_make_check_program_passes_on_the_target(generated_dirs, target, tmp_path):
+    """`make check`'s program (test/check.c and the oracle's vectors) cross-compiled with the PIL
+    start-up and run on the emulated core, output over semihosting: every check passes."""
+    from codegen.verify.target_check import check_on_target
+
+    run = check_on_target(generated_dirs[specmod.DEFAULT_VEHICLE], tg.TARGETS[target], tmp_path)
+    print(f"{target}:\n{run.output}")
+    assert run.precision == tg.TARGETS[target].precision
+    assert run.ok and run.failed == 0 and run.passed == len(run.rows) > 14, run.output

@@ -1,0 +1,101 @@
+"""`make check` of a generated folder, on the host or on the emulated Cortex-M cores.
+
+The same test program (test/check.c, with the folder's own copy of the loop in runtime/) is
+cross-compiled for Cortex-M4F (float) and Cortex-M7 (double) with the PIL start-up code
+(c_runtime/targets/startup.c: FPU on, .data/.bss, semihosting) and run under qemu; its printf
+lines come back over semihosting and its exit status is qemu's.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from codegen.errors import TargetError
+from codegen.verify.targets import COMMON_FLAGS, TARGET_DIR, Target, run_qemu
+
+_LINE = re.compile(r"^(\S+)\s+(\S+)\s+(\S+)\s+(ok|FAIL)\b\s*(.*)$")
+_SUMMARY = re.compile(r"^(\d+) passed, (\d+) failed$", re.M)
+
+
+@dataclass
+class CheckRun:
+    """The output of one run of the check program: {check: (error, bound, ok, detail)}."""
+
+    precision: str
+    returncode: int
+    output: str
+    rows: dict = field(default_factory=dict)
+    passed: int = -1
+    failed: int = -1
+
+    @property
+    def ok(self) -> bool:
+        return self.returncode == 0 and self.failed == 0 and self.passed > 0
+
+    @property
+    def failures(self) -> list[str]:
+        return [name for name, (_, _, ok, _) in self.rows.items() if not ok]
+
+
+def parse_check_output(text: str) -> list[CheckRun]:
+    """Split the output of `make check` (one or more precisions) into runs."""
+    runs, current = [], None
+    for line in text.splitlines():
+        head = re.match(r"^\S+ (double|float): make check", line)
+        if head:
+            current = CheckRun(head.group(1), 0, "")
+            runs.append(current)
+            continue
+        if current is None:
+            continue
+        current.output += line + "\n"
+        m = _LINE.match(line)
+        if m and m.group(1) != "check":
+            current.rows[m.group(1)] = (float(m.group(2)), float(m.group(3)), m.group(4) == "ok",
+                                        m.group(5))
+        s = _SUMMARY.match(line)
+        if s:
+            current.passed, current.failed = int(s.group(1)), int(s.group(2))
+    return runs
+
+
+def _run(cmd, what: str, cwd=None):
+    proc = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, cwd=cwd)
+    if proc.returncode != 0:
+        raise TargetError(f"{what} failed:\n{' '.join(map(str, cmd))}\n{proc.stdout}{proc.stderr}")
+    return proc
+
+
+def build_check_target(gen_dir: Path, target: Target, build_dir: Path) -> Path:
+    """Cross-compile test/check.c with the folder's sources of the target's precision."""
+    gen_dir, build_dir = Path(gen_dir).resolve(), Path(build_dir).resolve()
+    build_dir.mkdir(parents=True, exist_ok=True)
+    precision = gen_dir / target.precision
+    sources = sorted(precision.glob("*.c")) + sorted((gen_dir / "runtime").glob("*.c")) + \
+        [gen_dir / "test" / "check.c", TARGET_DIR / "startup.c"]
+    flags = [*COMMON_FLAGS, *target.cpu_flags, "-ffunction-sections", "-fdata-sections",
+             f"-I{precision}", f"-I{gen_dir / 'runtime'}", f"-I{gen_dir / 'test'}"]
+    objects = []
+    for src in sources:
+        obj = build_dir / (src.stem + ".o")
+        _run(["arm-none-eabi-gcc", *flags, "-c", src, "-o", obj], f"{target.name} compile of {src.name}")
+        objects.append(obj)
+    elf = build_dir / "check.elf"
+    _run(["arm-none-eabi-gcc", *target.cpu_flags, "-nostartfiles", "--specs=rdimon.specs",
+          "-Wl,--gc-sections", "-T", TARGET_DIR / "mps2.ld", *objects, "-o", elf, "-lm"],
+         f"{target.name} link of the check program")
+    return elf
+
+
+def check_on_target(gen_dir: Path, target: Target, build_dir: Path) -> CheckRun:
+    """Build and run `make check`'s program on the emulated core; the parsed run."""
+    rc, out = run_qemu(build_check_target(gen_dir, target, build_dir), target)
+    runs = parse_check_output(out)
+    if len(runs) != 1 or runs[0].passed < 0:
+        raise TargetError(f"{target.name}: the check program did not finish (exit {rc}):\n{out[-2000:]}")
+    run = runs[0]
+    run.returncode = rc
+    return run
