@@ -84,6 +84,7 @@ def cmd_eval(args) -> int:
 
 
 def cmd_golden(args) -> int:
+    from codegen.verify.diff import golden_verdict
     from codegen.verify.generation import generate
 
     root = Path(args.root)
@@ -100,6 +101,8 @@ def cmd_golden(args) -> int:
             sys.stdout.writelines(diff[:60])
         stale += len(differences)
         print(f"{gen_dir}: {'up to date' if not differences else 'STALE'}")
+        if differences:   # the bytes differ: does it matter? (uvac diff's verdict)
+            print(f"{gen_dir}: uvac diff verdict: {golden_verdict(spec, gen_dir)}")
     if stale:
         print("generated files differ from a regeneration: run `make golden` and commit", file=sys.stderr)
         return EXIT_FAIL

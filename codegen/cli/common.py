@@ -11,6 +11,8 @@ from codegen import spec as specmod
 from codegen.errors import UsageError
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
+# `uvac diff`'s verdicts beyond equivalent (0): changed, incompatible (API or theta layout)
+EXIT_CHANGED, EXIT_INCOMPATIBLE = 3, 4
 VEHICLE_HELP = (f"shipped vehicle name or path to a spec .toml (default {specmod.DEFAULT_VEHICLE})")
 
 
