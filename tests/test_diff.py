@@ -13,7 +13,7 @@ from codegen import spec as specmod
 from codegen.cli.common import EXIT_CHANGED, EXIT_INCOMPATIBLE, EXIT_OK
 from codegen.cli.main import main
 from codegen.export.generate import render, write_files
-from codegen.verify.diff import CHANGED, EQUIVALENT, INCOMPATIBLE, compare
+from codegen.verify.diff import CHANGED, EQUIVALENT, compare
 from codegen.verify.generation import generate
 
 DEFAULT = specmod.DEFAULT_VEHICLE
@@ -62,9 +62,9 @@ def test_regeneration_is_equivalent(generated_dirs, default_text, tmp_path):
     assert (new / "spec.toml").read_text() != (generated_dirs[DEFAULT] / "spec.toml").read_text()
 
 
-def test_changed_damping_coefficient_is_changed(generated_dirs, default_text, tmp_path):
+def test_changed_damping_coefficient_is_changed(generated_dirs, default_text, tmp_path, capsys):
     """X_u (linear surge damping) 13.7 -> 15.07 N s/m (+10 %): changed, naming the functions
-    that use it and how much; the regressor (independent of theta) stays the same."""
+    that use it and how much; the regressor (independent of theta) stays the same; exit 3."""
     old_line = "linear = [13.7, 0.0, 33.0, 0.0, 0.8, 0.0]"
     assert old_line in default_text, "fixture out of date"
     new = _generate(default_text.replace(old_line, "linear = [15.07, 0.0, 33.0, 0.0, 0.8, 0.0]"),
@@ -79,33 +79,28 @@ def test_changed_damping_coefficient_is_changed(generated_dirs, default_text, tm
     summary = report.summary()
     assert summary.startswith("changed: damping (max relative ")
     assert all(fn in summary for fn in USES_X_U) and "regressor" not in summary
+    args = [str(generated_dirs[DEFAULT]), str(new), "--samples", "2", "--precision", "double"]
+    assert main(["diff", *args]) == EXIT_CHANGED
+    assert "verdict: changed: damping" in capsys.readouterr().out
 
 
-def test_added_thruster_is_incompatible_and_exit_codes(default_text, tmp_path, capsys):
-    """A ninth thruster: incompatible (the loop's structs and the allocation arrays change
-    size), exit 4; the CLI also gives 0 for a regeneration and 3 for a changed number."""
+def test_added_thruster_is_incompatible_and_exit_codes(generated_dirs, default_text, tmp_path, capsys):
+    """A ninth thruster (NEW given as a spec, generated on the fly): incompatible, because the
+    loop's structs and the allocation's arrays change size; exit 4. A folder against itself:
+    equivalent, exit 0; bad arguments: exit 2."""
     assert "[allocation]" in default_text
     t9 = tmp_path / "t9.toml"
     t9.write_text(default_text.replace("[allocation]", THRUSTER_9 + "[allocation]", 1))
-    old = _generate(default_text, tmp_path, "old")
+    old = str(generated_dirs[DEFAULT])
     args = ["--samples", "2", "--precision", "double"]
-    assert main(["diff", str(old), str(t9), *args]) == EXIT_INCOMPATIBLE
+    assert main(["diff", old, str(t9), *args]) == EXIT_INCOMPATIBLE
     out = capsys.readouterr().out
-    assert re.search(r"^verdict: incompatible: thrusters: 8 -> 9 entries; added T9", out, re.M), out
-    report = compare(old, _generate(t9.read_text(), tmp_path, "new"), samples=2)
-    assert report.verdict == INCOMPATIBLE
-    assert main(["diff", str(old), DEFAULT, *args]) == EXIT_OK
+    assert re.search(r"^verdict: incompatible: thrusters: 8 -> 9 entries; added T9$", out, re.M), out
+    assert main(["diff", old, old, *args]) == EXIT_OK
     assert "verdict: equivalent" in capsys.readouterr().out
-    assert main(["diff", str(old), DEFAULT, "--samples", "1"]) == 2      # bad input
-    bigger_mass = default_text.replace("mass = 13.5", "mass = 13.6", 1)
-    assert bigger_mass != default_text
-    assert main(["diff", str(old), str(_spec(tmp_path, bigger_mass)), *args]) == EXIT_CHANGED
-
-
-def _spec(tmp_path: Path, text: str) -> Path:
-    path = tmp_path / "edited.toml"
-    path.write_text(text)
-    return path
+    assert main(["diff", old, old, "--samples", "1"]) == 2
+    assert main(["diff", old, str(tmp_path), *args]) == 2      # a folder that is not generated
+    assert "without a generated manifest.json" in capsys.readouterr().err
 
 
 def test_golden_prints_the_verdict_when_bytes_differ(tmp_path, capsys):
