@@ -68,13 +68,36 @@ def test_report(generated_dirs, tmp_path):
     assert "control_step" in text and "instructions / tick" in text
 
 
-@pytest.mark.parametrize("target", list(tg.TARGETS))
-def test_make_check_program_passes_on_the_target(generated_dirs, target, tmp_path):
+def test_make_check_passes_on_the_targets(generated_dirs, tmp_path):
     """`make check`'s program (test/check.c and the oracle's vectors) cross-compiled with the PIL
-    start-up and run on the emulated core, output over semihosting: every check passes."""
-    from codegen.verify.target_check import check_on_target
+    start-up and run on the emulated M4F (float) and M7 (double), output over semihosting: every
+    check passes; the section `uvac report` adds says so."""
+    from codegen.verify.target_check import check_section
 
-    run = check_on_target(generated_dirs[specmod.DEFAULT_VEHICLE], tg.TARGETS[target], tmp_path)
-    print(f"{target}:\n{run.output}")
-    assert run.precision == tg.TARGETS[target].precision
-    assert run.ok and run.failed == 0 and run.passed == len(run.rows) > 14, run.output
+    lines, runs = check_section(generated_dirs[specmod.DEFAULT_VEHICLE], tmp_path, tg.TARGETS)
+    print("\n".join(lines))
+    for run in runs:
+        print(run.output)
+    assert [r.precision for r in runs] == [t.precision for t in tg.TARGETS.values()]
+    for name, run in zip(tg.TARGETS, runs):
+        assert run.ok and run.failed == 0 and run.passed == len(run.rows) == 17, run.output
+        assert f"| {name} | {run.precision} | 17 | 0 |" in "\n".join(lines)
+
+
+def test_make_check_fails_on_the_target_with_a_wrong_function(generated_dirs, tmp_path):
+    """One constant of reference_model negated in the float code: on the M4F the program names
+    reference_model and exits non-zero through semihosting."""
+    import shutil
+
+    from codegen.verify.target_check import check_on_target
+    from test_check import _flip_first_constant
+
+    name = specmod.DEFAULT_VEHICLE
+    folder = tmp_path / name
+    shutil.copytree(generated_dirs[name], folder, ignore=shutil.ignore_patterns("build"))
+    path = folder / "float" / f"{name}_model.c"
+    path.write_text(_flip_first_constant(path.read_text(), name, "reference_model"))
+    run = check_on_target(folder, tg.TARGETS["cortex-m4f"], tmp_path / "build")
+    print(run.output)
+    assert run.returncode != 0 and not run.ok
+    assert "reference_model" in run.failures and run.failed == len(run.failures)

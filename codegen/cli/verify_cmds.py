@@ -68,6 +68,7 @@ def verify_eigen(args) -> int:
 
 def cmd_report(args) -> int:
     from codegen.verify import targets as tg
+    from codegen.verify.target_check import check_section
 
     spec = specmod.load_spec(args.vehicle)
     if spec.control is None:
@@ -83,12 +84,17 @@ def cmd_report(args) -> int:
     print(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...", file=sys.stderr)
     try:
         text = tg.report(gen_dir, gen_dir / "build" / "targets")
+        lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
     except tg.TargetError as exc:
         print(f"uvac report: {exc}", file=sys.stderr)
         return EXIT_FAIL
+    text += "\n".join(lines) + "\n"
     (out_dir / "report.md").write_text(text)
     print(text)
     print(f"wrote {out_dir / 'report.md'}")
+    if not all(r.ok for r in runs):
+        print("FAILED: make check failed on a target (see the table)", file=sys.stderr)
+        return EXIT_FAIL
     return 0
 
 

@@ -99,3 +99,24 @@ def check_on_target(gen_dir: Path, target: Target, build_dir: Path) -> CheckRun:
     run = runs[0]
     run.returncode = rc
     return run
+
+
+def check_section(gen_dir: Path, build_root: Path, targets: dict) -> tuple[list[str], list[CheckRun]]:
+    """The markdown section of `uvac report` on `make check` run on each emulated core: one row
+    per target (checks passed and failed, the worst error relative to its bound), and the runs."""
+    lines = ["", "## `make check` on the targets", "",
+             "The folder's own self-test (test/check.c replaying the oracle's reference vectors of "
+             "test/vectors.h) cross-compiled with the PIL start-up code and run on the emulated "
+             "core; output over semihosting.", "",
+             "| target | precision | passed | failed | worst check (error / bound) |",
+             "| --- | --- | --- | --- | --- |"]
+    runs = []
+    for name, target in targets.items():
+        run = check_on_target(gen_dir, target, Path(build_root) / name / "check")
+        runs.append(run)
+        worst = max(run.rows.items(), key=lambda kv: kv[1][0] / kv[1][1] if kv[1][1] else 0.0)
+        error, bnd = worst[1][0], worst[1][1]
+        lines.append(f"| {name} | {run.precision} | {run.passed} | {run.failed}"
+                     f"{' (' + ', '.join(run.failures) + ')' if run.failures else ''} | "
+                     f"{worst[0]}: {error:.3g} / {bnd:.0e} |")
+    return lines, runs
