@@ -13,6 +13,7 @@
 #   make check PRECISION=float one precision; CC=, CFLAGS= as above; RUN="qemu-arm ..." runs the
 #                             test program through an emulator; RUNTIME=dir takes uvac_loop.h/.c from
 #                             dir instead of the copy in runtime/
+
 PRECISION ?= double
 CC        ?= cc
 CFLAGS    ?= -O2
