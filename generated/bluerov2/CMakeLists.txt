@@ -6,7 +6,7 @@
 #
 # add_subdirectory() this folder, then link bluerov2_double or bluerov2_float.
 # Built on its own (the top-level project), it also builds the self-test bluerov2_check_<precision>
-# and registers it with CTest: cmake -S . -B build-cmake && cmake --build build-cmake && ctest --test-dir build-cmake
+# and registers it with CTest: cmake -S . -B build-cmake && cmake --build build-cmake && (cd build-cmake && ctest)
 cmake_minimum_required(VERSION 3.13)
 project(bluerov2 C)
 
