@@ -22,7 +22,7 @@ def _default_toml() -> str:
     return specmod.resolve(DEFAULT).read_text()
 
 
-@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "simulate", "mission", "report", "campaign", "golden"])
+@pytest.mark.parametrize("command", ["check", "generate", "build", "verify", "eval", "simulate", "mission", "report", "campaign", "golden", "diff"])
 def test_every_command_has_help(command, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "--help"])
