@@ -13,7 +13,7 @@ from codegen.bindings.clib import Library, build, read_manifest
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, add_vehicle, finish,
                                 gen_dir_of, output_dir, warn)
 from codegen.errors import CLibError, UsageError
-from codegen.export.pipeline import ensure_generated, golden_differences
+from codegen.verify.generation import ensure_generated, golden_differences
 
 
 # what `uvac eval` can call, known before anything is generated (tests/test_cli_errors.py
@@ -61,13 +61,12 @@ def cmd_check(args) -> int:
 
 def cmd_generate(args) -> int:
     from codegen.export.casadi_backend import PRECISIONS
-    from codegen.export.generate import render, write_files
+    from codegen.verify.generation import generate
 
     spec = specmod.load_spec(args.vehicle)
     gen_dir = output_dir(args.out, "--out") if args.out else Path("generated") / spec.name
     precisions = (args.precision,) if args.precision else PRECISIONS
-    files = render(spec, precisions)  # everything rendered before anything is written
-    changed = write_files(files, gen_dir)
+    files, changed = generate(spec, gen_dir, precisions)  # rendered (vectors too) before written
     print(f"{gen_dir}: {len(files)} files ({len(changed)} changed), precision {', '.join(precisions)}")
     return 0
 
@@ -121,7 +120,8 @@ def cmd_eval(args) -> int:
 
 
 def cmd_golden(args) -> int:
-    from codegen.export.generate import render, write_files
+    from codegen.verify.diff import golden_verdict
+    from codegen.verify.generation import generate
 
     root = Path(args.root)
     stale = 0
@@ -130,7 +130,7 @@ def cmd_golden(args) -> int:
         gen_dir = root / spec.name
         if args.update:
             out = output_dir(gen_dir, "--root")       # checked before the (slow) rendering
-            changed = write_files(render(spec), out)
+            changed = generate(spec, out)[1]
             print(f"{gen_dir}: {len(changed)} file(s) updated")
             continue
         differences = golden_differences(spec, gen_dir)
@@ -138,6 +138,8 @@ def cmd_golden(args) -> int:
             sys.stdout.writelines(diff[:60])
         stale += len(differences)
         print(f"{gen_dir}: {'up to date' if not differences else 'STALE'}")
+        if differences:   # the bytes differ: does it matter? (uvac diff's verdict)
+            print(f"{gen_dir}: uvac diff verdict: {golden_verdict(spec, gen_dir)}")
     if stale:
         print("generated files differ from a regeneration: run `make golden` and commit", file=sys.stderr)
         return EXIT_FAIL

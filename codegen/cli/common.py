@@ -45,6 +45,9 @@ def add_strict(s) -> None:
     s.add_argument("--strict", action="store_true",
                    help="exit with status 1 when there are warnings (for CI)")
 
+# `uvac diff`'s verdicts beyond equivalent (0): changed, incompatible (API or theta layout)
+EXIT_CHANGED, EXIT_INCOMPATIBLE = 3, 4
+
 
 def gen_dir_of(args, spec) -> Path:
     """The generated folder a command reads (--gen), checked before any work: a folder, or one

@@ -14,7 +14,7 @@ import argparse
 import sys
 
 from codegen import spec as specmod
-from codegen.cli import build_cmds, sim_cmds, verify_cmds
+from codegen.cli import build_cmds, diff_cmds, sim_cmds, verify_cmds
 from codegen.errors import UvacError
 
 
@@ -46,7 +46,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=version(),
                    help="the versions of uvac, casadi and python, then exit")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for group in (build_cmds, verify_cmds, sim_cmds):
+    for group in (build_cmds, verify_cmds, sim_cmds, diff_cmds):
         group.register(sub)
     return p
 

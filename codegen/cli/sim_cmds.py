@@ -13,7 +13,7 @@ from codegen.cli.common import (add_gen, add_out, add_realism_options, add_stric
                                 control_spec, finish, floats, gen_dir_of, output_dir,
                                 output_file, realism_options, warn)
 from codegen.errors import UsageError
-from codegen.export.pipeline import ensure_generated
+from codegen.verify.generation import ensure_generated
 
 
 def _stderr(msg: str) -> None:

@@ -9,7 +9,7 @@ from codegen import spec as specmod
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_vehicle, control_spec,
                                 gen_dir_of, output_dir)
 from codegen.errors import UsageError
-from codegen.export.pipeline import ensure_generated
+from codegen.verify.generation import ensure_generated
 
 
 def cmd_verify(args) -> int:
@@ -81,6 +81,7 @@ def verify_eigen(args) -> int:
 
 def cmd_report(args) -> int:
     from codegen.verify import targets as tg
+    from codegen.verify.target_check import check_section
 
     spec = control_spec(args.vehicle, "report")
     out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
@@ -91,11 +92,20 @@ def cmd_report(args) -> int:
     gen_dir = gen_dir_of(args, spec)
     ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
     print(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...", file=sys.stderr)
-    text = tg.report(gen_dir, gen_dir / "build" / "targets")
+    try:
+        text = tg.report(gen_dir, gen_dir / "build" / "targets")
+        lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
+    except tg.TargetError as exc:
+        print(f"uvac report: {exc}", file=sys.stderr)
+        return EXIT_FAIL
+    text += "\n".join(lines) + "\n"
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "report.md").write_text(text)
     print(text)
     print(f"wrote {out_dir / 'report.md'}")
+    if not all(r.ok for r in runs):
+        print("FAILED: make check failed on a target (see the table)", file=sys.stderr)
+        return EXIT_FAIL
     return 0
 
 
