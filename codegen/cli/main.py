@@ -8,7 +8,7 @@ import argparse
 import sys
 
 from codegen import spec as specmod
-from codegen.cli import build_cmds, sim_cmds, verify_cmds
+from codegen.cli import build_cmds, compare_cmds, sim_cmds, verify_cmds
 from codegen.errors import UvacError
 
 
@@ -19,7 +19,7 @@ def parser() -> argparse.ArgumentParser:
         "CasADi model -> generated embedded C, verified against an independent oracle.",
         epilog=f"shipped vehicles: {vehicles}. Frames: NED / SNAME body axes; SI units.")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for group in (build_cmds, verify_cmds, sim_cmds):
+    for group in (build_cmds, verify_cmds, sim_cmds, compare_cmds):
         group.register(sub)
     return p
 

@@ -114,26 +114,35 @@ def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = 
     gen_dir = str(Path(gen_dir).resolve())
     manifest = json.loads((Path(gen_dir) / "manifest.json").read_text())
     runs = sample_runs(manifest, cfg)
+    done = map_chunks(_run_many, lambda chunk: (gen_dir, chunk, cfg), runs, dask_address,
+                      workers, progress)
+    return sorted(done, key=lambda r: r.index)
+
+
+def map_chunks(work, args_of, items: list, dask_address: str | None = None,
+               workers: int | None = None, progress=None) -> list:
+    """work(args_of(chunk)) -> list over chunks of ``items``, on local processes or a Dask
+    cluster (the back end of every campaign); the results of all chunks, in completion order."""
     workers = workers or os.cpu_count() or 1
-    chunks = [runs[i::max(1, workers * 4)] for i in range(max(1, workers * 4))]
+    chunks = [items[i::max(1, workers * 4)] for i in range(max(1, workers * 4))]
     chunks = [c for c in chunks if c]
-    done: list[Run] = []
+    done: list = []
     if dask_address:
         from distributed import Client, as_completed
 
         with Client(dask_address) as client:
-            futures = client.map(_run_many, [(gen_dir, c, cfg) for c in chunks], pure=False)
+            futures = client.map(work, [args_of(c) for c in chunks], pure=False)
             for fut in as_completed(futures):
                 done.extend(fut.result())
                 if progress:
-                    progress(len(done), len(runs))
+                    progress(len(done), len(items))
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            for part in pool.map(_run_many, [(gen_dir, c, cfg) for c in chunks]):
+            for part in pool.map(work, [args_of(c) for c in chunks]):
                 done.extend(part)
                 if progress:
-                    progress(len(done), len(runs))
-    return sorted(done, key=lambda r: r.index)
+                    progress(len(done), len(items))
+    return done
 
 
 def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path, vehicle: str) -> str:

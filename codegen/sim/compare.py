@@ -1,0 +1,264 @@
+"""`uvac compare`: the paper's law against the laws people fly today, on the same missions.
+
+Every law flies the controller interface of codegen/sim/controller.py (same reference model,
+allocation, saturation, command inversion, SIL plant, thrusters, delay, noise), with the gains
+frozen by the tuning procedure of codegen/sim/tuning.py. The paper's law is its generated C loop
+(tuned weights, generated into the output folder), adaptive and with adaptation off.
+
+Runs: the main mission (120 s) and station keeping from an offset (60 s), each under three
+conditions: the controller's model exact ("nominal"), 30 % wrong in the adapted parameters
+(the simulator's sign pattern, seed 0: every law gets the same wrong model), and 30 % wrong with
+the mission current. Campaign mode: N sampled plants per law (codegen/sim/campaign.py's
+sampling and local / Dask back end), percentiles.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from codegen.sim.baselines import BASELINES
+from codegen.sim.controller import LawRunner, PaperLaw
+from codegen.sim.mission import MISSION, RunSummary
+from codegen.sim.results import SimConfig
+from codegen.sim.scenarios import SCENARIOS
+from codegen.sim.tuning import PAPER_WEIGHTS, paper_folder, read_tuned
+
+OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])     # station keeping: initial pose error [m, rad]
+RUNS = {"mission": ("mission", MISSION["duration"], np.zeros(6)),
+        "station": ("station", 60.0, OFFSET)}
+CONDITIONS = {"nominal": (0.0, (0.0, 0.0, 0.0)),
+              "30 % error": (MISSION["param_error"], (0.0, 0.0, 0.0)),
+              "30 % error + current": (MISSION["param_error"], MISSION["current"])}
+LAWS = ("paper", "paper, no adaptation", "ardusub", "fossen", "smc")
+LABELS = {"paper": "paper (adaptive)", "paper, no adaptation": "paper (no adaptation)",
+          "ardusub": "ArduSub cascade PID", "fossen": "Fossen nonlinear PID",
+          "smc": "sliding mode (uuv_simulator)"}
+
+
+@dataclass
+class Contenders:
+    """The laws of a comparison: the vehicle's runner, the paper's tuned folder and every gain."""
+    gen_dir: Path
+    paper_dir: Path
+    gains: dict            # law -> gains (the paper's: its weights)
+    source: str            # which vehicle's frozen gains ("" when untuned)
+
+    def runner(self, law: str) -> LawRunner:
+        return _runner(self.paper_dir if law.startswith("paper") else self.gen_dir)
+
+    def make(self, law: str, runner: LawRunner):
+        return PaperLaw(runner.lib) if law.startswith("paper") else BASELINES[law](**self.gains[law])
+
+
+_RUNNERS: dict = {}
+
+
+def _runner(folder: Path) -> LawRunner:
+    key = str(Path(folder).resolve())
+    if key not in _RUNNERS:
+        _RUNNERS[key] = LawRunner(Path(key))
+    return _RUNNERS[key]
+
+
+def contenders(spec, gen_dir: Path, out_dir: Path, tuned: dict | None = None) -> Contenders:
+    """The tuned laws of ``spec``: its own frozen gains, else the default vehicle's (the baselines'
+    gains are normalised by the vehicle's model), else the published defaults."""
+    from codegen.spec import DEFAULT_VEHICLE
+
+    tuned = read_tuned() if tuned is None else tuned
+    source = spec.name if spec.name in tuned else (DEFAULT_VEHICLE if DEFAULT_VEHICLE in tuned else "")
+    laws = tuned[source]["laws"] if source else {}
+    gains = {name: dict(laws[name]["gains"]) if name in laws else dict(cls.GAINS)
+             for name, cls in BASELINES.items()}
+    gains["paper"] = dict(laws["paper"]["gains"]) if "paper" in laws else dict(PAPER_WEIGHTS)
+    paper_dir = paper_folder(spec.path, gains["paper"], Path(out_dir) / "generated" / f"{spec.name}_tuned")
+    return Contenders(Path(gen_dir), paper_dir, gains, source)
+
+
+def config(condition: str, run: str, duration_scale: float = 1.0, **realism) -> SimConfig:
+    error, current = CONDITIONS[condition]
+    _, duration, offset = RUNS[run]
+    return SimConfig(duration=duration * duration_scale, param_error=error,
+                     current=np.array(current, float), initial_error=offset, **realism)
+
+
+def fly(c: Contenders, law: str, run: str, cfg: SimConfig):
+    """One run of one law (the paper's in its C loop)."""
+    runner = c.runner(law)
+    scenario = SCENARIOS[RUNS[run][0]]
+    if law.startswith("paper"):
+        cfg.adaptive = law == "paper"
+        return runner.sim.run(scenario, cfg, engine="c")
+    return runner.run(c.make(law, runner), scenario, cfg)
+
+
+def run_matrix(c: Contenders, duration_scale: float = 1.0, realism: dict | None = None,
+               progress=None) -> dict:
+    """{(run, condition, law): (RunSummary, SimResult)} over RUNS x CONDITIONS x LAWS."""
+    out = {}
+    for run in RUNS:
+        for condition in CONDITIONS:
+            for law in LAWS:
+                if progress:
+                    progress(run, condition, law)
+                r = fly(c, law, run, config(condition, run, duration_scale, **(realism or {})))
+                out[(run, condition, law)] = (RunSummary.of(LABELS[law], r, _period(c)), r)
+    return out
+
+
+def _period(c: Contenders) -> float:
+    return c.runner("ardusub").period
+
+
+def table(results: dict, vehicle: str) -> str:
+    """Markdown: per run, one row per (condition, law)."""
+    dofs = ("x [m]", "y [m]", "z [m]", "roll", "pitch", "yaw")
+    head = (["condition", "law", "RMS ‖e‖"] + [f"RMS {d}" for d in dofs]
+            + ["energy [N s]", "max thrust [N]", "saturated [s]"])
+    lines = [f"# `uvac compare {vehicle}`", ""]
+    for run in RUNS:
+        name, duration, offset = RUNS[run]
+        what = (f"the {duration:g} s main mission" if run == "mission" else
+                f"{duration:g} s of station keeping from an offset of {offset.tolist()} m, rad")
+        lines += [f"## {run}: {what}", "", "| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+        for condition in CONDITIONS:
+            for law in LAWS:
+                key = (run, condition, law)
+                if key not in results:
+                    continue
+                s = results[key][0]
+                lines.append("| " + " | ".join(
+                    [condition, s.label, f"{s.rms_total:.4f}"] + [f"{v:.4f}" for v in s.rms_dof]
+                    + [f"{s.energy:.0f}", f"{s.max_thrust:.1f}", f"{s.time_saturated:.1f}"]) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def plot(results: dict, path: Path, title: str) -> None:
+    """Position and attitude error norms over time: a column per run, a row per condition."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(CONDITIONS), len(RUNS), figsize=(13, 10), squeeze=False)
+    for j, run in enumerate(RUNS):
+        for i, condition in enumerate(CONDITIONS):
+            ax = axes[i][j]
+            for law in LAWS:
+                if (run, condition, law) in results:
+                    s, r = results[(run, condition, law)]
+                    e = r.stacked("e")
+                    ax.semilogy(r.t, np.maximum(np.linalg.norm(e, axis=1), 1e-5), lw=0.9,
+                                label=f"{s.label} ({s.rms_total:.3f})")
+            ax.set_title(f"{run}, {condition}", fontsize=10)
+            ax.set_ylabel("‖e‖ [m, rad]")
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=7)
+        axes[-1][j].set_xlabel("t [s]")
+    fig.suptitle(title + " (legend: RMS ‖e‖)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+# --- campaign: N sampled plants per law ---------------------------------------------------
+
+def campaign_metrics(result, period: float, duration: float) -> dict:
+    f = np.column_stack([result[f"f_{n}"] for n in result.thrusters])
+    total = result.rms_error()[0]
+    return {"rms": total, "rms_last30": result.rms_error(duration - 30.0)[0],
+            "energy": float(np.abs(f).sum() * period), "max_thrust": float(np.abs(f).max()),
+            "saturated_s": float(((result["flags"].astype(int) & 0x100) > 0).sum() * period),
+            "complete": len(result.t) == int(round(duration / period)) + 1}
+
+
+def _campaign_chunk(args) -> list:
+    """Worker: the runs of one chunk for one law, (law, run index, metrics) each."""
+    gen_dir, paper_dir, law, gains, runs, cfg = args
+    c = Contenders(Path(gen_dir), Path(paper_dir), gains, "")
+    runner = c.runner(law)
+    out = []
+    for run in runs:
+        sim_cfg = SimConfig(duration=cfg.duration, current=np.array(run.current), seed=run.seed,
+                            noise=tuple(cfg.noise), thrust_lag=cfg.thrust_lag, delay=cfg.delay,
+                            adaptive=law != "paper, no adaptation")
+        r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg, theta_true=run.theta,
+                       theta_b_hat=runner.sim.theta_b)
+        out.append((law, run.index, campaign_metrics(r, runner.period, cfg.duration)))
+    return out
+
+
+def run_campaign(c: Contenders, cfg, dask_address=None, workers=None, progress=None) -> dict:
+    """{law: [metrics per sampled run]}: every law on the same sampled plants, currents and
+    noise seeds (codegen/sim/campaign.py's sampling), controllers starting from the nominal model."""
+    from codegen.bindings.clib import read_manifest
+    from codegen.sim.campaign import map_chunks, sample_runs
+
+    runs = sample_runs(read_manifest(c.gen_dir), cfg)
+    items = [(law, r) for law in LAWS for r in runs]
+
+    def args_of(chunk):
+        law = chunk[0][0]
+        return (str(c.gen_dir), str(c.paper_dir), law, c.gains, [r for _, r in chunk], cfg)
+
+    by_law = [[it for it in items if it[0] == law] for law in dict.fromkeys(i[0] for i in items)]
+    done = []
+    for part in by_law:
+        done += map_chunks(_campaign_chunk, args_of, part, dask_address, workers or os.cpu_count(),
+                           (lambda n, total, law=part[0][0]: progress(law, n, total)) if progress else None)
+    out: dict = {}
+    for law, index, metrics in sorted(done, key=lambda x: (LAWS.index(x[0]), x[1])):
+        out.setdefault(law, []).append(metrics)
+    return out
+
+
+CAMPAIGN_METRICS = (("rms", "RMS ‖e‖"), ("rms_last30", "RMS ‖e‖, last 30 s"),
+                    ("energy", "energy [N s]"), ("max_thrust", "max thrust [N]"),
+                    ("saturated_s", "saturated [s]"))
+
+
+def campaign_table(metrics: dict, cfg, vehicle: str) -> str:
+    """Markdown: per metric and law, median / p95 / max over the sampled runs."""
+    n = len(next(iter(metrics.values())))
+    lines = [f"## Campaign: {n} sampled plants per law", "",
+             f"The {cfg.duration:g} s mission; true parameters ±{cfg.param_spread:.0%} (uniform) "
+             f"around nominal, every controller's model nominal; current up to {cfg.current:g} m/s "
+             f"in a random direction; measurement noise std {tuple(cfg.noise)} (m, rad, m/s, rad/s); "
+             f"seed {cfg.seed}. The same plants, currents and noise for every law.", "",
+             "| law | " + " | ".join(f"{label}: median / p95 / max" for _, label in CAMPAIGN_METRICS)
+             + " | incomplete runs |", "|" + " --- |" * (len(CAMPAIGN_METRICS) + 2)]
+    for law, runs in metrics.items():
+        cells = []
+        for key, _ in CAMPAIGN_METRICS:
+            v = np.array([m[key] for m in runs], float)
+            cells.append(f"{np.median(v):.4g} / {np.percentile(v, 95):.4g} / {v.max():.4g}")
+        lines.append(f"| {LABELS[law]} | " + " | ".join(cells)
+                     + f" | {sum(not m['complete'] for m in runs)} |")
+    return "\n".join(lines) + "\n"
+
+
+def campaign_plot(metrics: dict, path: Path, title: str) -> None:
+    """Box plots per law: RMS ‖e‖ and energy over the sampled runs."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
+    laws = list(metrics)
+    for a, (key, label) in zip(ax, (("rms", "RMS ‖e‖ [m, rad]"), ("rms_last30", "RMS ‖e‖, last 30 s"),
+                                    ("energy", "energy [N s]"))):
+        a.boxplot([[m[key] for m in metrics[law]] for law in laws], whis=(5, 95))
+        a.set_xticks(range(1, len(laws) + 1), [LABELS[law].replace(" (", "\n(") for law in laws],
+                     fontsize=7)
+        a.set_ylabel(label)
+        a.grid(alpha=0.3)
+    ax[0].set_yscale("log")
+    ax[1].set_yscale("log")
+    fig.suptitle(title + " (boxes: quartiles, whiskers: 5-95 %)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)

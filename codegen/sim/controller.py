@@ -1,0 +1,239 @@
+"""The controller interface of `uvac compare`: every law flies the same tick around the same plant.
+
+Only the law differs. The tick, in order (the embedded loop's, c_runtime/src/uvac_loop.c):
+
+1. the measurement: the SIL plant's state ``delay`` ticks ago plus noise (the python mirror of
+   the SIL plant's sensors, codegen/sim/plant.py);
+2. the reference model (9): the generated ``reference_model``, started at the set-point on the
+   first tick (``start_at_setpoint``), as the C loop does;
+3. the **law**: a wrench tau [N, N m] in the body frame from the measurement and the reference
+   (x_r, x_r', x_r''), told whether the previous tick saturated (for anti-windup);
+4. allocation (22), direction-preserving saturation and command inversion, clamped to the command
+   range: the generated ``allocate``, ``saturate`` and ``thrust_to_command`` of the loop library;
+5. the plant: the SIL plant of c_runtime/src/uvac_sil.c (generated ``plant_dynamics``, RK4,
+   thruster lag / rate limit / deadband) stepped with the commands, ``plant_step`` per sub-step.
+
+The log has the row layout of the C loop's ``sil_run`` (codegen.bindings.loop.LOG_FIELDS), so the
+results, metrics and plots of the C loop apply unchanged. :class:`PaperLaw` is the paper's law on
+this interface (the generated ``control_step``, Euler adaptation, projection): it reproduces the
+C loop's run, which is what shows the interface shares everything but the law.
+
+Not part of the interface: the C loop's input checks and safe output (a law whose wrench is not
+finite ends the run, as a diverging plant ends ``sil_run``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from codegen.facts import DOF_NAMES, FLAG_RECOVERED, FLAG_SATURATED, ssa
+from codegen.sim.plant import Measurements, seed_state
+from codegen.sim.results import SimConfig, SimResult, result_from_log
+from codegen.sim.scenarios import Scenario
+from codegen.sim.simulator import Simulator
+
+__all__ = ["Law", "VehicleModel", "PaperLaw", "LawRunner"]
+
+
+class VehicleModel:
+    """What a model-based law knows of the vehicle: the generated model functions evaluated at the
+    controller's estimate. The base estimate theta_b_hat (the paper's identifiable set) is lifted to
+    a full theta with P theta = theta_b_hat (the nominal theta plus the least-norm correction); M,
+    C, D and g depend on theta only through P theta, so the lift is exact for them."""
+
+    def __init__(self, lib, theta_b_hat: np.ndarray):
+        man = lib.manifest
+        P = np.array(man["control"]["P"], float)
+        theta = np.array([p["nominal"] for p in man["theta"]])
+        self.theta_b_hat = np.asarray(theta_b_hat, float).copy()
+        self.theta = theta + np.linalg.pinv(P) @ (self.theta_b_hat - P @ theta)
+        self._kin, self._cor = lib.bind("kinematics"), lib.bind("coriolis")
+        self._damp, self._rest = lib.bind("damping"), lib.bind("restoring")
+        self.M = lib.bind("mass_matrix")(theta=self.theta)[0].copy()
+        self.M_diag = np.diag(self.M).copy()
+        alloc = man["allocation"]
+        B = np.array(alloc["B"], float)
+        limit = np.array([max(abs(t["thrust_min"]), abs(t["thrust_max"])) for t in alloc["thrusters"]])
+        self.tau_max = np.abs(B) @ limit        # the largest |tau_i| the thrusters give alone [N, N m]
+        self.period = float(man["control"]["period"])
+
+    def kinematics(self, eta, nu):
+        """(J, J^-1, d/dt J^-1) at eta, nu (copies)."""
+        return [a.copy() for a in self._kin(eta=eta, nu=nu)]
+
+    def coriolis(self, nu) -> np.ndarray:
+        return self._cor(nu=nu, theta=self.theta)[0].copy()
+
+    def damping(self, nu) -> np.ndarray:
+        return self._damp(nu=nu, theta=self.theta)[0].copy()
+
+    def restoring(self, eta) -> np.ndarray:
+        return self._rest(eta=eta, theta=self.theta)[0].copy()
+
+
+def errors(model: VehicleModel, eta, nu, x_r, xr_dot):
+    """(e, e_dot, J, J^-1, d/dt J^-1): e = eta - x_r (yaw wrapped), e_dot = J nu - x_r' (NED)."""
+    J, J_inv, J_inv_dot = model.kinematics(eta, nu)
+    e = np.asarray(eta, float) - x_r
+    e[5] = ssa(e[5])
+    return e, J @ nu - xr_dot, J, J_inv, J_inv_dot
+
+
+class Law:
+    """A control law on the interface. ``reset`` before a run; ``wrench`` once per tick.
+
+    The internal state (integrators, filters, estimates) is ``state()`` / ``set_state(x)`` as one
+    vector, so that the closed loop can be linearised the same way for every law
+    (codegen/sim/tuning.py). ``theta_hat`` is the base-parameter estimate the law uses (logged;
+    a fixed model for the laws that do not adapt)."""
+
+    name = "law"
+    gains: dict = {}
+
+    def reset(self, model: VehicleModel, adaptive: bool = True) -> None:
+        self.model = model
+        self.theta_hat = model.theta_b_hat.copy()
+
+    def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited: bool) -> np.ndarray:
+        raise NotImplementedError
+
+    def state(self) -> np.ndarray:
+        return np.zeros(0)
+
+    def set_state(self, x: np.ndarray) -> None:
+        pass
+
+
+class PaperLaw(Law):
+    """The paper's law on the interface: the generated ``control_step`` (19)-(21), (27) at this
+    tick's estimate, then explicit Euler over the period and the projection bounds, as the C loop
+    does. Its library is the generated folder of the weights (each weight set is its own C)."""
+
+    name = "paper"
+
+    def __init__(self, lib):
+        control = lib.manifest["control"]
+        self._step = lib.bind("control_step")
+        self.period = float(control["period"])
+        self.projection = bool(control["projection"])
+        self.lower = np.array([p["lower"] for p in control["theta_b"]])
+        self.upper = np.array([p["upper"] for p in control["theta_b"]])
+        self.gains = {k: control[k] for k in ("r", "q1", "q2", "K_theta")}
+
+    def reset(self, model, adaptive=True):
+        super().reset(model)
+        self.adaptive = adaptive
+
+    def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited):
+        tau, _sigma, rate, _V, _L = self._step(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot,
+                                               xr_ddot=xr_ddot, theta_hat=self.theta_hat)
+        tau = tau.copy()
+        if self.adaptive:
+            theta = self.theta_hat + self.period * rate
+            if self.projection:
+                theta = np.where(theta < self.lower, self.lower, theta)
+                theta = np.where(theta > self.upper, self.upper, theta)
+            self.theta_hat = theta
+        return tau
+
+    def state(self):
+        return self.theta_hat.copy()
+
+    def set_state(self, x):
+        self.theta_hat = np.array(x, float)
+
+
+class LawRunner:
+    """Runs any :class:`Law` on a generated vehicle's SIL plant with the shared tick."""
+
+    def __init__(self, gen_dir: Path):
+        from codegen.bindings.loop import LoopLibrary
+
+        self.sim = Simulator(gen_dir)
+        self.lib = self.sim.lib
+        self.loop = LoopLibrary(gen_dir, "double")
+        man = self.lib.manifest
+        self.period = float(man["control"]["period"])
+        self._reference = self.lib.bind("reference_model")
+        self._lyapunov = self.lib.bind("lyapunov")
+        thrusters = man["allocation"]["thrusters"]
+        self.n_min = np.array([t["model"]["n_min"] for t in thrusters], float)
+        self.n_max = np.array([t["model"]["n_max"] for t in thrusters], float)
+        self.controlled = [DOF_NAMES.index(d) for d in man["allocation"]["controlled_dofs"]]
+        self.P = np.array(man["control"]["P"], float)
+
+    def model(self, theta_b_hat) -> VehicleModel:
+        return VehicleModel(self.lib, theta_b_hat)
+
+    def run(self, law: Law, scenario: Scenario, cfg: SimConfig, theta_true=None,
+            theta_b_hat=None, progress=None) -> SimResult:
+        """Fly ``law`` on the scenario. The law's model is ``theta_b_hat`` (default: the
+        simulator's estimate at cfg.param_error, the same for every law); the plant has the spec's
+        parameters or ``theta_true``. cfg.current, thruster dynamics, delay, noise, seed as in the
+        simulator; cfg.control_period must be the generated one."""
+        T = self.period
+        if cfg.control_period not in (None, T):
+            raise ValueError(f"control period: the laws run at the generated {T} s")
+        n_sub = int(round(T / cfg.plant_step))
+        if n_sub < 1 or abs(n_sub * cfg.plant_step - T) > 1e-12:
+            raise ValueError(f"control period {T} s must be a multiple of the plant step {cfg.plant_step} s")
+        ticks = int(round(cfg.duration / T)) + 1
+        setpoints = np.array([scenario.setpoint(k * T) for k in range(ticks)])
+        realism = self.sim.realism(cfg)
+        theta = self.sim.theta if theta_true is None else np.asarray(theta_true, float)
+        theta_b = self.P @ theta
+        hat = self.sim.initial_estimate(cfg) if theta_b_hat is None else np.asarray(theta_b_hat, float)
+        law.reset(self.model(hat), cfg.adaptive)
+        eta0 = setpoints[0] + np.asarray(cfg.initial_error, float)
+        plant = self.loop.plant(eta0, np.asarray(cfg.current, float), theta, theta_b,
+                                thrusters=realism["thrusters"])
+        sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]))
+        rows = self._fly(law, plant, sensors, setpoints, n_sub, theta_b, progress)
+        return result_from_log(np.array(rows), self.lib.manifest, self.sim.base_names,
+                               self.sim.adapted_mask)
+
+    def _fly(self, law, plant, sensors, setpoints, n_sub, theta_b, progress):
+        lp, T = self.loop, self.period
+        h = T / n_sub
+        ref, saturated, rows = None, False, []
+        for k, x_d in enumerate(setpoints):
+            eta, nu = np.array(plant.eta[:]), np.array(plant.nu[:])
+            m_eta, m_nu = sensors.measure(eta, nu)
+            f_actual = np.array(plant.f[:])
+            theta_used = law.theta_hat.copy()
+            ref, flags = self._reference_step(ref, x_d)
+            tau = np.asarray(law.wrench(m_eta, m_nu, *ref, saturated), float)
+            if not np.all(np.isfinite(tau)):
+                break
+            f_sat, scale, saturated = lp.saturate(lp.allocate(tau))
+            n = np.clip(lp.thrust_to_command(f_sat), self.n_min, self.n_max)
+            flags |= FLAG_SATURATED if saturated else 0
+            rows.append(self._row(k * T, eta, nu, ref, tau, theta_b, theta_used, f_sat, n, flags,
+                                  scale, m_eta, m_nu, f_actual))
+            if any(lp.plant_step(plant, n, h) != 0 for _ in range(n_sub)):
+                break
+            if progress and k % max(1, len(setpoints) // 50) == 0:
+                progress(k * T, (len(setpoints) - 1) * T)
+        return rows
+
+    def _reference_step(self, ref, x_d):
+        """The shared reference model: started at the set-point (x_r' = x_r'' = 0), then one
+        exact step of the generated reference_model per tick."""
+        if ref is None:
+            return (x_d.copy(), np.zeros(6), np.zeros(6)), FLAG_RECOVERED
+        return tuple(a.copy() for a in self._reference(x_r=ref[0], xr_dot=ref[1], x_d=x_d)), 0
+
+    def _row(self, t, eta, nu, ref, tau, theta_b, theta_used, f_sat, n, flags, scale, m_eta,
+             m_nu, f_actual):
+        x_r, xr_dot, xr_ddot = ref
+        e = eta - x_r
+        e[5] = ssa(eta[5] - x_r[5])
+        V, L, V_e = (float(v[0]) for v in self._lyapunov(
+            eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot, theta_b=theta_b,
+            theta_hat=theta_used))
+        achieved = self.loop.wrench(f_sat)
+        werr = float(np.sqrt(sum((tau[i] - achieved[i]) ** 2 for i in self.controlled)))
+        return np.concatenate([[t], eta, nu, x_r, e, tau, [V, L, V_e], theta_used, f_sat, n,
+                               [flags, werr, scale], m_eta, m_nu, f_actual])
