@@ -11,7 +11,7 @@ VEHICLE ?= bluerov2_heavy
 # them when it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
-.PHONY: run test golden verify verify-eigen report bench fuzz longrun mutate clean venv system-deps
+.PHONY: run test golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps
 
 venv: $(STAMP)
 
@@ -79,6 +79,16 @@ fuzz: $(STAMP)
 ## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/<vehicle>/longrun/report.md
 longrun: $(STAMP)
 	$(BIN)/uvac longrun $(VEHICLE) --hours 1
+
+## tune: the tuning procedure of `uvac compare` for every law of the default vehicle (~1 h on
+## 2 cores) -> codegen/sim/tuned_gains.json (committed)
+tune: $(STAMP)
+	$(BIN)/uvac compare $(VEHICLE) --tune
+
+## compare: the paper's law against ArduSub's PID, Fossen's nonlinear PID and sliding mode, with a
+## campaign of 20 sampled plants per law -> out/<vehicle>/compare/ (docs/compare.md)
+compare: $(STAMP)
+	$(BIN)/uvac compare $(VEHICLE) --campaign 20
 
 ## mutate: plant each bug of tests/mutation/mutants.py in a scratch copy, run its tests (caught/survived)
 mutate: $(STAMP) system-deps

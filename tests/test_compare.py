@@ -75,12 +75,16 @@ def test_the_integral_removes_a_constant_offset(runner, law, without):
 
 def test_the_sliding_mode_robust_term_shrinks_a_constant_offset(runner):
     """uuv_simulator's sliding mode has no integral (its default): in a constant current its
-    offset stays, and the robust term (rho, boundary layer 1/c) makes it smaller."""
+    offset stays; a robust term larger than the disturbance (rho = 10 % of the thrusters' reach,
+    ~8.6 N in surge against ~3 N of drag) holds s inside the boundary layer 1/c and the offset
+    shrinks to a small fraction."""
     cfg = SimConfig(duration=60.0, current=CURRENT)
-    e_rho = runner.run(SlidingMode(rho_frac=0.02), SCENARIOS["station"], cfg).stacked("e")[-1]
+    e_rho = runner.run(SlidingMode(rho_frac=0.1), SCENARIOS["station"], cfg).stacked("e")[-1]
     e_none = runner.run(SlidingMode(rho_frac=0.0), SCENARIOS["station"], cfg).stacked("e")[-1]
-    assert np.linalg.norm(e_none[:3]) > 0.01
-    assert np.linalg.norm(e_rho[:3]) < 0.5 * np.linalg.norm(e_none[:3])
+    print(f"smc: final position offset with rho {np.linalg.norm(e_rho[:3]):.3f} m, without "
+          f"{np.linalg.norm(e_none[:3]):.3f} m")
+    assert np.linalg.norm(e_none[:3]) > 0.1
+    assert np.linalg.norm(e_rho[:3]) < 0.1 * np.linalg.norm(e_none[:3])
 
 
 def test_ac_pid_integrator_anti_windup():

@@ -80,18 +80,16 @@ def _tune(args, spec, gen_dir, out_dir) -> int:
     unknown = [law for law in laws if law != "paper" and law not in BASELINES]
     if unknown:
         raise UsageError(f"--laws: unknown {unknown} (have paper, {', '.join(BASELINES)})")
-    entries = dict(tuning.read_tuned().get(spec.name, {}).get("laws", {}))
+    command = f"uvac compare {spec.name} --tune" + (f" --evals {args.evals}" if args.evals != tuning.MAX_EVALS else "")
     for law in laws:
         t0 = time.perf_counter()
         _say(f"tuning {law} ({args.evals} evaluations) ...")
-        entries[law] = tuning.tune(law, spec.path, gen_dir, out_dir / "tune", args.evals,
-                                   progress=lambda n, best: _say(f"  {law}: {n} evaluations, best cost {best:.4g}"))
-        e = entries[law]
+        e = tuning.tune(law, spec.path, gen_dir, out_dir / "tune", args.evals,
+                        progress=lambda n, best: _say(f"  {law}: {n} evaluations, best cost {best:.4g}"))
+        tuning.write_tuned(spec.name, {law: e}, command)
         print(f"{law}: cost {e['cost']:.4g}, gains "
               + ", ".join(f"{k} = {v:.4g}" for k, v in e["gains"].items())
-              + f", crossover {e['bandwidth']} rad/s ({time.perf_counter() - t0:.0f} s)")
-    command = f"uvac compare {spec.name} --tune" + (f" --evals {args.evals}" if args.evals != tuning.MAX_EVALS else "")
-    tuning.write_tuned(spec.name, entries, command)
+              + f", crossover {e['bandwidth']} rad/s ({time.perf_counter() - t0:.0f} s)", flush=True)
     print(f"wrote {tuning.TUNED_FILE}")
     return 0
 

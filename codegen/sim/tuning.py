@@ -5,8 +5,8 @@
 * **Runs per candidate**: two, the controller's model exact and 30 % wrong (the simulator's sign
   pattern of seed ``TUNE_SEED``; the comparison itself uses seed 0).
 * **Cost**: the mean over the two runs of RMS|e| / ``E_SCALE`` + energy / ``ENERGY_SCALE``
-  (1 cm of RMS error weighs as much as 1000 N s of thrust impulse, about a quarter of the
-  mission's). A run that ends early (non-finite wrench, diverging plant) costs ``FAIL``.
+  (1 cm of RMS error weighs as much as 1000 N s of thrust impulse, about a third of the
+  mission's ~3200 N s). A run that ends early (non-finite wrench, diverging plant) costs ``FAIL``.
 * **Bandwidth limits**: per DOF, the gain crossover of the loop opened at the plant input
   (law after rigid body, linearised about hover, ideal thrusters, exact model): what thruster
   lag and delay see. It must stay within
@@ -45,9 +45,10 @@ TUNE_ERROR = 0.3
 E_SCALE, ENERGY_SCALE = 0.01, 1000.0          # m (rad), N s
 FAIL = 1e3
 BANDWIDTH_LIMIT = np.array([2.0, 2.0, 2.0, 10.0, 10.0, 10.0])   # rad/s per DOF
-MAX_EVALS = 60
+MAX_EVALS = 40
 HOVER = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])            # the station-keeping set-point
-PAPER_WEIGHTS = {"r1": 0.1, "q2_lin": 1.0, "q2_rot": 4.0, "K_theta_factor": 1.0}   # as shipped
+# the shipped weights but for yaw (q2 = 4, not 1: one q2 per class); outside the rotation limit
+PAPER_WEIGHTS = {"r1": 0.1, "q2_lin": 1.0, "q2_rot": 4.0, "K_theta_factor": 1.0}
 PAPER_START = {"r1": 0.5, "q2_lin": 1.0, "q2_rot": 4.0, "K_theta_factor": 1.0}     # inside the limits
 
 
@@ -263,8 +264,11 @@ def read_tuned(path: Path = TUNED_FILE) -> dict:
 
 
 def write_tuned(vehicle: str, entries: dict, command: str, path: Path = TUNED_FILE) -> None:
+    """Freeze ``entries`` (law -> result) for ``vehicle``, keeping its other laws' entries (read
+    afresh, so that laws tuned in parallel processes do not overwrite each other)."""
     data = read_tuned(path)
-    data[vehicle] = {"command": command, "procedure": procedure(), "laws": entries}
+    laws = {**data.get(vehicle, {}).get("laws", {}), **entries}
+    data[vehicle] = {"command": command, "procedure": procedure(), "laws": laws}
     path.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
 
 
