@@ -15,6 +15,7 @@ sampling and local / Dask back end), percentiles.
 from __future__ import annotations
 
 import os
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -224,10 +225,11 @@ CAMPAIGN_METRICS = (("rms", "RMS ‖e‖"), ("rms_last30", "RMS ‖e‖, last 30
 def campaign_table(metrics: dict, cfg, vehicle: str) -> str:
     """Markdown: per metric and law, median / p95 / max over the sampled runs."""
     n = len(next(iter(metrics.values())))
+    noise = ", ".join(f"{v:g}" for v in cfg.noise)
     lines = [f"## Campaign: {n} sampled plants per law", "",
              f"The {cfg.duration:g} s mission; true parameters ±{cfg.param_spread:.0%} (uniform) "
              f"around nominal, every controller's model nominal; current up to {cfg.current:g} m/s "
-             f"in a random direction; measurement noise std {tuple(cfg.noise)} (m, rad, m/s, rad/s); "
+             f"in a random direction; measurement noise std {noise} (m, rad, m/s, rad/s); "
              f"seed {cfg.seed}. The same plants, currents and noise for every law.", "",
              "| law | " + " | ".join(f"{label}: median / p95 / max" for _, label in CAMPAIGN_METRICS)
              + " | incomplete runs |", "|" + " --- |" * (len(CAMPAIGN_METRICS) + 2)]
@@ -252,7 +254,7 @@ def campaign_plot(metrics: dict, path: Path, title: str) -> None:
     for a, (key, label) in zip(ax, (("rms", "RMS ‖e‖ [m, rad]"), ("rms_last30", "RMS ‖e‖, last 30 s"),
                                     ("energy", "energy [N s]"))):
         a.boxplot([[m[key] for m in metrics[law]] for law in laws], whis=(5, 95))
-        a.set_xticks(range(1, len(laws) + 1), [LABELS[law].replace(" (", "\n(") for law in laws],
+        a.set_xticks(range(1, len(laws) + 1), [textwrap.fill(LABELS[law], 14) for law in laws],
                      fontsize=7)
         a.set_ylabel(label)
         a.grid(alpha=0.3)
