@@ -23,8 +23,10 @@ from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator  # noqa: E402
 
 DEFAULT = specmod.DEFAULT_VEHICLE
 MISSIONS = [("bluerov2_heavy", 120.0), ("bluerov2_heavy_wu2018", 30.0), ("bluerov2", 30.0)]
-# double harness vs double C loop, every tick (floors: 1 N on tau and f)
-DOUBLE_REL = 1e-10
+# double harness vs double C loop, every tick (floors: 1 N on tau and f); the bias estimate sums
+# each side's rounding over the 120 s replay (integral action, no closed loop in a replay):
+# measured 1.15e-10 with the bias adapted, 1e-11 without
+DOUBLE_REL = 1e-9
 N_ABS_T200, N_ABS_QUADRATIC = 1e-9, 1e-7  # sqrt(|f|/K) has an infinite slope at f = 0
 # float harness vs float C loop over the first 10 s of the mission, both replaying the float run's inputs:
 # two float computations whose estimates drift apart by rounding accumulated over 6000 Euler
