@@ -99,6 +99,9 @@ class ControlModel:
             self.base = with_bias(self.base)
             self.psi = ca.horzcat(self.psi, -psi_b(sx["eta"]))
         self.theta_b_nominal = self.base.P @ self.layout.nominal
+        # the bias box half-widths (control/bounds.py bias_box): never estimate a bias the
+        # thrusters cannot cancel; one allocation for the sizes and the bounds
+        self._bias_box = bias_box(*pure_wrench(spec))
         self.scale = self._scales()
         # K_theta = diag(K_group / scale^2): K_group is the gain on the relative error theta_i/scale_i,
         # so one number per group serves parameters of very different size (kg vs kg m^2).
@@ -120,7 +123,7 @@ class ControlModel:
                             self.spec.path)
         lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal,
                                                  self.spec.W, self.spec.control.bounds_percent,
-                                                 user, self._authority())
+                                                 user, self._bias_box)
         for name, (lo, hi) in sorted(user.items()):
             v = self.theta_b_nominal[self.base.names.index(name)]
             if not lo <= v <= hi:
@@ -133,12 +136,7 @@ class ControlModel:
     def _scales(self) -> np.ndarray:
         """Size of each base parameter in its own units (control/bounds.py): the gain
         normalisation of (26) and the width of the bounds of zero entries."""
-        return sizes(self.base.names, self.theta_b_nominal, self.spec.W, self._authority())
-
-    def _authority(self) -> np.ndarray:
-        """The bias box half-widths (control/bounds.py bias_box): never estimate a bias the
-        thrusters cannot cancel."""
-        return bias_box(*pure_wrench(self.spec))
+        return sizes(self.base.names, self.theta_b_nominal, self.spec.W, self._bias_box)
 
     def unpack_base(self, theta_b):
         """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""
