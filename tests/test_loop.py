@@ -296,8 +296,10 @@ def test_reference_restart_turns_the_short_way(loops, generated_dirs, vehicle, k
     if kind == "internal":
         config.update(max_position=1e308, max_linear_speed=1e308)
     corrupt = _RESTART_FAULTS[kind]
+    # an internal fault for one tick only: on a second huge tick the restart sets e = 0, and
+    # whether the law then overflows depends on the order of its sums, not on its meaning
     before = [] if corrupt is None else [(eta + [0, 0, 0, 0, 0, 0.3], nu, x_d)] * 3 + \
-        [corrupt(eta, nu, x_d)] * 2
+        [corrupt(eta, nu, x_d)] * (1 if kind == "internal" else 2)
     after = [(eta + 0.001 * k * np.r_[1, 1, 1, 0, 0, 1], nu, x_d) for k in range(20)]
     res = _lockstep(lp, setup, config, before + after, f"{vehicle}: {kind}, yaw {case}")
     restart = len(before)

@@ -54,12 +54,13 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
          [(scalar("V", "Lyapunov function (12)"), V), (scalar("L", "its dissipation (11)"), L),
           (scalar("V_e", "V plus the parameter-error energy (26)"), V_e)]),
         ("control_step", "the tick's controller in one function (shared subexpressions computed "
-         "once): tau (19), sigma, theta_hat_dot (27), V (12) and L (11) at theta_b = theta_hat",
+         "once): tau (19), sigma, theta_hat_dot (27) before projection (the loop clamps after the "
+         "Euler step, which gives the projected step exactly), V (12) and L (11) at theta_b = theta_hat",
          state + ("theta_hat",),
          [(vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat)),
           (vec("sigma", "inertial sliding vector t11 e_dot + T12 e"), cm.err.sigma),
-          (vec("theta_hat_dot", "rate of the estimates", "per s", n_b),
-           cm.theta_hat_dot(theta_hat, c.projection)),
+          (vec("theta_hat_dot", "rate of the estimates before projection", "per s", n_b),
+           cm.theta_hat_dot(theta_hat, False)),
           (scalar("V", "Lyapunov function (12), estimates as truth"), V_hat),
           (scalar("L", "dissipation (11), estimates as truth"), L_hat)]),
         ("reference_model", f"(9) one exact step of {c.period:g} s (x_d held), yaw set-point wrapped",

@@ -43,18 +43,30 @@ class Errors:
 
 
 def tracking_errors(gains: Gains, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
-    """e, e_dot, sigma (inertial), sigma_q = J^-1 sigma, s_q (21) and its exact derivative."""
-    J, J_inv = kinematics.J(eta), kinematics.J_inv(eta)
-    J_inv_dot = kinematics.J_inv_dot(eta, nu)
-    T12 = ca.diag(ca.DM(gains.T12))
+    """e, e_dot, sigma (inertial), sigma_q = J^-1 sigma, s_q (21) and its exact derivative.
+
+    Closed forms, no symbolic differentiation: d/dt R^T = -S(omega) R^T, so the linear half of
+    s_q_dot is R^T a_dot - omega x s_q; the angular half takes d/dt T^-1 along the Euler rates
+    T omega; and sigma_q = J^-1 (t11 (J nu - xr_dot) + T12 e) = t11 nu - s_q.
+    """
+    phi, theta = eta[3], eta[4]
+    R = kinematics.Rzyx(phi, theta, eta[5])
+    T_inv = kinematics.Tzyx_inv(phi, theta)
+    omega = nu[3:6]
+    T12 = ca.DM(gains.T12)
     d = eta - x_r
     e = ca.vertcat(d[0:5], ssa(d[5], ca))
-    e_dot = ca.mtimes(J, nu) - xr_dot
-    sigma = gains.t11 * e_dot + ca.mtimes(T12, e)
-    a = gains.t11 * xr_dot - ca.mtimes(T12, e)
-    s_q = ca.mtimes(J_inv, a)
-    s_q_dot = ca.mtimes(J_inv_dot, a) + ca.mtimes(J_inv, gains.t11 * xr_ddot - ca.mtimes(T12, e_dot))
-    return Errors(e, e_dot, sigma, ca.mtimes(J_inv, sigma), s_q, s_q_dot)
+    Theta_dot = ca.mtimes(kinematics.Tzyx(phi, theta), omega)
+    e_dot = ca.vertcat(ca.mtimes(R, nu[0:3]), Theta_dot) - xr_dot
+    sigma = gains.t11 * e_dot + T12 * e
+    a = gains.t11 * xr_dot - T12 * e
+    a_dot = gains.t11 * xr_ddot - T12 * e_dot
+    s_lin, s_ang = ca.mtimes(R.T, a[0:3]), ca.mtimes(T_inv, a[3:6])
+    T_inv_dot = kinematics.Tzyx_inv_dot(phi, theta, Theta_dot[0], Theta_dot[1])
+    s_q_dot = ca.vertcat(ca.mtimes(R.T, a_dot[0:3]) - ca.cross(omega, s_lin),
+                         ca.mtimes(T_inv, a_dot[3:6]) + ca.mtimes(T_inv_dot, a[3:6]))
+    s_q = ca.vertcat(s_lin, s_ang)
+    return Errors(e, e_dot, sigma, gains.t11 * nu - s_q, s_q, s_q_dot)
 
 
 def psi_b(eta) -> ca.SX:
@@ -155,14 +167,33 @@ class ControlModel:
 
     # -- the law ------------------------------------------------------------------------------
     def tau(self, theta_hat):
-        """(19): tau = psi_q theta_hat + u_q*."""
+        """(19): tau = psi_q theta_hat + u_q*, with psi_q theta_hat evaluated as h(theta) at the
+        base entries (h is linear in theta, the other columns at zero): no 6 x n_b regressor is
+        formed, which halves the operations of the law."""
         J = kinematics.J(self.sym["eta"])
         u_star = -ca.mtimes(J.T, self.err.sigma / self.gains.r) / self.gains.t11
-        return ca.mtimes(self.psi, theta_hat) + u_star
+        n_theta = len(self.base.columns)
+        full = ca.SX.zeros(self.layout.size)
+        for k, column in enumerate(self.base.columns):
+            full[column] = theta_hat[k]
+        tau = _h(self.gains, self.layout, full, self.sym["eta"], self.sym["nu"], self.err) + u_star
+        if self.base.names[n_theta:]:
+            tau -= ca.mtimes(psi_b(self.sym["eta"]), theta_hat[n_theta:])
+        return tau
+
+    def psi_T_sigma_q(self):
+        """psi_q^T sigma_q as the gradient of the scalar sigma_q^T h(theta) (reverse mode: about
+        the cost of h itself, against 6 n_b products for the regressor's transpose)."""
+        sx, theta = self.sym, self.theta_sym
+        phi = ca.dot(self.err.sigma_q, _h(self.gains, self.layout, theta, sx["eta"], sx["nu"], self.err))
+        out = ca.gradient(phi, theta)[list(self.base.columns)]
+        if len(self.base.names) > len(self.base.columns):
+            out = ca.vertcat(out, -ca.mtimes(psi_b(sx["eta"]).T, self.err.sigma_q))
+        return out
 
     def theta_hat_dot(self, theta_hat, projection: bool):
         """(27) with Gamma = K_theta^-1 (0 for known parameters); optional projection."""
-        rate = -self.gains.t11 * ca.DM(self.gamma) * ca.mtimes(self.psi.T, self.err.sigma_q)
+        rate = -self.gains.t11 * ca.DM(self.gamma) * self.psi_T_sigma_q()
         if not projection:
             return rate
         out = []

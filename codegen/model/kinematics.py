@@ -52,6 +52,17 @@ def Tzyx_inv(phi, theta) -> ca.SX:
     )
 
 
+def Tzyx_inv_dot(phi, theta, phi_dot, theta_dot) -> ca.SX:
+    """d/dt T^-1(phi, theta) along the Euler rates (phi_dot, theta_dot): closed form."""
+    cphi, sphi = ca.cos(phi), ca.sin(phi)
+    cth, sth = ca.cos(theta), ca.sin(theta)
+    return ca.vertcat(
+        ca.horzcat(0, 0, -cth * theta_dot),
+        ca.horzcat(0, -sphi * phi_dot, -sth * sphi * theta_dot + cth * cphi * phi_dot),
+        ca.horzcat(0, -cphi * phi_dot, -sth * cphi * theta_dot - cth * sphi * phi_dot),
+    )
+
+
 def _blkdiag(a: ca.SX, b: ca.SX) -> ca.SX:
     return ca.diagcat(a, b)
 

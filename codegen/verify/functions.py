@@ -198,7 +198,7 @@ def control_oracle(setup):
 
     def step(x):
         out = law(x)
-        rate = oc.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma, **bounds)
+        rate = oc.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma)
         lv = lyap(dict(x, theta_b=x["theta_hat"]))
         return {"tau": out["tau"], "sigma": out["sigma"], "theta_hat_dot": rate, "V": lv["V"], "L": lv["L"]}
 

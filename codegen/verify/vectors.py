@@ -101,9 +101,11 @@ SEGMENTS = (
      {0: [1.5, -1.0, 2.0, 0.0, 0.0, 1.0], 80: [0.5, 0.5, 1.0, 0.0, 0.0, -2.8]}, FAULTS_ZERO),
     ("safe output hold", 30, False, {"safe_output": "hold"},
      [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, FAULTS_HOLD),
-    # FAULT_INTERNAL needs inputs beyond float's range, with the range limits opened to 1e308
+    # FAULT_INTERNAL needs inputs beyond float's range, with the range limits opened to 1e308;
+    # one tick only: on the restart after it (x_r = eta, e = 0) whether the law overflows depends
+    # on the order of its sums, which is not the law's meaning
     ("internal fault, limits opened, hold", 20, True, dict(OPEN, safe_output="hold"),
-     [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, {10: HUGE, 11: HUGE}),
+     [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, {10: HUGE}),
 )
 
 

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2` instead.
  * vehicle spec sha256 1988004bb098a95ca9c4a64810904851b52f88e30d25267177dc6aa456757a2a; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 675, regressor 381, adaptation 995, lyapunov 430, control_step 1440, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 849, reference_model 75.
  */
 /* Thrust allocation (22), saturation and thrust <-> command maps of bluerov2.
  * Allocation over the controlled DOFs surge, sway, heave, roll, yaw: f = T tau_S with
@@ -28,8 +28,8 @@ static const real T_alloc[BLUEROV2_N_THRUSTERS * BLUEROV2_N_CONTROLLED] = {
   0.35355339059327373, 0.36233732576329303, 0.0, 2.644919540196823e-16, 1.463989195003204,
   -0.35355339059327373, -0.34476945542325454, 0.0, -3.1648958767068136e-16, 1.463989195003204,
   -0.35355339059327373, 0.34476945542325454, 0.0, 3.1648958767068136e-16, -1.463989195003204,
-  -1.8969336409421257e-18, -0.328054298642534, -0.5, -4.524886877828055, 1.2617548662454711e-17,
-  1.8969336409421257e-18, 0.328054298642534, -0.5, 4.524886877828055, -1.2617548662454711e-17
+  -1.896933640942126e-18, -0.328054298642534, -0.5, -4.524886877828055, 1.2617548662454711e-17,
+  1.896933640942126e-18, 0.328054298642534, -0.5, 4.524886877828055, -1.2617548662454711e-17
 };
 const int bluerov2_controlled_dofs[BLUEROV2_N_CONTROLLED] = { 0, 1, 2, 3, 5 };
 
