@@ -240,6 +240,12 @@ class RangeRecorder {
     last_overflows_ = now;
   }
 
+#if defined(UVAC_TICK_NO_RECORDER)
+  // Compiled out (make bench: the hand-written tick as a C++ engineer would ship it).
+  void record(int, const S&) {}
+  template <class Derived>
+  void record(int, const Eigen::MatrixBase<Derived>&) {}
+#else
   void record(int sig, const S& x) {
     attribute_overflows(sig);
     if (enabled) add(sig, ScalarTraits<S>::to_double(x));
@@ -252,6 +258,7 @@ class RangeRecorder {
     for (Eigen::Index j = 0; j < m.cols(); ++j)
       for (Eigen::Index i = 0; i < m.rows(); ++i) add(sig, ScalarTraits<S>::to_double(m(i, j)));
   }
+#endif
 
   // The counter was reset or moved outside the tick: start attributing from its value now.
   void resync() { last_overflows_ = ScalarTraits<S>::overflows(); }

@@ -39,6 +39,35 @@ static void print_bits(uvac_real x) {
     printf(" %08lx", (unsigned long)b);
 }
 
+#if defined(PIL_CYCLES)
+/* per-stage cost: the stages of step() called one by one on this tick's inputs, from the state
+ * before the tick; each count includes one SysTick read (a few instructions) */
+static void print_stage_cycles(long k, const UVAC_PREFIX(state) *before,
+                               const UVAC_PREFIX(measurement) *m, const UVAC_PREFIX(setpoint) *sp) {
+  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], rate[UVAC_N_THETA_B], V, L, scale;
+  uvac_real f[UVAC_N_THRUSTERS], f_sat[UVAC_N_THRUSTERS], n[UVAC_N_THRUSTERS], achieved[6];
+  uint32_t c[7];
+  c[0] = SYST_CVR;
+  UVAC_PREFIX(reference_model)(before->x_r, before->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
+  c[1] = SYST_CVR;
+  UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, before->theta_hat, tau, sigma,
+                            rate, &V, &L);
+  c[2] = SYST_CVR;
+  UVAC_PREFIX(allocate)(tau, f);
+  c[3] = SYST_CVR;
+  UVAC_PREFIX(saturate)(f, f_sat, &scale);
+  c[4] = SYST_CVR;
+  UVAC_PREFIX(thrust_to_command)(f_sat, n);
+  c[5] = SYST_CVR;
+  UVAC_PREFIX(wrench)(f_sat, achieved);
+  c[6] = SYST_CVR;
+  printf("STAGES %ld %lu %lu %lu %lu %lu %lu\n", k, (unsigned long)((c[0] - c[1]) & 0xFFFFFFu),
+         (unsigned long)((c[1] - c[2]) & 0xFFFFFFu), (unsigned long)((c[2] - c[3]) & 0xFFFFFFu),
+         (unsigned long)((c[3] - c[4]) & 0xFFFFFFu), (unsigned long)((c[4] - c[5]) & 0xFFFFFFu),
+         (unsigned long)((c[5] - c[6]) & 0xFFFFFFu));
+}
+#endif
+
 int main(void) {
   static UVAC_PREFIX(state) st;
   UVAC_PREFIX(config) cfg;
@@ -77,6 +106,10 @@ int main(void) {
       sp.x_d[i] = from_bits(pil_inputs[k][12 + i]);
     }
 #if defined(PIL_CYCLES)
+    {
+      UVAC_PREFIX(state) before = st;
+      print_stage_cycles(k, &before, &m, &sp);
+    }
     t0 = SYST_CVR;
 #endif
     UVAC_PREFIX(step)(&st, &m, &sp, &out);

@@ -231,6 +231,20 @@ def instructions_per_tick(output: str) -> tuple[float, float, float]:
     return float(np.mean(counts)) / factor, max(counts) / factor, factor
 
 
+STAGES = ("reference model (9)", "law and adaptation (control_step)", "allocation (22)",
+          "saturation", "thrust inversion", "achieved wrench B f")
+
+
+def stage_instructions(output: str, factor: float) -> list[tuple[str, float, float]]:
+    """(stage, mean, max) instructions of each stage of step() from the STAGES lines of a
+    PIL_CYCLES run (each stage called alone on the tick's inputs)."""
+    rows = np.array([[int(x) for x in m.split()] for m in
+                     re.findall(r"^STAGES \d+ ([\d ]+)$", output, re.M)], float) / factor
+    if rows.size == 0:
+        raise TargetError("no STAGES lines in the PIL output")
+    return [(name, float(rows[:, i].mean()), float(rows[:, i].max())) for i, name in enumerate(STAGES)]
+
+
 # --- the PIL check and the report ----------------------------------------------------------------
 
 PIL_WINDOW = (2500, 3100)       # ticks of the mission replayed (25-31 s: a corner, saturation)
@@ -325,7 +339,7 @@ def report(gen_dir: Path, build_root: Path) -> str:
              "| target | precision | flash (text+rodata) | RAM (data+bss) | stack of step() | "
              "instructions / tick (mean, max) | time / tick | budget |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    paths = []
+    paths, stage_tables = [], []
     for name, target in TARGETS.items():
         b = Path(build_root) / name
         b.mkdir(parents=True, exist_ok=True)
@@ -334,7 +348,12 @@ def report(gen_dir: Path, build_root: Path) -> str:
         rc, out = run_qemu(elf, target, icount=True)
         if rc != 0:
             raise TargetError(f"{name}: exit {rc}\n{out[-1000:]}")
-        mean, worst, _ = instructions_per_tick(out)
+        mean, worst, factor = instructions_per_tick(out)
+        stages = stage_instructions(out, factor)
+        rest = mean - sum(m for _, m, _ in stages)
+        stage_tables += [f"| {name} | {stage} | {m:.0f} | {x:.0f} | {m / mean:.0%} |" for stage, m, x in stages]
+        stage_tables.append(f"| {name} | rest of step(): input checks, Euler step and clamp, guards, "
+                            f"copies | {rest:.0f} | | {rest / mean:.0%} |")
         objects = [p.stem + ".o" for p in _sources(gen_dir, target.precision)]
         size = footprint(elf.with_suffix(".map"), objects)
         stack, path = worst_stack(b)
@@ -351,11 +370,16 @@ def report(gen_dir: Path, build_root: Path) -> str:
         paths.append(f"- {name}: deepest stack path "
                      f"{' -> '.join(p.split(':')[-1] for p in path)} ({stack} B)")
     lines += ["", *paths, "",
+              "## Instructions per stage", "",
+              "Each stage of `step()` called alone on the same tick's inputs (from the state before "
+              "the tick), over the same ticks; a count includes one SysTick read.", "",
+              "| target | stage | mean | max | share of the mean tick |", "| --- | --- | --- | --- | --- |",
+              *stage_tables, "",
               "What limits the instruction count: the straight-line code of `control_step` "
               f"({next(f['ops'] for f in man['functions'] if f['name'] == 'control_step')} "
-              "operations for law, adaptation and diagnostics together), each a load/op/store on "
-              "the FPU, plus newlib's sincosf and the thrust inversion (two Newton steps per "
-              "thruster).", "",
+              "operations: law, adaptation, V and L), each a load/op/store on the FPU, newlib's "
+              "sin/cos, and the thrust inversion (a polynomial, its slope and a division per "
+              "Newton step and thruster).", "",
               "CasADi operations per generated function (from the manifest):", "",
               "| function | operations |", "| --- | --- |"]
     lines += [f"| `{f['name']}` | {f['ops']} |" for f in man["functions"]]

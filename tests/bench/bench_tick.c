@@ -3,6 +3,7 @@
  *   TICK <repeat> <ns per tick>
  *   ID <repeat> <ns per inverse_dynamics call>
  *   FLOPS <repeat> <flops per ns>
+ *   STAGE <name> <repeat> <ns per call>   each stage of step() called alone, same sweep
  * The inputs vary from call to call (a slow sweep) so nothing is hoisted out of the loop. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
@@ -68,6 +69,36 @@ int main(int argc, char **argv) {
       sink += (double)tau[1];
     }
     printf("ID %d %.3f\n", r, (now_ns() - t0) / (double)n);
+  }
+  {
+    /* the stages of step() one by one, from the state the tick loop left */
+    uvac_real x_r[6], xr_dot[6], xr_ddot[6], sigma[6], rate[UVAC_N_THETA_B], V, L, scale;
+    uvac_real f[UVAC_N_THRUSTERS], f_sat[UVAC_N_THRUSTERS], cmd[UVAC_N_THRUSTERS], achieved[6];
+    static const char *const names[] = {"reference", "law", "allocation", "saturation",
+                                        "inversion", "wrench"};
+    int stage;
+    UVAC_PREFIX(reference_model)(st.x_r, st.xr_dot, sp.x_d, x_r, xr_dot, xr_ddot);
+    UVAC_PREFIX(control_step)(m.eta, m.nu, x_r, xr_dot, xr_ddot, st.theta_hat, tau, sigma, rate, &V, &L);
+    UVAC_PREFIX(allocate)(tau, f);
+    UVAC_PREFIX(saturate)(f, f_sat, &scale);
+    for (stage = 0; stage < 6; ++stage) {
+      for (r = 0; r < repeats; ++r) {
+        double t0 = now_ns();
+        for (k = 0; k < n; ++k) {
+          uvac_real s = (uvac_real)(k % 1000) * UVAC_R(1e-4);
+          m.eta[0] = s;
+          switch (stage) {
+            case 0: sp.x_d[0] = s; UVAC_PREFIX(reference_model)(st.x_r, st.xr_dot, sp.x_d, x_r, xr_dot, xr_ddot); sink += (double)xr_ddot[0]; break;
+            case 1: UVAC_PREFIX(control_step)(m.eta, m.nu, x_r, xr_dot, xr_ddot, st.theta_hat, tau, sigma, rate, &V, &L); sink += (double)tau[0]; break;
+            case 2: tau[0] = s; UVAC_PREFIX(allocate)(tau, f); sink += (double)f[0]; break;
+            case 3: f[0] = s; UVAC_PREFIX(saturate)(f, f_sat, &scale); sink += (double)f_sat[0]; break;
+            case 4: f_sat[0] = s; UVAC_PREFIX(thrust_to_command)(f_sat, cmd); sink += (double)cmd[0]; break;
+            default: f_sat[0] = s; UVAC_PREFIX(wrench)(f_sat, achieved); sink += (double)achieved[0]; break;
+          }
+        }
+        printf("STAGE %s %d %.3f\n", names[stage], r, (now_ns() - t0) / (double)n);
+      }
+    }
   }
   for (r = 0; r < repeats; ++r) printf("FLOPS %d %.4f\n", r, flop_probe(20000000L, &sink));
   printf("SINK %g\n", sink);

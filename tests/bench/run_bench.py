@@ -46,9 +46,37 @@ def c_bench(gen: Path, precision: str, opt: str, build: Path) -> dict:
     out = subprocess.run([str(exe), "200000", "9"], capture_output=True, text=True, check=True).stdout
     rows = {}
     for line in out.splitlines():
-        key, _, value = line.split()[0], line.split()[1], line.split()[-1]
-        rows.setdefault(key, []).append(float(value))
+        words = line.split()
+        key = f"{words[0]} {words[1]}" if words[0] == "STAGE" else words[0]
+        rows.setdefault(key, []).append(float(words[-1]))
     return rows
+
+
+def eigen_bench(gen: Path, precision: str, opt: str, build: Path) -> tuple | None:
+    """The hand-written Eigen tick (recorder compiled out), the C loop's flags, same sweep."""
+    from codegen import oracle
+    from codegen.bindings.clib import read_manifest
+    from codegen.bindings.eigen_build import find_compiler, find_eigen
+    from codegen.errors import EigenUnavailable
+    from codegen.export.eigen_header import render_eigen_vehicle
+
+    try:
+        eigen_flags, cxx = find_eigen(), find_compiler()
+    except EigenUnavailable:
+        return None
+    man = read_manifest(gen)
+    inc = build / "eigen"
+    inc.mkdir(exist_ok=True)
+    (inc / "uvac_eigen_vehicle.hpp").write_text(render_eigen_vehicle(
+        man["prefix"], man["spec_hash"], man["loop"]["flags"], oracle.folder_setup(gen)))
+    exe = build / f"bench_eigen_{precision}_{opt.strip('-')}"
+    subprocess.run([cxx, "-std=c++17", opt, "-ffp-contract=off", "-DNDEBUG", "-DUVAC_TICK_NO_RECORDER",
+                    f"-DBENCH_SCALAR={precision}", *eigen_flags, f"-I{ROOT / 'c_runtime' / 'eigen'}",
+                    f"-I{inc}", str(BENCH / "bench_eigen_tick.cpp"), "-o", str(exe)], check=True)
+    # fewer ticks than the generated one: the harness forms psi_q column by column (one h per
+    # base parameter), as a witness should, and is ~25x slower
+    out = subprocess.run([str(exe), "20000", "5"], capture_output=True, text=True, check=True).stdout
+    return stats([float(line.split()[-1]) for line in out.splitlines() if line.startswith("TICK")])
 
 
 def pinocchio_rnea(build: Path) -> tuple | None:
@@ -101,8 +129,8 @@ def pipeline_seconds() -> float:
     """spec -> generated -> compiled (both precisions) -> verified (500 samples), in a fresh folder."""
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        for cmd in (["generate", VEHICLE, "-o", tmp], ["build", VEHICLE, "-o", tmp],
-                    ["verify", VEHICLE, "-o", tmp, "--samples", "500"]):
+        for cmd in (["generate", VEHICLE, "-o", tmp], ["build", VEHICLE, "--gen", tmp],
+                    ["verify", VEHICLE, "--gen", tmp, "--samples", "500"]):
             subprocess.run([sys.executable, "-m", "codegen.cli", *cmd], check=True, cwd=ROOT,
                            capture_output=True)
         return time.perf_counter() - t0
@@ -129,6 +157,8 @@ def main() -> int:
     flops = statistics.median(c["double", "-O2"]["FLOPS"])
     ops, ops_text = tick_ops(gen)
     floor = ops / flops
+    print("Eigen tick ...", file=sys.stderr)
+    eig = {(p, o): eigen_bench(gen, p, o, build) for p in ("double", "float") for o in ("-O2", "-O3")}
 
     print("ctypes and batch ...", file=sys.stderr)
     lp = LoopLibrary(gen, "double")
@@ -161,7 +191,7 @@ def main() -> int:
     casadi_buffer = per_call(buf_eval, 20000)
     dm_args = [ca.DM(a) for a in args]
     casadi_dm = per_call(lambda: fn(*dm_args), 2000)
-    oracle = oracle_tick.OracleLoop(lp.manifest, {"start_at_setpoint": True})
+    oracle = oracle_tick.OracleLoop(oracle_tick.folder_setup(gen), {"start_at_setpoint": True})
     oracle.step(eta, nu, x_d)
     numpy_tick = per_call(lambda: oracle.step(eta, nu, x_d), 100, repeats=5)
 
@@ -172,6 +202,8 @@ def main() -> int:
 
     print("pipeline ...", file=sys.stderr)
     pipe = [pipeline_seconds() for _ in range(3)]
+
+    eig_ratio = {k: stats(c[k]["TICK"])[0] / e[0] for k, e in eig.items() if e}
 
     def target(ok, text):
         return f"{'met' if ok else 'MISSED'}: {text}"
@@ -184,6 +216,10 @@ def main() -> int:
              "| measurement | time per tick/call | notes |", "| --- | --- | --- |"]
     for (p, o), rows in c.items():
         lines.append(f"| C tick, {p}, {o}, loop inside C | {fmt(stats(rows['TICK']))} | gcc, -ffp-contract=off |")
+    for (p, o), e in eig.items():
+        ratio = f"generated / Eigen = {eig_ratio[p, o]:.2f}" if e else ""
+        lines.append(f"| hand-written Eigen tick, {p}, {o}, no recorder | {fmt(e) if e else 'Eigen not available'} | "
+                     f"g++ -ffp-contract=off -DNDEBUG; {ratio} |")
     lines += [
         f"| C tick through ctypes, one call per tick | {fmt(ctypes_call)} | Python loop |",
         f"| C batch `sil_run` per tick (tick + 5 RK4 plant steps) | {fmt(batch)} | {sil_steps / 1e6:.2f} M plant steps/s |",
@@ -195,7 +231,17 @@ def main() -> int:
         f"| Pinocchio RNEA, free-flying rigid body, C++ -O3 | {fmt(rnea) if rnea else 'not available'} | pip `pin`, rigid body only |",
         f"| op-count floor of the tick | {floor:.0f} ns | {ops} ops / {flops:.2f} flops per ns (this core) |",
         f"| spec -> generated -> compiled -> verified | {statistics.median(pipe):.2f} s ({min(pipe):.2f}–{max(pipe):.2f}) | generate, build both precisions, verify 500 samples |",
-        "", f"Operations of the tick: {ops_text}.", "", "## Targets", ""]
+        "", f"Operations of the tick: {ops_text}.", "",
+        "## Per stage", "",
+        "Each stage of `step()` called alone in a loop (same sweep), double, -O2; the rest of the "
+        "tick is `step()`'s own work (input checks with one cos, the Euler step and clamp of the "
+        "estimates, the finiteness guard, the copies of the commit).", "",
+        "| stage | time per call | share of the tick |", "| --- | --- | --- |"]
+    stage_rows = {k.split()[1]: stats(v) for k, v in c["double", "-O2"].items() if k.startswith("STAGE ")}
+    for name, v in stage_rows.items():
+        lines.append(f"| {name} | {fmt(v)} | {v[0] / tick_c[0]:.0%} |")
+    rest = tick_c[0] - sum(v[0] for v in stage_rows.values())
+    lines += [f"| rest of step() | {rest:.0f} ns | {rest / tick_c[0]:.0%} |", "", "## Targets", ""]
     t = tick_c[0]
     lines += [
         f"- full tick, double, -O2 ≤ 200 ns: {target(t <= 200, f'{t:.0f} ns')}; "
@@ -204,14 +250,17 @@ def main() -> int:
         f"- ≥ 500× faster than the numpy oracle: {target(numpy_tick[0] / t >= 500, f'{numpy_tick[0] / t:.0f}×')}",
         (f"- inverse dynamics no slower than Pinocchio's RNEA: {target(id_c[0] <= rnea[0], f'{id_c[0]:.0f} ns vs {rnea[0]:.0f} ns ({rnea[0] / id_c[0]:.1f}× faster)')}"
          if rnea else "- inverse dynamics vs Pinocchio: Pinocchio not available"),
+        *[f"- generated tick no slower than the Eigen tick, {p} {o}: {target(r <= 1.0, f'ratio {r:.2f}')}"
+          for (p, o), r in eig_ratio.items()],
         f"- pipeline ≤ 10 s: {target(statistics.median(pipe) <= 10, f'{statistics.median(pipe):.1f} s')}",
         f"- SIL ≥ 1,000,000 steps/s: {target(sil_steps >= 1e6, f'{sil_steps / 1e6:.2f} M plant steps/s (each with its share of the tick)')}",
     ]
     if t > 200 or t > 1.5 * floor:
         lines += ["", f"What limits the tick: the op-count floor alone is {floor:.0f} ns on this core "
                   f"({ops} scalar operations at {flops:.1f} per ns); the straight-line code of "
-                  "`control_step` dominates, then libm's sin/cos and the divisions of the thrust "
-                  "inversion (two Newton steps per thruster)."]
+                  "`control_step` dominates (see the stages above), then the thrust inversion (two "
+                  "Newton steps per thruster, each a polynomial, its slope and a division) and "
+                  "step()'s own passes over the estimates."]
     text = "\n".join(lines) + "\n"
     (OUT / "report.md").write_text(text)
     print(text)

@@ -75,6 +75,7 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   if (c->start_at_setpoint != 0 && c->start_at_setpoint != 1) return UVAC_INIT_START_AT_SETPOINT;
   if (!all_finite(c->theta_hat0, N_B)) return UVAC_INIT_THETA_HAT0;
   state->config = *c;
+  state->sin_pitch_margin = UVAC_SIN(c->pitch_margin);  /* once, not every tick */
   for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
   copy(state->theta_hat, c->theta_hat0, N_B);
   for (i = 0; i < N_F; ++i) state->f_last[i] = state->n_last[i] = 0;
@@ -99,8 +100,8 @@ static unsigned safe_output(UVAC_PREFIX(state) *st, UVAC_PREFIX(output) *out, un
   return out->flags;
 }
 
-static unsigned check_inputs(const UVAC_PREFIX(config) *c, const UVAC_PREFIX(measurement) *m,
-                             const UVAC_PREFIX(setpoint) *sp) {
+static unsigned check_inputs(const UVAC_PREFIX(config) *c, uvac_real sin_pitch_margin,
+                             const UVAC_PREFIX(measurement) *m, const UVAC_PREFIX(setpoint) *sp) {
   unsigned flags = 0;
   int i;
   if (!all_finite(m->eta, 6) || !all_finite(m->nu, 6)) flags |= UVAC_FAULT_INPUT;
@@ -111,7 +112,7 @@ static unsigned check_inputs(const UVAC_PREFIX(config) *c, const UVAC_PREFIX(mea
         UVAC_FABS(m->nu[i + 3]) > c->max_angular_speed)
       flags |= UVAC_FAULT_RANGE;
   }
-  if (UVAC_FABS(UVAC_COS(m->eta[4])) < UVAC_SIN(c->pitch_margin)) flags |= UVAC_FAULT_PITCH;
+  if (UVAC_FABS(UVAC_COS(m->eta[4])) < sin_pitch_margin) flags |= UVAC_FAULT_PITCH;
   return flags;
 }
 
@@ -125,7 +126,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
 
   st->ticks++;
   /* 1. input checks */
-  flags = check_inputs(c, m, sp);
+  flags = check_inputs(c, st->sin_pitch_margin, m, sp);
   if (flags) return safe_output(st, out, flags);
 
   /* 2. reference model (9): (re)start bumplessly, else one exact step */
@@ -145,16 +146,21 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   rc |= UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
                                   rate, &V, &L);
 
-  /* 4. adaptation: explicit Euler over the period, then the projection bounds */
-  copy(theta, st->theta_hat, N_B);
+  /* 4. adaptation: explicit Euler over the period, then the projection bounds (the clamp after
+   * the step is the projected step: a rate pushing out of the box ends on its face); the
+   * finiteness of the new estimates is checked in the same pass */
   if (c->adaptive) {
     for (i = 0; i < N_B; ++i) {
-      theta[i] += UVAC_PERIOD * rate[i];
+      uvac_real t = st->theta_hat[i] + UVAC_PERIOD * rate[i];
 #if UVAC_PROJECTION
-      if (theta[i] < UVAC_PREFIX(theta_b_lower)[i]) theta[i] = UVAC_PREFIX(theta_b_lower)[i];
-      if (theta[i] > UVAC_PREFIX(theta_b_upper)[i]) theta[i] = UVAC_PREFIX(theta_b_upper)[i];
+      if (t < UVAC_PREFIX(theta_b_lower)[i]) t = UVAC_PREFIX(theta_b_lower)[i];
+      if (t > UVAC_PREFIX(theta_b_upper)[i]) t = UVAC_PREFIX(theta_b_upper)[i];
 #endif
+      if (!isfinite(t)) rc = -1;
+      theta[i] = t;
     }
+  } else {
+    copy(theta, st->theta_hat, N_B);
   }
 
   /* 5. allocation (22); 6. direction-preserving saturation; 7. command inversion, clamped */
@@ -168,7 +174,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
   /* 8. guard before anything leaves the tick: a failed generated call or a non-finite value */
-  if (rc != 0 || !all_finite(tau, 6) || !all_finite(theta, N_B) || !all_finite(f_sat, N_F) ||
+  if (rc != 0 || !all_finite(tau, 6) || !all_finite(f_sat, N_F) ||
       !all_finite(n, N_F))
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 

@@ -66,6 +66,7 @@ typedef struct {
 
 typedef struct {
   UVAC_PREFIX(config) config;
+  uvac_real sin_pitch_margin;               /* sin(config.pitch_margin), once at init() */
   uvac_real x_r[6], xr_dot[6], xr_ddot[6];  /* reference model state and acceleration */
   uvac_real theta_hat[UVAC_N_THETA_B];      /* parameter estimates */
   uvac_real f_last[UVAC_N_THRUSTERS], n_last[UVAC_N_THRUSTERS];
