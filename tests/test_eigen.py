@@ -27,7 +27,7 @@ MISSIONS = [("bluerov2_heavy", 120.0), ("bluerov2_heavy_wu2018", 30.0), ("bluero
 # each side's rounding over the 120 s replay (integral action, no closed loop in a replay):
 # measured 1.15e-10 with the bias adapted, 1e-11 without
 DOUBLE_REL = 1e-9
-N_ABS_T200, N_ABS_QUADRATIC = 1e-9, 1e-7  # sqrt(|f|/K) has an infinite slope at f = 0
+N_ABS_T200, N_ABS_QUADRATIC = 1e-7, 1e-7  # one-Newton inverse (|dF| <= 1e-6 N); sqrt's slope at 0
 # float harness vs float C loop over the first 10 s of the mission, both replaying the float run's inputs:
 # two float computations whose estimates drift apart by rounding accumulated over 6000 Euler
 # steps. Measured max 2.1e-3, median 5.4e-4 -- almost all of it the float C loop's own error:

@@ -16,7 +16,8 @@ from codegen.bindings.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAU
 from codegen import oracle as tick
 from codegen.oracle import folder_setup
 from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
-from codegen.verify.vectors import LOOP_FLOAT_BOUND
+from codegen.verify.spec_checks import INVERSE_BOUND
+from codegen.verify.vectors import LOOP_DOUBLE_N, LOOP_FLOAT_BOUND
 
 VEHICLES = specmod.shipped_vehicles()
 # float loop vs the double oracle replaying the float run's measurements over a 60 s mission:
@@ -93,8 +94,8 @@ def test_command_inversion_is_exact(loops, vehicle):
         n = lp.thrust_to_command(f)
         worst = max(worst, np.abs(lp.command_to_thrust(n) - f).max())
         want = np.array([tick.command(t["model"], x) for t, x in zip(lp.manifest["allocation"]["thrusters"], f)])
-        np.testing.assert_allclose(n, want, atol=1e-10)
-    assert worst <= 1e-9  # N (2e-11 of the thrust range): the inverse stops after two Newton steps
+        np.testing.assert_allclose(n, want, atol=LOOP_DOUBLE_N)
+    assert worst <= INVERSE_BOUND["double"]  # N: the inverse stops after one Newton step
 
 
 # --- the loop against the oracle over whole missions -----------------------------------------
@@ -141,9 +142,8 @@ def test_c_loop_equals_oracle_tick_by_tick(generated_dirs, vehicle, duration):
           f"max |n_c - n_o| {n_err:.2e}, saturated ticks {(r['flags'].astype(int) & 0x100 > 0).sum()}")
     assert np.array_equal(r["flags"].astype(int), o["flags"])
     assert tau_rel.max() <= 1e-9 and f_rel.max() <= 1e-9
-    quadratic = any(t["model"]["kind"] == "quadratic" for t in sim.lib.manifest["allocation"]["thrusters"])
-    # n = sqrt(f/K) has an infinite slope at f = 0: compare absolutely there
-    assert n_err <= (1e-7 if quadratic else 1e-9)
+    # n absolutely: sqrt(f/K) has an infinite slope at f = 0, the T200's inverse one Newton step
+    assert n_err <= LOOP_DOUBLE_N
 
 
 def test_float_loop_within_documented_bound(generated_dirs):
@@ -218,7 +218,6 @@ def _lockstep(lp, setup, config, ticks, label):
     of every tick. Returns [(C output, C yaw reference (x_r, xr_ddot))] per tick."""
     state = lp.new_state(lp.config(**config))
     ref = tick.OracleLoop(setup, config)
-    quadratic = any(t["model"]["kind"] == "quadratic" for t in setup.thrusters)
     out = []
     for k, (eta, nu, x_d) in enumerate(ticks):
         c = lp.step(state, eta, nu, x_d)
@@ -230,7 +229,7 @@ def _lockstep(lp, setup, config, ticks, label):
         tau_scale = max(np.linalg.norm(o["tau"]), 1.0)
         assert np.linalg.norm(c["tau"] - o["tau"]) <= 1e-9 * tau_scale, where
         assert np.linalg.norm(c["f"] - o["f"]) <= 1e-9 * max(np.linalg.norm(o["f"]), 1.0), where
-        assert np.abs(c["n"] - o["n"]).max() <= (1e-7 if quadratic else 1e-9), where
+        assert np.abs(c["n"] - o["n"]).max() <= LOOP_DOUBLE_N, where
         np.testing.assert_allclose(np.array(state.x_r[:]), ref.x_r, rtol=1e-12, atol=1e-12,
                                    err_msg=where)
         np.testing.assert_allclose(np.array(state.xr_ddot[:]), ref.xr_ddot, rtol=1e-9, atol=1e-12,

@@ -11,8 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-TABLE_POINTS = 65       # uniform thrust grid of the inverse table (cubic Hermite initial guess)
-NEWTON_STEPS = 2        # Newton steps from the Hermite guess: |F(n) - f| <= 1e-9 N (measured 6.7e-10)
+TABLE_POINTS = 193      # uniform thrust grid of the inverse table (cubic Hermite initial guess)
+NEWTON_STEPS = 1        # Newton steps from the Hermite guess: |F(n) - f| <= 1e-6 N (T200: 3.2e-7
+                        # measured; 65 points and two steps gave 6.7e-10 for 18 % more
+                        # instructions per tick on the M4F, a table 1 KB smaller)
 
 
 @dataclass(frozen=True)

@@ -26,8 +26,8 @@ ALLOCATE_BOUND = {"double": 1e-12, "float": 2e-7}   # allocate() on unit wrenche
 CURVE_BOUND = {"double": 1e-12, "float": 5e-6}
 RESIDUAL_BOUND = 1e-12           # residuals of (13) and of B_S T = I, relative to their scale
 CONDITION_BOUND = 1e6            # cond(B_S): above it the allocation amplifies rounding
-# |F(n(f)) - f| [N] of the generated inversion over the thrust limits (measured 6.7e-10 N in
-# double, 2.6e-6 N in float); far below any thruster's resolution (~0.01 N)
+# |F(n(f)) - f| [N] of the generated inversion over the thrust limits (measured 3.2e-7 N in
+# double with one Newton step); far below any thruster's resolution (~0.01 N)
 INVERSE_BOUND = {"double": 1e-6, "float": 1e-4}
 
 

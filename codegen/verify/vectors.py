@@ -34,11 +34,13 @@ from codegen.verify.functions import (CONTROL_FUNCTIONS, DOUBLE_BOUND, FLOAT_BOU
 
 SAMPLES, SEED = 6, 14
 # The loop's bounds (tests/test_loop.py measures them over whole missions): double = the
-# oracle to 1e-9 (n: 1e-7 absolute with quadratic thrusters, whose n = sqrt(f/K) has an infinite
-# slope at f = 0); float against the double oracle: 1e-2 (measured max 5.2e-3 over 60 s, the
-# estimates drifting by accumulated rounding).
+# oracle to 1e-9, the commands n to 1e-7 absolute (quadratic thrusters: n = sqrt(f/K) has an
+# infinite slope at f = 0; polynomial ones: the inverse's one Newton step leaves
+# |F(n) - f| <= 1e-6 N, i.e. |dn| <= 1e-6 / min F' ~ 1e-7 for the T200 (3.6e-8 measured) where
+# the oracle bisects to the last bit); float against the double oracle: 1e-2 (measured max
+# 5.2e-3 over 60 s, the estimates drifting by accumulated rounding).
 LOOP_FLOAT_BOUND = 1e-2
-LOOP_DOUBLE_BOUND, LOOP_DOUBLE_N_QUADRATIC = 1e-9, 1e-7
+LOOP_DOUBLE_BOUND, LOOP_DOUBLE_N = 1e-9, 1e-7
 PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
 CURRENT = np.array([0.15, -0.1, 0.0])   # NED current [m/s]
 INF, NAN = float("inf"), float("nan")
@@ -165,9 +167,8 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
         flags += fl
         notes.append(f"loop segment {len(segments) - 1} ({name}{', double only' if double_only else ''}): "
                      f"{ticks} ticks, " + _coverage(manifest, fl))
-    quadratic = any(t["model"]["kind"] == "quadratic" for t in setup.thrusters)
     bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND,
-                         "loop_n": LOOP_DOUBLE_N_QUADRATIC if quadratic else LOOP_DOUBLE_BOUND,
+                         "loop_n": LOOP_DOUBLE_N,
                          "loop_scale": LOOP_DOUBLE_BOUND},
               "float": {f"loop_{k}": LOOP_FLOAT_BOUND for k in LOOP_CHECKS}}
     return segments, inputs, outputs, flags, bounds, notes

@@ -96,7 +96,7 @@ MUTANTS = (
            "{{ prefix }}_thrust_min[i] / f[i];", "",
            (LOOP, "-k", "saturation_keeps_limits")),
     Mutant("inversion-no-newton", "allocation", "thrust inversion without its Newton steps",
-           "codegen/control/allocation.py", "NEWTON_STEPS = 2 ", "NEWTON_STEPS = 0 ", VERIFY),
+           "codegen/control/allocation.py", "NEWTON_STEPS = 1 ", "NEWTON_STEPS = 0 ", VERIFY),
     Mutant("eigen-restoring-pitch", "eigen", "the Eigen harness's pitch restoring moment with "
            "cos instead of sin", "c_runtime/eigen/uvac_tick.hpp",
            "Z * sth + X * cth * cphi, -X * cth * sphi", "Z * cth + X * cth * cphi, -X * cth * sphi",

@@ -327,7 +327,7 @@ static const double vec_reference_model_out[VEC_SAMPLES][18] = {
 #define VEC_LOOP_SEGMENTS 3
 #define VEC_LOOP_TICKS 210
 #define VEC_BOUND_DOUBLE_LOOP_TAU 1e-09
-#define VEC_BOUND_DOUBLE_LOOP_N 1e-09
+#define VEC_BOUND_DOUBLE_LOOP_N 1e-07
 #define VEC_BOUND_DOUBLE_LOOP_SCALE 1e-09
 #define VEC_BOUND_FLOAT_LOOP_TAU 0.01
 #define VEC_BOUND_FLOAT_LOOP_N 0.01
