@@ -12,7 +12,7 @@ VEHICLE ?= bluerov2_heavy
 # are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang
 
-.PHONY: run test golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps
+.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps
 
 venv: $(STAMP)
 
@@ -47,9 +47,13 @@ system-deps:
 	  fi; \
 	fi
 
-## test: the test suite (what CI runs)
+## test: the test suite without the tests marked slow (about 10 min on 2 cores)
 test: $(STAMP) system-deps
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -m "not slow"
+
+## test-slow: the tests marked slow (tests/conftest.py SLOW): heaviest witnesses, other vehicles
+test-slow: $(STAMP) system-deps
+	$(BIN)/python -m pytest -m slow
 
 ## golden: regenerate generated/ for every shipped vehicle (the committed golden files)
 golden: $(STAMP)

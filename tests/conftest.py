@@ -12,6 +12,50 @@ from codegen.verify.generation import generate
 
 VEHICLES = specmod.shipped_vehicles()
 
+# What `make test` leaves to `make test-slow` (CI runs both): the heaviest witness builds, and
+# the repeats of a check over the vehicles beyond the default one, which `make test` still runs
+# for the default vehicle. Together about half of the suite's time (~10 of ~19 min on the
+# 2-core machine). Prefixes of node ids below tests/.
+SLOW = (
+    "test_fixed_point.py::",                                  # the fixed-point Eigen program
+    "test_eigen.py::test_command_inversion_accuracy",         # bisection over the thrust range
+    "test_eigen.py::test_build_is_cached_and_sizes_match",    # two clean harness builds
+    "test_eigen.py::test_projection_and_full_damping_equal_c_loop",  # two extra vehicles
+    "test_sanitizers.py::test_asan_ubsan_clean[bluerov2-",
+    "test_sanitizers.py::test_asan_ubsan_clean[bluerov2_heavy_wu2018-",
+    "test_sanitizers.py::test_asan_ubsan_clean[bluerov2_heavy-float]",
+    "test_targets.py::test_pil_matches_host[bluerov2-",
+    "test_targets.py::test_pil_matches_host[bluerov2_heavy_wu2018-",
+    "test_targets.py::test_pil_comparison_catches_a_perturbed_output",
+    "test_targets.py::test_report",
+    "test_operator.py::test_the_shipped_default_missions_are_healthy[bluerov2]",
+    "test_operator.py::test_the_shipped_default_missions_are_healthy[bluerov2_heavy_wu2018]",
+    "test_operator.py::test_the_auv30_mission_is_flagged_and_strict_fails",
+    "test_variety.py::",                                      # two extra specs, generated and flown
+    "test_diff.py::test_golden_prints_the_verdict_when_bytes_differ",
+    "test_compare.py::test_compare_command_short_run",
+    "test_compare.py::test_the_integral_removes_a_constant_offset[FossenPID",
+    "test_oracle_control.py::test_bias_in_the_plant_along_a_continuous_run[r0.3",
+    "test_eigen.py::test_double_equals_c_loop_tick_by_tick[bluerov2-",
+    "test_eigen.py::test_double_equals_c_loop_tick_by_tick[bluerov2_heavy_wu2018-",
+    "test_generated_c.py::test_float_build_uses_float_maths_only[bluerov2]",
+    "test_generated_c.py::test_float_build_uses_float_maths_only[bluerov2_heavy_wu2018]",
+    "test_generated_c.py::test_compiles_with_strict_flags[bluerov2_heavy_wu2018-",
+    "test_verify.py::test_generated_c_matches_oracle[bluerov2]",
+    "test_verify.py::test_generated_c_matches_oracle[bluerov2_heavy_wu2018]",
+    "test_loop.py::test_c_loop_equals_oracle_tick_by_tick[bluerov2-",
+    "test_loop.py::test_c_loop_equals_oracle_tick_by_tick[bluerov2_heavy_wu2018-",
+    "test_golden.py::test_generation_is_deterministic_across_processes",  # two fresh processes
+    "test_targets.py::test_pil_comparison_catches_a_wrong_flag",
+    "test_check.py::test_make_check_passes_on_a_copy_outside_the_repository[clang",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.nodeid.split("/")[-1].startswith(SLOW):
+            item.add_marker(pytest.mark.slow)
+
 
 @pytest.fixture(scope="session")
 def generated_dirs(tmp_path_factory):

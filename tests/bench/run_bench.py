@@ -117,9 +117,10 @@ def tick_ops(gen: Path) -> tuple[int, str]:
     m = len(man["allocation"]["thrusters"])
     k = len(man["allocation"]["controlled_dofs"])
     n_b = len(man["control"]["theta_b"])
-    # allocate 2mk, wrench 12m, saturate ~4m, inversion per thruster: Hermite 14 + 2 Newton
-    # steps of (F: 10, F': 10, update: 3) = 60, Euler 2 n_b, diagnostics ~30
-    loops = 2 * m * k + 12 * m + 4 * m + 60 * m + 2 * n_b + 30
+    # allocate 2mk, wrench 12m, saturate ~4m, inversion per thruster: Hermite 14 + Newton
+    # steps of (F: 10, F': 10, update: 3), Euler 2 n_b, diagnostics ~30
+    steps = man["allocation"]["inverse"]["newton_steps"]
+    loops = 2 * m * k + 12 * m + 4 * m + (14 + 23 * steps) * m + 2 * n_b + 30
     total = ops["control_step"] + ops["reference_model"] + loops
     return total, (f"control_step {ops['control_step']} + reference_model {ops['reference_model']} "
                    f"+ allocation/saturation/inversion/Euler loops ~{loops}")
@@ -258,8 +259,8 @@ def main() -> int:
     if t > 200 or t > 1.5 * floor:
         lines += ["", f"What limits the tick: the op-count floor alone is {floor:.0f} ns on this core "
                   f"({ops} scalar operations at {flops:.1f} per ns); the straight-line code of "
-                  "`control_step` dominates (see the stages above), then the thrust inversion (two "
-                  "Newton steps per thruster, each a polynomial, its slope and a division) and "
+                  "`control_step` dominates (see the stages above), then the thrust inversion (a "
+                  "Hermite guess and a Newton step per thruster: a polynomial, its slope, a division) and "
                   "step()'s own passes over the estimates."]
     text = "\n".join(lines) + "\n"
     (OUT / "report.md").write_text(text)
