@@ -49,6 +49,9 @@ def allocation(spec) -> Allocation:
         T = np.linalg.inv(B_S)
     else:
         T = W_inv @ B_S.T @ np.linalg.inv(B_S @ W_inv @ B_S.T)
+    # entries below 1e-12 of the largest are the rounding residue of exact zeros (a symmetric
+    # thruster layout); zero, so that the generated product skips them
+    T[np.abs(T) < 1e-12 * np.abs(T).max()] = 0.0
     sv = np.linalg.svd(B_S, compute_uv=False)
     tables = {}
     for t in spec.thrusters:

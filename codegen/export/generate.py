@@ -103,6 +103,18 @@ def _horner(powers, coefficients):
     return [terms.get(k, 0.0) for k in range(max(terms), -1, -1)], False, False
 
 
+def _dot_terms(row, names, lit) -> str:
+    """`c0 * x0 + c2 * x2 ...` over the nonzero coefficients (left to right, as a loop from 0
+    would sum them: the same result bit for bit), or a zero literal."""
+    text = ""
+    for c, x in ((c, x) for c, x in zip(row, names) if c != 0):
+        if not text:
+            text = f"{lit(c)} * {x}"
+        else:   # a - c x is a + (-c) x exactly
+            text += f" {'-' if c < 0 else '+'} {lit(abs(c))} * {x}"
+    return text or lit(0.0)
+
+
 def allocation_context(spec, alloc, precision: str) -> dict:
     lit = lambda v: _c_literal(v, precision)  # noqa: E731
     models, seen = [], set()
@@ -133,6 +145,10 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             "dof_names": [DOF_NAMES[i] for i in alloc.dofs],
             "B": [[lit(v) for v in row] for row in alloc.B],
             "T": [[lit(v) for v in row] for row in alloc.T],
+            # the products unrolled over the nonzero entries, in the loops' order of summation
+            "T_terms": [_dot_terms(row, [f"tau[{d}]" for d in alloc.dofs], lit) for row in alloc.T],
+            "B_terms": [_dot_terms(row, [f"f[{j}]" for j in range(alloc.B.shape[1])], lit)
+                        for row in alloc.B],
             "thrust_min": [lit(t.thrust_min) for t in spec.thrusters],
             "thrust_max": [lit(t.thrust_max) for t in spec.thrusters],
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],

@@ -22,15 +22,6 @@ const real bluerov2_B_alloc[6 * BLUEROV2_N_THRUSTERS] = {
   -0.16652364696943195F, 0.16652364696943195F, 0.17500892834367054F, -0.17500892834367054F, 0.0F, 0.0F
 };
 
-/* f = T tau_S, row-major 6 x 5 */
-static const real T_alloc[BLUEROV2_N_THRUSTERS * BLUEROV2_N_CONTROLLED] = {
-  0.35355339059327373F, -0.36233732576329303F, 0.0F, -2.644919540196823e-16F, -1.463989195003204F,
-  0.35355339059327373F, 0.36233732576329303F, 0.0F, 2.644919540196823e-16F, 1.463989195003204F,
-  -0.35355339059327373F, -0.34476945542325454F, 0.0F, -3.1648958767068136e-16F, 1.463989195003204F,
-  -0.35355339059327373F, 0.34476945542325454F, 0.0F, 3.1648958767068136e-16F, -1.463989195003204F,
-  -1.896933640942126e-18F, -0.328054298642534F, -0.5F, -4.524886877828055F, 1.2617548662454711e-17F,
-  1.896933640942126e-18F, 0.328054298642534F, -0.5F, 4.524886877828055F, -1.2617548662454711e-17F
-};
 const int bluerov2_controlled_dofs[BLUEROV2_N_CONTROLLED] = { 0, 1, 2, 3, 5 };
 
 const real bluerov2_thrust_min[BLUEROV2_N_THRUSTERS] = { -40.0F, -40.0F, -40.0F, -40.0F, -40.0F, -40.0F };
@@ -48,13 +39,14 @@ static real command_quadratic40(real f) {
   return f < 0.0F ? -n : n;
 }
 
+/* f = T tau_S (T: the manifest's allocation.T, row-major 6 x 5), unrolled over its nonzero entries */
 int bluerov2_allocate(const real *tau, real *f) {
-  int i, j;
-  for (i = 0; i < BLUEROV2_N_THRUSTERS; ++i) {
-    real acc = 0.0F;
-    for (j = 0; j < BLUEROV2_N_CONTROLLED; ++j) acc += T_alloc[i * BLUEROV2_N_CONTROLLED + j] * tau[bluerov2_controlled_dofs[j]];
-    f[i] = acc;
-  }
+  f[0] = 0.35355339059327373F * tau[0] - 0.36233732576329303F * tau[1] - 1.463989195003204F * tau[5];
+  f[1] = 0.35355339059327373F * tau[0] + 0.36233732576329303F * tau[1] + 1.463989195003204F * tau[5];
+  f[2] = -0.35355339059327373F * tau[0] - 0.34476945542325454F * tau[1] + 1.463989195003204F * tau[5];
+  f[3] = -0.35355339059327373F * tau[0] + 0.34476945542325454F * tau[1] - 1.463989195003204F * tau[5];
+  f[4] = -0.328054298642534F * tau[1] - 0.5F * tau[2] - 4.524886877828055F * tau[3];
+  f[5] = 0.328054298642534F * tau[1] - 0.5F * tau[2] + 4.524886877828055F * tau[3];
   return 0;
 }
 
@@ -70,13 +62,14 @@ int bluerov2_saturate(const real *f, real *f_sat, real *scale) {
   return s < 1.0F;
 }
 
+/* tau = B f, unrolled over the nonzero entries of B_alloc */
 void bluerov2_wrench(const real *f, real *tau) {
-  int i, j;
-  for (i = 0; i < 6; ++i) {
-    real acc = 0.0F;
-    for (j = 0; j < BLUEROV2_N_THRUSTERS; ++j) acc += bluerov2_B_alloc[i * BLUEROV2_N_THRUSTERS + j] * f[j];
-    tau[i] = acc;
-  }
+  tau[0] = 0.7071067811865476F * f[0] + 0.7071067811865476F * f[1] - 0.7071067811865476F * f[2] - 0.7071067811865476F * f[3];
+  tau[1] = -0.7071067811865476F * f[0] + 0.7071067811865476F * f[1] - 0.7071067811865476F * f[2] + 0.7071067811865476F * f[3];
+  tau[2] = -1.0F * f[4] - 1.0F * f[5];
+  tau[3] = 0.051265241636024694F * f[0] - 0.051265241636024694F * f[1] + 0.051265241636024694F * f[2] - 0.051265241636024694F * f[3] - 0.1105F * f[4] + 0.1105F * f[5];
+  tau[4] = 0.051265241636024694F * f[0] + 0.051265241636024694F * f[1] - 0.051265241636024694F * f[2] - 0.051265241636024694F * f[3] + 0.0025F * f[4] + 0.0025F * f[5];
+  tau[5] = -0.16652364696943195F * f[0] + 0.16652364696943195F * f[1] + 0.17500892834367054F * f[2] - 0.17500892834367054F * f[3];
 }
 
 void bluerov2_thrust_to_command(const real *f, real *n) {
