@@ -115,12 +115,14 @@ def tick_ops(gen: Path) -> tuple[int, str]:
     man = json.loads((gen / "manifest.json").read_text())
     ops = {f["name"]: f["ops"] for f in man["functions"]}
     m = len(man["allocation"]["thrusters"])
-    k = len(man["allocation"]["controlled_dofs"])
     n_b = len(man["control"]["theta_b"])
-    # allocate 2mk, wrench 12m, saturate ~4m, inversion per thruster: Hermite 14 + Newton
-    # steps of (F: 10, F': 10, update: 3), Euler 2 n_b, diagnostics ~30
+    # allocate and wrench: a multiply and an add per nonzero entry of T and B (unrolled),
+    # saturate ~4m, inversion per thruster: Hermite 14 + Newton steps of (F: 10, F': 10,
+    # update: 3), Euler 2 n_b, diagnostics ~30
     steps = man["allocation"]["inverse"]["newton_steps"]
-    loops = 2 * m * k + 12 * m + 4 * m + (14 + 23 * steps) * m + 2 * n_b + 30
+    nnz = sum(v != 0 for row in man["allocation"]["T"] for v in row) + \
+        sum(v != 0 for row in man["allocation"]["B"] for v in row)
+    loops = 2 * nnz + 4 * m + (14 + 23 * steps) * m + 2 * n_b + 30
     total = ops["control_step"] + ops["reference_model"] + loops
     return total, (f"control_step {ops['control_step']} + reference_model {ops['reference_model']} "
                    f"+ allocation/saturation/inversion/Euler loops ~{loops}")
