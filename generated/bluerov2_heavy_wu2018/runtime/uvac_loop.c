@@ -155,8 +155,10 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
 #if UVAC_PROJECTION
       if (t < UVAC_PREFIX(theta_b_lower)[i]) t = UVAC_PREFIX(theta_b_lower)[i];
       if (t > UVAC_PREFIX(theta_b_upper)[i]) t = UVAC_PREFIX(theta_b_upper)[i];
-#endif
+      if (t != t) rc = -1; /* the clamp took +-inf to the bounds: only NaN is left */
+#else
       if (!isfinite(t)) rc = -1;
+#endif
       theta[i] = t;
     }
   } else {
@@ -170,12 +172,12 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   for (i = 0; i < N_F; ++i) {
     if (n[i] < UVAC_PREFIX(command_min)[i]) n[i] = UVAC_PREFIX(command_min)[i];
     if (n[i] > UVAC_PREFIX(command_max)[i]) n[i] = UVAC_PREFIX(command_max)[i];
+    if (n[i] != n[i]) rc = -1; /* clamped: only NaN can be non-finite */
   }
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
   /* 8. guard before anything leaves the tick: a failed generated call or a non-finite value */
-  if (rc != 0 || !all_finite(tau, 6) || !all_finite(f_sat, N_F) ||
-      !all_finite(n, N_F))
+  if (rc != 0 || !all_finite(tau, 6) || !all_finite(f_sat, N_F))
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
   /* 9. diagnostics (V and L came with the law) */
