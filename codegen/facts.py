@@ -35,13 +35,16 @@ FLAGS = {
     "FLAG_SAFE_OUTPUT": (0x200, "the output is the safe output (some fault bit is set)"),
     "FLAG_RECOVERED": (0x400, "the reference was (re)started at this tick (first tick, or after "
                               "a fault)"),
+    "FLAG_DIAGNOSTICS_SKIPPED": (0x800, "V, L, sigma_norm and wrench_error were not computed at "
+                                        "this tick (config.diagnostics_every); they read 0"),
 }
 FAULT_MASK = 0xFF
 FAULT_INPUT, FAULT_RANGE, FAULT_PITCH, FAULT_SETPOINT, FAULT_INTERNAL = (
     FLAGS[k][0] for k in ("FAULT_INPUT", "FAULT_RANGE", "FAULT_PITCH", "FAULT_SETPOINT",
                           "FAULT_INTERNAL"))
-FLAG_SATURATED, FLAG_SAFE_OUTPUT, FLAG_RECOVERED = (
-    FLAGS[k][0] for k in ("FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED"))
+FLAG_SATURATED, FLAG_SAFE_OUTPUT, FLAG_RECOVERED, FLAG_DIAGNOSTICS_SKIPPED = (
+    FLAGS[k][0] for k in ("FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED",
+                          "FLAG_DIAGNOSTICS_SKIPPED"))
 
 SAFE_OUTPUTS = {"zero": 0, "hold": 1}   # config.safe_output: UVAC_SAFE_ZERO, UVAC_SAFE_HOLD
 
@@ -54,6 +57,7 @@ LOOP_CONFIG_DEFAULTS = {
     "safe_output": "zero",                  # "zero" | "hold"
     "adaptive": True,
     "start_at_setpoint": False,
+    "diagnostics_every": 1,                 # V, L, |sigma|, wrench error every k-th tick; 0 never
     "theta_hat0": None,                     # None: the nominal theta_b
 }
 

@@ -53,8 +53,19 @@ def test_the_bias_comes_last_with_a_box_the_thrusters_can_cancel(tmp_path, which
     np.testing.assert_allclose(cm.lower[-6:], -want, rtol=1e-9)
     np.testing.assert_allclose(cm.scale[-6:], want, rtol=1e-9)
     assert want[0] == want[1]
-    if which == "auv30":    # pitch is not controlled: its bias is not adapted
-        assert want[4] == 0 and cm.gamma[-2] == 0 and np.all(np.delete(want, 4) > 0)
+    # roll and pitch: the restoring group (adapted in both) models their constant moments;
+    # auv30 does not control pitch either
+    assert want[3] == want[4] == 0 and np.all(cm.gamma[-3:-1] == 0)
+    assert np.all(np.delete(want, [3, 4]) > 0) and np.all(np.delete(cm.gamma[-6:], [3, 4]) > 0)
+
+
+def test_roll_and_pitch_biases_adapt_when_the_restoring_terms_do_not(tmp_path):
+    path = tmp_path / "no_restoring.toml"
+    path.write_text(_spec_text('["mass", "damping", "bias"]'))
+    cm = ControlModel(specmod.load_spec(path))
+    want = bias_half_widths(read_vehicle(path))
+    np.testing.assert_allclose(cm.upper[-6:], want, rtol=1e-9)
+    assert np.all(want > 0) and np.all(cm.gamma[-6:] > 0)
 
 
 @pytest.mark.parametrize("adapt,extra,field", [

@@ -14,6 +14,7 @@ from codegen import spec as specmod
 from codegen.bindings.loop import (FAULT_INPUT, FAULT_INTERNAL, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
                           FLAG_RECOVERED, FLAG_SAFE_OUTPUT, LoopLibrary)
 from codegen import oracle as tick
+from codegen.facts import FLAG_DIAGNOSTICS_SKIPPED
 from codegen.oracle import folder_setup
 from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 from codegen.verify.spec_checks import INVERSE_BOUND
@@ -268,6 +269,33 @@ def test_every_input_element_faults_like_the_oracle(loops, generated_dirs, vehic
             assert res[7][0]["flags"] & FLAG_RECOVERED, label
 
 
+@pytest.mark.parametrize("every", [1, 3, 0])
+def test_diagnostics_every_kth_tick_equal_the_oracle(loops, generated_dirs, vehicle, every):
+    """diagnostics_every = k: V, L, |sigma| and the wrench error at ticks k, 2k, ... (counted
+    over every call, a faulted one included) equal the oracle's; between them they read 0 with
+    FLAG_DIAGNOSTICS_SKIPPED; the commands never depend on it."""
+    lp = loops(vehicle)
+    setup = folder_setup(generated_dirs[vehicle])
+    x_d = np.array([1.0, 0.5, 2.0, 0.0, 0.0, 0.8])
+    ticks = [list(t) for t in _moving_ticks(10, x_d)]
+    ticks[4][0] = np.r_[np.nan, ticks[4][0][1:]]           # a fault still counts as a call
+    config = {"start_at_setpoint": True, "diagnostics_every": every}
+    res = _lockstep(lp, setup, config, ticks, f"{vehicle}: diagnostics_every {every}")
+    ref = tick.OracleLoop(setup, dict(config, diagnostics_every=1))
+    for k, ((c, _), (eta, nu, x_d_k)) in enumerate(zip(res, ticks)):
+        full = ref.step(eta, nu, x_d_k)
+        due = every > 0 and (k + 1) % every == 0
+        if k == 4:
+            assert c["flags"] & FAULT_INPUT and c["V"] == c["L"] == 0
+            continue
+        assert bool(c["flags"] & FLAG_DIAGNOSTICS_SKIPPED) == (not due), f"tick {k}"
+        for key in ("V", "L", "sigma_norm", "wrench_error"):
+            want = full[key] if due else 0.0
+            assert abs(c[key] - want) <= 1e-9 * max(abs(want), 1.0), f"tick {k}: {key}"
+        if due:
+            assert c["V"] > 0 and c["L"] > 0, f"tick {k}"
+
+
 _YAW_CASES = {"3.0 to -3.0": (3.0, -3.0), "4.7 to -pi/2": (4.7, -np.pi / 2), "-7 to +3": (-7.0, 3.0)}
 _RESTART_FAULTS = {
     "first-tick": None,
@@ -367,6 +395,7 @@ def test_internal_fault_from_overflow(loops):
     ("max_position", float("nan"), "max_position"), ("max_linear_speed", -1.0, "max_linear_speed"),
     ("max_angular_speed", 0.0, "max_angular_speed"), ("safe_output", 7, "safe_output"),
     ("adaptive", 2, "adaptive"), ("start_at_setpoint", -1, "start_at_setpoint"),
+    ("diagnostics_every", -1, "diagnostics_every"),
 ])
 def test_init_rejects_bad_config(loops, field, value, message):
     from codegen.bindings.clib import CLibError

@@ -3,6 +3,8 @@ emulated cores (processor-in-the-loop) against the host build of the same precis
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from codegen import spec as specmod
@@ -79,9 +81,11 @@ def test_make_check_passes_on_the_targets(generated_dirs, tmp_path):
     for run in runs:
         print(run.output)
     assert [r.precision for r in runs] == [t.precision for t in tg.TARGETS.values()]
+    man = json.loads((generated_dirs[specmod.DEFAULT_VEHICLE] / "manifest.json").read_text())
+    checks = len(man["functions"]) + 3      # every function, then the loop's tau, n and flags
     for name, run in zip(tg.TARGETS, runs):
-        assert run.ok and run.failed == 0 and run.passed == len(run.rows) == 17, run.output
-        assert f"| {name} | {run.precision} | 17 | 0 |" in "\n".join(lines)
+        assert run.ok and run.failed == 0 and run.passed == len(run.rows) == checks, run.output
+        assert f"| {name} | {run.precision} | {checks} | 0 |" in "\n".join(lines)
 
 
 def test_make_check_fails_on_the_target_with_a_wrong_function(generated_dirs, tmp_path):

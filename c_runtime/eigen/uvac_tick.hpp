@@ -89,6 +89,7 @@ constexpr unsigned FAULT_MASK = 0xFFu;
 constexpr unsigned FLAG_SATURATED = UVAC_EIGEN_FLAG_SATURATED;    // thrusts scaled to the limits (s < 1)
 constexpr unsigned FLAG_SAFE_OUTPUT = UVAC_EIGEN_FLAG_SAFE_OUTPUT; // the output is the safe output
 constexpr unsigned FLAG_RECOVERED = UVAC_EIGEN_FLAG_RECOVERED;    // the reference was (re)started at this tick
+constexpr unsigned FLAG_DIAGNOSTICS_SKIPPED = UVAC_EIGEN_FLAG_DIAGNOSTICS_SKIPPED;  // V, L, ... not computed
 
 constexpr int SAFE_ZERO = 0;  // safe output: all thrusts and commands 0
 constexpr int SAFE_HOLD = 1;  // safe output: the last valid thrusts and commands
@@ -139,6 +140,7 @@ struct LoopConfig {
   int safe_output = SAFE_ZERO;
   int adaptive = 1;
   int start_at_setpoint = 0;
+  int diagnostics_every = 1;       // V, L, |sigma|, wrench error every k-th tick; 0: never
   std::vector<double> theta_hat0;  // empty: the nominal theta_b
 };
 
@@ -154,6 +156,7 @@ inline const char* config_error(int code) {
       "adaptive: must be 0 or 1",
       "start_at_setpoint: must be 0 or 1",
       "theta_hat0: must be finite (and have one entry per base parameter)",
+      "diagnostics_every: must be >= 0",
   };
   int k = -code;
   return k >= 0 && k < static_cast<int>(sizeof text / sizeof text[0]) ? text[k]
@@ -429,6 +432,7 @@ class Tick {
       for (int k = 0; k < NB; ++k)
         if (!std::isfinite(c.theta_hat0[k])) return -8;
     }
+    if (c.diagnostics_every < 0) return -9;
     config_ = c;
     using std::sin;
     config_constants_.clear();
@@ -534,19 +538,23 @@ class Tick {
         !all_finite(f_sat) || !all_finite(n))
       return safe_output(out, FAULT_INTERNAL);
 
-    // 8. diagnostics (the estimate stands in for the truth)
-    S V, L;
-    lyapunov(law, P, V, L);
-    S s2 = law.sigma.squaredNorm();
-    S sigma_norm = sqrt(s2);
-    rec_.record(SIG_sigma_norm, sigma_norm);
-    S e2 = zero_;
-    for (int k : vehicle_.controlled_dofs) {
-      S d = law.tau[k] - achieved[k];
-      e2 += d * d;
+    // 8. diagnostics (the estimate stands in for the truth) at every diagnostics_every-th tick
+    S V = zero_, L = zero_, sigma_norm = zero_, wrench_error = zero_;
+    const int every = config_.diagnostics_every;
+    if (every > 0 && ticks_ % static_cast<unsigned long>(every) == 0) {
+      lyapunov(law, P, V, L);
+      sigma_norm = sqrt(S(law.sigma.squaredNorm()));
+      rec_.record(SIG_sigma_norm, sigma_norm);
+      S e2 = zero_;
+      for (int k : vehicle_.controlled_dofs) {
+        S d = law.tau[k] - achieved[k];
+        e2 += d * d;
+      }
+      wrench_error = sqrt(e2);
+      rec_.record(SIG_wrench_error, wrench_error);
+    } else {
+      flags |= FLAG_DIAGNOSTICS_SKIPPED;
     }
-    S wrench_error = sqrt(e2);
-    rec_.record(SIG_wrench_error, wrench_error);
 
     // commit
     x_r_ = x_r;

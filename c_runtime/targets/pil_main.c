@@ -44,14 +44,15 @@ static void print_bits(uvac_real x) {
  * before the tick; each count includes one SysTick read (a few instructions) */
 static void print_stage_cycles(long k, const UVAC_PREFIX(state) *before,
                                const UVAC_PREFIX(measurement) *m, const UVAC_PREFIX(setpoint) *sp) {
-  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], rate[UVAC_N_THETA_B], V, L, scale;
+  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], sigma_q[6], e[6];
+  uvac_real rate[UVAC_N_THETA_B], V, L, scale;
   uvac_real f[UVAC_N_THRUSTERS], f_sat[UVAC_N_THRUSTERS], n[UVAC_N_THRUSTERS], achieved[6];
-  uint32_t c[7];
+  uint32_t c[8];
   c[0] = SYST_CVR;
   UVAC_PREFIX(reference_model)(before->x_r, before->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
   c[1] = SYST_CVR;
   UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, before->theta_hat, tau, sigma,
-                            rate, &V, &L);
+                            sigma_q, e, rate);
   c[2] = SYST_CVR;
   UVAC_PREFIX(allocate)(tau, f);
   c[3] = SYST_CVR;
@@ -61,10 +62,12 @@ static void print_stage_cycles(long k, const UVAC_PREFIX(state) *before,
   c[5] = SYST_CVR;
   UVAC_PREFIX(wrench)(f_sat, achieved);
   c[6] = SYST_CVR;
-  printf("STAGES %ld %lu %lu %lu %lu %lu %lu\n", k, (unsigned long)((c[0] - c[1]) & 0xFFFFFFu),
+  UVAC_PREFIX(diagnostics)(m->nu, e, sigma, sigma_q, before->theta_hat, &V, &L);
+  c[7] = SYST_CVR;
+  printf("STAGES %ld %lu %lu %lu %lu %lu %lu %lu\n", k, (unsigned long)((c[0] - c[1]) & 0xFFFFFFu),
          (unsigned long)((c[1] - c[2]) & 0xFFFFFFu), (unsigned long)((c[2] - c[3]) & 0xFFFFFFu),
          (unsigned long)((c[3] - c[4]) & 0xFFFFFFu), (unsigned long)((c[4] - c[5]) & 0xFFFFFFu),
-         (unsigned long)((c[5] - c[6]) & 0xFFFFFFu));
+         (unsigned long)((c[5] - c[6]) & 0xFFFFFFu), (unsigned long)((c[6] - c[7]) & 0xFFFFFFu));
 }
 #endif
 
@@ -107,8 +110,15 @@ int main(void) {
     }
 #if defined(PIL_CYCLES)
     {
-      UVAC_PREFIX(state) before = st;
+      /* the hot path: this tick on a copy of the state with the diagnostics off */
+      UVAC_PREFIX(state) before = st, hot = st;
+      UVAC_PREFIX(output) scratch;
       print_stage_cycles(k, &before, &m, &sp);
+      hot.config.diagnostics_every = 0;
+      t0 = SYST_CVR;
+      UVAC_PREFIX(step)(&hot, &m, &sp, &scratch);
+      t1 = SYST_CVR;
+      printf("HOTPATH %ld %lu\n", k, (unsigned long)((t0 - t1) & 0xFFFFFFu));
     }
     t0 = SYST_CVR;
 #endif

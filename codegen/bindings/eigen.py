@@ -93,7 +93,7 @@ class EigenTick:
             ("create", ctypes.c_void_p, []),
             ("destroy", None, [ctypes.c_void_p]),
             ("configure", ctypes.c_int, [ctypes.c_void_p, _D, _D, _D, _D, ctypes.c_int,
-                                         ctypes.c_int, ctypes.c_int, _PD]),
+                                         ctypes.c_int, ctypes.c_int, ctypes.c_int, _PD]),
             ("step", ctypes.c_uint, [ctypes.c_void_p, _PD, _PD, _PD, _PD, _PD, _PD, _PD, _PD]),
             ("last_output", None, [ctypes.c_void_p, _PD, _PD, _PD, _PD]),
             ("state", None, [ctypes.c_void_p, _PD, _PD, _PD, _PD, _P(ctypes.c_int),
@@ -162,7 +162,7 @@ class EigenTick:
         rc = self._fn["configure"](
             self._h, float(cfg["pitch_margin"]), float(cfg["max_position"]),
             float(cfg["max_linear_speed"]), float(cfg["max_angular_speed"]), int(safe),
-            int(cfg["adaptive"]), int(cfg["start_at_setpoint"]),
+            int(cfg["adaptive"]), int(cfg["start_at_setpoint"]), int(cfg["diagnostics_every"]),
             _ptr(self._theta0) if self._theta0 is not None else None)
         if rc != 0:
             raise ValueError(f"Eigen harness config: {self._lib.uvac_eigen_config_error(rc).decode()}")

@@ -83,6 +83,7 @@ class LoopLibrary:
             _fields_ = [("pitch_margin", R), ("max_position", R), ("max_linear_speed", R),
                         ("max_angular_speed", R), ("safe_output", ctypes.c_int),
                         ("adaptive", ctypes.c_int), ("start_at_setpoint", ctypes.c_int),
+                        ("diagnostics_every", ctypes.c_int),
                         ("theta_hat0", R * n_b)]
 
         class Measurement(ctypes.Structure):

@@ -17,7 +17,8 @@ A bias entry (group "bias", nominal 0) is sized by the thrust it may take, h_k b
   +- p s / 2 when v = 0;
 * a bias entry: [-h_k, h_k], h_k the smaller of the pure thrust of either sign along its DOF
   (``uvac check``'s authority; the horizontal NED forces take the smaller of surge and sway, as
-  the vehicle may face any way): never estimate a bias the thrusters cannot cancel;
+  the vehicle may face any way): never estimate a bias the thrusters cannot cancel; roll and
+  pitch get h_k = 0 (not adapted) when the restoring group is adapted, which models them;
 * ``control.bounds`` replaces the box of a parameter by the user's [min, max].
 
 The box is then checked physical as a whole: every M in it positive definite and every D_L in it
@@ -49,11 +50,15 @@ def _entry(name: str):
     return kind, i, j
 
 
-def bias_box(positive, negative) -> np.ndarray:
+def bias_box(positive, negative, restoring_adapted: bool) -> np.ndarray:
     """h_k of the six bias entries from the pure wrench per DOF and sign (None: not controlled,
-    h = 0, so the entry is not adapted)."""
+    h = 0, so the entry is not adapted). With the restoring group adapted, the roll and pitch
+    moments get h = 0 too: a constant roll/pitch moment (ballast, CG offset) is what that group
+    models, and an integrator on the fast roll/pitch loops costs thrust-lag margin."""
     per_dof = [min(p, n) if p is not None and n is not None else 0.0
                for p, n in zip(positive, negative)]
+    if restoring_adapted:
+        per_dof[3] = per_dof[4] = 0.0
     return np.array([min(per_dof[0], per_dof[1])] * 2 + per_dof[2:])
 
 

@@ -25,16 +25,21 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
                           "estimated base parameters", "nominal", "theta_b"),
         "theta_b": Port("theta_b", (n_b, 1), "see base parameter layout",
                         "true base parameters (for V, L)", "nominal", "theta_b"),
+        "e": Port("e", (6, 1), "m, rad", "tracking error eta - x_r, yaw wrapped (control_step)"),
+        "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
+        "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),
     }
     theta_hat = ca.SX.sym("theta_hat", n_b)
     theta_b = ca.SX.sym("theta_b", n_b)
     x_d = ca.SX.sym("x_d", 6)
-    sym = dict(sx, theta_hat=theta_hat, theta_b=theta_b, x_d=x_d)
+    diag_in = {k: ca.SX.sym(k, 6) for k in ("e", "sigma", "sigma_q")}
+    sym = dict(sx, theta_hat=theta_hat, theta_b=theta_b, x_d=x_d, **diag_in)
     vec = lambda name, desc, unit="", n=6: Port(name, (n, 1), unit, desc)  # noqa: E731
     scalar = lambda name, desc: Port(name, (1, 1), "", desc)  # noqa: E731
     state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
     V, L, V_e = cm.lyapunov(theta_b, theta_hat)
-    V_hat, L_hat, _ = cm.lyapunov(theta_hat, theta_hat)
+    V_hat, L_hat = cm.diagnostics(sx["nu"], diag_in["e"], diag_in["sigma"], diag_in["sigma_q"],
+                                  theta_hat)
     x_n, v_n, a_n = reference_step(c.omega, c.zeta, c.period, sx["x_r"], sx["xr_dot"], x_d)
     table = [
         ("control_law", "(19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma",
@@ -54,14 +59,19 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
          [(scalar("V", "Lyapunov function (12)"), V), (scalar("L", "its dissipation (11)"), L),
           (scalar("V_e", "V plus the parameter-error energy (26)"), V_e)]),
         ("control_step", "the tick's controller in one function (shared subexpressions computed "
-         "once): tau (19), sigma, theta_hat_dot (27) before projection (the loop clamps after the "
-         "Euler step, which gives the projected step exactly), V (12) and L (11) at theta_b = theta_hat",
+         "once): tau (19), sigma, sigma_q, e (for the diagnostics) and theta_hat_dot (27) before "
+         "projection (the loop clamps after the Euler step, which gives the projected step exactly)",
          state + ("theta_hat",),
          [(vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat)),
           (vec("sigma", "inertial sliding vector t11 e_dot + T12 e"), cm.err.sigma),
+          (vec("sigma_q", "body sliding vector J^-1 sigma"), cm.err.sigma_q),
+          (vec("e", "tracking error eta - x_r, yaw wrapped", "m, rad"), cm.err.e),
           (vec("theta_hat_dot", "rate of the estimates before projection", "per s", n_b),
-           cm.theta_hat_dot(theta_hat, False)),
-          (scalar("V", "Lyapunov function (12), estimates as truth"), V_hat),
+           cm.theta_hat_dot(theta_hat, False))]),
+        ("diagnostics", "V (12) and L (11) with theta_hat as truth, from control_step's e, sigma, "
+         "sigma_q (e_dot = (sigma - T12 e) / t11; no trigonometry): off the tick's hot path",
+         ("nu", "e", "sigma", "sigma_q", "theta_hat"),
+         [(scalar("V", "Lyapunov function (12), estimates as truth"), V_hat),
           (scalar("L", "dissipation (11), estimates as truth"), L_hat)]),
         ("reference_model", f"(9) one exact step of {c.period:g} s (x_d held), yaw set-point wrapped",
          ("x_r", "xr_dot", "x_d"),

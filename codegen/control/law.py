@@ -113,7 +113,7 @@ class ControlModel:
         self.theta_b_nominal = self.base.P @ self.layout.nominal
         # the bias box half-widths (control/bounds.py bias_box): never estimate a bias the
         # thrusters cannot cancel; one allocation for the sizes and the bounds
-        self._bias_box = bias_box(*pure_wrench(spec))
+        self._bias_box = bias_box(*pure_wrench(spec), "restoring" in c.adapt)
         self.scale = self._scales()
         # K_theta = diag(K_group / scale^2): K_group is the gain on the relative error theta_i/scale_i,
         # so one number per group serves parameters of very different size (kg vs kg m^2).
@@ -203,16 +203,27 @@ class ControlModel:
             out.append(ca.if_else(stop, 0, rate[k]))
         return ca.vertcat(*out)
 
-    def lyapunov(self, theta_b, theta_hat):
-        """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
-        g, err, nu = self.gains, self.err, self.sym["nu"]
+    def _v_and_l(self, theta_b, nu, e, e_dot, sigma, sigma_q):
+        """(12), (11) with M, D from theta_b."""
+        g = self.gains
         M, D_L, d_Q = self.unpack_base(theta_b)
         D = D_L + ca.diag(d_Q * ca.fabs(nu))
-        K = ca.DM(g.K)
-        V = 0.5 * ca.dot(err.sigma_q, ca.mtimes(M, err.sigma_q)) + 0.5 * ca.dot(err.e, ca.mtimes(K, err.e))
-        L = (0.5 * (g.q1 * ca.dot(err.e_dot, err.e_dot) + ca.dot(err.e, ca.DM(g.q2) * err.e))
-             + 0.5 * ca.dot(err.sigma, err.sigma / g.r)
-             + ca.dot(err.sigma_q, ca.mtimes(D, err.sigma_q)))
+        V = 0.5 * ca.dot(sigma_q, ca.mtimes(M, sigma_q)) + 0.5 * ca.dot(e, ca.mtimes(ca.DM(g.K), e))
+        L = (0.5 * (g.q1 * ca.dot(e_dot, e_dot) + ca.dot(e, ca.DM(g.q2) * e))
+             + 0.5 * ca.dot(sigma, sigma / g.r)
+             + ca.dot(sigma_q, ca.mtimes(D, sigma_q)))
+        return V, L
+
+    def diagnostics(self, nu, e, sigma, sigma_q, theta_b):
+        """V (12), L (11) from values the tick already has: e_dot = (sigma - T12 e) / t11, no
+        trigonometry (the loop computes them off the hot path)."""
+        e_dot = (sigma - ca.DM(self.gains.T12) * e) / self.gains.t11
+        return self._v_and_l(theta_b, nu, e, e_dot, sigma, sigma_q)
+
+    def lyapunov(self, theta_b, theta_hat):
+        """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
+        err = self.err
+        V, L = self._v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
         adapted = self.gamma > 0
         K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
         tilde = theta_hat - theta_b

@@ -23,8 +23,8 @@ from .dynamics import (coriolis, damping, damping_matrix, forward_dynamics, gvec
                        inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
 from .gains import optimal_gains, riccati_residual
 from .kinematics import DOF_NAMES, J, J_inv, J_inv_dot, Rzyx, Smtrx, Tzyx, ssa
-from .law import (adaptation, closed_loop_rhs, control_law, h_term, lyapunov, regressor,
-                  sliding_terms, tracking_errors)
+from .law import (adaptation, closed_loop_rhs, control_law, diagnostics, h_term, lyapunov,
+                  regressor, sliding_terms, tracking_errors)
 from .parameters import (M_RB_matrix, ThetaLayout, ThetaNameError, VehicleParameters,
                          pack_theta, theta_layout, unpack_theta)
 from .reference import reference_rhs, reference_step, wrap_setpoint
@@ -43,7 +43,7 @@ __all__ = [
     "BIAS_NAMES", "BaseLayout", "bias_of", "base_names", "base_layout", "unpack_base", "pack_base", "base_from_parameters",
     "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
     "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
-    "lyapunov", "closed_loop_rhs",
+    "lyapunov", "diagnostics", "closed_loop_rhs",
     "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop",
     "replay",
     "Vehicle", "ControllerSetup", "read_vehicle", "theta_values", "theta_nominal", "base_map",

@@ -281,20 +281,12 @@ def lyapunov(eta, nu, x_r, xr_dot, theta_b, theta_hat, names, t11: float, T12, K
     dict with ``V, L, V_e`` and the parts ``damping_term`` (= sigma_q^T D sigma_q) and
     ``V_theta`` (= V_e - V), all floats.
     """
-    layout = base_layout(names)
-    n = len(layout.names)
-    r, q2 = as_diag6("r", r), as_diag6("q2", q2)
-    K = np.asarray(K, dtype=float)
+    n = len(base_layout(names).names)
     eta, nu = as_vec6("eta", eta), as_vec6("nu", nu)
     e, e_dot = tracking_errors(eta, nu, x_r, xr_dot)
     sigma = t11 * e_dot + as_diag6("T12", T12) * e
-    sigma_q = J_inv(eta) @ sigma
-    M, D_L, d_Q, _ = unpack_base(theta_b, names)
-    D = D_L + np.diag(d_Q * np.abs(nu))
-    V = 0.5 * sigma_q @ M @ sigma_q + 0.5 * e @ K @ e
-    damping_term = float(sigma_q @ D @ sigma_q)
-    L = (0.5 * (float(q1) * e_dot @ e_dot + e @ (q2 * e)) + 0.5 * sigma @ (sigma / r)
-         + damping_term)
+    V, L, damping_term = _v_and_l(nu, e, e_dot, sigma, J_inv(eta) @ sigma, theta_b, names, K, r,
+                                  q1, q2)
     g = _gamma(gamma, n)
     theta_tilde = (np.asarray(theta_hat, dtype=float).reshape(n)
                    - np.asarray(theta_b, dtype=float).reshape(n))
@@ -302,6 +294,29 @@ def lyapunov(eta, nu, x_r, xr_dot, theta_b, theta_hat, names, t11: float, T12, K
     V_theta = 0.5 * float(np.sum(theta_tilde[adapted] ** 2 / g[adapted]))
     return {"V": float(V), "L": float(L), "V_e": float(V) + V_theta,
             "damping_term": damping_term, "V_theta": V_theta}
+
+
+def _v_and_l(nu, e, e_dot, sigma, sigma_q, theta_b, names, K, r, q1, q2):
+    """(12), (11) and the damping term sigma_q^T D(nu) sigma_q, M and D from theta_b."""
+    r, q2 = as_diag6("r", r), as_diag6("q2", q2)
+    M, D_L, d_Q, _ = unpack_base(theta_b, names)
+    D = D_L + np.diag(d_Q * np.abs(nu))
+    V = 0.5 * sigma_q @ M @ sigma_q + 0.5 * e @ np.asarray(K, dtype=float) @ e
+    damping_term = float(sigma_q @ D @ sigma_q)
+    L = (0.5 * (float(q1) * e_dot @ e_dot + e @ (q2 * e)) + 0.5 * sigma @ (sigma / r)
+         + damping_term)
+    return V, L, damping_term
+
+
+def diagnostics(nu, e, sigma, sigma_q, theta_b, names, t11: float, T12, K, r, q1: float,
+                q2) -> dict[str, float]:
+    """V (12) and L (11) from the tracking error ``e``, the sliding vectors ``sigma`` (inertial)
+    and ``sigma_q`` (body) and ``nu``: the rate error follows from sigma = t11 e_dot + T12 e."""
+    e, sigma = as_vec6("e", e), as_vec6("sigma", sigma)
+    e_dot = (sigma - as_diag6("T12", T12) * e) / t11
+    V, L, _ = _v_and_l(as_vec6("nu", nu), e, e_dot, sigma, as_vec6("sigma_q", sigma_q), theta_b,
+                       names, K, r, q1, q2)
+    return {"V": float(V), "L": float(L)}
 
 
 # ---------------------------------------------------------------------------------------------

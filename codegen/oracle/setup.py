@@ -37,7 +37,8 @@ def bias_half_widths(v: Vehicle) -> np.ndarray:
     """How large a bias the thrusters can cancel, per bias entry [N, N m]: along each controlled
     DOF the largest pure wrench a T e_j with every thrust inside its limits, the smaller of the two
     signs; north and east both take the smaller of surge and sway (the vehicle may face any way);
-    0 for a DOF the allocation leaves out."""
+    0 for a DOF the allocation leaves out, and for roll and pitch when the restoring group is
+    adapted (it models constant roll/pitch moments; a second integrator there costs lag margin)."""
     _, T, _ = allocation_matrices(v)
     lo = np.array([t["thrust_min"] for t in v.thrusters])
     hi = np.array([t["thrust_max"] for t in v.thrusters])
@@ -49,6 +50,8 @@ def bias_half_widths(v: Vehicle) -> np.ndarray:
                  for x, l_, h in zip(f, lo, hi)]
             reach.append(min(a))
         per_dof[dof] = min(reach)
+    if "restoring" in (v.control or {}).get("adapt", DEFAULT_ADAPT):
+        per_dof[3:5] = 0.0
     return np.r_[min(per_dof[0], per_dof[1]), min(per_dof[0], per_dof[1]), per_dof[2:]]
 
 

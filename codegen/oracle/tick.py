@@ -51,6 +51,10 @@ def _config(config: Optional[Mapping], defaults: Mapping) -> dict:
         raise ValueError(f'safe_output must be "zero" or "hold", got {cfg["safe_output"]!r}')
     cfg["adaptive"] = bool(cfg["adaptive"])
     cfg["start_at_setpoint"] = bool(cfg["start_at_setpoint"])
+    every = cfg.get("diagnostics_every", 1)
+    if isinstance(every, bool) or not isinstance(every, int) or every < 0:
+        raise ValueError(f"diagnostics_every must be an integer >= 0, got {every!r}")
+    cfg["diagnostics_every"] = every
     return cfg
 
 
@@ -78,6 +82,9 @@ class OracleLoop:
     * The range and pitch checks are evaluated only when eta and nu are finite, so a non-finite
       measurement gives FAULT_INPUT alone (plus FAULT_SETPOINT when x_d is also bad).
     * On a faulted tick ``V, L, sigma_norm, wrench_error`` are 0 and ``scale`` is 1.
+    * Those four diagnostics are computed only when the count of step() calls (faulted ones
+      included) is a multiple of ``diagnostics_every`` (0: never); otherwise they are 0 and
+      ``FLAG_DIAGNOSTICS_SKIPPED`` is set.
     """
 
     def __init__(self, setup, config: Optional[Mapping] = None):
@@ -136,6 +143,7 @@ class OracleLoop:
         self.restart_pending = False
         self.f_last = np.zeros(self.m)
         self.n_last = np.zeros(self.m)
+        self.ticks = 0
 
     # -- one tick -----------------------------------------------------------------------------
     def check_inputs(self, eta, nu, x_d) -> int:
@@ -172,6 +180,9 @@ class OracleLoop:
         eta = np.array(eta, dtype=float).reshape(6)
         nu = np.array(nu, dtype=float).reshape(6)
         x_d = np.array(x_d, dtype=float).reshape(6)
+        self.ticks += 1
+        every = self.config["diagnostics_every"]
+        diagnose = every > 0 and self.ticks % every == 0
 
         # 1. input checks
         flags = self.check_inputs(eta, nu, x_d)
@@ -214,15 +225,17 @@ class OracleLoop:
             if s < 1.0:
                 flags |= self.bits["FLAG_SATURATED"]
             tau_achieved = self.B @ f_sat
-            wrench_error = float(np.linalg.norm(tau[self.dofs] - tau_achieved[self.dofs]))
             # 7. command inversion
             n = np.empty(self.m)
             for model, idx in self._model_groups:
                 n[idx] = command(model, f_sat[idx])
-            # 8. diagnostics (estimate stands in for the truth)
-            ly = lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11,
-                          self.T12, self.K, self.r, self.q1, self.q2, self.gamma)
-            sigma_norm = float(np.linalg.norm(law["sigma"]))
+            # 8. diagnostics (estimate stands in for the truth), at every k-th tick
+            if diagnose:
+                diag = self._diagnostics(eta, nu, x_r, xr_dot, theta_hat, law["sigma"],
+                                         tau - tau_achieved)
+            else:
+                diag = dict.fromkeys(("V", "L", "sigma_norm", "wrench_error"), 0.0)
+                flags |= self.bits["FLAG_DIAGNOSTICS_SKIPPED"]
             # 9. final guard, clamp of the commands
             finite = (np.all(np.isfinite(tau)) and np.all(np.isfinite(theta_new))
                       and np.all(np.isfinite(f_alloc)) and np.all(np.isfinite(f_sat))
@@ -238,8 +251,14 @@ class OracleLoop:
         self.restart_pending = False
         self.f_last, self.n_last = f_sat.copy(), n.copy()
         return {"tau": tau.copy(), "tau_achieved": tau_achieved, "f": f_sat.copy(), "n": n,
-                "V": ly["V"], "L": ly["L"], "sigma_norm": sigma_norm,
-                "wrench_error": wrench_error, "scale": s, "flags": int(flags)}
+                **diag, "scale": s, "flags": int(flags)}
+
+    def _diagnostics(self, eta, nu, x_r, xr_dot, theta_hat, sigma, wrench_gap) -> dict:
+        """V (12), L (11) with the estimate as truth, |sigma|, |tau - B f| over the controlled DOFs."""
+        ly = lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11, self.T12,
+                      self.K, self.r, self.q1, self.q2, self.gamma)
+        return {"V": ly["V"], "L": ly["L"], "sigma_norm": float(np.linalg.norm(sigma)),
+                "wrench_error": float(np.linalg.norm(wrench_gap[self.dofs]))}
 
 
 _SCALARS = ("V", "L", "sigma_norm", "wrench_error", "scale")

@@ -127,8 +127,8 @@ class PaperLaw(Law):
         self.adaptive = adaptive
 
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited):
-        tau, _sigma, rate, _V, _L = self._step(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot,
-                                               xr_ddot=xr_ddot, theta_hat=self.theta_hat)
+        tau, _sigma, _sigma_q, _e, rate = self._step(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot,
+                                                     xr_ddot=xr_ddot, theta_hat=self.theta_hat)
         tau = tau.copy()
         if self.adaptive:
             theta = self.theta_hat + self.period * rate

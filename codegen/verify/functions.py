@@ -31,7 +31,8 @@ CONTROL_FUNCTIONS = {
     "lyapunov": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_b", "theta_hat"), ("V", "L", "V_e")),
     "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
     "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
-                     ("tau", "sigma", "theta_hat_dot", "V", "L")),
+                     ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
+    "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
 }
 MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
 ALL_FUNCTIONS = {**oracle.FUNCTIONS, **MODEL_EXTRAS, **CONTROL_FUNCTIONS}
@@ -182,9 +183,9 @@ def control_oracle(setup):
     bounds = {"lower": setup.lower, "upper": setup.upper} if setup.projection else {}
     state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
 
-    def law(x):
+    def law(x, keys=("tau", "sigma", "s_q")):
         out = oc.control_law(*(x[k] for k in state), x["theta_hat"], names, t11, T12, r)
-        return {k: out[k] for k in ("tau", "sigma", "s_q")}
+        return {k: out[k] for k in keys}
 
     def lyap(x):
         out = oc.lyapunov(*(x[k] for k in state[:4]), x["theta_b"], x["theta_hat"], names, t11, T12,
@@ -197,13 +198,17 @@ def control_oracle(setup):
         return {"x_r_next": xn, "xr_dot_next": vn, "xr_ddot_next": an}
 
     def step(x):
-        out = law(x)
         rate = oc.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma)
-        lv = lyap(dict(x, theta_b=x["theta_hat"]))
-        return {"tau": out["tau"], "sigma": out["sigma"], "theta_hat_dot": rate, "V": lv["V"], "L": lv["L"]}
+        return dict(law(x, ("tau", "sigma", "sigma_q", "e")), theta_hat_dot=rate)
+
+    def diag(x):
+        out = oc.diagnostics(x["nu"], x["e"], x["sigma"], x["sigma_q"], x["theta_hat"], names, t11,
+                             T12, setup.K, r, setup.q1, setup.q2)
+        return {k: np.atleast_1d(v) for k, v in out.items()}
 
     return {
         "control_step": step,
+        "diagnostics": diag,
         "control_law": law,
         "regressor": lambda x: {"psi": oc.regressor(*(x[k] for k in state), names, t11, T12)},
         "adaptation": lambda x: {"theta_hat_dot": oc.adaptation(*(x[k] for k in state), x["theta_hat"],
@@ -227,7 +232,11 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
     return {"eta": eta, "nu": x["nu"], "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
             "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
             "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
-            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size)}
+            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            # the diagnostics' inputs, as control_step gives them (any values: V, L are plain
+            # functions of them)
+            "e": np.r_[rng.normal(0, 1, 3), rng.uniform(-np.pi, np.pi, 3)],
+            "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
 
 
 def plant_oracle(x: dict, names) -> dict:

@@ -220,11 +220,12 @@ def worst_stack(build_dir: Path, root_suffix: str = "_step") -> tuple[int, list[
     return max((deepest(r) for r in roots), key=lambda x: x[0])
 
 
-def instructions_per_tick(output: str) -> tuple[float, float, float]:
+def instructions_per_tick(output: str, tag: str = "CYCLES") -> tuple[float, float, float]:
     """(mean, max, factor) executed instructions per step() from a PIL_CYCLES run under
-    -icount: SysTick counts divided by the calibrated counts per instruction."""
+    -icount: SysTick counts divided by the calibrated counts per instruction. ``tag``: CYCLES
+    (the tick as configured, diagnostics every tick) or HOTPATH (diagnostics off)."""
     calib = re.search(r"^CALIB (\d+) (\d+)$", output, re.M)
-    counts = [int(x) for x in re.findall(r"^CYCLES \d+ (\d+)$", output, re.M)]
+    counts = [int(x) for x in re.findall(rf"^{tag} \d+ (\d+)$", output, re.M)]
     if not calib or not counts:
         raise TargetError("no CALIB/CYCLES lines in the PIL output")
     factor = int(calib.group(2)) / int(calib.group(1))  # SysTick counts per instruction
@@ -232,7 +233,7 @@ def instructions_per_tick(output: str) -> tuple[float, float, float]:
 
 
 STAGES = ("reference model (9)", "law and adaptation (control_step)", "allocation (22)",
-          "saturation", "thrust inversion", "achieved wrench B f")
+          "saturation", "thrust inversion", "achieved wrench B f", "diagnostics V (12), L (11)")
 
 
 def stage_instructions(output: str, factor: float) -> list[tuple[str, float, float]]:
@@ -337,8 +338,9 @@ def report(gen_dir: Path, build_root: Path) -> str:
              f"{len(rows)} recorded ticks; time at the stated clock assumes one instruction per "
              "cycle.", "",
              "| target | precision | flash (text+rodata) | RAM (data+bss) | stack of step() | "
-             "instructions / tick (mean, max) | time / tick | budget |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "instructions / tick, hot path (mean, max) | with diagnostics every tick (mean, max) | "
+             "time / tick | budget |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     paths, stage_tables = [], []
     for name, target in TARGETS.items():
         b = Path(build_root) / name
@@ -348,12 +350,14 @@ def report(gen_dir: Path, build_root: Path) -> str:
         rc, out = run_qemu(elf, target, icount=True)
         if rc != 0:
             raise TargetError(f"{name}: exit {rc}\n{out[-1000:]}")
-        mean, worst, factor = instructions_per_tick(out)
+        mean_all, worst_all, factor = instructions_per_tick(out)
+        mean, worst, _ = instructions_per_tick(out, "HOTPATH")
         stages = stage_instructions(out, factor)
-        rest = mean - sum(m for _, m, _ in stages)
-        stage_tables += [f"| {name} | {stage} | {m:.0f} | {x:.0f} | {m / mean:.0%} |" for stage, m, x in stages]
+        rest = mean_all - sum(m for _, m, _ in stages)
+        stage_tables += [f"| {name} | {stage} | {m:.0f} | {x:.0f} | {m / mean_all:.0%} |"
+                         for stage, m, x in stages]
         stage_tables.append(f"| {name} | rest of step(): input checks, Euler step and clamp, guards, "
-                            f"copies | {rest:.0f} | | {rest / mean:.0%} |")
+                            f"copies | {rest:.0f} | | {rest / mean_all:.0%} |")
         objects = [p.stem + ".o" for p in _sources(gen_dir, target.precision)]
         size = footprint(elf.with_suffix(".map"), objects)
         stack, path = worst_stack(b)
@@ -361,23 +365,25 @@ def report(gen_dir: Path, build_root: Path) -> str:
         checks = [f"flash {'ok' if flash <= target.flash_budget else 'MISSED'} (<= {target.flash_budget // 1024} KB)",
                   f"stack {'ok' if stack <= target.stack_budget else 'MISSED'} (<= {target.stack_budget} B)"]
         if target.instruction_budget:
-            over = mean / target.instruction_budget
-            checks.append(f"instructions {'ok' if mean <= target.instruction_budget else f'MISSED by {over - 1:.0%}'} "
-                          f"(<= {target.instruction_budget})")
+            over = worst / target.instruction_budget
+            checks.append(f"instructions {'ok' if worst <= target.instruction_budget else f'MISSED by {over - 1:.0%}'} "
+                          f"(max of the hot path <= {target.instruction_budget})")
         lines.append(f"| {name} ({target.board}) | {target.precision} | {flash} B ({flash / 1024:.1f} KB) | "
-                     f"{ram} B | {stack} B | {mean:.0f}, {worst:.0f} | "
+                     f"{ram} B | {stack} B | {mean:.0f}, {worst:.0f} | {mean_all:.0f}, {worst_all:.0f} | "
                      f"{mean / target.clock_hz * 1e6:.1f} µs at {target.part} | {'; '.join(checks)} |")
         paths.append(f"- {name}: deepest stack path "
                      f"{' -> '.join(p.split(':')[-1] for p in path)} ({stack} B)")
     lines += ["", *paths, "",
               "## Instructions per stage", "",
               "Each stage of `step()` called alone on the same tick's inputs (from the state before "
-              "the tick), over the same ticks; a count includes one SysTick read.", "",
+              "the tick), over the same ticks; a count includes one SysTick read. The hot path is "
+              "the tick with `diagnostics_every = 0` (run on a copy of the state); the diagnostics "
+              "then cost the last stage on the ticks that compute them.", "",
               "| target | stage | mean | max | share of the mean tick |", "| --- | --- | --- | --- | --- |",
               *stage_tables, "",
               "What limits the instruction count: the straight-line code of `control_step` "
               f"({next(f['ops'] for f in man['functions'] if f['name'] == 'control_step')} "
-              "operations: law, adaptation, V and L), each a load/op/store on the FPU, newlib's "
+              "operations: law and adaptation), each a load/op/store on the FPU, newlib's "
               "sin/cos, and the thrust inversion (a polynomial, its slope and a division per "
               "Newton step and thruster).", "",
               "CasADi operations per generated function (from the manifest):", "",

@@ -10,8 +10,9 @@ computed by the independent oracle from the folder's manifest (names) and spec.t
 * **Loop:** a short closed loop of the oracle's tick (:class:`codegen.oracle.OracleLoop`) and the
   oracle's plant (RK4 of plant_dynamics, 30 % parameter error, a current), measured in float,
   with set-point steps that saturate the thrusters and every fault kind injected into the
-  measurements; two segments with different configs (safe output zero, then hold with the range
-  limits opened so that huge inputs reach the law and fault internally). The FAULT_INTERNAL ticks
+  measurements; three segments with different configs (safe output zero; hold with the
+  diagnostics every third tick; hold with the range limits opened so that huge inputs reach the
+  law and fault internally). The FAULT_INTERNAL ticks
   need inputs beyond float's range: only the double build replays that segment.
 
 Deterministic: fixed seed and schedule, no clock, no C.
@@ -101,7 +102,8 @@ SEGMENTS = (
     ("mission, safe output zero", 160, False, {"start_at_setpoint": True, "safe_output": "zero"},
      [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
      {0: [1.5, -1.0, 2.0, 0.0, 0.0, 1.0], 80: [0.5, 0.5, 1.0, 0.0, 0.0, -2.8]}, FAULTS_ZERO),
-    ("safe output hold", 30, False, {"safe_output": "hold"},
+    ("safe output hold, diagnostics every 3rd tick", 30, False,
+     {"safe_output": "hold", "diagnostics_every": 3},
      [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, FAULTS_HOLD),
     # FAULT_INTERNAL needs inputs beyond float's range, with the range limits opened to 1e308;
     # one tick only: on the restart after it (x_r = eta, e = 0) whether the law overflows depends

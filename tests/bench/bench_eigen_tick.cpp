@@ -1,6 +1,6 @@
 // The hand-written Eigen tick (c_runtime/eigen/uvac_tick.hpp) timed like the generated one in
 // bench_tick.c: same inputs, same sweep, the range recorder compiled out
-// (-DUVAC_TICK_NO_RECORDER), built with the C loop's flags. Prints `TICK <repeat> <ns per tick>`.
+// (-DUVAC_TICK_NO_RECORDER), diagnostics off (the hot path), built with the C loop's flags. Prints `TICK <repeat> <ns per tick>`.
 // -DBENCH_SCALAR=float for the float tick.
 #include <chrono>
 #include <cstdio>
@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   int repeats = argc > 2 ? std::atoi(argv[2]) : 9;
   uvac::eigen::LoopConfig cfg;
   cfg.start_at_setpoint = 1;
+  cfg.diagnostics_every = 0;  // the hot path, as the generated tick it is compared with
   TickT tick(uvac_eigen_vehicle(), cfg);
   typename TickT::V6 eta = TickT::V6::Zero(), nu = TickT::V6::Zero(), x_d = TickT::V6::Zero();
   typename TickT::Output out;

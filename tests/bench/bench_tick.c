@@ -1,6 +1,7 @@
 /* Benchmark of the embedded tick in C: step() called in a loop inside C (no ctypes per call),
  * and a scalar flop-rate probe for the op-count floor. Prints one line per measurement:
- *   TICK <repeat> <ns per tick>
+ *   TICK <repeat> <ns per tick>          diagnostics every tick (the default config)
+ *   HOT <repeat> <ns per tick>           the hot path: diagnostics_every = 0
  *   ID <repeat> <ns per inverse_dynamics call>
  *   FLOPS <repeat> <flops per ns>
  *   STAGE <name> <repeat> <ns per call>   each stage of step() called alone, same sweep
@@ -48,8 +49,12 @@ int main(int argc, char **argv) {
   if (UVAC_PREFIX(init)(&st, &cfg) != 0) return 2;
   for (i = 0; i < 6; ++i) m.eta[i] = m.nu[i] = sp.x_d[i] = 0;
   m.eta[2] = sp.x_d[2] = 2;
-  for (r = 0; r < repeats; ++r) {
-    double t0 = now_ns();
+  for (i = 0; i < 2 * repeats; ++i) {
+    int hot = i % 2; /* interleaved, so a slow phase of the machine hits both alike */
+    double t0;
+    cfg.diagnostics_every = hot ? 0 : 1;
+    if (UVAC_PREFIX(init)(&st, &cfg) != 0) return 2;
+    t0 = now_ns();
     for (k = 0; k < n; ++k) {
       uvac_real s = (uvac_real)(k % 1000) * UVAC_R(1e-4);
       m.eta[0] = s;
@@ -59,7 +64,7 @@ int main(int argc, char **argv) {
       UVAC_PREFIX(step)(&st, &m, &sp, &out);
       sink += (double)out.n[0];
     }
-    printf("TICK %d %.3f\n", r, (now_ns() - t0) / (double)n);
+    printf("%s %d %.3f\n", hot ? "HOT" : "TICK", i / 2, (now_ns() - t0) / (double)n);
   }
   for (r = 0; r < repeats; ++r) {
     double t0 = now_ns();
@@ -72,16 +77,17 @@ int main(int argc, char **argv) {
   }
   {
     /* the stages of step() one by one, from the state the tick loop left */
-    uvac_real x_r[6], xr_dot[6], xr_ddot[6], sigma[6], rate[UVAC_N_THETA_B], V, L, scale;
+    uvac_real x_r[6], xr_dot[6], xr_ddot[6], sigma[6], sigma_q[6], e[6], rate[UVAC_N_THETA_B];
+    uvac_real V, L, scale;
     uvac_real f[UVAC_N_THRUSTERS], f_sat[UVAC_N_THRUSTERS], cmd[UVAC_N_THRUSTERS], achieved[6];
     static const char *const names[] = {"reference", "law", "allocation", "saturation",
-                                        "inversion", "wrench"};
+                                        "inversion", "wrench", "diagnostics"};
     int stage;
     UVAC_PREFIX(reference_model)(st.x_r, st.xr_dot, sp.x_d, x_r, xr_dot, xr_ddot);
-    UVAC_PREFIX(control_step)(m.eta, m.nu, x_r, xr_dot, xr_ddot, st.theta_hat, tau, sigma, rate, &V, &L);
+    UVAC_PREFIX(control_step)(m.eta, m.nu, x_r, xr_dot, xr_ddot, st.theta_hat, tau, sigma, sigma_q, e, rate);
     UVAC_PREFIX(allocate)(tau, f);
     UVAC_PREFIX(saturate)(f, f_sat, &scale);
-    for (stage = 0; stage < 6; ++stage) {
+    for (stage = 0; stage < 7; ++stage) {
       for (r = 0; r < repeats; ++r) {
         double t0 = now_ns();
         for (k = 0; k < n; ++k) {
@@ -89,11 +95,12 @@ int main(int argc, char **argv) {
           m.eta[0] = s;
           switch (stage) {
             case 0: sp.x_d[0] = s; UVAC_PREFIX(reference_model)(st.x_r, st.xr_dot, sp.x_d, x_r, xr_dot, xr_ddot); sink += (double)xr_ddot[0]; break;
-            case 1: UVAC_PREFIX(control_step)(m.eta, m.nu, x_r, xr_dot, xr_ddot, st.theta_hat, tau, sigma, rate, &V, &L); sink += (double)tau[0]; break;
+            case 1: UVAC_PREFIX(control_step)(m.eta, m.nu, x_r, xr_dot, xr_ddot, st.theta_hat, tau, sigma, sigma_q, e, rate); sink += (double)tau[0]; break;
             case 2: tau[0] = s; UVAC_PREFIX(allocate)(tau, f); sink += (double)f[0]; break;
             case 3: f[0] = s; UVAC_PREFIX(saturate)(f, f_sat, &scale); sink += (double)f_sat[0]; break;
             case 4: f_sat[0] = s; UVAC_PREFIX(thrust_to_command)(f_sat, cmd); sink += (double)cmd[0]; break;
-            default: f_sat[0] = s; UVAC_PREFIX(wrench)(f_sat, achieved); sink += (double)achieved[0]; break;
+            case 5: f_sat[0] = s; UVAC_PREFIX(wrench)(f_sat, achieved); sink += (double)achieved[0]; break;
+            default: e[0] = s; UVAC_PREFIX(diagnostics)(m.nu, e, sigma, sigma_q, st.theta_hat, &V, &L); sink += (double)V; break;
           }
         }
         printf("STAGE %s %d %.3f\n", names[stage], r, (now_ns() - t0) / (double)n);

@@ -118,14 +118,16 @@ def tick_ops(gen: Path) -> tuple[int, str]:
     n_b = len(man["control"]["theta_b"])
     # allocate and wrench: a multiply and an add per nonzero entry of T and B (unrolled),
     # saturate ~4m, inversion per thruster: Hermite 14 + Newton steps of (F: 10, F': 10,
-    # update: 3), Euler 2 n_b, diagnostics ~30
+    # update: 3), Euler 2 n_b; off the hot path: diagnostics() and |sigma|, wrench error ~30
     steps = man["allocation"]["inverse"]["newton_steps"]
     nnz = sum(v != 0 for row in man["allocation"]["T"] for v in row) + \
         sum(v != 0 for row in man["allocation"]["B"] for v in row)
-    loops = 2 * nnz + 4 * m + (14 + 23 * steps) * m + 2 * n_b + 30
+    loops = 2 * nnz + 4 * m + (14 + 23 * steps) * m + 2 * n_b
     total = ops["control_step"] + ops["reference_model"] + loops
-    return total, (f"control_step {ops['control_step']} + reference_model {ops['reference_model']} "
-                   f"+ allocation/saturation/inversion/Euler loops ~{loops}")
+    return total, ops["diagnostics"] + 30, (
+        f"control_step {ops['control_step']} + reference_model {ops['reference_model']} "
+        f"+ allocation/saturation/inversion/Euler loops ~{loops}; the diagnostics add "
+        f"{ops['diagnostics']} (`diagnostics`) + ~30 (|σ|, wrench error) when computed")
 
 
 def pipeline_seconds() -> float:
@@ -157,9 +159,10 @@ def main() -> int:
     print("C tick loops ...", file=sys.stderr)
     c = {(p, o): c_bench(gen, p, o, build) for p in ("double", "float") for o in ("-O2", "-O3")}
     tick_c = stats(c["double", "-O2"]["TICK"])
+    hot_c = stats(c["double", "-O2"]["HOT"])
     flops = statistics.median(c["double", "-O2"]["FLOPS"])
-    ops, ops_text = tick_ops(gen)
-    floor = ops / flops
+    ops, diag_ops, ops_text = tick_ops(gen)
+    floor, floor_all = ops / flops, (ops + diag_ops) / flops
     print("Eigen tick ...", file=sys.stderr)
     eig = {(p, o): eigen_bench(gen, p, o, build) for p in ("double", "float") for o in ("-O2", "-O3")}
 
@@ -206,7 +209,7 @@ def main() -> int:
     print("pipeline ...", file=sys.stderr)
     pipe = [pipeline_seconds() for _ in range(3)]
 
-    eig_ratio = {k: stats(c[k]["TICK"])[0] / e[0] for k, e in eig.items() if e}
+    eig_ratio = {k: stats(c[k]["HOT"])[0] / e[0] for k, e in eig.items() if e}
 
     def target(ok, text):
         return f"{'met' if ok else 'MISSED'}: {text}"
@@ -214,11 +217,13 @@ def main() -> int:
     lines = [f"# Benchmark of the `{VEHICLE}` tick", "",
              f"Machine: {os.cpu_count()} cores; timings are medians (min–max) over repeats in one "
              f"run, {time.strftime('%Y-%m-%d')}. The tick is the embedded `step()`: reference model, "
-             "control law, adaptation, allocation, saturation, command inversion and diagnostics "
-             "(8 thrusters).", "",
+             "control law, adaptation, allocation, saturation, command inversion (8 thrusters); the "
+             "hot path is the tick with `diagnostics_every = 0`, the full tick adds the "
+             "diagnostics (V, L, |σ|, wrench error) at every tick (the default config).", "",
              "| measurement | time per tick/call | notes |", "| --- | --- | --- |"]
     for (p, o), rows in c.items():
-        lines.append(f"| C tick, {p}, {o}, loop inside C | {fmt(stats(rows['TICK']))} | gcc, -ffp-contract=off |")
+        lines.append(f"| C tick, hot path, {p}, {o}, loop inside C | {fmt(stats(rows['HOT']))} | gcc, -ffp-contract=off |")
+        lines.append(f"| C tick with diagnostics, {p}, {o} | {fmt(stats(rows['TICK']))} | |")
     for (p, o), e in eig.items():
         ratio = f"generated / Eigen = {eig_ratio[p, o]:.2f}" if e else ""
         lines.append(f"| hand-written Eigen tick, {p}, {o}, no recorder | {fmt(e) if e else 'Eigen not available'} | "
@@ -226,39 +231,43 @@ def main() -> int:
     lines += [
         f"| C tick through ctypes, one call per tick | {fmt(ctypes_call)} | Python loop |",
         f"| C batch `sil_run` per tick (tick + 5 RK4 plant steps) | {fmt(batch)} | {sil_steps / 1e6:.2f} M plant steps/s |",
-        f"| CasADi Function `control_step`, `buffer()` call from Python | {fmt(casadi_buffer)} | the law + adaptation + V, L only |",
+        f"| CasADi Function `control_step`, `buffer()` call from Python | {fmt(casadi_buffer)} | the law + adaptation only |",
         f"| CasADi Function `control_step`, DM arguments | {fmt(casadi_dm)} | |",
         f"| numpy oracle tick (`OracleLoop.step`) | {fmt(numpy_tick)} | independent reference |",
         f"| inverse dynamics τ(η, ν, ν̇), generated C, -O2 | {fmt(id_c)} | with added mass, C_A, damping, restoring |",
         f"| inverse dynamics, generated C, -O3 | {fmt(id_c3)} | |",
         f"| Pinocchio RNEA, free-flying rigid body, C++ -O3 | {fmt(rnea) if rnea else 'not available'} | pip `pin`, rigid body only |",
-        f"| op-count floor of the tick | {floor:.0f} ns | {ops} ops / {flops:.2f} flops per ns (this core) |",
+        f"| op-count floor of the hot path | {floor:.0f} ns | {ops} ops / {flops:.2f} flops per ns (this core) |",
+        f"| op-count floor with diagnostics | {floor_all:.0f} ns | {ops + diag_ops} ops |",
         f"| spec -> generated -> compiled -> verified | {statistics.median(pipe):.2f} s ({min(pipe):.2f}–{max(pipe):.2f}) | generate, build both precisions, verify 500 samples |",
         "", f"Operations of the tick: {ops_text}.", "",
         "## Per stage", "",
         "Each stage of `step()` called alone in a loop (same sweep), double, -O2; the rest of the "
-        "tick is `step()`'s own work (input checks with one cos, the Euler step and clamp of the "
-        "estimates, the finiteness guard, the copies of the commit).", "",
+        "tick (with diagnostics) is `step()`'s own work (input checks with one cos, the Euler step "
+        "and clamp of the estimates, the finiteness guard, the copies of the commit).", "",
         "| stage | time per call | share of the tick |", "| --- | --- | --- |"]
     stage_rows = {k.split()[1]: stats(v) for k, v in c["double", "-O2"].items() if k.startswith("STAGE ")}
     for name, v in stage_rows.items():
         lines.append(f"| {name} | {fmt(v)} | {v[0] / tick_c[0]:.0%} |")
     rest = tick_c[0] - sum(v[0] for v in stage_rows.values())
     lines += [f"| rest of step() | {rest:.0f} ns | {rest / tick_c[0]:.0%} |", "", "## Targets", ""]
-    t = tick_c[0]
+    t = hot_c[0]
+    pipe_s = statistics.median(pipe)
     lines += [
-        f"- full tick, double, -O2 ≤ 200 ns: {target(t <= 200, f'{t:.0f} ns')}; "
-        f"≤ 1.5× the op-count floor: {target(t <= 1.5 * floor, f'{t / floor:.2f}× ({floor:.0f} ns floor)')}",
+        f"- operations of the tick (hot path) ≤ 1400: {target(ops <= 1400, str(ops))}",
+        f"- tick (hot path), double, -O2 ≤ 250 ns: {target(t <= 250, f'{t:.0f} ns')}; "
+        f"≤ 1.5× the op-count floor: {target(t <= 1.5 * floor, f'{t / floor:.2f}× ({floor:.0f} ns floor)')}; "
+        f"with diagnostics every tick {tick_c[0]:.0f} ns ({tick_c[0] / floor_all:.2f}× its floor)",
         f"- ≥ 20× faster than the CasADi Function call: {target(casadi_buffer[0] / t >= 20, f'{casadi_buffer[0] / t:.1f}× (buffer), {casadi_dm[0] / t:.0f}× (DM)')}",
         f"- ≥ 500× faster than the numpy oracle: {target(numpy_tick[0] / t >= 500, f'{numpy_tick[0] / t:.0f}×')}",
         (f"- inverse dynamics no slower than Pinocchio's RNEA: {target(id_c[0] <= rnea[0], f'{id_c[0]:.0f} ns vs {rnea[0]:.0f} ns ({rnea[0] / id_c[0]:.1f}× faster)')}"
          if rnea else "- inverse dynamics vs Pinocchio: Pinocchio not available"),
         *[f"- generated tick no slower than the Eigen tick, {p} {o}: {target(r <= 1.0, f'ratio {r:.2f}')}"
           for (p, o), r in eig_ratio.items()],
-        f"- pipeline ≤ 10 s: {target(statistics.median(pipe) <= 10, f'{statistics.median(pipe):.1f} s')}",
-        f"- SIL ≥ 1,000,000 steps/s: {target(sil_steps >= 1e6, f'{sil_steps / 1e6:.2f} M plant steps/s (each with its share of the tick)')}",
+        f"- pipeline ≤ 8 s: {target(pipe_s <= 8, f'{pipe_s:.1f} s')}",
+        f"- SIL ≥ 1,500,000 steps/s: {target(sil_steps >= 1.5e6, f'{sil_steps / 1e6:.2f} M plant steps/s (each with its share of the tick)')}",
     ]
-    if t > 200 or t > 1.5 * floor:
+    if t > 250 or t > 1.5 * floor:
         lines += ["", f"What limits the tick: the op-count floor alone is {floor:.0f} ns on this core "
                   f"({ops} scalar operations at {flops:.1f} per ns); the straight-line code of "
                   "`control_step` dominates (see the stages above), then the thrust inversion (a "

@@ -82,14 +82,14 @@ MUTANTS = (
            "[ca.densify(o) for o in outs]", VERIFY),
     Mutant("projection-clamp-missing", "loop", "projection: the lower clamp dropped",
            "c_runtime/src/uvac_loop.c",
-           "if (theta[i] < UVAC_PREFIX(theta_b_lower)[i]) theta[i] = UVAC_PREFIX(theta_b_lower)[i];",
+           "if (t < UVAC_PREFIX(theta_b_lower)[i]) t = UVAC_PREFIX(theta_b_lower)[i];",
            "", ("tests/test_variety.py", "-k", "tick_by_tick")),
     Mutant("safe-hold-gives-zero", "loop", "SAFE_HOLD outputs zero thrust instead of the last",
            "c_runtime/src/uvac_loop.c", "out->f[i] = hold ? st->f_last[i] : 0;",
            "out->f[i] = 0;", (LOOP, "-k", "fault_injection")),
     Mutant("euler-step-doubled", "loop", "adaptation Euler step of two periods",
-           "c_runtime/src/uvac_loop.c", "theta[i] += UVAC_PERIOD * rate[i];",
-           "theta[i] += 2 * UVAC_PERIOD * rate[i];", (LOOP, "-k", "tick_by_tick")),
+           "c_runtime/src/uvac_loop.c", "uvac_real t = st->theta_hat[i] + UVAC_PERIOD * rate[i];",
+           "uvac_real t = st->theta_hat[i] + 2 * UVAC_PERIOD * rate[i];", (LOOP, "-k", "tick_by_tick")),
     Mutant("saturation-ignores-min", "allocation", "saturation ignores the negative limits",
            "codegen/export/templates/allocation.c.j2",
            "if (f[i] < {{ prefix }}_thrust_min[i] && {{ prefix }}_thrust_min[i] / f[i] < s) s = "
@@ -101,4 +101,14 @@ MUTANTS = (
            "cos instead of sin", "c_runtime/eigen/uvac_tick.hpp",
            "Z * sth + X * cth * cphi, -X * cth * sphi", "Z * cth + X * cth * cphi, -X * cth * sphi",
            ("tests/test_eigen.py", "-k", "double_equals_c_loop")),
+    Mutant("diagnostics-every-ignored", "loop", "V, L computed at every tick whatever "
+           "diagnostics_every says", "c_runtime/src/uvac_loop.c",
+           "diagnose = c->diagnostics_every > 0 && st->ticks", "diagnose = 1 || st->ticks",
+           (LOOP, "-k", "diagnostics_every")),
+    Mutant("diagnostics-rate-error-sign", "control", "the diagnostics' e_dot from sigma + T12 e",
+           "codegen/control/law.py", "e_dot = (sigma - ca.DM(self.gains.T12) * e)",
+           "e_dot = (sigma + ca.DM(self.gains.T12) * e)", VERIFY, verify=True),
+    Mutant("bias-roll-pitch-adapted", "control", "roll and pitch biases adapted beside the "
+           "restoring group", "codegen/control/bounds.py", "    if restoring_adapted:",
+           "    if False:", ("tests/test_bias.py", "-k", "box")),
 )

@@ -29,7 +29,8 @@ enum {
   UVAC_INIT_SAFE_OUTPUT = -5,       /* UVAC_SAFE_ZERO or UVAC_SAFE_HOLD */
   UVAC_INIT_ADAPTIVE = -6,          /* 0 or 1 */
   UVAC_INIT_START_AT_SETPOINT = -7, /* 0 or 1 */
-  UVAC_INIT_THETA_HAT0 = -8         /* every entry finite */
+  UVAC_INIT_THETA_HAT0 = -8,        /* every entry finite */
+  UVAC_INIT_DIAGNOSTICS_EVERY = -9  /* >= 0 */
 };
 
 typedef struct {
@@ -40,6 +41,8 @@ typedef struct {
   int safe_output;             /* UVAC_SAFE_ZERO (default) or UVAC_SAFE_HOLD */
   int adaptive;                /* 1: adapt theta_hat (27) (default), 0: fixed estimates */
   int start_at_setpoint;       /* 1: reference starts at x_d, 0: at the measured pose (default) */
+  int diagnostics_every;       /* V, L, |sigma|, wrench error at every k-th tick (default 1); 0: never
+                                * (they read 0 and UVAC_FLAG_DIAGNOSTICS_SKIPPED is set) */
   uvac_real theta_hat0[UVAC_N_THETA_B]; /* initial estimates (default: nominal theta_b) */
 } UVAC_PREFIX(config);
 
@@ -57,7 +60,8 @@ typedef struct {
   uvac_real tau_achieved[6];          /* wrench of the saturated thrusts B f [N, N m] */
   uvac_real f[UVAC_N_THRUSTERS];      /* thrusts after saturation [N] */
   uvac_real n[UVAC_N_THRUSTERS];      /* thruster commands, within [command_min, command_max] */
-  uvac_real V, L;                     /* Lyapunov function (12) and dissipation (11), estimates as truth */
+  uvac_real V, L;                     /* Lyapunov function (12) and dissipation (11), estimates as truth
+                                       * (diagnostics: see config.diagnostics_every) */
   uvac_real sigma_norm;               /* |sigma| of the sliding vector */
   uvac_real wrench_error;             /* |tau_S - (B f)_S| over the controlled DOFs [N, N m] */
   uvac_real scale;                    /* saturation scale s in (0, 1] */

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2` instead.
  * vehicle spec sha256 1988004bb098a95ca9c4a64810904851b52f88e30d25267177dc6aa456757a2a; CasADi 3.8.2; precision double and float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 849, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75.
  */
 /* `make check`: replays the reference vectors of test/vectors.h (computed by uvac's independent
  * oracle when this folder was generated) through every generated function and the
@@ -319,12 +319,12 @@ static void check_lyapunov(tally *t) {
 }
 
 static void check_control_step(tally *t) {
-  real in[67], out[51], worst = 0, e;
+  real in[67], out[61], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
   for (s = 0; s < VEC_SAMPLES; ++s) {
     for (i = 0; i < 67; ++i) in[i] = (real)vec_control_step_in[s][i];
-    rc |= bluerov2_control_step(in + 0, in + 6, in + 12, in + 18, in + 24, in + 30, out + 0, out + 6, out + 12, out + 49, out + 50);
+    rc |= bluerov2_control_step(in + 0, in + 6, in + 12, in + 18, in + 24, in + 30, out + 0, out + 6, out + 12, out + 18, out + 24);
     e = rel_error(out + 0, vec_control_step_out[s] + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
@@ -335,23 +335,44 @@ static void check_control_step(tally *t) {
       worst = e;
       where = "sigma";
     }
-    e = rel_error(out + 12, vec_control_step_out[s] + 12, 37, NORM_FLOOR);
+    e = rel_error(out + 12, vec_control_step_out[s] + 12, 6, NORM_FLOOR);
+    if (worse(e, worst)) {
+      worst = e;
+      where = "sigma_q";
+    }
+    e = rel_error(out + 18, vec_control_step_out[s] + 18, 6, NORM_FLOOR);
+    if (worse(e, worst)) {
+      worst = e;
+      where = "e";
+    }
+    e = rel_error(out + 24, vec_control_step_out[s] + 24, 37, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "theta_hat_dot";
     }
-    e = rel_error(out + 49, vec_control_step_out[s] + 49, 1, NORM_FLOOR);
+  }
+  report(t, "control_step", rc ? (real)HUGE_VAL : worst, BOUND(control_step), rc ? "(returned an error)" : where);
+}
+
+static void check_diagnostics(tally *t) {
+  real in[61], out[2], worst = 0, e;
+  const char *where = "";
+  int s, i, rc = 0;
+  for (s = 0; s < VEC_SAMPLES; ++s) {
+    for (i = 0; i < 61; ++i) in[i] = (real)vec_diagnostics_in[s][i];
+    rc |= bluerov2_diagnostics(in + 0, in + 6, in + 12, in + 18, in + 24, out + 0, out + 1);
+    e = rel_error(out + 0, vec_diagnostics_out[s] + 0, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "V";
     }
-    e = rel_error(out + 50, vec_control_step_out[s] + 50, 1, NORM_FLOOR);
+    e = rel_error(out + 1, vec_diagnostics_out[s] + 1, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "L";
     }
   }
-  report(t, "control_step", rc ? (real)HUGE_VAL : worst, BOUND(control_step), rc ? "(returned an error)" : where);
+  report(t, "diagnostics", rc ? (real)HUGE_VAL : worst, BOUND(diagnostics), rc ? "(returned an error)" : where);
 }
 
 static void check_reference_model(tally *t) {
@@ -397,6 +418,7 @@ static int start_segment(UVAC_PREFIX(state) *st, const vec_segment *g) {
   cfg.safe_output = g->safe_output;
   cfg.adaptive = g->adaptive;
   cfg.start_at_setpoint = g->start_at_setpoint;
+  cfg.diagnostics_every = g->diagnostics_every;
   cfg.pitch_margin = (real)g->pitch_margin;
   cfg.max_position = (real)g->max_position;
   cfg.max_linear_speed = (real)g->max_linear_speed;
@@ -470,6 +492,7 @@ int main(void) {
   check_adaptation(&t);
   check_lyapunov(&t);
   check_control_step(&t);
+  check_diagnostics(&t);
   check_reference_model(&t);
   check_loop(&t);
   printf("%d passed, %d failed\n", t.passed, t.failed);

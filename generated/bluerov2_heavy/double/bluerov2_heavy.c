@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 2733f6e9269d53ba62775fc022cff4f1b1464e5d1cd610b82cac1538fc38b9f4; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 485, regressor 337, adaptation 847, lyapunov 478, control_step 896, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 485, regressor 337, adaptation 825, lyapunov 470, control_step 748, diagnostics 186, reference_model 75.
  */
 #include "bluerov2_heavy.h"
 #include "bluerov2_heavy_model.h"
@@ -102,8 +102,8 @@ const bluerov2_heavy_real bluerov2_heavy_theta_b_nominal[BLUEROV2_HEAVY_N_THETA_
   0.0, /* b_M */
   0.0 /* b_N */
 };
-const bluerov2_heavy_real bluerov2_heavy_theta_b_lower[BLUEROV2_HEAVY_N_THETA_B] = { 9.93, -0.5059108122979781, -0.6320081091251916, -0.07465395167035702, -0.06730945327366729, -0.0857216425414259, 10.31, -0.6439873834167872, -0.07606896541954544, -0.06858525716216278, -0.0873464366760316, 16.09, -0.09502900872891394, -0.08568000058356676, -0.10911736800344847, 0.2245, -0.010120678089930536, -0.01288914271780711, 0.1825, -0.011621101496846158, 0.296, 6.85, 0.0, 16.5, 0.0, 0.4, 0.0, 70.5, 108.5, 95.0, 0.595, 0.235, 0.75, 0.49099999999999966, -0.33142499999999997, -0.33142499999999997, 0.65794, -85.90359974347038, -85.90359974347038, -121.6, -26.508799999999994, -14.592, -22.9148254486118 };
-const bluerov2_heavy_real bluerov2_heavy_theta_b_upper[BLUEROV2_HEAVY_N_THETA_B] = { 29.79, 0.5059108122979781, 0.6320081091251916, 0.07465395167035702, 0.06730945327366729, 0.0857216425414259, 30.93, 0.6439873834167872, 0.07606896541954544, 0.06858525716216278, 0.0873464366760316, 48.269999999999996, 0.09502900872891394, 0.08568000058356676, 0.10911736800344847, 0.6735, 0.010120678089930536, 0.01288914271780711, 0.5475, 0.011621101496846158, 0.8879999999999999, 20.549999999999997, 1.0310000000000001, 49.5, 0.02245, 1.2000000000000002, 0.0296, 211.5, 325.5, 285.0, 1.785, 0.705, 2.25, 1.472999999999999, 0.33142499999999997, 0.33142499999999997, 1.97382, 85.90359974347038, 85.90359974347038, 121.6, 26.508799999999994, 14.592, 22.9148254486118 };
+const bluerov2_heavy_real bluerov2_heavy_theta_b_lower[BLUEROV2_HEAVY_N_THETA_B] = { 9.93, -0.5059108122979781, -0.6320081091251916, -0.07465395167035702, -0.06730945327366729, -0.0857216425414259, 10.31, -0.6439873834167872, -0.07606896541954544, -0.06858525716216278, -0.0873464366760316, 16.09, -0.09502900872891394, -0.08568000058356676, -0.10911736800344847, 0.2245, -0.010120678089930536, -0.01288914271780711, 0.1825, -0.011621101496846158, 0.296, 6.85, 0.0, 16.5, 0.0, 0.4, 0.0, 70.5, 108.5, 95.0, 0.595, 0.235, 0.75, 0.49099999999999966, -0.33142499999999997, -0.33142499999999997, 0.65794, -85.90359974347038, -85.90359974347038, -121.6, -0.0, -0.0, -22.9148254486118 };
+const bluerov2_heavy_real bluerov2_heavy_theta_b_upper[BLUEROV2_HEAVY_N_THETA_B] = { 29.79, 0.5059108122979781, 0.6320081091251916, 0.07465395167035702, 0.06730945327366729, 0.0857216425414259, 30.93, 0.6439873834167872, 0.07606896541954544, 0.06858525716216278, 0.0873464366760316, 48.269999999999996, 0.09502900872891394, 0.08568000058356676, 0.10911736800344847, 0.6735, 0.010120678089930536, 0.01288914271780711, 0.5475, 0.011621101496846158, 0.8879999999999999, 20.549999999999997, 1.0310000000000001, 49.5, 0.02245, 1.2000000000000002, 0.0296, 211.5, 325.5, 285.0, 1.785, 0.705, 2.25, 1.472999999999999, 0.33142499999999997, 0.33142499999999997, 1.97382, 85.90359974347038, 85.90359974347038, 121.6, 0.0, 0.0, 22.9148254486118 };
 const bluerov2_heavy_real bluerov2_heavy_ref_omega[6] = { 0.3, 0.3, 0.3, 1.0, 1.0, 0.5 };
 const bluerov2_heavy_real bluerov2_heavy_ref_zeta[6] = { 1.0, 1.0, 1.0, 1.0, 1.0, 1.0 };
 
@@ -316,7 +316,7 @@ int bluerov2_heavy_lyapunov(const bluerov2_heavy_real *eta, const bluerov2_heavy
   return bluerov2_heavy_lyapunov_casadi(arg, res, iw, w, 0);
 }
 
-int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *tau, bluerov2_heavy_real *sigma, bluerov2_heavy_real *theta_hat_dot, bluerov2_heavy_real *V, bluerov2_heavy_real *L) {
+int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *tau, bluerov2_heavy_real *sigma, bluerov2_heavy_real *sigma_q, bluerov2_heavy_real *e, bluerov2_heavy_real *theta_hat_dot) {
   /* work sizes of the CasADi function, fixed at generation time */
   const casadi_real *arg[6] = {0};
   casadi_real *res[5] = {0};
@@ -330,12 +330,30 @@ int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_h
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
-  res[2] = theta_hat_dot;
-  res[3] = V;
-  res[4] = L;
+  res[2] = sigma_q;
+  res[3] = e;
+  res[4] = theta_hat_dot;
   (void)iw;
   (void)w;
   return bluerov2_heavy_control_step_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_diagnostics(const bluerov2_heavy_real *nu, const bluerov2_heavy_real *e, const bluerov2_heavy_real *sigma, const bluerov2_heavy_real *sigma_q, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *V, bluerov2_heavy_real *L) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[5] = {0};
+  casadi_real *res[2] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = nu;
+  arg[1] = e;
+  arg[2] = sigma;
+  arg[3] = sigma_q;
+  arg[4] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
+  res[0] = V;
+  res[1] = L;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_diagnostics_casadi(arg, res, iw, w, 0);
 }
 
 int bluerov2_heavy_reference_model(const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *x_d, bluerov2_heavy_real *x_r_next, bluerov2_heavy_real *xr_dot_next, bluerov2_heavy_real *xr_ddot_next) {

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 2733f6e9269d53ba62775fc022cff4f1b1464e5d1cd610b82cac1538fc38b9f4; CasADi 3.8.2; precision float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 485, regressor 337, adaptation 847, lyapunov 478, control_step 896, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 485, regressor 337, adaptation 825, lyapunov 470, control_step 748, diagnostics 186, reference_model 75.
  */
 #include "bluerov2_heavy.h"
 #include "bluerov2_heavy_model.h"
@@ -102,8 +102,8 @@ const bluerov2_heavy_real bluerov2_heavy_theta_b_nominal[BLUEROV2_HEAVY_N_THETA_
   0.0F, /* b_M */
   0.0F /* b_N */
 };
-const bluerov2_heavy_real bluerov2_heavy_theta_b_lower[BLUEROV2_HEAVY_N_THETA_B] = { 9.93F, -0.5059108122979781F, -0.6320081091251916F, -0.07465395167035702F, -0.06730945327366729F, -0.0857216425414259F, 10.31F, -0.6439873834167872F, -0.07606896541954544F, -0.06858525716216278F, -0.0873464366760316F, 16.09F, -0.09502900872891394F, -0.08568000058356676F, -0.10911736800344847F, 0.2245F, -0.010120678089930536F, -0.01288914271780711F, 0.1825F, -0.011621101496846158F, 0.296F, 6.85F, 0.0F, 16.5F, 0.0F, 0.4F, 0.0F, 70.5F, 108.5F, 95.0F, 0.595F, 0.235F, 0.75F, 0.49099999999999966F, -0.33142499999999997F, -0.33142499999999997F, 0.65794F, -85.90359974347038F, -85.90359974347038F, -121.6F, -26.508799999999994F, -14.592F, -22.9148254486118F };
-const bluerov2_heavy_real bluerov2_heavy_theta_b_upper[BLUEROV2_HEAVY_N_THETA_B] = { 29.79F, 0.5059108122979781F, 0.6320081091251916F, 0.07465395167035702F, 0.06730945327366729F, 0.0857216425414259F, 30.93F, 0.6439873834167872F, 0.07606896541954544F, 0.06858525716216278F, 0.0873464366760316F, 48.269999999999996F, 0.09502900872891394F, 0.08568000058356676F, 0.10911736800344847F, 0.6735F, 0.010120678089930536F, 0.01288914271780711F, 0.5475F, 0.011621101496846158F, 0.8879999999999999F, 20.549999999999997F, 1.0310000000000001F, 49.5F, 0.02245F, 1.2000000000000002F, 0.0296F, 211.5F, 325.5F, 285.0F, 1.785F, 0.705F, 2.25F, 1.472999999999999F, 0.33142499999999997F, 0.33142499999999997F, 1.97382F, 85.90359974347038F, 85.90359974347038F, 121.6F, 26.508799999999994F, 14.592F, 22.9148254486118F };
+const bluerov2_heavy_real bluerov2_heavy_theta_b_lower[BLUEROV2_HEAVY_N_THETA_B] = { 9.93F, -0.5059108122979781F, -0.6320081091251916F, -0.07465395167035702F, -0.06730945327366729F, -0.0857216425414259F, 10.31F, -0.6439873834167872F, -0.07606896541954544F, -0.06858525716216278F, -0.0873464366760316F, 16.09F, -0.09502900872891394F, -0.08568000058356676F, -0.10911736800344847F, 0.2245F, -0.010120678089930536F, -0.01288914271780711F, 0.1825F, -0.011621101496846158F, 0.296F, 6.85F, 0.0F, 16.5F, 0.0F, 0.4F, 0.0F, 70.5F, 108.5F, 95.0F, 0.595F, 0.235F, 0.75F, 0.49099999999999966F, -0.33142499999999997F, -0.33142499999999997F, 0.65794F, -85.90359974347038F, -85.90359974347038F, -121.6F, -0.0F, -0.0F, -22.9148254486118F };
+const bluerov2_heavy_real bluerov2_heavy_theta_b_upper[BLUEROV2_HEAVY_N_THETA_B] = { 29.79F, 0.5059108122979781F, 0.6320081091251916F, 0.07465395167035702F, 0.06730945327366729F, 0.0857216425414259F, 30.93F, 0.6439873834167872F, 0.07606896541954544F, 0.06858525716216278F, 0.0873464366760316F, 48.269999999999996F, 0.09502900872891394F, 0.08568000058356676F, 0.10911736800344847F, 0.6735F, 0.010120678089930536F, 0.01288914271780711F, 0.5475F, 0.011621101496846158F, 0.8879999999999999F, 20.549999999999997F, 1.0310000000000001F, 49.5F, 0.02245F, 1.2000000000000002F, 0.0296F, 211.5F, 325.5F, 285.0F, 1.785F, 0.705F, 2.25F, 1.472999999999999F, 0.33142499999999997F, 0.33142499999999997F, 1.97382F, 85.90359974347038F, 85.90359974347038F, 121.6F, 0.0F, 0.0F, 22.9148254486118F };
 const bluerov2_heavy_real bluerov2_heavy_ref_omega[6] = { 0.3F, 0.3F, 0.3F, 1.0F, 1.0F, 0.5F };
 const bluerov2_heavy_real bluerov2_heavy_ref_zeta[6] = { 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F };
 
@@ -316,7 +316,7 @@ int bluerov2_heavy_lyapunov(const bluerov2_heavy_real *eta, const bluerov2_heavy
   return bluerov2_heavy_lyapunov_casadi(arg, res, iw, w, 0);
 }
 
-int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *tau, bluerov2_heavy_real *sigma, bluerov2_heavy_real *theta_hat_dot, bluerov2_heavy_real *V, bluerov2_heavy_real *L) {
+int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *xr_ddot, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *tau, bluerov2_heavy_real *sigma, bluerov2_heavy_real *sigma_q, bluerov2_heavy_real *e, bluerov2_heavy_real *theta_hat_dot) {
   /* work sizes of the CasADi function, fixed at generation time */
   const casadi_real *arg[6] = {0};
   casadi_real *res[5] = {0};
@@ -330,12 +330,30 @@ int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_h
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
-  res[2] = theta_hat_dot;
-  res[3] = V;
-  res[4] = L;
+  res[2] = sigma_q;
+  res[3] = e;
+  res[4] = theta_hat_dot;
   (void)iw;
   (void)w;
   return bluerov2_heavy_control_step_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_diagnostics(const bluerov2_heavy_real *nu, const bluerov2_heavy_real *e, const bluerov2_heavy_real *sigma, const bluerov2_heavy_real *sigma_q, const bluerov2_heavy_real *theta_hat, bluerov2_heavy_real *V, bluerov2_heavy_real *L) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[5] = {0};
+  casadi_real *res[2] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = nu;
+  arg[1] = e;
+  arg[2] = sigma;
+  arg[3] = sigma_q;
+  arg[4] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
+  res[0] = V;
+  res[1] = L;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_diagnostics_casadi(arg, res, iw, w, 0);
 }
 
 int bluerov2_heavy_reference_model(const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *x_d, bluerov2_heavy_real *x_r_next, bluerov2_heavy_real *xr_dot_next, bluerov2_heavy_real *xr_ddot_next) {

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy_wu2018` instead.
  * vehicle spec sha256 21d4efa4e7b00322baa5b786b64b3423087a213c3a3360a1b5d9192fa888c752; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 849, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75.
  */
 #include "bluerov2_heavy_wu2018.h"
 #include "bluerov2_heavy_wu2018_model.h"
@@ -310,7 +310,7 @@ int bluerov2_heavy_wu2018_lyapunov(const bluerov2_heavy_wu2018_real *eta, const 
   return bluerov2_heavy_wu2018_lyapunov_casadi(arg, res, iw, w, 0);
 }
 
-int bluerov2_heavy_wu2018_control_step(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *xr_ddot, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *tau, bluerov2_heavy_wu2018_real *sigma, bluerov2_heavy_wu2018_real *theta_hat_dot, bluerov2_heavy_wu2018_real *V, bluerov2_heavy_wu2018_real *L) {
+int bluerov2_heavy_wu2018_control_step(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *xr_ddot, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *tau, bluerov2_heavy_wu2018_real *sigma, bluerov2_heavy_wu2018_real *sigma_q, bluerov2_heavy_wu2018_real *e, bluerov2_heavy_wu2018_real *theta_hat_dot) {
   /* work sizes of the CasADi function, fixed at generation time */
   const casadi_real *arg[6] = {0};
   casadi_real *res[5] = {0};
@@ -324,12 +324,30 @@ int bluerov2_heavy_wu2018_control_step(const bluerov2_heavy_wu2018_real *eta, co
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
-  res[2] = theta_hat_dot;
-  res[3] = V;
-  res[4] = L;
+  res[2] = sigma_q;
+  res[3] = e;
+  res[4] = theta_hat_dot;
   (void)iw;
   (void)w;
   return bluerov2_heavy_wu2018_control_step_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_wu2018_diagnostics(const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *e, const bluerov2_heavy_wu2018_real *sigma, const bluerov2_heavy_wu2018_real *sigma_q, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *V, bluerov2_heavy_wu2018_real *L) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[5] = {0};
+  casadi_real *res[2] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = nu;
+  arg[1] = e;
+  arg[2] = sigma;
+  arg[3] = sigma_q;
+  arg[4] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
+  res[0] = V;
+  res[1] = L;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_wu2018_diagnostics_casadi(arg, res, iw, w, 0);
 }
 
 int bluerov2_heavy_wu2018_reference_model(const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *x_d, bluerov2_heavy_wu2018_real *x_r_next, bluerov2_heavy_wu2018_real *xr_dot_next, bluerov2_heavy_wu2018_real *xr_ddot_next) {

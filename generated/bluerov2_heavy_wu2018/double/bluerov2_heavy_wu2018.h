@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy_wu2018` instead.
  * vehicle spec sha256 21d4efa4e7b00322baa5b786b64b3423087a213c3a3360a1b5d9192fa888c752; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 849, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 465, plant_dynamics 528, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75.
  */
 #ifndef BLUEROV2_HEAVY_WU2018_H
 #define BLUEROV2_HEAVY_WU2018_H
@@ -272,7 +272,7 @@ int bluerov2_heavy_wu2018_adaptation(const bluerov2_heavy_wu2018_real *eta, cons
  */
 int bluerov2_heavy_wu2018_lyapunov(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *xr_ddot, const bluerov2_heavy_wu2018_real *theta_b, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *V, bluerov2_heavy_wu2018_real *L, bluerov2_heavy_wu2018_real *V_e);
 
-/* control_step: the tick's controller in one function (shared subexpressions computed once): tau (19), sigma, theta_hat_dot (27) before projection (the loop clamps after the Euler step, which gives the projected step exactly), V (12) and L (11) at theta_b = theta_hat
+/* control_step: the tick's controller in one function (shared subexpressions computed once): tau (19), sigma, sigma_q, e (for the diagnostics) and theta_hat_dot (27) before projection (the loop clamps after the Euler step, which gives the projected step exactly)
  *   in  eta        [6] NED position and Euler angles (measured) (m, rad)
  *   in  nu         [6] body velocity (measured) (m/s, rad/s); may be NULL: zeros
  *   in  x_r        [6] reference position (reference model state) (m, rad)
@@ -281,11 +281,22 @@ int bluerov2_heavy_wu2018_lyapunov(const bluerov2_heavy_wu2018_real *eta, const 
  *   in  theta_hat  [37] estimated base parameters (see base parameter layout); may be NULL: bluerov2_heavy_wu2018_theta_b_nominal
  *   out tau        [6] commanded generalised force (N, N m)
  *   out sigma      [6] inertial sliding vector t11 e_dot + T12 e
+ *   out sigma_q    [6] body sliding vector J^-1 sigma
+ *   out e          [6] tracking error eta - x_r, yaw wrapped (m, rad)
  *   out theta_hat_dot [37] rate of the estimates before projection (per s)
+ */
+int bluerov2_heavy_wu2018_control_step(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *xr_ddot, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *tau, bluerov2_heavy_wu2018_real *sigma, bluerov2_heavy_wu2018_real *sigma_q, bluerov2_heavy_wu2018_real *e, bluerov2_heavy_wu2018_real *theta_hat_dot);
+
+/* diagnostics: V (12) and L (11) with theta_hat as truth, from control_step's e, sigma, sigma_q (e_dot = (sigma - T12 e) / t11; no trigonometry): off the tick's hot path
+ *   in  nu         [6] body velocity (measured) (m/s, rad/s); may be NULL: zeros
+ *   in  e          [6] tracking error eta - x_r, yaw wrapped (control_step) (m, rad)
+ *   in  sigma      [6] inertial sliding vector (control_step) ()
+ *   in  sigma_q    [6] body sliding vector J^-1 sigma (control_step) ()
+ *   in  theta_hat  [37] estimated base parameters (see base parameter layout); may be NULL: bluerov2_heavy_wu2018_theta_b_nominal
  *   out V          [1] Lyapunov function (12), estimates as truth
  *   out L          [1] dissipation (11), estimates as truth
  */
-int bluerov2_heavy_wu2018_control_step(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *x_r, const bluerov2_heavy_wu2018_real *xr_dot, const bluerov2_heavy_wu2018_real *xr_ddot, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *tau, bluerov2_heavy_wu2018_real *sigma, bluerov2_heavy_wu2018_real *theta_hat_dot, bluerov2_heavy_wu2018_real *V, bluerov2_heavy_wu2018_real *L);
+int bluerov2_heavy_wu2018_diagnostics(const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *e, const bluerov2_heavy_wu2018_real *sigma, const bluerov2_heavy_wu2018_real *sigma_q, const bluerov2_heavy_wu2018_real *theta_hat, bluerov2_heavy_wu2018_real *V, bluerov2_heavy_wu2018_real *L);
 
 /* reference_model: (9) one exact step of 0.01 s (x_d held), yaw set-point wrapped
  *   in  x_r        [6] reference position (reference model state) (m, rad)

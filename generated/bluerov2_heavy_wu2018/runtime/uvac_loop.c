@@ -41,6 +41,7 @@ void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
   config->safe_output = UVAC_SAFE_ZERO;
   config->adaptive = 1;
   config->start_at_setpoint = 0;
+  config->diagnostics_every = 1;
   copy(config->theta_hat0, UVAC_PREFIX(theta_b_nominal), N_B);
 }
 
@@ -54,6 +55,7 @@ static const char *const config_errors[] = {
     "adaptive: must be 0 or 1",
     "start_at_setpoint: must be 0 or 1",
     "theta_hat0: must be finite",
+    "diagnostics_every: must be >= 0",
 };
 
 const char *UVAC_PREFIX(config_error)(int code) {
@@ -74,6 +76,7 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   if (c->adaptive != 0 && c->adaptive != 1) return UVAC_INIT_ADAPTIVE;
   if (c->start_at_setpoint != 0 && c->start_at_setpoint != 1) return UVAC_INIT_START_AT_SETPOINT;
   if (!all_finite(c->theta_hat0, N_B)) return UVAC_INIT_THETA_HAT0;
+  if (c->diagnostics_every < 0) return UVAC_INIT_DIAGNOSTICS_EVERY;
   state->config = *c;
   state->sin_pitch_margin = UVAC_SIN(c->pitch_margin);  /* once, not every tick */
   for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
@@ -119,10 +122,10 @@ static unsigned check_inputs(const UVAC_PREFIX(config) *c, uvac_real sin_pitch_m
 unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement) *m,
                            const UVAC_PREFIX(setpoint) *sp, UVAC_PREFIX(output) *out) {
   const UVAC_PREFIX(config) *c = &st->config;
-  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], achieved[6];
-  uvac_real theta[N_B], rate[N_B], f[N_F], f_sat[N_F], n[N_F], scale, V, L, s2, e2;
+  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], sigma_q[6], e[6], achieved[6];
+  uvac_real theta[N_B], rate[N_B], f[N_F], f_sat[N_F], n[N_F], scale, V = 0, L = 0, s2 = 0, e2 = 0;
   unsigned flags;
-  int i, saturated, rc = 0;
+  int i, saturated, diagnose, rc = 0;
 
   st->ticks++;
   /* 1. input checks */
@@ -141,10 +144,10 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
   }
 
-  /* 3. control law (19)-(21), adaptation rate (27) and V (12), L (11) in one generated
-   * function (shared subexpressions once), with the estimates of this tick */
+  /* 3. control law (19)-(21) and adaptation rate (27) in one generated function (shared
+   * subexpressions once), with the estimates of this tick; e and sigma_q for the diagnostics */
   rc |= UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
-                                  rate, &V, &L);
+                                  sigma_q, e, rate);
 
   /* 4. adaptation: explicit Euler over the period, then the projection bounds (the clamp after
    * the step is the projected step: a rate pushing out of the box ends on its face); the
@@ -176,17 +179,23 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   }
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
-  /* 8. guard before anything leaves the tick: a failed generated call or a non-finite value */
+  /* 8. diagnostics at every diagnostics_every-th tick, off the hot path otherwise: V (12) and
+   * L (11) with the estimates of this tick as truth, |sigma|, the wrench error */
+  diagnose = c->diagnostics_every > 0 && st->ticks % (unsigned long)c->diagnostics_every == 0;
+  if (diagnose) {
+    rc |= UVAC_PREFIX(diagnostics)(m->nu, e, sigma, sigma_q, st->theta_hat, &V, &L);
+    for (i = 0; i < 6; ++i) s2 += sigma[i] * sigma[i];
+    for (i = 0; i < UVAC_N_CONTROLLED; ++i) {
+      int k = UVAC_PREFIX(controlled_dofs)[i];
+      e2 += (tau[k] - achieved[k]) * (tau[k] - achieved[k]);
+    }
+  } else {
+    flags |= UVAC_FLAG_DIAGNOSTICS_SKIPPED;
+  }
+
+  /* 9. guard before anything leaves the tick: a failed generated call or a non-finite value */
   if (rc != 0 || !all_finite(tau, 6) || !all_finite(f_sat, N_F))
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
-
-  /* 9. diagnostics (V and L came with the law) */
-  s2 = e2 = 0;
-  for (i = 0; i < 6; ++i) s2 += sigma[i] * sigma[i];
-  for (i = 0; i < UVAC_N_CONTROLLED; ++i) {
-    int k = UVAC_PREFIX(controlled_dofs)[i];
-    e2 += (tau[k] - achieved[k]) * (tau[k] - achieved[k]);
-  }
 
   /* 10. commit the state and the output */
   copy(st->x_r, x_r, 6);
