@@ -203,7 +203,7 @@ class ControlModel:
             out.append(ca.if_else(stop, 0, rate[k]))
         return ca.vertcat(*out)
 
-    def _v_and_l(self, theta_b, nu, e, e_dot, sigma, sigma_q):
+    def v_and_l(self, theta_b, nu, e, e_dot, sigma, sigma_q):
         """(12), (11) with M, D from theta_b."""
         g = self.gains
         M, D_L, d_Q = self.unpack_base(theta_b)
@@ -218,12 +218,12 @@ class ControlModel:
         """V (12), L (11) from values the tick already has: e_dot = (sigma - T12 e) / t11, no
         trigonometry (the loop computes them off the hot path)."""
         e_dot = (sigma - ca.DM(self.gains.T12) * e) / self.gains.t11
-        return self._v_and_l(theta_b, nu, e, e_dot, sigma, sigma_q)
+        return self.v_and_l(theta_b, nu, e, e_dot, sigma, sigma_q)
 
     def lyapunov(self, theta_b, theta_hat):
         """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
         err = self.err
-        V, L = self._v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
+        V, L = self.v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
         adapted = self.gamma > 0
         K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
         tilde = theta_hat - theta_b

@@ -49,6 +49,12 @@ def gvect(p: SymbolicParameters, eta: ca.SX) -> ca.SX:
     )
 
 
+def gvect_down(p: SymbolicParameters, k: ca.SX) -> ca.SX:
+    """g from k = R^T e_3, the NED down axis in the body frame (any attitude representation):
+    -[(W - B) k; (r_g W - r_b B) x k]. With R = R_zyx it is gvect: k = [-s_th, c_th s_phi, c_th c_phi]."""
+    return -ca.vertcat(p.W_minus_B * k, ca.cross(p.r_W_minus_r_B, k))
+
+
 def current_rate(nu: ca.SX, nu_c: ca.SX) -> ca.SX:
     """Body-frame rate of a current constant in NED: [-omega x v_c; 0]."""
     return ca.vertcat(-ca.cross(nu[3:6], nu_c[0:3]), ca.SX.zeros(3))

@@ -1,0 +1,122 @@
+"""Unit-quaternion attitude and the quaternion variant of the law, in numpy (docs/design.md,
+"Quaternion attitude"), written from the text: scalar first, q rotates body -> NED.
+
+Independent of the generator's CasADi code; T_e^-1 products are numeric solves here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import bias_of, unpack_base
+from .dynamics import m2c
+from .kinematics import Smtrx
+from .shapes import as_diag6
+
+__all__ = ["quat_mult", "quat_conj", "Rquat", "Tquat", "euler_to_quat", "quat_to_euler",
+           "quaternion_law", "quaternion_lyapunov"]
+
+
+def quat_mult(a, b) -> np.ndarray:
+    """Hamilton product a (x) b, R(a (x) b) = R(a) R(b)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.r_[a[0] * b[0] - a[1:] @ b[1:], a[0] * b[1:] + b[0] * a[1:] + np.cross(a[1:], b[1:])]
+
+
+def quat_conj(q) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    return np.r_[q[0], -q[1:]]
+
+
+def Rquat(q) -> np.ndarray:
+    """R = I + 2 eta S(eps) + 2 S(eps)^2 (Fossen (2011) (2.72))."""
+    q = np.asarray(q, dtype=float)
+    S = Smtrx(q[1:])
+    return np.eye(3) + 2 * q[0] * S + 2 * S @ S
+
+
+def Tquat(q) -> np.ndarray:
+    """q_dot = 1/2 Tquat(q) omega (4 x 3)."""
+    q = np.asarray(q, dtype=float)
+    return np.vstack([-q[1:], q[0] * np.eye(3) + Smtrx(q[1:])])
+
+
+def euler_to_quat(phi: float, theta: float, psi: float) -> np.ndarray:
+    """Unit quaternion of R_zyx(phi, theta, psi), scalar part >= 0; defined at every pitch."""
+    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
+    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
+    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
+    q = np.array([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                  cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy])
+    return q if q[0] >= 0 else -q
+
+
+def quat_to_euler(q) -> np.ndarray:
+    """(phi, theta, psi) of a unit quaternion; at pitch +-90 deg roll and yaw are not separable
+    (the Euler singularity), and roll is returned as 0."""
+    R = Rquat(np.asarray(q, dtype=float) / np.linalg.norm(q))
+    theta = -np.arcsin(np.clip(R[2, 0], -1.0, 1.0))
+    if abs(R[2, 0]) > 1 - 1e-12:
+        return np.array([0.0, theta, np.arctan2(-R[0, 1], R[1, 1])])
+    return np.array([np.arctan2(R[2, 1], R[2, 2]), theta, np.arctan2(R[1, 0], R[0, 0])])
+
+
+def _errors(p, q, nu, p_r, q_r, pr_dot, w_r, pr_ddot, w_r_dot, t11, T12):
+    R = Rquat(q)
+    q_e = quat_mult(quat_conj(q_r), q)
+    R_e = Rquat(q_e)
+    v, w = nu[:3], nu[3:]
+    Tp, Ta = T12[:3], T12[3:]
+    e_p = p - p_r
+    e_p_dot = R @ v - pr_dot
+    a_p = t11 * pr_dot - Tp * e_p
+    s_p = R.T @ a_p
+    s_p_dot = R.T @ (t11 * pr_ddot - Tp * e_p_dot) - np.cross(w, s_p)
+    eps = q_e[1:]
+    T_e = 0.5 * (q_e[0] * np.eye(3) + Smtrx(eps))
+    u_r = R_e.T @ w_r
+    w_e = w - u_r
+    eps_dot = T_e @ w_e
+    T_e_dot = 0.5 * (-0.5 * (eps @ w_e) * np.eye(3) + Smtrx(eps_dot))
+    g_att = np.linalg.solve(T_e, Ta * eps)                         # T_e^-1 T12 eps_e
+    g_att_dot = np.linalg.solve(T_e, Ta * eps_dot - T_e_dot @ g_att)
+    s_q = np.r_[s_p, t11 * u_r - g_att]
+    s_q_dot = np.r_[s_p_dot, t11 * (R_e.T @ w_r_dot - np.cross(w_e, u_r)) - g_att_dot]
+    e, e_dot = np.r_[e_p, eps], np.r_[e_p_dot, eps_dot]
+    J_q = np.zeros((6, 6))
+    J_q[:3, :3], J_q[3:, 3:] = R, T_e
+    sigma = t11 * e_dot + T12 * e
+    return {"e": e, "e_dot": e_dot, "sigma": sigma, "sigma_q": t11 * nu - s_q, "s_q": s_q,
+            "s_q_dot": s_q_dot, "J_q": J_q, "R": R}
+
+
+def quaternion_law(p, q, nu, p_r, q_r, pr_dot, w_r, pr_ddot, w_r_dot, theta_b, names,
+                   t11: float, T12, r) -> dict[str, np.ndarray]:
+    """tau = (1/t11)(M s_q_dot + C s_q + D s_q) + g(q) - psi_b b + u*, u* = -(1/t11) J_q^T R^-1 sigma;
+    returns tau and the error terms (e, e_dot, sigma, sigma_q, s_q, s_q_dot)."""
+    vec = lambda x, n: np.asarray(x, dtype=float).reshape(n)  # noqa: E731
+    nu = vec(nu, 6)
+    st = _errors(vec(p, 3), vec(q, 4), nu, vec(p_r, 3), vec(q_r, 4), vec(pr_dot, 3), vec(w_r, 3),
+                 vec(pr_ddot, 3), vec(w_r_dot, 3), float(t11), as_diag6("T12", T12))
+    M, D_L, d_Q, rest = unpack_base(theta_b, names)
+    D = D_L + np.diag(d_Q * np.abs(nu))
+    k = st["R"][2, :]                                     # NED down in the body frame
+    g = -np.r_[rest[0] * k, np.cross(rest[1:4], k)]
+    h = (M @ st["s_q_dot"] + m2c(M, nu) @ st["s_q"] + D @ st["s_q"]) / t11 + g
+    bias = bias_of(theta_b, names)
+    if bias is not None:
+        h = h - np.r_[st["R"].T @ bias[:3], bias[3:]]
+    u_star = -(st["J_q"].T @ (st["sigma"] / as_diag6("r", r))) / t11
+    return dict(st, tau=h + u_star)
+
+
+def quaternion_lyapunov(st: dict, nu, theta_b, names, K, r, q1: float, q2) -> dict[str, float]:
+    """V = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e and L_q = 1/2 (q1 |e_dot|^2 + e^T Q2 e)
+    + 1/2 sigma^T R^-1 sigma + sigma_q^T D(nu) sigma_q, from quaternion_law's error terms."""
+    M, D_L, d_Q, _ = unpack_base(theta_b, names)
+    nu = np.asarray(nu, dtype=float).reshape(6)
+    e, e_dot, sigma, sigma_q = st["e"], st["e_dot"], st["sigma"], st["sigma_q"]
+    V = 0.5 * sigma_q @ M @ sigma_q + 0.5 * e @ np.asarray(K, dtype=float) @ e
+    L = (0.5 * (float(q1) * e_dot @ e_dot + e @ (as_diag6("q2", q2) * e))
+         + 0.5 * sigma @ (sigma / as_diag6("r", r)) + sigma_q @ (D_L + np.diag(d_Q * np.abs(nu))) @ sigma_q)
+    return {"V": float(V), "L": float(L)}
