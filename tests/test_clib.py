@@ -57,3 +57,20 @@ def test_nominal_theta_matches_manifest(libraries):
     lib = libraries(DEFAULT_VEHICLE)
     want = np.array([p["nominal"] for p in lib.manifest["theta"]])
     np.testing.assert_array_equal(lib.theta_nominal, want)
+
+
+def test_null_inputs_read_as_their_defaults(libraries):
+    """The wrappers substitute zeros (or the nominal values) for a NULL input: the generated
+    CasADi code reads every input element without a NULL test of its own."""
+    from codegen.spec import DEFAULT_VEHICLE
+    lib = libraries(DEFAULT_VEHICLE)
+    eta = np.array([1.0, -2.0, 3.0, 0.2, -0.3, 1.1])
+    x_r = eta + 0.1
+    nominal = np.array([p["nominal"] for p in lib.manifest["control"]["theta_b"]])
+    given = lib.call("control_step", eta=eta, nu=np.zeros(6), x_r=x_r, xr_dot=np.zeros(6),
+                     xr_ddot=np.zeros(6), theta_hat=nominal)
+    defaulted = lib.call("control_step", eta=eta, x_r=x_r)
+    assert given.keys() == defaulted.keys()
+    for k in given:
+        np.testing.assert_array_equal(given[k], defaulted[k], err_msg=k)
+    assert np.abs(given["tau"]).max() > 0

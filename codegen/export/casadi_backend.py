@@ -69,6 +69,16 @@ def explicit_truth_values(code: str) -> str:
     return "".join(out)
 
 
+_OPTIONAL_READ = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
+
+
+def inputs_always_given(code: str) -> str:
+    """`arg[k]? arg[k][i] : 0` -> `arg[k][i]`: CasADi tests every input element for a NULL
+    array; the generated wrappers never pass one (they substitute zeros or the nominal values),
+    so the test is dead code: about a kilobyte of flash and a branch per element."""
+    return _OPTIONAL_READ.sub(lambda m: f"arg[{m.group(1)}][{m.group(2)}]", code)
+
+
 def floatify(code: str) -> str:
     """Rewrite generated C so a float build uses float maths and float literals only."""
     out = []
@@ -123,7 +133,7 @@ def generate_c(functions: list[ca.Function], basename: str, precision: str) -> t
         cg.generate(tmp + os.sep)
         c_text = (Path(tmp) / (basename + ".c")).read_text()
         h_text = (Path(tmp) / (basename + ".h")).read_text()
-    c_text = explicit_truth_values(silence_unused_parameters(c_text))
+    c_text = inputs_always_given(explicit_truth_values(silence_unused_parameters(c_text)))
     if precision == "float":
         c_text = floatify(c_text)
     return c_text, h_text

@@ -237,7 +237,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "tool_version": __version__, "casadi_version": ca.__version__,
             "spec_hash": man["spec_hash"], "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),
-            "functions": contexts}
+            "functions": contexts,
+            "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"])}
 
     alloc = allocation(spec)
 

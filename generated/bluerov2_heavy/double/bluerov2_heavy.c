@@ -107,6 +107,9 @@ const bluerov2_heavy_real bluerov2_heavy_theta_b_upper[BLUEROV2_HEAVY_N_THETA_B]
 const bluerov2_heavy_real bluerov2_heavy_ref_omega[6] = { 0.3, 0.3, 0.3, 1.0, 1.0, 0.5 };
 const bluerov2_heavy_real bluerov2_heavy_ref_zeta[6] = { 1.0, 1.0, 1.0, 1.0, 1.0, 1.0 };
 
+/* what a NULL input without a nominal default means (the CasADi code reads every input) */
+static const bluerov2_heavy_real bluerov2_heavy_zeros[47] = { 0 };
+
 int bluerov2_heavy_real_size(void) { return (int)sizeof(bluerov2_heavy_real); }
 int bluerov2_heavy_n_theta(void) { return BLUEROV2_HEAVY_N_THETA; }
 const char *bluerov2_heavy_spec_hash(void) { return "2733f6e9269d53ba62775fc022cff4f1b1464e5d1cd610b82cac1538fc38b9f4"; }
@@ -117,8 +120,8 @@ int bluerov2_heavy_kinematics(const bluerov2_heavy_real *eta, const bluerov2_hea
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
   res[0] = J;
   res[1] = J_inv;
   res[2] = J_inv_dot;
@@ -148,8 +151,8 @@ int bluerov2_heavy_coriolis(const bluerov2_heavy_real *nu, const bluerov2_heavy_
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = nu;
-  arg[1] = nu_c;
+  arg[0] = nu ? nu : bluerov2_heavy_zeros;
+  arg[1] = nu_c ? nu_c : bluerov2_heavy_zeros;
   arg[2] = theta ? theta : bluerov2_heavy_theta_nominal;
   res[0] = C;
   res[1] = C_RB;
@@ -165,8 +168,8 @@ int bluerov2_heavy_damping(const bluerov2_heavy_real *nu, const bluerov2_heavy_r
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = nu;
-  arg[1] = nu_c;
+  arg[0] = nu ? nu : bluerov2_heavy_zeros;
+  arg[1] = nu_c ? nu_c : bluerov2_heavy_zeros;
   arg[2] = theta ? theta : bluerov2_heavy_theta_nominal;
   res[0] = D;
   (void)iw;
@@ -180,7 +183,7 @@ int bluerov2_heavy_restoring(const bluerov2_heavy_real *eta, const bluerov2_heav
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
   arg[1] = theta ? theta : bluerov2_heavy_theta_nominal;
   res[0] = g;
   (void)iw;
@@ -194,10 +197,10 @@ int bluerov2_heavy_inverse_dynamics(const bluerov2_heavy_real *eta, const bluero
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = nu_dot;
-  arg[3] = nu_c;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = nu_dot ? nu_dot : bluerov2_heavy_zeros;
+  arg[3] = nu_c ? nu_c : bluerov2_heavy_zeros;
   arg[4] = theta ? theta : bluerov2_heavy_theta_nominal;
   res[0] = tau;
   (void)iw;
@@ -211,10 +214,10 @@ int bluerov2_heavy_forward_dynamics(const bluerov2_heavy_real *eta, const bluero
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = tau;
-  arg[3] = nu_c;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = tau ? tau : bluerov2_heavy_zeros;
+  arg[3] = nu_c ? nu_c : bluerov2_heavy_zeros;
   arg[4] = theta ? theta : bluerov2_heavy_theta_nominal;
   res[0] = nu_dot;
   (void)iw;
@@ -228,10 +231,10 @@ int bluerov2_heavy_plant_dynamics(const bluerov2_heavy_real *eta, const bluerov2
   casadi_real *res[2] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = tau;
-  arg[3] = v_c;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = tau ? tau : bluerov2_heavy_zeros;
+  arg[3] = v_c ? v_c : bluerov2_heavy_zeros;
   arg[4] = theta ? theta : bluerov2_heavy_theta_nominal;
   res[0] = eta_dot;
   res[1] = nu_dot;
@@ -246,11 +249,11 @@ int bluerov2_heavy_control_law(const bluerov2_heavy_real *eta, const bluerov2_he
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_zeros;
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
@@ -266,11 +269,11 @@ int bluerov2_heavy_regressor(const bluerov2_heavy_real *eta, const bluerov2_heav
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_zeros;
   res[0] = psi;
   (void)iw;
   (void)w;
@@ -283,11 +286,11 @@ int bluerov2_heavy_adaptation(const bluerov2_heavy_real *eta, const bluerov2_hea
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_zeros;
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = theta_hat_dot;
   (void)iw;
@@ -301,11 +304,11 @@ int bluerov2_heavy_lyapunov(const bluerov2_heavy_real *eta, const bluerov2_heavy
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_zeros;
   arg[5] = theta_b ? theta_b : bluerov2_heavy_theta_b_nominal;
   arg[6] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = V;
@@ -322,11 +325,11 @@ int bluerov2_heavy_control_step(const bluerov2_heavy_real *eta, const bluerov2_h
   casadi_real *res[5] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_zeros;
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
@@ -344,10 +347,10 @@ int bluerov2_heavy_diagnostics(const bluerov2_heavy_real *nu, const bluerov2_hea
   casadi_real *res[2] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = nu;
-  arg[1] = e;
-  arg[2] = sigma;
-  arg[3] = sigma_q;
+  arg[0] = nu ? nu : bluerov2_heavy_zeros;
+  arg[1] = e ? e : bluerov2_heavy_zeros;
+  arg[2] = sigma ? sigma : bluerov2_heavy_zeros;
+  arg[3] = sigma_q ? sigma_q : bluerov2_heavy_zeros;
   arg[4] = theta_hat ? theta_hat : bluerov2_heavy_theta_b_nominal;
   res[0] = V;
   res[1] = L;
@@ -362,9 +365,9 @@ int bluerov2_heavy_reference_model(const bluerov2_heavy_real *x_r, const bluerov
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = x_r;
-  arg[1] = xr_dot;
-  arg[2] = x_d;
+  arg[0] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[1] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[2] = x_d ? x_d : bluerov2_heavy_zeros;
   res[0] = x_r_next;
   res[1] = xr_dot_next;
   res[2] = xr_ddot_next;

@@ -101,6 +101,9 @@ const bluerov2_heavy_wu2018_real bluerov2_heavy_wu2018_theta_b_upper[BLUEROV2_HE
 const bluerov2_heavy_wu2018_real bluerov2_heavy_wu2018_ref_omega[6] = { 0.3, 0.3, 0.3, 1.0, 1.0, 0.5 };
 const bluerov2_heavy_wu2018_real bluerov2_heavy_wu2018_ref_zeta[6] = { 1.0, 1.0, 1.0, 1.0, 1.0, 1.0 };
 
+/* what a NULL input without a nominal default means (the CasADi code reads every input) */
+static const bluerov2_heavy_wu2018_real bluerov2_heavy_wu2018_zeros[47] = { 0 };
+
 int bluerov2_heavy_wu2018_real_size(void) { return (int)sizeof(bluerov2_heavy_wu2018_real); }
 int bluerov2_heavy_wu2018_n_theta(void) { return BLUEROV2_HEAVY_WU2018_N_THETA; }
 const char *bluerov2_heavy_wu2018_spec_hash(void) { return "21d4efa4e7b00322baa5b786b64b3423087a213c3a3360a1b5d9192fa888c752"; }
@@ -111,8 +114,8 @@ int bluerov2_heavy_wu2018_kinematics(const bluerov2_heavy_wu2018_real *eta, cons
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
   res[0] = J;
   res[1] = J_inv;
   res[2] = J_inv_dot;
@@ -142,8 +145,8 @@ int bluerov2_heavy_wu2018_coriolis(const bluerov2_heavy_wu2018_real *nu, const b
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = nu;
-  arg[1] = nu_c;
+  arg[0] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu_c ? nu_c : bluerov2_heavy_wu2018_zeros;
   arg[2] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
   res[0] = C;
   res[1] = C_RB;
@@ -159,8 +162,8 @@ int bluerov2_heavy_wu2018_damping(const bluerov2_heavy_wu2018_real *nu, const bl
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = nu;
-  arg[1] = nu_c;
+  arg[0] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu_c ? nu_c : bluerov2_heavy_wu2018_zeros;
   arg[2] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
   res[0] = D;
   (void)iw;
@@ -174,7 +177,7 @@ int bluerov2_heavy_wu2018_restoring(const bluerov2_heavy_wu2018_real *eta, const
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
   arg[1] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
   res[0] = g;
   (void)iw;
@@ -188,10 +191,10 @@ int bluerov2_heavy_wu2018_inverse_dynamics(const bluerov2_heavy_wu2018_real *eta
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = nu_dot;
-  arg[3] = nu_c;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = nu_dot ? nu_dot : bluerov2_heavy_wu2018_zeros;
+  arg[3] = nu_c ? nu_c : bluerov2_heavy_wu2018_zeros;
   arg[4] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
   res[0] = tau;
   (void)iw;
@@ -205,10 +208,10 @@ int bluerov2_heavy_wu2018_forward_dynamics(const bluerov2_heavy_wu2018_real *eta
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = tau;
-  arg[3] = nu_c;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = tau ? tau : bluerov2_heavy_wu2018_zeros;
+  arg[3] = nu_c ? nu_c : bluerov2_heavy_wu2018_zeros;
   arg[4] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
   res[0] = nu_dot;
   (void)iw;
@@ -222,10 +225,10 @@ int bluerov2_heavy_wu2018_plant_dynamics(const bluerov2_heavy_wu2018_real *eta, 
   casadi_real *res[2] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = tau;
-  arg[3] = v_c;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = tau ? tau : bluerov2_heavy_wu2018_zeros;
+  arg[3] = v_c ? v_c : bluerov2_heavy_wu2018_zeros;
   arg[4] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
   res[0] = eta_dot;
   res[1] = nu_dot;
@@ -240,11 +243,11 @@ int bluerov2_heavy_wu2018_control_law(const bluerov2_heavy_wu2018_real *eta, con
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_wu2018_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_wu2018_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_wu2018_zeros;
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
@@ -260,11 +263,11 @@ int bluerov2_heavy_wu2018_regressor(const bluerov2_heavy_wu2018_real *eta, const
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_wu2018_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_wu2018_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_wu2018_zeros;
   res[0] = psi;
   (void)iw;
   (void)w;
@@ -277,11 +280,11 @@ int bluerov2_heavy_wu2018_adaptation(const bluerov2_heavy_wu2018_real *eta, cons
   casadi_real *res[1] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_wu2018_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_wu2018_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_wu2018_zeros;
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
   res[0] = theta_hat_dot;
   (void)iw;
@@ -295,11 +298,11 @@ int bluerov2_heavy_wu2018_lyapunov(const bluerov2_heavy_wu2018_real *eta, const 
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_wu2018_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_wu2018_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_wu2018_zeros;
   arg[5] = theta_b ? theta_b : bluerov2_heavy_wu2018_theta_b_nominal;
   arg[6] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
   res[0] = V;
@@ -316,11 +319,11 @@ int bluerov2_heavy_wu2018_control_step(const bluerov2_heavy_wu2018_real *eta, co
   casadi_real *res[5] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = eta;
-  arg[1] = nu;
-  arg[2] = x_r;
-  arg[3] = xr_dot;
-  arg[4] = xr_ddot;
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = x_r ? x_r : bluerov2_heavy_wu2018_zeros;
+  arg[3] = xr_dot ? xr_dot : bluerov2_heavy_wu2018_zeros;
+  arg[4] = xr_ddot ? xr_ddot : bluerov2_heavy_wu2018_zeros;
   arg[5] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
   res[0] = tau;
   res[1] = sigma;
@@ -338,10 +341,10 @@ int bluerov2_heavy_wu2018_diagnostics(const bluerov2_heavy_wu2018_real *nu, cons
   casadi_real *res[2] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = nu;
-  arg[1] = e;
-  arg[2] = sigma;
-  arg[3] = sigma_q;
+  arg[0] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[1] = e ? e : bluerov2_heavy_wu2018_zeros;
+  arg[2] = sigma ? sigma : bluerov2_heavy_wu2018_zeros;
+  arg[3] = sigma_q ? sigma_q : bluerov2_heavy_wu2018_zeros;
   arg[4] = theta_hat ? theta_hat : bluerov2_heavy_wu2018_theta_b_nominal;
   res[0] = V;
   res[1] = L;
@@ -356,9 +359,9 @@ int bluerov2_heavy_wu2018_reference_model(const bluerov2_heavy_wu2018_real *x_r,
   casadi_real *res[3] = {0};
   casadi_int iw[1];
   casadi_real w[1];
-  arg[0] = x_r;
-  arg[1] = xr_dot;
-  arg[2] = x_d;
+  arg[0] = x_r ? x_r : bluerov2_heavy_wu2018_zeros;
+  arg[1] = xr_dot ? xr_dot : bluerov2_heavy_wu2018_zeros;
+  arg[2] = x_d ? x_d : bluerov2_heavy_wu2018_zeros;
   res[0] = x_r_next;
   res[1] = xr_dot_next;
   res[2] = xr_ddot_next;
