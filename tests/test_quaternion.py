@@ -167,3 +167,77 @@ def test_euler_conversion_round_trip():
         np.testing.assert_allclose(Rzyx(*quat_to_euler(q)), Rzyx(*ang), atol=1e-7)
         if k % 3 == 2:
             np.testing.assert_allclose(quat_to_euler(q), ang, atol=1e-12)
+
+
+def _reference(cm):
+    """The CasADi reference step as a Function, and the oracle's."""
+    from codegen.control.quaternion_reference import quaternion_reference_step as casadi_step
+    c = cm.spec.control
+    s = {k: ca.SX.sym(k, n) for k, n in (("p_r", 3), ("pr_dot", 3), ("q_r", 4), ("w_r", 3),
+                                          ("p_d", 3), ("q_d", 4))}
+    f = ca.Function("ref", list(s.values()),
+                    list(casadi_step(c.omega, c.zeta, c.period, *s.values())))
+    return f, c
+
+
+def _run_reference(f, q0, q_d, seconds, period):
+    p, v, q, w = np.zeros(3), np.zeros(3), q0, np.zeros(3)
+    path = [q0]
+    for _ in range(int(round(seconds / period))):
+        p, v, _, q, w, _ = (np.array(x).ravel() for x in f(p, v, q, w, np.zeros(3), q_d))
+        path.append(q)
+    return np.array(path), w
+
+
+@pytest.mark.parametrize("vehicle", [specmod.DEFAULT_VEHICLE])
+def test_reference_on_the_sphere_matches_the_oracle_and_turns_the_short_way(vehicle):
+    from codegen.oracle.quaternion import euler_to_quat, quaternion_reference_step, rotation_vector
+    cm = ControlModel(specmod.load_spec(vehicle))
+    f, c = _reference(cm)
+    rng = np.random.default_rng(6)
+    worst = 0.0
+    for _ in range(200):                 # one step against the oracle, anywhere
+        args = [rng.normal(0, 2, 3), rng.normal(0, 0.5, 3), euler_to_quat(*rng.uniform(-3, 3, 3)),
+                rng.normal(0, 0.5, 3), rng.normal(0, 2, 3), euler_to_quat(*rng.uniform(-3, 3, 3))]
+        got = [np.array(x).ravel() for x in f(*args)]
+        want = quaternion_reference_step(c.omega, c.zeta, c.period, *args)
+        worst = max(worst, *(np.abs(g - w).max() / max(np.abs(w).max(), 1.0) for g, w in zip(got, want)))
+    assert worst <= 1e-12, worst
+    # yaw 170 deg -> -170 deg: through 180 (20 deg), never back through 0 (340 deg)
+    q0, q_d = euler_to_quat(0, 0, np.radians(170)), euler_to_quat(0, 0, np.radians(-170))
+    path, w = _run_reference(f, q0, q_d, 30.0, c.period)
+    dist_start = [np.linalg.norm(rotation_vector(quat_mult_np(q0, q))) for q in path]
+    assert max(dist_start) <= np.radians(20.5)
+    assert np.linalg.norm(rotation_vector(quat_mult_np(q_d, path[-1]))) < 1e-3
+    # straight down (pitch -90 deg) from level: no NaN, settles
+    q_d = euler_to_quat(0, -np.pi / 2, 0)
+    path, w = _run_reference(f, euler_to_quat(0, 0, 0.3), q_d, 40.0, c.period)
+    assert np.all(np.isfinite(path)) and np.allclose(np.linalg.norm(path, axis=1), 1, atol=1e-15)
+    assert np.linalg.norm(rotation_vector(quat_mult_np(q_d, path[-1]))) < 1e-4
+
+
+def quat_mult_np(a, b):
+    """a^* (x) b: the rotation from a to b."""
+    from codegen.oracle.quaternion import quat_conj, quat_mult
+    return quat_mult(quat_conj(a), b)
+
+
+def test_reference_near_level_is_the_euler_filter():
+    """Small set-point steps in roll, pitch and yaw: the sphere's reference follows the Euler
+    variant's linear filter (9) to second order in the angles."""
+    from codegen.oracle import reference_step
+    from codegen.oracle.quaternion import euler_to_quat, quat_to_euler
+    cm = ControlModel(specmod.load_spec(specmod.DEFAULT_VEHICLE))
+    f, c = _reference(cm)
+    step = np.array([0.02, -0.03, 0.04])
+    q_d = euler_to_quat(*step)
+    x, v = np.zeros(6), np.zeros(6)
+    q, w = euler_to_quat(0, 0, 0), np.zeros(3)
+    worst = 0.0
+    for _ in range(1000):
+        x, v, _ = reference_step(c.omega, c.zeta, c.period, x, v, np.r_[np.zeros(3), step])
+        _, _, _, q, w, _ = (np.array(a).ravel() for a in f(np.zeros(3), np.zeros(3), q, w,
+                                                            np.zeros(3), q_d))
+        worst = max(worst, np.abs(quat_to_euler(q) - x[3:]).max())
+    print(f"sphere vs Euler reference, 0.04 rad steps: max difference {worst:.1e} rad")
+    assert worst <= 0.05 * np.abs(step).max()

@@ -11,10 +11,11 @@ import numpy as np
 from .base import bias_of, unpack_base
 from .dynamics import m2c
 from .kinematics import Smtrx
+from .reference import reference_step
 from .shapes import as_diag6
 
 __all__ = ["quat_mult", "quat_conj", "Rquat", "Tquat", "euler_to_quat", "quat_to_euler",
-           "quaternion_law", "quaternion_lyapunov"]
+           "quaternion_law", "quaternion_lyapunov", "rotation_vector", "quaternion_reference_step"]
 
 
 def quat_mult(a, b) -> np.ndarray:
@@ -120,3 +121,39 @@ def quaternion_lyapunov(st: dict, nu, theta_b, names, K, r, q1: float, q2) -> di
     L = (0.5 * (float(q1) * e_dot @ e_dot + e @ (as_diag6("q2", q2) * e))
          + 0.5 * sigma @ (sigma / as_diag6("r", r)) + sigma_q @ (D_L + np.diag(d_Q * np.abs(nu))) @ sigma_q)
     return {"V": float(V), "L": float(L)}
+
+
+def rotation_vector(q) -> np.ndarray:
+    """Rotation vector of the shorter of q, -q: 2 atan2(|eps|, eta) eps / |eps|, |a| <= pi."""
+    q = np.asarray(q, dtype=float)
+    q = -q if q[0] < 0 else q
+    s = float(np.linalg.norm(q[1:]))
+    if s == 0.0:
+        return 2 * q[1:] / q[0]
+    return 2 * np.arctan2(s, q[0]) * q[1:] / s
+
+
+def quaternion_reference_step(omega, zeta, period: float, p_r, pr_dot, q_r, w_r, p_d, q_d):
+    """One period of the reference on the sphere: position by the exact step of (9), attitude
+    w_r_dot = -Omega^2 log(q_d^* (x) q_r) - 2 Z Omega w_r, q_r_dot = 1/2 q_r (x) [0; w_r] by one
+    RK4 step, q_r normalised. Returns p_r, pr_dot, pr_ddot, q_r, w_r, w_r_dot after the step."""
+    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+    six = lambda x: np.r_[np.asarray(x, dtype=float), np.zeros(3)]  # noqa: E731
+    x_n, v_n, a_n = reference_step(np.r_[omega[:3], np.ones(3)], np.r_[zeta[:3], np.ones(3)],
+                                   period, six(p_r), six(pr_dot), six(p_d))
+    W, Z = omega[3:], zeta[3:]
+    q_d = np.asarray(q_d, dtype=float)
+
+    def rates(q, w):
+        a = rotation_vector(quat_mult(quat_conj(q_d), q))
+        return 0.5 * quat_mult(q, np.r_[0.0, w]), -W * W * a - 2 * Z * W * w
+
+    q, w, h = np.asarray(q_r, dtype=float), np.asarray(w_r, dtype=float), float(period)
+    k1 = rates(q, w)
+    k2 = rates(q + 0.5 * h * k1[0], w + 0.5 * h * k1[1])
+    k3 = rates(q + 0.5 * h * k2[0], w + 0.5 * h * k2[1])
+    k4 = rates(q + h * k3[0], w + h * k3[1])
+    q_n = q + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+    q_n = q_n / np.linalg.norm(q_n)
+    w_n = w + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    return x_n[:3], v_n[:3], a_n[:3], q_n, w_n, rates(q_n, w_n)[1]
