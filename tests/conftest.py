@@ -48,6 +48,7 @@ SLOW = (
     "test_golden.py::test_generation_is_deterministic_across_processes",  # two fresh processes
     "test_targets.py::test_pil_comparison_catches_a_wrong_flag",
     "test_check.py::test_make_check_passes_on_a_copy_outside_the_repository[clang",
+    "test_quaternion_sim.py::",                               # model-level flights, ~1 min
 )
 
 

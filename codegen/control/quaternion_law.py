@@ -6,9 +6,9 @@ the attitude sphere. State: p (NED) and q (unit quaternion body -> NED, scalar f
 Reference: p_r, q_r, pr_dot (NED), w_r (the reference's body rate), pr_ddot, w_r_dot.
 
     q_e   = q_r^* (x) q = [eta_e; eps_e]      the body relative to the reference, R_e = R_r^T R
-    e     = [p - p_r; eps_e]
-    nu_r  = [R^T pr_dot; R_e^T w_r],   J_q = blkdiag(R(q), T_e),   T_e = 1/2 (eta_e I + S(eps_e))
-    e_dot = J_q (nu - nu_r)                    exact: eps_e_dot = T_e omega_e, omega_e = omega - R_e^T w_r
+    e     = [p - p_r; 2 eps_e]                 2 eps_e: the rotation vector for small errors
+    nu_r  = [R^T pr_dot; R_e^T w_r],   J_q = blkdiag(R(q), T_e),   T_e = eta_e I + S(eps_e)
+    e_dot = J_q (nu - nu_r)                    exact: d/dt 2 eps_e = T_e omega_e, omega_e = omega - R_e^T w_r
     sigma = t11 e_dot + T12 e,   sigma_q = J_q^-1 sigma = t11 nu - s_q,   s_q = t11 nu_r - J_q^-1 T12 e
     tau   = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(q) + u*,   u* = -(1/t11) J_q^T R^-1 sigma
 
@@ -17,6 +17,8 @@ sigma_q) satisfy dV/dt = -L exactly, by the same steps: M sigma_q_dot + (C + D) 
 -J_q^T R^-1 sigma and d/dt e = e_dot. T_e is singular only at eta_e = 0 (a 180 deg error), where
 J_q^-1 T12 e = [R^T T12 e_p; 2 T12 eps_e / eta_e] and V grow without bound; q_e and -q_e give the
 same law (T_e^-1 and eps_e both change sign), so it always acts along the shorter rotation.
+Near zero error e, e_dot and J_q are the Euler law's to first order, so the same weights give
+the same loop.
 """
 
 from __future__ import annotations
@@ -59,25 +61,26 @@ def quaternion_errors(t11: float, T12: np.ndarray, x: dict) -> QuatErrors:
     Tp, Ta = ca.DM(T12[0:3]), ca.DM(T12[3:6])
     T_e, T_e_inv = T_err(q_e), T_err_inv(q_e)
     eps_e = q_e[1:4]
+    e_a = 2 * eps_e
     # position half: as the Euler law's (R^T a, a = t11 pr_dot - T12 e_p)
     e_p = x["p"] - x["p_r"]
     e_p_dot = ca.mtimes(R, v) - x["pr_dot"]
     a_p = t11 * x["pr_dot"] - Tp * e_p
     s_p = ca.mtimes(R.T, a_p)
     s_p_dot = ca.mtimes(R.T, t11 * x["pr_ddot"] - Tp * e_p_dot) - ca.cross(omega, s_p)
-    # attitude half: u_r = R_e^T w_r (d/dt R_e^T = -S(omega_e) R_e^T), w = T_e^-1 T12 eps_e
+    # attitude half: u_r = R_e^T w_r (d/dt R_e^T = -S(omega_e) R_e^T), w = T_e^-1 T12 e_a
     u_r = ca.mtimes(R_e.T, x["w_r"])
     omega_e = omega - u_r
-    eps_dot = ca.mtimes(T_e, omega_e)
+    e_a_dot = ca.mtimes(T_e, omega_e)
     eta_dot = -0.5 * ca.dot(eps_e, omega_e)
-    w = ca.mtimes(T_e_inv, Ta * eps_e)
-    T_e_dot = 0.5 * (eta_dot * ca.SX.eye(3) + Smtrx(eps_dot))
-    w_dot = ca.mtimes(T_e_inv, Ta * eps_dot - ca.mtimes(T_e_dot, w))
+    w = ca.mtimes(T_e_inv, Ta * e_a)
+    T_e_dot = eta_dot * ca.SX.eye(3) + Smtrx(0.5 * e_a_dot)
+    w_dot = ca.mtimes(T_e_inv, Ta * e_a_dot - ca.mtimes(T_e_dot, w))
     u_r_dot = ca.mtimes(R_e.T, x["w_r_dot"]) - ca.cross(omega_e, u_r)
     s_a = t11 * u_r - w
     s_a_dot = t11 * u_r_dot - w_dot
-    e = ca.vertcat(e_p, eps_e)
-    e_dot = ca.vertcat(e_p_dot, eps_dot)
+    e = ca.vertcat(e_p, e_a)
+    e_dot = ca.vertcat(e_p_dot, e_a_dot)
     sigma = t11 * e_dot + ca.DM(T12) * e
     s_q = ca.vertcat(s_p, s_a)
     J_q = ca.diagcat(R, T_e)

@@ -35,14 +35,15 @@ def quat_conj(q) -> ca.SX:
 
 
 def T_err(q) -> ca.SX:
-    """eps_dot = T_err(q) omega for the vector part: 1/2 (eta I + S(eps)) (rows 2-4 of Tquat / 2)."""
-    return 0.5 * (q[0] * ca.SX.eye(3) + Smtrx(q[1:4]))
+    """d/dt (2 eps) = T_err(q) omega: eta I + S(eps) (rows 2-4 of Tquat). 2 eps is the attitude
+    error of the quaternion law: for small rotations it is the rotation vector."""
+    return q[0] * ca.SX.eye(3) + Smtrx(q[1:4])
 
 
 def T_err_inv(q) -> ca.SX:
-    """T_err(q)^-1 in closed form: 2 (eta^2 I + eps eps^T - eta S(eps)) / (eta |q|^2).
+    """T_err(q)^-1 in closed form: (eta^2 I + eps eps^T - eta S(eps)) / (eta |q|^2).
 
     Singular only at eta = 0: a rotation error of exactly 180 deg, never at an attitude."""
     eta, eps = q[0], q[1:4]
     n2 = eta * eta + ca.dot(eps, eps)
-    return 2 * (eta * eta * ca.SX.eye(3) + ca.mtimes(eps, eps.T) - eta * Smtrx(eps)) / (eta * n2)
+    return (eta * eta * ca.SX.eye(3) + ca.mtimes(eps, eps.T) - eta * Smtrx(eps)) / (eta * n2)

@@ -74,16 +74,16 @@ def _errors(p, q, nu, p_r, q_r, pr_dot, w_r, pr_ddot, w_r_dot, t11, T12):
     s_p = R.T @ a_p
     s_p_dot = R.T @ (t11 * pr_ddot - Tp * e_p_dot) - np.cross(w, s_p)
     eps = q_e[1:]
-    T_e = 0.5 * (q_e[0] * np.eye(3) + Smtrx(eps))
+    T_e = q_e[0] * np.eye(3) + Smtrx(eps)                           # d/dt (2 eps) = T_e w_e
     u_r = R_e.T @ w_r
     w_e = w - u_r
-    eps_dot = T_e @ w_e
-    T_e_dot = 0.5 * (-0.5 * (eps @ w_e) * np.eye(3) + Smtrx(eps_dot))
-    g_att = np.linalg.solve(T_e, Ta * eps)                         # T_e^-1 T12 eps_e
-    g_att_dot = np.linalg.solve(T_e, Ta * eps_dot - T_e_dot @ g_att)
+    e_a, e_a_dot = 2 * eps, T_e @ w_e
+    T_e_dot = -0.5 * (eps @ w_e) * np.eye(3) + Smtrx(0.5 * e_a_dot)
+    g_att = np.linalg.solve(T_e, Ta * e_a)                         # T_e^-1 T12 e_a
+    g_att_dot = np.linalg.solve(T_e, Ta * e_a_dot - T_e_dot @ g_att)
     s_q = np.r_[s_p, t11 * u_r - g_att]
     s_q_dot = np.r_[s_p_dot, t11 * (R_e.T @ w_r_dot - np.cross(w_e, u_r)) - g_att_dot]
-    e, e_dot = np.r_[e_p, eps], np.r_[e_p_dot, eps_dot]
+    e, e_dot = np.r_[e_p, e_a], np.r_[e_p_dot, e_a_dot]
     J_q = np.zeros((6, 6))
     J_q[:3, :3], J_q[3:, 3:] = R, T_e
     sigma = t11 * e_dot + T12 * e
