@@ -9,6 +9,8 @@ the identity.
 
 from __future__ import annotations
 
+import json
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -241,3 +243,39 @@ def test_reference_near_level_is_the_euler_filter():
         worst = max(worst, np.abs(quat_to_euler(q) - x[3:]).max())
     print(f"sphere vs Euler reference, 0.04 rad steps: max difference {worst:.1e} rad")
     assert worst <= 0.05 * np.abs(step).max()
+
+
+def test_quaternion_spec_generates_verified_functions_and_no_loop(tmp_path):
+    """attitude = "quaternion": the generated controller functions equal the oracle's quaternion
+    law (double 1e-12, float 1e-5) at attitudes anywhere, pitch +-90 deg included; the folder
+    has no loop yet, and asking for one says so."""
+    from codegen.bindings.clib import CLibError
+    from codegen.bindings.loop import LoopLibrary
+    from codegen.export.generate import render
+    from codegen.export.pipeline import write_files
+    from codegen.verify.functions import verify
+
+    text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text()
+    assert "\nprojection = true" in text
+    path = tmp_path / "quat.toml"
+    path.write_text(text.replace("\nprojection = true", '\nattitude = "quaternion"\nprojection = true', 1))
+    spec = specmod.load_spec(path)
+    assert spec.control.attitude == "quaternion"
+    folder = tmp_path / spec.name
+    write_files(render(spec), folder)
+    names = {f["name"] for f in json.loads((folder / "manifest.json").read_text())["functions"]}
+    assert {"control_step", "diagnostics", "reference_model", "reference_accel"} <= names
+    assert not (folder / "runtime").exists() and not (folder / "double" / "uvac_vehicle.h").exists()
+    report = verify(folder, samples=200)
+    print(report.table())
+    assert not report.failures and not report.spec_failures
+    with pytest.raises(CLibError, match="quaternion"):
+        LoopLibrary(folder)
+
+
+def test_bad_attitude_names_the_field(tmp_path):
+    text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text()
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace("\nprojection = true", '\nattitude = "quat"\nprojection = true', 1))
+    with pytest.raises(specmod.SpecError, match=r"control\.attitude: must be one of 'euler', 'quaternion'"):
+        specmod.load_spec(path)

@@ -68,6 +68,10 @@ class LoopLibrary:
         self.manifest = read_manifest(self.gen_dir)
         if not self.manifest.get("control"):
             raise CLibError(f"{gen_dir}: generated without a [control] table: no loop to build")
+        if self.manifest["control"].get("attitude", "euler") != "euler":
+            raise CLibError(f"{gen_dir}: control.attitude = \"quaternion\": the embedded loop of "
+                            "the quaternion variant is not written yet (its controller functions "
+                            "are generated and verified: uvac verify, make check)")
         self.prefix = self.manifest["prefix"]
         self.precision = precision
         self.dtype = np.float64 if precision == "double" else np.float32

@@ -11,6 +11,9 @@ from codegen.control.reference import reference_step
 
 
 def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
+    if cm.spec.control.attitude == "quaternion":
+        from codegen.control.quaternion_functions import quaternion_functions
+        return quaternion_functions(cm, prefix)
     n_b = len(cm.base.names)
     c = cm.spec.control
     sx = cm.sym

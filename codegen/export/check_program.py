@@ -64,7 +64,7 @@ def function_layout(manifest: dict) -> list[dict]:
 
 def loop_layout(manifest: dict) -> dict | None:
     """Columns of the loop's vectors, None without a [control] table (no loop)."""
-    if not manifest.get("control"):
+    if not manifest.get("control") or manifest["control"].get("attitude", "euler") != "euler":
         return None
     m = len(manifest["allocation"]["thrusters"])
     outputs = [("tau", 0, 6), ("n", 6, m), ("scale", 6 + m, 1)]

@@ -61,6 +61,12 @@ class ExportedFunction:
                 "ops": op_count(self.exported), "work": work_sizes(self.exported)}
 
 
+def has_loop(cm) -> bool:
+    """Whether the folder gets the embedded loop: a controller in Euler attitude (the loop of
+    the quaternion variant is not written yet)."""
+    return cm is not None and cm.spec.control.attitude == "euler"
+
+
 def control_model(spec):
     """The symbolic controller of a spec with a [control] table, else None."""
     from codegen.control.law import ControlModel
@@ -185,7 +191,7 @@ def control_manifest(cm) -> dict:
         "t11": g.t11, "T12": g.T12.tolist(), "K": g.K.tolist(), "riccati_residual": g.residual,
         "omega": c.omega.tolist(), "zeta": c.zeta.tolist(),
         "adapt": list(c.adapt), "K_theta": dict(sorted(c.K_theta.items())),
-        "projection": c.projection, "bounds_percent": c.bounds_percent,
+        "projection": c.projection, "bounds_percent": c.bounds_percent, "attitude": c.attitude,
         "theta_b": [{"index": k, "name": n, "group": grp, "definition": comb, "nominal": float(v),
                      "scale": float(sc), "gamma": float(gam), "lower": float(lo), "upper": float(hi)}
                     for k, (n, grp, comb, v, sc, gam, lo, hi) in enumerate(zip(
@@ -237,7 +243,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "tool_version": __version__, "casadi_version": ca.__version__,
             "spec_hash": man["spec_hash"], "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),
-            "functions": contexts,
+            "functions": contexts, "has_loop": has_loop(cm),
             "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"])}
 
     alloc = allocation(spec)
@@ -279,7 +285,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
         if not uses_work_vector(c_text):
             # SX code keeps its temporaries in locals: do not put an unused w[] on the stack
             ctx["functions"] = [dict(f, work=dict(f["work"], w=0)) for f in ctx["functions"]]
-        templates = dict(PER_PRECISION_TEMPLATES, **(CONTROL_TEMPLATES if cm is not None else {}))
+        templates = dict(PER_PRECISION_TEMPLATES, **(CONTROL_TEMPLATES if has_loop(cm) else {}))
         for template, target in templates.items():
             files[target.format(p=precision, prefix=prefix)] = env.get_template(template).render(ctx)
         banner = env.get_template("_macros.j2").make_module(ctx).banner("CasADi CodeGenerator")

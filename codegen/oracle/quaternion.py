@@ -15,7 +15,8 @@ from .reference import reference_step
 from .shapes import as_diag6
 
 __all__ = ["quat_mult", "quat_conj", "Rquat", "Tquat", "euler_to_quat", "quat_to_euler",
-           "quaternion_law", "quaternion_lyapunov", "rotation_vector", "quaternion_reference_step"]
+           "quaternion_law", "quaternion_lyapunov", "rotation_vector", "quaternion_reference_step",
+           "quaternion_adaptation", "quaternion_reference_accel"]
 
 
 def quat_mult(a, b) -> np.ndarray:
@@ -99,6 +100,13 @@ def quaternion_law(p, q, nu, p_r, q_r, pr_dot, w_r, pr_ddot, w_r_dot, theta_b, n
     nu = vec(nu, 6)
     st = _errors(vec(p, 3), vec(q, 4), nu, vec(p_r, 3), vec(q_r, 4), vec(pr_dot, 3), vec(w_r, 3),
                  vec(pr_ddot, 3), vec(w_r_dot, 3), float(t11), as_diag6("T12", T12))
+    h = _h(st, nu, theta_b, names, float(t11))
+    u_star = -(st["J_q"].T @ (st["sigma"] / as_diag6("r", r))) / t11
+    return dict(st, tau=h + u_star)
+
+
+def _h(st: dict, nu, theta_b, names, t11: float) -> np.ndarray:
+    """(1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(q) - psi_b b, linear in theta_b."""
     M, D_L, d_Q, rest = unpack_base(theta_b, names)
     D = D_L + np.diag(d_Q * np.abs(nu))
     k = st["R"][2, :]                                     # NED down in the body frame
@@ -107,8 +115,25 @@ def quaternion_law(p, q, nu, p_r, q_r, pr_dot, w_r, pr_ddot, w_r_dot, theta_b, n
     bias = bias_of(theta_b, names)
     if bias is not None:
         h = h - np.r_[st["R"].T @ bias[:3], bias[3:]]
-    u_star = -(st["J_q"].T @ (st["sigma"] / as_diag6("r", r))) / t11
-    return dict(st, tau=h + u_star)
+    return h
+
+
+def quaternion_adaptation(st: dict, nu, names, t11: float, gamma) -> np.ndarray:
+    """(27) with the quaternion regressor, before projection: -t11 Gamma psi^T sigma_q, psi's
+    columns h at the unit base vectors (h is linear in theta_b)."""
+    nu = np.asarray(nu, dtype=float).reshape(6)
+    n = len(names)
+    psi = np.column_stack([_h(st, nu, np.eye(n)[j], names, float(t11)) for j in range(n)])
+    return -float(t11) * np.asarray(gamma, dtype=float) * (psi.T @ st["sigma_q"])
+
+
+def quaternion_reference_accel(omega, zeta, p_r, pr_dot, q_r, w_r, p_d, q_d) -> np.ndarray:
+    """The filter's accelerations at a state: omega^2 (p_d - p_r) - 2 zeta omega pr_dot and
+    -Omega^2 log(q_d^* (x) q_r) - 2 Z Omega w_r."""
+    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+    a = rotation_vector(quat_mult(quat_conj(q_d), q_r))
+    return np.r_[omega[:3] ** 2 * (np.asarray(p_d) - p_r) - 2 * zeta[:3] * omega[:3] * pr_dot,
+                 -omega[3:] ** 2 * a - 2 * zeta[3:] * omega[3:] * w_r]
 
 
 def quaternion_lyapunov(st: dict, nu, theta_b, names, K, r, q1: float, q2) -> dict[str, float]:

@@ -166,6 +166,7 @@ class ControllerSetup:
     weights: np.ndarray
     vehicle: Vehicle = field(repr=False, default=None)
     loop: dict = field(repr=False, default=None)   # manifest "loop": flag bits, config defaults
+    attitude: str = "euler"                         # control.attitude: "euler" | "quaternion"
 
 
 def controller_setup(spec_path: str | Path, base_names: Sequence[str],
@@ -198,7 +199,7 @@ def controller_setup(spec_path: str | Path, base_names: Sequence[str],
         omega=np.asarray(c["omega"], dtype=float), zeta=np.asarray(c["zeta"], dtype=float),
         projection=bool(c.get("projection", False)), scale=scale, gamma=gamma, lower=lower,
         upper=upper, thrusters=[dict(t) for t in v.thrusters], dofs=v.dofs, weights=v.weights,
-        vehicle=v)
+        vehicle=v, attitude=str(c.get("attitude", "euler")))
 
 
 def canonical_theta_names(D_L_full: bool) -> list[str]:

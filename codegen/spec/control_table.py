@@ -8,7 +8,7 @@ import numpy as np
 from codegen.spec.readers import (_fmt, _frozen, _get_number, _get_vector, _hint, _is_list,
                                       _number, _vector)
 from codegen.facts import BIAS_NAMES
-from codegen.spec.schema import ADAPT_GROUPS, DEFAULT_ADAPT
+from codegen.spec.schema import ADAPT_GROUPS, ATTITUDES, DEFAULT_ADAPT
 from codegen.spec.types import ControlSpec, base_parameter_names
 
 
@@ -127,10 +127,15 @@ def _parse_control(p, t, D_L_diagonal=None):
             v = None
         vectors[key] = v
     adapt, gains, projection, percent, bounds = _parse_adaptation(p, t, w, D_L_diagonal)
-    values = (period, r, q1, *vectors.values(), adapt, gains, projection, percent, bounds)
+    attitude = t.get("attitude", "euler")
+    if attitude not in ATTITUDES:
+        p.add(f"{w}.attitude", f"must be one of {', '.join(repr(a) for a in ATTITUDES)} "
+              f"(got {_fmt(attitude)})")
+        attitude = None
+    values = (period, r, q1, *vectors.values(), adapt, gains, projection, percent, bounds, attitude)
     if any(x is None for x in values):
         return None
     return ControlSpec(period=period, r=_frozen(r), q1=q1, q2=_frozen(vectors["q2"]),
                        omega=_frozen(vectors["omega"]), zeta=_frozen(vectors["zeta"]),
                        adapt=adapt, K_theta=dict(gains), projection=projection,
-                       bounds_percent=percent, bounds=dict(bounds))
+                       bounds_percent=percent, bounds=dict(bounds), attitude=attitude)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS", "DEFAULT_ADAPT", "schema_keys"]
+__all__ = ["DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS", "ATTITUDES", "DEFAULT_ADAPT", "schema_keys"]
 
 
 DEFAULT_VEHICLE = "bluerov2_heavy"
@@ -45,10 +45,11 @@ _KEYS = {
     "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
     "allocation": ((), ("controlled_dofs", "weights")),
     "control": (("period", "R", "q1", "q2", "omega", "zeta"),
-                ("adapt", "K_theta", "projection", "bounds_percent", "bounds")),
+                ("adapt", "K_theta", "projection", "bounds_percent", "bounds", "attitude")),
 }
 
 
+ATTITUDES = ("euler", "quaternion")                       # control.attitude
 ADAPT_GROUPS = ("mass", "damping", "restoring", "bias")   # groups of the base parameter set
 DEFAULT_ADAPT = ("mass", "damping", "restoring")          # adapted when `adapt` is not given
 

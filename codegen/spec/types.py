@@ -94,6 +94,7 @@ class ControlSpec:
     projection: bool
     bounds_percent: float
     bounds: dict = None     # base-parameter name -> (min, max), overriding bounds_percent
+    attitude: str = "euler"   # "euler" (the paper's law) or "quaternion" (docs/design.md)
 
 
 def base_parameter_names(D_L_diagonal: bool) -> tuple[str, ...]:

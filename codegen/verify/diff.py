@@ -143,7 +143,8 @@ def _inputs(rng, samples: int, man: dict) -> list[tuple[dict, dict]]:
     theta_b = np.array([p["nominal"] for p in (man.get("control") or {}).get("theta_b", [])])
     out = []
     for x in sample_inputs(rng, samples, nominal, names):
-        xc = {**x, **sample_control_inputs(rng, x, theta_b)} if man.get("control") else x
+        xc = {**x, **sample_control_inputs(rng, x, theta_b, man["control"].get("attitude", "euler"))} \
+            if man.get("control") else x
         out.append((x, xc))
     return out
 

@@ -17,6 +17,7 @@ import numpy as np
 
 from codegen import oracle
 from codegen.bindings.clib import Library
+from codegen.verify.quaternion_functions import quaternion_control_oracle, sample_quaternion_inputs
 
 DOUBLE_BOUND = 1e-12
 # Float bounds, measured over 10,000 samples of each shipped vehicle (docs/verification.md):
@@ -33,6 +34,7 @@ CONTROL_FUNCTIONS = {
     "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
                      ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
     "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
+    "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),   # quaternion variant only
 }
 MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
 ALL_FUNCTIONS = {**oracle.FUNCTIONS, **MODEL_EXTRAS, **CONTROL_FUNCTIONS}
@@ -218,13 +220,16 @@ def control_oracle(setup):
     }
 
 
-def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
+def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: str = "euler") -> dict:
     """Controller inputs around a model sample: reference near the pose, estimates +-50 %.
+    (``attitude = "quaternion"``: :func:`sample_quaternion_inputs`, any attitude.)
 
     Pitch is kept within +-80 deg: near +-90 deg the law's sums cancel at the 1/cos(theta)
     scale of J (condition ~1e6 at 1e-6 rad), so its outputs are ill-conditioned in any
     arithmetic, and the embedded loop refuses such attitudes (a fault) before the law runs.
     """
+    if attitude == "quaternion":
+        return sample_quaternion_inputs(rng, x, theta_b_nominal)
     eta = x["eta"].copy()
     if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
         eta[4] = rng.uniform(-np.radians(80), np.radians(80))
@@ -261,7 +266,8 @@ def function_oracles(manifest: dict, spec_path):
     if manifest.get("control"):
         setup = oracle.controller_setup(spec_path, [p["name"] for p in manifest["control"]["theta_b"]], names)
         setup.loop = manifest["loop"]
-        checks.update(control_oracle(setup))
+        checks.update(quaternion_control_oracle(setup) if setup.attitude == "quaternion"
+                      else control_oracle(setup))
     return checks, setup
 
 
@@ -289,7 +295,7 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
         report.near_singular += int(abs(np.cos(x["eta"][4])) < 1e-3)
         # the controller gets its own inputs (pitch kept off +-90 deg); the model keeps x
-        xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal)} if control else x
+        xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal, setup.attitude)} if control else x
         for precision, lib in libs.items():
             rounded = {}
             for tag, values in (("model", x), ("control", xc)):

@@ -64,7 +64,7 @@ def function_vectors(manifest: dict, spec_path: Path):
     if missing:
         raise ValueError(f"no oracle for generated function(s) {missing}")
     for x in sample_inputs(rng, SAMPLES, nominal, names):
-        xc = {**x, **sample_control_inputs(rng, x, setup.theta_b_nominal)} if setup else x
+        xc = {**x, **sample_control_inputs(rng, x, setup.theta_b_nominal, setup.attitude)} if setup else x
         x, xc = ({k: f32(v) for k, v in d.items()} for d in (x, xc))
         for f in function_layout(manifest):
             xin = xc if f["name"] in CONTROL_FUNCTIONS else x

@@ -1,0 +1,82 @@
+"""Rung 1 for a spec with ``attitude = "quaternion"``: its generated controller functions against
+the oracle's numpy quaternion law (codegen/oracle/quaternion.py), at attitudes everywhere on the
+sphere, pitch +-90 deg included."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from codegen.oracle import quaternion as oq
+from codegen.oracle.law import diagnostics as oracle_diagnostics
+
+# the quaternion variant's functions: the Euler names and outputs, 7-number poses
+QUATERNION_FUNCTIONS = {
+    "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
+                     ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
+    "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
+    "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
+    "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),
+}
+
+
+def _parts(x):
+    return {"p": x["eta"][:3], "q": x["eta"][3:], "nu": x["nu"], "p_r": x["x_r"][:3],
+            "q_r": x["x_r"][3:], "pr_dot": x["xr_dot"][:3], "w_r": x["xr_dot"][3:],
+            "pr_ddot": x["xr_ddot"][:3], "w_r_dot": x["xr_ddot"][3:]}
+
+
+def quaternion_control_oracle(setup) -> dict:
+    """{function: callable(inputs) -> outputs}, every number from the oracle's own setup."""
+    names, t11 = setup.names, setup.t11
+
+    def step(x):
+        st = oq.quaternion_law(**_parts(x), theta_b=x["theta_hat"], names=names, t11=t11,
+                               T12=setup.T12, r=setup.r)
+        rate = oq.quaternion_adaptation(st, x["nu"], names, t11, setup.gamma)
+        return {"tau": st["tau"], "sigma": st["sigma"], "sigma_q": st["sigma_q"], "e": st["e"],
+                "theta_hat_dot": rate}
+
+    def diag(x):
+        out = oracle_diagnostics(x["nu"], x["e"], x["sigma"], x["sigma_q"], x["theta_hat"], names,
+                                 t11, setup.T12, setup.K, setup.r, setup.q1, setup.q2)
+        return {k: np.atleast_1d(v) for k, v in out.items()}
+
+    def ref(x):
+        p, v, a, q, w, wd = oq.quaternion_reference_step(
+            setup.omega, setup.zeta, setup.period, x["x_r"][:3], x["xr_dot"][:3], x["x_r"][3:],
+            x["xr_dot"][3:], x["x_d"][:3], x["x_d"][3:])
+        return {"x_r_next": np.r_[p, q], "xr_dot_next": np.r_[v, w], "xr_ddot_next": np.r_[a, wd]}
+
+    def accel(x):
+        return {"xr_ddot": oq.quaternion_reference_accel(
+            setup.omega, setup.zeta, x["x_r"][:3], x["xr_dot"][:3], x["x_r"][3:], x["xr_dot"][3:],
+            x["x_d"][:3], x["x_d"][3:])}
+
+    return {"control_step": step, "diagnostics": diag, "reference_model": ref,
+            "reference_accel": accel}
+
+
+def _unit(rng) -> np.ndarray:
+    q = rng.normal(size=4)
+    return q / np.linalg.norm(q)
+
+
+def sample_quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
+    """Controller inputs of the quaternion variant: any attitude (a quarter of the samples at
+    pitch exactly +-90 deg), the reference within ~60 deg of it, either quaternion sign."""
+    q = _unit(rng)
+    if rng.uniform() < 0.25:
+        q = oq.euler_to_quat(rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * np.pi / 2,
+                             rng.uniform(-np.pi, np.pi))
+    small = rng.normal(0, 0.3, 3)
+    q_r = oq.quat_mult(q, np.r_[np.cos(np.linalg.norm(small) / 2),
+                                np.sin(np.linalg.norm(small) / 2) * small / np.linalg.norm(small)])
+    q_r = q_r if rng.uniform() < 0.5 else -q_r
+    p = x["eta"][:3]
+    p_r = p + rng.normal(0, 1, 3)
+    return {"eta": np.r_[p, q], "nu": x["nu"], "x_r": np.r_[p_r, q_r],
+            "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
+            "x_d": np.r_[p_r + rng.normal(0, 3, 3), _unit(rng)],
+            "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3)],
+            "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
