@@ -46,6 +46,10 @@ FLAG_SATURATED, FLAG_SAFE_OUTPUT, FLAG_RECOVERED, FLAG_DIAGNOSTICS_SKIPPED = (
     FLAGS[k][0] for k in ("FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED",
                           "FLAG_DIAGNOSTICS_SKIPPED"))
 
+# attitude = "quaternion": a measured or set-point quaternion with ||q|^2 - 1| above this is an
+# input (set-point) fault; within it the loop normalises q (sensor quaternions are unit to ~1e-7)
+QUATERNION_TOLERANCE = 1e-3
+
 SAFE_OUTPUTS = {"zero": 0, "hold": 1}   # config.safe_output: UVAC_SAFE_ZERO, UVAC_SAFE_HOLD
 
 # the loop's config fields and defaults (uvac_loop.c default_config(); c_runtime/README.md)
@@ -76,4 +80,5 @@ def manifest_section() -> dict:
     """The manifest's ``loop`` section: what the witnesses need to agree with the C loop."""
     return {"dof_names": list(DOF_NAMES),
             "flags": {k: v[0] for k, v in FLAGS.items()}, "fault_mask": FAULT_MASK,
-            "safe_outputs": dict(SAFE_OUTPUTS), "config_defaults": dict(LOOP_CONFIG_DEFAULTS)}
+            "safe_outputs": dict(SAFE_OUTPUTS), "config_defaults": dict(LOOP_CONFIG_DEFAULTS),
+            "quaternion_tolerance": QUATERNION_TOLERANCE}

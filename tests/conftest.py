@@ -71,6 +71,24 @@ def generated_dirs(tmp_path_factory):
     return dirs
 
 
+def quaternion_spec_text() -> str:
+    """The default vehicle with ``[control] attitude = "quaternion"``, named bh_quat."""
+    text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text()
+    assert "\nprojection = true" in text and f'name = "{specmod.DEFAULT_VEHICLE}"' in text
+    return text.replace("\nprojection = true", '\nattitude = "quaternion"\nprojection = true', 1) \
+        .replace(f'name = "{specmod.DEFAULT_VEHICLE}"', 'name = "bh_quat"', 1)
+
+
+@pytest.fixture(scope="session")
+def quaternion_dir(tmp_path_factory):
+    """The generated folder of the default vehicle in quaternion attitude (once per session)."""
+    root = tmp_path_factory.mktemp("quaternion")
+    path = root / "bh_quat.toml"
+    path.write_text(quaternion_spec_text())
+    generate(specmod.load_spec(path), root / "bh_quat")
+    return root / "bh_quat"
+
+
 @pytest.fixture(scope="session")
 def libraries(generated_dirs):
     """{(vehicle, precision): Library}, built with the generated Makefiles on first use."""

@@ -215,10 +215,11 @@ FAULTS = {
 
 
 def _lockstep(lp, setup, config, ticks, label):
-    """Feed the same (eta, nu, x_d) ticks to the C loop and the oracle tick; compare every output
-    of every tick. Returns [(C output, C yaw reference (x_r, xr_ddot))] per tick."""
+    """Feed the same (eta, nu, x_d) ticks to the C loop and the oracle tick (the quaternion
+    variant's for a quaternion folder); compare every output of every tick, the diagnostics
+    included. Returns [(C output, C yaw reference (x_r, xr_ddot))] per tick."""
     state = lp.new_state(lp.config(**config))
-    ref = tick.OracleLoop(setup, config)
+    ref = (tick.QuaternionOracleLoop if lp.quaternion else tick.OracleLoop)(setup, config)
     out = []
     for k, (eta, nu, x_d) in enumerate(ticks):
         c = lp.step(state, eta, nu, x_d)
@@ -231,6 +232,8 @@ def _lockstep(lp, setup, config, ticks, label):
         assert np.linalg.norm(c["tau"] - o["tau"]) <= 1e-9 * tau_scale, where
         assert np.linalg.norm(c["f"] - o["f"]) <= 1e-9 * max(np.linalg.norm(o["f"]), 1.0), where
         assert np.abs(c["n"] - o["n"]).max() <= LOOP_DOUBLE_N, where
+        for key in ("V", "L", "sigma_norm", "wrench_error"):
+            assert abs(c[key] - o[key]) <= 1e-9 * max(abs(o[key]), 1.0), f"{where}: {key}"
         np.testing.assert_allclose(np.array(state.x_r[:]), ref.x_r, rtol=1e-12, atol=1e-12,
                                    err_msg=where)
         np.testing.assert_allclose(np.array(state.xr_ddot[:]), ref.xr_ddot, rtol=1e-9, atol=1e-12,

@@ -245,32 +245,23 @@ def test_reference_near_level_is_the_euler_filter():
     assert worst <= 0.05 * np.abs(step).max()
 
 
-def test_quaternion_spec_generates_verified_functions_and_no_loop(tmp_path):
+def test_quaternion_spec_generates_verified_functions_and_its_loop(quaternion_dir):
     """attitude = "quaternion": the generated controller functions equal the oracle's quaternion
     law (double 1e-12, float 1e-5) at attitudes anywhere, pitch +-90 deg included; the folder
-    has no loop yet, and asking for one says so."""
-    from codegen.bindings.clib import CLibError
+    has the embedded loop (7-number poses) but no SIL plant yet."""
     from codegen.bindings.loop import LoopLibrary
-    from codegen.export.generate import render
-    from codegen.export.pipeline import write_files
     from codegen.verify.functions import verify
 
-    text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text()
-    assert "\nprojection = true" in text
-    path = tmp_path / "quat.toml"
-    path.write_text(text.replace("\nprojection = true", '\nattitude = "quaternion"\nprojection = true', 1))
-    spec = specmod.load_spec(path)
-    assert spec.control.attitude == "quaternion"
-    folder = tmp_path / spec.name
-    write_files(render(spec), folder)
-    names = {f["name"] for f in json.loads((folder / "manifest.json").read_text())["functions"]}
+    man = json.loads((quaternion_dir / "manifest.json").read_text())
+    assert man["control"]["attitude"] == "quaternion"
+    names = {f["name"] for f in man["functions"]}
     assert {"control_step", "diagnostics", "reference_model", "reference_accel"} <= names
-    assert not (folder / "runtime").exists() and not (folder / "double" / "uvac_vehicle.h").exists()
-    report = verify(folder, samples=200)
+    assert "lyapunov" not in names and (quaternion_dir / "runtime" / "uvac_loop.c").exists()
+    report = verify(quaternion_dir, samples=200)
     print(report.table())
     assert not report.failures and not report.spec_failures
-    with pytest.raises(CLibError, match="quaternion"):
-        LoopLibrary(folder)
+    lp = LoopLibrary(quaternion_dir)
+    assert lp.quaternion and len(lp.Measurement().eta) == 7 and not hasattr(lp, "_sil_run")
 
 
 def test_bad_attitude_names_the_field(tmp_path):

@@ -46,12 +46,13 @@ typedef struct {
 } UVAC_PREFIX(config);
 
 typedef struct {
-  uvac_real eta[6]; /* NED position [m] and Euler angles [rad] */
-  uvac_real nu[6];  /* body velocity [m/s, rad/s] */
+  uvac_real eta[UVAC_N_POSE]; /* NED position [m], then Euler angles [rad] (6) or the unit
+                               * quaternion body -> NED, scalar first (7, attitude = quaternion) */
+  uvac_real nu[6];            /* body velocity [m/s, rad/s] */
 } UVAC_PREFIX(measurement);
 
 typedef struct {
-  uvac_real x_d[6]; /* NED set-point [m, rad] */
+  uvac_real x_d[UVAC_N_POSE]; /* NED set-point [m], then Euler angles [rad] or quaternion */
 } UVAC_PREFIX(setpoint);
 
 typedef struct {
@@ -70,7 +71,9 @@ typedef struct {
 typedef struct {
   UVAC_PREFIX(config) config;
   uvac_real sin_pitch_margin;               /* sin(config.pitch_margin), once at init() */
-  uvac_real x_r[6], xr_dot[6], xr_ddot[6];  /* reference model state and acceleration */
+  uvac_real x_r[UVAC_N_POSE];               /* reference pose (as eta) */
+  uvac_real xr_dot[6], xr_ddot[6];          /* its rates and accelerations (quaternion: NED
+                                             * linear, then the reference's body angular) */
   uvac_real theta_hat[UVAC_N_THETA_B];      /* parameter estimates */
   uvac_real f_last[UVAC_N_THRUSTERS], n_last[UVAC_N_THRUSTERS];
   int started;                              /* the reference has been started */

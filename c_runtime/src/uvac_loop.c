@@ -3,6 +3,7 @@
 
 #define N_B UVAC_N_THETA_B
 #define N_F UVAC_N_THRUSTERS
+#define N_P UVAC_N_POSE /* 6: [p; Euler angles], 7: [p; unit quaternion] */
 
 static int all_finite(const uvac_real *x, int n) {
   int i;
@@ -21,6 +22,20 @@ uvac_real UVAC_PREFIX(ssa)(uvac_real a) {
   return a + UVAC_R(2.0) * UVAC_PI * UVAC_FLOOR((UVAC_PI - a) / (UVAC_R(2.0) * UVAC_PI));
 }
 
+#if UVAC_QUATERNION
+/* ||q|^2 - 1| within the tolerance: a quaternion the loop may normalise */
+static int unit_quaternion(const uvac_real *q) {
+  uvac_real n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  return UVAC_FABS(n2 - UVAC_R(1.0)) <= UVAC_QUATERNION_TOLERANCE;
+}
+
+static void normalised(const uvac_real *pose, uvac_real *out) {
+  uvac_real n = UVAC_SQRT(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5] + pose[6] * pose[6]);
+  int i;
+  for (i = 0; i < 3; ++i) out[i] = pose[i];
+  for (i = 3; i < 7; ++i) out[i] = pose[i] / n;
+}
+#else
 /* continuous reference model (9) acceleration, yaw set-point moved next to the reference */
 static void reference_accel(const uvac_real *x_r, const uvac_real *xr_dot, const uvac_real *x_d,
                             uvac_real *xr_ddot) {
@@ -31,6 +46,7 @@ static void reference_accel(const uvac_real *x_r, const uvac_real *xr_dot, const
     xr_ddot[i] = w * w * (target - x_r[i]) - UVAC_R(2.0) * z * w * xr_dot[i];
   }
 }
+#endif
 
 void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
   config->pitch_margin = UVAC_DEFAULT_PITCH_MARGIN;
@@ -106,23 +122,36 @@ static unsigned check_inputs(const UVAC_PREFIX(config) *c, uvac_real sin_pitch_m
                              const UVAC_PREFIX(measurement) *m, const UVAC_PREFIX(setpoint) *sp) {
   unsigned flags = 0;
   int i;
-  if (!all_finite(m->eta, 6) || !all_finite(m->nu, 6)) flags |= UVAC_FAULT_INPUT;
-  if (!all_finite(sp->x_d, 6)) flags |= UVAC_FAULT_SETPOINT;
+  if (!all_finite(m->eta, N_P) || !all_finite(m->nu, 6)) flags |= UVAC_FAULT_INPUT;
+  if (!all_finite(sp->x_d, N_P)) flags |= UVAC_FAULT_SETPOINT;
+#if UVAC_QUATERNION
+  if (!(flags & UVAC_FAULT_INPUT) && !unit_quaternion(m->eta + 3)) flags |= UVAC_FAULT_INPUT;
+  if (!(flags & UVAC_FAULT_SETPOINT) && !unit_quaternion(sp->x_d + 3)) flags |= UVAC_FAULT_SETPOINT;
+#endif
   if (flags & UVAC_FAULT_INPUT) return flags;
   for (i = 0; i < 3; ++i) {
     if (UVAC_FABS(m->eta[i]) > c->max_position || UVAC_FABS(m->nu[i]) > c->max_linear_speed ||
         UVAC_FABS(m->nu[i + 3]) > c->max_angular_speed)
       flags |= UVAC_FAULT_RANGE;
   }
+#if UVAC_QUATERNION
+  (void)sin_pitch_margin; /* no attitude is singular */
+#else
   if (UVAC_FABS(UVAC_COS(m->eta[4])) < sin_pitch_margin) flags |= UVAC_FAULT_PITCH;
+#endif
   return flags;
 }
 
 unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement) *m,
                            const UVAC_PREFIX(setpoint) *sp, UVAC_PREFIX(output) *out) {
   const UVAC_PREFIX(config) *c = &st->config;
-  uvac_real x_r[6], xr_dot[6], xr_ddot[6], tau[6], sigma[6], sigma_q[6], e[6], achieved[6];
+  uvac_real x_r[N_P], xr_dot[6], xr_ddot[6], tau[6], sigma[6], sigma_q[6], e[6], achieved[6];
   uvac_real theta[N_B], rate[N_B], f[N_F], f_sat[N_F], n[N_F], scale, V = 0, L = 0, s2 = 0, e2 = 0;
+#if UVAC_QUATERNION
+  uvac_real eta[N_P], x_d[N_P]; /* the measured and set-point poses, quaternions normalised */
+#else
+  const uvac_real *eta, *x_d;
+#endif
   unsigned flags;
   int i, saturated, diagnose, rc = 0;
 
@@ -130,22 +159,31 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   /* 1. input checks */
   flags = check_inputs(c, st->sin_pitch_margin, m, sp);
   if (flags) return safe_output(st, out, flags);
+#if UVAC_QUATERNION
+  normalised(m->eta, eta);
+  normalised(sp->x_d, x_d);
+#else
+  eta = m->eta;
+  x_d = sp->x_d;
+#endif
 
-  /* 2. reference model (9): (re)start bumplessly, else one exact step */
+  /* 2. reference model (9): (re)start bumplessly, else one step */
   if (!st->started || st->faulted) {
-    for (i = 0; i < 6; ++i) {
-      x_r[i] = (!st->started && c->start_at_setpoint) ? sp->x_d[i] : m->eta[i];
-      xr_dot[i] = 0;
-    }
-    reference_accel(x_r, xr_dot, sp->x_d, xr_ddot);
+    for (i = 0; i < N_P; ++i) x_r[i] = (!st->started && c->start_at_setpoint) ? x_d[i] : eta[i];
+    for (i = 0; i < 6; ++i) xr_dot[i] = 0;
+#if UVAC_QUATERNION
+    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, x_d, xr_ddot);
+#else
+    reference_accel(x_r, xr_dot, x_d, xr_ddot);
+#endif
     flags |= UVAC_FLAG_RECOVERED;
   } else {
-    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, sp->x_d, x_r, xr_dot, xr_ddot);
+    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, x_d, x_r, xr_dot, xr_ddot);
   }
 
   /* 3. control law (19)-(21) and adaptation rate (27) in one generated function (shared
    * subexpressions once), with the estimates of this tick; e and sigma_q for the diagnostics */
-  rc |= UVAC_PREFIX(control_step)(m->eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
+  rc |= UVAC_PREFIX(control_step)(eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
                                   sigma_q, e, rate);
 
   /* 4. adaptation: explicit Euler over the period, then the projection bounds (the clamp after
@@ -197,7 +235,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
   /* 10. commit the state and the output */
-  copy(st->x_r, x_r, 6);
+  copy(st->x_r, x_r, N_P);
   copy(st->xr_dot, xr_dot, 6);
   copy(st->xr_ddot, xr_ddot, 6);
   copy(st->theta_hat, theta, N_B);

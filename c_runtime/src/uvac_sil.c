@@ -1,5 +1,10 @@
-/* SIL plant and batch runner (see uvac_sil.h). */
+/* SIL plant and batch runner (see uvac_sil.h). The plant integrates Euler angles; a folder
+ * generated with attitude = "quaternion" has no SIL plant yet (nothing is compiled here). */
 #include "uvac_sil.h"
+
+#if UVAC_QUATERNION
+typedef int uvac_sil_not_built; /* ISO C wants a translation unit to declare something */
+#else
 
 #define N_F UVAC_N_THRUSTERS
 #define RING (UVAC_SIL_MAX_DELAY + 1)
@@ -173,3 +178,4 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
   }
   return n_ticks;
 }
+#endif

@@ -68,10 +68,6 @@ class LoopLibrary:
         self.manifest = read_manifest(self.gen_dir)
         if not self.manifest.get("control"):
             raise CLibError(f"{gen_dir}: generated without a [control] table: no loop to build")
-        if self.manifest["control"].get("attitude", "euler") != "euler":
-            raise CLibError(f"{gen_dir}: control.attitude = \"quaternion\": the embedded loop of "
-                            "the quaternion variant is not written yet (its controller functions "
-                            "are generated and verified: uvac verify, make check)")
         self.prefix = self.manifest["prefix"]
         self.precision = precision
         self.dtype = np.float64 if precision == "double" else np.float32
@@ -82,6 +78,8 @@ class LoopLibrary:
         n_theta = len(self.manifest["theta"])
         self.n_b, self.m, self.n_theta = n_b, m, n_theta
         self.period = self.manifest["control"]["period"]
+        self.quaternion = self.manifest["control"].get("attitude", "euler") == "quaternion"
+        pose = 7 if self.quaternion else 6
 
         class Config(ctypes.Structure):
             _fields_ = [("pitch_margin", R), ("max_position", R), ("max_linear_speed", R),
@@ -91,10 +89,10 @@ class LoopLibrary:
                         ("theta_hat0", R * n_b)]
 
         class Measurement(ctypes.Structure):
-            _fields_ = [("eta", R * 6), ("nu", R * 6)]
+            _fields_ = [("eta", R * pose), ("nu", R * 6)]
 
         class Setpoint(ctypes.Structure):
-            _fields_ = [("x_d", R * 6)]
+            _fields_ = [("x_d", R * pose)]
 
         class Output(ctypes.Structure):
             _fields_ = [("tau", R * 6), ("tau_achieved", R * 6), ("f", R * m), ("n", R * m),
@@ -102,7 +100,7 @@ class LoopLibrary:
                         ("flags", ctypes.c_uint)]
 
         class State(ctypes.Structure):
-            _fields_ = [("config", Config), ("sin_pitch_margin", R), ("x_r", R * 6), ("xr_dot", R * 6), ("xr_ddot", R * 6),
+            _fields_ = [("config", Config), ("sin_pitch_margin", R), ("x_r", R * pose), ("xr_dot", R * 6), ("xr_ddot", R * 6),
                         ("theta_hat", R * n_b), ("f_last", R * m), ("n_last", R * m),
                         ("started", ctypes.c_int), ("faulted", ctypes.c_int),
                         ("ticks", ctypes.c_ulong)]
@@ -124,10 +122,11 @@ class LoopLibrary:
         self._init = self._fn(f"{p}_init", ctypes.c_int, [P(State), P(Config)])
         self._config_error = self._fn(f"{p}_config_error", ctypes.c_char_p, [ctypes.c_int])
         self._step = self._fn(f"{p}_step", ctypes.c_uint, [P(State), P(Measurement), P(Setpoint), P(Output)])
-        self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
-        self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
-                                 [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
-        self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
+        if not self.quaternion:   # the SIL plant integrates Euler angles (uvac_sil.c)
+            self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
+            self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
+                                     [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
+            self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
         PR = P(R)
         self._allocate = self._fn(f"{p}_allocate", ctypes.c_int, [PR, PR])
         self._saturate = self._fn(f"{p}_saturate", ctypes.c_int, [PR, PR, PR])
@@ -145,7 +144,8 @@ class LoopLibrary:
         return fn
 
     def _check_sizes(self) -> None:
-        cols = self._fn(f"{self.prefix}_sil_log_cols", ctypes.c_int, [])()
+        cols = self.log_cols if self.quaternion else \
+            self._fn(f"{self.prefix}_sil_log_cols", ctypes.c_int, [])()
         if cols != self.log_cols:
             raise CLibError(f"{self.prefix}_sil_log_cols() = {cols}, LOG_FIELDS has {self.log_cols}: "
                             "uvac_sil.h and codegen/bindings/loop.py disagree on the log row")

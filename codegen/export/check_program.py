@@ -123,7 +123,7 @@ def check_files(env, manifest: dict) -> dict[str, str]:
     ctx = dict(_context(manifest), layout=function_layout(manifest), loop=loop,
                segment_ints=SEGMENT_INTS, segment_reals=SEGMENT_REALS, vectors_file=VECTORS_FILE)
     files = {CHECK_FILE: env.get_template("check.c.j2").render(ctx)}
-    if loop is not None:
+    if manifest.get("control"):
         for rel, source in RUNTIME_FILES.items():
             files[rel] = (f"/* {rel}: a verbatim copy of c_runtime/{source.parent.name}/"
                           f"{source.name}, written by uvac {__version__} with the generated code "

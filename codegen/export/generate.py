@@ -17,7 +17,8 @@ import casadi as ca
 import jinja2
 
 from codegen import __version__
-from codegen.facts import DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, SAFE_OUTPUTS, manifest_section
+from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
+                           manifest_section)
 from codegen.model.functions import ModelFunction, model_functions
 from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from codegen.control.authority import authority
@@ -62,9 +63,8 @@ class ExportedFunction:
 
 
 def has_loop(cm) -> bool:
-    """Whether the folder gets the embedded loop: a controller in Euler attitude (the loop of
-    the quaternion variant is not written yet)."""
-    return cm is not None and cm.spec.control.attitude == "euler"
+    """Whether the folder gets the embedded loop: any controller."""
+    return cm is not None
 
 
 def control_model(spec):
@@ -244,6 +244,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "spec_hash": man["spec_hash"], "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),
             "functions": contexts, "has_loop": has_loop(cm),
+            "quaternion": cm is not None and cm.spec.control.attitude == "quaternion",
+            "quaternion_tolerance": _c_literal(QUATERNION_TOLERANCE, "double"),
             "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"])}
 
     alloc = allocation(spec)

@@ -30,6 +30,7 @@ from .parameters import (M_RB_matrix, ThetaLayout, ThetaNameError, VehicleParame
 from .reference import reference_rhs, reference_step, wrap_setpoint
 from .setup import ControllerSetup, box_is_physical, controller_setup, folder_setup
 from .tick import OracleLoop, replay
+from .quaternion_tick import QuaternionOracleLoop
 from .vehicle import (Vehicle, allocation_matrices, base_map, read_vehicle, regressor_rank,
                       theta_nominal, theta_values)
 
@@ -44,7 +45,7 @@ __all__ = [
     "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
     "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
     "lyapunov", "diagnostics", "closed_loop_rhs",
-    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop",
+    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop", "QuaternionOracleLoop",
     "replay",
     "Vehicle", "ControllerSetup", "read_vehicle", "theta_values", "theta_nominal", "base_map",
     "regressor_rank", "allocation_matrices", "controller_setup", "folder_setup",

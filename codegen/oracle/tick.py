@@ -135,7 +135,7 @@ class OracleLoop:
         """Back to the initial state (not started, theta_hat0 or the current initial value)."""
         if theta_hat0 is not None:
             self._theta0 = np.array(theta_hat0, dtype=float).reshape(-1)
-        self.x_r = np.zeros(6)
+        self.x_r = np.zeros(self.POSE)
         self.xr_dot = np.zeros(6)
         self.xr_ddot = np.zeros(6)
         self.theta_hat = self._theta0.copy()
@@ -177,9 +177,9 @@ class OracleLoop:
         """One control tick. Returns ``tau`` (6), ``tau_achieved`` (6, B f), ``f`` (m, after
         saturation), ``n`` (m), ``V``, ``L``, ``sigma_norm``, ``wrench_error``, ``scale``,
         ``flags`` (int)."""
-        eta = np.array(eta, dtype=float).reshape(6)
+        eta = np.array(eta, dtype=float).reshape(self.POSE)
         nu = np.array(nu, dtype=float).reshape(6)
-        x_d = np.array(x_d, dtype=float).reshape(6)
+        x_d = np.array(x_d, dtype=float).reshape(self.POSE)
         self.ticks += 1
         every = self.config["diagnostics_every"]
         diagnose = every > 0 and self.ticks % every == 0
@@ -190,6 +190,7 @@ class OracleLoop:
             return self._safe(flags)
 
         with np.errstate(all="ignore"):
+            eta, x_d = self.normalise(eta), self.normalise(x_d)
             # 2. reference model (9)
             if not self.started or self.restart_pending:
                 if not self.started and self.config["start_at_setpoint"]:
@@ -197,22 +198,17 @@ class OracleLoop:
                 else:
                     x_r = eta.copy()
                 xr_dot = np.zeros(6)
-                _, xr_ddot = reference_rhs(self.omega, self.zeta, x_r, xr_dot, x_d)
+                xr_ddot = self.reference_accel(x_r, xr_dot, x_d)
                 flags |= self.bits["FLAG_RECOVERED"]
             else:
-                x_r, xr_dot, xr_ddot = reference_step(self.omega, self.zeta, self.period,
-                                                      self.x_r, self.xr_dot, x_d)
+                x_r, xr_dot, xr_ddot = self.reference_step(x_d)
             theta_hat = self.theta_hat
             # 3. control law (19)-(21) with the estimate before the update
-            law = control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names, self.t11,
-                              self.T12, self.r)
+            law = self.law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
             tau = law["tau"]
             # 4. adaptation (27), explicit Euler, optional projection + clamp
             if self.config["adaptive"]:
-                bounds = ({"lower": self.lower, "upper": self.upper} if self.projection
-                          else {})
-                rate = adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names,
-                                  self.t11, self.T12, self.gamma, **bounds)
+                rate = self.rate(law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
                 theta_new = theta_hat + self.period * rate
                 if self.projection:
                     theta_new = np.minimum(np.maximum(theta_new, self.lower), self.upper)
@@ -231,8 +227,7 @@ class OracleLoop:
                 n[idx] = command(model, f_sat[idx])
             # 8. diagnostics (estimate stands in for the truth), at every k-th tick
             if diagnose:
-                diag = self._diagnostics(eta, nu, x_r, xr_dot, theta_hat, law["sigma"],
-                                         tau - tau_achieved)
+                diag = self._diagnostics(law, eta, nu, x_r, xr_dot, theta_hat, tau - tau_achieved)
             else:
                 diag = dict.fromkeys(("V", "L", "sigma_norm", "wrench_error"), 0.0)
                 flags |= self.bits["FLAG_DIAGNOSTICS_SKIPPED"]
@@ -253,12 +248,36 @@ class OracleLoop:
         return {"tau": tau.copy(), "tau_achieved": tau_achieved, "f": f_sat.copy(), "n": n,
                 **diag, "scale": s, "flags": int(flags)}
 
-    def _diagnostics(self, eta, nu, x_r, xr_dot, theta_hat, sigma, wrench_gap) -> dict:
+    def _diagnostics(self, law, eta, nu, x_r, xr_dot, theta_hat, wrench_gap) -> dict:
         """V (12), L (11) with the estimate as truth, |sigma|, |tau - B f| over the controlled DOFs."""
-        ly = lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11, self.T12,
-                      self.K, self.r, self.q1, self.q2, self.gamma)
-        return {"V": ly["V"], "L": ly["L"], "sigma_norm": float(np.linalg.norm(sigma)),
+        ly = self.lyapunov(law, eta, nu, x_r, xr_dot, theta_hat)
+        return {"V": ly["V"], "L": ly["L"], "sigma_norm": float(np.linalg.norm(law["sigma"])),
                 "wrench_error": float(np.linalg.norm(wrench_gap[self.dofs]))}
+
+    # -- the pieces the quaternion variant replaces (codegen/oracle/quaternion_tick.py) ------
+    POSE = 6   # numbers in eta, x_d and x_r
+
+    def normalise(self, pose):
+        return pose
+
+    def reference_accel(self, x_r, xr_dot, x_d):
+        return reference_rhs(self.omega, self.zeta, x_r, xr_dot, x_d)[1]
+
+    def reference_step(self, x_d):
+        return reference_step(self.omega, self.zeta, self.period, self.x_r, self.xr_dot, x_d)
+
+    def law(self, eta, nu, x_r, xr_dot, xr_ddot, theta_hat) -> dict:
+        return control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names, self.t11,
+                           self.T12, self.r)
+
+    def rate(self, law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat):
+        bounds = {"lower": self.lower, "upper": self.upper} if self.projection else {}
+        return adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names, self.t11,
+                          self.T12, self.gamma, **bounds)
+
+    def lyapunov(self, law, eta, nu, x_r, xr_dot, theta_hat) -> dict:
+        return lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11,
+                        self.T12, self.K, self.r, self.q1, self.q2, self.gamma)
 
 
 _SCALARS = ("V", "L", "sigma_norm", "wrench_error", "scale")

@@ -190,13 +190,15 @@ def summarise(log: dict, period: float) -> dict:
                               float(max(quat_to_euler(q)[1] for q in log["q"])))}
 
 
-def run_euler_loop(loop: QuaternionLoop, gen_dir, scenario: QuatScenario) -> dict:
-    """The Euler law's C loop (generated folder ``gen_dir``, double) on the same quaternion
-    plant: measurements and set-points converted to Euler angles, its thrusts applied. Returns
+def run_c_loop(loop: QuaternionLoop, gen_dir, scenario: QuatScenario) -> dict:
+    """A generated C loop (folder ``gen_dir``, double) on the quaternion plant, its thrusts
+    applied: the quaternion variant's loop gets [p; q], the Euler one the poses converted to
+    Euler angles. Returns RMS position and attitude errors against the loop's own reference,
     the time of the first pitch fault, the flags seen and whether every command was finite."""
     from codegen.bindings.loop import FAULT_PITCH, LoopLibrary
 
     lp = LoopLibrary(gen_dir, "double")
+    pose = (lambda p, q: np.r_[p, q]) if lp.quaternion else (lambda p, q: np.r_[p, quat_to_euler(q)])
     state = lp.new_state(lp.config(start_at_setpoint=1, theta_hat0=loop.theta0))
     p_d, q_d = scenario.setpoint(0.0)
     z = np.r_[p_d, q_d, np.zeros(6)]
@@ -204,8 +206,7 @@ def run_euler_loop(loop: QuaternionLoop, gen_dir, scenario: QuatScenario) -> dic
     for k in range(int(round(scenario.duration / loop.period))):
         t = k * loop.period
         p_d, q_d = scenario.setpoint(t)
-        out = lp.step(state, np.r_[z[0:3], quat_to_euler(z[3:7])], z[7:13],
-                      np.r_[p_d, quat_to_euler(q_d)])
+        out = lp.step(state, pose(z[0:3], z[3:7]), z[7:13], pose(p_d, q_d))
         flags_seen |= out["flags"]
         finite = finite and bool(np.all(np.isfinite(out["f"])) and np.all(np.isfinite(out["n"])))
         if first_fault is None and out["flags"] & FAULT_PITCH:
@@ -213,7 +214,7 @@ def run_euler_loop(loop: QuaternionLoop, gen_dir, scenario: QuatScenario) -> dic
         z = np.array(loop._plant(z, loop.B @ out["f"])).ravel()
         x_r = np.array(state.x_r[:])
         e_pos.append(np.linalg.norm(z[0:3] - x_r[0:3]))
-        e_att.append(angle_between(z[3:7], euler_to_quat(*x_r[3:6])))
+        e_att.append(angle_between(z[3:7], x_r[3:7] if lp.quaternion else euler_to_quat(*x_r[3:6])))
     return {"first_pitch_fault_s": first_fault, "flags": flags_seen, "finite": finite,
             "pitch_at_end": float(quat_to_euler(z[3:7])[1]),
             "rms_position": float(np.sqrt(np.mean(np.square(e_pos)))),

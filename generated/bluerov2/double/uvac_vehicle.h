@@ -26,6 +26,12 @@ typedef bluerov2_real uvac_real;
 #define UVAC_PERIOD BLUEROV2_PERIOD
 #define UVAC_PROJECTION BLUEROV2_PROJECTION
 
+/* attitude of the measurement and the law: 0 Euler angles (poses of 6 numbers), 1 unit
+ * quaternion (poses of 7); a quaternion with ||q|^2 - 1| beyond the tolerance is an input fault */
+#define UVAC_QUATERNION 0
+#define UVAC_N_POSE 6
+#define UVAC_QUATERNION_TOLERANCE UVAC_R(0.001)
+
 /* maths of this precision only (float builds must not call double libm) */
 #define UVAC_SQRT sqrt
 #define UVAC_FABS fabs
