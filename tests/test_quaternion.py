@@ -270,3 +270,39 @@ def test_bad_attitude_names_the_field(tmp_path):
     path.write_text(text.replace("\nprojection = true", '\nattitude = "quat"\nprojection = true', 1))
     with pytest.raises(specmod.SpecError, match=r"control\.attitude: must be one of 'euler', 'quaternion'"):
         specmod.load_spec(path)
+
+
+def test_V_e_plus_the_integral_of_L_is_constant_along_a_run_through_90_deg():
+    """RK4 of the closed loop with adaptation (30 % wrong estimates) and int L_q as one more
+    state, the reference pitching at 0.3 rad/s through nose-up vertical and on over the pole:
+    V_e(t) + int_0^t L_q dt stays V_e(0), and the vehicle follows the reference over the pole."""
+    from codegen.oracle.quaternion import Rquat
+    ql = QuaternionLaw(ControlModel(specmod.load_spec(specmod.DEFAULT_VEHICLE)))
+    cm = ql.cm
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
+    state, rhs = _closed_loop(ql, theta_hat, adapt=True)
+    _, L, V_e = ql.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
+    f = ca.Function("f", [state], [ca.vertcat(rhs, L), V_e])
+    parts = {"p": [0.5, -0.3, 2.0], "q": _quat(0.1, 1.2, 0.2), "nu": [0.05, 0, 0, 0, 0.1, 0],
+             "p_r": [0.0, 0.0, 2.0], "q_r": _quat(0.0, 1.3, 0.0), "pr_dot": np.zeros(3),
+             "w_r": [0.0, 0.3, 0.0], "pr_ddot": np.zeros(3), "w_r_dot": np.zeros(3)}
+    theta0 = cm.theta_b_nominal * np.where(np.array(cm.gamma) > 0, 1.3, 1.0)
+    x = np.concatenate([np.asarray(parts[k], dtype=float) for k in STATE] + [theta0, [0.0]])
+    rate = lambda s: np.array(f(s[:-1])[0]).ravel()  # noqa: E731
+    V0 = float(f(x[:-1])[1])
+    i_q = sum(SIZES[k] for k in STATE[:STATE.index("q")])
+    dt, worst, nose_up = 0.005, 0.0, 0.0
+    for _ in range(2000):
+        k1 = rate(x)
+        k2 = rate(x + dt / 2 * k1)
+        k3 = rate(x + dt / 2 * k2)
+        k4 = rate(x + dt * k3)
+        x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        worst = max(worst, abs(float(f(x[:-1])[1]) + x[-1] - V0) / V0)
+        nose_up = max(nose_up, -Rquat(x[i_q:i_q + 4])[2, 0])     # -down component of body x
+    nose_north = Rquat(x[i_q:i_q + 4])[0, 0]
+    print(f"max |V_e + int L_q - V_e(0)| / V_e(0) = {worst:.2e} over 10 s; nose within "
+          f"{np.degrees(np.arccos(min(nose_up, 1.0))):.2f} deg of straight up, north component "
+          f"at the end {nose_north:.2f}")
+    assert worst < 1e-7          # RK4 at 5 ms: its error, not the law's (7e-7 at 10 ms)
+    assert nose_up > np.cos(np.radians(2.0)) and nose_north < -0.3     # over the pole
