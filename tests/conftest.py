@@ -49,6 +49,7 @@ SLOW = (
     "test_targets.py::test_pil_comparison_catches_a_wrong_flag",
     "test_check.py::test_make_check_passes_on_a_copy_outside_the_repository[clang",
     "test_quaternion_sim.py::",                               # model-level flights, ~1 min
+    "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m7]",
 )
 
 

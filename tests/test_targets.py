@@ -29,6 +29,25 @@ def test_pil_matches_host(generated_dirs, inputs, vehicle, target, tmp_path):
     assert r.identical > 0.99  # nearly all bit for bit; the rest are newlib vs glibc last bits
 
 
+@pytest.mark.parametrize("target", list(tg.TARGETS))
+def test_pil_matches_host_in_quaternion_attitude(quaternion_dir, generated_dirs, inputs, target, tmp_path):
+    """The quaternion variant's loop on the cores: the default vehicle's recorded ticks with the
+    attitudes as quaternions (the pitch-fault tick is an ordinary one here)."""
+    from codegen.bindings.loop import FAULT_PITCH
+    from codegen.verify.target_report import quaternion_rows
+    rows, theta0 = inputs[specmod.DEFAULT_VEHICLE]
+    r = tg.pil_check(quaternion_dir, tg.TARGETS[target], tmp_path, (quaternion_rows(rows), theta0))
+    print(f"quaternion on {target}: {r.ticks} ticks, {r.identical:.2%} bit-identical, "
+          f"max scaled ULP {r.max_ulp}, flag mismatches {r.flag_mismatches}")
+    assert r.ticks == tg.PIL_WINDOW[1] - tg.PIL_WINDOW[0] and r.ok
+    # 98.5 % measured on the M7: the reference on the sphere calls atan2 and sqrt every tick, and
+    # newlib's last bits against glibc's are carried on by its state (the ULP bound is what counts)
+    assert r.identical > 0.95
+    host = tg.parse_outputs(tg.run_host(tg.build_host(quaternion_dir, tg.TARGETS[target].precision,
+                                                      tmp_path))[1])
+    assert not any(int(line[-1], 16) & FAULT_PITCH for line in host)
+
+
 def _flip(bit: int, tick: int = 250, column: int = 3):
     def perturb(lines):
         out = [list(l) for l in lines]
@@ -63,10 +82,12 @@ def test_faulting_firmware_fails_the_run(generated_dirs, tmp_path):
 
 
 def test_report(generated_dirs, tmp_path):
-    text = tg.report(generated_dirs[specmod.DEFAULT_VEHICLE], tmp_path)
+    from codegen.verify.target_report import report
+    text = report(generated_dirs[specmod.DEFAULT_VEHICLE], tmp_path)
     print(text)
-    for name in tg.TARGETS:
-        assert f"| {name} (" in text
+    for name, target in tg.TARGETS.items():
+        assert f"| {name} ({target.board}) | " in text
+        assert f"| {name} ({target.board}), quaternion | " in text     # both attitudes
     assert "control_step" in text and "instructions / tick" in text
 
 

@@ -103,11 +103,11 @@ int main(void) {
 #if defined(PIL_CYCLES)
     uint32_t t0, t1;
 #endif
-    for (i = 0; i < 6; ++i) {
+    for (i = 0; i < UVAC_N_POSE; ++i) { /* a row: eta, nu, x_d (poses of 6 or 7 numbers) */
       m.eta[i] = from_bits(pil_inputs[k][i]);
-      m.nu[i] = from_bits(pil_inputs[k][6 + i]);
-      sp.x_d[i] = from_bits(pil_inputs[k][12 + i]);
+      sp.x_d[i] = from_bits(pil_inputs[k][UVAC_N_POSE + 6 + i]);
     }
+    for (i = 0; i < 6; ++i) m.nu[i] = from_bits(pil_inputs[k][UVAC_N_POSE + i]);
 #if defined(PIL_CYCLES)
     {
       /* the hot path: this tick on a copy of the state with the diagnostics off */

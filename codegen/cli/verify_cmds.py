@@ -80,7 +80,7 @@ def verify_eigen(args) -> int:
 
 
 def cmd_report(args) -> int:
-    from codegen.verify import targets as tg
+    from codegen.verify import target_report, targets as tg
     from codegen.verify.target_check import check_section
 
     spec = control_spec(args.vehicle, "report")
@@ -93,7 +93,7 @@ def cmd_report(args) -> int:
     ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
     print(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...", file=sys.stderr)
     try:
-        text = tg.report(gen_dir, gen_dir / "build" / "targets")
+        text = target_report.report(gen_dir, gen_dir / "build" / "targets")
         lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
     except tg.TargetError as exc:
         print(f"uvac report: {exc}", file=sys.stderr)

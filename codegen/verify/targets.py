@@ -61,7 +61,7 @@ def toolchain_missing() -> str | None:
 # --- recorded inputs -----------------------------------------------------------------------------
 
 def vectors_header(inputs: np.ndarray, theta_hat0: np.ndarray, precision: str) -> str:
-    """pil_vectors.h: the tick inputs (N x 18: eta, nu, x_d) as exact bit patterns."""
+    """pil_vectors.h: the tick inputs (N x (2 poses + 6): eta, nu, x_d) as exact bit patterns."""
     if precision == "double":
         ctype, fmt, pack, width = "uint64_t", "<d", "<Q", 16
     else:
@@ -76,7 +76,7 @@ def vectors_header(inputs: np.ndarray, theta_hat0: np.ndarray, precision: str) -
             "#include <stdint.h>\n"
             f"typedef {ctype} pil_bits;\n#define PIL_TICKS {len(inputs)}\n"
             f"static const pil_bits pil_theta_hat0[] = {{ {theta} }};\n"
-            f"static const pil_bits pil_inputs[PIL_TICKS][18] = {{\n{rows}\n}};\n")
+            f"static const pil_bits pil_inputs[PIL_TICKS][{inputs.shape[1]}] = {{\n{rows}\n}};\n")
 
 
 # --- builds --------------------------------------------------------------------------------------
@@ -322,71 +322,3 @@ def pil_check(gen_dir: Path, target: Target, build_dir: Path, inputs=None, pertu
     m = len(host[0]) - 8
     _, identical, flags = ulp_distance(host, tgt, target.precision)
     return PilResult(target.name, len(host), identical, scaled_ulp(host, tgt, target.precision, m), flags, m)
-
-
-def report(gen_dir: Path, build_root: Path) -> str:
-    """Footprint and cost report (markdown) of the loop on every target."""
-    import json
-
-    man = json.loads((Path(gen_dir) / "manifest.json").read_text())
-    rows, theta0 = record_inputs(gen_dir)
-    lines = [f"# Footprint and cost of `{man['vehicle']}` on embedded targets", "",
-             "Generated code + loop (`uvac_loop.c`), linked with `-O2 -ffunction-sections "
-             "-fdata-sections -Wl,--gc-sections`, arm-none-eabi-gcc; newlib's maths not counted "
-             "in flash/stack. Instructions: executed per `step()` on the emulated core (qemu "
-             "`-icount`, SysTick calibrated against a loop of known length), over "
-             f"{len(rows)} recorded ticks; time at the stated clock assumes one instruction per "
-             "cycle.", "",
-             "| target | precision | flash (text+rodata) | RAM (data+bss) | stack of step() | "
-             "instructions / tick, hot path (mean, max) | with diagnostics every tick (mean, max) | "
-             "time / tick | budget |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    paths, stage_tables = [], []
-    for name, target in TARGETS.items():
-        b = Path(build_root) / name
-        b.mkdir(parents=True, exist_ok=True)
-        (b / "pil_vectors.h").write_text(vectors_header(rows, theta0, target.precision))
-        elf = build_target(gen_dir, target, b, cycles=True)
-        rc, out = run_qemu(elf, target, icount=True)
-        if rc != 0:
-            raise TargetError(f"{name}: exit {rc}\n{out[-1000:]}")
-        mean_all, worst_all, factor = instructions_per_tick(out)
-        mean, worst, _ = instructions_per_tick(out, "HOTPATH")
-        stages = stage_instructions(out, factor)
-        rest = mean_all - sum(m for _, m, _ in stages)
-        stage_tables += [f"| {name} | {stage} | {m:.0f} | {x:.0f} | {m / mean_all:.0%} |"
-                         for stage, m, x in stages]
-        stage_tables.append(f"| {name} | rest of step(): input checks, Euler step and clamp, guards, "
-                            f"copies | {rest:.0f} | | {rest / mean_all:.0%} |")
-        objects = [p.stem + ".o" for p in _sources(gen_dir, target.precision)]
-        size = footprint(elf.with_suffix(".map"), objects)
-        stack, path = worst_stack(b)
-        flash, ram = size["text"] + size["rodata"], size["data"] + size["bss"]
-        checks = [f"flash {'ok' if flash <= target.flash_budget else 'MISSED'} (<= {target.flash_budget // 1024} KB)",
-                  f"stack {'ok' if stack <= target.stack_budget else 'MISSED'} (<= {target.stack_budget} B)"]
-        if target.instruction_budget:
-            over = worst / target.instruction_budget
-            checks.append(f"instructions {'ok' if worst <= target.instruction_budget else f'MISSED by {over - 1:.0%}'} "
-                          f"(max of the hot path <= {target.instruction_budget})")
-        lines.append(f"| {name} ({target.board}) | {target.precision} | {flash} B ({flash / 1024:.1f} KB) | "
-                     f"{ram} B | {stack} B | {mean:.0f}, {worst:.0f} | {mean_all:.0f}, {worst_all:.0f} | "
-                     f"{mean / target.clock_hz * 1e6:.1f} µs at {target.part} | {'; '.join(checks)} |")
-        paths.append(f"- {name}: deepest stack path "
-                     f"{' -> '.join(p.split(':')[-1] for p in path)} ({stack} B)")
-    lines += ["", *paths, "",
-              "## Instructions per stage", "",
-              "Each stage of `step()` called alone on the same tick's inputs (from the state before "
-              "the tick), over the same ticks; a count includes one SysTick read. The hot path is "
-              "the tick with `diagnostics_every = 0` (run on a copy of the state); the diagnostics "
-              "then cost the last stage on the ticks that compute them.", "",
-              "| target | stage | mean | max | share of the mean tick |", "| --- | --- | --- | --- | --- |",
-              *stage_tables, "",
-              "What limits the instruction count: the straight-line code of `control_step` "
-              f"({next(f['ops'] for f in man['functions'] if f['name'] == 'control_step')} "
-              "operations: law and adaptation), each a load/op/store on the FPU, newlib's "
-              "sin/cos, and the thrust inversion (a polynomial, its slope and a division per "
-              "Newton step and thruster).", "",
-              "CasADi operations per generated function (from the manifest):", "",
-              "| function | operations |", "| --- | --- |"]
-    lines += [f"| `{f['name']}` | {f['ops']} |" for f in man["functions"]]
-    return "\n".join(lines) + "\n"
