@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 from codegen import __version__
+from codegen.export.jinja_env import environment
 from codegen.facts import RUNTIME_DIR
 
 VECTORS_FILE = "test/vectors.h"
@@ -133,7 +134,6 @@ def check_files(env, manifest: dict) -> dict[str, str]:
 
 def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
     """Text of test/vectors.h from the oracle's numbers, in the layout of this module."""
-    from codegen.export.generate import _environment   # generate imports this module
 
     layout = function_layout(manifest)
     functions = []
@@ -157,4 +157,4 @@ def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
                loop_flags=[f"0x{int(v):04X}u" for v in vectors.loop_flags],
                ticks=len(vectors.loop_inputs), checks=LOOP_CHECKS, notes=vectors.notes,
                c_double=c_double)
-    return _environment().get_template("vectors.h.j2").render(ctx)
+    return environment().get_template("vectors.h.j2").render(ctx)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from codegen import __version__
-from codegen.export.generate import _environment
+from codegen.export.jinja_env import environment
 
 
 def _num(x) -> str:
@@ -52,4 +52,4 @@ def render_eigen_vehicle(prefix: str, spec_hash: str, flags: dict, setup) -> str
                                                setup.lower, setup.upper)],
         "dofs": [str(int(d)) for d in setup.dofs], "weights": nums(setup.weights),
         "thrusters": thrusters}
-    return _environment().get_template("eigen_vehicle.hpp.j2").render(context)
+    return environment().get_template("eigen_vehicle.hpp.j2").render(context)

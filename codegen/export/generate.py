@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
-import jinja2
 
 from codegen import __version__
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
@@ -24,10 +23,10 @@ from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
 from codegen.export.check_program import check_files
+from codegen.export.jinja_env import environment
 from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
                              uses_work_vector, work_sizes)
 
-TEMPLATE_DIR = Path(__file__).parent / "templates"
 # template -> output path (relative to the vehicle folder); "{p}" is the precision folder
 PER_PRECISION_TEMPLATES = {"vehicle.h.j2": "{p}/{prefix}.h", "vehicle.c.j2": "{p}/{prefix}.c",
                            "allocation.c.j2": "{p}/{prefix}_allocation.c"}
@@ -36,13 +35,6 @@ _LIBM = ("sqrt", "fabs", "cos", "sin", "floor", "log", "expm1")
 MATH = {"double": {f: f for f in _LIBM}, "float": {f: f + "f" for f in _LIBM}}
 SHARED_TEMPLATES = {"Makefile.j2": "Makefile", "CMakeLists.txt.j2": "CMakeLists.txt",
                     "README.md.j2": "README.md"}
-
-
-def _environment() -> jinja2.Environment:
-    return jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
-        undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
-        keep_trailing_newline=True, autoescape=False)
 
 
 @dataclass(frozen=True)
@@ -237,7 +229,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     contexts = [f.context(spec.name) for f in functions]  # op counts are computed once here
     man = manifest(spec, contexts, cm)
     man["precisions"] = {p: man["precisions"][p] for p in precisions}
-    env = _environment()
+    env = environment()
     prefix = spec.name
     base = {"prefix": prefix, "PREFIX": prefix.upper(), "vehicle": spec.name,
             "tool_version": __version__, "casadi_version": ca.__version__,
