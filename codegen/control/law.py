@@ -173,13 +173,25 @@ class ControlModel:
         J = kinematics.J(self.sym["eta"])
         u_star = -ca.mtimes(J.T, self.err.sigma / self.gains.r) / self.gains.t11
         n_theta = len(self.base.columns)
-        full = ca.SX.zeros(self.layout.size)
-        for k, column in enumerate(self.base.columns):
-            full[column] = theta_hat[k]
+        full = self.full_theta(theta_hat)
         tau = _h(self.gains, self.layout, full, self.sym["eta"], self.sym["nu"], self.err) + u_star
         if self.base.names[n_theta:]:
             tau -= ca.mtimes(psi_b(self.sym["eta"]), theta_hat[n_theta:])
         return tau
+
+    def full_theta(self, theta_hat):
+        """The physical theta with the base entries of theta_hat in their columns, 0 elsewhere."""
+        full = ca.SX.zeros(self.layout.size)
+        for k, column in enumerate(self.base.columns):
+            full[column] = theta_hat[k]
+        return full
+
+    def parameter_energy(self, theta_b, theta_hat):
+        """1/2 theta_tilde^T K_theta theta_tilde over the adapted parameters (V_e - V of (26))."""
+        adapted = self.gamma > 0
+        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
+        tilde = theta_hat - theta_b
+        return 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
 
     def psi_T_sigma_q(self):
         """psi_q^T sigma_q as the gradient of the scalar sigma_q^T h(theta) (reverse mode: about
@@ -224,8 +236,5 @@ class ControlModel:
         """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
         err = self.err
         V, L = self.v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
-        adapted = self.gamma > 0
-        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
-        tilde = theta_hat - theta_b
-        V_e = V + 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
+        V_e = V + self.parameter_energy(theta_b, theta_hat)
         return V, L, V_e

@@ -109,18 +109,11 @@ class QuaternionLaw:
     def _psi_b(self):
         return ca.diagcat(self.err.R.T, ca.SX.eye(3))
 
-    def _full(self, theta_hat):
-        base = self.cm.base
-        full = ca.SX.zeros(self.cm.layout.size)
-        for k, column in enumerate(base.columns):
-            full[column] = theta_hat[k]
-        return full
-
     def tau(self, theta_hat):
         """The law: h(theta_hat) - psi_b b_hat + u*."""
         g, err = self.cm.gains, self.err
         u_star = -ca.mtimes(err.J_q.T, err.sigma / g.r) / g.t11
-        tau = self._h(self._full(theta_hat)) + u_star
+        tau = self._h(self.cm.full_theta(theta_hat)) + u_star
         n_theta = len(self.cm.base.columns)
         if len(self.cm.base.names) > n_theta:
             tau -= ca.mtimes(self._psi_b(), theta_hat[n_theta:])
@@ -139,8 +132,4 @@ class QuaternionLaw:
         """V, L_q (the forms of (12), (11) with the quaternion errors) and V_e."""
         err = self.err
         V, L = self.cm.v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
-        gamma = self.cm.gamma
-        adapted = gamma > 0
-        K_theta = np.where(adapted, 1.0 / np.where(adapted, gamma, 1.0), 0.0)
-        tilde = theta_hat - theta_b
-        return V, L, V + 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
+        return V, L, V + self.cm.parameter_energy(theta_b, theta_hat)

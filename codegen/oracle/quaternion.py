@@ -10,6 +10,7 @@ import numpy as np
 
 from .base import bias_of, unpack_base
 from .dynamics import m2c
+from .law import _v_and_l
 from .kinematics import Smtrx
 from .reference import reference_step
 from .shapes import as_diag6
@@ -137,14 +138,9 @@ def quaternion_reference_accel(omega, zeta, p_r, pr_dot, q_r, w_r, p_d, q_d) -> 
 
 
 def quaternion_lyapunov(st: dict, nu, theta_b, names, K, r, q1: float, q2) -> dict[str, float]:
-    """V = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e and L_q = 1/2 (q1 |e_dot|^2 + e^T Q2 e)
-    + 1/2 sigma^T R^-1 sigma + sigma_q^T D(nu) sigma_q, from quaternion_law's error terms."""
-    M, D_L, d_Q, _ = unpack_base(theta_b, names)
-    nu = np.asarray(nu, dtype=float).reshape(6)
-    e, e_dot, sigma, sigma_q = st["e"], st["e_dot"], st["sigma"], st["sigma_q"]
-    V = 0.5 * sigma_q @ M @ sigma_q + 0.5 * e @ np.asarray(K, dtype=float) @ e
-    L = (0.5 * (float(q1) * e_dot @ e_dot + e @ (as_diag6("q2", q2) * e))
-         + 0.5 * sigma @ (sigma / as_diag6("r", r)) + sigma_q @ (D_L + np.diag(d_Q * np.abs(nu))) @ sigma_q)
+    """V (12) and L_q (11) with quaternion_law's error terms e, e_dot, sigma, sigma_q."""
+    V, L, _ = _v_and_l(np.asarray(nu, dtype=float).reshape(6), st["e"], st["e_dot"], st["sigma"],
+                       st["sigma_q"], theta_b, names, K, r, q1, q2)
     return {"V": float(V), "L": float(L)}
 
 

@@ -25,20 +25,13 @@ class QuaternionOracleLoop(OracleLoop):
         self.tolerance = float(setup.loop["quaternion_tolerance"])
         super().__init__(setup, config)
 
-    def _unit(self, q) -> bool:
+    def valid_pose(self, pose) -> bool:
+        """||q|^2 - 1| within the tolerance: a quaternion the loop normalises."""
+        q = pose[3:]
         return abs(float(q @ q) - 1.0) <= self.tolerance
 
-    def check_inputs(self, eta, nu, x_d) -> int:
-        cfg, flags = self.config, 0
-        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(nu)) and self._unit(eta[3:])):
-            flags |= self.bits["FAULT_INPUT"]
-        elif (np.any(np.abs(eta[:3]) > cfg["max_position"])
-              or np.any(np.abs(nu[:3]) > cfg["max_linear_speed"])
-              or np.any(np.abs(nu[3:]) > cfg["max_angular_speed"])):
-            flags |= self.bits["FAULT_RANGE"]
-        if not (np.all(np.isfinite(x_d)) and self._unit(x_d[3:])):
-            flags |= self.bits["FAULT_SETPOINT"]
-        return flags
+    def singular(self, eta) -> bool:
+        return False            # no attitude is singular
 
     def normalise(self, pose):
         return np.r_[pose[:3], pose[3:] / np.sqrt(pose[3:] @ pose[3:])]

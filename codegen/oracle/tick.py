@@ -150,16 +150,16 @@ class OracleLoop:
         """Fault bits of step 1 (input checks) for these inputs."""
         cfg = self.config
         flags = 0
-        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(nu))):
+        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(nu)) and self.valid_pose(eta)):
             flags |= self.bits["FAULT_INPUT"]
         else:
             if (np.any(np.abs(eta[:3]) > cfg["max_position"])
                     or np.any(np.abs(nu[:3]) > cfg["max_linear_speed"])
                     or np.any(np.abs(nu[3:]) > cfg["max_angular_speed"])):
                 flags |= self.bits["FAULT_RANGE"]
-            if abs(math.cos(float(eta[4]))) < math.sin(cfg["pitch_margin"]):
+            if self.singular(eta):
                 flags |= self.bits["FAULT_PITCH"]
-        if not np.all(np.isfinite(x_d)):
+        if not (np.all(np.isfinite(x_d)) and self.valid_pose(x_d)):
             flags |= self.bits["FAULT_SETPOINT"]
         return flags
 
@@ -256,6 +256,13 @@ class OracleLoop:
 
     # -- the pieces the quaternion variant replaces (codegen/oracle/quaternion_tick.py) ------
     POSE = 6   # numbers in eta, x_d and x_r
+
+    def valid_pose(self, pose) -> bool:
+        return True
+
+    def singular(self, eta) -> bool:
+        """Pitch within pitch_margin of +-90 deg: T(Theta) blows up there."""
+        return abs(math.cos(float(eta[4]))) < math.sin(self.config["pitch_margin"])
 
     def normalise(self, pose):
         return pose

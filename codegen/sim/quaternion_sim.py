@@ -25,28 +25,9 @@ from codegen.control.quaternion_reference import quaternion_reference_step
 from codegen.model import dynamics
 from codegen.model.parameters import unpack
 from codegen.model.quaternion import Rquat, Tquat
+from codegen.oracle.quaternion import euler_to_quat, quat_to_euler
 
 PLANT_STEPS = 5   # RK4 steps of the plant per control period
-
-
-def euler_to_quat(phi: float, theta: float, psi: float) -> np.ndarray:
-    """Unit quaternion of R_zyx(phi, theta, psi), scalar part >= 0."""
-    c, s = np.cos(0.5 * np.array([phi, theta, psi])), np.sin(0.5 * np.array([phi, theta, psi]))
-    q = np.array([c[0] * c[1] * c[2] + s[0] * s[1] * s[2], s[0] * c[1] * c[2] - c[0] * s[1] * s[2],
-                  c[0] * s[1] * c[2] + s[0] * c[1] * s[2], c[0] * c[1] * s[2] - s[0] * s[1] * c[2]])
-    return q if q[0] >= 0 else -q
-
-
-def quat_to_euler(q) -> np.ndarray:
-    """(phi, theta, psi) of q; at pitch +-90 deg roll is returned as 0 (not separable)."""
-    q = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    w, x, y, z = q
-    r20 = 2 * (x * z - w * y)
-    theta = -np.arcsin(np.clip(r20, -1.0, 1.0))
-    if abs(r20) > 1 - 1e-12:
-        return np.array([0.0, theta, np.arctan2(-2 * (x * y - w * z), 1 - 2 * (x * x + z * z))])
-    return np.array([np.arctan2(2 * (y * z + w * x), 1 - 2 * (x * x + y * y)), theta,
-                     np.arctan2(2 * (x * y + w * z), 1 - 2 * (y * y + z * z))])
 
 
 def angle_between(a, b) -> float:

@@ -266,8 +266,9 @@ def function_oracles(manifest: dict, spec_path):
     if manifest.get("control"):
         setup = oracle.controller_setup(spec_path, [p["name"] for p in manifest["control"]["theta_b"]], names)
         setup.loop = manifest["loop"]
-        checks.update(quaternion_control_oracle(setup) if setup.attitude == "quaternion"
-                      else control_oracle(setup))
+        euler = control_oracle(setup)
+        checks.update(dict(quaternion_control_oracle(setup), diagnostics=euler["diagnostics"])
+                      if setup.attitude == "quaternion" else euler)
     return checks, setup
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 
 from codegen.oracle import quaternion as oq
-from codegen.oracle.law import diagnostics as oracle_diagnostics
 
 # the quaternion variant's functions: the Euler names and outputs, 7-number poses
 QUATERNION_FUNCTIONS = {
@@ -26,7 +25,8 @@ def _parts(x):
 
 
 def quaternion_control_oracle(setup) -> dict:
-    """{function: callable(inputs) -> outputs}, every number from the oracle's own setup."""
+    """{function: callable(inputs) -> outputs}, every number from the oracle's own setup
+    (``diagnostics`` is the Euler variant's: V, L take the same form in both)."""
     names, t11 = setup.names, setup.t11
 
     def step(x):
@@ -35,11 +35,6 @@ def quaternion_control_oracle(setup) -> dict:
         rate = oq.quaternion_adaptation(st, x["nu"], names, t11, setup.gamma)
         return {"tau": st["tau"], "sigma": st["sigma"], "sigma_q": st["sigma_q"], "e": st["e"],
                 "theta_hat_dot": rate}
-
-    def diag(x):
-        out = oracle_diagnostics(x["nu"], x["e"], x["sigma"], x["sigma_q"], x["theta_hat"], names,
-                                 t11, setup.T12, setup.K, setup.r, setup.q1, setup.q2)
-        return {k: np.atleast_1d(v) for k, v in out.items()}
 
     def ref(x):
         p, v, a, q, w, wd = oq.quaternion_reference_step(
@@ -52,8 +47,7 @@ def quaternion_control_oracle(setup) -> dict:
             setup.omega, setup.zeta, x["x_r"][:3], x["xr_dot"][:3], x["x_r"][3:], x["xr_dot"][3:],
             x["x_d"][:3], x["x_d"][3:])}
 
-    return {"control_step": step, "diagnostics": diag, "reference_model": ref,
-            "reference_accel": accel}
+    return {"control_step": step, "reference_model": ref, "reference_accel": accel}
 
 
 def _unit(rng) -> np.ndarray:
