@@ -10,8 +10,9 @@ the data:
 
 * ``vec_<fn>_in[VEC_SAMPLES][n_in]``: the inputs of function ``<fn>`` in the order of its C
   signature, each row-major, concatenated; ``vec_<fn>_out[VEC_SAMPLES][n_out]`` its outputs;
-* ``vec_loop_in[VEC_LOOP_TICKS][18]``: eta, nu, x_d of each tick; ``vec_loop_out[..][6 + m + 1]``:
-  tau, n, scale of the oracle's tick; ``vec_loop_flags[..]``: its flags;
+* ``vec_loop_in[VEC_LOOP_TICKS][n_in]``: eta, nu, x_d of each tick (n_in = 18, or 20 with
+  ``attitude = "quaternion"``: 7-number poses [p; q]); ``vec_loop_out[..][6 + m + 1]``: tau, n,
+  scale of the oracle's tick; ``vec_loop_flags[..]``: its flags;
 * ``vec_segments[VEC_LOOP_SEGMENTS]``: runs of ticks from a fresh ``init()`` with their config,
   and whether only the double build replays them (inputs beyond float's range).
 
@@ -33,7 +34,7 @@ CHECK_FILE = "test/check.c"
 # verbatim copies of the embedded loop, so that the folder checks (and builds) on its own
 RUNTIME_FILES = {"runtime/uvac_loop.h": RUNTIME_DIR / "include" / "uvac_loop.h",
                  "runtime/uvac_loop.c": RUNTIME_DIR / "src" / "uvac_loop.c"}
-LOOP_INPUTS = (("eta", 6), ("nu", 6), ("x_d", 6))
+LOOP_POSE = {"euler": 6, "quaternion": 7}   # numbers in eta, x_d: [p; Euler angles] or [p; q]
 # vec_segment fields after first/ticks: the loop config of uvac_loop.h (theta_hat0 last)
 SEGMENT_INTS = ("safe_output", "adaptive", "start_at_setpoint", "diagnostics_every")
 SEGMENT_REALS = ("pitch_margin", "max_position", "max_linear_speed", "max_angular_speed")
@@ -64,12 +65,16 @@ def function_layout(manifest: dict) -> list[dict]:
 
 
 def loop_layout(manifest: dict) -> dict | None:
-    """Columns of the loop's vectors, None without a [control] table (no loop)."""
-    if not manifest.get("control") or manifest["control"].get("attitude", "euler") != "euler":
+    """Columns of the loop's vectors, None without a [control] table (no loop): ``pose`` numbers
+    of eta and x_d (6 Euler, 7 quaternion), ``inputs`` [{name, offset, size}] of a row."""
+    if not manifest.get("control"):
         return None
+    pose = LOOP_POSE[manifest["control"].get("attitude", "euler")]
     m = len(manifest["allocation"]["thrusters"])
+    inputs = [("eta", 0, pose), ("nu", pose, 6), ("x_d", pose + 6, pose)]
     outputs = [("tau", 0, 6), ("n", 6, m), ("scale", 6 + m, 1)]
-    return {"m": m, "n_b": len(manifest["control"]["theta_b"]), "n_in": 18, "n_out": 7 + m,
+    return {"m": m, "n_b": len(manifest["control"]["theta_b"]), "pose": pose, "n_in": 2 * pose + 6,
+            "n_out": 7 + m, "inputs": [{"name": n, "offset": o, "size": s} for n, o, s in inputs],
             "outputs": [{"name": n, "offset": o, "size": s} for n, o, s in outputs]}
 
 

@@ -14,6 +14,9 @@ computed by the independent oracle from the folder's manifest (names) and spec.t
   diagnostics every third tick; hold with the range limits opened so that huge inputs reach the
   law and fault internally). The FAULT_INTERNAL ticks
   need inputs beyond float's range: only the double build replays that segment.
+  With ``attitude = "quaternion"`` the segments, the plant (quaternion kinematics) and the tick
+  (:class:`codegen.oracle.QuaternionOracleLoop`) are those of
+  :mod:`codegen.verify.quaternion_vectors`: no pitch fault, poles crossed, non-unit quaternions.
 
 Deterministic: fixed seed and schedule, no clock, no C.
 """
@@ -32,6 +35,7 @@ from codegen.export.check_program import (LOOP_CHECKS, SEGMENT_INTS, SEGMENT_REA
 from codegen.verify.functions import (CONTROL_FUNCTIONS, DOUBLE_BOUND, FLOAT_BOUND,
                                       FLOAT_BOUND_BY_FUNCTION, function_oracles, plant_oracle,
                                       sample_control_inputs, sample_inputs)
+from codegen.verify import quaternion_vectors as qv
 
 SAMPLES, SEED = 6, 14
 # The loop's bounds (tests/test_loop.py measures them over whole missions): double = the
@@ -127,9 +131,28 @@ def _rk4(x, tau, T, theta, names):
     return nxt if np.all(np.isfinite(nxt)) else x
 
 
-def _segment(setup, theta, names, ticks, config, eta0, setpoints, faults):
+def _variant(setup, theta, names):
+    """(loop class, segments, plant step(x, tau, T)) of the folder's attitude."""
+    if setup.attitude == "quaternion":
+        return oracle.QuaternionOracleLoop, qv.SEGMENTS, qv.plant(theta, names, CURRENT)
+    return oracle.OracleLoop, SEGMENTS, lambda x, tau, T: _rk4(x, tau, T, theta, names)
+
+
+def _corrupt(row, pose: int, faults) -> None:
+    """Apply (what, index, value) corruptions: value set at one index, or a function of a slice
+    (its result rounded to float, as a sensor delivers it)."""
+    offsets = {"eta": 0, "nu": pose, "x_d": pose + 6}
+    for what, i, value in faults:
+        if callable(value):
+            cols = slice(offsets[what] + i.start, offsets[what] + i.stop)
+            row[cols] = f32(value(row[cols]))
+        else:
+            row[offsets[what] + i] = value
+
+
+def _segment(setup, loop_class, step_plant, ticks, config, eta0, setpoints, faults):
     """Closed loop of the oracle's tick and plant: (inputs, outputs, flags) per tick."""
-    loop = oracle.OracleLoop(setup, config)
+    loop = loop_class(setup, config)
     B = oracle.allocation_matrix(setup.thrusters)
     x = np.r_[np.asarray(eta0, dtype=float), np.zeros(6)]
     x_d = None
@@ -137,14 +160,13 @@ def _segment(setup, theta, names, ticks, config, eta0, setpoints, faults):
     for k in range(ticks):
         x_d = np.asarray(setpoints.get(k, x_d), dtype=float)
         row = np.r_[f32(x), f32(x_d)]              # what a float sensor and planner deliver
-        for what, i, value in faults.get(k, ()):
-            row[{"eta": 0, "nu": 6, "x_d": 12}[what] + i] = value
+        _corrupt(row, loop.POSE, faults.get(k, ()))
         with np.errstate(all="ignore"):
-            out = loop.step(row[:6], row[6:12], row[12:])
+            out = loop.step(row[:loop.POSE], row[loop.POSE:loop.POSE + 6], row[loop.POSE + 6:])
         inputs.append(row)
         outputs.append(np.r_[out["tau"], out["n"], out["scale"]])
         flags.append(out["flags"])
-        x = _rk4(x, B @ out["f"], setup.period, theta, names)
+        x = step_plant(x, B @ out["f"], setup.period)
     return inputs, outputs, flags
 
 
@@ -153,11 +175,13 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
     names = [p["name"] for p in manifest["theta"]]
     theta = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
     theta_hat0 = (1.0 - PARAM_ERROR) * setup.theta_b_nominal
-    segments, inputs, outputs, flags, notes = [], [], [], [], []
-    for name, ticks, double_only, config, eta0, setpoints, faults in SEGMENTS:
+    loop_class, table, step_plant = _variant(setup, theta, names)
+    segments, inputs, outputs, flags = [], [], [], []
+    notes = [qv.NOTE] if _quaternion(manifest) else []
+    for name, ticks, double_only, config, eta0, setpoints, faults in table:
         cfg = dict(config, theta_hat0=theta_hat0)
-        ins, outs, fl = _segment(setup, theta, names, ticks, cfg, eta0, setpoints, faults)
-        full = oracle.OracleLoop(setup, cfg).config
+        ins, outs, fl = _segment(setup, loop_class, step_plant, ticks, cfg, eta0, setpoints, faults)
+        full = loop_class(setup, cfg).config
         seg = {"first": len(inputs), "ticks": ticks, "double_only": int(double_only),
                "theta_hat0": theta_hat0,
                **{k: full[k] for k in SEGMENT_REALS},
@@ -168,7 +192,7 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
         outputs += outs
         flags += fl
         notes.append(f"loop segment {len(segments) - 1} ({name}{', double only' if double_only else ''}): "
-                     f"{ticks} ticks, " + _coverage(manifest, fl))
+                     f"{ticks} ticks, " + _coverage(manifest, fl, ins, full))
     bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND,
                          "loop_n": LOOP_DOUBLE_N,
                          "loop_scale": LOOP_DOUBLE_BOUND},
@@ -176,18 +200,35 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
     return segments, inputs, outputs, flags, bounds, notes
 
 
-def _coverage(manifest: dict, flags) -> str:
+def _coverage(manifest: dict, flags, inputs, config) -> str:
     bits = manifest["loop"]["flags"]
-    counts = {name: sum(1 for f in flags if f & bit) for name, bit in bits.items()}
-    return ", ".join(f"{n.lower()} {c}" for n, c in counts.items() if c)
+    counts = {name.lower(): sum(1 for f in flags if f & bit) for name, bit in bits.items()}
+    if _quaternion(manifest):
+        counts.update(qv.pose_coverage(inputs, config["pitch_margin"],
+                                       manifest["loop"]["quaternion_tolerance"]))
+    return ", ".join(f"{n} {c}" for n, c in counts.items() if c)
+
+
+def _quaternion(manifest: dict) -> bool:
+    return (manifest.get("control") or {}).get("attitude", "euler") == "quaternion"
 
 
 def coverage(vectors: ReferenceVectors, manifest: dict, double_only: bool | None = None) -> dict[str, int]:
     """Number of loop ticks with each flag bit set (tests check every fault kind is there), over
-    every segment or (double_only False / True) those both builds replay / only double does."""
-    flags = [f for s in vectors.segments if double_only is None or bool(s["double_only"]) == double_only
-             for f in vectors.loop_flags[s["first"]:s["first"] + s["ticks"]]]
-    return {name: sum(1 for f in flags if f & bit) for name, bit in manifest["loop"]["flags"].items()}
+    every segment or (double_only False / True) those both builds replay / only double does.
+    With ``attitude = "quaternion"`` also the ticks of each class of
+    :func:`codegen.verify.quaternion_vectors.pose_coverage` (attitudes within pitch_margin of
+    +-90 deg, non-unit and normalised quaternions); FAULT_PITCH is counted too (it must be 0)."""
+    segs = [s for s in vectors.segments if double_only is None or bool(s["double_only"]) == double_only]
+    flags = [f for s in segs for f in vectors.loop_flags[s["first"]:s["first"] + s["ticks"]]]
+    counts = {name: sum(1 for f in flags if f & bit) for name, bit in manifest["loop"]["flags"].items()}
+    if _quaternion(manifest):
+        for s in segs:
+            rows = vectors.loop_inputs[s["first"]:s["first"] + s["ticks"]]
+            for k, c in qv.pose_coverage(rows, s["pitch_margin"],
+                                         manifest["loop"]["quaternion_tolerance"]).items():
+                counts[k] = counts.get(k, 0) + c
+    return counts
 
 
 # --- everything -------------------------------------------------------------------------------
