@@ -12,6 +12,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from codegen import spec as specmod
@@ -176,3 +177,98 @@ def test_make_check_without_a_controller(tmp_path):
     proc, runs = _make_check(folder, CFLAGS="-O0")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert list(runs[0].rows) == _checks(folder) and not any(n.startswith("loop") for n in runs[0].rows)
+
+
+# --- attitude = "quaternion": the loop with 7-number poses ------------------------------------
+
+QUATERNION_LOOP_C = "runtime/uvac_loop.c"
+# planted in the folder's runtime copy: (text of uvac_loop.c, replacement, precisions that fail)
+QUATERNION_BUGS = {
+    "accepts a non-unit quaternion": ("return UVAC_FABS(n2 - UVAC_R(1.0)) <= UVAC_QUATERNION_TOLERANCE;",
+                                      "return n2 == n2;", ("double", "float")),
+    # off unit by 4e-4 (|q|^2 - 1 = 8e-4, within the tolerance): tau moves by ~4e-5, beyond the
+    # double bound (1e-9), within float's (1e-2)
+    "does not normalise": ("for (i = 3; i < 7; ++i) out[i] = pose[i] / n;",
+                           "for (i = 3; i < 7; ++i) out[i] = pose[i] + 0 * n;", ("double",)),
+}
+
+
+def _plant(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert text.count(old) == 1, f"{old!r} not once in {path}"
+    path.write_text(text.replace(old, new))
+
+
+def test_make_check_replays_the_quaternion_loop(quaternion_dir, tmp_path):
+    """attitude = "quaternion": `make check` replays the embedded loop with 7-number poses
+    against the oracle's quaternion tick, double and float, besides every function."""
+    folder = _copy(quaternion_dir, tmp_path / "bh_quat")
+    proc, runs = _make_check(folder, CFLAGS="-O0")
+    print(proc.stdout)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert [r.precision for r in runs] == ["double", "float"]
+    ticks = {}
+    for r in runs:
+        assert list(r.rows) == _checks(folder) and r.failed == 0 and r.passed == len(_checks(folder))
+        ticks[r.precision] = int(re.match(r"\((\d+) ticks\)", r.rows["loop.tau"][3]).group(1))
+    assert ticks["double"] > ticks["float"] >= 300       # the double-only segment on top
+    assert "vec_loop_in[VEC_LOOP_TICKS][20]" in (folder / "test" / "vectors.h").read_text()
+
+
+def test_quaternion_vectors_cover_the_poles_non_unit_quaternions_and_every_fault(quaternion_dir):
+    """The quaternion loop's vectors: every fault kind but the pitch fault (none there), NaN or
+    Inf in each element class, the attitude within pitch_margin of +90 deg (crossing it) and of
+    -90 deg, non-unit quaternions as faults, nearly unit ones normalised, both safe outputs,
+    adaptive and fixed estimates, a diagnostics_every segment."""
+    from codegen.oracle.quaternion import Rquat
+
+    manifest = json.loads((quaternion_dir / "manifest.json").read_text())
+    vec = reference_vectors(manifest, (quaternion_dir / "spec.toml").read_text())
+    both, double_only = coverage(vec, manifest, False), coverage(vec, manifest, True)
+    print("quaternion loop ticks per flag / pose class, both builds:", both, "double only:", double_only)
+    for name in FLAGS:
+        if name not in ("FAULT_INTERNAL", "FAULT_PITCH"):
+            assert both[name] > 0, name
+    assert both["FAULT_PITCH"] == double_only["FAULT_PITCH"] == 0 < double_only["FAULT_INTERNAL"]
+    for name in ("pitch_up_90", "pitch_down_90", "non_unit_eta", "non_unit_x_d", "normalised_eta",
+                 "normalised_x_d"):
+        assert both[name] > 0, name
+    rows, flags, bits = np.array(vec.loop_inputs), np.array(vec.loop_flags), manifest["loop"]["flags"]
+    assert rows.shape[1] == 20
+    for cols in ((0, 3), (3, 7), (7, 13), (13, 16), (16, 20)):   # p, q, nu, p_d, q_d
+        assert (~np.isfinite(rows[:, cols[0]:cols[1]])).any(), cols
+    finite = np.isfinite(rows).all(axis=1)
+    for cols, bit in (((3, 7), bits["FAULT_INPUT"]), ((16, 20), bits["FAULT_SETPOINT"])):
+        norm2 = np.sum(rows[:, cols[0]:cols[1]] ** 2, axis=1)
+        off = finite & (np.abs(norm2 - 1) > manifest["loop"]["quaternion_tolerance"])
+        assert off.any() and np.all(flags[off] & bit)                # a non-unit q is a fault
+    # the nose crosses +90 deg: body x north of the vertical, then south, without a fault
+    x_north = np.array([Rquat(r[3:7] / np.linalg.norm(r[3:7]))[0, 0] if f else np.nan
+                        for r, f in zip(rows, finite)])
+    near_up = finite & np.array([Rquat(r[3:7] / np.linalg.norm(r[3:7]))[2, 0] < -0.98 if f else False
+                                 for r, f in zip(rows, finite)])
+    assert (x_north[near_up] > 0).any() and (x_north[near_up] < 0).any()
+    assert np.mean(flags[near_up] & bits["FLAG_SAFE_OUTPUT"] == 0) > 0.95
+    segs = [s for s in vec.segments if not s["double_only"]]
+    assert {s["safe_output"] for s in segs} == {0, 1} and {s["adaptive"] for s in segs} == {0, 1}
+    assert any(s["diagnostics_every"] > 1 for s in segs)
+
+
+@pytest.mark.parametrize("bug", list(QUATERNION_BUGS))
+def test_make_check_catches_a_planted_quaternion_loop_bug(quaternion_dir, tmp_path, bug):
+    """A bug planted in the quaternion folder's runtime copy of the loop fails its own check:
+    accepting a non-unit quaternion (the flags of the fault ticks, both builds), dropping the
+    normalisation (tau, double; float's bound is wider than the effect)."""
+    old, new, failing = QUATERNION_BUGS[bug]
+    folder = _copy(quaternion_dir, tmp_path / "bh_quat")
+    _plant(folder / QUATERNION_LOOP_C, old, new)
+    proc, runs = _make_check(folder, CFLAGS="-O0")
+    print(proc.stdout)
+    assert proc.returncode != 0 and [r.precision for r in runs] == ["double", "float"]
+    for r in runs:
+        failed = set(r.failures)
+        assert not {n for n in failed if not n.startswith("loop.")}   # the functions still pass
+        assert bool(failed) == (r.precision in failing), r.precision
+        if r.precision in failing:
+            assert "loop.tau" in failed
+            assert ("loop.flags" in failed) == (bug == "accepts a non-unit quaternion")
