@@ -248,20 +248,21 @@ def test_reference_near_level_is_the_euler_filter():
 def test_quaternion_spec_generates_verified_functions_and_its_loop(quaternion_dir):
     """attitude = "quaternion": the generated controller functions equal the oracle's quaternion
     law (double 1e-12, float 1e-5) at attitudes anywhere, pitch +-90 deg included; the folder
-    has the embedded loop (7-number poses) but no SIL plant yet."""
+    has the embedded loop and the SIL plant with 7-number poses (tests/test_quaternion_sil.py)."""
     from codegen.bindings.loop import LoopLibrary
     from codegen.verify.functions import verify
 
     man = json.loads((quaternion_dir / "manifest.json").read_text())
     assert man["control"]["attitude"] == "quaternion"
     names = {f["name"] for f in man["functions"]}
-    assert {"control_step", "diagnostics", "reference_model", "reference_accel"} <= names
-    assert "lyapunov" not in names and (quaternion_dir / "runtime" / "uvac_loop.c").exists()
+    assert {"control_step", "diagnostics", "reference_model", "reference_accel", "lyapunov",
+            "quaternion_plant"} <= names
+    assert (quaternion_dir / "runtime" / "uvac_loop.c").exists()
     report = verify(quaternion_dir, samples=200)
     print(report.table())
     assert not report.failures and not report.spec_failures
     lp = LoopLibrary(quaternion_dir)
-    assert lp.quaternion and len(lp.Measurement().eta) == 7 and not hasattr(lp, "_sil_run")
+    assert lp.quaternion and len(lp.Measurement().eta) == 7 and len(lp.Plant().eta) == 7
 
 
 def test_bad_attitude_names_the_field(tmp_path):

@@ -23,11 +23,12 @@ def quaternion_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     s = ql.sym
     n_b = len(cm.base.names)
     theta_hat = ca.SX.sym("theta_hat", n_b)
+    theta_b = ca.SX.sym("theta_b", n_b)
     x_d = {"p_d": ca.SX.sym("p_d", 3), "q_d": ca.SX.sym("q_d", 4)}
     diag_in = {k: ca.SX.sym(k, 6) for k in ("e", "sigma", "sigma_q")}
     sym = {"eta": ca.vertcat(s["p"], s["q"]), "nu": s["nu"], "x_r": ca.vertcat(s["p_r"], s["q_r"]),
            "xr_dot": ca.vertcat(s["pr_dot"], s["w_r"]), "xr_ddot": ca.vertcat(s["pr_ddot"], s["w_r_dot"]),
-           "x_d": ca.vertcat(x_d["p_d"], x_d["q_d"]), "theta_hat": theta_hat, **diag_in}
+           "x_d": ca.vertcat(x_d["p_d"], x_d["q_d"]), "theta_hat": theta_hat, "theta_b": theta_b, **diag_in}
     ports = {
         "eta": Port("eta", (7, 1), POSE, "NED position and unit quaternion body->NED (measured)"),
         "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
@@ -37,6 +38,8 @@ def quaternion_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
         "x_d": Port("x_d", (7, 1), POSE, "set-point position and attitude quaternion"),
         "theta_hat": Port("theta_hat", (n_b, 1), "see base parameter layout",
                           "estimated base parameters", "nominal", "theta_b"),
+        "theta_b": Port("theta_b", (n_b, 1), "see base parameter layout",
+                        "true base parameters (for V, L)", "nominal", "theta_b"),
         "e": Port("e", (6, 1), "m, rad", "tracking error [p - p_r; 2 eps_e] (control_step)"),
         "sigma": Port("sigma", (6, 1), "", "sliding vector (control_step)"),
         "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J_q^-1 sigma (control_step)"),
@@ -44,6 +47,7 @@ def quaternion_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     vec = lambda name, desc, unit="", n=6: Port(name, (n, 1), unit, desc)  # noqa: E731
     scalar = lambda name, desc: Port(name, (1, 1), "", desc)  # noqa: E731
     err = ql.err
+    V_true, L_true, V_e = ql.lyapunov(theta_b, theta_hat)
     V, L = cm.diagnostics(s["nu"], diag_in["e"], diag_in["sigma"], diag_in["sigma_q"], theta_hat)
     p_n, v_n, a_n, q_n, w_n, wdot_n = quaternion_reference_step(
         c.omega, c.zeta, c.period, s["p_r"], s["pr_dot"], s["q_r"], s["w_r"], x_d["p_d"], x_d["q_d"])
@@ -66,6 +70,11 @@ def quaternion_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
          ("nu", "e", "sigma", "sigma_q", "theta_hat"),
          [(scalar("V", "Lyapunov function, estimates as truth"), V),
           (scalar("L", "its dissipation, estimates as truth"), L)]),
+        ("lyapunov", "V (12), L_q (11) at the true parameters (dV/dt = -L_q) and V_e (26): the "
+         "SIL's log",
+         state + ("theta_b", "theta_hat"),
+         [(scalar("V", "Lyapunov function (12)"), V_true), (scalar("L", "its dissipation L_q"), L_true),
+          (scalar("V_e", "V plus the parameter-error energy (26)"), V_e)]),
         ("reference_model", f"one {c.period:g} s step on the sphere (x_d held): position exact, "
          "attitude RK4, q_r normalised; turns the short way",
          ("x_r", "xr_dot", "x_d"),

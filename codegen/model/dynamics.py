@@ -65,12 +65,12 @@ def coriolis(p: SymbolicParameters, nu: ca.SX, nu_c: ca.SX) -> tuple[ca.SX, ca.S
     return m2c(p.M_RB, nu), m2c(p.M_A, nu - nu_c)
 
 
-def non_inertial_forces(p: SymbolicParameters, eta, nu, nu_c) -> ca.SX:
-    """C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta)."""
+def non_inertial_forces(p: SymbolicParameters, eta, nu, nu_c, g=None) -> ca.SX:
+    """C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g (default g(eta) of the Euler angles)."""
     nu_r = nu - nu_c
     C_RB, C_A = coriolis(p, nu, nu_c)
     return (ca.mtimes(C_RB, nu) + ca.mtimes(C_A, nu_r)
-            + ca.mtimes(damping(p, nu_r), nu_r) + gvect(p, eta))
+            + ca.mtimes(damping(p, nu_r), nu_r) + (gvect(p, eta) if g is None else g))
 
 
 def inverse_dynamics(p: SymbolicParameters, eta, nu, nu_dot, nu_c) -> ca.SX:
@@ -80,9 +80,10 @@ def inverse_dynamics(p: SymbolicParameters, eta, nu, nu_dot, nu_c) -> ca.SX:
             + non_inertial_forces(p, eta, nu, nu_c))
 
 
-def forward_dynamics(p: SymbolicParameters, eta, nu, tau, nu_c) -> ca.SX:
-    """nu_dot = M^-1 (tau - C_RB nu - C_A nu_r - D nu_r - g + M_A nu_c_dot), M = M_RB + M_A."""
-    rhs = tau - non_inertial_forces(p, eta, nu, nu_c) + ca.mtimes(p.M_A, current_rate(nu, nu_c))
+def forward_dynamics(p: SymbolicParameters, eta, nu, tau, nu_c, g=None) -> ca.SX:
+    """nu_dot = M^-1 (tau - C_RB nu - C_A nu_r - D nu_r - g + M_A nu_c_dot), M = M_RB + M_A
+    (g: the restoring force, default g(eta); a quaternion plant passes gvect_down's)."""
+    rhs = tau - non_inertial_forces(p, eta, nu, nu_c, g) + ca.mtimes(p.M_A, current_rate(nu, nu_c))
     return cholesky_solve(p.M_RB + p.M_A, rhs)
 
 

@@ -13,6 +13,7 @@ import casadi as ca
 from codegen.model import dynamics
 from codegen.model import kinematics
 from codegen.model.parameters import ThetaLayout, unpack
+from codegen.model.quaternion import Rquat, Tquat
 
 
 @dataclass(frozen=True)
@@ -107,3 +108,28 @@ def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
                         list(in_names), [port.name for port in out_ports])
         out.append(ModelFunction(short, description, in_ports, out_ports, f))
     return out
+
+
+def quaternion_plant(layout: ThetaLayout, prefix: str) -> ModelFunction:
+    """The plant's state derivative with a unit-quaternion pose [p; q] (Fossen (2.83)): what the
+    SIL plant of a folder with ``attitude = "quaternion"`` integrates, at any attitude. R comes
+    from q / |q|; q_dot = 1/2 T(q) omega keeps |q| in continuous time."""
+    ports = _inputs(layout.size)
+    pose = Port("eta", (7, 1), "m, -", "NED position and unit quaternion body -> NED, scalar first")
+    eta, nu, tau, theta, v_c = (ca.SX.sym(k, n) for k, n in
+                                (("eta", 7), ("nu", 6), ("tau", 6), ("theta", layout.size), ("v_c", 3)))
+    p = unpack(layout, theta)
+    q = eta[3:7]
+    R = Rquat(q / ca.norm_2(q))   # a rotation also at RK4 stages off the unit sphere
+    nu_c = ca.vertcat(ca.mtimes(R.T, v_c), ca.SX.zeros(3))
+    g = dynamics.gvect_down(p, R[2, :].T)
+    eta_dot = ca.vertcat(ca.mtimes(R, nu[0:3]), 0.5 * ca.mtimes(Tquat(q), nu[3:6]))
+    nu_dot = dynamics.forward_dynamics(p, None, nu, tau, nu_c, g)
+    outputs = (Port("eta_dot", (7, 1), "m/s, 1/s", "pose rate [p_dot; q_dot]"),
+               Port("nu_dot", (6, 1), "m/s^2, rad/s^2", "body acceleration"))
+    f = ca.Function(f"{prefix}_quaternion_plant", [eta, nu, tau, v_c, theta], [eta_dot, nu_dot],
+                    ["eta", "nu", "tau", "v_c", "theta"], ["eta_dot", "nu_dot"])
+    return ModelFunction("quaternion_plant", "state derivative of the plant in quaternion "
+                         "kinematics: p_dot = R(q) v, q_dot = 1/2 T(q) omega and nu_dot under tau, "
+                         "a current given in NED (nu_c = [R^T v_c; 0]): what the SIL integrates",
+                         (pose, ports["nu"], ports["tau"], ports["v_c"], ports["theta"]), outputs, f)

@@ -58,7 +58,8 @@ def quat_to_euler(q) -> np.ndarray:
     """(phi, theta, psi) of a unit quaternion; at pitch +-90 deg roll and yaw are not separable
     (the Euler singularity), and roll is returned as 0."""
     R = Rquat(np.asarray(q, dtype=float) / np.linalg.norm(q))
-    theta = -np.arcsin(np.clip(R[2, 0], -1.0, 1.0))
+    # atan2 of the bottom row: full precision near +-90 deg, where arcsin(R[2, 0]) loses half
+    theta = float(np.arctan2(-R[2, 0], np.hypot(R[2, 1], R[2, 2])))
     if abs(R[2, 0]) > 1 - 1e-12:
         return np.array([0.0, theta, np.arctan2(-R[0, 1], R[1, 1])])
     return np.array([np.arctan2(R[2, 1], R[2, 2]), theta, np.arctan2(R[1, 0], R[0, 0])])

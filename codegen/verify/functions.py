@@ -17,7 +17,8 @@ import numpy as np
 
 from codegen import oracle
 from codegen.bindings.clib import Library
-from codegen.verify.quaternion_functions import quaternion_control_oracle, sample_quaternion_inputs
+from codegen.verify.quaternion_functions import (QUATERNION_PLANT, quaternion_control_oracle,
+                                                 quaternion_plant_oracle, sample_quaternion_inputs)
 
 DOUBLE_BOUND = 1e-12
 # Float bounds, measured over 10,000 samples of each shipped vehicle (docs/verification.md):
@@ -37,6 +38,8 @@ CONTROL_FUNCTIONS = {
     "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),   # quaternion variant only
 }
 MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
+# the quaternion SIL plant takes the controller's samples: its pose is [p; q]
+CONTROL_FUNCTIONS.update(QUATERNION_PLANT)
 ALL_FUNCTIONS = {**oracle.FUNCTIONS, **MODEL_EXTRAS, **CONTROL_FUNCTIONS}
 # Below this output norm the relative error is meaningless; compare absolutely against it.
 NORM_FLOOR = 1e-9
@@ -260,8 +263,11 @@ def function_oracles(manifest: dict, spec_path):
     the manifest."""
     names = [p["name"] for p in manifest["theta"]]
     checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
-    if "plant_dynamics" in {f["name"] for f in manifest["functions"]}:
+    generated = {f["name"] for f in manifest["functions"]}
+    if "plant_dynamics" in generated:
         checks["plant_dynamics"] = lambda x: plant_oracle(x, names)
+    if "quaternion_plant" in generated:
+        checks["quaternion_plant"] = lambda x: quaternion_plant_oracle(x, names)
     setup = None
     if manifest.get("control"):
         setup = oracle.controller_setup(spec_path, [p["name"] for p in manifest["control"]["theta_b"]], names)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from codegen import oracle
 from codegen.oracle import quaternion as oq
 
 # the quaternion variant's functions: the Euler names and outputs, 7-number poses
@@ -13,9 +14,14 @@ QUATERNION_FUNCTIONS = {
     "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
                      ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
     "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
+    "lyapunov": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_b", "theta_hat"), ("V", "L", "V_e")),
     "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
     "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),
 }
+
+
+# the SIL plant of the variant: a model function, but its pose is the controller's [p; q]
+QUATERNION_PLANT = {"quaternion_plant": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
 
 
 def _parts(x):
@@ -36,6 +42,16 @@ def quaternion_control_oracle(setup) -> dict:
         return {"tau": st["tau"], "sigma": st["sigma"], "sigma_q": st["sigma_q"], "e": st["e"],
                 "theta_hat_dot": rate}
 
+    def lyap(x):
+        st = oq.quaternion_law(**_parts(x), theta_b=x["theta_b"], names=names, t11=t11,
+                               T12=setup.T12, r=setup.r)
+        out = oq.quaternion_lyapunov(st, x["nu"], x["theta_b"], names, setup.K, setup.r, setup.q1,
+                                     setup.q2)
+        adapted = np.asarray(setup.gamma) > 0
+        tilde = (x["theta_hat"] - x["theta_b"])[adapted]
+        V_e = out["V"] + 0.5 * float(np.sum(tilde ** 2 / np.asarray(setup.gamma)[adapted]))
+        return {"V": np.atleast_1d(out["V"]), "L": np.atleast_1d(out["L"]), "V_e": np.atleast_1d(V_e)}
+
     def ref(x):
         p, v, a, q, w, wd = oq.quaternion_reference_step(
             setup.omega, setup.zeta, setup.period, x["x_r"][:3], x["xr_dot"][:3], x["x_r"][3:],
@@ -47,7 +63,23 @@ def quaternion_control_oracle(setup) -> dict:
             setup.omega, setup.zeta, x["x_r"][:3], x["xr_dot"][:3], x["x_r"][3:], x["xr_dot"][3:],
             x["x_d"][:3], x["x_d"][3:])}
 
-    return {"control_step": step, "reference_model": ref, "reference_accel": accel}
+    return {"control_step": step, "reference_model": ref, "reference_accel": accel,
+            "lyapunov": lyap}
+
+
+def quaternion_plant_oracle(x: dict, names) -> dict:
+    """The oracle of quaternion_plant: p_dot = R(q) v, q_dot = 1/2 T(q) omega, and the oracle's
+    forward dynamics at the Euler angles of q, whose restoring force depends only on R's bottom
+    row, well defined at any attitude."""
+    q = x["eta"][3:]
+    R = oq.Rquat(q / np.linalg.norm(q))
+    eta6 = np.r_[x["eta"][:3], oq.quat_to_euler(q)]
+    nu_c = np.r_[R.T @ x["v_c"], 0.0, 0.0, 0.0]
+    nu = x["nu"]
+    return {"eta_dot": np.r_[R @ nu[:3], 0.5 * oq.Tquat(q) @ nu[3:]],   # R of q / |q|
+            "nu_dot": oracle.evaluate("forward_dynamics", {"eta": eta6, "nu": nu, "tau": x["tau"],
+                                                           "nu_c": nu_c, "theta": x["theta"]},
+                                      names)["nu_dot"]}
 
 
 def _unit(rng) -> np.ndarray:
@@ -72,5 +104,6 @@ def sample_quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
             "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
             "x_d": np.r_[p_r + rng.normal(0, 3, 3), _unit(rng)],
             "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
             "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3)],
             "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}

@@ -23,8 +23,8 @@ import math
 
 import numpy as np
 
-from codegen import oracle
-from codegen.oracle.quaternion import Rquat, Tquat, quat_mult, quat_to_euler
+from codegen.oracle.quaternion import Rquat, quat_mult
+from codegen.verify.quaternion_functions import quaternion_plant_oracle
 
 INF, NAN = float("inf"), float("nan")
 
@@ -95,13 +95,9 @@ def plant(theta, names, current):
     current = np.asarray(current, dtype=float)
 
     def rhs(s, tau):
-        q, nu = s[3:7], s[7:]
-        R = Rquat(q / np.linalg.norm(q))
-        eta6 = np.r_[s[:3], quat_to_euler(q)]
-        nu_c = np.r_[R.T @ current, 0.0, 0.0, 0.0]
-        nu_dot = oracle.evaluate("forward_dynamics", {"eta": eta6, "nu": nu, "tau": tau, "nu_c": nu_c,
-                                                      "theta": theta}, names)["nu_dot"]
-        return np.r_[R @ nu[:3], 0.5 * Tquat(q) @ nu[3:], nu_dot]
+        out = quaternion_plant_oracle({"eta": s[:7], "nu": s[7:], "tau": tau, "v_c": current,
+                                       "theta": theta}, names)
+        return np.r_[out["eta_dot"], out["nu_dot"]]
 
     def step(x, tau, T):
         k1 = rhs(x, tau)
