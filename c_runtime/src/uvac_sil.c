@@ -1,22 +1,18 @@
-/* SIL plant and batch runner (see uvac_sil.h). The plant integrates Euler angles; a folder
- * generated with attitude = "quaternion" has no SIL plant yet (nothing is compiled here). */
+/* SIL plant and batch runner (see uvac_sil.h). The pose is the loop's: Euler angles, or with
+ * UVAC_QUATERNION the unit quaternion [p; q], integrated by RK4 and normalised after every step. */
 #include "uvac_sil.h"
 
-#if UVAC_QUATERNION
-typedef int uvac_sil_not_built; /* ISO C wants a translation unit to declare something */
-#else
-
 #define N_F UVAC_N_THRUSTERS
+#define N_P UVAC_N_POSE
+#define N_X (UVAC_N_POSE + 6) /* plant state [eta; nu] */
 #define RING (UVAC_SIL_MAX_DELAY + 1)
 
 int UVAC_PREFIX(sil_log_cols)(void) { return UVAC_SIL_LOG_COLS; }
 
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   int i, k;
-  for (i = 0; i < 6; ++i) {
-    p->eta[i] = eta0[i];
-    p->nu[i] = 0;
-  }
+  for (i = 0; i < N_P; ++i) p->eta[i] = eta0[i];
+  for (i = 0; i < 6; ++i) p->nu[i] = 0;
   for (i = 0; i < N_F; ++i) p->f[i] = p->time_constant[i] = p->rate_limit[i] = p->deadband[i] = 0;
   for (i = 0; i < 3; ++i) p->current[i] = 0;
   for (i = 0; i < 6; ++i) p->external[i] = 0;
@@ -24,7 +20,7 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   for (i = 0; i < UVAC_N_THETA_B; ++i) p->theta_b[i] = UVAC_PREFIX(theta_b_nominal)[i];
   for (i = 0; i < 12; ++i) p->noise[i] = 0;
   for (k = 0; k < RING; ++k)
-    for (i = 0; i < 12; ++i) p->past[k][i] = 0;
+    for (i = 0; i < N_X; ++i) p->past[k][i] = 0;
   p->delay = 0;
   p->ticks = 0;
   p->rng = 0x9E3779B97F4A7C15ull;
@@ -76,60 +72,123 @@ static void thrusters_step(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real 
 /* tau_s = tau + [R(eta)^T F; M]: the external force F is given in NED, its moment M in body axes */
 static void external_wrench(const UVAC_PREFIX(plant) *p, const uvac_real *eta, const uvac_real *tau,
                             uvac_real *tau_s) {
+  const uvac_real *F = p->external;
+#if UVAC_QUATERNION
+  /* R(q)^T F = F - 2 q0 (eps x F) + 2 eps x (eps x F), q = [q0; eps] normalised (RK4 stages
+   * are not exactly unit) */
+  const uvac_real *q = eta + 3;
+  uvac_real n = UVAC_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  uvac_real w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  uvac_real c0 = y * F[2] - z * F[1], c1 = z * F[0] - x * F[2], c2 = x * F[1] - y * F[0];
+  tau_s[0] = tau[0] + F[0] - 2 * w * c0 + 2 * (y * c2 - z * c1);
+  tau_s[1] = tau[1] + F[1] - 2 * w * c1 + 2 * (z * c0 - x * c2);
+  tau_s[2] = tau[2] + F[2] - 2 * w * c2 + 2 * (x * c1 - y * c0);
+#else
   const uvac_real cphi = UVAC_COS(eta[3]), sphi = UVAC_SIN(eta[3]);
   const uvac_real cth = UVAC_COS(eta[4]), sth = UVAC_SIN(eta[4]);
   const uvac_real cpsi = UVAC_COS(eta[5]), spsi = UVAC_SIN(eta[5]);
-  const uvac_real *F = p->external;
   /* rows of R^T = columns of R = Rz(psi) Ry(theta) Rx(phi) */
   tau_s[0] = tau[0] + cpsi * cth * F[0] + spsi * cth * F[1] - sth * F[2];
   tau_s[1] = tau[1] + (cpsi * sth * sphi - spsi * cphi) * F[0] +
              (spsi * sth * sphi + cpsi * cphi) * F[1] + cth * sphi * F[2];
   tau_s[2] = tau[2] + (cpsi * sth * cphi + spsi * sphi) * F[0] +
              (spsi * sth * cphi - cpsi * sphi) * F[1] + cth * cphi * F[2];
+#endif
   tau_s[3] = tau[3] + F[3];
   tau_s[4] = tau[4] + F[4];
   tau_s[5] = tau[5] + F[5];
 }
 
+#if UVAC_QUATERNION
+#define PLANT_RHS UVAC_PREFIX(quaternion_plant) /* [p; q] pose, any attitude */
+
+/* q / |q|: RK4 drifts off the unit sphere by O(h^5) a step */
+static void normalise_quaternion(uvac_real *q) {
+  uvac_real n = UVAC_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  int i;
+  for (i = 0; i < 4; ++i) q[i] /= n;
+}
+#else
+#define PLANT_RHS UVAC_PREFIX(plant_dynamics) /* Euler-angle pose */
+#endif
+
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h) {
-  uvac_real fbar[N_F], tau[6], tau_s[6], k_eta[4][6], k_nu[4][6], eta[6], nu[6];
+  uvac_real fbar[N_F], tau[6], tau_s[6], k_eta[4][N_P], k_nu[4][6], eta[N_P], nu[6];
   const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
   int s, i;
   thrusters_step(p, n, h, fbar);
   UVAC_PREFIX(wrench)(fbar, tau);
   for (s = 0; s < 4; ++s) {
     uvac_real a = s == 0 ? 0 : (s == 3 ? h : half);
-    for (i = 0; i < 6; ++i) {
-      eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
-      nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
-    }
+    for (i = 0; i < N_P; ++i) eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
+    for (i = 0; i < 6; ++i) nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
     external_wrench(p, eta, tau, tau_s);
-    UVAC_PREFIX(plant_dynamics)(eta, nu, tau_s, p->current, p->theta, k_eta[s], k_nu[s]);
+    PLANT_RHS(eta, nu, tau_s, p->current, p->theta, k_eta[s], k_nu[s]);
   }
-  for (i = 0; i < 6; ++i) {
+  for (i = 0; i < N_P; ++i)
     p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);
+  for (i = 0; i < 6; ++i)
     p->nu[i] += sixth * (k_nu[0][i] + 2 * k_nu[1][i] + 2 * k_nu[2][i] + k_nu[3][i]);
+#if UVAC_QUATERNION
+  normalise_quaternion(p->eta + 3);
+#endif
+  for (i = 0; i < N_P; ++i) {
+    if (!isfinite(p->eta[i])) return -1;
   }
   for (i = 0; i < 6; ++i) {
-    if (!isfinite(p->eta[i]) || !isfinite(p->nu[i])) return -1;
+    if (!isfinite(p->nu[i])) return -1;
   }
   return 0;
 }
 
 /* the measurement of this tick: the plant state `delay` ticks ago (the oldest one held before
- * that many ticks have run), plus noise drawn eta[i], nu[i] in turn where its std is non-zero */
+ * that many ticks have run), plus noise drawn eta[i], nu[i] in turn where its std is non-zero;
+ * with a quaternion pose the attitude noise is a small body rotation d (std noise[3..5] rad
+ * per axis): q (x) [1; d/2], normalised */
 static void measure(UVAC_PREFIX(plant) *p, UVAC_PREFIX(measurement) *m) {
   long back = p->ticks < p->delay ? p->ticks : p->delay;
   const uvac_real *seen = p->past[(p->ticks - back) % RING];
+  uvac_real d[6];
   int i;
+  for (i = 0; i < N_P; ++i) p->past[p->ticks % RING][i] = p->eta[i];
+  for (i = 0; i < 6; ++i) p->past[p->ticks % RING][N_P + i] = p->nu[i];
   for (i = 0; i < 6; ++i) {
-    p->past[p->ticks % RING][i] = p->eta[i];
-    p->past[p->ticks % RING][6 + i] = p->nu[i];
+    d[i] = p->noise[i] != 0 ? p->noise[i] * gaussian(&p->rng) : 0;
+    m->nu[i] = seen[N_P + i] + (p->noise[6 + i] != 0 ? p->noise[6 + i] * gaussian(&p->rng) : 0);
   }
-  for (i = 0; i < 6; ++i) {
-    m->eta[i] = seen[i] + (p->noise[i] != 0 ? p->noise[i] * gaussian(&p->rng) : 0);
-    m->nu[i] = seen[6 + i] + (p->noise[6 + i] != 0 ? p->noise[6 + i] * gaussian(&p->rng) : 0);
+#if UVAC_QUATERNION
+  {
+    const uvac_real *q = seen + 3, h0 = d[3] / 2, h1 = d[4] / 2, h2 = d[5] / 2;
+    for (i = 0; i < 3; ++i) m->eta[i] = seen[i] + d[i];
+    m->eta[3] = q[0] - q[1] * h0 - q[2] * h1 - q[3] * h2;
+    m->eta[4] = q[1] + q[0] * h0 + q[2] * h2 - q[3] * h1;
+    m->eta[5] = q[2] + q[0] * h1 + q[3] * h0 - q[1] * h2;
+    m->eta[6] = q[3] + q[0] * h2 + q[1] * h1 - q[2] * h0;
+    normalise_quaternion(m->eta + 3);
   }
+#else
+  for (i = 0; i < 6; ++i) m->eta[i] = seen[i] + d[i];
+#endif
+}
+
+/* e of the log: eta - x_r with the yaw wrapped, or [p - p_r; 2 eps_e] of q_e = q_r^* (x) q
+ * signed for the shorter rotation (eta_e >= 0) */
+static void tracking_error(const uvac_real *eta, const uvac_real *x_r, uvac_real *e) {
+  int i;
+  for (i = 0; i < 3; ++i) e[i] = eta[i] - x_r[i];
+#if UVAC_QUATERNION
+  {
+    const uvac_real *q = eta + 3, *r = x_r + 3;
+    uvac_real e0 = r[0] * q[0] + r[1] * q[1] + r[2] * q[2] + r[3] * q[3];
+    uvac_real sign = e0 < 0 ? UVAC_R(-2.0) : UVAC_R(2.0);
+    e[3] = sign * (r[0] * q[1] - r[1] * q[0] - (r[2] * q[3] - r[3] * q[2]));
+    e[4] = sign * (r[0] * q[2] - r[2] * q[0] - (r[3] * q[1] - r[1] * q[3]));
+    e[5] = sign * (r[0] * q[3] - r[3] * q[0] - (r[1] * q[2] - r[2] * q[1]));
+  }
+#else
+  for (i = 3; i < 6; ++i) e[i] = eta[i] - x_r[i];
+  e[5] = UVAC_PREFIX(ssa)(e[5]);
+#endif
 }
 
 long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const uvac_real *setpoints,
@@ -137,14 +196,14 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
   UVAC_PREFIX(measurement) m;
   UVAC_PREFIX(setpoint) sp;
   UVAC_PREFIX(output) out;
-  uvac_real theta_used[UVAC_N_THETA_B], f_actual[N_F], V, L, V_e;
+  uvac_real theta_used[UVAC_N_THETA_B], f_actual[N_F], e[6], V, L, V_e;
   const uvac_real h = UVAC_PERIOD / (uvac_real)substeps;
   long k;
   int i, s;
   if (p->delay < 0 || p->delay > UVAC_SIL_MAX_DELAY) return -1;
   for (k = 0; k < n_ticks; ++k) {
     measure(p, &m);
-    for (i = 0; i < 6; ++i) sp.x_d[i] = setpoints[6 * k + i];
+    for (i = 0; i < N_P; ++i) sp.x_d[i] = setpoints[N_P * k + i];
     for (i = 0; i < UVAC_N_THETA_B; ++i) theta_used[i] = st->theta_hat[i];
     for (i = 0; i < N_F; ++i) f_actual[i] = p->f[i];
     UVAC_PREFIX(step)(st, &m, &sp, &out);
@@ -153,10 +212,11 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
       UVAC_PREFIX(lyapunov)(p->eta, p->nu, st->x_r, st->xr_dot, st->xr_ddot, p->theta_b, theta_used,
                             &V, &L, &V_e);
       *row++ = (uvac_real)p->ticks * UVAC_PERIOD;
-      for (i = 0; i < 6; ++i) *row++ = p->eta[i];
+      tracking_error(p->eta, st->x_r, e);
+      for (i = 0; i < N_P; ++i) *row++ = p->eta[i];
       for (i = 0; i < 6; ++i) *row++ = p->nu[i];
-      for (i = 0; i < 6; ++i) *row++ = st->x_r[i];
-      for (i = 0; i < 6; ++i) *row++ = i == 5 ? UVAC_PREFIX(ssa)(p->eta[5] - st->x_r[5]) : p->eta[i] - st->x_r[i];
+      for (i = 0; i < N_P; ++i) *row++ = st->x_r[i];
+      for (i = 0; i < 6; ++i) *row++ = e[i];
       for (i = 0; i < 6; ++i) *row++ = out.tau[i];
       *row++ = V;
       *row++ = L;
@@ -167,7 +227,7 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
       *row++ = (uvac_real)out.flags;
       *row++ = out.wrench_error;
       *row++ = out.scale;
-      for (i = 0; i < 6; ++i) *row++ = m.eta[i];
+      for (i = 0; i < N_P; ++i) *row++ = m.eta[i];
       for (i = 0; i < 6; ++i) *row++ = m.nu[i];
       for (i = 0; i < N_F; ++i) *row++ = f_actual[i];
     }
@@ -178,4 +238,3 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
   }
   return n_ticks;
 }
-#endif

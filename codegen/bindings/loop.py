@@ -25,17 +25,18 @@ SAFE_ZERO, SAFE_HOLD = SAFE_OUTPUTS["zero"], SAFE_OUTPUTS["hold"]
 MAX_DELAY = 64   # UVAC_SIL_MAX_DELAY of uvac_sil.h: ticks of measurement delay the plant holds
 
 
-def LOG_FIELDS(n_b: int, m: int) -> list[tuple[str, int]]:
-    """(name, width) of the columns of a sil_run() log row, in order (uvac_sil.h)."""
-    return [("t", 1), ("eta", 6), ("nu", 6), ("x_r", 6), ("e", 6), ("tau", 6), ("V", 1), ("L", 1),
-            ("V_e", 1), ("theta_hat", n_b), ("f", m), ("n", m), ("flags", 1),
-            ("wrench_error", 1), ("scale", 1), ("eta_meas", 6), ("nu_meas", 6), ("f_actual", m)]
+def LOG_FIELDS(n_b: int, m: int, pose: int = 6) -> list[tuple[str, int]]:
+    """(name, width) of the columns of a sil_run() log row, in order (uvac_sil.h); pose 6
+    (Euler angles) or 7 (quaternion)."""
+    return [("t", 1), ("eta", pose), ("nu", 6), ("x_r", pose), ("e", 6), ("tau", 6), ("V", 1),
+            ("L", 1), ("V_e", 1), ("theta_hat", n_b), ("f", m), ("n", m), ("flags", 1),
+            ("wrench_error", 1), ("scale", 1), ("eta_meas", pose), ("nu_meas", 6), ("f_actual", m)]
 
 
-def log_layout(n_b: int, m: int) -> dict[str, slice]:
+def log_layout(n_b: int, m: int, pose: int = 6) -> dict[str, slice]:
     """{field: column slice} of a sil_run() log."""
     out, col = {}, 0
-    for name, width in LOG_FIELDS(n_b, m):
+    for name, width in LOG_FIELDS(n_b, m, pose):
         out[name] = slice(col, col + width)
         col += width
     return out
@@ -106,27 +107,27 @@ class LoopLibrary:
                         ("ticks", ctypes.c_ulong)]
 
         class Plant(ctypes.Structure):
-            _fields_ = [("eta", R * 6), ("nu", R * 6), ("f", R * m), ("current", R * 3),
+            _fields_ = [("eta", R * pose), ("nu", R * 6), ("f", R * m), ("current", R * 3),
                         ("external", R * 6), ("theta", R * n_theta), ("theta_b", R * n_b), ("time_constant", R * m),
                         ("rate_limit", R * m), ("deadband", R * m), ("noise", R * 12),
                         ("delay", ctypes.c_int), ("ticks", ctypes.c_long),
-                        ("past", R * (12 * (MAX_DELAY + 1))), ("rng", ctypes.c_ulonglong)]
+                        ("past", R * ((pose + 6) * (MAX_DELAY + 1))), ("rng", ctypes.c_ulonglong)]
 
         self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
         self.Output, self.State, self.Plant = Output, State, Plant
-        self.log_layout = log_layout(n_b, m)
-        self.log_cols = sum(w for _, w in LOG_FIELDS(n_b, m))
+        self.pose = pose
+        self.log_layout = log_layout(n_b, m, pose)
+        self.log_cols = sum(w for _, w in LOG_FIELDS(n_b, m, pose))
         self._check_sizes()
         p, P = self.prefix, ctypes.POINTER
         self._default_config = self._fn(f"{p}_default_config", None, [P(Config)])
         self._init = self._fn(f"{p}_init", ctypes.c_int, [P(State), P(Config)])
         self._config_error = self._fn(f"{p}_config_error", ctypes.c_char_p, [ctypes.c_int])
         self._step = self._fn(f"{p}_step", ctypes.c_uint, [P(State), P(Measurement), P(Setpoint), P(Output)])
-        if not self.quaternion:   # the SIL plant integrates Euler angles (uvac_sil.c)
-            self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
-            self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
-                                     [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
-            self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
+        self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
+        self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
+                                 [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
+        self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
         PR = P(R)
         self._allocate = self._fn(f"{p}_allocate", ctypes.c_int, [PR, PR])
         self._saturate = self._fn(f"{p}_saturate", ctypes.c_int, [PR, PR, PR])
@@ -144,8 +145,7 @@ class LoopLibrary:
         return fn
 
     def _check_sizes(self) -> None:
-        cols = self.log_cols if self.quaternion else \
-            self._fn(f"{self.prefix}_sil_log_cols", ctypes.c_int, [])()
+        cols = self._fn(f"{self.prefix}_sil_log_cols", ctypes.c_int, [])()
         if cols != self.log_cols:
             raise CLibError(f"{self.prefix}_sil_log_cols() = {cols}, LOG_FIELDS has {self.log_cols}: "
                             "uvac_sil.h and codegen/bindings/loop.py disagree on the log row")
@@ -235,14 +235,18 @@ class LoopLibrary:
 
     def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None,
               thrusters=None, delay: int = 0, external=None):
-        """SIL plant at rest at eta0.
+        """SIL plant at rest at eta0 (the loop's pose: 6 with Euler angles, 7 [p; q]).
 
-        noise: std devs of the measurement noise (12: eta, nu); thrusters: the thrusters'
+        noise: std devs of the measurement noise (12: position, attitude, nu; with a quaternion
+        pose the attitude noise is a small body rotation [rad]); thrusters: the thrusters'
         dynamics, a dict of per-thruster sequences ``time_constant`` [s], ``rate_limit`` [N/s],
         ``deadband`` (default: the manifest's thrust models); delay: measurement delay [ticks];
         external: a constant wrench, force along north, east, down [N], moment body [N m]."""
         p = self.Plant()
-        self._plant_init(ctypes.byref(p), (self._R * 6)(*map(float, eta0)))
+        eta0 = [float(v) for v in eta0]
+        if len(eta0) != self.pose:
+            raise ValueError(f"eta0: must have {self.pose} numbers, the loop's pose (got {len(eta0)})")
+        self._plant_init(ctypes.byref(p), (self._R * self.pose)(*eta0))
         dyn = thrusters if thrusters is not None else thruster_dynamics(self.manifest)
         for key in ("time_constant", "rate_limit", "deadband"):
             getattr(p, key)[:] = [float(v) for v in dyn[key]]
@@ -264,7 +268,7 @@ class LoopLibrary:
 
     def sil_run(self, state, plant, setpoints: np.ndarray, substeps: int) -> np.ndarray:
         """Run len(setpoints) ticks inside C; returns the log (ticks x log_cols)."""
-        sp = np.ascontiguousarray(setpoints, dtype=self.dtype).reshape(-1, 6)
+        sp = np.ascontiguousarray(setpoints, dtype=self.dtype).reshape(-1, self.pose)
         log = np.zeros((sp.shape[0], self.log_cols), dtype=self.dtype)
         P = ctypes.POINTER(self._R)
         done = self._sil_run(ctypes.byref(state), ctypes.byref(plant), sp.ctypes.data_as(P),

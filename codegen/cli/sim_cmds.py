@@ -21,10 +21,11 @@ def _stderr(msg: str) -> None:
 
 
 def _simulate_config(args):
-    from codegen.sim.simulator import SCENARIOS, SimConfig
+    from codegen.sim.scenarios import SIM_SCENARIOS
+    from codegen.sim.simulator import SimConfig
 
-    if args.scenario not in SCENARIOS:
-        raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SCENARIOS)}")
+    if args.scenario not in SIM_SCENARIOS:
+        raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SIM_SCENARIOS)}")
     for option, value in (("--duration", args.duration), ("--plant-step", args.plant_step)):
         if not value > 0:
             raise UsageError(f"{option}: must be > 0 (got {value})")
@@ -45,7 +46,8 @@ def _simulate_config(args):
 def cmd_simulate(args) -> int:
     from codegen.sim.health import run_health
     from codegen.sim.plots import plot_runs
-    from codegen.sim.simulator import SCENARIOS, Simulator
+    from codegen.sim.scenarios import SIM_SCENARIOS as SCENARIOS
+    from codegen.sim.simulator import Simulator
 
     spec = control_spec(args.vehicle, "simulate")
     cfg = _simulate_config(args)
@@ -202,7 +204,7 @@ def cmd_longrun(args) -> int:
 
 
 def _register_simulate(sub) -> None:
-    from codegen.sim.scenarios import SCENARIOS
+    from codegen.sim.scenarios import SIM_SCENARIOS as SCENARIOS
 
     s = sub.add_parser("simulate", help="closed-loop simulation: the C loop against the SIL plant "
                        "(default), or the oracle's tick in Python; CSV and PNG",

@@ -75,7 +75,7 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     """One mission in C (batch), returning the run with its metrics."""
     from codegen.bindings.loop import LoopLibrary, thruster_dynamics
     from codegen.sim.health import run_health
-    from codegen.sim.results import result_from_log
+    from codegen.sim.results import loop_pose, result_from_log
     from codegen.sim.simulator import SCENARIOS
 
     lp = _LOOPS.get(gen_dir)
@@ -84,7 +84,8 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     man = lp.manifest
     T = lp.period
     ticks = int(round(cfg.duration / T)) + 1
-    setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(ticks)])
+    setpoints = np.array([loop_pose(SCENARIOS["mission"].setpoint(k * T), lp.quaternion)
+                          for k in range(ticks)])
     P = np.array(man["control"]["P"])
     pos, ang, vel, rate = cfg.noise
     noise = [pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3

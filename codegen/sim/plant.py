@@ -11,7 +11,9 @@ precision); see uvac_sil.h for the model:
 * then the rate limit: where |f+ - f| > r h, a ramp f+ = f +- r h with mean f +- r h / 2;
 * the rigid body sees the mean thrust of the step;
 * the loop sees the plant state ``delay`` ticks ago, plus Gaussian noise (xorshift64* and
-  Box-Muller, drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero).
+  Box-Muller, drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero); with a
+  quaternion pose [p; q] the attitude draws d make a small body rotation, q (x) [1; d/2],
+  normalised.
 """
 
 from __future__ import annotations
@@ -91,8 +93,8 @@ class Thrusters:
 class Measurements:
     """The loop's view of the plant: its state ``delay`` ticks ago, plus noise (std per eta, nu)."""
 
-    def __init__(self, delay: int = 0, noise=None, rng_state: int = DEFAULT_RNG):
-        self.delay = int(delay)
+    def __init__(self, delay: int = 0, noise=None, rng_state: int = DEFAULT_RNG, pose: int = 6):
+        self.delay, self.pose = int(delay), int(pose)
         self.std = np.zeros(12) if noise is None else np.asarray(noise, dtype=float).reshape(12)
         self.rng = Noise(rng_state)
         self.past: list[np.ndarray] = []
@@ -101,10 +103,15 @@ class Measurements:
         k = len(self.past)
         self.past.append(np.concatenate([eta, nu]))
         seen = self.past[k - min(self.delay, k)]
-        m_eta, m_nu = seen[:6].copy(), seen[6:].copy()
+        m_eta, m_nu = seen[:self.pose].copy(), seen[self.pose:].copy()
+        d = np.zeros(6)
         for i in range(6):
             if self.std[i] != 0:
-                m_eta[i] += self.std[i] * self.rng.gaussian()
+                d[i] = self.std[i] * self.rng.gaussian()
             if self.std[6 + i] != 0:
                 m_nu[i] += self.std[6 + i] * self.rng.gaussian()
-        return m_eta, m_nu
+        if self.pose == 6:
+            return m_eta + d, m_nu
+        q, h = m_eta[3:], d[3:] / 2
+        turned = np.r_[q[0] - q[1:] @ h, q[1:] + q[0] * h + np.cross(q[1:], h)]
+        return np.r_[m_eta[:3] + d[:3], turned / np.sqrt(turned @ turned)], m_nu

@@ -75,21 +75,33 @@ def _top_view(top, runs, first, xd, styles) -> None:
     top.legend(fontsize=8, loc="best")
 
 
+def _tilt(x, i0):
+    """Angle between the body z axis and NED down [rad]: arccos(cos(phi) cos(theta))."""
+    return np.arccos(np.clip(np.cos(x(i0)) * np.cos(x(i0 + 1)), -1.0, 1.0))
+
+
 def _against_reference(depth, heading, runs, first, xd, styles) -> None:
-    """Depth and heading against the set point and the reference."""
-    for ax, idx, scale, unit, name in ((depth, 2, 1.0, "m", "depth z"),
-                                        (heading, 5, 180 / np.pi, "deg", "heading psi")):
+    """Depth and heading against the set point and the reference; for a run that pitches past
+    60 deg (a quaternion folder's attitude scenarios) the tilt from level instead of the
+    heading, which the Euler angles flip by 180 deg at the pole."""
+    tilted = any(np.abs(r["eta_4"]).max() > np.radians(60) for r in runs.values())
+    second = ((lambda x, i: _tilt(x, 3), "tilt from level") if tilted else
+              (lambda x, i: x(i), "heading psi"))
+    for ax, idx, scale, unit, (value, name) in (
+            (depth, 2, 1.0, "m", (lambda x, i: x(i), "depth z")),
+            (heading, 5, 180 / np.pi, "deg", second)):
         if xd is not None:
-            ax.step(first.t, xd[:, idx] * scale, where="post", color="tab:red", lw=1, alpha=0.7,
-                    label="set point")
-        ax.plot(first.t, first[f"xr_{idx}"] * scale, color="k", lw=1.2, label="reference")
+            ax.step(first.t, value(lambda i: xd[:, i], idx) * scale, where="post", color="tab:red",
+                    lw=1, alpha=0.7, label="set point")
+        ax.plot(first.t, value(lambda i: first[f"xr_{i}"], idx) * scale, color="k", lw=1.2,
+                label="reference")
         for label, r in runs.items():
-            ax.plot(r.t, r[f"eta_{idx}"] * scale, styles[label], color="tab:blue",
-                    label=f"vehicle ({label})")
+            ax.plot(r.t, value(lambda i, r=r: r[f"eta_{i}"], idx) * scale, styles[label],
+                    color="tab:blue", label=f"vehicle ({label})")
         ax.set_ylabel(f"{name} [{unit}]")
         ax.legend(fontsize=8, loc="best")
     depth.invert_yaxis()          # NED: down is positive, drawn downwards
-    depth.set_title("depth and heading against the reference")
+    depth.set_title(f"depth and {'tilt' if tilted else 'heading'} against the reference")
 
 
 def _errors(pos_err, ang_err, runs, styles, colours) -> None:

@@ -44,31 +44,24 @@ class QuatScenario:
     duration: float
 
 
-def _pitch_loop(t):
-    """2 m depth; from t = 5 s the set-point pitches nose-up through a full turn in 60 s."""
-    angle = 2 * np.pi * float(np.clip((t - 5.0) / 60.0, 0.0, 1.0))
-    return np.array([0.0, 0.0, 2.0]), euler_to_quat(0.0, angle, 0.0)
+def _quaternion_program(name):
+    """The set-point program of a shipped scenario as (p_d, q_d)."""
+    from codegen.sim.scenarios import SIM_SCENARIOS
+    program = SIM_SCENARIOS[name].setpoint
 
-
-def _vertical_hold(t):
-    """2 m depth; from t = 5 s nose straight down (pitch -90 deg), held."""
-    return np.array([0.0, 0.0, 2.0]), euler_to_quat(0.0, -np.pi / 2 if t >= 5.0 else 0.0, 0.0)
-
-
-def _level_mission(t):
-    """The main job's mission (codegen/sim/scenarios.py), its yaw set-points as quaternions."""
-    from codegen.sim.scenarios import SCENARIOS
-    x_d = SCENARIOS["mission"].setpoint(t)
-    return x_d[0:3], euler_to_quat(*x_d[3:6])
+    def setpoint(t):
+        x_d = program(t)
+        return x_d[0:3], euler_to_quat(*x_d[3:6])
+    return setpoint
 
 
 QUAT_SCENARIOS = {
     "pitch-loop": QuatScenario("pitch-loop", "a 360 deg pitch loop in 60 s at 2 m depth",
-                               _pitch_loop, 75.0),
+                               _quaternion_program("pitch-loop"), 75.0),
     "vertical-hold": QuatScenario("vertical-hold", "nose straight down (pitch -90 deg) at 2 m",
-                                  _vertical_hold, 40.0),
+                                  _quaternion_program("vertical-hold"), 40.0),
     "mission": QuatScenario("mission", "the main job's square with yaw turns, level",
-                            _level_mission, 120.0),
+                            _quaternion_program("mission"), 120.0),
 }
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from codegen.facts import ssa
 
-__all__ = ["SimConfig", "SimResult", "result_from_log"]
+__all__ = ["SimConfig", "SimResult", "result_from_log", "loop_pose", "euler_columns"]
 
 
 @dataclass
@@ -101,17 +101,41 @@ class _Log:
         return SimResult({k: data[:, i] for i, k in enumerate(keys)}, self.names)
 
 
+def loop_pose(x, quaternion: bool) -> np.ndarray:
+    """The loop's pose of [p; Euler angles]: itself, or [p; q] for a quaternion folder."""
+    from codegen.oracle.quaternion import euler_to_quat
+    x = np.asarray(x, dtype=float)
+    return np.r_[x[:3], euler_to_quat(*x[3:6])] if quaternion else x
+
+
+def euler_columns(poses: np.ndarray) -> np.ndarray:
+    """[p; Euler angles] of each row of quaternion poses [p; q], each angle unwrapped along the
+    rows (a heading through 180 deg stays continuous, as the Euler plant's)."""
+    from codegen.oracle.quaternion import quat_to_euler
+    angles = np.array([quat_to_euler(q) for q in poses[:, 3:]]).reshape(-1, 3)
+    return np.column_stack([poses[:, :3], np.unwrap(angles, axis=0)])
+
+
 def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:
     """The columns of a tick log (the row layout of uvac_sil.h, codegen.bindings.loop.LOG_FIELDS):
-    both engines write their rows in that layout."""
+    both engines write their rows in that layout. A quaternion pose [p; q] gives the Euler angles
+    of q in the eta, xr and eta_meas columns (what plots and checks read) and q in q_0..q_3,
+    qr_0..qr_3."""
     from codegen.bindings.loop import log_layout
 
     names = [t["name"] for t in manifest["allocation"]["thrusters"]]
-    lay = log_layout(len(base_names), len(names))
+    pose = 7 if manifest["control"].get("attitude", "euler") == "quaternion" else 6
+    lay = log_layout(len(base_names), len(names), pose)
     cols = {"t": rows[:, 0]}
+    block = {k: rows[:, lay[k]] for k in ("eta", "nu", "x_r", "e", "tau", "eta_meas", "nu_meas")}
+    if pose == 7:
+        for key, prefix in (("eta", "q"), ("x_r", "qr")):
+            for i in range(4):
+                cols[f"{prefix}_{i}"] = block[key][:, 3 + i]
+        block.update({k: euler_columns(block[k]) for k in ("eta", "x_r", "eta_meas")})
     for key, prefix in (("eta", "eta"), ("nu", "nu"), ("x_r", "xr"), ("e", "e"), ("tau", "tau")):
-        for i, c in enumerate(range(lay[key].start, lay[key].stop)):
-            cols[f"{prefix}_{i}"] = rows[:, c]
+        for i in range(6):
+            cols[f"{prefix}_{i}"] = block[key][:, i]
     for key in ("V", "L", "V_e"):
         cols[key] = rows[:, lay[key].start]
     theta = rows[:, lay["theta_hat"]]
@@ -127,7 +151,7 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     cols["saturation_scale"] = rows[:, lay["scale"].start]
     for key, prefix in (("eta_meas", "eta"), ("nu_meas", "nu")):
         for i in range(6):
-            cols[f"{prefix}_meas_{i}"] = rows[:, lay[key].start + i]
+            cols[f"{prefix}_meas_{i}"] = block[key][:, i]
     for j, n in enumerate(names):
         cols[f"thrust_{n}"] = rows[:, lay["f_actual"].start + j]
     return SimResult(cols, adapted, names)

@@ -7,7 +7,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Scenario", "SCENARIOS"]
+__all__ = ["Scenario", "SCENARIOS", "ATTITUDE_SCENARIOS", "SIM_SCENARIOS"]
 
 
 @dataclass(frozen=True)
@@ -54,5 +54,28 @@ SCENARIOS = {
                         "square with yaw turns (the main job of `make run`)", _mission),
 }
 
+
+
+def _pitch_loop(t):
+    """2 m depth; from t = 5 s the set-point pitches nose-up through a full turn in 60 s."""
+    return np.array([0.0, 0.0, 2.0, 0.0, 2 * np.pi * float(np.clip((t - 5.0) / 60.0, 0.0, 1.0)), 0.0])
+
+
+def _vertical_hold(t):
+    """2 m depth; from t = 5 s nose straight down (pitch -90 deg), held."""
+    return np.array([0.0, 0.0, 2.0, 0.0, -np.pi / 2 if t >= 5.0 else 0.0, 0.0])
+
+
+# set-point programs through pitch +-90 deg: for folders with attitude = "quaternion" (the
+# Euler loop meets its pitch fault on the way)
+ATTITUDE_SCENARIOS = {
+    "pitch-loop": Scenario("pitch-loop", "2 m depth, from t = 5 s a 360 deg nose-up pitch loop in "
+                           "60 s (quaternion attitude)", _pitch_loop),
+    "vertical-hold": Scenario("vertical-hold", "2 m depth, from t = 5 s nose straight down "
+                              "(pitch -90 deg), held (quaternion attitude)", _vertical_hold),
+}
+SIM_SCENARIOS = {**SCENARIOS, **ATTITUDE_SCENARIOS}   # what `uvac simulate --scenario` takes
+
 # how long each scenario runs by default [s] (its reference has settled by then)
-DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 120.0}
+DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 120.0,
+             "pitch-loop": 75.0, "vertical-hold": 40.0}

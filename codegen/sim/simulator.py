@@ -10,6 +10,10 @@ Engines (the same mission, integrator, step and period, so their logs agree):
 With a control period of 0 (python only) the law, reference model and adaptation run
 continuously inside the integrator with ideal actuators (tau applied as is): the setting in
 which the paper's dV/dt = -L holds exactly.
+
+A folder generated with ``attitude = "quaternion"`` flies with a pose [p; q] in both engines
+(the scenarios' Euler set-points converted); its log gives the Euler angles of q in the eta and
+xr columns, q itself in q_0..q_3 and qr_0..qr_3, and e = [p - p_r; 2 eps_e].
 """
 
 from __future__ import annotations
@@ -20,7 +24,8 @@ import numpy as np
 
 from codegen.bindings.clib import Library
 from codegen.facts import ssa
-from codegen.sim.results import SimConfig, SimResult, _Log, result_from_log
+from codegen.oracle.quaternion import Rquat, Tquat, quat_conj, quat_mult, quat_to_euler
+from codegen.sim.results import SimConfig, SimResult, _Log, loop_pose, result_from_log
 from codegen.sim.scenarios import SCENARIOS, Scenario  # noqa: F401  (the simulator's scenarios)
 
 ENGINES = ("c", "python")
@@ -43,10 +48,12 @@ class Simulator:
         self.adapted_mask = np.array([p["gamma"] > 0 for p in self.control["theta_b"]])
         self.omega = np.array(self.control["omega"])
         self.zeta = np.array(self.control["zeta"])
+        self.quaternion = self.control.get("attitude", "euler") == "quaternion"
         self.kinematics = self.lib.bind("kinematics")
         self.forward = self.lib.bind("forward_dynamics")
-        self.law = self.lib.bind("control_law")
-        self.adaptation = self.lib.bind("adaptation")
+        if not self.quaternion:   # the continuous law is the Euler law's
+            self.law = self.lib.bind("control_law")
+            self.adaptation = self.lib.bind("adaptation")
         self.lyapunov = self.lib.bind("lyapunov")
         self._loop = None  # the C loop library, built on first use
 
@@ -58,6 +65,34 @@ class Simulator:
         x_d = x_d.copy()
         x_d[5] = x_r[5] + ssa(x_d[5] - x_r[5])
         return self.omega ** 2 * (x_d - x_r) - 2 * self.zeta * self.omega * xr_dot, x_d
+
+    def pose(self, x) -> np.ndarray:
+        """The loop's pose of [p; Euler angles]: itself, or [p; q] for a quaternion folder."""
+        return loop_pose(x, self.quaternion)
+
+    def tracking_error(self, eta, x_r) -> np.ndarray:
+        """e of the log (uvac_sil.c): eta - x_r, yaw wrapped; quaternion: [p - p_r; 2 eps_e],
+        q_e = q_r^* (x) q signed for the shorter rotation."""
+        if self.quaternion:
+            q_e = quat_mult(quat_conj(x_r[3:]), eta[3:])
+            return np.r_[eta[:3] - x_r[:3], (2.0 if q_e[0] >= 0 else -2.0) * q_e[1:]]
+        e = eta - x_r
+        e[5] = ssa(e[5])
+        return e
+
+    def _plant_rhs_quaternion(self, pose, nu, tau, env):
+        """[p_dot; q_dot], nu_dot as the SIL's quaternion_plant (R of q / |q|): the generated
+        forward dynamics at the Euler angles of q (its restoring force needs only R's bottom row,
+        defined at any attitude)."""
+        v_c, external = env
+        q = pose[3:] / np.sqrt(pose[3:] @ pose[3:])
+        R = Rquat(q)
+        nu_c = np.r_[R.T @ v_c, 0.0, 0.0, 0.0] if v_c.any() else None
+        if external.any():
+            tau = tau + np.r_[R.T @ external[:3], external[3:]]
+        nu_dot = self.forward(eta=np.r_[pose[:3], quat_to_euler(q)], nu=nu, tau=tau, nu_c=nu_c,
+                              theta=self.theta)[0].copy()
+        return np.r_[R @ nu[:3], 0.5 * Tquat(pose[3:]) @ nu[3:]], nu_dot
 
     def _plant_rhs(self, eta, nu, tau, env):
         """env = (current NED [m/s], external wrench: force NED [N], moment body [N m])."""
@@ -82,13 +117,16 @@ class Simulator:
         h = cfg.plant_step
         if not (h > 0 and cfg.duration > 0):
             raise ValueError("plant step and duration must be > 0")
-        eta0 = scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float)
+        eta0 = self.pose(scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float))
         theta_hat = self.initial_estimate(cfg)
         env = (np.asarray(cfg.current, float), np.asarray(cfg.external, float))
         if env[1].shape != (6,) or not np.all(np.isfinite(env[1])):
             raise ValueError(f"external: must be 6 finite numbers, force NED [N] and moment body "
                              f"[N m] (got {cfg.external})")
         if period == 0:
+            if self.quaternion:
+                raise ValueError("the continuous law (control period 0) is the Euler law's: "
+                                 "a quaternion folder flies at its control period")
             if engine == "c":
                 raise ValueError("the continuous law (control period 0) runs in the python engine only")
             if (cfg.thrust_lag or cfg.rate_limit or cfg.deadband or cfg.delay
@@ -109,7 +147,7 @@ class Simulator:
             raise ValueError(f"control period {period} s must be a multiple of the plant step {h} s")
         n_sub = int(round(n_sub))
         ticks = int(round(cfg.duration / period)) + 1
-        setpoints = np.array([scenario.setpoint(k * period) for k in range(ticks)])
+        setpoints = np.array([self.pose(scenario.setpoint(k * period)) for k in range(ticks)])
         loop_config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
         realism = self.realism(cfg)
         if engine == "c":
@@ -162,11 +200,13 @@ class Simulator:
         from codegen.sim.plant import Measurements, Thrusters, seed_state
 
         setup = tick.folder_setup(self.lib.gen_dir)   # the oracle reads the folder's spec.toml
-        loop = tick.OracleLoop(setup, loop_config)
+        loop = (tick.QuaternionOracleLoop if self.quaternion else tick.OracleLoop)(setup, loop_config)
         thrusters = setup.thrusters
         B = tick.allocation_matrix(thrusters)
         actuators = Thrusters(**realism["thrusters"])
-        sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]))
+        sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]),
+                               pose=eta0.size)
+        plant_rhs = self._plant_rhs_quaternion if self.quaternion else self._plant_rhs
         T = self.control["period"]
         h = T / n_sub
         eta, nu = eta0.copy(), np.zeros(6)
@@ -180,8 +220,7 @@ class Simulator:
             V, L, V_e = (float(v[0]) for v in self.lyapunov(
                 eta=eta, nu=nu, x_r=x_r, xr_dot=loop.xr_dot, xr_ddot=loop.xr_ddot,
                 theta_b=self.theta_b, theta_hat=theta_used))
-            e = eta - x_r
-            e[5] = ssa(e[5])
+            e = self.tracking_error(eta, x_r)
             rows.append(np.concatenate([[k * T], eta, nu, x_r, e, out["tau"], [V, L, V_e], theta_used,
                                         out["f"], out["n"],
                                         [out["flags"], out["wrench_error"], out["scale"]],
@@ -189,7 +228,9 @@ class Simulator:
             target = np.array([tick.thrust(t["model"], n) for t, n in zip(thrusters, out["n"])])
             for _ in range(n_sub):
                 tau = B @ actuators.step(out["n"], target, h)
-                eta, nu = _rk4(lambda e_, n_: self._plant_rhs(e_, n_, tau, env), eta, nu, h)
+                eta, nu = _rk4(lambda e_, n_: plant_rhs(e_, n_, tau, env), eta, nu, h)
+                if self.quaternion:   # as uvac_sil.c: q normalised after every step
+                    eta[3:] = eta[3:] / np.sqrt(eta[3:] @ eta[3:])
             if progress and k % max(1, len(setpoints) // 50) == 0:
                 progress(k * T, (len(setpoints) - 1) * T)
         return np.array(rows)
