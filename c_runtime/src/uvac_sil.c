@@ -115,15 +115,16 @@ static void normalise_quaternion(uvac_real *q) {
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h) {
   uvac_real fbar[N_F], tau[6], tau_s[6], k_eta[4][N_P], k_nu[4][6], eta[N_P], nu[6];
   const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
-  int s, i;
+  int s, i, external = 0;
+  for (i = 0; i < 6; ++i) external |= p->external[i] != 0; /* no rotation of a zero wrench */
   thrusters_step(p, n, h, fbar);
   UVAC_PREFIX(wrench)(fbar, tau);
   for (s = 0; s < 4; ++s) {
     uvac_real a = s == 0 ? 0 : (s == 3 ? h : half);
     for (i = 0; i < N_P; ++i) eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
     for (i = 0; i < 6; ++i) nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
-    external_wrench(p, eta, tau, tau_s);
-    PLANT_RHS(eta, nu, tau_s, p->current, p->theta, k_eta[s], k_nu[s]);
+    if (external) external_wrench(p, eta, tau, tau_s);
+    PLANT_RHS(eta, nu, external ? tau_s : tau, p->current, p->theta, k_eta[s], k_nu[s]);
   }
   for (i = 0; i < N_P; ++i)
     p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);
