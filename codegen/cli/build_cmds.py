@@ -75,10 +75,16 @@ def cmd_build(args) -> int:
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
     ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
-    for precision in read_manifest(gen_dir)["precisions"]:
+    from concurrent.futures import ThreadPoolExecutor
+
+    precisions = read_manifest(gen_dir)["precisions"]
+    for precision in precisions:
         print(f"compiling {gen_dir}/{precision}/*.c (make -C {gen_dir} PRECISION={precision}) ...",
               file=sys.stderr, flush=True)
-        print(f"built {build(gen_dir, precision)}")
+    # one make per precision, side by side: their build folders are separate
+    with ThreadPoolExecutor(max_workers=len(precisions)) as pool:
+        for lib in pool.map(lambda p: build(gen_dir, p), precisions):
+            print(f"built {lib}")
     return 0
 
 
