@@ -130,6 +130,9 @@ struct Vehicle {
   std::vector<int> controlled_dofs;  // 0..5 (surge .. yaw)
   std::vector<double> weights;       // W = diag(weights) of the allocation
   std::vector<Thruster> thrusters;
+  // attitude = "quaternion" (uvac_tick_quaternion.hpp): ||q|^2 - 1| beyond it is a fault
+  std::string attitude = "euler";
+  double quaternion_tolerance = 0.0;
 };
 
 struct LoopConfig {
@@ -176,6 +179,7 @@ struct ScalarTraits {
   static void reset_overflows() {}
   static double epsilon() { return static_cast<double>(std::numeric_limits<S>::epsilon()); }
   static const char* name() { return "floating point"; }
+  static S atan2(const S& y, const S& x) { return std::atan2(y, x); }
 };
 
 #if UVAC_EIGEN_HAVE_FIXED
@@ -189,6 +193,19 @@ struct ScalarTraits<uvac::Fixed<Raw, Wide, Frac>> {
   static void reset_overflows() { uvac::reset_fixed_overflows(); }
   static double epsilon() { return std::ldexp(1.0, -Frac); }
   static const char* name() { return "fixed point"; }
+  // fixed_point.hpp has no atan2: for y >= 0, x >= 0 (the quaternion variant's rotation
+  // vector, atan2(|eps|, eta)), halve the angle five times (atan2(y, x) = 2 atan2(y, x + |(x, y)|),
+  // so t = y / x <= tan(pi / 64) = 0.049) and sum atan's series to t^11 (error < t^13 / 13,
+  // 1e-18, far below an LSB); only + - * / and sqrt, as an FPU-less target would do it.
+  static S atan2(const S& y, const S& x) {
+    if (y == S(0)) return S(0);
+    S xx = x;
+    for (int k = 0; k < 5; ++k) xx = xx + sqrt(xx * xx + y * y);
+    const S t = y / xx, t2 = t * t;
+    S acc = S(0);
+    for (int j = 5; j >= 0; --j) acc = S(j % 2 ? -1.0 : 1.0) / S(2 * j + 1) + t2 * acc;
+    return S(32) * (t * acc);
+  }
 };
 #endif
 
@@ -378,6 +395,8 @@ class Tick {
   using Psi = Eigen::Matrix<S, 6, NB>;
   using Alloc = Eigen::Matrix<S, NT, 6>;  // f = T tau (zero columns for uncontrolled DOFs)
   using BMat = Eigen::Matrix<S, 6, NT>;   // tau = B f
+  static constexpr int POSE = 6;          // numbers in eta, x_d, x_r: [p; phi theta psi]
+  using Pose = V6;
 
   // Decoded base parameters: M = M_RB + M_A (symmetric), D_L, d_Q, restoring terms.
   struct Params {
@@ -498,10 +517,25 @@ class Tick {
     Law law;
     control_law(eta, nu, x_r, xr_dot, xr_ddot, P, law);
 
+    // 4.-9. adaptation, allocation, saturation, commands, guard, diagnostics (finish())
+    VB rate = VB::Zero();
+    if (config_.adaptive) rate = adaptation_rate(eta, nu, law);
+    if (!finish(law, P, rate, flags, out)) return out.flags;
+    x_r_ = x_r;
+    xr_dot_ = xr_dot;
+    xr_ddot_ = xr_ddot;
+    return out.flags;
+  }
+
+  // Steps 4-9 of the tick and the commit of everything but the reference (the caller's, on
+  // true): shared by the Euler tick and the quaternion one (uvac_tick_quaternion.hpp).
+  // `rate` is the adaptive law's (read only when adaptive). False: a faulted tick, out is the
+  // safe output.
+  bool finish(const Law& law, const Params& P, const VB& rate, unsigned flags, Output& out) {
+    using std::sqrt;
     // 4. adaptation (27): explicit Euler over the period, then the projection clamp
     VB theta_next = theta_hat_;
     if (config_.adaptive) {
-      VB rate = adaptation_rate(eta, nu, law);
       for (int k = 0; k < NB; ++k) {
         theta_next[k] += period_ * rate[k];
         if (vehicle_.projection) {
@@ -535,8 +569,10 @@ class Tick {
 
     // 9. guard before anything leaves the tick
     if (!all_finite(law.tau) || !all_finite(theta_next) || !all_finite(f) ||
-        !all_finite(f_sat) || !all_finite(n))
-      return safe_output(out, FAULT_INTERNAL);
+        !all_finite(f_sat) || !all_finite(n)) {
+      safe_output(out, FAULT_INTERNAL);
+      return false;
+    }
 
     // 8. diagnostics (the estimate stands in for the truth) at every diagnostics_every-th tick
     S V = zero_, L = zero_, sigma_norm = zero_, wrench_error = zero_;
@@ -556,10 +592,7 @@ class Tick {
       flags |= FLAG_DIAGNOSTICS_SKIPPED;
     }
 
-    // commit
-    x_r_ = x_r;
-    xr_dot_ = xr_dot;
-    xr_ddot_ = xr_ddot;
+    // commit (the reference: the caller)
     theta_hat_ = theta_next;
     f_last_ = f_sat;
     n_last_ = n;
@@ -576,7 +609,7 @@ class Tick {
     out.wrench_error = wrench_error;
     out.scale = scale;
     out.flags = flags | (saturated ? FLAG_SATURATED : 0u);
-    return out.flags;
+    return true;
   }
 
   // -- building blocks (public for tests) ---------------------------------------------------
@@ -829,8 +862,12 @@ class Tick {
   // Adaptive law (27): theta_hat_dot = -t11 Gamma psi^T sigma_q; with projection a component
   // on a bound that would leave it is stopped.
   VB adaptation_rate(const V6& eta, const V6& nu, const Law& law) {
-    Psi psi = regressor(law.kin.R, eta, nu, law.s_q, law.s_q_dot);
-    VB pts = psi.transpose() * law.sigma_q;
+    return rate_of(regressor(law.kin.R, eta, nu, law.s_q, law.s_q_dot), law.sigma_q);
+  }
+
+  // -t11 Gamma psi^T sigma_q, with the stop on a bound (either attitude's regressor)
+  VB rate_of(const Psi& psi, const V6& sigma_q) {
+    VB pts = psi.transpose() * sigma_q;
     rec_.record(SIG_psi_T_sigma_q, pts);
     VB rate;
     for (int k = 0; k < NB; ++k) {
@@ -958,7 +995,7 @@ class Tick {
   RangeRecorder<S>& ranges() { return rec_; }
   const RangeRecorder<S>& ranges() const { return rec_; }
 
- private:
+ protected:  // the quaternion tick (uvac_tick_quaternion.hpp) builds on these
   // A constant converted to S once, recorded with its name (exact value, stored value, and
   // whether the conversion saturated) for constants().
   S cst(double x, const std::string& name, std::vector<ConstantRecord>* into = nullptr) {
