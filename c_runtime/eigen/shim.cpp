@@ -3,10 +3,14 @@
 // Compiled per vehicle by codegen/eigen.py:
 //   g++ -std=c++17 -O2 -Wall -Wextra -Werror -ffp-contract=off -isystem /usr/include/eigen3
 //       -I c_runtime/eigen -I <gen_dir>/build/eigen -shared -fPIC shim.cpp -o libuvac_eigen.so
-// (codegen/eigen.py compiles -DUVAC_EIGEN_PART=1 and =2 in parallel and links the two objects.)
+// (codegen/bindings/eigen_build.py compiles -DUVAC_EIGEN_PART=1, 3 and 2 in parallel and links
+// the objects.)
 // where <gen_dir>/build/eigen/uvac_eigen_vehicle.hpp (written by codegen/eigen.py from the
 // manifest) defines UVAC_EIGEN_NB, UVAC_EIGEN_NT, UVAC_EIGEN_VEHICLE_NAME,
 // UVAC_EIGEN_SPEC_HASH and `uvac::eigen::Vehicle uvac_eigen_vehicle()`.
+//
+// With UVAC_EIGEN_QUATERNION (attitude = "quaternion") the tick is uvac_tick_quaternion.hpp's
+// and a pose (eta, x_d, x_r) has P = 7 numbers [p; q], else P = 6 (uvac_eigen_pose_size()).
 //
 // Every quantity crosses the interface as double; it is converted to the scalar S on the way
 // in (float: rounding, as the float C loop receives float) and back on the way out.
@@ -18,15 +22,15 @@
 //   int      uvac_eigen_configure_<s>(h, pitch_margin, max_position, max_linear_speed,
 //                max_angular_speed, safe_output, adaptive, start_at_setpoint, diagnostics_every,
 //                const double* theta_hat0 /* NULL: nominal */)  0 or the C loop's init() code
-//   unsigned uvac_eigen_step_<s>(h, eta[6], nu[6], x_d[6], tau[6], f[m], n[m], V*, L*)
+//   unsigned uvac_eigen_step_<s>(h, eta[P], nu[6], x_d[P], tau[6], f[m], n[m], V*, L*)
 //                -> flags (output pointers may be NULL)
 //   void     uvac_eigen_last_output_<s>(h, tau_achieved[6], sigma_norm*, wrench_error*, scale*)
-//   void     uvac_eigen_state_<s>(h, x_r[6], xr_dot[6], xr_ddot[6], theta_hat[nb], started*,
+//   void     uvac_eigen_state_<s>(h, x_r[P], xr_dot[6], xr_ddot[6], theta_hat[nb], started*,
 //                faulted*)                          (pointers may be NULL)
-//   long     uvac_eigen_run_<s>(h, n_ticks, meas (n_ticks x 12: eta | nu),
-//                setpoints (n_ticks x 6), log (n_ticks x n_log))  -> ticks run
+//   long     uvac_eigen_run_<s>(h, n_ticks, meas (n_ticks x (P + 6): eta | nu),
+//                setpoints (n_ticks x P), log (n_ticks x n_log))  -> ticks run
 //                log row: tau[6] tau_achieved[6] f[m] n[m] V L sigma_norm wrench_error scale
-//                flags x_r[6] xr_dot[6] xr_ddot[6] theta_hat[nb] started overflows
+//                flags x_r[P] xr_dot[6] xr_ddot[6] theta_hat[nb] started overflows
 //                (state after the tick; overflows: the counter's value after the tick)
 //   int      uvac_eigen_range_<s>(h, i, min*, max*, count*, nonfinite*, overflows*)  0 / -1
 //   void     uvac_eigen_reset_ranges_<s>(h);  void uvac_eigen_record_ranges_<s>(h, int on)
@@ -42,6 +46,7 @@
 // Common:
 //   int uvac_eigen_n_signals(void);  const char* uvac_eigen_signal_name(int i)
 //   void uvac_eigen_sizes(int* n_b, int* n_thrusters, int* n_controlled, int* n_log)
+//   int uvac_eigen_pose_size(void)                 P: 6 (Euler angles) or 7 (quaternion)
 //   const char* uvac_eigen_vehicle_name(void);  const char* uvac_eigen_spec_hash(void)
 //   int uvac_eigen_has_scalar(const char* s);  const char* uvac_eigen_last_error(void)
 //   const char* uvac_eigen_config_error(int code)
@@ -52,17 +57,32 @@
 
 #include "uvac_eigen_vehicle.hpp"  // generated: the flag bits, then uvac_tick.hpp, then the vehicle
 
+#ifndef UVAC_EIGEN_QUATERNION
+#define UVAC_EIGEN_QUATERNION 0
+#endif
+#if UVAC_EIGEN_QUATERNION
+#include "uvac_tick_quaternion.hpp"
+#endif
+
 namespace {
 
 constexpr int NB = UVAC_EIGEN_NB;
 constexpr int NT = UVAC_EIGEN_NT;
-constexpr int N_LOG = 6 + 6 + 2 * NT + 6 + 18 + NB + 2;
+#if UVAC_EIGEN_QUATERNION
+template <class S>
+using TickOf = uvac::eigen::QuaternionTick<S, NB, NT>;
+#else
+template <class S>
+using TickOf = uvac::eigen::Tick<S, NB, NT>;
+#endif
+constexpr int POSE = TickOf<double>::POSE;
+constexpr int N_LOG = 6 + 6 + 2 * NT + 6 + POSE + 12 + NB + 2;
 
 thread_local std::string last_error;
 
 template <class S>
 struct Handle {
-  using TickT = uvac::eigen::Tick<S, NB, NT>;
+  using TickT = TickOf<S>;
   explicit Handle(const uvac::eigen::Vehicle& v) : tick(v) {}
   TickT tick;
   typename TickT::Output out;
@@ -118,7 +138,7 @@ template <class S>
 unsigned step(void* hv, const double* eta, const double* nu, const double* x_d, double* tau,
               double* f, double* n, double* V, double* L) {
   Handle<S>* h = static_cast<Handle<S>*>(hv);
-  unsigned flags = h->tick.step(in<S, 6>(eta), in<S, 6>(nu), in<S, 6>(x_d), h->out);
+  unsigned flags = h->tick.step(in<S, POSE>(eta), in<S, 6>(nu), in<S, POSE>(x_d), h->out);
   out<S>(h->out.tau, tau);
   out<S>(h->out.f, f);
   out<S>(h->out.n, n);
@@ -153,9 +173,10 @@ template <class S>
 long run(void* hv, long n_ticks, const double* meas, const double* sp, double* log) {
   Handle<S>* h = static_cast<Handle<S>*>(hv);
   for (long k = 0; k < n_ticks; ++k) {
-    const double* m = meas + 12 * k;
+    const double* m = meas + (POSE + 6) * k;
     double* row = log + static_cast<long>(N_LOG) * k;
-    unsigned flags = h->tick.step(in<S, 6>(m), in<S, 6>(m + 6), in<S, 6>(sp + 6 * k), h->out);
+    unsigned flags =
+        h->tick.step(in<S, POSE>(m), in<S, 6>(m + POSE), in<S, POSE>(sp + POSE * k), h->out);
     const auto& o = h->out;
     const auto& t = h->tick;
     double* p = row;
@@ -169,7 +190,7 @@ long run(void* hv, long n_ticks, const double* meas, const double* sp, double* l
     *p++ = Tr<S>::to_double(o.wrench_error);
     *p++ = Tr<S>::to_double(o.scale);
     *p++ = static_cast<double>(flags);
-    out<S>(t.x_r(), p), p += 6;
+    out<S>(t.x_r(), p), p += POSE;
     out<S>(t.xr_dot(), p), p += 6;
     out<S>(t.xr_ddot(), p), p += 6;
     out<S>(t.theta_hat(), p), p += NB;
@@ -264,21 +285,28 @@ int range(void* hv, int i, double* mn, double* mx, long long* count, long long* 
   }
 
 // UVAC_EIGEN_PART splits the build into translation units compiled in parallel and linked
-// together: 0 (default) everything, 1 double + float + the common functions, 2 q64 + q32.
+// together: 0 (default) everything, 1 double + the common functions, 3 float, 2 q64 + q32.
+// UVAC_EIGEN_HELD: the scalars linked into the library (bits: 1 double, 2 float, 4 q64 + q32),
+// for uvac_eigen_has_scalar(); a build may leave out float and fixed point.
 #ifndef UVAC_EIGEN_PART
 #define UVAC_EIGEN_PART 0
 #endif
+#ifndef UVAC_EIGEN_HELD
+#define UVAC_EIGEN_HELD 7
+#endif
 
-#if UVAC_EIGEN_PART != 2
+#if UVAC_EIGEN_PART == 0 || UVAC_EIGEN_PART == 1
 UVAC_EIGEN_API(double, double)
+#endif
+#if UVAC_EIGEN_PART == 0 || UVAC_EIGEN_PART == 3
 UVAC_EIGEN_API(float, float)
 #endif
-#if UVAC_EIGEN_HAVE_FIXED && UVAC_EIGEN_PART != 1
+#if UVAC_EIGEN_HAVE_FIXED && (UVAC_EIGEN_PART == 0 || UVAC_EIGEN_PART == 2)
 UVAC_EIGEN_API(q64, uvac::Q64)
 UVAC_EIGEN_API(q32, uvac::Q32)
 #endif
 
-#if UVAC_EIGEN_PART != 2
+#if UVAC_EIGEN_PART == 0 || UVAC_EIGEN_PART == 1
 extern "C" {
 int uvac_eigen_n_signals(void) { return uvac::eigen::N_SIGNALS; }
 const char* uvac_eigen_signal_name(int i) { return uvac::eigen::signal_name(i); }
@@ -288,12 +316,14 @@ void uvac_eigen_sizes(int* n_b, int* n_thrusters, int* n_controlled, int* n_log)
   if (n_controlled) *n_controlled = UVAC_EIGEN_NC;
   if (n_log) *n_log = N_LOG;
 }
+int uvac_eigen_pose_size(void) { return POSE; }
 const char* uvac_eigen_vehicle_name(void) { return UVAC_EIGEN_VEHICLE_NAME; }
 const char* uvac_eigen_spec_hash(void) { return UVAC_EIGEN_SPEC_HASH; }
 int uvac_eigen_has_scalar(const char* s) {
   const std::string n(s ? s : "");
-  if (n == "double" || n == "float") return 1;
-  if (n == "q64" || n == "q32") return UVAC_EIGEN_HAVE_FIXED;
+  if (n == "double") return 1;
+  if (n == "float") return (UVAC_EIGEN_HELD & 2) != 0;
+  if (n == "q64" || n == "q32") return UVAC_EIGEN_HAVE_FIXED && (UVAC_EIGEN_HELD & 4) != 0;
   return 0;
 }
 const char* uvac_eigen_last_error(void) { return last_error.c_str(); }

@@ -8,7 +8,9 @@ eigen_build.py builds it per generated folder; this module wraps it with ctypes:
 * :func:`replay` -- a recorded sequence of measurements and set points through a fresh instance
   (the batch runs inside C), the same keys as :func:`codegen.oracle.replay`.
 
-The loop config takes the keys of :data:`codegen.facts.LOOP_CONFIG_DEFAULTS`.
+The loop config takes the keys of :data:`codegen.facts.LOOP_CONFIG_DEFAULTS`. A pose (eta,
+x_d, x_r) has ``EigenTick.pose`` numbers: 6 [p; phi theta psi], or 7 [p; q] for a folder
+generated with ``attitude = "quaternion"`` (c_runtime/eigen/uvac_tick_quaternion.hpp).
 """
 
 from __future__ import annotations
@@ -72,7 +74,7 @@ class EigenTick:
         self.gen_dir = Path(gen_dir)
         self.scalar = scalar
         self.manifest = read_manifest(self.gen_dir)
-        self._lib = ctypes.CDLL(str(build(self.gen_dir)))
+        self._lib = ctypes.CDLL(str(build(self.gen_dir, require=(scalar,))))
         lib = self._lib
         self._declare_common()
         if not lib.uvac_eigen_has_scalar(scalar.encode()):
@@ -84,6 +86,7 @@ class EigenTick:
         lib.uvac_eigen_sizes(ctypes.byref(nb), ctypes.byref(nt), ctypes.byref(nc),
                              ctypes.byref(nlog))
         self.n_b, self.m, self.n_controlled, self.n_log = nb.value, nt.value, nc.value, nlog.value
+        self.pose = int(lib.uvac_eigen_pose_size())
         if self.n_b != len(self.manifest["control"]["theta_b"]) or \
                 self.m != len(self.manifest["allocation"]["thrusters"]):
             raise CLibError("Eigen harness sizes disagree with the manifest (stale build?)")
@@ -129,6 +132,7 @@ class EigenTick:
             ("uvac_eigen_n_signals", ctypes.c_int, []),
             ("uvac_eigen_signal_name", ctypes.c_char_p, [ctypes.c_int]),
             ("uvac_eigen_sizes", None, [_P(ctypes.c_int)] * 4),
+            ("uvac_eigen_pose_size", ctypes.c_int, []),
             ("uvac_eigen_vehicle_name", ctypes.c_char_p, []),
             ("uvac_eigen_spec_hash", ctypes.c_char_p, []),
             ("uvac_eigen_has_scalar", ctypes.c_int, [ctypes.c_char_p]),
@@ -169,8 +173,9 @@ class EigenTick:
         self.config = cfg
 
     def state(self) -> dict:
-        """``x_r, xr_dot, xr_ddot`` (6,), ``theta_hat`` (n_b,), ``started``, ``faulted``."""
-        x_r, xr_dot, xr_ddot = np.zeros(6), np.zeros(6), np.zeros(6)
+        """``x_r`` (pose,), ``xr_dot, xr_ddot`` (6,), ``theta_hat`` (n_b,), ``started``,
+        ``faulted``."""
+        x_r, xr_dot, xr_ddot = np.zeros(self.pose), np.zeros(6), np.zeros(6)
         th = np.zeros(self.n_b)
         started, faulted = ctypes.c_int(), ctypes.c_int()
         self._fn["state"](self._h, _ptr(x_r), _ptr(xr_dot), _ptr(xr_ddot), _ptr(th),
@@ -187,9 +192,9 @@ class EigenTick:
     def step(self, eta, nu, x_d) -> dict:
         """One tick: ``tau, tau_achieved`` (6,), ``f, n`` (m,), ``V, L, sigma_norm,
         wrench_error, scale`` (floats), ``flags`` (int) -- the keys of the C loop's output."""
-        eta = np.ascontiguousarray(np.asarray(eta, dtype=float).reshape(6))
+        eta = np.ascontiguousarray(np.asarray(eta, dtype=float).reshape(self.pose))
         nu = np.ascontiguousarray(np.asarray(nu, dtype=float).reshape(6))
-        x_d = np.ascontiguousarray(np.asarray(x_d, dtype=float).reshape(6))
+        x_d = np.ascontiguousarray(np.asarray(x_d, dtype=float).reshape(self.pose))
         tau, f, n, ach = np.zeros(6), np.zeros(self.m), np.zeros(self.m), np.zeros(6)
         V, L, sn, we, sc = (ctypes.c_double() for _ in range(5))
         flags = self._fn["step"](self._h, _ptr(eta), _ptr(nu), _ptr(x_d), _ptr(tau), _ptr(f),
@@ -204,10 +209,11 @@ class EigenTick:
         """Batch of ticks inside C (the instance keeps its state); see :func:`replay`."""
         meas = np.ascontiguousarray(np.asarray(measurements, dtype=float))
         sps = np.ascontiguousarray(np.asarray(setpoints, dtype=float))
-        if meas.ndim != 2 or meas.shape[1] != 12:
-            raise ValueError(f"measurements must be (N, 12), got {meas.shape}")
-        if sps.shape != (meas.shape[0], 6):
-            raise ValueError(f"setpoints must be ({meas.shape[0]}, 6), got {sps.shape}")
+        P = self.pose
+        if meas.ndim != 2 or meas.shape[1] != P + 6:
+            raise ValueError(f"measurements must be (N, {P + 6}), got {meas.shape}")
+        if sps.shape != (meas.shape[0], P):
+            raise ValueError(f"setpoints must be ({meas.shape[0]}, {P}), got {sps.shape}")
         N, m, nb = meas.shape[0], self.m, self.n_b
         log = np.zeros((N, self.n_log))
         done = self._fn["run"](self._h, N, _ptr(meas), _ptr(sps), _ptr(log))
@@ -215,7 +221,7 @@ class EigenTick:
         out, col = {}, 0
         for key, width in (("tau", 6), ("tau_achieved", 6), ("f", m), ("n", m), ("V", 1),
                            ("L", 1), ("sigma_norm", 1), ("wrench_error", 1), ("scale", 1),
-                           ("flags", 1), ("x_r", 6), ("xr_dot", 6), ("xr_ddot", 6),
+                           ("flags", 1), ("x_r", P), ("xr_dot", 6), ("xr_ddot", 6),
                            ("theta_hat", nb), ("started", 1), ("overflows", 1)):
             block = log[:, col:col + width]
             out[key] = block[:, 0].copy() if width == 1 else block.copy()
@@ -289,13 +295,14 @@ def replay(gen_dir: Path, scalar: str, measurements, setpoints,
 
     Parameters
     ----------
-    measurements : (N, 12) rows ``[eta | nu]``;  setpoints : (N, 6) rows ``x_d``
+    measurements : (N, P + 6) rows ``[eta | nu]``;  setpoints : (N, P) rows ``x_d``
+    (P = 6, or 7 for a quaternion folder)
 
     Returns
     -------
     dict of arrays over the N ticks: ``tau, tau_achieved`` (N, 6), ``f, n`` (N, m), ``V, L,
     sigma_norm, wrench_error, scale`` (N,), ``flags`` (N,) int64, the state after each tick
-    ``x_r, xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b), ``started`` (N,) bool, and
+    ``x_r`` (N, P), ``xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b), ``started`` (N,) bool, and
     ``overflows`` (N,) the fixed-point overflow count of the ticks so far (the counter is reset
     after construction: constants that saturate are in ``saturated_constants``);
     plus ``ranges``: {signal: (min, max)} over the run, and ``saturated_constants``: the names

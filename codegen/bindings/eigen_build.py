@@ -72,12 +72,21 @@ def _write_if_changed(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def build(gen_dir: Path, force: bool = False) -> Path:
+# translation units of shim.cpp (UVAC_EIGEN_PART), compiled in parallel: the common functions
+# go with double
+PARTS = {"double": 1, "float": 3, "q64": 2, "q32": 2}
+
+
+def build(gen_dir: Path, force: bool = False, scalars=None, require=None) -> Path:
     """Build (if stale) the harness of a generated folder; returns the shared library's path.
 
-    Inputs: shim.cpp, uvac_tick.hpp, fixed_point.hpp (when present) and the vehicle header
-    (rewritten only when the manifest's content changes it). The library is compiled into a
-    temporary file and moved into place, so concurrent builds never load a partial file.
+    Inputs: shim.cpp, uvac_tick.hpp, uvac_tick_quaternion.hpp, fixed_point.hpp (when present)
+    and the vehicle header (rewritten only when the manifest's content changes it). The library
+    is compiled into a temporary file and moved into place, so concurrent builds never load a
+    partial file. ``scalars``: what to compile (default: all this host can; ("double",
+    "float") saves the fixed-point half of the compile time); ``require``: a fresh library is
+    reused when it holds these scalars (default: ``scalars``), else the build compiles
+    ``scalars``.
     """
     gen_dir = Path(gen_dir).resolve()
     manifest = read_manifest(gen_dir)
@@ -92,22 +101,30 @@ def build(gen_dir: Path, force: bool = False) -> Path:
                                                    manifest["loop"]["flags"],
                                                    oracle.folder_setup(gen_dir)))
     lib = out_dir / "libuvac_eigen.so"
-    inputs = [EIGEN_DIR / "shim.cpp", EIGEN_DIR / "uvac_tick.hpp", header]
+    every = ["double", "float"] + (["q64", "q32"] if has_fixed_point() else [])
+    wanted = every if scalars is None else [s for s in every if s in scalars or s == "double"]
+    needed = set(wanted if require is None else require)
+    held_file = out_dir / "scalars.txt"  # what the library holds
+    held = set(held_file.read_text().split()) if held_file.is_file() else set(every)
+    inputs = [EIGEN_DIR / "shim.cpp", EIGEN_DIR / "uvac_tick.hpp",
+              EIGEN_DIR / "uvac_tick_quaternion.hpp", header]
     if has_fixed_point():
         inputs.append(EIGEN_DIR / "fixed_point.hpp")
     flags_file = out_dir / "cxxflags.txt"
     flags_text = " ".join([cxx, *CXXFLAGS, *eigen_flags]) + "\n"
     _write_if_changed(flags_file, flags_text)
     inputs.append(flags_file)
-    if not force and lib.is_file():
+    if not force and lib.is_file() and needed <= held:
         built = lib.stat().st_mtime_ns
         if all(p.stat().st_mtime_ns <= built for p in inputs):
             return lib
     fd, tmp = tempfile.mkstemp(prefix="libuvac_eigen.", suffix=".so", dir=out_dir)
     os.close(fd)
-    base = [cxx, *CXXFLAGS, *eigen_flags, f"-I{EIGEN_DIR}", f"-I{out_dir}"]
-    # two translation units (double + float + common, q64 + q32) compiled in parallel
-    parts = [1, 2] if has_fixed_point() else [1]
+    held_bits = 1 | (2 if "float" in wanted else 0) | (4 if "q64" in wanted else 0)
+    base = [cxx, *CXXFLAGS, *eigen_flags, f"-I{EIGEN_DIR}", f"-I{out_dir}",
+            f"-DUVAC_EIGEN_HELD={held_bits}"]
+    # translation units (double + common, float, q64 + q32) compiled in parallel
+    parts = sorted({PARTS[s] for s in wanted})
     objs = [f"{tmp}.part{p}.o" for p in parts]
     procs = [(cmd, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                     text=True))
@@ -130,5 +147,6 @@ def build(gen_dir: Path, force: bool = False) -> Path:
         os.unlink(tmp)
         raise CLibError(f"building the Eigen harness for {gen_dir} failed:\n" +
                         "\n".join(failures))
+    _write_if_changed(held_file, " ".join(wanted) + "\n")
     os.replace(tmp, lib)
     return lib

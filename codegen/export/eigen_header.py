@@ -22,6 +22,17 @@ def _num(x) -> str:
     return repr(x)
 
 
+def _tolerance(setup) -> str | None:
+    """The quaternion tick's ||q|^2 - 1| tolerance (the manifest's loop section), or None for
+    the Euler attitude (the header then selects the Euler tick)."""
+    if getattr(setup, "attitude", "euler") != "quaternion":
+        return None
+    if not setup.loop or "quaternion_tolerance" not in setup.loop:
+        raise ValueError("quaternion attitude: the setup carries no loop quaternion_tolerance "
+                         "(build it with folder_setup())")
+    return _num(setup.loop["quaternion_tolerance"])
+
+
 def render_eigen_vehicle(prefix: str, spec_hash: str, flags: dict, setup) -> str:
     """Text of ``uvac_eigen_vehicle.hpp``: ``setup`` is a ControllerSetup of the oracle (period,
     gains, weights, reference model, base parameters with gains and bounds, thrusters)."""
@@ -51,5 +62,5 @@ def render_eigen_vehicle(prefix: str, spec_hash: str, flags: dict, setup) -> str
                     for n, v, g, lo, hi in zip(setup.names, setup.theta_b_nominal, setup.gamma,
                                                setup.lower, setup.upper)],
         "dofs": [str(int(d)) for d in setup.dofs], "weights": nums(setup.weights),
-        "thrusters": thrusters}
+        "thrusters": thrusters, "quaternion_tolerance": _tolerance(setup)}
     return environment().get_template("eigen_vehicle.hpp.j2").render(context)
