@@ -8,6 +8,10 @@ the Eigen harness in double, float and fixed point; a markdown report; a verdict
   count, range headroom in bits per signal; and its own closed loop (the fixed-point controller
   flying the SIL plant) against the double closed loop: tracking RMS and its difference.
 - Eigen<Q32> (Q15.16) as the deliberately narrow format: its overflows must be detected.
+
+A folder generated with ``attitude = "quaternion"`` has no SIL plant yet, so no mission: its
+Eigen tick is checked against the oracle's quaternion tick over scripted ticks instead
+(:mod:`codegen.verify.eigen_quaternion`).
 """
 
 from __future__ import annotations
@@ -96,6 +100,10 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     from codegen.oracle import folder_setup
     from codegen.sim.simulator import Simulator
 
+    if folder_setup(gen_dir).attitude == "quaternion":   # scripted ticks, not missions
+        from codegen.verify.eigen_quaternion import verify_quaternion
+        return verify_quaternion(Path(gen_dir))
+
     sim = Simulator(gen_dir)
     res = VehicleResult(sim.lib.manifest["vehicle"])
     names = [t for t in sim.lib.manifest["allocation"]["thrusters"]]
@@ -158,7 +166,10 @@ def report(results: list[VehicleResult]) -> str:
              "the C loop; its measurements and set-points replayed through the Eigen harness "
              "(independent C++ re-implementation, `c_runtime/eigen/`) and the numpy oracle. "
              "Relative errors are ‖Δ‖/max(‖ref‖, 1 N) per tick. Q64 = Q31.32 in int64 "
-             "(LSB 2^-32 ≈ 2.3e-10, range ±2^31); Q32 = Q15.16.", ""]
+             "(LSB 2^-32 ≈ 2.3e-10, range ±2^31); Q32 = Q15.16. A quaternion-attitude folder "
+             "(no SIL plant yet): scripted ticks through pitch ±90° with faulted inputs, the "
+             "Eigen tick against the oracle's quaternion tick (Q64 on the fault-free script: "
+             "fixed point has no NaN).", ""]
     for res in results:
         lines += [f"## {res.vehicle}", "", "| check | value | bound | |", "| --- | --- | --- | --- |"]
         for check, value, bound, ok in res.rows:
