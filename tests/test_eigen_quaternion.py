@@ -16,8 +16,8 @@ from codegen.bindings import eigen
 from codegen.facts import (FAULT_INPUT, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
                            FLAG_SAFE_OUTPUT, FLAG_SATURATED)
 from codegen.oracle.quaternion import Rquat as rotation
-from codegen.verify.eigen_quaternion import (BOUNDS, N_BOUND, compare, configs, oracle_replay,
-                                             scripted_ticks)
+from codegen.verify.eigen import BOUNDS
+from codegen.verify.eigen_quaternion import N_BOUND, compare, configs, oracle_replay, scripted_ticks
 
 _OK, _WHY = eigen.available()
 if not _OK:

@@ -28,6 +28,7 @@ import numpy as np
 # over the whole run as a closed loop (RMS), and the double bound allows 120 s of that sum.
 BOUNDS = {"double": 1e-9, "float": 1e-2, "oracle": 1e-9}
 FLOAT_REPLAY = 10.0   # s
+QUATERNION_BOUNDS = {"double": BOUNDS["double"], "float": BOUNDS["float"], "q64": 1e-3}
 Q64_FRAC = 32
 Q64_MAX = 2.0 ** 31
 # fixed-point closed loop vs double closed loop: |RMS_q64 - RMS_double| <= this + 1 % of RMS
@@ -101,7 +102,6 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     from codegen.sim.simulator import Simulator
 
     if folder_setup(gen_dir).attitude == "quaternion":   # scripted ticks, not missions
-        from codegen.verify.eigen_quaternion import verify_quaternion
         return verify_quaternion(Path(gen_dir))
 
     sim = Simulator(gen_dir)
@@ -194,3 +194,40 @@ def report(results: list[VehicleResult]) -> str:
                   "above shows that overflows are counted, not wrapped. For a new vehicle: run "
                   "`make verify-eigen`, read the tightest headroom, and keep a few bits of margin on it."]
     return "\n".join(lines) + "\n"
+
+
+def verify_quaternion(gen_dir: Path) -> VehicleResult:
+    """`uvac verify --eigen` for a quaternion folder: the script through Eigen<double> and
+    Eigen<float> against the oracle's tick; Eigen<Q64> (when fixed_point.hpp is there) over the
+    fault-free script, since fixed point has no NaN to fault on."""
+    from codegen import oracle
+    from codegen.bindings import eigen
+    from codegen.facts import FLAG_SATURATED
+    from codegen.verify.eigen_quaternion import (N_BOUND, compare, configs, oracle_replay,
+                                                 scripted_ticks)
+
+    setup = oracle.folder_setup(gen_dir)
+    res = VehicleResult(f"{Path(gen_dir).name} (quaternion attitude, scripted ticks)")
+    runs = [("double", True), ("float", True)] + ([("q64", False)] if eigen.has_fixed_point() else [])
+    for label, config in configs(setup).items():
+        for faults in sorted({f for _, f in runs}, reverse=True):
+            meas, sps = scripted_ticks(faults=faults)
+            ref = oracle_replay(setup, meas, sps, config)
+            for scalar in [s for s, f in runs if f == faults]:
+                d = compare(gen_dir, scalar, config, meas, sps, ref)
+                name = {"q64": "Q64"}.get(scalar, scalar)
+                where = f"Eigen<{name}> vs oracle, {label} ({d['ticks']} ticks)"
+                res.add(f"{where}, max rel tau", d["tau"], QUATERNION_BOUNDS[scalar])
+                res.add(f"{where}, max rel f", d["f"], QUATERNION_BOUNDS[scalar])
+                k = np.asarray(d["flag_mismatches"], dtype=int)
+                # float may differ on FLAG_SATURATED alone (a thrust at its limit)
+                other = int(np.count_nonzero((d["flags"][k] ^ d["ref_flags"][k]) != FLAG_SATURATED))
+                res.add(f"{where}, flag mismatches"
+                        + ("" if scalar == "double" else " other than saturation"),
+                        float(len(k) if scalar == "double" else other), 0)
+                if scalar == "double":
+                    res.add(f"{where}, max command error", d["n"], N_BOUND)
+                    res.add(f"{where}, max rel V, L", max(d["V"], d["L"]), QUATERNION_BOUNDS[scalar])
+                if scalar == "q64":
+                    res.add(f"{where}, overflows", float(d["overflows"]), 0)
+    return res

@@ -19,14 +19,11 @@ import numpy as np
 
 from codegen import oracle
 from codegen.oracle.quaternion import euler_to_quat
-from codegen.facts import FLAG_SATURATED
-from codegen.verify.eigen import BOUNDS as EULER_BOUNDS, VehicleResult
 
-__all__ = ["scripted_ticks", "configs", "compare", "verify_quaternion", "BOUNDS", "N_BOUND"]
+__all__ = ["scripted_ticks", "configs", "compare", "oracle_replay", "N_BOUND"]
 
-# the Euler harness's bounds (codegen/verify/eigen.py): double 1e-9 and float 1e-2 relative
-# (floor 1 N), Q64 1e-3 against double; commands |n| to 1e-7 in double, as the C loop's
-BOUNDS = {"double": EULER_BOUNDS["double"], "float": EULER_BOUNDS["float"], "q64": 1e-3}
+# compared with the Euler harness's bounds (codegen/verify/eigen.py: double 1e-9, float 1e-2
+# relative, floor 1 N; Q64 1e-3 against double); commands |n| to 1e-7 in double, as the C loop's
 N_BOUND = 1e-7
 N_TICKS = 500
 PERIOD = 0.01    # s between the script's ticks, for its pitch rate (the shipped specs' period)
@@ -114,36 +111,3 @@ def compare(gen_dir: Path, scalar: str, config: dict, meas=None, sps=None, refer
             "flag_mismatches": np.flatnonzero(e["flags"] != ref["flags"]).tolist(),
             "flags": e["flags"], "ref_flags": ref["flags"], "scale": e["scale"],
             "ref_scale": ref["scale"], "overflows": int(e["overflows"][-1])}
-
-
-def verify_quaternion(gen_dir: Path) -> VehicleResult:
-    """`uvac verify --eigen` for a quaternion folder: the script through Eigen<double> and
-    Eigen<float> against the oracle's tick; Eigen<Q64> (when fixed_point.hpp is there) over the
-    fault-free script, since fixed point has no NaN to fault on."""
-    from codegen.bindings import eigen
-
-    setup = oracle.folder_setup(gen_dir)
-    res = VehicleResult(f"{Path(gen_dir).name} (quaternion attitude, scripted ticks)")
-    runs = [("double", True), ("float", True)] + ([("q64", False)] if eigen.has_fixed_point() else [])
-    for label, config in configs(setup).items():
-        for faults in sorted({f for _, f in runs}, reverse=True):
-            meas, sps = scripted_ticks(faults=faults)
-            ref = oracle_replay(setup, meas, sps, config)
-            for scalar in [s for s, f in runs if f == faults]:
-                d = compare(gen_dir, scalar, config, meas, sps, ref)
-                name = {"q64": "Q64"}.get(scalar, scalar)
-                where = f"Eigen<{name}> vs oracle, {label} ({d['ticks']} ticks)"
-                res.add(f"{where}, max rel tau", d["tau"], BOUNDS[scalar])
-                res.add(f"{where}, max rel f", d["f"], BOUNDS[scalar])
-                k = np.asarray(d["flag_mismatches"], dtype=int)
-                # float may differ on FLAG_SATURATED alone (a thrust at its limit)
-                other = int(np.count_nonzero((d["flags"][k] ^ d["ref_flags"][k]) != FLAG_SATURATED))
-                res.add(f"{where}, flag mismatches"
-                        + ("" if scalar == "double" else " other than saturation"),
-                        float(len(k) if scalar == "double" else other), 0)
-                if scalar == "double":
-                    res.add(f"{where}, max command error", d["n"], N_BOUND)
-                    res.add(f"{where}, max rel V, L", max(d["V"], d["L"]), BOUNDS[scalar])
-                if scalar == "q64":
-                    res.add(f"{where}, overflows", float(d["overflows"]), 0)
-    return res
