@@ -32,7 +32,9 @@ class SimConfig:
     rate_limit: float | None = None        # N/s, largest |df/dt| of every thruster (0: none)
     deadband: float | None = None          # |n| below it gives no thrust
     delay: int = 0                         # measurement delay [control ticks]
-    noise: tuple = (0.0, 0.0, 0.0, 0.0)    # std: position [m], angle [rad], velocity [m/s], rate [rad/s]
+    # std: position [m], angle [rad] (quaternion folders: a small body rotation), velocity [m/s],
+    # rate [rad/s]
+    noise: tuple = (0.0, 0.0, 0.0, 0.0)
 
     def noise_std(self) -> np.ndarray:
         """The 12 std devs of the measurement noise on eta and nu."""
