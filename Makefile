@@ -49,7 +49,7 @@ system-deps:
 
 ## test: the test suite without the tests marked slow (about 10 min on 2 cores)
 test: $(STAMP) system-deps
-	$(BIN)/python -m pytest -m "not slow"
+	$(BIN)/python -m pytest -m "not slow" --durations=10
 
 ## test-slow: the tests marked slow (tests/conftest.py SLOW): heaviest witnesses, other vehicles
 test-slow: $(STAMP) system-deps

@@ -38,6 +38,11 @@ SLOW = (
     "test_oracle_control.py::test_bias_in_the_plant_along_a_continuous_run[r0.3",
     "test_eigen.py::test_double_equals_c_loop_tick_by_tick[bluerov2-",
     "test_eigen.py::test_double_equals_c_loop_tick_by_tick[bluerov2_heavy_wu2018-",
+    # the two other shipped vehicles' harness builds (~40 s each); the default vehicle's stay
+    "test_eigen.py::test_fault_injection_same_as_c_loop[bluerov2-",
+    "test_eigen.py::test_fault_injection_same_as_c_loop[bluerov2_heavy_wu2018-",
+    "test_eigen.py::test_range_recorder_finite_for_all_signals[bluerov2]",
+    "test_eigen.py::test_range_recorder_finite_for_all_signals[bluerov2_heavy_wu2018]",
     "test_generated_c.py::test_float_build_uses_float_maths_only[bluerov2]",
     "test_generated_c.py::test_float_build_uses_float_maths_only[bluerov2_heavy_wu2018]",
     "test_generated_c.py::test_compiles_with_strict_flags[bluerov2_heavy_wu2018-",
