@@ -111,4 +111,17 @@ MUTANTS = (
     Mutant("bias-roll-pitch-adapted", "control", "roll and pitch biases adapted beside the "
            "restoring group", "codegen/control/bounds.py", "    if restoring_adapted:",
            "    if False:", ("tests/test_bias.py", "-k", "box")),
+    # --- the quaternion variant -----------------------------------------------------------
+    Mutant("quaternion-tolerance-ignored", "loop", "any finite quaternion accepted as unit "
+           "(attitude = quaternion)", "c_runtime/src/uvac_loop.c",
+           "return UVAC_FABS(n2 - UVAC_R(1.0)) <= UVAC_QUATERNION_TOLERANCE;", "return n2 == n2;",
+           ("tests/test_quaternion_loop.py",)),
+    Mutant("quaternion-sil-not-normalised", "sil", "the quaternion SIL plant's q not normalised "
+           "after the RK4 step", "c_runtime/src/uvac_sil.c",
+           "  normalise_quaternion(p->eta + 3);\n", "",
+           ("tests/test_quaternion_sil.py", "-k", "plant_is or engines")),
+    Mutant("eigen-quaternion-T-solve-sign", "eigen", "the Eigen quaternion tick's closed-form "
+           "T_e^-1 with the cross product's sign flipped", "c_runtime/eigen/uvac_tick_quaternion.hpp",
+           "const V3 x = eta * y - eps.cross(y)", "const V3 x = eta * y + eps.cross(y)",
+           ("tests/test_eigen_quaternion.py", "-k", "double_equals")),
 )
