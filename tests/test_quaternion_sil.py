@@ -20,6 +20,7 @@ from codegen import spec as specmod
 from codegen.bindings.loop import FAULT_MASK, FAULT_PITCH, LoopLibrary
 from codegen.cli.main import main as uvac
 from codegen.oracle.quaternion import euler_to_quat, quat_to_euler
+from codegen.sim.health import run_health
 from codegen.sim.scenarios import SIM_SCENARIOS
 from codegen.sim.simulator import SimConfig, Simulator
 
@@ -91,6 +92,10 @@ def test_pitch_loop_and_vertical_hold(sims):
         euler = _fly(sims["euler"], name, duration)
         assert np.any(euler["flags"].astype(int) & FAULT_PITCH), name
         assert np.all(np.isfinite(euler.stacked("tau"))), name
+        # the operator is told why and what to do
+        health = run_health(euler, sims["euler"].control)
+        assert any("attitude = \"quaternion\"" in w for w in health.warnings), name
+    assert not run_health(loop, sims["quaternion"].control).pitch_faults
 
 
 def test_level_mission_tracks_like_the_euler_loop(sims):

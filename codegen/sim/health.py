@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from codegen.facts import FAULT_PITCH
+
 SATURATED = 0.20      # fraction of the ticks
 DRIFT = 1.0           # |theta_hat - theta| / size
 GROWTH = 3.0          # RMS |e| last quarter / the three quarters before
@@ -65,12 +67,17 @@ class Health:
     drift_name: str
     growth: float                    # RMS |e| last quarter / the three quarters before
     outside: list = field(default_factory=list)
+    pitch_faults: int = 0            # of the fault ticks, those of FAULT_PITCH
 
     @property
     def warnings(self) -> list[str]:
         out = []
         if self.fault_ticks:
             out.append(f"{self.fault_ticks} tick(s) faulted (safe output)")
+        if self.pitch_faults:
+            out.append(f"{self.pitch_faults} of them pitch faults: the Euler law stops within "
+                       "pitch_margin of +-90 deg; a spec with [control] attitude = \"quaternion\" "
+                       "flies through (docs/design.md, Quaternion attitude)")
         if self.saturated > SATURATED:
             out.append(f"thrusters saturated {self.saturated:.0%} of the run (above "
                        f"{SATURATED:.0%}): the reference asks more than they give (uvac check)")
@@ -120,4 +127,5 @@ def run_health(result, control: dict, truth=None) -> Health:
         second = np.sqrt(np.mean(e[:-q] ** 2))
         last = np.sqrt(np.mean(e[-q:] ** 2))
         growth = float(last / second) if second > 0 else (np.inf if last > 0 else 0.0)
-    return Health(faults, saturated, drift, drift_name, growth, estimates_outside(result, control))
+    return Health(faults, saturated, drift, drift_name, growth, estimates_outside(result, control),
+                  int(np.count_nonzero(flags & FAULT_PITCH)))
