@@ -10,24 +10,31 @@ from codegen.control.law import ControlModel
 from codegen.control.reference import reference_step
 
 
+def common_ports(n_b: int) -> dict[str, Port]:
+    """The ports both attitude variants share: the measured body velocity and the estimated and
+    true base parameters."""
+    base = ("see base parameter layout", "nominal", "theta_b")
+    return {
+        "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
+        "theta_hat": Port("theta_hat", (n_b, 1), base[0], "estimated base parameters", *base[1:]),
+        "theta_b": Port("theta_b", (n_b, 1), base[0], "true base parameters (for V, L)", *base[1:]),
+    }
+
+
 def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     if cm.spec.control.attitude == "quaternion":
         from codegen.control.quaternion_functions import quaternion_functions
-        return quaternion_functions(cm, prefix)
+        return quaternion_functions(cm, prefix, common_ports(len(cm.base.names)))
     n_b = len(cm.base.names)
     c = cm.spec.control
     sx = cm.sym
     ports = {
+        **common_ports(n_b),
         "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles (measured)"),
-        "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
         "x_r": Port("x_r", (6, 1), "m, rad", "reference position (reference model state)"),
         "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference velocity (NED, Euler rates)", "zeros"),
         "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
         "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
-        "theta_hat": Port("theta_hat", (n_b, 1), "see base parameter layout",
-                          "estimated base parameters", "nominal", "theta_b"),
-        "theta_b": Port("theta_b", (n_b, 1), "see base parameter layout",
-                        "true base parameters (for V, L)", "nominal", "theta_b"),
         "e": Port("e", (6, 1), "m, rad", "tracking error eta - x_r, yaw wrapped (control_step)"),
         "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
         "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),

@@ -17,7 +17,9 @@ from codegen.model.functions import ModelFunction, Port
 POSE = "m, -"
 
 
-def quaternion_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
+def quaternion_functions(cm: ControlModel, prefix: str, common: dict[str, Port]) -> list[ModelFunction]:
+    """The functions of the variant; ``common``: the ports the Euler variant shares
+    (control/functions.py common_ports: nu, theta_hat, theta_b)."""
     ql = QuaternionLaw(cm)
     c = cm.spec.control
     s = ql.sym
@@ -30,16 +32,12 @@ def quaternion_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
            "xr_dot": ca.vertcat(s["pr_dot"], s["w_r"]), "xr_ddot": ca.vertcat(s["pr_ddot"], s["w_r_dot"]),
            "x_d": ca.vertcat(x_d["p_d"], x_d["q_d"]), "theta_hat": theta_hat, "theta_b": theta_b, **diag_in}
     ports = {
+        **common,
         "eta": Port("eta", (7, 1), POSE, "NED position and unit quaternion body->NED (measured)"),
-        "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
         "x_r": Port("x_r", (7, 1), POSE, "reference position and attitude quaternion"),
         "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference NED velocity and body rate", "zeros"),
         "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "their derivatives", "zeros"),
         "x_d": Port("x_d", (7, 1), POSE, "set-point position and attitude quaternion"),
-        "theta_hat": Port("theta_hat", (n_b, 1), "see base parameter layout",
-                          "estimated base parameters", "nominal", "theta_b"),
-        "theta_b": Port("theta_b", (n_b, 1), "see base parameter layout",
-                        "true base parameters (for V, L)", "nominal", "theta_b"),
         "e": Port("e", (6, 1), "m, rad", "tracking error [p - p_r; 2 eps_e] (control_step)"),
         "sigma": Port("sigma", (6, 1), "", "sliding vector (control_step)"),
         "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J_q^-1 sigma (control_step)"),

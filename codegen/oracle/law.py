@@ -287,13 +287,20 @@ def lyapunov(eta, nu, x_r, xr_dot, theta_b, theta_hat, names, t11: float, T12, K
     sigma = t11 * e_dot + as_diag6("T12", T12) * e
     V, L, damping_term = _v_and_l(nu, e, e_dot, sigma, J_inv(eta) @ sigma, theta_b, names, K, r,
                                   q1, q2)
-    g = _gamma(gamma, n)
-    theta_tilde = (np.asarray(theta_hat, dtype=float).reshape(n)
-                   - np.asarray(theta_b, dtype=float).reshape(n))
-    adapted = g > 0
-    V_theta = 0.5 * float(np.sum(theta_tilde[adapted] ** 2 / g[adapted]))
+    V_theta = parameter_energy(theta_hat, theta_b, gamma, n)
     return {"V": float(V), "L": float(L), "V_e": float(V) + V_theta,
             "damping_term": damping_term, "V_theta": V_theta}
+
+
+def parameter_energy(theta_hat, theta_b, gamma, n: int | None = None) -> float:
+    """V_e - V of (26): 1/2 sum over the adapted parameters (gamma_i > 0) of theta_tilde_i^2 /
+    gamma_i; n: the number of base parameters the vectors must have (default: theta_hat's)."""
+    n = np.size(theta_hat) if n is None else n
+    theta_tilde = (np.asarray(theta_hat, dtype=float).reshape(n)
+                   - np.asarray(theta_b, dtype=float).reshape(n))
+    g = _gamma(gamma, n)
+    adapted = g > 0
+    return 0.5 * float(np.sum(theta_tilde[adapted] ** 2 / g[adapted]))
 
 
 def _v_and_l(nu, e, e_dot, sigma, sigma_q, theta_b, names, K, r, q1, q2):

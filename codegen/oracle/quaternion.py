@@ -55,14 +55,19 @@ def euler_to_quat(phi: float, theta: float, psi: float) -> np.ndarray:
 
 
 def quat_to_euler(q) -> np.ndarray:
-    """(phi, theta, psi) of a unit quaternion; at pitch +-90 deg roll and yaw are not separable
-    (the Euler singularity), and roll is returned as 0."""
-    R = Rquat(np.asarray(q, dtype=float) / np.linalg.norm(q))
+    """(phi, theta, psi) of a unit quaternion, or of each row of an (n, 4) array; at pitch +-90 deg
+    roll and yaw are not separable (the Euler singularity), and roll is returned as 0."""
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = np.moveaxis(q / np.linalg.norm(q, axis=-1, keepdims=True), -1, 0)
+    # the entries of Rquat(q) that the angles need
+    r00, r01, r10, r11 = 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * y + w * z), 1 - 2 * (x * x + z * z)
+    r20, r21, r22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
     # atan2 of the bottom row: full precision near +-90 deg, where arcsin(R[2, 0]) loses half
-    theta = float(np.arctan2(-R[2, 0], np.hypot(R[2, 1], R[2, 2])))
-    if abs(R[2, 0]) > 1 - 1e-12:
-        return np.array([0.0, theta, np.arctan2(-R[0, 1], R[1, 1])])
-    return np.array([np.arctan2(R[2, 1], R[2, 2]), theta, np.arctan2(R[1, 0], R[0, 0])])
+    theta = np.arctan2(-r20, np.hypot(r21, r22))
+    pole = np.abs(r20) > 1 - 1e-12
+    phi = np.where(pole, 0.0, np.arctan2(r21, r22))
+    psi = np.where(pole, np.arctan2(-r01, r11), np.arctan2(r10, r00))
+    return np.stack([phi, theta, psi], axis=-1)
 
 
 def _errors(p, q, nu, p_r, q_r, pr_dot, w_r, pr_ddot, w_r_dot, t11, T12):

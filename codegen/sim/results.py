@@ -114,8 +114,7 @@ def euler_columns(poses: np.ndarray) -> np.ndarray:
     """[p; Euler angles] of each row of quaternion poses [p; q], each angle unwrapped along the
     rows (a heading through 180 deg stays continuous, as the Euler plant's)."""
     from codegen.oracle.quaternion import quat_to_euler
-    angles = np.array([quat_to_euler(q) for q in poses[:, 3:]]).reshape(-1, 3)
-    return np.column_stack([poses[:, :3], np.unwrap(angles, axis=0)])
+    return np.column_stack([poses[:, :3], np.unwrap(quat_to_euler(poses[:, 3:]), axis=0)])
 
 
 def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:

@@ -36,10 +36,9 @@ CONTROL_FUNCTIONS = {
                      ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
     "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
     "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),   # quaternion variant only
+    **QUATERNION_PLANT,   # the quaternion SIL plant takes the controller's samples: pose [p; q]
 }
 MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
-# the quaternion SIL plant takes the controller's samples: its pose is [p; q]
-CONTROL_FUNCTIONS.update(QUATERNION_PLANT)
 ALL_FUNCTIONS = {**oracle.FUNCTIONS, **MODEL_EXTRAS, **CONTROL_FUNCTIONS}
 # Below this output norm the relative error is meaningless; compare absolutely against it.
 NORM_FLOOR = 1e-9

@@ -8,17 +8,7 @@ import numpy as np
 
 from codegen import oracle
 from codegen.oracle import quaternion as oq
-
-# the quaternion variant's functions: the Euler names and outputs, 7-number poses
-QUATERNION_FUNCTIONS = {
-    "control_step": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"),
-                     ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
-    "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
-    "lyapunov": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_b", "theta_hat"), ("V", "L", "V_e")),
-    "reference_model": (("x_r", "xr_dot", "x_d"), ("x_r_next", "xr_dot_next", "xr_ddot_next")),
-    "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),
-}
-
+from codegen.oracle.law import parameter_energy
 
 # the SIL plant of the variant: a model function, but its pose is the controller's [p; q]
 QUATERNION_PLANT = {"quaternion_plant": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
@@ -47,9 +37,7 @@ def quaternion_control_oracle(setup) -> dict:
                                T12=setup.T12, r=setup.r)
         out = oq.quaternion_lyapunov(st, x["nu"], x["theta_b"], names, setup.K, setup.r, setup.q1,
                                      setup.q2)
-        adapted = np.asarray(setup.gamma) > 0
-        tilde = (x["theta_hat"] - x["theta_b"])[adapted]
-        V_e = out["V"] + 0.5 * float(np.sum(tilde ** 2 / np.asarray(setup.gamma)[adapted]))
+        V_e = out["V"] + parameter_energy(x["theta_hat"], x["theta_b"], setup.gamma)
         return {"V": np.atleast_1d(out["V"]), "L": np.atleast_1d(out["L"]), "V_e": np.atleast_1d(V_e)}
 
     def ref(x):
