@@ -383,6 +383,32 @@ def test_fault_injection(loops, vehicle, kind, safe):
     assert np.abs(np.array(plant.eta[:3]) - np.array(state.x_r[:3])).max() < 0.2
 
 
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("margin", [0.05, 0.2, 1.5])
+def test_pitch_check_is_the_cos_rule_at_every_pitch(loops, precision, margin):
+    """FAULT_PITCH iff |cos theta| < sin(pitch_margin), also where the loop skips the cos
+    (|theta| <= pi/2 - margin - 0.01): pitches packed around that bound and around the margin
+    itself, both signs, wrapped by 2 pi; the rule evaluated in the build's own precision."""
+    lp = loops(specmod.DEFAULT_VEHICLE, precision)
+    real = np.float64 if precision == "double" else np.float32
+    state = lp.new_state(lp.config(pitch_margin=margin))
+    edges = [np.pi / 2 - margin - 0.01, np.pi / 2 - margin]
+    near = np.concatenate([e + np.linspace(-3e-3, 3e-3, 61) for e in edges])
+    pitches = np.concatenate([near, -near, near + 2 * np.pi, np.linspace(-3.2, 3.2, 201)])
+    sin_margin = np.sin(real(margin), dtype=real)
+    rounding = 1e-12 if precision == "double" else 1e-6   # where libm's cos may round either way
+    disagree = []
+    for theta in pitches.astype(real):
+        cos = np.abs(np.cos(theta, dtype=real))
+        if abs(float(cos) - float(sin_margin)) < rounding:
+            continue
+        out = lp.step(state, [0, 0, 1, 0, float(theta), 0], np.zeros(6), [0, 0, 1, 0, 0, 0])
+        want = bool(cos < sin_margin)
+        if bool(out["flags"] & FAULT_PITCH) != want:
+            disagree.append(float(theta))
+    assert not disagree, f"pitch check differs from |cos| < sin(margin) at theta = {disagree[:5]}"
+
+
 def test_internal_fault_from_overflow(loops):
     lp = loops(specmod.DEFAULT_VEHICLE)
     state = lp.new_state(lp.config(max_position=1e308, max_linear_speed=1e308))

@@ -71,6 +71,8 @@ typedef struct {
 typedef struct {
   UVAC_PREFIX(config) config;
   uvac_real sin_pitch_margin;               /* sin(config.pitch_margin), once at init() */
+  uvac_real pitch_clear;                    /* |pitch| at or below it passes the pitch check
+                                             * without a cos (pi/2 - margin - 0.01 rad) */
   uvac_real x_r[UVAC_N_POSE];               /* reference pose (as eta) */
   uvac_real xr_dot[6], xr_ddot[6];          /* its rates and accelerations (quaternion: NED
                                              * linear, then the reference's body angular) */

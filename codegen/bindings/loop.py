@@ -101,7 +101,7 @@ class LoopLibrary:
                         ("flags", ctypes.c_uint)]
 
         class State(ctypes.Structure):
-            _fields_ = [("config", Config), ("sin_pitch_margin", R), ("x_r", R * pose), ("xr_dot", R * 6), ("xr_ddot", R * 6),
+            _fields_ = [("config", Config), ("sin_pitch_margin", R), ("pitch_clear", R), ("x_r", R * pose), ("xr_dot", R * 6), ("xr_ddot", R * 6),
                         ("theta_hat", R * n_b), ("f_last", R * m), ("n_last", R * m),
                         ("started", ctypes.c_int), ("faulted", ctypes.c_int),
                         ("ticks", ctypes.c_ulong)]

@@ -81,7 +81,7 @@ def _h(gains: Gains, layout: ThetaLayout, theta, eta, nu, err: Errors):
     M = p.M_RB + p.M_A
     C = dynamics.m2c(M, nu)
     D = dynamics.damping(p, nu)
-    return (ca.mtimes(M, err.s_q_dot) + ca.mtimes(C, err.s_q) + ca.mtimes(D, err.s_q)) / gains.t11 \
+    return (ca.mtimes(M, err.s_q_dot) + ca.mtimes(C, err.s_q) + ca.mtimes(D, err.s_q)) * (1 / gains.t11) \
         + dynamics.gvect(p, eta)
 
 
@@ -171,7 +171,8 @@ class ControlModel:
         base entries (h is linear in theta, the other columns at zero): no 6 x n_b regressor is
         formed, which halves the operations of the law."""
         J = kinematics.J(self.sym["eta"])
-        u_star = -ca.mtimes(J.T, self.err.sigma / self.gains.r) / self.gains.t11
+        # products with the reciprocals of the constant gains, not divisions by them
+        u_star = -ca.mtimes(J.T, self.err.sigma * ca.DM(1 / self.gains.r)) * (1 / self.gains.t11)
         n_theta = len(self.base.columns)
         full = self.full_theta(theta_hat)
         tau = _h(self.gains, self.layout, full, self.sym["eta"], self.sym["nu"], self.err) + u_star

@@ -135,6 +135,7 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             entry.update(horner=[lit(c) for c in horner], step2=step2, odd=odd,
                          dhorner=[lit(c) for c in dhorner], dstep2=dstep2, dodd=dodd,
                          table=[lit(v) for v in table.n], f_lo=lit(table.f_lo), f_hi=lit(table.f_hi),
+                         inv_spacing=lit((len(table.n) - 1) / (table.f_hi - table.f_lo)),
                          slopes=[lit(v * (table.f_hi - table.f_lo) / (len(table.n) - 1))
                                  for v in table.slope],
                          formula="F = " + " + ".join(f"{c:g} n^{p}" for p, c in zip(mo.powers, mo.coefficients)))
@@ -154,7 +155,9 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],
             "n_max": [lit(t.model.n_max) for t in spec.thrusters],
             "models": models,
-            "thrusters": [{"name": t.name, "cname": cname[t.model.name]} for t in spec.thrusters]}
+            "thrusters": [{"name": t.name, "cname": cname[t.model.name], "index": i,
+                           "tabled": t.model.kind != "quadratic"}
+                          for i, t in enumerate(spec.thrusters)]}
 
 
 def allocation_manifest(spec, alloc) -> dict:

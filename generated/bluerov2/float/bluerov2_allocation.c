@@ -72,6 +72,8 @@ void bluerov2_wrench(const real *f, real *tau) {
   tau[5] = -0.16652364696943195F * f[0] + 0.16652364696943195F * f[1] + 0.17500892834367054F * f[2] - 0.17500892834367054F * f[3];
 }
 
+/* stage by stage over the thrusters (every guess, then every Newton step): the thrusters are
+ * independent, so the core overlaps their chains instead of running one after another */
 void bluerov2_thrust_to_command(const real *f, real *n) {
   n[0] = command_quadratic40(f[0]); /* T1 */
   n[1] = command_quadratic40(f[1]); /* T2 */

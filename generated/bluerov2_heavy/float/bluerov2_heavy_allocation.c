@@ -122,24 +122,28 @@ static const real slope_table_T200[193] = {
   0.027043544255969634F
 };
 
-static real command_T200(real f) {
-  const real f_lo = -30.4F, f_hi = 30.4F;
-  const real step = (f_hi - f_lo) / 192;
-  real x = (f - f_lo) / step, t, t2, t3, n;
-  int k, i;
-  if (!(x > 0.0F)) x = 0.0F;
-  if (x > 192) x = 192;
+/* the initial guess: x = (f - f_lo) / spacing as a product, NaN and out-of-range f to the ends */
+static real guess_T200(real f) {
+  real x = (f - -30.4F) * 3.1578947368421053F, t, t2, t3;
+  int i;
+  x = x > 0.0F ? x : 0.0F;
+  x = x < 192 ? x : 192;
   i = (int)x;
-  if (i > 191) i = 191;
+  i = i < 191 ? i : 191;
   t = x - (real)i;
   t2 = t * t;
   t3 = t2 * t;
-  n = (2 * t3 - 3 * t2 + 1) * table_T200[i] + (t3 - 2 * t2 + t) * slope_table_T200[i]
+  return (2 * t3 - 3 * t2 + 1) * table_T200[i] + (t3 - 2 * t2 + t) * slope_table_T200[i]
     + (3 * t2 - 2 * t3) * table_T200[i + 1] + (t3 - t2) * slope_table_T200[i + 1];
+}
+
+/* Newton from the guess, clamped to the command range (a NaN stays NaN for the loop's guard) */
+static real newton_T200(real n, real f) {
+  int k;
   for (k = 0; k < 1; ++k) {
     n -= (thrust_T200(n) - f) / slope_T200(n);
-    if (n < -0.97F) n = -0.97F;
-    if (n > 0.97F) n = 0.97F;
+    n = n < -0.97F ? -0.97F : n;
+    n = n > 0.97F ? 0.97F : n;
   }
   return n;
 }
@@ -179,15 +183,26 @@ void bluerov2_heavy_wrench(const real *f, real *tau) {
   tau[5] = -0.18879751057680821F * f[0] + 0.18809040379562164F * f[1] + 0.18879751057680821F * f[2] - 0.18879751057680821F * f[3];
 }
 
+/* stage by stage over the thrusters (every guess, then every Newton step): the thrusters are
+ * independent, so the core overlaps their chains instead of running one after another */
 void bluerov2_heavy_thrust_to_command(const real *f, real *n) {
-  n[0] = command_T200(f[0]); /* T1 */
-  n[1] = command_T200(f[1]); /* T2 */
-  n[2] = command_T200(f[2]); /* T3 */
-  n[3] = command_T200(f[3]); /* T4 */
-  n[4] = command_T200(f[4]); /* T5 */
-  n[5] = command_T200(f[5]); /* T6 */
-  n[6] = command_T200(f[6]); /* T7 */
-  n[7] = command_T200(f[7]); /* T8 */
+  real guess[BLUEROV2_HEAVY_N_THRUSTERS];
+  guess[0] = guess_T200(f[0]); /* T1 */
+  guess[1] = guess_T200(f[1]); /* T2 */
+  guess[2] = guess_T200(f[2]); /* T3 */
+  guess[3] = guess_T200(f[3]); /* T4 */
+  guess[4] = guess_T200(f[4]); /* T5 */
+  guess[5] = guess_T200(f[5]); /* T6 */
+  guess[6] = guess_T200(f[6]); /* T7 */
+  guess[7] = guess_T200(f[7]); /* T8 */
+  n[0] = newton_T200(guess[0], f[0]);
+  n[1] = newton_T200(guess[1], f[1]);
+  n[2] = newton_T200(guess[2], f[2]);
+  n[3] = newton_T200(guess[3], f[3]);
+  n[4] = newton_T200(guess[4], f[4]);
+  n[5] = newton_T200(guess[5], f[5]);
+  n[6] = newton_T200(guess[6], f[6]);
+  n[7] = newton_T200(guess[7], f[7]);
 }
 
 void bluerov2_heavy_command_to_thrust(const real *n, real *f) {

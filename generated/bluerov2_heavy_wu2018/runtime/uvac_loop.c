@@ -95,6 +95,8 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   if (c->diagnostics_every < 0) return UVAC_INIT_DIAGNOSTICS_EVERY;
   state->config = *c;
   state->sin_pitch_margin = UVAC_SIN(c->pitch_margin);  /* once, not every tick */
+  /* |cos(pitch)| >= sin(margin + 0.01) at or below it, above sin(margin) by >= 0.01^2 / 2 */
+  state->pitch_clear = UVAC_PI / 2 - c->pitch_margin - UVAC_R(0.01);
   for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
   copy(state->theta_hat, c->theta_hat0, N_B);
   for (i = 0; i < N_F; ++i) state->f_last[i] = state->n_last[i] = 0;
@@ -119,8 +121,9 @@ static unsigned safe_output(UVAC_PREFIX(state) *st, UVAC_PREFIX(output) *out, un
   return out->flags;
 }
 
-static unsigned check_inputs(const UVAC_PREFIX(config) *c, uvac_real sin_pitch_margin,
-                             const UVAC_PREFIX(measurement) *m, const UVAC_PREFIX(setpoint) *sp) {
+static unsigned check_inputs(const UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement) *m,
+                             const UVAC_PREFIX(setpoint) *sp) {
+  const UVAC_PREFIX(config) *c = &st->config;
   unsigned flags = 0;
   int i;
   if (!all_finite(m->eta, N_P) || !all_finite(m->nu, 6)) flags |= UVAC_FAULT_INPUT;
@@ -135,10 +138,10 @@ static unsigned check_inputs(const UVAC_PREFIX(config) *c, uvac_real sin_pitch_m
         UVAC_FABS(m->nu[i + 3]) > c->max_angular_speed)
       flags |= UVAC_FAULT_RANGE;
   }
-#if UVAC_QUATERNION
-  (void)sin_pitch_margin; /* no attitude is singular */
-#else
-  if (UVAC_FABS(UVAC_COS(m->eta[4])) < sin_pitch_margin) flags |= UVAC_FAULT_PITCH;
+#if !UVAC_QUATERNION /* a quaternion attitude is nowhere singular */
+  /* the cos only where the answer is not already known: the same decision, one libm call less */
+  if (UVAC_FABS(m->eta[4]) > st->pitch_clear && UVAC_FABS(UVAC_COS(m->eta[4])) < st->sin_pitch_margin)
+    flags |= UVAC_FAULT_PITCH;
 #endif
   return flags;
 }
@@ -146,8 +149,11 @@ static unsigned check_inputs(const UVAC_PREFIX(config) *c, uvac_real sin_pitch_m
 unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement) *m,
                            const UVAC_PREFIX(setpoint) *sp, UVAC_PREFIX(output) *out) {
   const UVAC_PREFIX(config) *c = &st->config;
-  uvac_real x_r[N_P], xr_dot[6], xr_ddot[6], tau[6], sigma[6], sigma_q[6], e[6], achieved[6];
-  uvac_real theta[N_B], rate[N_B], f[N_F], f_sat[N_F], n[N_F], scale, V = 0, L = 0, s2 = 0, e2 = 0;
+  /* tau, f, n and the achieved wrench are written straight into *out: a failed guard rewrites
+   * every field of it (safe_output), so only the state needs a copy held back until the guard */
+  uvac_real x_r[N_P], xr_dot[6], xr_ddot[6], sigma[6], sigma_q[6], e[6];
+  uvac_real theta[N_B], rate[N_B], f[N_F], scale, V = 0, L = 0, s2 = 0, e2 = 0;
+  uvac_real *tau = out->tau, *f_sat = out->f, *n = out->n, *achieved = out->tau_achieved;
 #if UVAC_QUATERNION
   uvac_real eta[N_P], x_d[N_P]; /* the measured and set-point poses, quaternions normalised */
 #else
@@ -158,7 +164,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
 
   st->ticks++;
   /* 1. input checks */
-  flags = check_inputs(c, st->sin_pitch_margin, m, sp);
+  flags = check_inputs(st, m, sp);
   if (flags) return safe_output(st, out, flags);
 #if UVAC_QUATERNION
   normalised(m->eta, eta);
@@ -245,10 +251,6 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   st->started = 1;
   st->faulted = 0;
 
-  copy(out->tau, tau, 6);
-  copy(out->tau_achieved, achieved, 6);
-  copy(out->f, f_sat, N_F);
-  copy(out->n, n, N_F);
   out->V = V;
   out->L = L;
   out->sigma_norm = UVAC_SQRT(s2);
