@@ -127,15 +127,26 @@ def J_inv(eta: np.ndarray) -> np.ndarray:
     return out
 
 
+def _T_symbolic(phi, theta) -> sp.Matrix:
+    cphi, sphi, cth = sp.cos(phi), sp.sin(phi), sp.cos(theta)
+    return sp.Matrix([[1, sphi * sp.tan(theta), cphi * sp.tan(theta)],
+                      [0, cphi, -sphi],
+                      [0, sphi / cth, cphi / cth]])
+
+
+@lru_cache(maxsize=1)
+def _T_inv_symbolic() -> sp.Matrix:
+    """sympy's LU inverse of T_zyx(phi, theta), simplified once per process for both users:
+    cancel then trigsimp per entry (the same entries as simplify(), in half its time)."""
+    phi, theta = sp.symbols("phi theta", real=True)
+    return _T_symbolic(phi, theta).inv(method="LU").applyfunc(lambda e: sp.trigsimp(sp.cancel(e)))
+
+
 @lru_cache(maxsize=1)
 def _T_inv_function() -> Callable[..., list]:
-    """sympy LU inverse of T_zyx(phi, theta), simplified and lambdified once."""
+    """The simplified inverse of T_zyx, lambdified once."""
     phi, theta = sp.symbols("phi theta", real=True)
-    cphi, sphi, cth = sp.cos(phi), sp.sin(phi), sp.cos(theta)
-    T = sp.Matrix([[1, sphi * sp.tan(theta), cphi * sp.tan(theta)],
-                   [0, cphi, -sphi],
-                   [0, sphi / cth, cphi / cth]])
-    return sp.lambdify((phi, theta), sp.simplify(T.inv(method="LU")).tolist(), modules="math")
+    return sp.lambdify((phi, theta), _T_inv_symbolic().tolist(), modules="math")
 
 
 @lru_cache(maxsize=1)
@@ -154,13 +165,11 @@ def _J_inv_dot_function() -> Callable[..., list]:
     Ry = sp.Matrix([[cth, 0, sth], [0, 1, 0], [-sth, 0, cth]])
     Rz = sp.Matrix([[sp.cos(psi), -sp.sin(psi), 0], [sp.sin(psi), sp.cos(psi), 0], [0, 0, 1]])
     R = Rz * Ry * Rx
-    T = sp.Matrix([[1, sphi * sp.tan(theta), cphi * sp.tan(theta)],
-                   [0, cphi, -sphi],
-                   [0, sphi / cth, cphi / cth]])
+    T = _T_symbolic(phi, theta)
     # R is orthonormal, so R^-1 = R^T (Fossen sec. 2.2.1; orthonormality is checked in the tests);
     # T has no such property: its inverse is computed by sympy (LU) and simplified.
     R_inv = R.T
-    T_inv = sp.simplify(T.inv(method="LU"))
+    T_inv = _T_inv_symbolic()
     euler_rates = T * sp.Matrix([p, q, r])
     angles = (phi, theta, psi)
 
