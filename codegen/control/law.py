@@ -223,14 +223,14 @@ class ControlModel:
         D = D_L + ca.diag(d_Q * ca.fabs(nu))
         V = 0.5 * ca.dot(sigma_q, ca.mtimes(M, sigma_q)) + 0.5 * ca.dot(e, ca.mtimes(ca.DM(g.K), e))
         L = (0.5 * (g.q1 * ca.dot(e_dot, e_dot) + ca.dot(e, ca.DM(g.q2) * e))
-             + 0.5 * ca.dot(sigma, sigma / g.r)
+             + 0.5 * ca.dot(sigma, sigma * ca.DM(1 / g.r))
              + ca.dot(sigma_q, ca.mtimes(D, sigma_q)))
         return V, L
 
     def diagnostics(self, nu, e, sigma, sigma_q, theta_b):
         """V (12), L (11) from values the tick already has: e_dot = (sigma - T12 e) / t11, no
         trigonometry (the loop computes them off the hot path)."""
-        e_dot = (sigma - ca.DM(self.gains.T12) * e) / self.gains.t11
+        e_dot = (sigma - ca.DM(self.gains.T12) * e) * (1 / self.gains.t11)
         return self.v_and_l(theta_b, nu, e, e_dot, sigma, sigma_q)
 
     def lyapunov(self, theta_b, theta_hat):

@@ -95,27 +95,30 @@ def cholesky_solve(M: ca.SX, b: ca.SX) -> ca.SX:
     """
     n = M.shape[0]
     L = [[None] * n for _ in range(n)]
+    # 1 / L_jj once per column, as sqrt(1 / s): every other division becomes a product. Written
+    # 1 / sqrt(s) it would be an inverse node, which CasADi folds back into x / sqrt(s) at each
+    # use (19 more divisions, each ~13 cycles of latency in the factorisation's chain)
+    inv_d = [None] * n
     for j in range(n):
         s = M[j, j]
         for k in range(j):
             s = s - L[j][k] * L[j][k]
-        L[j][j] = ca.sqrt(s)
-        inv_d = 1.0 / L[j][j]
+        inv_d[j] = ca.sqrt(1.0 / s)
         for i in range(j + 1, n):
             s = M[i, j]
             for k in range(j):
                 s = s - L[i][k] * L[j][k]
-            L[i][j] = s * inv_d
+            L[i][j] = s * inv_d[j]
     y = [None] * n
     for i in range(n):
         s = b[i]
         for k in range(i):
             s = s - L[i][k] * y[k]
-        y[i] = s / L[i][i]
+        y[i] = s * inv_d[i]
     x = [None] * n
     for i in reversed(range(n)):
         s = y[i]
         for k in range(i + 1, n):
             s = s - L[k][i] * x[k]
-        x[i] = s / L[i][i]
+        x[i] = s * inv_d[i]
     return ca.vertcat(*x)
