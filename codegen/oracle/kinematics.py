@@ -3,7 +3,7 @@
 Written from Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control* (2011),
 chapter 2, in numpy. Deliberately takes other computational routes than the CasADi model:
 
-- ``J_inv`` is ``blkdiag(R^T, T^-1)`` with T^-1 obtained by sympy (LU inverse of T, simplified),
+- ``J_inv`` is ``blkdiag(R^T, T^-1)`` with T^-1 obtained by sympy (LU solve of T X = I, simplified),
   not the textbook closed form; a numerical ``inv(J)`` loses ~1e-11 relative near pitch +-90 deg,
   where T is ill-conditioned, which is too coarse for a 1e-12 witness;
 - ``J_inv_dot`` differentiates a sympy inverse of J(eta) along ``eta_dot = J(eta) nu``; the
@@ -117,7 +117,7 @@ def J_inv(eta: np.ndarray) -> np.ndarray:
 
     .. math:: J^{-1}(\\eta) = \\mathrm{blkdiag}(R^T, T^{-1})
 
-    Fossen (2011) sec. 2.2.1. R^-1 = R^T (orthonormal); T^-1 is sympy's simplified LU inverse
+    Fossen (2011) sec. 2.2.1. R^-1 = R^T (orthonormal); T^-1 is sympy's simplified LU solve
     of T, lambdified once: well conditioned up to the singularity, unlike ``inv(J)``.
     """
     phi, theta, psi = float(eta[3]), float(eta[4]), float(eta[5])
@@ -136,10 +136,11 @@ def _T_symbolic(phi, theta) -> sp.Matrix:
 
 @lru_cache(maxsize=1)
 def _T_inv_symbolic() -> sp.Matrix:
-    """sympy's LU inverse of T_zyx(phi, theta), simplified once per process for both users:
-    cancel then trigsimp per entry (the same entries as simplify(), in half its time)."""
+    """T_zyx(phi, theta)^-1 by sympy's LU solve of T X = I, simplified once per process for both
+    users: cancel then trigsimp per entry (the entries simplify() gives, in a third of the time
+    of inv() + simplify(); inv() alone spends most of it proving det T != 0 symbolically)."""
     phi, theta = sp.symbols("phi theta", real=True)
-    return _T_symbolic(phi, theta).inv(method="LU").applyfunc(lambda e: sp.trigsimp(sp.cancel(e)))
+    return _T_symbolic(phi, theta).LUsolve(sp.eye(3)).applyfunc(lambda e: sp.trigsimp(sp.cancel(e)))
 
 
 @lru_cache(maxsize=1)

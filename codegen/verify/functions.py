@@ -298,11 +298,13 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     theta_b_nominal = setup.theta_b_nominal if setup is not None else None
     report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
     rng = np.random.default_rng(seed)
+    # preallocated ctypes buffers per function: the per-call marshalling was ~1 s of 500 samples
+    bound = {(p, fn): lib.bind(fn) for p, lib in libs.items() for fn in checks}
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
         report.near_singular += int(abs(np.cos(x["eta"][4])) < 1e-3)
         # the controller gets its own inputs (pitch kept off +-90 deg); the model keeps x
         xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal, setup.attitude)} if control else x
-        for precision, lib in libs.items():
+        for precision in libs:
             rounded = {}
             for tag, values in (("model", x), ("control", xc)):
                 rounded[tag] = values if precision == "double" else \
@@ -312,9 +314,11 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
                 xin = rounded["control" if fn in CONTROL_FUNCTIONS else "model"]
                 args = {n: xin[n] for n in in_names}
                 want = check(args)
-                got = lib.call(fn, **args)
+                f = bound[precision, fn]
+                got = dict(zip(f.output_names, f(**args)))
                 for out in out_names:
-                    report.stat(precision, fn, out).add(got[out], want[out], k)
+                    report.stat(precision, fn, out).add(np.asarray(got[out], dtype=np.float64),
+                                                        want[out], k)
         if progress and (k + 1) % max(1, samples // 20) == 0:
             progress(k + 1, samples)
     return report
