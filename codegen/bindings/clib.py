@@ -41,6 +41,16 @@ def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
     return gen_dir / manifest["precisions"][precision]["library"]
 
 
+def build_all(gen_dir: Path, precisions) -> list[Path]:
+    """build() of several precisions side by side (their build folders are separate): one make
+    per precision, in threads that wait on the compilers."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    precisions = list(precisions)
+    with ThreadPoolExecutor(max_workers=max(1, len(precisions))) as pool:
+        return list(pool.map(lambda p: build(gen_dir, p), precisions))
+
+
 class Library:
     """A compiled generated library of one vehicle and one precision.
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen import spec as specmod
-from codegen.bindings.clib import Library, build, read_manifest
+from codegen.bindings.clib import Library, build_all, read_manifest
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, add_vehicle, finish,
                                 gen_dir_of, output_dir, warn)
 from codegen.errors import CLibError, UsageError
@@ -75,16 +75,12 @@ def cmd_build(args) -> int:
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
     ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
-    from concurrent.futures import ThreadPoolExecutor
-
     precisions = read_manifest(gen_dir)["precisions"]
     for precision in precisions:
         print(f"compiling {gen_dir}/{precision}/*.c (make -C {gen_dir} PRECISION={precision}) ...",
               file=sys.stderr, flush=True)
-    # one make per precision, side by side: their build folders are separate
-    with ThreadPoolExecutor(max_workers=len(precisions)) as pool:
-        for lib in pool.map(lambda p: build(gen_dir, p), precisions):
-            print(f"built {lib}")
+    for lib in build_all(gen_dir, precisions):
+        print(f"built {lib}")
     return 0
 
 

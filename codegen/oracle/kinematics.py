@@ -17,10 +17,12 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-import sympy as sp
+
+if TYPE_CHECKING:   # sympy itself is imported where a symbolic form is built
+    import sympy as sp
 
 __all__ = ["DOF_NAMES", "Smtrx", "Rzyx", "Tzyx", "J", "J_inv", "J_inv_dot", "ssa"]
 
@@ -128,6 +130,7 @@ def J_inv(eta: np.ndarray) -> np.ndarray:
 
 
 def _T_symbolic(phi, theta) -> sp.Matrix:
+    import sympy as sp   # only where a symbolic form is built: the import costs ~0.5 s
     cphi, sphi, cth = sp.cos(phi), sp.sin(phi), sp.cos(theta)
     return sp.Matrix([[1, sphi * sp.tan(theta), cphi * sp.tan(theta)],
                       [0, cphi, -sphi],
@@ -139,6 +142,7 @@ def _T_inv_symbolic() -> sp.Matrix:
     """T_zyx(phi, theta)^-1 by sympy's LU solve of T X = I, simplified once per process for both
     users: cancel then trigsimp per entry (the entries simplify() gives, in a third of the time
     of inv() + simplify(); inv() alone spends most of it proving det T != 0 symbolically)."""
+    import sympy as sp
     phi, theta = sp.symbols("phi theta", real=True)
     return _T_symbolic(phi, theta).LUsolve(sp.eye(3)).applyfunc(lambda e: sp.trigsimp(sp.cancel(e)))
 
@@ -146,6 +150,7 @@ def _T_inv_symbolic() -> sp.Matrix:
 @lru_cache(maxsize=1)
 def _T_inv_function() -> Callable[..., list]:
     """The simplified inverse of T_zyx, lambdified once."""
+    import sympy as sp
     phi, theta = sp.symbols("phi theta", real=True)
     return sp.lambdify((phi, theta), _T_inv_symbolic().tolist(), modules="math")
 
@@ -158,6 +163,7 @@ def _J_inv_dot_function() -> Callable[..., list]:
     Euler-angle rates ``T(phi, theta) [p q r]`` and the position rates ``R [u v w]`` (the latter
     do not enter, since J does not depend on position).
     """
+    import sympy as sp
     phi, theta, psi = sp.symbols("phi theta psi", real=True)
     p, q, r = sp.symbols("p q r", real=True)
     cphi, sphi = sp.cos(phi), sp.sin(phi)

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen import oracle
-from codegen.bindings.clib import Library
+from codegen.bindings.clib import Library, build_all
 from codegen.verify.quaternion_functions import (QUATERNION_PLANT, quaternion_control_oracle,
                                                  quaternion_plant_oracle, sample_quaternion_inputs)
 
@@ -289,7 +289,8 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
 
     gen_dir = Path(gen_dir)
     spec_path = Path(spec_path) if spec_path else gen_dir / "spec.toml"
-    libs = {p: Library(gen_dir, p) for p in precisions}
+    build_all(gen_dir, precisions)   # both precisions compile side by side
+    libs = {p: Library(gen_dir, p, build_first=False) for p in precisions}
     manifest = next(iter(libs.values())).manifest
     names = [p["name"] for p in manifest["theta"]]
     nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
