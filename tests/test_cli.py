@@ -145,3 +145,29 @@ def test_bounds_must_contain_the_nominal_value(tmp_path, capsys):
     assert "control.bounds.M_11" in err and "nominal value 19.86" in err
     assert not out_dir.exists()
     assert main(["check", str(bad)]) == 2
+
+
+def test_verify_overlap_never_leaves_stale_vectors(tmp_path):
+    """uvac verify writes the code first (the compilers start on it) and the reference vectors
+    after: a run stopped in between must leave a folder that the next run regenerates, not one
+    whose old vectors pass for current."""
+    from codegen.verify.generation import VECTORS_FILE, ensure_generated, render_folder
+
+    text = _default_toml()
+    old_spec, new_spec = tmp_path / "old.toml", tmp_path / "new.toml"
+    old_spec.write_text(text)
+    new_spec.write_text(text.replace("mass = 13.5", "mass = 13.6", 1))
+    gen = tmp_path / "gen"
+    ensure_generated(specmod.load_spec(old_spec), gen, ("double",), log=lambda msg: None)
+    old_vectors = (gen / VECTORS_FILE).read_text()
+
+    def interrupted():
+        raise KeyboardInterrupt
+
+    new = specmod.load_spec(new_spec)
+    with pytest.raises(KeyboardInterrupt):
+        ensure_generated(new, gen, ("double",), log=lambda msg: None, on_code=interrupted)
+    assert not (gen / VECTORS_FILE).exists(), "the old spec's vectors survived the new code"
+    ensure_generated(new, gen, ("double",), log=lambda msg: None)
+    vectors = (gen / VECTORS_FILE).read_text()
+    assert vectors == render_folder(new, ("double",))[VECTORS_FILE] != old_vectors

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from codegen import spec as specmod
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_vehicle, control_spec,
                                 gen_dir_of, output_dir)
+from codegen.bindings.clib import build_all
 from codegen.errors import UsageError
+from codegen.export.casadi_backend import PRECISIONS
 from codegen.verify.generation import ensure_generated
 
 
@@ -27,14 +30,22 @@ def cmd_verify(args) -> int:
                          "nothing proves nothing")
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
 
     def progress(done, total):
         print(f"\r  {done}/{total} samples", end="", file=sys.stderr, flush=True)
 
-    report = verify(gen_dir, samples=samples, seed=args.seed,
-                    progress=progress if sys.stderr.isatty() else None,
-                    spec_path=spec.path)   # the oracle reads the spec file itself
+    # the compilers start as soon as the code is on disk and run while the oracle computes
+    # the reference vectors and its cases: neither needs the C
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        started = []
+        start = lambda: started.append(pool.submit(build_all, gen_dir, PRECISIONS))  # noqa: E731
+        ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr), on_code=start)
+        if not started:
+            start()
+        report = verify(gen_dir, samples=samples, seed=args.seed,
+                        progress=progress if sys.stderr.isatty() else None,
+                        spec_path=spec.path,   # the oracle reads the spec file itself
+                        building=started[0])
     if sys.stderr.isatty():
         print(file=sys.stderr)
     print(f"vehicle {spec.name} ({gen_dir})")

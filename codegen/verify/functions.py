@@ -10,13 +10,14 @@ measures the arithmetic of the float code, not the rounding of its inputs.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from codegen import oracle
-from codegen.bindings.clib import Library, build_all
+from codegen.bindings.clib import Library, build_all, read_manifest
 from codegen.verify.quaternion_functions import (QUATERNION_PLANT, quaternion_control_oracle,
                                                  quaternion_plant_oracle, sample_quaternion_inputs)
 
@@ -278,48 +279,69 @@ def function_oracles(manifest: dict, spec_path):
 
 
 def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
-           progress=None, spec_path=None) -> Report:
+           progress=None, spec_path=None, building=None) -> Report:
     """Compare every generated function with the oracle over `samples` random inputs, after the
     spec-level checks (:mod:`codegen.verify_spec`).
 
     The oracle takes every number from the spec file (default: the folder's verbatim copy
-    ``spec.toml``) and only the names of theta and theta_b from the manifest.
+    ``spec.toml``) and only the names of theta and theta_b from the manifest. ``building``: a
+    future of a build_all() the caller already started (default: started here).
     """
     from codegen.verify.spec_checks import spec_checks
 
     gen_dir = Path(gen_dir)
     spec_path = Path(spec_path) if spec_path else gen_dir / "spec.toml"
-    build_all(gen_dir, precisions)   # both precisions compile side by side
+    manifest = read_manifest(gen_dir)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        # the compilers run while the oracle works: its cases need no C (a build error still
+        # surfaces here, after them)
+        if building is None:
+            building = pool.submit(build_all, gen_dir, precisions)
+        cases = _oracle_cases(manifest, spec_path, samples, seed, precisions, progress)
+        building.result()
     libs = {p: Library(gen_dir, p, build_first=False) for p in precisions}
-    manifest = next(iter(libs.values())).manifest
+    report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
+    # preallocated ctypes buffers per function: the per-call marshalling was ~1 s of 500 samples
+    bound = {(p, fn): libs[p].bind(fn) for p, calls in (cases[0][1] if cases else {}).items()
+             for fn, _, _ in calls}
+    for k, (near_singular, per_precision) in enumerate(cases):
+        report.near_singular += near_singular
+        for precision, calls in per_precision.items():
+            for fn, args, want in calls:
+                f = bound[precision, fn]
+                got = dict(zip(f.output_names, f(**args)))
+                for out in ALL_FUNCTIONS[fn][1]:
+                    report.stat(precision, fn, out).add(np.asarray(got[out], dtype=np.float64),
+                                                        want[out], k)
+    return report
+
+
+def _oracle_cases(manifest, spec_path, samples, seed, precisions, progress) -> list:
+    """[(near-singular 0/1, {precision: [(function, inputs, oracle outputs)]})] per sample: the
+    inputs rounded to float for the float build, so its comparison sees the C arithmetic only."""
     names = [p["name"] for p in manifest["theta"]]
     nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
     control = manifest.get("control")
     checks, setup = function_oracles(manifest, spec_path)
     theta_b_nominal = setup.theta_b_nominal if setup is not None else None
-    report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
     rng = np.random.default_rng(seed)
-    # preallocated ctypes buffers per function: the per-call marshalling was ~1 s of 500 samples
-    bound = {(p, fn): lib.bind(fn) for p, lib in libs.items() for fn in checks}
+    cases = []
     for k, x in enumerate(sample_inputs(rng, samples, nominal, names)):
-        report.near_singular += int(abs(np.cos(x["eta"][4])) < 1e-3)
         # the controller gets its own inputs (pitch kept off +-90 deg); the model keeps x
         xc = {**x, **sample_control_inputs(rng, x, theta_b_nominal, setup.attitude)} if control else x
-        for precision in libs:
+        per_precision = {}
+        for precision in precisions:
             rounded = {}
             for tag, values in (("model", x), ("control", xc)):
                 rounded[tag] = values if precision == "double" else \
                     {n: v.astype(np.float32).astype(np.float64) for n, v in values.items()}
+            calls = []
             for fn, check in checks.items():
-                in_names, out_names = ALL_FUNCTIONS[fn]
                 xin = rounded["control" if fn in CONTROL_FUNCTIONS else "model"]
-                args = {n: xin[n] for n in in_names}
-                want = check(args)
-                f = bound[precision, fn]
-                got = dict(zip(f.output_names, f(**args)))
-                for out in out_names:
-                    report.stat(precision, fn, out).add(np.asarray(got[out], dtype=np.float64),
-                                                        want[out], k)
+                args = {n: xin[n] for n in ALL_FUNCTIONS[fn][0]}
+                calls.append((fn, args, check(args)))
+            per_precision[precision] = calls
+        cases.append((int(abs(np.cos(x["eta"][4])) < 1e-3), per_precision))
         if progress and (k + 1) % max(1, samples // 20) == 0:
             progress(k + 1, samples)
-    return report
+    return cases

@@ -15,7 +15,7 @@ from pathlib import Path
 from codegen.export import pipeline
 from codegen.export.casadi_backend import PRECISIONS
 from codegen.export.check_program import VECTORS_FILE, render_vectors
-from codegen.export.generate import render, write_files
+from codegen.export.generate import render as _render, write_files
 from codegen.verify.vectors import vectors_of_files
 
 __all__ = ["render_folder", "generate", "ensure_generated", "golden_differences", "VECTORS_FILE"]
@@ -25,7 +25,7 @@ def render_folder(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, s
     """All files of generated/<vehicle>/, the reference vectors included; writes nothing."""
     import json
 
-    files = render(spec, precisions)
+    files = _render(spec, precisions)
     files[VECTORS_FILE] = render_vectors(json.loads(files["manifest.json"]), vectors_of_files(files))
     return files
 
@@ -36,9 +36,26 @@ def generate(spec, gen_dir: Path, precisions: tuple[str, ...] = PRECISIONS):
     return files, write_files(files, gen_dir)
 
 
-def ensure_generated(spec, gen_dir: Path, precisions=None, log=print) -> None:
-    """Generate gen_dir (with its vectors) when it is missing, stale or has no vectors."""
-    pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_folder,
+def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=None) -> None:
+    """Generate gen_dir (with its vectors) when it is missing, stale or has no vectors.
+
+    With ``on_code``, the code is written first and ``on_code()`` called (a caller starts the
+    compilers there), then the reference vectors are computed and written: they need no C, so
+    the two overlap. The old vectors go first, so an interrupted run leaves the folder stale."""
+    if on_code is None:
+        render_files = render_folder
+    else:
+        def render_files(spec, precisions):
+            import json
+
+            files = _render(spec, precisions)
+            (Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)
+            write_files(files, gen_dir)
+            on_code()
+            files[VECTORS_FILE] = render_vectors(json.loads(files["manifest.json"]),
+                                                 vectors_of_files(files))
+            return files   # the pipeline writes what changed: the vectors
+    pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_files,
                               required=(VECTORS_FILE,))
 
 

@@ -130,12 +130,16 @@ def tick_ops(gen: Path) -> tuple[int, str]:
         f"{ops['diagnostics']} (`diagnostics`) + ~30 (|σ|, wrench error) when computed")
 
 
-def pipeline_seconds() -> float:
-    """spec -> generated -> compiled (both precisions) -> verified (500 samples), in a fresh folder."""
+def pipeline_seconds(steps: bool = False) -> float:
+    """spec -> generated -> compiled (both precisions) -> verified (500 samples), in a fresh
+    folder: one `uvac verify` (it generates, compiles while its oracle works, verifies), or with
+    ``steps`` the three commands generate, build, verify one after another."""
     with tempfile.TemporaryDirectory() as tmp:
+        verify = ["verify", VEHICLE, "--gen", tmp, "--samples", "500"]
+        cmds = ([["generate", VEHICLE, "-o", tmp], ["build", VEHICLE, "--gen", tmp], verify]
+                if steps else [verify])
         t0 = time.perf_counter()
-        for cmd in (["generate", VEHICLE, "-o", tmp], ["build", VEHICLE, "--gen", tmp],
-                    ["verify", VEHICLE, "--gen", tmp, "--samples", "500"]):
+        for cmd in cmds:
             subprocess.run([sys.executable, "-m", "codegen.cli", *cmd], check=True, cwd=ROOT,
                            capture_output=True)
         return time.perf_counter() - t0
@@ -208,6 +212,7 @@ def main() -> int:
 
     print("pipeline ...", file=sys.stderr)
     pipe = [pipeline_seconds() for _ in range(3)]
+    pipe_steps = [pipeline_seconds(steps=True) for _ in range(3)]
 
     eig_ratio = {k: stats(c[k]["HOT"])[0] / e[0] for k, e in eig.items() if e}
 
@@ -239,7 +244,8 @@ def main() -> int:
         f"| Pinocchio RNEA, free-flying rigid body, C++ -O3 | {fmt(rnea) if rnea else 'not available'} | pip `pin`, rigid body only |",
         f"| op-count floor of the hot path | {floor:.0f} ns | {ops} ops / {flops:.2f} flops per ns (this core) |",
         f"| op-count floor with diagnostics | {floor_all:.0f} ns | {ops + diag_ops} ops |",
-        f"| spec -> generated -> compiled -> verified | {statistics.median(pipe):.2f} s ({min(pipe):.2f}–{max(pipe):.2f}) | generate, build both precisions, verify 500 samples |",
+        f"| spec -> generated -> compiled -> verified | {statistics.median(pipe):.2f} s ({min(pipe):.2f}–{max(pipe):.2f}) | one `uvac verify` on an empty folder: generate, build both precisions, verify 500 samples |",
+        f"| the same as three commands | {statistics.median(pipe_steps):.2f} s ({min(pipe_steps):.2f}–{max(pipe_steps):.2f}) | `uvac generate`, `uvac build`, `uvac verify`: three start-ups, no overlap |",
         "", f"Operations of the tick: {ops_text}.", "",
         "## Per stage", "",
         "Each stage of `step()` called alone in a loop (same sweep), double, -O2; the rest of the "
