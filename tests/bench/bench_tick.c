@@ -4,6 +4,8 @@
  *   HOT <repeat> <ns per tick>           the hot path: diagnostics_every = 0
  *   ID <repeat> <ns per inverse_dynamics call>
  *   FLOPS <repeat> <flops per ns>
+ *   PAIR <repeat> <ns per hot tick> <flops per ns>  a hot-path run and a flop probe right after
+ *                                        it: the tick / floor ratio from one phase of the machine
  *   STAGE <name> <repeat> <ns per call>   each stage of step() called alone, same sweep
  * The inputs vary from call to call (a slow sweep) so nothing is hoisted out of the loop. */
 #define _POSIX_C_SOURCE 199309L
@@ -64,7 +66,9 @@ int main(int argc, char **argv) {
       UVAC_PREFIX(step)(&st, &m, &sp, &out);
       sink += (double)out.n[0];
     }
-    printf("%s %d %.3f\n", hot ? "HOT" : "TICK", i / 2, (now_ns() - t0) / (double)n);
+    t0 = (now_ns() - t0) / (double)n;
+    printf("%s %d %.3f\n", hot ? "HOT" : "TICK", i / 2, t0);
+    if (hot) printf("PAIR %d %.3f %.4f\n", i / 2, t0, flop_probe(2000000L, &sink));
   }
   for (r = 0; r < repeats; ++r) {
     double t0 = now_ns();

@@ -47,6 +47,9 @@ def c_bench(gen: Path, precision: str, opt: str, build: Path) -> dict:
     rows = {}
     for line in out.splitlines():
         words = line.split()
+        if words[0] == "PAIR":   # (ns per hot tick, flops per ns) measured back to back
+            rows.setdefault("PAIR", []).append((float(words[2]), float(words[3])))
+            continue
         key = f"{words[0]} {words[1]}" if words[0] == "STAGE" else words[0]
         rows.setdefault(key, []).append(float(words[-1]))
     return rows
@@ -167,6 +170,9 @@ def main() -> int:
     flops = statistics.median(c["double", "-O2"]["FLOPS"])
     ops, diag_ops, ops_text = tick_ops(gen)
     floor, floor_all = ops / flops, (ops + diag_ops) / flops
+    # the ratio to the floor per repeat, each tick run against the flop rate right after it:
+    # this machine's speed drifts by 2x between phases of a run, a ratio of one phase does not
+    floor_ratio = stats([t * f / ops for t, f in c["double", "-O2"]["PAIR"]])
     print("Eigen tick ...", file=sys.stderr)
     eig = {(p, o): eigen_bench(gen, p, o, build) for p in ("double", "float") for o in ("-O2", "-O3")}
 
@@ -262,7 +268,7 @@ def main() -> int:
     lines += [
         f"- operations of the tick (hot path) ≤ 1400: {target(ops <= 1400, str(ops))}",
         f"- tick (hot path), double, -O2 ≤ 250 ns: {target(t <= 250, f'{t:.0f} ns')}; "
-        f"≤ 1.5× the op-count floor: {target(t <= 1.5 * floor, f'{t / floor:.2f}× ({floor:.0f} ns floor)')}; "
+        f"≤ 1.5× the op-count floor: {target(floor_ratio[0] <= 1.5, f'{floor_ratio[0]:.2f}× (median over repeats, each against the flop rate measured right after it; {floor_ratio[1]:.2f}–{floor_ratio[2]:.2f}; {floor:.0f} ns floor)')}; "
         f"with diagnostics every tick {tick_c[0]:.0f} ns ({tick_c[0] / floor_all:.2f}× its floor)",
         f"- ≥ 20× faster than the CasADi Function call: {target(casadi_buffer[0] / t >= 20, f'{casadi_buffer[0] / t:.1f}× (buffer), {casadi_dm[0] / t:.0f}× (DM)')}",
         f"- ≥ 500× faster than the numpy oracle: {target(numpy_tick[0] / t >= 500, f'{numpy_tick[0] / t:.0f}×')}",
