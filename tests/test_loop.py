@@ -90,8 +90,11 @@ def test_command_inversion_is_exact(loops, vehicle):
     lo = np.array([t["thrust_min"] for t in lp.manifest["allocation"]["thrusters"]])
     hi = np.array([t["thrust_max"] for t in lp.manifest["allocation"]["thrusters"]])
     worst = 0.0
+    # each thruster its own point of the sweep (shifted by k/m): the thrusters are inverted stage
+    # by stage, so one thruster's value must not leak into another's
+    shift = np.arange(len(lo)) / len(lo)
     for s in np.linspace(0, 1, 401):
-        f = lo + s * (hi - lo)
+        f = lo + ((s + shift) % 1.0) * (hi - lo)
         n = lp.thrust_to_command(f)
         worst = max(worst, np.abs(lp.command_to_thrust(n) - f).max())
         want = np.array([tick.command(t["model"], x) for t, x in zip(lp.manifest["allocation"]["thrusters"], f)])

@@ -124,4 +124,18 @@ MUTANTS = (
            "T_e^-1 with the cross product's sign flipped", "c_runtime/eigen/uvac_tick_quaternion.hpp",
            "const V3 x = eta * y - eps.cross(y)", "const V3 x = eta * y + eps.cross(y)",
            ("tests/test_eigen_quaternion.py", "-k", "double_equals")),
+    # --- the lean tick and the overlapped pipeline ------------------------------------------
+    Mutant("pitch-clear-too-wide", "loop", "the pitch check skips its cos up to "
+           "pi/2 - margin + 0.01 (inside the margin)", "c_runtime/src/uvac_loop.c",
+           "c->pitch_margin - UVAC_R(0.01);", "c->pitch_margin + UVAC_R(0.01);",
+           (LOOP, "-k", "pitch_check")),
+    Mutant("inversion-newton-from-wrong-guess", "allocation", "each thruster's Newton step "
+           "starts from the first thruster's guess", "codegen/export/templates/allocation.c.j2",
+           "newton_{{ t.cname }}(guess[{{ t.index }}], f[{{ t.index }}])",
+           "newton_{{ t.cname }}(guess[0], f[{{ t.index }}])",
+           (LOOP, "-k", "command_inversion_is_exact"), verify=True),
+    Mutant("stale-vectors-kept", "verify", "uvac verify writes the new code without deleting the "
+           "old reference vectors first", "codegen/verify/generation.py",
+           "(Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)", "None",
+           ("tests/test_cli.py", "-k", "stale_vectors")),
 )
