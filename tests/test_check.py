@@ -145,7 +145,7 @@ def test_vectors_come_from_the_oracle_not_the_model(tmp_path, monkeypatch):
     assert proc.returncode != 0 and len(runs) == 1
     failed = {n for n in runs[0].failures if not n.startswith("loop.")}
     assert failed == {"restoring", "inverse_dynamics", "forward_dynamics", "plant_dynamics",
-                      "control_law", "regressor", "adaptation", "control_step"}
+                      "plant_rk4", "control_law", "regressor", "adaptation", "control_step"}
     assert "loop.tau" in runs[0].failures      # the loop runs the wrong law too
 
 

@@ -20,8 +20,8 @@ DEFAULT = specmod.DEFAULT_VEHICLE
 SAMPLES = 8
 # the functions whose values depend on the linear surge damping X_u (theta DL_1 and theta_b
 # DL_1): everything with D(nu) in it, and the adaptive law through its gain gamma
-USES_X_U = {"damping", "inverse_dynamics", "forward_dynamics", "plant_dynamics", "control_law",
-            "adaptation", "lyapunov", "control_step", "diagnostics"}
+USES_X_U = {"damping", "inverse_dynamics", "forward_dynamics", "plant_dynamics", "plant_rk4",
+            "control_law", "adaptation", "lyapunov", "control_step", "diagnostics"}
 THRUSTER_9 = """[[thrusters]]
 name = "T9"
 position = [0.0, 0.0, 0.1]

@@ -6,7 +6,7 @@ import numpy as np
 
 from codegen import spec as specmod
 from codegen.export.generate import render, write_files
-from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, verify
+from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION, verify
 
 
 def test_generated_c_matches_oracle(generated_dirs, vehicle):
@@ -15,8 +15,10 @@ def test_generated_c_matches_oracle(generated_dirs, vehicle):
     assert report.ok, report.table()
     # the near-singular attitudes reach the model functions
     assert report.near_singular >= 40
-    # the float build is really float and really bounded
-    worst_float = max(s.max_rel for (p, fn, _), s in report.rows.items() if p == "float" and fn != "kinematics")
+    # the float build is really float and really bounded (the functions with a looser bound of
+    # their own, 1/cos(pitch) terms and a 20 ms RK4 step, are held to it by report.ok)
+    worst_float = max(s.max_rel for (p, fn, _), s in report.rows.items()
+                      if p == "float" and fn not in FLOAT_BOUND_BY_FUNCTION)
     worst_double = max(s.max_rel for (p, _, _), s in report.rows.items() if p == "double")
     assert worst_double <= DOUBLE_BOUND < worst_float <= FLOAT_BOUND
 
@@ -38,8 +40,8 @@ def test_verifier_catches_a_model_bug(tmp_path, monkeypatch):
     write_files(render(spec, ("double",)), tmp_path / spec.name)
     report = verify(tmp_path / spec.name, samples=40, precisions=("double",))
     failed = {fn for _, fn, _ in report.failures}
-    assert failed == {"restoring", "inverse_dynamics", "forward_dynamics",
-                      "control_law", "regressor", "adaptation", "control_step", "plant_dynamics"}, report.table()
+    assert failed == {"restoring", "inverse_dynamics", "forward_dynamics", "control_law", "regressor",
+                      "adaptation", "control_step", "plant_dynamics", "plant_rk4"}, report.table()
 
 
 def test_samples_cover_the_edge_cases():

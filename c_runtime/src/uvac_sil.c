@@ -69,11 +69,12 @@ static void thrusters_step(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real 
   }
 }
 
-/* tau_s = tau + [R(eta)^T F; M]: the external force F is given in NED, its moment M in body axes */
+#if UVAC_QUATERNION
+/* tau_s = tau + [R(q)^T F; M]: the external force F is given in NED, its moment M in body axes.
+ * (The Euler plant's generated plant_rk4 turns it at each stage itself.) */
 static void external_wrench(const UVAC_PREFIX(plant) *p, const uvac_real *eta, const uvac_real *tau,
                             uvac_real *tau_s) {
   const uvac_real *F = p->external;
-#if UVAC_QUATERNION
   /* R(q)^T F = F - 2 q0 (eps x F) + 2 eps x (eps x F), q = [q0; eps] normalised (RK4 stages
    * are not exactly unit) */
   const uvac_real *q = eta + 3;
@@ -83,24 +84,10 @@ static void external_wrench(const UVAC_PREFIX(plant) *p, const uvac_real *eta, c
   tau_s[0] = tau[0] + F[0] - 2 * w * c0 + 2 * (y * c2 - z * c1);
   tau_s[1] = tau[1] + F[1] - 2 * w * c1 + 2 * (z * c0 - x * c2);
   tau_s[2] = tau[2] + F[2] - 2 * w * c2 + 2 * (x * c1 - y * c0);
-#else
-  const uvac_real cphi = UVAC_COS(eta[3]), sphi = UVAC_SIN(eta[3]);
-  const uvac_real cth = UVAC_COS(eta[4]), sth = UVAC_SIN(eta[4]);
-  const uvac_real cpsi = UVAC_COS(eta[5]), spsi = UVAC_SIN(eta[5]);
-  /* rows of R^T = columns of R = Rz(psi) Ry(theta) Rx(phi) */
-  tau_s[0] = tau[0] + cpsi * cth * F[0] + spsi * cth * F[1] - sth * F[2];
-  tau_s[1] = tau[1] + (cpsi * sth * sphi - spsi * cphi) * F[0] +
-             (spsi * sth * sphi + cpsi * cphi) * F[1] + cth * sphi * F[2];
-  tau_s[2] = tau[2] + (cpsi * sth * cphi + spsi * sphi) * F[0] +
-             (spsi * sth * cphi - cpsi * sphi) * F[1] + cth * cphi * F[2];
-#endif
   tau_s[3] = tau[3] + F[3];
   tau_s[4] = tau[4] + F[4];
   tau_s[5] = tau[5] + F[5];
 }
-
-#if UVAC_QUATERNION
-#define PLANT_RHS UVAC_PREFIX(quaternion_plant) /* [p; q] pose, any attitude */
 
 /* q / |q|: RK4 drifts off the unit sphere by O(h^5) a step */
 static void normalise_quaternion(uvac_real *q) {
@@ -108,30 +95,41 @@ static void normalise_quaternion(uvac_real *q) {
   int i;
   for (i = 0; i < 4; ++i) q[i] /= n;
 }
-#else
-#define PLANT_RHS UVAC_PREFIX(plant_dynamics) /* Euler-angle pose */
 #endif
 
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real h) {
-  uvac_real fbar[N_F], tau[6], tau_s[6], k_eta[4][N_P], k_nu[4][6], eta[N_P], nu[6];
-  const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
-  int s, i, external = 0;
-  for (i = 0; i < 6; ++i) external |= p->external[i] != 0; /* no rotation of a zero wrench */
+  uvac_real fbar[N_F], tau[6];
+  int i;
   thrusters_step(p, n, h, fbar);
   UVAC_PREFIX(wrench)(fbar, tau);
-  for (s = 0; s < 4; ++s) {
-    uvac_real a = s == 0 ? 0 : (s == 3 ? h : half);
-    for (i = 0; i < N_P; ++i) eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
-    for (i = 0; i < 6; ++i) nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
-    if (external) external_wrench(p, eta, tau, tau_s);
-    PLANT_RHS(eta, nu, external ? tau_s : tau, p->current, p->theta, k_eta[s], k_nu[s]);
-  }
-  for (i = 0; i < N_P; ++i)
-    p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);
-  for (i = 0; i < 6; ++i)
-    p->nu[i] += sixth * (k_nu[0][i] + 2 * k_nu[1][i] + 2 * k_nu[2][i] + k_nu[3][i]);
 #if UVAC_QUATERNION
-  normalise_quaternion(p->eta + 3);
+  {
+    uvac_real tau_s[6], k_eta[4][N_P], k_nu[4][6], eta[N_P], nu[6];
+    const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
+    int s, external = 0;
+    for (i = 0; i < 6; ++i) external |= p->external[i] != 0; /* no rotation of a zero wrench */
+    for (s = 0; s < 4; ++s) {
+      uvac_real a = s == 0 ? 0 : (s == 3 ? h : half);
+      for (i = 0; i < N_P; ++i) eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
+      for (i = 0; i < 6; ++i) nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
+      if (external) external_wrench(p, eta, tau, tau_s);
+      UVAC_PREFIX(quaternion_plant)(eta, nu, external ? tau_s : tau, p->current, p->theta, k_eta[s],
+                                    k_nu[s]);
+    }
+    for (i = 0; i < N_P; ++i)
+      p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);
+    for (i = 0; i < 6; ++i)
+      p->nu[i] += sixth * (k_nu[0][i] + 2 * k_nu[1][i] + 2 * k_nu[2][i] + k_nu[3][i]);
+    normalise_quaternion(p->eta + 3);
+  }
+#else
+  {
+    /* the four stages in one generated call, the external wrench turned at each stage */
+    uvac_real eta[N_P], nu[6];
+    UVAC_PREFIX(plant_rk4)(p->eta, p->nu, tau, p->current, p->theta, p->external, &h, eta, nu);
+    for (i = 0; i < N_P; ++i) p->eta[i] = eta[i];
+    for (i = 0; i < 6; ++i) p->nu[i] = nu[i];
+  }
 #endif
   for (i = 0; i < N_P; ++i) {
     if (!isfinite(p->eta[i])) return -1;

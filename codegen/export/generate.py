@@ -18,7 +18,7 @@ import casadi as ca
 from codegen import __version__
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
                            manifest_section)
-from codegen.model.functions import ModelFunction, model_functions, quaternion_plant
+from codegen.model.functions import ModelFunction, model_functions, plant_rk4, quaternion_plant
 from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
@@ -74,6 +74,9 @@ def exported_functions(spec, cm=None) -> list[ExportedFunction]:
         functions += control_functions(cm, spec.name)
         if cm.spec.control.attitude == "quaternion":   # the SIL plant's pose is [p; q]
             functions.append(quaternion_plant(layout, spec.name))
+        else:   # the SIL's RK4 step of the Euler plant, one call per step
+            functions.append(plant_rk4(next(f for f in functions if f.name == "plant_dynamics"),
+                                       spec.name))
     out = []
     for mf in functions:
         f = row_major(mf.function)

@@ -110,6 +110,40 @@ def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
     return out
 
 
+def plant_rk4(plant: ModelFunction, prefix: str) -> ModelFunction:
+    """One classical RK4 step of plant_dynamics over h, under the generalised force tau plus a
+    constant external wrench (force given in NED, turned into the body by each stage's R^T;
+    moment in body axes): what the SIL integrates. One generated call instead of four, and with
+    the exporter's cse the stages share what depends on theta alone (the factorisation of M).
+    Generated with an Euler-attitude controller, whose SIL plant it is."""
+    ports = {p.name: p for p in plant.inputs}
+    eta, nu, tau, v_c = (ca.SX.sym(k, 6 if k != "v_c" else 3) for k in ("eta", "nu", "tau", "v_c"))
+    theta = ca.SX.sym("theta", ports["theta"].shape[0])
+    external, h = ca.SX.sym("external", 6), ca.SX.sym("h")
+
+    def rate(e, n):
+        R = kinematics.Rzyx(e[3], e[4], e[5])
+        tau_s = tau + ca.vertcat(ca.mtimes(R.T, external[0:3]), external[3:6])
+        return plant.function(e, n, tau_s, v_c, theta)
+
+    k1 = rate(eta, nu)
+    k2 = rate(eta + h / 2 * k1[0], nu + h / 2 * k1[1])
+    k3 = rate(eta + h / 2 * k2[0], nu + h / 2 * k2[1])
+    k4 = rate(eta + h * k3[0], nu + h * k3[1])
+    step = [x + h / 6 * (a + 2 * b + 2 * c + d) for x, a, b, c, d in zip((eta, nu), k1, k2, k3, k4)]
+    ins = (ports["eta"], ports["nu"], ports["tau"], ports["v_c"], ports["theta"],
+           Port("external", (6, 1), "N, N m", "constant external wrench: force in NED, moment in "
+                "body axes", "zeros"),
+           Port("h", (1, 1), "s", "step", "zeros"))
+    outs = (Port("eta_next", (6, 1), "m, rad", "pose after the step"),
+            Port("nu_next", (6, 1), "m/s, rad/s", "body velocity after the step"))
+    f = ca.Function(f"{prefix}_plant_rk4", [eta, nu, tau, v_c, theta, external, h], step,
+                    [p.name for p in ins], [p.name for p in outs])
+    return ModelFunction("plant_rk4", "one RK4 step of plant_dynamics over h with a constant "
+                         "external wrench (force in NED, moment in body axes): what the SIL "
+                         "integrates", ins, outs, f)
+
+
 def quaternion_plant(layout: ThetaLayout, prefix: str) -> ModelFunction:
     """The plant's state derivative with a unit-quaternion pose [p; q] (Fossen (2.83)): what the
     SIL plant of a folder with ``attitude = "quaternion"`` integrates, at any attitude. R comes

@@ -10,8 +10,9 @@ Only the law differs. The tick, in order (the embedded loop's, c_runtime/src/uva
    (x_r, x_r', x_r''), told whether the previous tick saturated (for anti-windup);
 4. allocation (22), direction-preserving saturation and command inversion, clamped to the command
    range: the generated ``allocate``, ``saturate`` and ``thrust_to_command`` of the loop library;
-5. the plant: the SIL plant of c_runtime/src/uvac_sil.c (generated ``plant_dynamics``, RK4,
-   thruster lag / rate limit / deadband) stepped with the commands, ``plant_step`` per sub-step.
+5. the plant: the SIL plant of c_runtime/src/uvac_sil.c (generated ``plant_rk4``, an RK4 step of
+   ``plant_dynamics``; thruster lag / rate limit / deadband) stepped with the commands,
+   ``plant_step`` per sub-step.
 
 The log has the row layout of the C loop's ``sil_run`` (codegen.bindings.loop.LOG_FIELDS), so the
 results, metrics and plots of the C loop apply unchanged. :class:`PaperLaw` is the paper's law on

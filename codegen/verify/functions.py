@@ -26,7 +26,7 @@ DOUBLE_BOUND = 1e-12
 # the worst error is ~1.2e-6 (forward dynamics, large velocities) and ~6e-5 for d/dt J^-1 within
 # 1e-6 rad of pitch +-90 deg, where the Euler rates grow as 1/cos(theta). Bounds leave ~5-8x.
 FLOAT_BOUND = 1e-5
-FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4}  # J: 1/cos(pitch) terms
+FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4, "plant_rk4": 5e-4}  # J: 1/cos(pitch) terms
 CONTROL_FUNCTIONS = {
     "control_law": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("tau", "sigma", "s_q")),
     "regressor": (("eta", "nu", "x_r", "xr_dot", "xr_ddot"), ("psi",)),
@@ -37,6 +37,9 @@ CONTROL_FUNCTIONS = {
                      ("tau", "sigma", "sigma_q", "e", "theta_hat_dot")),
     "diagnostics": (("nu", "e", "sigma", "sigma_q", "theta_hat"), ("V", "L")),
     "reference_accel": (("x_r", "xr_dot", "x_d"), ("xr_ddot",)),   # quaternion variant only
+    # the Euler SIL's RK4 step: the controller's samples (pitch within +-80 deg), where the loop
+    # flies; within 1e-3 rad of +-90 deg a 20 ms step is ill-conditioned in float arithmetic
+    "plant_rk4": (("eta", "nu", "tau", "v_c", "theta", "external", "h"), ("eta_next", "nu_next")),
     **QUATERNION_PLANT,   # the quaternion SIL plant takes the controller's samples: pose [p; q]
 }
 MODEL_EXTRAS = {"plant_dynamics": (("eta", "nu", "tau", "v_c", "theta"), ("eta_dot", "nu_dot"))}
@@ -173,8 +176,12 @@ def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: 
         elif kind == 4:  # zero velocity, zero current
             nu, nu_c = np.zeros(6), np.zeros(6)
         v_c = rng.normal(0, 0.5, 3)
+        # the RK4 step's wrench and step from values already drawn (the random stream of the
+        # other inputs stays as it was): zero with the zero state, else up to ~30 N, 0.5-20 ms
+        external = np.r_[0.5 * tau[3:], 0.2 * tau[:3]] if k % 3 else np.zeros(6)
+        h = np.array([0.0005 + 0.0195 * ((k * 7) % 10) / 9])
         yield {"eta": eta, "nu": nu, "nu_dot": nu_dot, "nu_c": nu_c, "tau": tau, "theta": theta,
-               "v_c": v_c}
+               "v_c": v_c, "external": external, "h": h}
 
 
 def control_oracle(setup):
@@ -257,6 +264,25 @@ def plant_oracle(x: dict, names) -> dict:
                                                            "nu_c": nu_c, "theta": x["theta"]}, names)["nu_dot"]}
 
 
+def plant_rk4_oracle(x: dict, names) -> dict:
+    """The oracle of plant_rk4: the classical RK4 step of :func:`plant_oracle` over h, the
+    external force turned into the body by each stage's R^T (Fossen's Rzyx of the oracle)."""
+    h, F = float(np.asarray(x["h"]).reshape(-1)[0]), x["external"]
+
+    def rate(eta, nu):
+        tau = x["tau"] + np.r_[oracle.Rzyx(*eta[3:6]).T @ F[:3], F[3:]]
+        out = plant_oracle({**x, "eta": eta, "nu": nu, "tau": tau}, names)
+        return out["eta_dot"], out["nu_dot"]
+
+    eta, nu = x["eta"], x["nu"]
+    k1 = rate(eta, nu)
+    k2 = rate(eta + h / 2 * k1[0], nu + h / 2 * k1[1])
+    k3 = rate(eta + h / 2 * k2[0], nu + h / 2 * k2[1])
+    k4 = rate(eta + h * k3[0], nu + h * k3[1])
+    return {"eta_next": eta + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
+            "nu_next": nu + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])}
+
+
 def function_oracles(manifest: dict, spec_path):
     """({function: callable(inputs) -> outputs} of the oracle for every generated function of the
     manifest, the oracle's ControllerSetup or None). Numbers from the spec file, names only from
@@ -266,6 +292,8 @@ def function_oracles(manifest: dict, spec_path):
     generated = {f["name"] for f in manifest["functions"]}
     if "plant_dynamics" in generated:
         checks["plant_dynamics"] = lambda x: plant_oracle(x, names)
+    if "plant_rk4" in generated:
+        checks["plant_rk4"] = lambda x: plant_rk4_oracle(x, names)
     if "quaternion_plant" in generated:
         checks["quaternion_plant"] = lambda x: quaternion_plant_oracle(x, names)
     setup = None

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy_wu2018` instead.
  * vehicle spec sha256 21d4efa4e7b00322baa5b786b64b3423087a213c3a3360a1b5d9192fa888c752; CasADi 3.8.2; precision double.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, plant_rk4 2015.
  */
 #include "bluerov2_heavy_wu2018.h"
 #include "bluerov2_heavy_wu2018_model.h"
@@ -368,4 +368,24 @@ int bluerov2_heavy_wu2018_reference_model(const bluerov2_heavy_wu2018_real *x_r,
   (void)iw;
   (void)w;
   return bluerov2_heavy_wu2018_reference_model_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_wu2018_plant_rk4(const bluerov2_heavy_wu2018_real *eta, const bluerov2_heavy_wu2018_real *nu, const bluerov2_heavy_wu2018_real *tau, const bluerov2_heavy_wu2018_real *v_c, const bluerov2_heavy_wu2018_real *theta, const bluerov2_heavy_wu2018_real *external, const bluerov2_heavy_wu2018_real *h, bluerov2_heavy_wu2018_real *eta_next, bluerov2_heavy_wu2018_real *nu_next) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[7] = {0};
+  casadi_real *res[2] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = eta ? eta : bluerov2_heavy_wu2018_zeros;
+  arg[1] = nu ? nu : bluerov2_heavy_wu2018_zeros;
+  arg[2] = tau ? tau : bluerov2_heavy_wu2018_zeros;
+  arg[3] = v_c ? v_c : bluerov2_heavy_wu2018_zeros;
+  arg[4] = theta ? theta : bluerov2_heavy_wu2018_theta_nominal;
+  arg[5] = external ? external : bluerov2_heavy_wu2018_zeros;
+  arg[6] = h ? h : bluerov2_heavy_wu2018_zeros;
+  res[0] = eta_next;
+  res[1] = nu_next;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_wu2018_plant_rk4_casadi(arg, res, iw, w, 0);
 }
