@@ -254,25 +254,31 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
             "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
 
 
+def _plant_rate(eta, nu, tau, v_c, params) -> tuple[np.ndarray, np.ndarray]:
+    """(eta_dot, nu_dot): eta_dot = J nu; nu_dot with the NED current v_c seen in the body."""
+    nu_c = np.r_[oracle.Rzyx(*eta[3:6]).T @ v_c, 0.0, 0.0, 0.0]
+    return oracle.J(eta) @ nu, oracle.forward_dynamics(eta, nu, tau, nu_c, params)
+
+
+def _parameters(x: dict, names):
+    return oracle.unpack_theta(np.asarray(x["theta"], dtype=float).reshape(-1), names)
+
+
 def plant_oracle(x: dict, names) -> dict:
-    """The oracle of plant_dynamics: eta_dot = J nu; nu_dot with the NED current v_c seen in the
-    body frame."""
-    R = oracle.Rzyx(*x["eta"][3:6])
-    nu_c = np.r_[R.T @ x["v_c"], 0.0, 0.0, 0.0]
-    return {"eta_dot": oracle.J(x["eta"]) @ x["nu"],
-            "nu_dot": oracle.evaluate("forward_dynamics", {"eta": x["eta"], "nu": x["nu"], "tau": x["tau"],
-                                                           "nu_c": nu_c, "theta": x["theta"]}, names)["nu_dot"]}
+    """The oracle of plant_dynamics (:func:`_plant_rate`)."""
+    eta_dot, nu_dot = _plant_rate(x["eta"], x["nu"], x["tau"], x["v_c"], _parameters(x, names))
+    return {"eta_dot": eta_dot, "nu_dot": nu_dot}
 
 
 def plant_rk4_oracle(x: dict, names) -> dict:
     """The oracle of plant_rk4: the classical RK4 step of :func:`plant_oracle` over h, the
     external force turned into the body by each stage's R^T (Fossen's Rzyx of the oracle)."""
     h, F = float(np.asarray(x["h"]).reshape(-1)[0]), x["external"]
+    params = _parameters(x, names)   # once, not per stage
 
     def rate(eta, nu):
         tau = x["tau"] + np.r_[oracle.Rzyx(*eta[3:6]).T @ F[:3], F[3:]]
-        out = plant_oracle({**x, "eta": eta, "nu": nu, "tau": tau}, names)
-        return out["eta_dot"], out["nu_dot"]
+        return _plant_rate(eta, nu, tau, x["v_c"], params)
 
     eta, nu = x["eta"], x["nu"]
     k1 = rate(eta, nu)
