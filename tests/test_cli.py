@@ -171,3 +171,22 @@ def test_verify_overlap_never_leaves_stale_vectors(tmp_path):
     ensure_generated(new, gen, ("double",), log=lambda msg: None)
     vectors = (gen / VECTORS_FILE).read_text()
     assert vectors == render_folder(new, ("double",))[VECTORS_FILE] != old_vectors
+
+
+def test_verify_vectors_computed_meanwhile_report_their_failure(tmp_path, monkeypatch):
+    """The reference vectors are computed in a forked child while the compilers run: when it
+    fails, waiting for it raises, and the folder is left without vectors (so it is regenerated)."""
+    from codegen.errors import UvacError
+    from codegen.verify import generation
+
+    def broken(files):
+        raise RuntimeError("planted: the oracle failed")
+
+    monkeypatch.setattr(generation, "vectors_of_files", broken)
+    gen = tmp_path / "gen"
+    wait = generation.ensure_generated(specmod.load_spec(specmod.DEFAULT_VEHICLE), gen, ("double",),
+                                       log=lambda msg: None, on_code=lambda: None)
+    assert (gen / "manifest.json").is_file()   # the code was written for the compilers
+    with pytest.raises(UvacError, match="reference vectors"):
+        wait()
+    assert not (gen / generation.VECTORS_FILE).exists()

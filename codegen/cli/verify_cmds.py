@@ -35,17 +35,22 @@ def cmd_verify(args) -> int:
         print(f"\r  {done}/{total} samples", end="", file=sys.stderr, flush=True)
 
     # the compilers start as soon as the code is on disk and run while the oracle computes
-    # the reference vectors and its cases: neither needs the C
+    # the reference vectors (in a forked process) and its cases: neither needs the C
     with ThreadPoolExecutor(max_workers=1) as pool:
         started = []
         start = lambda: started.append(pool.submit(build_all, gen_dir, PRECISIONS))  # noqa: E731
-        ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr), on_code=start)
+        vectors = ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr),
+                                   on_code=start)
         if not started:
             start()
-        report = verify(gen_dir, samples=samples, seed=args.seed,
-                        progress=progress if sys.stderr.isatty() else None,
-                        spec_path=spec.path,   # the oracle reads the spec file itself
-                        building=started[0])
+        try:
+            report = verify(gen_dir, samples=samples, seed=args.seed,
+                            progress=progress if sys.stderr.isatty() else None,
+                            spec_path=spec.path,   # the oracle reads the spec file itself
+                            building=started[0])
+        finally:
+            if vectors is not None:
+                vectors()   # the folder's own vectors, computed meanwhile
     if sys.stderr.isatty():
         print(file=sys.stderr)
     print(f"vehicle {spec.name} ({gen_dir})")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from codegen.errors import UvacError
 from codegen.export import pipeline
 from codegen.export.casadi_backend import PRECISIONS
 from codegen.export.check_program import VECTORS_FILE, render_vectors
@@ -36,27 +37,69 @@ def generate(spec, gen_dir: Path, precisions: tuple[str, ...] = PRECISIONS):
     return files, write_files(files, gen_dir)
 
 
-def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=None) -> None:
+def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=None):
     """Generate gen_dir (with its vectors) when it is missing, stale or has no vectors.
 
     With ``on_code``, the code is written first and ``on_code()`` called (a caller starts the
-    compilers there), then the reference vectors are computed and written: they need no C, so
-    the two overlap. The old vectors go first, so an interrupted run leaves the folder stale."""
+    compilers there); the reference vectors, which need no C, are computed meanwhile in a
+    forked process that writes them when done. Returns a callable that waits for that process
+    and raises if it failed (None when nothing was generated). The old vectors go first, so an
+    interrupted run leaves the folder stale."""
     if on_code is None:
-        render_files = render_folder
-    else:
-        def render_files(spec, precisions):
-            import json
+        pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_folder,
+                                  required=(VECTORS_FILE,))
+        return None
+    pending = []
 
-            files = _render(spec, precisions)
-            (Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)
-            write_files(files, gen_dir)
+    def render_files(spec, precisions):
+        files = _render(spec, precisions)
+        (Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)
+        write_files(files, gen_dir)
+        pending.append(_vectors_meanwhile(files, Path(gen_dir)))   # before on_code's threads
+        try:
             on_code()
-            files[VECTORS_FILE] = render_vectors(json.loads(files["manifest.json"]),
-                                                 vectors_of_files(files))
-            return files   # the pipeline writes what changed: the vectors
+        except BaseException:
+            pending[0](cancel=True)
+            raise
+        return files   # written already: the pipeline finds nothing changed
+
     pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_files,
                               required=(VECTORS_FILE,))
+    return pending[0] if pending else None
+
+
+def _write_vectors(files: dict, gen_dir: Path) -> None:
+    import json
+
+    write_files({VECTORS_FILE: render_vectors(json.loads(files["manifest.json"]),
+                                              vectors_of_files(files))}, gen_dir)
+
+
+def _vectors_meanwhile(files: dict, gen_dir: Path):
+    """_write_vectors in a forked child (no start-up: the oracle is already imported), or right
+    here where fork is not available. Returns wait(cancel=False)."""
+    import multiprocessing
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        _write_vectors(files, gen_dir)
+        return lambda cancel=False: None
+    import sys
+
+    for stream in (sys.stdout, sys.stderr):   # else the child flushes their copies again
+        stream.flush()
+    child = multiprocessing.get_context("fork").Process(target=_write_vectors,
+                                                        args=(files, gen_dir), daemon=True)
+    child.start()
+
+    def wait(cancel: bool = False) -> None:
+        if cancel:
+            child.terminate()
+        child.join()
+        if not cancel and child.exitcode != 0:
+            raise UvacError(f"{gen_dir / VECTORS_FILE}: computing the oracle's reference vectors "
+                            f"failed (exit {child.exitcode}; the traceback is above); the "
+                            f"folder has no vectors and will be regenerated")
+    return wait
 
 
 def golden_differences(spec, gen_dir: Path, context: int = 2):
