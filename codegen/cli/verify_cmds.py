@@ -37,17 +37,15 @@ def cmd_verify(args) -> int:
     # the compilers start as soon as the code is on disk and run while the oracle computes
     # the reference vectors (in a forked process) and its cases: neither needs the C
     with ThreadPoolExecutor(max_workers=1) as pool:
-        started = []
-        start = lambda: started.append(pool.submit(build_all, gen_dir, PRECISIONS))  # noqa: E731
-        vectors = ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr),
-                                   on_code=start)
-        if not started:
-            start()
+        building = []   # started by a generation; else verify() starts the build itself
+        vectors = ensure_generated(
+            spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr),
+            on_code=lambda: building.append(pool.submit(build_all, gen_dir, PRECISIONS)))
         try:
             report = verify(gen_dir, samples=samples, seed=args.seed,
                             progress=progress if sys.stderr.isatty() else None,
                             spec_path=spec.path,   # the oracle reads the spec file itself
-                            building=started[0])
+                            building=building[0] if building else None)
         finally:
             if vectors is not None:
                 vectors()   # the folder's own vectors, computed meanwhile

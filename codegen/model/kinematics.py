@@ -34,11 +34,10 @@ def Tzyx(phi, theta) -> ca.SX:
     """Euler-angle rate transform, Theta_dot = T omega (Fossen (2011) (2.29))."""
     cphi, sphi = ca.cos(phi), ca.sin(phi)
     cth, sth = ca.cos(theta), ca.sin(theta)
-    inv_cth = 1 / cth   # one division, four products: a division costs ~13 cycles of latency
     return ca.vertcat(
-        ca.horzcat(1, sphi * sth * inv_cth, cphi * sth * inv_cth),
+        ca.horzcat(1, sphi * sth / cth, cphi * sth / cth),
         ca.horzcat(0, cphi, -sphi),
-        ca.horzcat(0, sphi * inv_cth, cphi * inv_cth),
+        ca.horzcat(0, sphi / cth, cphi / cth),
     )
 
 

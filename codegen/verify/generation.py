@@ -24,11 +24,16 @@ __all__ = ["render_folder", "generate", "ensure_generated", "golden_differences"
 
 def render_folder(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     """All files of generated/<vehicle>/, the reference vectors included; writes nothing."""
+    files = _render(spec, precisions)
+    files[VECTORS_FILE] = _vectors_text(files)
+    return files
+
+
+def _vectors_text(files: dict) -> str:
+    """test/vectors.h of the rendered folder: the oracle's reference vectors."""
     import json
 
-    files = _render(spec, precisions)
-    files[VECTORS_FILE] = render_vectors(json.loads(files["manifest.json"]), vectors_of_files(files))
-    return files
+    return render_vectors(json.loads(files["manifest.json"]), vectors_of_files(files))
 
 
 def generate(spec, gen_dir: Path, precisions: tuple[str, ...] = PRECISIONS):
@@ -69,10 +74,7 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=No
 
 
 def _write_vectors(files: dict, gen_dir: Path) -> None:
-    import json
-
-    write_files({VECTORS_FILE: render_vectors(json.loads(files["manifest.json"]),
-                                              vectors_of_files(files))}, gen_dir)
+    write_files({VECTORS_FILE: _vectors_text(files)}, gen_dir)
 
 
 def _vectors_meanwhile(files: dict, gen_dir: Path):

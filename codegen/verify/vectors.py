@@ -33,7 +33,7 @@ from codegen import oracle
 from codegen.export.check_program import (LOOP_CHECKS, SEGMENT_INTS, SEGMENT_REALS,
                                           ReferenceVectors, function_layout, loop_layout)
 from codegen.verify.functions import (CONTROL_FUNCTIONS, DOUBLE_BOUND, FLOAT_BOUND,
-                                      FLOAT_BOUND_BY_FUNCTION, function_oracles, plant_oracle,
+                                      FLOAT_BOUND_BY_FUNCTION, function_oracles, plant_rk4_oracle,
                                       sample_control_inputs, sample_inputs)
 from codegen.verify import quaternion_vectors as qv
 
@@ -118,16 +118,9 @@ SEGMENTS = (
 
 
 def _rk4(x, tau, T, theta, names):
-    def rhs(s):
-        out = plant_oracle({"eta": s[:6], "nu": s[6:], "tau": tau, "v_c": CURRENT, "theta": theta},
-                           names)
-        return np.r_[out["eta_dot"], out["nu_dot"]]
-
-    k1 = rhs(x)
-    k2 = rhs(x + 0.5 * T * k1)
-    k3 = rhs(x + 0.5 * T * k2)
-    k4 = rhs(x + T * k3)
-    nxt = x + T / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    out = plant_rk4_oracle({"eta": x[:6], "nu": x[6:], "tau": tau, "v_c": CURRENT, "theta": theta,
+                            "external": np.zeros(6), "h": T}, names)
+    nxt = np.r_[out["eta_next"], out["nu_next"]]
     return nxt if np.all(np.isfinite(nxt)) else x
 
 
