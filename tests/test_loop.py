@@ -447,3 +447,56 @@ def test_float_loop_uses_float_maths_only(generated_dirs, tmp_path):
                         "-O2", f"-I{gen}", f"-I{RUNTIME_DIR / 'include'}", "-c",
                         str(RUNTIME_DIR / "src" / src), "-o", str(obj)], check=True)
         assert not _undefined_symbols(obj) & DOUBLE_LIBM
+
+
+RATE_NAN_HARNESS = r"""
+#include <math.h>
+#include <stdio.h>
+#include "uvac_loop.h"
+/* uvac_loop.c is compiled with its control_step renamed to this one: the generated law, then
+ * one NaN in the adaptation rate alone (tau, sigma and e stay finite) */
+int rate_nan_control_step(const uvac_real *eta, const uvac_real *nu, const uvac_real *x_r,
+                          const uvac_real *xr_dot, const uvac_real *xr_ddot, const uvac_real *theta_hat,
+                          uvac_real *tau, uvac_real *sigma, uvac_real *sigma_q, uvac_real *e,
+                          uvac_real *rate) {
+  int rc = UVAC_PREFIX(control_step)(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, tau, sigma, sigma_q, e,
+                                     rate);
+  rate[UVAC_N_THETA_B - 1] = NAN;
+  return rc;
+}
+int main(void) {
+  static UVAC_PREFIX(state) st;
+  UVAC_PREFIX(config) c;
+  UVAC_PREFIX(measurement) m = {{0, 0, 1, 0, 0, 0}, {0.2, 0, 0, 0, 0, 0}};
+  UVAC_PREFIX(setpoint) sp = {{1, 0, 1, 0, 0, 0}};
+  UVAC_PREFIX(output) out;
+  int i, finite = 1;
+  UVAC_PREFIX(default_config)(&c);
+  if (UVAC_PREFIX(init)(&st, &c) != 0) return 2;
+  UVAC_PREFIX(step)(&st, &m, &sp, &out);
+  for (i = 0; i < UVAC_N_THETA_B; ++i) finite &= isfinite(st.theta_hat[i]) != 0;
+  printf("%u %d\n", out.flags, finite);
+  return 0;
+}
+"""
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_nan_adaptation_rate_alone_faults(generated_dirs, tmp_path, precision):
+    """A NaN in one adaptation rate with every other output finite: the tick goes to the safe
+    output and commits no estimate (the check after the projected Euler step, nothing else)."""
+    from codegen.bindings.loop import RUNTIME_DIR
+    gen = generated_dirs[specmod.DEFAULT_VEHICLE] / precision
+    prefix = specmod.DEFAULT_VEHICLE
+    (tmp_path / "harness.c").write_text(RATE_NAN_HARNESS)
+    exe = tmp_path / "harness"
+    flags = ["-std=c99", "-O2", f"-I{gen}", f"-I{RUNTIME_DIR / 'include'}"]
+    loop_obj = tmp_path / "loop.o"
+    subprocess.run(["gcc", *flags, f"-D{prefix}_control_step=rate_nan_control_step", "-c",
+                    str(RUNTIME_DIR / "src" / "uvac_loop.c"), "-o", str(loop_obj)], check=True)
+    subprocess.run(["gcc", *flags, str(tmp_path / "harness.c"), str(loop_obj),
+                    *map(str, gen.glob("*.c")), "-o", str(exe), "-lm"], check=True)
+    flags_out, finite = map(int, subprocess.run([str(exe)], capture_output=True, text=True,
+                                                check=True).stdout.split())
+    assert flags_out & FAULT_INTERNAL and flags_out & FLAG_SAFE_OUTPUT
+    assert finite == 1

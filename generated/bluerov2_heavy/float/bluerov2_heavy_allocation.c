@@ -124,17 +124,19 @@ static const real slope_table_T200[193] = {
 
 /* the initial guess: x = (f - f_lo) / spacing as a product, NaN and out-of-range f to the ends */
 static real guess_T200(real f) {
-  real x = (f - -30.4F) * 3.1578947368421053F, t, t2, t3;
+  real x = (f - -30.4F) * 3.1578947368421053F, t, p0, m0, m1, d;
   int i;
   x = x > 0.0F ? x : 0.0F;
   x = x < 192 ? x : 192;
   i = (int)x;
   i = i < 191 ? i : 191;
   t = x - (real)i;
-  t2 = t * t;
-  t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * table_T200[i] + (t3 - 2 * t2 + t) * slope_table_T200[i]
-    + (3 * t2 - 2 * t3) * table_T200[i + 1] + (t3 - t2) * slope_table_T200[i + 1];
+  p0 = table_T200[i];
+  m0 = slope_table_T200[i];
+  m1 = slope_table_T200[i + 1];
+  d = table_T200[i + 1] - p0;
+  /* the Hermite cubic in Horner form: p0 + t (m0 + t (3 d - 2 m0 - m1 + t (m0 + m1 - 2 d))) */
+  return p0 + t * (m0 + t * (3 * d - 2 * m0 - m1 + t * (m0 + m1 - 2 * d)));
 }
 
 /* Newton from the guess, clamped to the command range (a NaN stays NaN for the loop's guard) */

@@ -1,22 +1,28 @@
 /* runtime/uvac_loop.c: a verbatim copy of c_runtime/src/uvac_loop.c, written by uvac 0.1.0 with the generated code (do not edit here). */
 /* uvac embedded control loop: the tick of c_runtime/README.md. */
+#include <string.h>
 #include "uvac_loop.h"
 
 #define N_B UVAC_N_THETA_B
 #define N_F UVAC_N_THRUSTERS
 #define N_P UVAC_N_POSE /* 6: [p; Euler angles], 7: [p; unit quaternion] */
 
+/* x - x is 0 for a finite x and NaN for an infinite or NaN one, and NaN stays in the sum:
+ * one subtraction and one addition per value, no branch */
 static int all_finite(const uvac_real *x, int n) {
+  uvac_real z0 = 0, z1 = 0;
   int i;
-  for (i = 0; i < n; ++i) {
-    if (!isfinite(x[i])) return 0;
+  for (i = 0; i + 1 < n; i += 2) {
+    z0 += x[i] - x[i];
+    z1 += x[i + 1] - x[i + 1];
   }
-  return 1;
+  if (i < n) z0 += x[i] - x[i];
+  z0 += z1;
+  return z0 == z0;
 }
 
 static void copy(uvac_real *dst, const uvac_real *src, int n) {
-  int i;
-  for (i = 0; i < n; ++i) dst[i] = src[i];
+  memcpy(dst, src, (size_t)n * sizeof *dst);
 }
 
 uvac_real UVAC_PREFIX(ssa)(uvac_real a) {
@@ -146,6 +152,16 @@ static unsigned check_inputs(const UVAC_PREFIX(state) *st, const UVAC_PREFIX(mea
   return flags;
 }
 
+/* one estimate's Euler step, clamped to its projection bounds (NaN passes the clamp) */
+static uvac_real euler_projected(uvac_real theta, uvac_real rate, int i) {
+  uvac_real t = theta + UVAC_PERIOD * rate;
+#if UVAC_PROJECTION
+  t = t < UVAC_PREFIX(theta_b_lower)[i] ? UVAC_PREFIX(theta_b_lower)[i] : t;
+  t = t > UVAC_PREFIX(theta_b_upper)[i] ? UVAC_PREFIX(theta_b_upper)[i] : t;
+#endif
+  return t;
+}
+
 unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement) *m,
                            const UVAC_PREFIX(setpoint) *sp, UVAC_PREFIX(output) *out) {
   const UVAC_PREFIX(config) *c = &st->config;
@@ -194,20 +210,13 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
                                   sigma_q, e, rate);
 
   /* 4. adaptation: explicit Euler over the period, then the projection bounds (the clamp after
-   * the step is the projected step: a rate pushing out of the box ends on its face); the
-   * finiteness of the new estimates is checked in the same pass */
+   * the step is the projected step: a rate pushing out of the box ends on its face); a NaN
+   * passes the clamp and fails the finiteness check after it */
   if (c->adaptive) {
-    for (i = 0; i < N_B; ++i) {
-      uvac_real t = st->theta_hat[i] + UVAC_PERIOD * rate[i];
-#if UVAC_PROJECTION
-      if (t < UVAC_PREFIX(theta_b_lower)[i]) t = UVAC_PREFIX(theta_b_lower)[i];
-      if (t > UVAC_PREFIX(theta_b_upper)[i]) t = UVAC_PREFIX(theta_b_upper)[i];
-      if (t != t) rc = -1; /* the clamp took +-inf to the bounds: only NaN is left */
-#else
-      if (!isfinite(t)) rc = -1;
-#endif
-      theta[i] = t;
-    }
+    /* an even count first: gcc -O2 vectorises a loop only without a remainder */
+    for (i = 0; i < N_B - N_B % 2; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
+    for (; i < N_B; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
+    if (!all_finite(theta, N_B)) rc = -1;
   } else {
     copy(theta, st->theta_hat, N_B);
   }
@@ -217,9 +226,8 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
   UVAC_PREFIX(thrust_to_command)(f_sat, n);
   for (i = 0; i < N_F; ++i) {
-    if (n[i] < UVAC_PREFIX(command_min)[i]) n[i] = UVAC_PREFIX(command_min)[i];
-    if (n[i] > UVAC_PREFIX(command_max)[i]) n[i] = UVAC_PREFIX(command_max)[i];
-    if (n[i] != n[i]) rc = -1; /* clamped: only NaN can be non-finite */
+    uvac_real c = n[i] < UVAC_PREFIX(command_min)[i] ? UVAC_PREFIX(command_min)[i] : n[i];
+    n[i] = c > UVAC_PREFIX(command_max)[i] ? UVAC_PREFIX(command_max)[i] : c; /* NaN stays NaN */
   }
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
@@ -238,7 +246,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   }
 
   /* 9. guard before anything leaves the tick: a failed generated call or a non-finite value */
-  if (rc != 0 || !all_finite(tau, 6) || !all_finite(f_sat, N_F))
+  if (rc != 0 || !all_finite(tau, 6) || !all_finite(f_sat, N_F) || !all_finite(n, N_F))
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
   /* 10. commit the state and the output */
