@@ -180,6 +180,38 @@ def test_J_inv_dot_matches_central_difference(seed):
     np.testing.assert_allclose(J_inv_dot(eta, nu), -J_inv(eta) @ J_dot @ J_inv(eta), atol=1e-7)
 
 
+@pytest.fixture(scope="module")
+def sympy_T_inv():
+    """T^-1 and its time derivative by sympy, an independent derivation of what the oracle
+    builds from rotations: the LU solve of T X = I (simplified), differentiated along the
+    Euler rates T(phi, theta) [p q r]; lambdified."""
+    import sympy as sp
+    phi, theta, p, q, r = sp.symbols("phi theta p q r", real=True)
+    cphi, sphi, tth, cth = sp.cos(phi), sp.sin(phi), sp.tan(theta), sp.cos(theta)
+    T = sp.Matrix([[1, sphi * tth, cphi * tth], [0, cphi, -sphi], [0, sphi / cth, cphi / cth]])
+    T_inv_sym = T.LUsolve(sp.eye(3)).applyfunc(lambda e: sp.trigsimp(sp.cancel(e)))
+    rates = T * sp.Matrix([p, q, r])
+    T_inv_dot_sym = T_inv_sym.diff(phi) * rates[0] + T_inv_sym.diff(theta) * rates[1]
+    return (sp.lambdify((phi, theta), T_inv_sym.tolist(), modules="math"),
+            sp.lambdify((phi, theta, p, q, r), T_inv_dot_sym.tolist(), modules="math"))
+
+
+@pytest.mark.parametrize("pitch", [0.0, 0.7, -1.2, 1.5, 1.5707], ids=["level", "pitch_0.7",
+                         "pitch_-1.2", "pitch_1.5", "within_1e-4_of_singular"])
+def test_T_inv_and_its_derivative_match_sympy(sympy_T_inv, rng, pitch):
+    """The oracle's T^-1 (columns from the elementary rotations) and d/dt J^-1 against
+    sympy's symbolic inverse of T and its derivative, up to the singularity."""
+    T_inv_of, T_inv_dot_of = sympy_T_inv
+    for _ in range(5):
+        eta, nu = _random_eta(rng), _random_nu(rng)
+        eta[4] = pitch
+        want = np.array(T_inv_of(eta[3], eta[4]), dtype=float)
+        np.testing.assert_allclose(J_inv(eta)[3:, 3:], want, rtol=0, atol=1e-15)
+        want_dot = np.array(T_inv_dot_of(eta[3], eta[4], *nu[3:]), dtype=float)
+        scale = max(1.0, np.abs(want_dot).max())
+        np.testing.assert_allclose(J_inv_dot(eta, nu)[3:, 3:], want_dot, rtol=0, atol=1e-13 * scale)
+
+
 def test_J_inv_dot_vanishes_without_rotation(rng):
     nu = np.concatenate([rng.normal(size=3), np.zeros(3)])
     np.testing.assert_array_equal(J_inv_dot(_random_eta(rng), nu), np.zeros((6, 6)))

@@ -352,6 +352,28 @@ def test_regressor_is_linear_and_theta_free(rng, w):
     assert worst < 1e-13
 
 
+def test_last_call_memo_is_invisible(rng, w, monkeypatch):
+    """The oracle's last-call memo of the sliding terms and the regressor changes no bit of the
+    adaptation rate (same inputs, any call order), and a caller writing into a result it got
+    does not reach the next caller."""
+    import codegen.oracle.law as law
+    t11, T12 = w.t11, w.T12
+    gamma = np.full(N_B, 0.3)
+    samples = []
+    for _ in range(5):
+        eta, nu, x_r, xr_dot, _x_d = _random_state(rng)
+        samples.append((eta, nu, x_r, xr_dot, rng.normal(size=6)))
+    memo = [adaptation(*x, THETA, NAMES, t11, T12, gamma) for x in samples for _ in range(2)]
+    st = sliding_terms(*samples[-1], t11, T12)
+    st["s_q"][:] = np.nan
+    assert np.isfinite(sliding_terms(*samples[-1], t11, T12)["s_q"]).all()
+    monkeypatch.setattr(law, "sliding_terms", law.sliding_terms.__wrapped__)
+    monkeypatch.setattr(law, "_regressor_from", law._regressor_from.__wrapped__)
+    plain = [adaptation(*x, THETA, NAMES, t11, T12, gamma) for x in samples for _ in range(2)]
+    for a, b in zip(memo, plain):
+        np.testing.assert_array_equal(a, b)
+
+
 def test_tau_written_out(rng, w):
     """tau = (1/t11)[M s_q_dot + C s_q + D s_q] + g - (1/t11) J^T R^-1 sigma written out here:
     C(nu) s = [-a x s_2; -a x s_1 - b x s_2] with [a; b] = M nu (Kirchhoff / Fossen Thm 3.2),

@@ -27,28 +27,53 @@ def read_manifest(gen_dir: Path) -> dict:
     return json.loads(path.read_text())
 
 
-def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
-    """Compile the shared library of one precision with the generated Makefile; returns its path."""
-    gen_dir = Path(gen_dir)
+def _make_command(gen_dir: Path, precision: str, cflags: str) -> tuple[list[str], Path]:
+    """(the make command of one precision's shared library, the library's path)."""
     manifest = read_manifest(gen_dir)
     if precision not in manifest["precisions"]:
         raise CLibError(f"precision: {precision!r} was not generated in {gen_dir} "
                         f"(have {sorted(manifest['precisions'])})")
     cmd = ["make", "-s", "-C", str(gen_dir), f"PRECISION={precision}", f"CFLAGS={cflags}", "shared"]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    return cmd, gen_dir / manifest["precisions"][precision]["library"]
+
+
+def _built(proc, stdout: str, stderr: str, gen_dir: Path, precision: str) -> None:
     if proc.returncode != 0:
-        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{proc.stdout}{proc.stderr}")
-    return gen_dir / manifest["precisions"][precision]["library"]
+        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{stdout}{stderr}")
+
+
+def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
+    """Compile the shared library of one precision with the generated Makefile; returns its path."""
+    gen_dir = Path(gen_dir)
+    cmd, library = _make_command(gen_dir, precision, cflags)
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    _built(proc, proc.stdout, proc.stderr, gen_dir, precision)
+    return library
+
+
+class PendingBuild:
+    """The shared libraries of several precisions compiling side by side: one make process per
+    precision, started here, with no Python thread waiting on them (the caller may fork while
+    they run). result() waits for all of them and returns the library paths."""
+
+    def __init__(self, gen_dir: Path, precisions, cflags: str = "-O2"):
+        self.gen_dir = Path(gen_dir)
+        self._jobs = []
+        for precision in precisions:
+            cmd, library = _make_command(self.gen_dir, precision, cflags)
+            proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            self._jobs.append((precision, proc, library))
+
+    def result(self) -> list[Path]:
+        for precision, proc, _ in self._jobs:
+            stdout, stderr = proc.communicate()
+            _built(proc, stdout, stderr, self.gen_dir, precision)
+        return [library for _, _, library in self._jobs]
 
 
 def build_all(gen_dir: Path, precisions) -> list[Path]:
-    """build() of several precisions side by side (their build folders are separate): one make
-    per precision, in threads that wait on the compilers."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    precisions = list(precisions)
-    with ThreadPoolExecutor(max_workers=max(1, len(precisions))) as pool:
-        return list(pool.map(lambda p: build(gen_dir, p), precisions))
+    """build() of several precisions side by side (their build folders are separate)."""
+    return PendingBuild(gen_dir, precisions).result()
 
 
 class Library:

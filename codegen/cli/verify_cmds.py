@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from codegen import spec as specmod
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_vehicle, control_spec,
                                 gen_dir_of, output_dir)
-from codegen.bindings.clib import build_all
+from codegen.bindings.clib import PendingBuild
 from codegen.errors import UsageError
 from codegen.export.casadi_backend import PRECISIONS
 from codegen.verify.generation import ensure_generated
@@ -36,19 +35,17 @@ def cmd_verify(args) -> int:
 
     # the compilers start as soon as the code is on disk and run while the oracle computes
     # the reference vectors (in a forked process) and its cases: neither needs the C
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        building = []   # started by a generation; else verify() starts the build itself
-        vectors = ensure_generated(
-            spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr),
-            on_code=lambda: building.append(pool.submit(build_all, gen_dir, PRECISIONS)))
-        try:
-            report = verify(gen_dir, samples=samples, seed=args.seed,
-                            progress=progress if sys.stderr.isatty() else None,
-                            spec_path=spec.path,   # the oracle reads the spec file itself
-                            building=building[0] if building else None)
-        finally:
-            if vectors is not None:
-                vectors()   # the folder's own vectors, computed meanwhile
+    building = []   # started by a generation; else verify() starts the build itself
+    vectors = ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr),
+                               on_code=lambda: building.append(PendingBuild(gen_dir, PRECISIONS)))
+    try:
+        report = verify(gen_dir, samples=samples, seed=args.seed,
+                        progress=progress if sys.stderr.isatty() else None,
+                        spec_path=spec.path,   # the oracle reads the spec file itself
+                        building=building[0] if building else None)
+    finally:
+        if vectors is not None:
+            vectors()   # the folder's own vectors, computed meanwhile
     if sys.stderr.isatty():
         print(file=sys.stderr)
     print(f"vehicle {spec.name} ({gen_dir})")

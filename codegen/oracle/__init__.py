@@ -1,4 +1,4 @@
-"""Independent numpy (+ sympy) oracle of the 6-DOF vehicle model, written from the equations.
+"""Independent numpy oracle of the 6-DOF vehicle model, written from the equations.
 
 The witness against which the CasADi model and the generated C are judged (docs/design.md,
 rung 1). It imports nothing from the rest of ``codegen`` and never imports casadi.
@@ -22,7 +22,7 @@ from .base import (BIAS_NAMES, BaseLayout, base_from_parameters, base_layout, ba
 from .dynamics import (coriolis, damping, damping_matrix, forward_dynamics, gvect,
                        inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
 from .gains import optimal_gains, riccati_residual
-from .kinematics import DOF_NAMES, J, J_inv, J_inv_dot, Rzyx, Smtrx, Tzyx, ssa
+from .kinematics import DOF_NAMES, J, J_inv, J_inv_dot, Rzyx, Smtrx, T_inv, Tzyx, ssa
 from .law import (adaptation, closed_loop_rhs, control_law, diagnostics, h_term, lyapunov,
                   regressor, sliding_terms, tracking_errors)
 from .parameters import (M_RB_matrix, ThetaLayout, ThetaNameError, VehicleParameters,
@@ -36,7 +36,7 @@ from .vehicle import (Vehicle, allocation_matrices, base_map, read_vehicle, regr
 
 __all__ = [
     "FUNCTIONS", "evaluate", "OracleInputError", "DOF_NAMES",
-    "Smtrx", "Rzyx", "Tzyx", "J", "J_inv", "J_inv_dot", "ssa",
+    "Smtrx", "Rzyx", "Tzyx", "T_inv", "J", "J_inv", "J_inv_dot", "ssa",
     "M_RB_matrix", "mass_matrix", "m2c", "nu_c_dot", "coriolis", "damping_matrix", "damping",
     "gvect", "restoring", "inverse_dynamics", "forward_dynamics",
     "ThetaLayout", "ThetaNameError", "VehicleParameters", "theta_layout", "unpack_theta",

@@ -3,11 +3,13 @@
 Written from Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control* (2011),
 chapter 2, in numpy. Deliberately takes other computational routes than the CasADi model:
 
-- ``J_inv`` is ``blkdiag(R^T, T^-1)`` with T^-1 obtained by sympy (LU solve of T X = I, simplified),
-  not the textbook closed form; a numerical ``inv(J)`` loses ~1e-11 relative near pitch +-90 deg,
-  where T is ill-conditioned, which is too coarse for a 1e-12 witness;
-- ``J_inv_dot`` differentiates a sympy inverse of J(eta) along ``eta_dot = J(eta) nu``; the
-  expression is built and lambdified once (first call) and cached.
+- ``J_inv`` is ``blkdiag(R^T, T^-1)`` with T^-1 built from the definition of the Euler rates
+  (products of the elementary rotations), not the textbook closed form the model writes; a
+  numerical ``inv(J)`` loses ~1e-11 relative near pitch +-90 deg, where T is ill-conditioned,
+  which is too coarse for a 1e-12 witness;
+- ``J_inv_dot`` differentiates those products (``dR/dt = R S(omega)``) instead of writing out
+  the derivative entry by entry. tests/test_oracle.py checks both against sympy's LU inverse
+  of T and its derivative, and against finite differences.
 
 Conventions: NED earth frame, body x forward / y starboard / z down,
 ``eta = [x y z phi theta psi]``, ``nu = [u v w p q r]``, SI units, angles in rad.
@@ -16,15 +18,10 @@ Conventions: NED earth frame, body x forward / y starboard / z down,
 from __future__ import annotations
 
 import math
-from functools import lru_cache
-from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-if TYPE_CHECKING:   # sympy itself is imported where a symbolic form is built
-    import sympy as sp
-
-__all__ = ["DOF_NAMES", "Smtrx", "Rzyx", "Tzyx", "J", "J_inv", "J_inv_dot", "ssa"]
+__all__ = ["DOF_NAMES", "Smtrx", "Rzyx", "Tzyx", "T_inv", "J", "J_inv", "J_inv_dot", "ssa"]
 
 #: the six degrees of freedom in SNAME order: the order of eta, nu and tau
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -119,91 +116,68 @@ def J_inv(eta: np.ndarray) -> np.ndarray:
 
     .. math:: J^{-1}(\\eta) = \\mathrm{blkdiag}(R^T, T^{-1})
 
-    Fossen (2011) sec. 2.2.1. R^-1 = R^T (orthonormal); T^-1 is sympy's simplified LU solve
-    of T, lambdified once: well conditioned up to the singularity, unlike ``inv(J)``.
+    Fossen (2011) sec. 2.2.1. R^-1 = R^T (orthonormal); T^-1 from the definition of the Euler
+    rates (:func:`T_inv`): no division, so well conditioned up to the singularity, unlike
+    ``inv(J)``.
     """
     phi, theta, psi = float(eta[3]), float(eta[4]), float(eta[5])
     out = np.zeros((6, 6))
     out[0:3, 0:3] = Rzyx(phi, theta, psi).T
-    out[3:6, 3:6] = np.array(_T_inv_function()(phi, theta), dtype=float)
+    out[3:6, 3:6] = T_inv(phi, theta)
     return out
 
 
-def _T_symbolic(phi, theta) -> sp.Matrix:
-    import sympy as sp   # only where a symbolic form is built: the import costs ~0.5 s
-    cphi, sphi, cth = sp.cos(phi), sp.sin(phi), sp.cos(theta)
-    return sp.Matrix([[1, sphi * sp.tan(theta), cphi * sp.tan(theta)],
-                      [0, cphi, -sphi],
-                      [0, sphi / cth, cphi / cth]])
+def _Rx(phi: float) -> np.ndarray:
+    c, s = math.cos(phi), math.sin(phi)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-@lru_cache(maxsize=1)
-def _T_inv_symbolic() -> sp.Matrix:
-    """T_zyx(phi, theta)^-1 by sympy's LU solve of T X = I, simplified once per process for both
-    users: cancel then trigsimp per entry (the entries simplify() gives, in a third of the time
-    of inv() + simplify(); inv() alone spends most of it proving det T != 0 symbolically)."""
-    import sympy as sp
-    phi, theta = sp.symbols("phi theta", real=True)
-    return _T_symbolic(phi, theta).LUsolve(sp.eye(3)).applyfunc(lambda e: sp.trigsimp(sp.cancel(e)))
+def _Ry(theta: float) -> np.ndarray:
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-@lru_cache(maxsize=1)
-def _T_inv_function() -> Callable[..., list]:
-    """The simplified inverse of T_zyx, lambdified once."""
-    import sympy as sp
-    phi, theta = sp.symbols("phi theta", real=True)
-    return sp.lambdify((phi, theta), _T_inv_symbolic().tolist(), modules="math")
+_E1, _E2, _E3 = np.eye(3)
 
 
-@lru_cache(maxsize=1)
-def _J_inv_dot_function() -> Callable[..., list]:
-    """Build (once) the lambdified ``d/dt J^-1(eta)`` as a function of (phi, theta, psi, p, q, r).
+def T_inv(phi: float, theta: float) -> np.ndarray:
+    """``[p, q, r] = T_inv(phi, theta) [phi_dot, theta_dot, psi_dot]``, from what the zyx Euler
+    rates are: each turns about its own intermediate axis, carried into body axes,
 
-    The sympy inverse of J (block-wise) is differentiated w.r.t. the Euler angles and contracted with the
-    Euler-angle rates ``T(phi, theta) [p q r]`` and the position rates ``R [u v w]`` (the latter
-    do not enter, since J does not depend on position).
+    .. math:: \\omega = \\dot\\phi e_1 + \\dot\\theta R_x^T e_2 + \\dot\\psi R_x^T R_y^T e_3,
+
+    so the columns of T^-1 are e_1, R_x(phi)^T e_2 and R_x(phi)^T R_y(theta)^T e_3 (Fossen (2011)
+    sec. 2.2.1): products of the elementary rotations, never the closed form the model writes.
     """
-    import sympy as sp
-    phi, theta, psi = sp.symbols("phi theta psi", real=True)
-    p, q, r = sp.symbols("p q r", real=True)
-    cphi, sphi = sp.cos(phi), sp.sin(phi)
-    cth, sth = sp.cos(theta), sp.sin(theta)
-    Rx = sp.Matrix([[1, 0, 0], [0, cphi, -sphi], [0, sphi, cphi]])
-    Ry = sp.Matrix([[cth, 0, sth], [0, 1, 0], [-sth, 0, cth]])
-    Rz = sp.Matrix([[sp.cos(psi), -sp.sin(psi), 0], [sp.sin(psi), sp.cos(psi), 0], [0, 0, 1]])
-    R = Rz * Ry * Rx
-    T = _T_symbolic(phi, theta)
-    # R is orthonormal, so R^-1 = R^T (Fossen sec. 2.2.1; orthonormality is checked in the tests);
-    # T has no such property: its inverse is computed by sympy (LU) and simplified.
-    R_inv = R.T
-    T_inv = _T_inv_symbolic()
-    euler_rates = T * sp.Matrix([p, q, r])
-    angles = (phi, theta, psi)
-
-    def d_dt(block: sp.Matrix) -> sp.Matrix:
-        return sum((block.diff(a) * euler_rates[k] for k, a in enumerate(angles)),
-                   sp.zeros(3, 3))
-
-    # the derivative is left unsimplified: simplify() cost 1.5-3 s of every process, and the
-    # lambdified forms agree to 1.5e-15 relative, within 1e-3 rad of pitch +-90 deg too
-    full = sp.diag(d_dt(R_inv), d_dt(T_inv))
-    return sp.lambdify((phi, theta, psi, p, q, r), full.tolist(), modules="math", cse=True)
+    Rx_T = _Rx(phi).T
+    return np.column_stack([_E1, Rx_T @ _E2, Rx_T @ (_Ry(theta).T @ _E3)])
 
 
 def J_inv_dot(eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
     """Time derivative of ``J^-1(eta(t))`` along ``eta_dot = J(eta) nu``.
 
     .. math::
-        \\dot{J}^{-1} = \\sum_{k} \\frac{\\partial J^{-1}}{\\partial \\eta_k}(\\eta)\\,
-        [J(\\eta)\\nu]_k
+        \\frac{d}{dt} R^T = -S(\\omega) R^T, \\qquad
+        \\frac{d}{dt} T^{-1} = [0,\\; -\\dot\\phi S(e_1) R_x^T e_2,\\;
+        -\\dot\\phi S(e_1) R_x^T R_y^T e_3 - \\dot\\theta R_x^T S(e_2) R_y^T e_3]
 
-    Fossen (2011) sec. 2.2 (differentiated kinematics); computed by sympy differentiation of
-    the sympy inverse of J, lambdified once and cached. Depends on the Euler angles of ``eta``
-    and on the angular velocity ``nu[3:6]`` only.
+    from ``dR/dt = R S(omega)`` and ``dR_x/dt = R_x S(e_1) phi_dot``, ``dR_y/dt = R_y S(e_2)
+    theta_dot`` (Fossen (2011) sec. 2.2), with the Euler rates ``T(phi, theta) omega``.
+    Depends on the Euler angles of ``eta`` and on the angular velocity ``nu[3:6]`` only.
     """
-    f = _J_inv_dot_function()
-    return np.array(f(float(eta[3]), float(eta[4]), float(eta[5]),
-                      float(nu[3]), float(nu[4]), float(nu[5])), dtype=float)
+    phi, theta, psi = float(eta[3]), float(eta[4]), float(eta[5])
+    omega = np.asarray(nu[3:6], dtype=float)
+    phi_dot, theta_dot, _ = Tzyx(phi, theta) @ omega
+    Rx_T, Ry_T_e3 = _Rx(phi).T, _Ry(theta).T @ _E3
+    S1 = Smtrx(_E1)
+    out = np.zeros((6, 6))
+    out[0:3, 0:3] = -Smtrx(omega) @ Rzyx(phi, theta, psi).T
+    out[3:6, 3:6] = np.column_stack([
+        np.zeros(3),
+        -phi_dot * (S1 @ (Rx_T @ _E2)),
+        -phi_dot * (S1 @ (Rx_T @ Ry_T_e3)) - theta_dot * (Rx_T @ (Smtrx(_E2) @ Ry_T_e3)),
+    ])
+    return out
 
 
 def ssa(angle):

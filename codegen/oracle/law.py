@@ -50,7 +50,7 @@ from .base import base_layout, bias_of, unpack_base
 from .dynamics import gvect, m2c
 from .kinematics import J, J_inv, J_inv_dot, Rzyx, ssa
 from .reference import YAW, reference_rhs
-from .shapes import as_diag6, as_vec6
+from .shapes import as_diag6, as_vec6, last_call
 
 __all__ = ["tracking_errors", "sliding_terms", "h_term", "control_law", "regressor",
            "adaptation", "lyapunov", "closed_loop_rhs"]
@@ -69,6 +69,7 @@ def tracking_errors(eta, nu, x_r, xr_dot):
     return e, J(eta) @ nu - xr_dot
 
 
+@last_call
 def sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11: float, T12) -> dict[str, np.ndarray]:
     """Errors, sliding vectors and the reference velocity of the law.
 
@@ -159,13 +160,20 @@ def _unit_parameters(names: tuple[str, ...]):
     return tuple(np.array([d[i] for d in decoded]) for i in range(5))
 
 
+def _cross_rows(A: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """a x v for every row a of A (k x 3): np.cross spends ~60 us a call on broadcasting."""
+    return np.column_stack([A[:, 1] * v[2] - A[:, 2] * v[1],
+                            A[:, 2] * v[0] - A[:, 0] * v[2],
+                            A[:, 0] * v[1] - A[:, 1] * v[0]])
+
+
 def _h_batch(M, D_L, d_Q, rest, bias, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
     """:func:`_h_from` for a stack of parameter sets (first axis k), the same formula vectorised:
     ``C(nu) s = [[0, -S(a)], [-S(a), -S(b)]] s`` (m2c, Fossen Theorem 3.2) with ``S(a) x = a x x``."""
     M = 0.5 * (M + M.transpose(0, 2, 1))
     a = M[:, :3, :3] @ nu[:3] + M[:, :3, 3:] @ nu[3:]
     b = M[:, 3:, :3] @ nu[:3] + M[:, 3:, 3:] @ nu[3:]
-    Cs = np.concatenate([-np.cross(a, s_q[3:]), -np.cross(a, s_q[:3]) - np.cross(b, s_q[3:])],
+    Cs = np.concatenate([-_cross_rows(a, s_q[3:]), -_cross_rows(a, s_q[:3]) - _cross_rows(b, s_q[3:])],
                         axis=1)
     Ds = D_L @ s_q + d_Q * (np.abs(nu) * s_q)
     # g is linear in (W - B, r_g W - r_b B): gvect at the four unit coefficient sets
@@ -175,6 +183,7 @@ def _h_batch(M, D_L, d_Q, rest, bias, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
     return (M @ s_q_dot + Cs + Ds) / t11 + rest @ G.T - bias @ psi_b(eta).T
 
 
+@last_call
 def _regressor_from(eta, nu, s_q, s_q_dot, names, t11) -> np.ndarray:
     """Columns h(e_k) of the regressor: h evaluated at each unit vector of theta_b (batched)."""
     names = tuple(base_layout(names).names)

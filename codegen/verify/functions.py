@@ -10,14 +10,13 @@ measures the arithmetic of the float code, not the rounding of its inputs.
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from codegen import oracle
-from codegen.bindings.clib import Library, build_all, read_manifest
+from codegen.bindings.clib import Library, PendingBuild, read_manifest
 from codegen.verify.quaternion_functions import (QUATERNION_PLANT, quaternion_control_oracle,
                                                  quaternion_plant_oracle, sample_quaternion_inputs)
 
@@ -319,20 +318,19 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
 
     The oracle takes every number from the spec file (default: the folder's verbatim copy
     ``spec.toml``) and only the names of theta and theta_b from the manifest. ``building``: a
-    future of a build_all() the caller already started (default: started here).
+    PendingBuild the caller already started (default: started here).
     """
     from codegen.verify.spec_checks import spec_checks
 
     gen_dir = Path(gen_dir)
     spec_path = Path(spec_path) if spec_path else gen_dir / "spec.toml"
     manifest = read_manifest(gen_dir)
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        # the compilers run while the oracle works: its cases need no C (a build error still
-        # surfaces here, after them)
-        if building is None:
-            building = pool.submit(build_all, gen_dir, precisions)
-        cases = _oracle_cases(manifest, spec_path, samples, seed, precisions, progress)
-        building.result()
+    # the compilers run while the oracle works: its cases need no C (a build error still
+    # surfaces here, after them)
+    if building is None:
+        building = PendingBuild(gen_dir, precisions)
+    cases = _oracle_cases(manifest, spec_path, samples, seed, precisions, progress)
+    building.result()
     libs = {p: Library(gen_dir, p, build_first=False) for p in precisions}
     report = Report(samples, spec=spec_checks(manifest, spec_path, libs))
     # preallocated ctypes buffers per function: the per-call marshalling was ~1 s of 500 samples

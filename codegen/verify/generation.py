@@ -46,8 +46,9 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=No
     """Generate gen_dir (with its vectors) when it is missing, stale or has no vectors.
 
     With ``on_code``, the code is written first and ``on_code()`` called (a caller starts the
-    compilers there); the reference vectors, which need no C, are computed meanwhile in a
-    forked process that writes them when done. Returns a callable that waits for that process
+    compilers there, as processes: no thread may run when this process forks); the reference
+    vectors, which need no C, are computed meanwhile in a forked process that writes them when
+    done. Returns a callable that waits for that process
     and raises if it failed (None when nothing was generated). The old vectors go first, so an
     interrupted run leaves the folder stale."""
     if on_code is None:
@@ -60,12 +61,8 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=No
         files = _render(spec, precisions)
         (Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)
         write_files(files, gen_dir)
-        pending.append(_vectors_meanwhile(files, Path(gen_dir)))   # before on_code's threads
-        try:
-            on_code()
-        except BaseException:
-            pending[0](cancel=True)
-            raise
+        on_code()
+        pending.append(_vectors_meanwhile(files, Path(gen_dir)))
         return files   # written already: the pipeline finds nothing changed
 
     pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_files,
