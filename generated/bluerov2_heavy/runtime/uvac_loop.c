@@ -158,6 +158,8 @@ static uvac_real euler_projected(uvac_real theta, uvac_real rate, int i) {
 #if UVAC_PROJECTION
   t = t < UVAC_PREFIX(theta_b_lower)[i] ? UVAC_PREFIX(theta_b_lower)[i] : t;
   t = t > UVAC_PREFIX(theta_b_upper)[i] ? UVAC_PREFIX(theta_b_upper)[i] : t;
+#else
+  (void)i; /* no bounds without projection */
 #endif
   return t;
 }
