@@ -500,3 +500,18 @@ def test_nan_adaptation_rate_alone_faults(generated_dirs, tmp_path, precision):
                                                 check=True).stdout.split())
     assert flags_out & FAULT_INTERNAL and flags_out & FLAG_SAFE_OUTPUT
     assert finite == 1
+
+
+def test_sil_run_into_a_given_log(loops):
+    """sil_run writes into a log it is given (the same rows as into its own) and names the
+    field and the rule when the log does not fit."""
+    lp = loops(specmod.DEFAULT_VEHICLE)
+    setpoints = np.tile([1.0, 0, 2.0, 0, 0, 0], (50, 1))
+    runs = []
+    for log in (None, np.full((50, lp.log_cols), np.nan)):
+        state, plant = lp.new_state(lp.config(start_at_setpoint=1)), lp.plant(setpoints[0])
+        runs.append(lp.sil_run(state, plant, setpoints, 5, log=log))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    state, plant = lp.new_state(lp.config()), lp.plant(setpoints[0])
+    with pytest.raises(ValueError, match=r"log: must be a C-contiguous float64 array of shape \(50,"):
+        lp.sil_run(state, plant, setpoints, 5, log=np.zeros((49, lp.log_cols)))

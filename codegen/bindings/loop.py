@@ -266,13 +266,20 @@ class LoopLibrary:
             p.theta_b[:] = list(map(float, theta_b))
         return p
 
-    def sil_run(self, state, plant, setpoints: np.ndarray, substeps: int) -> np.ndarray:
-        """Run len(setpoints) ticks inside C; returns the log (ticks x log_cols)."""
+    def sil_run(self, state, plant, setpoints: np.ndarray, substeps: int, log=None) -> np.ndarray:
+        """Run len(setpoints) ticks inside C; returns the log (ticks x log_cols, float64: a
+        view of ``log`` in the double build). ``log``: a C-contiguous (ticks x log_cols) array
+        of the build's precision to write into (default: a new one), for repeated runs."""
         sp = np.ascontiguousarray(setpoints, dtype=self.dtype).reshape(-1, self.pose)
-        log = np.zeros((sp.shape[0], self.log_cols), dtype=self.dtype)
+        if log is None:
+            log = np.zeros((sp.shape[0], self.log_cols), dtype=self.dtype)
+        elif (log.shape != (sp.shape[0], self.log_cols) or log.dtype != self.dtype
+              or not log.flags.c_contiguous):
+            raise ValueError(f"log: must be a C-contiguous {self.dtype.__name__} array of shape "
+                             f"({sp.shape[0]}, {self.log_cols}), got {log.dtype} {log.shape}")
         P = ctypes.POINTER(self._R)
         done = self._sil_run(ctypes.byref(state), ctypes.byref(plant), sp.ctypes.data_as(P),
                              sp.shape[0], int(substeps), log.ctypes.data_as(P))
         if done < 0:
             raise CLibError(f"{self.prefix}_sil_run: plant delay {plant.delay} outside 0..{MAX_DELAY}")
-        return log[:done].astype(np.float64)
+        return log[:done].astype(np.float64, copy=False)

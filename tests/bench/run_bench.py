@@ -184,14 +184,18 @@ def main() -> int:
     T = lp.period
     ticks = 12001
     setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(ticks)])
-    batch = []
+    # the C batch into a log allocated once, and through the wrapper with a new log each run,
+    # as a one-off simulation does (the two agree since the wrapper stopped copying the log)
+    log = np.zeros((ticks, lp.log_cols))
+    batch, wrapped = [], []
     for _ in range(5):
-        st = lp.new_state(lp.config(start_at_setpoint=1))
-        plant = lp.plant(setpoints[0])
-        t0 = time.perf_counter_ns()
-        lp.sil_run(st, plant, setpoints, 5)
-        batch.append((time.perf_counter_ns() - t0) / ticks)
-    batch = stats(batch)
+        for times, buf in ((batch, log), (wrapped, None)):
+            st = lp.new_state(lp.config(start_at_setpoint=1))
+            plant = lp.plant(setpoints[0])
+            t0 = time.perf_counter_ns()
+            lp.sil_run(st, plant, setpoints, 5, log=buf)
+            times.append((time.perf_counter_ns() - t0) / ticks)
+    batch, wrapped = stats(batch), stats(wrapped)
     sil_steps = 5 / (batch[0] * 1e-9)
 
     print("CasADi Function and numpy oracle ...", file=sys.stderr)
@@ -241,7 +245,8 @@ def main() -> int:
                      f"g++ -ffp-contract=off -DNDEBUG; {ratio} |")
     lines += [
         f"| C tick through ctypes, one call per tick | {fmt(ctypes_call)} | Python loop |",
-        f"| C batch `sil_run` per tick (tick + 5 RK4 plant steps) | {fmt(batch)} | {sil_steps / 1e6:.2f} M plant steps/s |",
+        f"| C batch `sil_run` per tick (tick + 5 RK4 plant steps + the log row) | {fmt(batch)} | {sil_steps / 1e6:.2f} M plant steps/s |",
+        f"| the same through the Python wrapper, a new log each run | {fmt(wrapped)} | {5 / (wrapped[0] * 1e-9) / 1e6:.2f} M plant steps/s |",
         f"| CasADi Function `control_step`, `buffer()` call from Python | {fmt(casadi_buffer)} | the law + adaptation only |",
         f"| CasADi Function `control_step`, DM arguments | {fmt(casadi_dm)} | |",
         f"| numpy oracle tick (`OracleLoop.step`) | {fmt(numpy_tick)} | independent reference |",
