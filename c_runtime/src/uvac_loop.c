@@ -227,8 +227,8 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
   UVAC_PREFIX(thrust_to_command)(f_sat, n);
   for (i = 0; i < N_F; ++i) {
-    uvac_real c = n[i] < UVAC_PREFIX(command_min)[i] ? UVAC_PREFIX(command_min)[i] : n[i];
-    n[i] = c > UVAC_PREFIX(command_max)[i] ? UVAC_PREFIX(command_max)[i] : c; /* NaN stays NaN */
+    uvac_real above = n[i] < UVAC_PREFIX(command_min)[i] ? UVAC_PREFIX(command_min)[i] : n[i];
+    n[i] = above > UVAC_PREFIX(command_max)[i] ? UVAC_PREFIX(command_max)[i] : above; /* NaN stays */
   }
   UVAC_PREFIX(wrench)(f_sat, achieved);
 

@@ -48,9 +48,9 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=No
     With ``on_code``, the code is written first and ``on_code()`` called (a caller starts the
     compilers there, as processes: no thread may run when this process forks); the reference
     vectors, which need no C, are computed meanwhile in a forked process that writes them when
-    done. Returns a callable that waits for that process
-    and raises if it failed (None when nothing was generated). The old vectors go first, so an
-    interrupted run leaves the folder stale."""
+    done. Returns a callable that waits for that process and raises if it failed (None when
+    nothing was generated). The old vectors go first, so an interrupted run leaves the folder
+    stale."""
     if on_code is None:
         pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_folder,
                                   required=(VECTORS_FILE,))
