@@ -54,6 +54,20 @@ def test_pure_wrench_is_the_largest_inside_the_limits(vehicle):
             assert np.max(np.maximum(1.001 * f / hi, 1.001 * f / lo)) > 1.0
 
 
+def test_pure_wrench_of_one_way_thrusters_is_quiet():
+    """Thrusters that only push (thrust_min = 0), beside allocation entries that are exactly 0:
+    0/0 in the branch np.where drops must not reach the operator as a RuntimeWarning, and every
+    figure is still a finite force >= 0."""
+    from dataclasses import replace
+    import warnings
+    spec = specmod.load_spec(specmod.DEFAULT_VEHICLE)
+    one_way = replace(spec, thrusters=tuple(replace(t, thrust_min=0.0) for t in spec.thrusters))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        pos, neg = au.pure_wrench(one_way)
+    assert all(math.isfinite(a) and a >= 0 for a in pos + neg if a is not None)
+
+
 @pytest.mark.parametrize("vehicle", VEHICLES)
 def test_top_speed_balances_the_damping(vehicle):
     spec = specmod.load_spec(vehicle)

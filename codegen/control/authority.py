@@ -84,7 +84,7 @@ def pure_wrench(spec, alloc=None) -> tuple[list, list]:
         col = alloc.T[:, j]
         for sign, out in ((1.0, pos), (-1.0, neg)):
             d = sign * col
-            with np.errstate(divide="ignore"):
+            with np.errstate(divide="ignore", invalid="ignore"):   # where() drops those
                 a = np.where(d > 1e-15, hi / d, np.where(d < -1e-15, lo / d, np.inf))
             out[dof] = float(a.min())
     return pos, neg
