@@ -37,9 +37,9 @@ def _make_command(gen_dir: Path, precision: str, cflags: str) -> tuple[list[str]
     return cmd, gen_dir / manifest["precisions"][precision]["library"]
 
 
-def _built(proc, stdout: str, stderr: str, gen_dir: Path, precision: str) -> None:
-    if proc.returncode != 0:
-        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{stdout}{stderr}")
+def _built(returncode: int, output: str, gen_dir: Path, precision: str) -> None:
+    if returncode != 0:
+        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{output}")
 
 
 def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
@@ -47,7 +47,7 @@ def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
     gen_dir = Path(gen_dir)
     cmd, library = _make_command(gen_dir, precision, cflags)
     proc = subprocess.run(cmd, capture_output=True, text=True)
-    _built(proc, proc.stdout, proc.stderr, gen_dir, precision)
+    _built(proc.returncode, proc.stdout + proc.stderr, gen_dir, precision)
     return library
 
 
@@ -67,7 +67,7 @@ class PendingBuild:
     def result(self) -> list[Path]:
         for precision, proc, _ in self._jobs:
             stdout, stderr = proc.communicate()
-            _built(proc, stdout, stderr, self.gen_dir, precision)
+            _built(proc.returncode, stdout + stderr, self.gen_dir, precision)
         return [library for _, _, library in self._jobs]
 
 

@@ -76,12 +76,12 @@ def _write_vectors(files: dict, gen_dir: Path) -> None:
 
 def _vectors_meanwhile(files: dict, gen_dir: Path):
     """_write_vectors in a forked child (no start-up: the oracle is already imported), or right
-    here where fork is not available. Returns wait(cancel=False)."""
+    here where fork is not available. Returns wait(), which raises if the child failed."""
     import multiprocessing
 
     if "fork" not in multiprocessing.get_all_start_methods():
         _write_vectors(files, gen_dir)
-        return lambda cancel=False: None
+        return lambda: None
     import sys
 
     for stream in (sys.stdout, sys.stderr):   # else the child flushes their copies again
@@ -90,11 +90,9 @@ def _vectors_meanwhile(files: dict, gen_dir: Path):
                                                         args=(files, gen_dir), daemon=True)
     child.start()
 
-    def wait(cancel: bool = False) -> None:
-        if cancel:
-            child.terminate()
+    def wait() -> None:
         child.join()
-        if not cancel and child.exitcode != 0:
+        if child.exitcode != 0:
             raise UvacError(f"{gen_dir / VECTORS_FILE}: computing the oracle's reference vectors "
                             f"failed (exit {child.exitcode}; the traceback is above); the "
                             f"folder has no vectors and will be regenerated")
