@@ -507,11 +507,12 @@ def test_sil_run_into_a_given_log(loops):
     field and the rule when the log does not fit."""
     lp = loops(specmod.DEFAULT_VEHICLE)
     setpoints = np.tile([1.0, 0, 2.0, 0, 0, 0], (50, 1))
-    runs = []
-    for log in (None, np.full((50, lp.log_cols), np.nan)):
+    runs, given = [], np.full((50, lp.log_cols), np.nan)
+    for log in (None, given):
         state, plant = lp.new_state(lp.config(start_at_setpoint=1)), lp.plant(setpoints[0])
         runs.append(lp.sil_run(state, plant, setpoints, 5, log=log))
     np.testing.assert_array_equal(runs[0], runs[1])
+    np.testing.assert_array_equal(given, runs[0])   # written in place, every row
     state, plant = lp.new_state(lp.config()), lp.plant(setpoints[0])
     with pytest.raises(ValueError, match=r"log: must be a C-contiguous float64 array of shape \(50,"):
         lp.sil_run(state, plant, setpoints, 5, log=np.zeros((49, lp.log_cols)))
