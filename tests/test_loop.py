@@ -174,7 +174,7 @@ REALISM = {
     "ideal": {},
     # thrust lag 0.1 s, rate limit, deadband, 2 ticks of delay and noise: every branch of the
     # thrusters' dynamics and of the measurement path
-    "lag-delay-noise": dict(thrust_lag=0.1, rate_limit=150.0, deadband=0.03, delay=2,
+    "lag-delay-noise": dict(thrust_lag=0.1, rate_limit=20.0, deadband=0.03, delay=2,
                             noise=(0.02, 0.005, 0.02, 0.005), seed=3),
     # a tether-like constant wrench: force along north, east, down [N], moment body [N m]
     "external-wrench": dict(external=np.array([3.0, -2.0, 4.0, 0.2, -0.1, 0.3])),
@@ -202,6 +202,10 @@ def test_engines_agree(generated_dirs, realism):
         lag = np.abs(c.stacked("eta_meas") - c.stacked("eta")).max()
         thrust_gap = max(np.abs(c[f"thrust_{n}"] - c[f"f_{n}"]).max() for n in c.thrusters)
         assert lag > 0.01 and thrust_gap > 1.0
+        # the rate limit binds: some tick's thrust change is the most it allows, none more
+        step = max(np.abs(np.diff(c[f"thrust_{n}"])).max() for n in c.thrusters)
+        allowed = cfg.rate_limit * sim.control["period"]
+        assert 0.999 * allowed <= step <= (1 + 1e-9) * allowed
 
 
 # --- faults ----------------------------------------------------------------------------------

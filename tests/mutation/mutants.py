@@ -148,6 +148,24 @@ MUTANTS = (
            "flipped in its t^2 coefficient", "codegen/export/templates/allocation.c.j2",
            "3 * d - 2 * m0 - m1", "3 * d - 2 * m0 + m1", (LOOP, "-k", "command_inversion_is_exact"),
            verify=True),
+    # --- the SIL's realism (thruster dynamics, delay) and the bias regressor --------------------
+    Mutant("sil-lag-end-thrust", "sil", "the rigid body sees the thrust at the end of the step, "
+           "not its mean under the lag", "c_runtime/src/uvac_sil.c",
+           "mean = target[i] + (f - target[i]) * decay / x;", "mean = f_new;",
+           (LOOP, "-k", "engines_agree")),
+    Mutant("sil-ramp-mean-end", "sil", "a rate-limited thrust's mean over the step taken at the "
+           "ramp's end", "c_runtime/src/uvac_sil.c", "mean = f + step / 2;", "mean = f + step;",
+           (LOOP, "-k", "engines_agree")),
+    Mutant("sil-deadband-ignored", "sil", "the thrusters' deadband ignored",
+           "c_runtime/src/uvac_sil.c", "if (UVAC_FABS(n[i]) < p->deadband[i]) target[i] = 0;", "",
+           (LOOP, "-k", "engines_agree")),
+    Mutant("sil-delay-one-short", "sil", "the measurement one tick younger than the delay",
+           "c_runtime/src/uvac_sil.c", "long back = p->ticks < p->delay ? p->ticks : p->delay;",
+           "long back = p->ticks < p->delay ? p->ticks : p->delay - (p->delay > 0);",
+           (LOOP, "-k", "engines_agree")),
+    Mutant("bias-force-not-rotated-back", "control", "the bias force enters the body through R "
+           "instead of R^T", "codegen/control/law.py", "return ca.diagcat(R.T, ca.SX.eye(3))",
+           "return ca.diagcat(R, ca.SX.eye(3))", VERIFY, verify=True),
     Mutant("stale-vectors-kept", "verify", "uvac verify writes the new code without deleting the "
            "old reference vectors first", "codegen/verify/generation.py",
            "(Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)", "None",
