@@ -65,6 +65,11 @@ def test_make_check_passes_on_a_copy_outside_the_repository(tmp_path, cc, cflags
     errors = {r.precision: max(e for n, (e, *_) in r.rows.items() if not n.startswith("loop."))
               for r in runs}
     assert errors["double"] <= 1e-12 < 1e-8 < errors["float"]   # really two precisions
+    # other flags in the same folder rebuild the self-test, not replay the last compiler's
+    again = "-O1 -g" if cflags is None else "-O2"
+    proc, runs = _make_check(folder, CC=cc, CFLAGS=again)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert len(re.findall(rf"^{cc} .*{re.escape(again)} ", proc.stdout, re.M)) == 2, proc.stdout
 
 
 @pytest.mark.parametrize("name", [v for v in specmod.shipped_vehicles() if v != DEFAULT])

@@ -190,3 +190,37 @@ def test_verify_vectors_computed_meanwhile_report_their_failure(tmp_path, monkey
     with pytest.raises(UvacError, match="reference vectors"):
         wait()
     assert not (gen / generation.VECTORS_FILE).exists()
+
+
+@pytest.mark.parametrize("command", [["verify", "--gen"], ["build", "--gen"], ["generate", DEFAULT, "-o"]])
+def test_another_vehicles_folder_is_never_written_over(tmp_path, command, capsys):
+    """--gen / -o on a folder generated for another vehicle (here with the default vehicle, as a
+    user who forgets the VEHICLE argument would) is refused, and the folder is left as it was."""
+    folder = tmp_path / "minirov"
+    folder.mkdir()
+    manifest = json.dumps({"vehicle": "minirov", "spec_hash": "0", "tool_version": "0",
+                           "precisions": ["double"]})
+    (folder / "manifest.json").write_text(manifest)
+    assert main(command + [str(folder)]) == 2
+    err = capsys.readouterr().err
+    assert "'minirov'" in err and f"'{DEFAULT}'" in err and "Nothing was written" in err
+    assert [p.name for p in folder.iterdir()] == ["manifest.json"]
+    assert (folder / "manifest.json").read_text() == manifest
+
+
+def test_a_custom_specs_folder_says_how_to_regenerate_it(tmp_path, capsys):
+    """The banners of a folder generated from a spec file outside the shipped ones name the
+    folder's own spec.toml (the vehicle's name alone finds only shipped specs), and doing what
+    they say regenerates the folder unchanged."""
+    spec = tmp_path / "myrov.toml"
+    spec.write_text(_default_toml().replace('name = "bluerov2_heavy"', 'name = "myrov"', 1))
+    folder = tmp_path / "gen"
+    assert main(["generate", str(spec), "-o", str(folder)]) == 0
+    banner = (folder / "double" / "myrov.c").read_text().splitlines()[1]
+    assert "regenerate with `uvac generate <this folder>/spec.toml -o <this folder>`" in banner
+    assert "uvac generate myrov`" not in (folder / "README.md").read_text()
+    capsys.readouterr()
+    assert main(["generate", str(folder / "spec.toml"), "-o", str(folder)]) == 0
+    assert "(0 changed)" in capsys.readouterr().out
+    # the shipped spec by name keeps its short form
+    assert "`uvac generate bluerov2_heavy`" in (ROOT / "generated" / DEFAULT / "README.md").read_text()

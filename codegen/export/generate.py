@@ -16,6 +16,7 @@ from pathlib import Path
 import casadi as ca
 
 from codegen import __version__
+from codegen import spec as specmod
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
                            manifest_section)
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4, quaternion_plant
@@ -211,6 +212,7 @@ def manifest(spec, ctx: list[dict], cm=None) -> dict:
         "control": control_manifest(cm) if cm is not None else None,
         "loop": manifest_section(),   # the embedded loop's flag bits and config defaults
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,
+        "regenerate": regenerate_command(spec),
         "vehicle": spec.name, "prefix": spec.name, "spec_hash": spec.spec_hash(),
         "sources": list(spec.sources),
         "conventions": {"earth_frame": "NED", "body_frame": "x forward, y starboard, z down (SNAME)",
@@ -230,6 +232,15 @@ def manifest(spec, ctx: list[dict], cm=None) -> dict:
     }
 
 
+def regenerate_command(spec) -> str:
+    """What the folder's banners tell a reader to run: the shipped name for a shipped spec, else
+    the folder's own verbatim copy of its spec (a spec's name alone finds only shipped ones)."""
+    if spec.path is not None and spec.name in specmod.shipped_vehicles() \
+            and Path(spec.path).resolve() == specmod.resolve(spec.name).resolve():
+        return f"uvac generate {spec.name}"
+    return "uvac generate <this folder>/spec.toml -o <this folder>"
+
+
 def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     """All files of generated/<vehicle>/ as {relative path: text}; writes nothing."""
     cm = control_model(spec)
@@ -240,6 +251,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     env = environment()
     prefix = spec.name
     base = {"prefix": prefix, "PREFIX": prefix.upper(), "vehicle": spec.name,
+            "regenerate": man["regenerate"],
             "tool_version": __version__, "casadi_version": ca.__version__,
             "spec_hash": man["spec_hash"], "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),

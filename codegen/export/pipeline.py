@@ -11,6 +11,7 @@ from pathlib import Path
 
 from codegen import __version__
 from codegen import spec as specmod
+from codegen.errors import UsageError
 from codegen.export.casadi_backend import PRECISIONS
 from codegen.export.generate import render, write_files
 
@@ -24,12 +25,24 @@ def read_manifest_or_none(gen_dir: Path):
         return None
 
 
+def check_owner(spec, gen_dir: Path) -> None:
+    """Never write one vehicle's code over another's: a folder whose manifest names another
+    vehicle is refused (a stale folder of the same vehicle is regenerated as usual)."""
+    man = read_manifest_or_none(gen_dir)
+    owner = man.get("vehicle") if isinstance(man, dict) else None
+    if owner is not None and owner != spec.name:
+        raise UsageError(f"{gen_dir}: holds the generated code of vehicle {owner!r}, not of "
+                         f"{spec.name!r}; name its spec (its copy: {Path(gen_dir) / 'spec.toml'}) "
+                         "or choose another folder. Nothing was written")
+
+
 def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, render_files=render,
                      required=()) -> None:
     """Generate gen_dir when it is missing, was generated from another spec or tool version, or
     lacks one of the ``required`` files. ``render_files(spec, precisions)`` renders the folder
     (default: the generator's code alone; codegen.verify.generation passes the one that adds the
     oracle's reference vectors)."""
+    check_owner(spec, gen_dir)
     precisions = tuple(precisions or PRECISIONS)
     man = read_manifest_or_none(gen_dir)
     try:

@@ -192,7 +192,8 @@ def report(results: list[VehicleResult]) -> str:
                   "float's relative precision at the magnitudes of the tick. Q15.16 cannot hold the "
                   "adaptation gains (up to ~2.4e5) and loses the small reference increments: the check "
                   "above shows that overflows are counted, not wrapped. For a new vehicle: run "
-                  "`make verify-eigen`, read the tightest headroom, and keep a few bits of margin on it."]
+                  "`uvac verify --eigen SPEC`, read the tightest headroom, and keep a few bits of "
+                  "margin on it."]
     return "\n".join(lines) + "\n"
 
 

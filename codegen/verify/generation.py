@@ -38,6 +38,7 @@ def _vectors_text(files: dict) -> str:
 
 def generate(spec, gen_dir: Path, precisions: tuple[str, ...] = PRECISIONS):
     """Render everything, then write what changed: (files, changed paths)."""
+    pipeline.check_owner(spec, gen_dir)
     files = render_folder(spec, precisions)
     return files, write_files(files, gen_dir)
 

@@ -7,7 +7,7 @@
 * **changed**: a number or a setting beyond rounding (relative 1e-12): theta's nominal values,
   gains, bounds, allocation matrices, limits, the reference model, ...;
 * **notes**: what does not change what the code computes: versions, the spec hash, sources,
-  descriptions and units, operation counts and work sizes.
+  descriptions and units, operation counts and work sizes, the regeneration command.
 """
 
 from __future__ import annotations
@@ -16,7 +16,8 @@ import math
 
 # leaves that never change what the code computes (last path component, or a path prefix)
 _NOTE_KEYS = {"tool_version", "casadi_version", "spec_hash", "sources", "description", "unit",
-              "ops", "work", "casadi_symbol", "tool", "library", "conventions", "definition"}
+              "ops", "work", "casadi_symbol", "tool", "library", "conventions", "definition",
+              "regenerate"}
 NUMBER_RTOL = 1e-12
 
 

@@ -26,18 +26,26 @@ OUT := $(BUILD_DIR)/$(PRECISION)
 OBJ := $(patsubst $(PRECISION)/%.c,$(OUT)/%.o,$(SRC))
 PIC_OBJ := $(OBJ:.o=.pic.o)
 
-.PHONY: all static shared check clean
+.PHONY: all static shared check clean FORCE
 
 all: static shared
+
+# the compiler and its flags as a file that changes when they do: another CC or CFLAGS
+# recompiles instead of reusing the objects (or the self-test) the last compiler built
+COMPILE := $(CC) $(WARNINGS) $(CFLAGS)
+$(BUILD_DIR)/%/flags: FORCE
+	@mkdir -p $(@D)
+	@echo '$(COMPILE)' | cmp -s - $@ || echo '$(COMPILE)' > $@
+.PRECIOUS: $(BUILD_DIR)/%/flags
 
 static: $(OUT)/libbluerov2_heavy_wu2018.a
 shared: $(OUT)/libbluerov2_heavy_wu2018.so
 
-$(OUT)/%.o: $(PRECISION)/%.c $(wildcard $(PRECISION)/*.h)
+$(OUT)/%.o: $(PRECISION)/%.c $(wildcard $(PRECISION)/*.h) $(OUT)/flags
 	@mkdir -p $(OUT)
 	$(CC) $(WARNINGS) $(CFLAGS) -I$(PRECISION) -c $< -o $@
 
-$(OUT)/%.pic.o: $(PRECISION)/%.c $(wildcard $(PRECISION)/*.h)
+$(OUT)/%.pic.o: $(PRECISION)/%.c $(wildcard $(PRECISION)/*.h) $(OUT)/flags
 	@mkdir -p $(OUT)
 	$(CC) $(WARNINGS) $(CFLAGS) -fPIC -I$(PRECISION) -c $< -o $@
 
@@ -54,7 +62,7 @@ CHECK_SRC  = $(RUNTIME)/uvac_loop.c test/check.c
 CHECK_INC  = -I$(RUNTIME) -Itest
 RUN       ?=
 
-$(BUILD_DIR)/%/check/bluerov2_heavy_wu2018_check: %/bluerov2_heavy_wu2018_model.c %/bluerov2_heavy_wu2018.c %/bluerov2_heavy_wu2018_allocation.c %/bluerov2_heavy_wu2018.h %/bluerov2_heavy_wu2018_model.h %/uvac_vehicle.h $(RUNTIME)/uvac_loop.h $(CHECK_SRC) test/vectors.h
+$(BUILD_DIR)/%/check/bluerov2_heavy_wu2018_check: %/bluerov2_heavy_wu2018_model.c %/bluerov2_heavy_wu2018.c %/bluerov2_heavy_wu2018_allocation.c %/bluerov2_heavy_wu2018.h %/bluerov2_heavy_wu2018_model.h %/uvac_vehicle.h $(RUNTIME)/uvac_loop.h $(CHECK_SRC) test/vectors.h $(BUILD_DIR)/%/flags
 	@mkdir -p $(@D)
 	$(CC) $(WARNINGS) $(CFLAGS) -I$* $(CHECK_INC) $(filter %.c,$^) -o $@ -lm
 
