@@ -202,6 +202,20 @@ def test_each_health_rule_fires_on_a_run_that_breaks_it(broken, word):
     assert "unhealthy" in h.lines()[-1]
 
 
+def test_fixed_estimates_are_an_error_not_a_drift():
+    """A non-adaptive run's estimates never move: their error is the run's input, so the health
+    names it as such and does not warn of drift, however large; an adapting run does."""
+    e = np.full(400, 0.05)
+    wide = {"theta_b": [dict(CONTROL["theta_b"][0], upper=100.0)]}   # 50 kg is inside
+    fixed = hl.run_health(_run(e, estimate=np.full(400, 50.0)), wide)   # 1.5 sizes off
+    assert fixed.warnings == []
+    assert any("estimates fixed (non-adaptive run); the largest error: M_11 1.5x" in line
+               for line in fixed.lines())
+    moving = hl.run_health(_run(e, estimate=np.linspace(50.0, 50.1, 400)), wide)
+    assert any("drifted" in w for w in moving.warnings)
+    assert any("largest estimate drift: M_11" in line for line in moving.lines())
+
+
 def test_the_comparison_is_worded_the_right_way_round():
     assert comparison(0.1, 0.2).startswith("Adaptation reduces the RMS tracking error by a "
                                            "factor 2.00")

@@ -165,3 +165,23 @@ def test_mission_main_job_writes_outputs(default_dir, tmp_path, capsys):
     rms = {r.split("|")[1].strip(): float(r.split("|")[2]) for r in rows[1:] if "---" not in r}
     print(text)
     assert rms["adaptive"] < rms["non-adaptive"]
+
+
+def test_scenarios_that_move_an_uncontrolled_dof_are_named():
+    """The set-point entries a vehicle cannot act on: a pitch loop without pitch control, the
+    square's yaw turns without yaw control; the shipped scenarios keep roll and pitch level."""
+    from codegen.sim.scenarios import SIM_SCENARIOS, moved_uncontrolled
+
+    assert moved_uncontrolled(SIM_SCENARIOS["pitch-loop"], (0, 1, 2, 5), 75.0) == [4]
+    assert moved_uncontrolled(SIM_SCENARIOS["square"], (0, 1, 2, 3, 4), 120.0) == [5]
+    assert moved_uncontrolled(SIM_SCENARIOS["depth-step"], (0, 1, 3, 4, 5), 30.0) == [2]
+    for name in ("station", "depth-step", "square", "mission"):
+        assert moved_uncontrolled(SIM_SCENARIOS[name], (0, 1, 2, 3, 5), 120.0) == []
+
+
+def test_simulate_warns_of_a_scenario_the_vehicle_cannot_follow(capsys):
+    assert main(["simulate", "bluerov2", "--scenario", "pitch-loop", "--duration", "6"]) == 0
+    err = capsys.readouterr().err
+    assert "moves the pitch set-point, which bluerov2 does not control" in err
+    assert main(["simulate", "bluerov2", "--scenario", "pitch-loop", "--duration", "6",
+                 "--strict"]) == 1

@@ -77,7 +77,8 @@ def cmd_simulate(args) -> int:
         f"{d} {v:.3g}" for d, v in zip(("x", "y", "z", "phi", "theta", "psi"), per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
           f"{np.abs(result.stacked('tau')).max():.4g}")
-    warnings = warn(run_health(result, sim.control).warnings)
+    warnings = warn(run_health(result, sim.control).warnings
+                    + _uncontrolled_warnings(spec, SCENARIOS[args.scenario], args.duration))
     if csv_path:
         result.write_csv(csv_path)
         print(f"wrote {csv_path}")
@@ -87,6 +88,19 @@ def cmd_simulate(args) -> int:
                   f"{args.param_error:g}", sim.lib.manifest, SCENARIOS[args.scenario].setpoint)
         print(f"wrote {png_path}")
     return finish(warnings, args.strict)
+
+
+def _uncontrolled_warnings(spec, scenario, duration: float) -> list[str]:
+    from codegen.facts import DOF_NAMES
+    from codegen.sim.scenarios import moved_uncontrolled
+
+    moved = moved_uncontrolled(scenario, spec.controlled_dofs, duration)
+    if not moved:
+        return []
+    names = " and ".join(DOF_NAMES[d] for d in moved)
+    return [f"scenario {scenario.name} moves the {names} set-point, which {spec.name} does not "
+            f"control (controlled: {', '.join(DOF_NAMES[d] for d in spec.controlled_dofs)}): "
+            "that error cannot shrink and still drives the adaptive law (docs/controller.md)"]
 
 
 def _progress_printer():

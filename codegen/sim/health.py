@@ -68,6 +68,7 @@ class Health:
     growth: float                    # RMS |e| last quarter / the three quarters before
     outside: list = field(default_factory=list)
     pitch_faults: int = 0            # of the fault ticks, those of FAULT_PITCH
+    adapting: bool = True            # some estimate moved during the run (False: non-adaptive)
 
     @property
     def warnings(self) -> list[str]:
@@ -81,7 +82,7 @@ class Health:
         if self.saturated > SATURATED:
             out.append(f"thrusters saturated {self.saturated:.0%} of the run (above "
                        f"{SATURATED:.0%}): the reference asks more than they give (uvac check)")
-        if self.drift > DRIFT:
+        if self.drift > DRIFT and self.adapting:   # fixed estimates are the run's input, not drift
             out.append(f"estimate {self.drift_name} drifted {self.drift:.3g}x its size from "
                        f"the plant's value (above {DRIFT:g}x)")
         if self.outside:
@@ -97,8 +98,10 @@ class Health:
         """The health section of a summary (markdown lines)."""
         return [f"- fault ticks: {self.fault_ticks}",
                 f"- time saturated: {self.saturated:.1%} of the run (warning above {SATURATED:.0%})",
-                f"- largest estimate drift: {self.drift_name} {self.drift:.3g}x its size "
-                f"(warning above {DRIFT:g}x)",
+                (f"- largest estimate drift: {self.drift_name} {self.drift:.3g}x its size "
+                 f"(warning above {DRIFT:g}x)" if self.adapting else
+                 f"- estimates fixed (non-adaptive run); the largest error: {self.drift_name} "
+                 f"{self.drift:.3g}x its size"),
                 f"- estimates outside their physical range: {len(self.outside)}",
                 f"- error growth, RMS last quarter / the three before: {self.growth:.3g} "
                 f"(warning above {GROWTH:g})",
@@ -113,11 +116,13 @@ def run_health(result, control: dict, truth=None) -> Health:
     flags = np.asarray(result["flags"], dtype=int) if "flags" in result.columns else np.zeros(1, int)
     faults = int(np.count_nonzero(flags & 0xFF))
     saturated = float(np.count_nonzero(flags & 0x100)) / max(len(flags), 1)
-    drift, drift_name = 0.0, "-"
+    drift, drift_name, adapting = 0.0, "-", False
     for p, true in zip(control["theta_b"], truth):
         key = f"theta_hat_{p['name']}"
         if key in result.columns:
-            d = float(np.max(np.abs(np.asarray(result[key]) - true)) / p["scale"])
+            v = np.asarray(result[key], dtype=float)
+            adapting |= bool(np.any(v != v[0]))
+            d = float(np.max(np.abs(v - true)) / p["scale"])
             if d > drift:
                 drift, drift_name = d, p["name"]
     e = np.linalg.norm(result.stacked("e"), axis=1)
@@ -128,4 +133,4 @@ def run_health(result, control: dict, truth=None) -> Health:
         last = np.sqrt(np.mean(e[-q:] ** 2))
         growth = float(last / second) if second > 0 else (np.inf if last > 0 else 0.0)
     return Health(faults, saturated, drift, drift_name, growth, estimates_outside(result, control),
-                  int(np.count_nonzero(flags & FAULT_PITCH)))
+                  int(np.count_nonzero(flags & FAULT_PITCH)), adapting)

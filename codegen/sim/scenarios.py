@@ -7,7 +7,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Scenario", "SCENARIOS", "ATTITUDE_SCENARIOS", "SIM_SCENARIOS"]
+__all__ = ["Scenario", "SCENARIOS", "ATTITUDE_SCENARIOS", "SIM_SCENARIOS", "moved_uncontrolled"]
 
 
 @dataclass(frozen=True)
@@ -79,3 +79,18 @@ SIM_SCENARIOS = {**SCENARIOS, **ATTITUDE_SCENARIOS}   # what `uvac simulate --sc
 # how long each scenario runs by default [s] (its reference has settled by then)
 DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 120.0,
              "pitch-loop": 75.0, "vertical-hold": 40.0}
+
+
+# the set-point entries that one body DOF alone moves: depth by heave, the Euler angles by roll,
+# pitch and yaw (north and east take surge and sway together, or a turn)
+_POSE_DOF = {2: 2, 3: 3, 4: 4, 5: 5}
+
+
+def moved_uncontrolled(scenario: Scenario, controlled_dofs, duration: float) -> list[int]:
+    """The DOFs the vehicle does not control whose set-point entry the scenario moves (sampled
+    every 0.1 s over the run): their error cannot shrink, and it still enters sigma and the
+    adaptive law (docs/controller.md, "Vehicles that control fewer than six DOFs")."""
+    times = np.arange(0.0, duration + 1e-9, 0.1)
+    x_d = np.array([scenario.setpoint(float(t)) for t in times])
+    return [dof for entry, dof in _POSE_DOF.items()
+            if dof not in controlled_dofs and np.ptp(x_d[:, entry]) > 1e-9]
