@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -85,9 +86,26 @@ def cmd_simulate(args) -> int:
     if png_path:
         plot_runs({"adaptive" if args.adaptive else "non-adaptive": result}, png_path,
                   f"{spec.name}: {args.scenario}, {args.duration:g} s, parameter error "
-                  f"{args.param_error:g}", sim.lib.manifest, SCENARIOS[args.scenario].setpoint)
+                  f"{args.param_error:g}{_plant_settings(args)}", sim.lib.manifest,
+                  SCENARIOS[args.scenario].setpoint)
         print(f"wrote {png_path}")
     return finish(warnings, args.strict)
+
+
+def _plant_settings(args) -> str:
+    """The options that change the plant or the start, for the plot's title (runs that differ
+    in them must not look alike)."""
+    def given(value) -> bool:   # numbers, or comma lists whose defaults are all zero
+        return value is not None and any(float(x) != 0 for x in str(value).split(","))
+
+    parts = [label.format(getattr(args, key)) for key, label in
+             (("thrust_lag", "thrust lag {} s"), ("rate_limit", "rate limit {} N/s"),
+              ("deadband", "deadband {}"), ("noise", "noise {}"), ("current", "current {} m/s"),
+              ("external", "external wrench {}"), ("initial_error", "initial error {}"))
+             if given(getattr(args, key, None))]
+    if getattr(args, "delay", 0):
+        parts.append(f"delay {args.delay} ticks")
+    return "".join(f", {p}" for p in parts)
 
 
 def _uncontrolled_warnings(spec, scenario, duration: float) -> list[str]:
@@ -182,7 +200,8 @@ def cmd_margins(args) -> int:
     out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
     _stderr(f"bisecting the thrust-lag and delay margins of {spec.name} (3 loops) ...")
     out_dir.mkdir(parents=True, exist_ok=True)
-    results = mg.margins(spec.path, out_dir / "margins-build", progress=lambda loop: _stderr(f"  {loop}"))
+    with tempfile.TemporaryDirectory() as build:   # the loops' variants: nothing to keep
+        results = mg.margins(spec.path, Path(build), progress=lambda loop: _stderr(f"  {loop}"))
     text = mg.report(spec.name, spec.control.period, results)
     (out_dir / "margins.md").write_text(text)
     mg.plot(results, out_dir / "margins.png", f"{spec.name}: stability margins (C loop, SIL plant)")

@@ -189,7 +189,8 @@ def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path,
     lines = [f"# Monte-Carlo campaign of `{vehicle}`", "",
              f"{len(runs)} runs of the {cfg.duration:g} s mission in the C loop; true parameters "
              f"±{cfg.param_spread:.0%} (uniform) around nominal, controller starting from nominal "
-             f"and adapting; measurement noise std (position, angle, velocity, rate) {cfg.noise}; "
+             f"and adapting; measurement noise std (position, angle, velocity, rate) "
+             f"{', '.join(f'{float(v):g}' for v in cfg.noise)} (m, rad, m/s, rad/s); "
              f"current up to {cfg.current:g} m/s in a random direction; a ballast error (constant "
              f"down force) up to ±{cfg.ballast:g} N. Settings: "
              f"{json.dumps(asdict(cfg))}.", "", *table, "",
@@ -225,6 +226,7 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     from codegen.sim.health import DRIFT
 
@@ -233,9 +235,10 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
 
     fig, ax = plt.subplots(2, 3, figsize=(14, 7.5))
     ax = ax.ravel()
-    ax[0].boxplot([values(f"rms_last30_{d}") for d in DOF_NAMES[:3]], tick_labels=DOF_NAMES[:3])
+    ax[0].boxplot([values(f"rms_last30_{d}") for d in DOF_NAMES[:3]],
+                  tick_labels=("north", "east", "down"))   # e's position part is in NED
     ax[0].set_ylabel("RMS error, last 30 s [m]")
-    ax[0].set_title("position error per DOF (NED)")
+    ax[0].set_title("position error (NED)")
     ax[1].boxplot([np.degrees(values(f"rms_last30_{d}")) for d in DOF_NAMES[3:]],
                   tick_labels=DOF_NAMES[3:])
     ax[1].set_ylabel("RMS error, last 30 s [deg]")
@@ -255,6 +258,7 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
             ax[i].axvline(threshold, color="tab:red", lw=1.5, label=f"warning above {threshold:g}")
         ax[i].set_xlabel(label)
         ax[i].set_ylabel("runs")
+        ax[i].yaxis.set_major_locator(MaxNLocator(integer=True))   # a count of runs
         ax[i].set_title(name)
         ax[i].legend(fontsize=8)
     for a in ax:

@@ -149,12 +149,19 @@ def plot(results: list[Margin], path: Path, title: str) -> None:
             if np.isfinite(m.limit):
                 ax.axvline(m.limit, color=line.get_color(), lw=0.8, ls=":")
         ax.axhline(SETTLE, color="k", lw=0.8, ls="--")
-        ax.set_xlabel("thrust lag [s]" if sweep.startswith("lag") else "delay [ticks]")
+        if sweep.startswith("lag"):
+            ax.set_xlabel("thrust lag [s]")
+        else:   # the limit is a few ticks, the sweep runs to 64: linear to 2, logarithmic beyond
+            ax.set_xscale("symlog", linthresh=2.0)
+            ticks = [0, 1, 2, 4, 8, 16, 32, 64]
+            ax.set_xticks(ticks, [str(t) for t in ticks])
+            ax.set_xlim(left=0)
+            ax.set_xlabel("delay [ticks] (linear to 2, then log)")
         ax.set_title(f"max {sweep}", fontsize=10)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
     axes[0].set_ylabel(f"error peak-to-peak / |e(0)|, last {WINDOW:g} s\n(stable below the dashed line)")
-    fig.suptitle(title)
+    fig.suptitle(f"{title}; a metric below 1e-6 is drawn at 1e-6")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

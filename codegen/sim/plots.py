@@ -14,12 +14,14 @@ from typing import Callable
 
 import numpy as np
 
-from codegen.facts import DOF_NAMES, ssa
+from codegen.facts import ssa
 from codegen.sim.results import SimResult
 
 __all__ = ["plot_runs", "top_movers"]
 
 STYLES = ("-", "--", ":", "-.")
+# e = eta - x_r: its position part is in NED (north, east, down), not along the body axes
+ERROR_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")
 LABELLED_ESTIMATES = 5      # the estimates that moved most get a legend entry
 START_UP = 0.05             # V's useful scale: the range after this share of the run
 
@@ -111,7 +113,7 @@ def _errors(pos_err, ang_err, runs, styles, colours) -> None:
         for c, i in enumerate(dofs):
             for label, r in runs.items():
                 ax.plot(r.t, r[f"e_{i}"] * scale, styles[label], color=colours[c], lw=1,
-                        label=f"{DOF_NAMES[i]}" + (f" ({label})" if len(runs) > 1 else ""))
+                        label=f"{ERROR_NAMES[i]}" + (f" ({label})" if len(runs) > 1 else ""))
         ax.set_ylabel(f"e = eta - x_r [{unit}]")
         ax.legend(fontsize=7, ncol=3 if len(runs) == 1 else 2, loc="best")
     pos_err.set_title("position error (north, east, down)")
@@ -134,18 +136,27 @@ def _lyapunov(lyap, runs, first, styles) -> None:
 
 
 def _estimates(estimates, first, first_label, control, truth, colours) -> None:
-    """The estimate errors: all in grey, the ones that moved most labelled."""
+    """The estimate errors: all in grey, the ones that moved most labelled, with their
+    projection bounds dashed (an estimate flat on one is clamped there, not clipped)."""
     moved, rest = top_movers(first, control, truth)
     for _, rel in rest:
         estimates.plot(first.t, rel, color="0.75", lw=0.6)
+    bounds = {p["name"]: (p, true) for p, true in zip(control["theta_b"], truth)}
     for c, (name, rel) in enumerate(moved):
         estimates.plot(first.t, rel, color=colours[c], lw=1.2, label=name)
+        if control.get("projection"):
+            p, true = bounds[name]
+            for edge in (p["lower"], p["upper"]):
+                estimates.axhline((edge - true) / p["scale"], color=colours[c], lw=0.6, ls="--")
     estimates.axhline(0.0, color="k", lw=0.6)
     estimates.set_ylabel("(theta_hat - theta) / size")
-    estimates.set_title(f"estimate errors ({first_label}; the {len(moved)} that moved most "
-                        f"labelled, {len(rest)} more in grey)")
     if moved:
+        dashed = ", bounds dashed" if control.get("projection") else ""
+        estimates.set_title(f"estimate errors ({first_label}): {len(moved)} that moved most, "
+                            f"{len(rest)} more in grey{dashed}")
         estimates.legend(fontsize=7, ncol=2, loc="best")
+    else:
+        estimates.set_title(f"estimate errors ({first_label}: {len(rest)} fixed, none adapts)")
 
 
 def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours) -> None:

@@ -38,11 +38,12 @@ def summary(spec: VehicleSpec) -> str:
              f"{form[spec.M_A_diagonal]})",
              f"D_L diag   {v6(np.diag(spec.D_L))}  ({form[spec.D_L_diagonal]})",
              f"d_Q        {v6(spec.d_Q)}",
-             f"thrusters  {len(spec.thrusters)}",
-             f"  {'name':<6} {'position [m]':<28} {'direction':<28} {'min [N]':>8} "
-             f"{'max [N]':>8}  model"]
+             f"thrusters  {len(spec.thrusters)}"]
+    w = max([6] + [len(t.name) for t in spec.thrusters])   # the longest name sets the column
+    lines.append(f"  {'name':<{w}} {'position [m]':<28} {'direction':<28} {'min [N]':>8} "
+                 f"{'max [N]':>8}  model")
     for t in spec.thrusters:
-        lines.append(f"  {t.name:<6} {v3(t.position):<28} {v3(t.direction):<28} "
+        lines.append(f"  {t.name:<{w}} {v3(t.position):<28} {v3(t.direction):<28} "
                      f"{t.thrust_min:8.2f} {t.thrust_max:8.2f}  {t.model.name} ({t.model.kind})")
     s = np.linalg.svd(spec.B_alloc[list(spec.controlled_dofs)], compute_uv=False)
     rank = int(np.sum(s > _RANK_RTOL * s[0]))
