@@ -117,7 +117,8 @@ def cmd_eval(args) -> int:
         out = lib.call(args.function, **arrays)
     except CLibError as exc:
         raise UsageError(str(exc)) from None
-    print(json.dumps({k: v.tolist() for k, v in out.items()}, indent=2))
+    # + 0.0 turns a -0.0 (a sign of a zero product, no information) into 0.0
+    print(json.dumps({k: (v + 0.0).tolist() for k, v in out.items()}, indent=2))
     return 0
 
 

@@ -143,7 +143,8 @@ def _parse_thrusters(p, entries, models):
         if d is not None:
             norm = float(np.linalg.norm(d))
             if norm == 0.0:
-                p.add(f"{w}.direction", f"must be a unit vector (got |d| = 0 for {label})")
+                p.add(f"{w}.direction", f"must have unit length (got |d| = 0 for {label}: no "
+                      "direction to normalise)")
                 d = None
             elif abs(norm - 1.0) > _UNIT_TOL:
                 p.add(f"{w}.direction", f"must have unit length (got |d| = {norm:.9g} for "
