@@ -83,10 +83,11 @@ def _tilt(x, i0):
 
 
 def _against_reference(depth, heading, runs, first, xd, styles) -> None:
-    """Depth and heading against the set point and the reference; for a run that pitches past
-    60 deg (a quaternion folder's attitude scenarios) the tilt from level instead of the
+    """Depth and heading against the set point and the reference; for a run whose vehicle or
+    reference pitches past 60 deg (the attitude scenarios) the tilt from level instead of the
     heading, which the Euler angles flip by 180 deg at the pole."""
-    tilted = any(np.abs(r["eta_4"]).max() > np.radians(60) for r in runs.values())
+    tilted = any(np.abs(r["eta_4"]).max() > np.radians(60) for r in runs.values()) \
+        or np.abs(first["xr_4"]).max() > np.radians(60)
     second = ((lambda x, i: _tilt(x, 3), "tilt from level") if tilted else
               (lambda x, i: x(i), "heading psi"))
     for ax, idx, scale, unit, (value, name) in (
