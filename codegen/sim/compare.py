@@ -152,15 +152,16 @@ def plot(results: dict, path: Path, title: str) -> None:
             for law in LAWS:
                 if (run, condition, law) in results:
                     s, r = results[(run, condition, law)]
-                    e = r.stacked("e")
-                    ax.semilogy(r.t, np.maximum(np.linalg.norm(e, axis=1), 1e-5), lw=0.9,
+                    norm = np.linalg.norm(r.stacked("e"), axis=1)
+                    # below 1e-5 (an exact start, a crossing) is left out, not drawn at a floor
+                    ax.semilogy(r.t, np.where(norm > 1e-5, norm, np.nan), lw=0.9,
                                 label=f"{s.label} ({s.rms_total:.3f})")
             ax.set_title(f"{run}, {condition}", fontsize=10)
             ax.set_ylabel("‖e‖ [m, rad]")
             ax.grid(alpha=0.3, which="both")
             ax.legend(fontsize=7)
         axes[-1][j].set_xlabel("t [s]")
-    fig.suptitle(title + " (legend: RMS ‖e‖)")
+    fig.suptitle(title + " (legend: RMS ‖e‖; values below 1e-5 left out)")
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
