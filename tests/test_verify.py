@@ -10,13 +10,15 @@ from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_F
 
 
 def test_generated_c_matches_oracle(generated_dirs, vehicle):
-    report = verify(generated_dirs[vehicle], samples=400, seed=11)
+    """What `uvac verify VEHICLE` runs by default (1000 samples, seed 0) passes for every
+    shipped vehicle: the samples a user's first run sees."""
+    report = verify(generated_dirs[vehicle])
     print(report.table())
     assert report.ok, report.table()
     # the near-singular attitudes reach the model functions
     assert report.near_singular >= 40
     # the float build is really float and really bounded (the functions with a looser bound of
-    # their own, 1/cos(pitch) terms and a 20 ms RK4 step, are held to it by report.ok)
+    # their own, 1/cos(pitch) terms and the RK4 step, are held to it by report.ok)
     worst_float = max(s.max_rel for (p, fn, _), s in report.rows.items()
                       if p == "float" and fn not in FLOAT_BOUND_BY_FUNCTION)
     worst_double = max(s.max_rel for (p, _, _), s in report.rows.items() if p == "double")

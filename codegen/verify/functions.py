@@ -25,7 +25,8 @@ DOUBLE_BOUND = 1e-12
 # the worst error is ~1.2e-6 (forward dynamics, large velocities) and ~6e-5 for d/dt J^-1 within
 # 1e-6 rad of pitch +-90 deg, where the Euler rates grow as 1/cos(theta). Bounds leave ~5-8x.
 FLOAT_BOUND = 1e-5
-FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4, "plant_rk4": 5e-4}  # J: 1/cos(pitch) terms
+# J: 1/cos(pitch) terms; plant_rk4 (steps that turn by <= 0.05 rad): worst 6.6e-6 over 10,000
+FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4, "plant_rk4": 5e-5}
 CONTROL_FUNCTIONS = {
     "control_law": (("eta", "nu", "x_r", "xr_dot", "xr_ddot", "theta_hat"), ("tau", "sigma", "s_q")),
     "regressor": (("eta", "nu", "x_r", "xr_dot", "xr_ddot"), ("psi",)),
@@ -243,7 +244,13 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
     if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
         eta[4] = rng.uniform(-np.radians(80), np.radians(80))
     x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
-    return {"eta": eta, "nu": x["nu"], "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
+    # plant_rk4's step: the attitude may turn by at most ~0.05 rad in it (h |omega| / cos(pitch)).
+    # A SIL step is a few ms at the rates a vehicle turns; 18 ms at 17 rad/s and 75 deg of pitch
+    # crosses +-90 deg at its stages (a roll of 4,659 rad after one step), which no arithmetic
+    # computes to 1e-12. No random draw: the other samples stay as they were
+    turn = np.abs(x["nu"][3:6]).max() / max(abs(np.cos(eta[4])), 1e-3)
+    h = np.minimum(x["h"], 0.05 / turn) if turn > 0 else x["h"]
+    return {"eta": eta, "nu": x["nu"], "h": h, "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
             "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
             "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
             "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
