@@ -277,3 +277,64 @@ def test_make_check_catches_a_planted_quaternion_loop_bug(quaternion_dir, tmp_pa
         if r.precision in failing:
             assert "loop.tau" in failed
             assert ("loop.flags" in failed) == (bug == "accepts a non-unit quaternion")
+
+
+FIRMWARE_MAIN = r"""
+#include <stdio.h>
+#include <string.h>
+#include "uvac_vehicle.h"
+#include "uvac_loop.h"
+
+int main(void) {
+  UVAC_PREFIX(config) cfg;
+  UVAC_PREFIX(state) st;
+  UVAC_PREFIX(measurement) m;
+  UVAC_PREFIX(setpoint) sp;
+  UVAC_PREFIX(output) out;
+  int k;
+  unsigned faults = 0;
+  memset(&m, 0, sizeof m);
+  memset(&sp, 0, sizeof sp);
+  m.eta[2] = 2;          /* 2 m deep, level, heading north */
+  sp.x_d[0] = 1;         /* 1 m north of it */
+  sp.x_d[2] = 2;
+  UVAC_PREFIX(default_config)(&cfg);
+  if (UVAC_PREFIX(init)(&st, &cfg) != UVAC_INIT_OK) return 2;
+  for (k = 0; k < 200; ++k) {
+    UVAC_PREFIX(step)(&st, &m, &sp, &out);
+    faults |= out.flags & 0xFFu;
+  }
+  for (k = 0; k < UVAC_N_THRUSTERS; ++k) printf("%.9g\n", (double)out.n[k]);
+  return faults != 0;
+}
+"""
+
+
+def test_a_firmware_project_links_the_loop_from_the_folder_alone(tmp_path):
+    """What a firmware engineer does with the folder (generated README): the static library of
+    `make static` and the CMake target <vehicle>_loop_<precision> each give the whole control
+    loop; the same 200 ticks give the same commands either way, with no fault."""
+    folder = _copy(ROOT / "generated" / DEFAULT, tmp_path / "vendor")
+    (tmp_path / "main.c").write_text(FIRMWARE_MAIN)
+    env = {k: v for k, v in os.environ.items() if k not in ("PRECISION", "CFLAGS", "CC")}
+    subprocess.run(["make", "-C", str(folder), "static", "PRECISION=float"], check=True,
+                   capture_output=True, env=env)
+    exe = tmp_path / "fw_make"
+    subprocess.run(["cc", "-std=c99", "-O2", f"-I{folder}/float", f"-I{folder}/runtime",
+                    str(tmp_path / "main.c"), str(folder / "build" / "float" / f"lib{DEFAULT}.a"),
+                    "-lm", "-o", str(exe)], check=True)
+    by_make = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert by_make.returncode == 0, by_make.stdout
+    assert len(by_make.stdout.split()) == 8 and any(float(v) != 0 for v in by_make.stdout.split())
+    if shutil.which("cmake") is None:
+        pytest.skip("cmake not installed (the make route passed)")
+    (tmp_path / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.13)\nproject(fw C)\n"
+        f"add_subdirectory(vendor)\nadd_executable(fw main.c)\n"
+        f"target_link_libraries(fw PRIVATE {DEFAULT}_loop_float)\n")
+    build = tmp_path / "build"
+    for cmd in (["cmake", "-S", str(tmp_path), "-B", str(build)], ["cmake", "--build", str(build)]):
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    by_cmake = subprocess.run([str(build / "fw")], capture_output=True, text=True)
+    assert by_cmake.returncode == 0 and by_cmake.stdout == by_make.stdout

@@ -258,7 +258,13 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "functions": contexts, "has_loop": has_loop(cm),
             "quaternion": cm is not None and cm.spec.control.attitude == "quaternion",
             "quaternion_tolerance": _c_literal(QUATERNION_TOLERANCE, "double"),
-            "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"])}
+            "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"]),
+            "period": cm.spec.control.period if cm is not None else None,
+            # the README's table of out.n[i]: the spec's [[thrusters]] order
+            "thruster_rows": [{"index": i, "name": t.name, "n_min": f"{t.model.n_min:g}",
+                               "n_max": f"{t.model.n_max:g}", "f_min": f"{t.thrust_min:g}",
+                               "f_max": f"{t.thrust_max:g}", "model": t.model.name}
+                              for i, t in enumerate(spec.thrusters)]}
 
     alloc = allocation(spec)
 

@@ -4,7 +4,9 @@
 # Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
 # Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, plant_rk4 2015.
 #
-# add_subdirectory() this folder, then link bluerov2_heavy_wu2018_double or bluerov2_heavy_wu2018_float.
+# add_subdirectory() this folder, then link bluerov2_heavy_wu2018_double or bluerov2_heavy_wu2018_float (the model),
+# or bluerov2_heavy_wu2018_loop_double / bluerov2_heavy_wu2018_loop_float: the embedded control loop of runtime/ on top of it
+# (#include "uvac_vehicle.h" then "uvac_loop.h"; bluerov2_heavy_wu2018_step() once per tick).
 # Built on its own (the top-level project), it also builds the self-test bluerov2_heavy_wu2018_check_<precision>
 # and registers it with CTest: cmake -S . -B build-cmake && cmake --build build-cmake && (cd build-cmake && ctest)
 cmake_minimum_required(VERSION 3.13)
@@ -32,12 +34,17 @@ foreach(precision double float)
   if(MATH_LIBRARY)
     target_link_libraries(bluerov2_heavy_wu2018_${precision} PUBLIC ${MATH_LIBRARY})
   endif()
+  add_library(bluerov2_heavy_wu2018_loop_${precision} STATIC runtime/uvac_loop.c)
+  target_include_directories(bluerov2_heavy_wu2018_loop_${precision} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime)
+  set_target_properties(bluerov2_heavy_wu2018_loop_${precision} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(bluerov2_heavy_wu2018_loop_${precision} PRIVATE -Wall -Wextra -pedantic -Wdouble-promotion -Wfloat-conversion -ffp-contract=off)
+  target_link_libraries(bluerov2_heavy_wu2018_loop_${precision} PUBLIC bluerov2_heavy_wu2018_${precision})
   if(BLUEROV2_HEAVY_WU2018_CHECK)
-    add_executable(bluerov2_heavy_wu2018_check_${precision} test/check.c runtime/uvac_loop.c)
-    target_include_directories(bluerov2_heavy_wu2018_check_${precision} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test ${CMAKE_CURRENT_SOURCE_DIR}/runtime)
+    add_executable(bluerov2_heavy_wu2018_check_${precision} test/check.c)
+    target_include_directories(bluerov2_heavy_wu2018_check_${precision} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
     set_target_properties(bluerov2_heavy_wu2018_check_${precision} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
     target_compile_options(bluerov2_heavy_wu2018_check_${precision} PRIVATE -Wall -Wextra -pedantic -Wdouble-promotion -Wfloat-conversion -ffp-contract=off)
-    target_link_libraries(bluerov2_heavy_wu2018_check_${precision} PRIVATE bluerov2_heavy_wu2018_${precision})
+    target_link_libraries(bluerov2_heavy_wu2018_check_${precision} PRIVATE bluerov2_heavy_wu2018_loop_${precision})
     add_test(NAME bluerov2_heavy_wu2018_check_${precision} COMMAND bluerov2_heavy_wu2018_check_${precision})
   endif()
 endforeach()

@@ -5,9 +5,9 @@
 # Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, plant_rk4 2015.
 #
 # Builds the generated model of bluerov2_heavy_wu2018 for the host (or any gcc-compatible cross compiler):
-#   make                      double build: build/double/libbluerov2_heavy_wu2018.a and .so
+#   make                      double build: build/double/libbluerov2_heavy_wu2018.a (the model and the embedded loop) and .so (the model)
 #   make PRECISION=float      float build (float maths only)
-#   make CC=arm-none-eabi-gcc CFLAGS="-O2 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16" PRECISION=float static
+#   make CC=arm-none-eabi-gcc AR=arm-none-eabi-ar CFLAGS="-O2 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16" PRECISION=float static
 #   make check                every precision: replay the reference vectors of test/vectors.h (computed
 #                             by uvac's oracle) through the code and the loop; exit 1 on any failure
 #   make check PRECISION=float one precision; CC=, CFLAGS= as above; RUN="qemu-arm ..." runs the
@@ -25,6 +25,9 @@ SRC := $(PRECISION)/bluerov2_heavy_wu2018_model.c $(PRECISION)/bluerov2_heavy_wu
 OUT := $(BUILD_DIR)/$(PRECISION)
 OBJ := $(patsubst $(PRECISION)/%.c,$(OUT)/%.o,$(SRC))
 PIC_OBJ := $(OBJ:.o=.pic.o)
+RUNTIME   ?= runtime
+# the static library carries the embedded loop too (<prefix>_step() and friends, from runtime/)
+LOOP_OBJ  := $(OUT)/uvac_loop.o
 
 .PHONY: all static shared check clean FORCE
 
@@ -49,15 +52,18 @@ $(OUT)/%.pic.o: $(PRECISION)/%.c $(wildcard $(PRECISION)/*.h) $(OUT)/flags
 	@mkdir -p $(OUT)
 	$(CC) $(WARNINGS) $(CFLAGS) -fPIC -I$(PRECISION) -c $< -o $@
 
-$(OUT)/libbluerov2_heavy_wu2018.a: $(OBJ)
-	$(AR) rcs $@ $^
+$(LOOP_OBJ): $(RUNTIME)/uvac_loop.c $(RUNTIME)/uvac_loop.h $(PRECISION)/uvac_vehicle.h $(OUT)/flags
+	@mkdir -p $(OUT)
+	$(CC) $(WARNINGS) $(CFLAGS) -I$(PRECISION) -I$(RUNTIME) -c $< -o $@
+
+$(OUT)/libbluerov2_heavy_wu2018.a: $(OBJ) $(LOOP_OBJ)
+	$(AR) rcs $@ $(filter %.o,$^)
 
 $(OUT)/libbluerov2_heavy_wu2018.so: $(PIC_OBJ)
 	$(CC) -shared -o $@ $^ -lm
 
 # the self-test: one program per precision, built from the sources (not the library objects)
 CHECK_PRECISIONS := $(if $(filter command line environment,$(origin PRECISION)),$(PRECISION),double float)
-RUNTIME   ?= runtime
 CHECK_SRC  = $(RUNTIME)/uvac_loop.c test/check.c
 CHECK_INC  = -I$(RUNTIME) -Itest
 RUN       ?=
