@@ -73,11 +73,15 @@ def cmd_simulate(args) -> int:
     print(f"{spec.name}, scenario {args.scenario}, {args.duration:g} s, engine "
           f"{args.engine or ('python' if cfg.control_period == 0 else 'c')}, "
           f"{'adaptive' if args.adaptive else 'non-adaptive'}, parameter error {args.param_error:g}")
-    print(f"RMS |e| whole run {total:.4g}, last 30 s {last:.4g}  (e = eta - x_r, m and rad)")
+    quaternion = (sim.control or {}).get("attitude") == "quaternion"
+    print(f"RMS |e| whole run {total:.4g}, last 30 s {last:.4g}  (e = "
+          + ("[p - p_r; 2 eps_e of q_r* q]" if quaternion else "eta - x_r")
+          + ", m and rad; position in NED)")
     print("RMS per DOF, last 30 s: " + ", ".join(
-        f"{d} {v:.3g}" for d, v in zip(("x", "y", "z", "phi", "theta", "psi"), per_dof_last)))
+        f"{d} {v:.3g}" for d, v in zip(("north", "east", "down", "roll", "pitch", "yaw"),
+                                        per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
-          f"{np.abs(result.stacked('tau')).max():.4g}")
+          f"{np.abs(result.stacked('tau')).max():.4g} (N or N m)")
     warnings = warn(run_health(result, sim.control).warnings
                     + _uncontrolled_warnings(spec, SCENARIOS[args.scenario], args.duration))
     if csv_path:
@@ -100,8 +104,10 @@ def _plant_settings(args) -> str:
 
     parts = [label.format(getattr(args, key)) for key, label in
              (("thrust_lag", "thrust lag {} s"), ("rate_limit", "rate limit {} N/s"),
-              ("deadband", "deadband {}"), ("noise", "noise {}"), ("current", "current {} m/s"),
-              ("external", "external wrench {}"), ("initial_error", "initial error {}"))
+              ("deadband", "deadband {}"), ("noise", "noise {}"),
+              ("current", "current {} m/s (NED)"),
+              ("external", "external wrench {} (N in NED, N m in body axes)"),
+              ("initial_error", "initial error {} (m, rad)"))
              if given(getattr(args, key, None))]
     if getattr(args, "delay", 0):
         parts.append(f"delay {args.delay} ticks")

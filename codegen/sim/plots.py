@@ -61,6 +61,16 @@ def _useful_log_limits(values: list[np.ndarray], t: np.ndarray) -> tuple[float, 
     return float(tail.min()) / 3.0, float(tail.max()) * 3.0
 
 
+def _min_span(ax, span: float, axis: str = "y") -> None:
+    """At least ``span`` on the axis, centred on the data: a station keeping run should not
+    draw rounding noise as motion."""
+    get, set_ = (ax.get_ylim, ax.set_ylim) if axis == "y" else (ax.get_xlim, ax.set_xlim)
+    lo, hi = sorted(get())
+    if hi - lo < span:
+        mid = 0.5 * (lo + hi)
+        set_(mid - span / 2, mid + span / 2)
+
+
 def _top_view(top, runs, first, xd, styles) -> None:
     """Where the vehicle went: north up, east right."""
     if xd is not None:
@@ -73,6 +83,11 @@ def _top_view(top, runs, first, xd, styles) -> None:
     top.set_xlabel("east y [m]")
     top.set_ylabel("north x [m]")
     top.set_title("top view")
+    # at least 20 cm across (the data limits, which the equal aspect may still widen)
+    (x0, x1), (y0, y1) = top.get_xlim(), top.get_ylim()
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    top.update_datalim([(cx - 0.1, cy - 0.1), (cx + 0.1, cy + 0.1)])
+    top.autoscale_view()
     top.set_aspect("equal", adjustable="datalim")
     top.legend(fontsize=8, loc="best")
 
@@ -103,20 +118,24 @@ def _against_reference(depth, heading, runs, first, xd, styles) -> None:
                     color="tab:blue", label=f"vehicle ({label})")
         ax.set_ylabel(f"{name} [{unit}]")
         ax.legend(fontsize=8, loc="best")
+        _min_span(ax, 0.05 if ax is depth else 2.0)   # 5 cm, 2 deg
     depth.invert_yaxis()          # NED: down is positive, drawn downwards
     depth.set_title(f"depth and {'tilt' if tilted else 'heading'} against the reference")
 
 
-def _errors(pos_err, ang_err, runs, styles, colours) -> None:
-    """The tracking error per DOF, with its unit."""
+def _errors(pos_err, ang_err, runs, styles, colours, quaternion: bool = False) -> None:
+    """The tracking error per DOF, with its unit (a quaternion loop's attitude error is 2 eps_e
+    of q_e = q_r* q, the rotation vector for small errors)."""
     for ax, dofs, scale, unit in ((pos_err, range(3), 1.0, "m"),
                                   (ang_err, range(3, 6), 180 / np.pi, "deg")):
         for c, i in enumerate(dofs):
             for label, r in runs.items():
                 ax.plot(r.t, r[f"e_{i}"] * scale, styles[label], color=colours[c], lw=1,
                         label=f"{ERROR_NAMES[i]}" + (f" ({label})" if len(runs) > 1 else ""))
-        ax.set_ylabel(f"e = eta - x_r [{unit}]")
+        ax.set_ylabel(f"2 eps_e of q_r* q [{unit}]" if quaternion and ax is ang_err
+                      else f"e = eta - x_r [{unit}]")
         ax.legend(fontsize=7, ncol=3 if len(runs) == 1 else 2, loc="best")
+        _min_span(ax, 1e-6)   # below that it is rounding, not tracking
     pos_err.set_title("position error (north, east, down)")
     ang_err.set_title("attitude error (roll, pitch, yaw)")
 
@@ -143,8 +162,11 @@ def _estimates(estimates, first, first_label, control, truth, colours) -> None:
     for _, rel in rest:
         estimates.plot(first.t, rel, color="0.75", lw=0.6)
     bounds = {p["name"]: (p, true) for p, true in zip(control["theta_b"], truth)}
+    groups = {p["name"]: p.get("group") for p in control["theta_b"]}
     for c, (name, rel) in enumerate(moved):
-        estimates.plot(first.t, rel, color=colours[c], lw=1.2, label=name)
+        # a bias holds what currents and ballast errors need: its "truth" here is only 0
+        estimates.plot(first.t, rel, color=colours[c], lw=1.2,
+                       label=name + (" (against 0)" if groups.get(name) == "bias" else ""))
         if control.get("projection"):
             p, true = bounds[name]
             for edge in (p["lower"], p["upper"]):
@@ -161,7 +183,8 @@ def _estimates(estimates, first, first_label, control, truth, colours) -> None:
 
 
 def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours) -> None:
-    """The thrust commands against their limits, and saturation (tau for ideal actuators)."""
+    """The commanded thrusts f (after saturation; the loop's commands n are F^-1(f)) against
+    their limits, and saturation (tau for ideal actuators)."""
     names = first.thrusters
     if names:
         limits = {t["name"]: (t["thrust_min"], t["thrust_max"]) for t in manifest["allocation"]["thrusters"]}
@@ -172,8 +195,8 @@ def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, c
         hi = max(v[1] for v in limits.values())
         for bound in (lo, hi):
             thrust.axhline(bound, color="tab:red", lw=1, ls="--")
-        thrust.set_ylabel("thrust command f [N]")
-        thrust.set_title(f"thrust commands ({first_label}; dashed: the limits {lo:g} / {hi:g} N)")
+        thrust.set_ylabel("commanded thrust f [N]")
+        thrust.set_title(f"commanded thrusts ({first_label}; dashed: the limits {lo:g} / {hi:g} N)")
         thrust.legend(fontsize=7, ncol=4, loc="best")
         for label, r in runs.items():
             sat = (np.asarray(r["flags"], dtype=int) & 0x100) > 0
@@ -225,7 +248,7 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
 
     _top_view(top, runs, first, xd, styles)
     _against_reference(depth, heading, runs, first, xd, styles)
-    _errors(pos_err, ang_err, runs, styles, colours)
+    _errors(pos_err, ang_err, runs, styles, colours, control.get("attitude") == "quaternion")
     _lyapunov(lyap, runs, first, styles)
     _estimates(estimates, first, first_label, control, truth, colours)
     _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours)
