@@ -185,3 +185,14 @@ def test_simulate_warns_of_a_scenario_the_vehicle_cannot_follow(capsys):
     assert "moves the pitch set-point, which bluerov2 does not control" in err
     assert main(["simulate", "bluerov2", "--scenario", "pitch-loop", "--duration", "6",
                  "--strict"]) == 1
+
+
+def test_the_plot_shades_each_run_of_faulted_ticks():
+    """The spans the plot shades red: consecutive ticks with a fault bit (not FLAG_* bits such
+    as saturation 0x100), each to the end of its last tick."""
+    from codegen.sim.plots import _fault_spans
+    from codegen.sim.results import SimResult
+
+    flags = np.array([0, 0x01, 0x04, 0x100, 0, 0x10, 0x210, 0], float)
+    spans = _fault_spans(SimResult({"t": np.arange(8) * 0.01, "flags": flags}, []))
+    assert np.allclose(spans, [(0.01, 0.03), (0.05, 0.07)])
