@@ -14,6 +14,7 @@ from codegen.cli.common import (add_gen, add_out, add_realism_options, add_stric
                                 control_spec, finish, floats, gen_dir_of, output_dir,
                                 output_file, realism_options, warn)
 from codegen.errors import UsageError
+from codegen.facts import DOF_NAMES
 from codegen.verify.generation import ensure_generated
 
 
@@ -115,7 +116,6 @@ def _plant_settings(args) -> str:
 
 
 def _uncontrolled_warnings(spec, scenario, duration: float) -> list[str]:
-    from codegen.facts import DOF_NAMES
     from codegen.sim.scenarios import moved_uncontrolled
 
     moved = moved_uncontrolled(scenario, spec.controlled_dofs, duration)

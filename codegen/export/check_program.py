@@ -118,7 +118,7 @@ def _rows(rows, indent: str = "  ") -> str:
 def _context(manifest: dict) -> dict:
     return {"prefix": manifest["prefix"], "PREFIX": manifest["prefix"].upper(),
             "vehicle": manifest["vehicle"], "tool_version": __version__,
-            "regenerate": manifest.get("regenerate", f"uvac generate {manifest['vehicle']}"),
+            "regenerate": manifest["regenerate"],
             "casadi_version": manifest["casadi_version"], "spec_hash": manifest["spec_hash"],
             "precision": " and ".join(manifest["precisions"]),
             "functions": [{"name": f["name"], "ops": f["ops"]} for f in manifest["functions"]]}

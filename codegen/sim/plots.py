@@ -71,19 +71,11 @@ def _min_span(ax, span: float, axis: str = "y") -> None:
         set_(mid - span / 2, mid + span / 2)
 
 
-def _fault_ticks(result: SimResult) -> int:
-    flags = np.asarray(result["flags"], dtype=int) if "flags" in result.columns else np.zeros(0, int)
-    return int(np.count_nonzero(flags & 0xFF))
-
-
 def _fault_spans(result: SimResult) -> list[tuple[float, float]]:
     """The time spans of consecutive faulted ticks (a fault bit set: the safe output)."""
-    if "flags" not in result.columns:
-        return []
-    bad = (np.asarray(result["flags"], dtype=int) & 0xFF) != 0
     t = np.asarray(result.t, dtype=float)
     step = float(t[1] - t[0]) if len(t) > 1 else 0.0
-    edges = np.flatnonzero(np.diff(np.r_[0, bad.astype(int), 0]))
+    edges = np.flatnonzero(np.diff(np.r_[0, result.faulted().astype(int), 0]))
     return [(t[a], t[b - 1] + step) for a, b in zip(edges[::2], edges[1::2])]
 
 
@@ -277,7 +269,8 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
             for t0, t1 in spans:   # the loop gave its safe output there
                 ax.axvspan(t0, t1, color="tab:red", alpha=0.12, lw=0)
     if spans:
-        title += f"; shaded red: {_fault_ticks(first)} faulted ticks of the {first_label} run (safe output)"
+        title += (f"; shaded red: {int(first.faulted().sum())} faulted ticks of the {first_label} "
+                  "run (safe output)")
     fig.suptitle(title, fontsize=13)
     fig.tight_layout(rect=(0, 0, 1, 0.98))
     fig.savefig(path, dpi=80)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.facts import ssa
+from codegen.facts import FAULT_MASK, ssa
 
 __all__ = ["SimConfig", "SimResult", "result_from_log", "loop_pose", "euler_columns"]
 
@@ -64,6 +64,12 @@ class SimResult:
         """The first ``rows`` rows of the log."""
         return SimResult({k: v[:rows] for k, v in self.columns.items()}, self.adapted,
                          self.thrusters)
+
+    def faulted(self) -> np.ndarray:
+        """Per tick: a fault bit is set (the loop gave its safe output); all False without flags."""
+        if "flags" not in self.columns:
+            return np.zeros(len(self.t), bool)
+        return (np.asarray(self.columns["flags"], dtype=int) & FAULT_MASK) != 0
 
     def stacked(self, prefix: str, n: int = 6) -> np.ndarray:
         return np.column_stack([self.columns[f"{prefix}_{i}"] for i in range(n)])

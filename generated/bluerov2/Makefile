@@ -57,7 +57,7 @@ $(LOOP_OBJ): $(RUNTIME)/uvac_loop.c $(RUNTIME)/uvac_loop.h $(PRECISION)/uvac_veh
 	$(CC) $(WARNINGS) $(CFLAGS) -I$(PRECISION) -I$(RUNTIME) -c $< -o $@
 
 $(OUT)/libbluerov2.a: $(OBJ) $(LOOP_OBJ)
-	$(AR) rcs $@ $(filter %.o,$^)
+	$(AR) rcs $@ $^
 
 $(OUT)/libbluerov2.so: $(PIC_OBJ)
 	$(CC) -shared -o $@ $^ -lm
