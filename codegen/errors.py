@@ -36,6 +36,13 @@ class UsageError(UvacError):
     exit_code = 2
 
 
+class InputError(UvacError, ValueError):
+    """Bad input given to a library call where it is read (a run's settings, a generated folder
+    that cannot serve the call): the user's to fix, exit status 2."""
+
+    exit_code = 2
+
+
 class CLibError(UvacError, RuntimeError):
     """The generated C could not be built or loaded, or a call failed."""
 

@@ -225,7 +225,7 @@ def test_quaternion_vectors_cover_the_poles_non_unit_quaternions_and_every_fault
     Inf in each element class, the attitude within pitch_margin of +90 deg (crossing it) and of
     -90 deg, non-unit quaternions as faults, nearly unit ones normalised, both safe outputs,
     adaptive and fixed estimates, a diagnostics_every segment."""
-    from codegen.oracle.quaternion import Rquat
+    from codegen.oracle import Rquat
 
     manifest = json.loads((quaternion_dir / "manifest.json").read_text())
     vec = reference_vectors(manifest, (quaternion_dir / "spec.toml").read_text())

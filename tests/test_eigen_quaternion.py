@@ -1,6 +1,6 @@
 """The Eigen harness's quaternion tick (c_runtime/eigen/uvac_tick_quaternion.hpp) against the
-oracle's quaternion tick (codegen/oracle/quaternion_tick.py), tick for tick, over the script of
-codegen/verify/eigen_quaternion.py: pitch through -90 and +90 deg, set-point and measurement
+oracle's tick (codegen/oracle/tick.py, quaternion attitude), tick for tick, over the scripted
+ticks of codegen/verify/scripts.py: pitch through -90 and +90 deg, set-point and measurement
 quaternions given with either sign, NaN / Inf / non-unit quaternions and a range fault.
 
 The harness is compiled once per session for the quaternion folder, double and float only
@@ -15,9 +15,9 @@ from codegen import oracle
 from codegen.bindings import eigen
 from codegen.facts import (FAULT_INPUT, FAULT_PITCH, FAULT_RANGE, FAULT_SETPOINT,
                            FLAG_SAFE_OUTPUT, FLAG_SATURATED)
-from codegen.oracle.quaternion import Rquat as rotation
-from codegen.verify.eigen import BOUNDS
-from codegen.verify.eigen_quaternion import N_BOUND, compare, configs, oracle_replay, scripted_ticks
+from codegen.oracle import Rquat as rotation
+from codegen.verify.eigen import BOUNDS, N_BOUND, compare_ticks, pole_configs
+from codegen.verify.scripts import scripted_ticks
 
 _OK, _WHY = eigen.available()
 if not _OK:
@@ -35,8 +35,8 @@ def script(quaternion_dir):
     """The script, its configs and the oracle's run of each (computed once)."""
     setup = oracle.folder_setup(quaternion_dir)
     meas, sps = scripted_ticks()
-    cfgs = configs(setup)
-    return meas, sps, cfgs, {k: oracle_replay(setup, meas, sps, c) for k, c in cfgs.items()}
+    cfgs = pole_configs(setup)
+    return meas, sps, cfgs, {k: oracle.replay(setup, meas, sps, c) for k, c in cfgs.items()}
 
 
 EXPECTED_FAULTS = {100: FAULT_INPUT, 101: FAULT_INPUT, 120: FAULT_SETPOINT, 140: FAULT_INPUT,
@@ -48,7 +48,7 @@ EXPECTED_FAULTS = {100: FAULT_INPUT, 101: FAULT_INPUT, 120: FAULT_SETPOINT, 140:
 def test_double_equals_the_oracle_tick_for_tick(harness, script, label):
     meas, sps, cfgs, refs = script
     ref = refs[label]
-    d = compare(harness, "double", cfgs[label], meas, sps, ref)
+    d = compare_ticks(harness, "double", cfgs[label], meas, sps, ref)
     print(f"Eigen<double> vs oracle ({label}, {d['ticks']} ticks): tau {d['tau']:.1e}, f "
           f"{d['f']:.1e}, |n| {d['n']:.1e}, V {d['V']:.1e}, L {d['L']:.1e}, x_r {d['x_r']:.1e}")
     assert d["flag_mismatches"] == []
@@ -70,7 +70,7 @@ def test_double_equals_the_oracle_tick_for_tick(harness, script, label):
 @pytest.mark.parametrize("label", ["adaptive-hold", "every-3rd"])
 def test_float_within_the_euler_harness_bound(harness, script, label):
     meas, sps, cfgs, refs = script
-    d = compare(harness, "float", cfgs[label], meas, sps, refs[label])
+    d = compare_ticks(harness, "float", cfgs[label], meas, sps, refs[label])
     print(f"Eigen<float> vs oracle ({label}, {d['ticks']} ticks): tau {d['tau']:.1e}, f "
           f"{d['f']:.1e}, |n| {d['n']:.1e}, V {d['V']:.1e}, L {d['L']:.1e}, flags differ at "
           f"{len(d['flag_mismatches'])} ticks")

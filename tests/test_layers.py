@@ -151,3 +151,47 @@ def test_one_home_per_fact_and_the_witnesses_agree(generated_dirs):
     from codegen.facts import RUNTIME_DIR
     for path in (RUNTIME_DIR / "include" / "uvac_loop.h", RUNTIME_DIR / "eigen" / "uvac_tick.hpp"):
         assert not re.search(r"FAULT_INPUT\s*=?\s*0x01", path.read_text()), path
+
+
+# --- one home per fact: the attitude axis, the closed loop, the reference model ---------------
+
+GENERATOR = [p for p in sorted(ROOT.rglob("*.py"))
+             if p.relative_to(ROOT).parts[0] not in ("oracle", "verify")]
+RK4_COMBINATION = r"\+\s*2\s*\*\s*\w+(\[\d\])?\s*\+\s*2\s*\*\s*\w+"          # k1 + 2 k2 + 2 k3 + k4
+YAW_WRAPPED_ERROR = r"e\[5\]\s*=\s*ssa\(|\bd\[5\], ca\)"                     # e = eta - x_r, yaw wrapped
+REFERENCE_DAMPING = r"2\s*\*\s*(z|Z|zeta)\s*\*\s*(w|W|omega|batch)\b"       # (9): 2 zeta omega
+
+
+def _where(pattern: str, paths=GENERATOR) -> list[str]:
+    import re
+    return [f"{p.relative_to(ROOT.parent) if p.is_relative_to(ROOT) else p.name}:{k}" for p in paths
+            for k, line in enumerate(p.read_text().splitlines(), 1) if re.search(pattern, line)]
+
+
+def test_one_rk4_one_tracking_error_one_reference_model_on_the_generator_side():
+    """The generator side (codegen/ outside verify/ and oracle/, which keep their own
+    integrators to check the generator's): one classical RK4 (codegen/model/integrate.py: the
+    SIL's generated step, the reference on the sphere and every Python closed loop use it), the
+    yaw-wrapped tracking error once for the law (control/attitude.py) and once for the logs
+    (sim/results.py), the reference model (9) in control/reference.py alone."""
+    assert _where(RK4_COMBINATION) == ["codegen/model/integrate.py:15"], _where(RK4_COMBINATION)
+    assert [w.split(":")[0] for w in _where(YAW_WRAPPED_ERROR)] == \
+        ["codegen/control/attitude.py", "codegen/sim/results.py"], _where(YAW_WRAPPED_ERROR)
+    assert {w.split(":")[0] for w in _where(REFERENCE_DAMPING)} == {"codegen/control/reference.py"}
+
+
+@pytest.mark.parametrize("planted, pattern", [
+    ("k = h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)\n", RK4_COMBINATION),
+    ("e[5] = ssa(e[5])\n", YAW_WRAPPED_ERROR),
+    ("a = w * w * (x_d - x) - 2 * zeta * omega * v\n", REFERENCE_DAMPING),
+])
+def test_the_one_home_checks_catch_a_second_copy(tmp_path, planted, pattern):
+    twin = tmp_path / "twin.py"
+    twin.write_text(f"def f():\n    {planted}")
+    assert _where(pattern, [twin]) == ["twin.py:2"]
+
+
+def test_no_module_exists_once_per_attitude():
+    """The attitude is an axis (control/attitude.py, oracle/attitude.py), not a second stack."""
+    twins = [str(p.relative_to(ROOT.parent)) for p in sorted(ROOT.rglob("*quaternion*"))]
+    assert not twins, twins

@@ -226,7 +226,7 @@ def _lockstep(lp, setup, config, ticks, label):
     variant's for a quaternion folder); compare every output of every tick, the diagnostics
     included. Returns [(C output, C yaw reference (x_r, xr_ddot))] per tick."""
     state = lp.new_state(lp.config(**config))
-    ref = (tick.QuaternionOracleLoop if lp.quaternion else tick.OracleLoop)(setup, config)
+    ref = tick.OracleLoop(setup, config)   # the attitude of the setup
     out = []
     for k, (eta, nu, x_d) in enumerate(ticks):
         c = lp.step(state, eta, nu, x_d)

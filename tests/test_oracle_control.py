@@ -368,7 +368,7 @@ def test_last_call_memo_is_invisible(rng, w, monkeypatch):
     st["s_q"][:] = np.nan
     assert np.isfinite(sliding_terms(*samples[-1], t11, T12)["s_q"]).all()
     monkeypatch.setattr(law, "sliding_terms", law.sliding_terms.__wrapped__)
-    monkeypatch.setattr(law, "_regressor_from", law._regressor_from.__wrapped__)
+    monkeypatch.setattr(law, "_regressor", law._regressor.__wrapped__)
     plain = [adaptation(*x, THETA, NAMES, t11, T12, gamma) for x in samples for _ in range(2)]
     for a, b in zip(memo, plain):
         np.testing.assert_array_equal(a, b)

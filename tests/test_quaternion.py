@@ -1,10 +1,11 @@
-"""The quaternion law's Lyapunov identities (rung 3 for control/quaternion_law.py), at any
-attitude: pitch exactly +-90 deg and beyond, where the Euler law is undefined.
+"""The law with unit-quaternion attitude (control/attitude.py, the one law of control/law.py):
+its Lyapunov identities (rung 3) at any attitude, pitch exactly +-90 deg and beyond, where the
+Euler law is undefined; the reference on the sphere; and the generated folder.
 
-dV/dt is forward AD (jtimes) of V along the closed-loop vector field: the plant with the true
-parameters (q_dot = 1/2 T(q) omega), tau = the quaternion law, the reference moving on the
-sphere with its own rates. The law's s_q_dot is written in closed form, so a slip in it breaks
-the identity.
+dV/dt is forward AD (jtimes) of V along the closed-loop vector field of tests/test_theorems.py
+(the plant with the true parameters, q_dot = 1/2 T(q) omega; tau = the law; the reference moving
+on the sphere with its own rates). The law's s_q_dot is written in closed form, so a slip in it
+breaks the identity.
 """
 
 from __future__ import annotations
@@ -15,31 +16,18 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from codegen import spec as specmod
-from codegen.control.law import ControlModel
-from codegen.control.quaternion_law import SIZES, STATE, QuaternionLaw
-from codegen.model import dynamics
-from codegen.model.parameters import unpack
-from codegen.model.quaternion import Tquat
+from codegen import oracle, spec as specmod
+from codegen.control import reference
+from codegen.control.law import STATE, ControlModel
+from test_theorems import closed_loop
 
 
-def _closed_loop(ql: QuaternionLaw, theta_hat, adapt: bool):
-    cm, x, err = ql.cm, ql.sym, ql.err
-    p = unpack(cm.layout, ca.DM(cm.layout.nominal))
-    M = ca.DM(p.M_RB + p.M_A)
-    nu = x["nu"]
-    tau = ql.tau(theta_hat)
-    rhs_nu = tau - ca.mtimes(dynamics.m2c(M, nu), nu) - ca.mtimes(dynamics.damping(p, nu), nu) \
-        - dynamics.gvect_down(p, err.R[2, :].T)
-    nu_dot = ca.solve(M, rhs_nu)
-    rates = {"p": ca.mtimes(err.R, nu[0:3]), "q": 0.5 * ca.mtimes(Tquat(x["q"]), nu[3:6]),
-             "nu": nu_dot, "p_r": x["pr_dot"], "q_r": 0.5 * ca.mtimes(Tquat(x["q_r"]), x["w_r"]),
-             "pr_dot": x["pr_ddot"], "w_r": x["w_r_dot"],
-             "pr_ddot": ca.SX.zeros(3), "w_r_dot": ca.SX.zeros(3)}   # accelerations held
-    state = ca.vertcat(*(x[k] for k in STATE), theta_hat)
-    n_b = theta_hat.shape[0]
-    rhs = ca.vertcat(*(rates[k] for k in STATE), ql.theta_hat_dot() if adapt else ca.SX.zeros(n_b))
-    return state, rhs
+def quaternion_spec(name: str):
+    """A shipped vehicle with [control] attitude = "quaternion"."""
+    import tomllib
+    data = tomllib.loads(specmod.resolve(name).read_text())
+    data["control"]["attitude"] = "quaternion"
+    return specmod.parse_spec(data)
 
 
 def _quat(phi, theta, psi):
@@ -47,6 +35,9 @@ def _quat(phi, theta, psi):
     c, s = np.cos(0.5 * np.array([phi, theta, psi])), np.sin(0.5 * np.array([phi, theta, psi]))
     return np.array([c[0] * c[1] * c[2] + s[0] * s[1] * s[2], s[0] * c[1] * c[2] - c[0] * s[1] * s[2],
                      c[0] * s[1] * c[2] + s[0] * c[1] * s[2], c[0] * c[1] * s[2] - s[0] * s[1] * c[2]])
+
+
+Q_R = slice(16, 20)   # q_r in the state [eta (7); nu; x_r (7); xr_dot; xr_ddot]
 
 
 def _random_states(rng, n, cm, theta_hat_spread):
@@ -61,46 +52,43 @@ def _random_states(rng, n, cm, theta_hat_spread):
         th = cm.theta_b_nominal * (1 + theta_hat_spread * rng.uniform(-1, 1, len(cm.base.names)))
         bias = np.array([g == "bias" for g in cm.base.groups])
         th[bias] = theta_hat_spread * cm.scale[bias] * rng.uniform(-1, 1, bias.sum())
-        values = {"p": rng.normal(0, 2, 3), "q": q, "nu": rng.normal(0, 0.5, 6),
-                  "p_r": rng.normal(0, 2, 3), "q_r": q_r, "pr_dot": rng.normal(0, 0.3, 3),
-                  "w_r": rng.normal(0, 0.3, 3), "pr_ddot": rng.normal(0, 0.3, 3),
-                  "w_r_dot": rng.normal(0, 0.3, 3)}
-        yield np.r_[tuple(values[k] for k in STATE)], th
+        yield np.r_[rng.normal(0, 2, 3), q, rng.normal(0, 0.5, 6), rng.normal(0, 2, 3), q_r,
+                    rng.normal(0, 0.3, 6), rng.normal(0, 0.3, 6)], th
 
 
 @pytest.fixture(scope="module", params=specmod.shipped_vehicles())
-def ql(request):
-    return QuaternionLaw(ControlModel(specmod.load_spec(request.param)))
+def cm(request):
+    return ControlModel(quaternion_spec(request.param))
 
 
-def test_state_layout():
-    assert sum(SIZES[k] for k in STATE) == 32
+def test_state_layout_and_the_base_set_of_the_euler_law(cm):
+    """Poses of 7 numbers; the base parameters are the Euler law's (theta_hat means the same)."""
+    assert sum(cm.sym[k].shape[0] for k in STATE) == 32
+    euler = ControlModel(specmod.load_spec(cm.spec.name))
+    assert cm.base.names == euler.base.names and np.array_equal(cm.base.P, euler.base.P)
 
 
-def test_dV_dt_equals_minus_L_at_any_attitude(ql):
+def test_dV_dt_equals_minus_L_at_any_attitude(cm):
     """Exact parameters, no adaptation: dV/dt = -L_q at 1,000 states, pitch +-90 deg included."""
-    cm = ql.cm
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(ql, theta_hat, adapt=False)
-    V, L, _ = ql.lyapunov(theta_hat, theta_hat)
+    state, rhs = closed_loop(cm, theta_hat, adapt=False)
+    V, L, _ = cm.lyapunov(theta_hat, theta_hat)
     f = ca.Function("f", [state], [ca.jtimes(V, state, rhs), L, V])
     worst = 0.0
     for x, _ in _random_states(np.random.default_rng(1), 1000, cm, 0.0):
-        x = np.r_[x, cm.theta_b_nominal]
-        dV, L_val, V_val = (float(v) for v in f(x))
+        dV, L_val, V_val = (float(v) for v in f(np.r_[x, cm.theta_b_nominal]))
         assert L_val > 0 and V_val > 0
         worst = max(worst, abs(dV + L_val) / L_val)
     print(f"{cm.spec.name}: max |dV/dt + L_q| / L_q = {worst:.2e}")
     assert worst <= 1e-12
 
 
-def test_dVe_dt_equals_minus_L_with_adaptation(ql):
+def test_dVe_dt_equals_minus_L_with_adaptation(cm):
     """Wrong estimates (+-30 %, a bias estimate), the adaptive law (27) with the quaternion
     regressor: dV_e/dt = -L_q with V_e at the true parameters, at any attitude."""
-    cm = ql.cm
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(ql, theta_hat, adapt=True)
-    _, L, V_e = ql.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
+    state, rhs = closed_loop(cm, theta_hat, adapt=True)
+    _, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
     f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
     worst = 0.0
     for x, th in _random_states(np.random.default_rng(2), 1000, cm, 0.3):
@@ -110,42 +98,35 @@ def test_dVe_dt_equals_minus_L_with_adaptation(ql):
     assert worst <= 1e-12
 
 
-def test_the_law_is_the_same_for_both_signs_of_the_error_quaternion(ql):
-    """q_r and -q_r are the same attitude: tau, V and L do not change (shortest rotation)."""
-    cm = ql.cm
+def _law(cm):
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    x = ca.vertcat(*(ql.sym[k] for k in STATE))
-    V, L, _ = ql.lyapunov(theta_hat, theta_hat)
-    f = ca.Function("f", [x, theta_hat], [ql.tau(theta_hat), V, L])
-    i = sum(SIZES[k] for k in STATE[:STATE.index("q_r")])
+    x = ca.vertcat(*(cm.sym[k] for k in STATE))
+    V, L, _ = cm.lyapunov(theta_hat, theta_hat)
+    return ca.Function("f", [x, theta_hat], [cm.tau(theta_hat), V, L])
+
+
+def test_the_law_is_the_same_for_both_signs_of_the_error_quaternion(cm):
+    """q_r and -q_r are the same attitude: tau, V and L do not change (shortest rotation)."""
+    f = _law(cm)
     for x0, th in _random_states(np.random.default_rng(3), 50, cm, 0.2):
         flipped = x0.copy()
-        flipped[i:i + 4] *= -1
+        flipped[Q_R] *= -1
         for a, b in zip(f(x0, th), f(flipped, th)):
             np.testing.assert_allclose(np.array(a), np.array(b), rtol=1e-11, atol=1e-9)
 
 
-def test_law_equals_the_oracle(ql):
+def test_law_equals_the_oracle(cm):
     """tau, V, L of the CasADi law against the oracle's numpy law (its own gains from the spec)
     at states everywhere on the sphere, wrong estimates included."""
-    from codegen.oracle import controller_setup
-    from codegen.oracle.quaternion import quaternion_law, quaternion_lyapunov
-
-    cm = ql.cm
-    setup = controller_setup(cm.spec.path, cm.base.names)
-    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    x = ca.vertcat(*(ql.sym[k] for k in STATE))
-    V, L, _ = ql.lyapunov(theta_hat, theta_hat)
-    f = ca.Function("f", [x, theta_hat], [ql.tau(theta_hat), V, L])
+    setup = oracle.controller_setup(specmod.resolve(cm.spec.name), cm.base.names)
+    f = _law(cm)
     worst = 0.0
     for x0, th in _random_states(np.random.default_rng(4), 1000, cm, 0.3):
-        parts, i = {}, 0
-        for k in STATE:
-            parts[k], i = x0[i:i + SIZES[k]], i + SIZES[k]
-        o = quaternion_law(**parts, theta_b=th, names=setup.names, t11=setup.t11, T12=setup.T12,
-                           r=setup.r)
-        ly = quaternion_lyapunov(o, parts["nu"], th, setup.names, setup.K, setup.r, setup.q1,
-                                 setup.q2)
+        eta, nu, x_r, xr_dot, xr_ddot = np.split(x0, [7, 13, 20, 26])
+        o = oracle.control_law(eta, nu, x_r, xr_dot, xr_ddot, th, setup.names, setup.t11,
+                               setup.T12, setup.r, oracle.QUATERNION)
+        ly = oracle.lyapunov(eta, nu, x_r, xr_dot, th, th, setup.names, setup.t11, setup.T12,
+                             setup.K, setup.r, setup.q1, setup.q2, setup.gamma, oracle.QUATERNION)
         tau, V_val, L_val = (np.array(v).ravel() for v in f(x0, th))
         worst = max(worst, np.linalg.norm(tau - o["tau"]) / max(np.linalg.norm(o["tau"]), 1.0),
                     abs(V_val[0] - ly["V"]) / ly["V"], abs(L_val[0] - ly["L"]) / ly["L"])
@@ -156,30 +137,26 @@ def test_law_equals_the_oracle(ql):
 def test_euler_conversion_round_trip():
     """euler_to_quat agrees with R_zyx at every pitch, and quat_to_euler inverts it away from
     +-90 deg (at +-90 deg the rotation, not the angles, is what survives)."""
-    from codegen.oracle import Rzyx
-    from codegen.oracle.quaternion import Rquat, euler_to_quat, quat_to_euler
-
     rng = np.random.default_rng(5)
     for k in range(200):
         ang = np.r_[rng.uniform(-np.pi, np.pi), [np.pi / 2, -np.pi / 2, rng.uniform(-1.5, 1.5)][k % 3],
                     rng.uniform(-np.pi, np.pi)]
-        q = euler_to_quat(*ang)
+        q = oracle.euler_to_quat(*ang)
         assert abs(np.linalg.norm(q) - 1) < 1e-15 and q[0] >= 0
-        np.testing.assert_allclose(Rquat(q), Rzyx(*ang), atol=1e-15)
-        np.testing.assert_allclose(Rzyx(*quat_to_euler(q)), Rzyx(*ang), atol=1e-7)
+        np.testing.assert_allclose(oracle.Rquat(q), oracle.Rzyx(*ang), atol=1e-15)
+        np.testing.assert_allclose(oracle.Rzyx(*oracle.quat_to_euler(q)), oracle.Rzyx(*ang), atol=1e-7)
         if k % 3 == 2:
-            np.testing.assert_allclose(quat_to_euler(q), ang, atol=1e-12)
+            np.testing.assert_allclose(oracle.quat_to_euler(q), ang, atol=1e-12)
 
 
 def _reference(cm):
-    """The CasADi reference step as a Function, and the oracle's."""
-    from codegen.control.quaternion_reference import quaternion_reference_step as casadi_step
+    """The CasADi reference step on the sphere as a Function of (p_r, pr_dot, q_r, w_r, p_d, q_d)."""
     c = cm.spec.control
     s = {k: ca.SX.sym(k, n) for k, n in (("p_r", 3), ("pr_dot", 3), ("q_r", 4), ("w_r", 3),
                                           ("p_d", 3), ("q_d", 4))}
-    f = ca.Function("ref", list(s.values()),
-                    list(casadi_step(c.omega, c.zeta, c.period, *s.values())))
-    return f, c
+    x, v, a = reference.sphere_step(c.omega, c.zeta, c.period, ca.vertcat(s["p_r"], s["q_r"]),
+                                    ca.vertcat(s["pr_dot"], s["w_r"]), ca.vertcat(s["p_d"], s["q_d"]))
+    return ca.Function("ref", list(s.values()), [x[0:3], v[0:3], a[0:3], x[3:7], v[3:6], a[3:6]]), c
 
 
 def _run_reference(f, q0, q_d, seconds, period):
@@ -191,72 +168,67 @@ def _run_reference(f, q0, q_d, seconds, period):
     return np.array(path), w
 
 
+def _between(a, b):
+    """a^* (x) b: the rotation from a to b."""
+    return oracle.quat_mult(oracle.quat_conj(a), b)
+
+
 @pytest.mark.parametrize("vehicle", [specmod.DEFAULT_VEHICLE])
 def test_reference_on_the_sphere_matches_the_oracle_and_turns_the_short_way(vehicle):
-    from codegen.oracle.quaternion import euler_to_quat, quaternion_reference_step, rotation_vector
-    cm = ControlModel(specmod.load_spec(vehicle))
-    f, c = _reference(cm)
+    f, c = _reference(ControlModel(quaternion_spec(vehicle)))
     rng = np.random.default_rng(6)
     worst = 0.0
     for _ in range(200):                 # one step against the oracle, anywhere
-        args = [rng.normal(0, 2, 3), rng.normal(0, 0.5, 3), euler_to_quat(*rng.uniform(-3, 3, 3)),
-                rng.normal(0, 0.5, 3), rng.normal(0, 2, 3), euler_to_quat(*rng.uniform(-3, 3, 3))]
+        args = [rng.normal(0, 2, 3), rng.normal(0, 0.5, 3), oracle.euler_to_quat(*rng.uniform(-3, 3, 3)),
+                rng.normal(0, 0.5, 3), rng.normal(0, 2, 3), oracle.euler_to_quat(*rng.uniform(-3, 3, 3))]
         got = [np.array(x).ravel() for x in f(*args)]
-        want = quaternion_reference_step(c.omega, c.zeta, c.period, *args)
+        want = oracle.sphere_step(c.omega, c.zeta, c.period, *args)
         worst = max(worst, *(np.abs(g - w).max() / max(np.abs(w).max(), 1.0) for g, w in zip(got, want)))
     assert worst <= 1e-12, worst
     # yaw 170 deg -> -170 deg: through 180 (20 deg), never back through 0 (340 deg)
-    q0, q_d = euler_to_quat(0, 0, np.radians(170)), euler_to_quat(0, 0, np.radians(-170))
+    q0, q_d = oracle.euler_to_quat(0, 0, np.radians(170)), oracle.euler_to_quat(0, 0, np.radians(-170))
     path, w = _run_reference(f, q0, q_d, 30.0, c.period)
-    dist_start = [np.linalg.norm(rotation_vector(quat_mult_np(q0, q))) for q in path]
-    assert max(dist_start) <= np.radians(20.5)
-    assert np.linalg.norm(rotation_vector(quat_mult_np(q_d, path[-1]))) < 1e-3
+    assert max(np.linalg.norm(oracle.rotation_vector(_between(q0, q))) for q in path) <= np.radians(20.5)
+    assert np.linalg.norm(oracle.rotation_vector(_between(q_d, path[-1]))) < 1e-3
     # straight down (pitch -90 deg) from level: no NaN, settles
-    q_d = euler_to_quat(0, -np.pi / 2, 0)
-    path, w = _run_reference(f, euler_to_quat(0, 0, 0.3), q_d, 40.0, c.period)
+    q_d = oracle.euler_to_quat(0, -np.pi / 2, 0)
+    path, w = _run_reference(f, oracle.euler_to_quat(0, 0, 0.3), q_d, 40.0, c.period)
     assert np.all(np.isfinite(path)) and np.allclose(np.linalg.norm(path, axis=1), 1, atol=1e-15)
-    assert np.linalg.norm(rotation_vector(quat_mult_np(q_d, path[-1]))) < 1e-4
-
-
-def quat_mult_np(a, b):
-    """a^* (x) b: the rotation from a to b."""
-    from codegen.oracle.quaternion import quat_conj, quat_mult
-    return quat_mult(quat_conj(a), b)
+    assert np.linalg.norm(oracle.rotation_vector(_between(q_d, path[-1]))) < 1e-4
 
 
 def test_reference_near_level_is_the_euler_filter():
     """Small set-point steps in roll, pitch and yaw: the sphere's reference follows the Euler
     variant's linear filter (9) to second order in the angles."""
-    from codegen.oracle import reference_step
-    from codegen.oracle.quaternion import euler_to_quat, quat_to_euler
-    cm = ControlModel(specmod.load_spec(specmod.DEFAULT_VEHICLE))
-    f, c = _reference(cm)
+    f, c = _reference(ControlModel(quaternion_spec(specmod.DEFAULT_VEHICLE)))
     step = np.array([0.02, -0.03, 0.04])
-    q_d = euler_to_quat(*step)
+    q_d = oracle.euler_to_quat(*step)
     x, v = np.zeros(6), np.zeros(6)
-    q, w = euler_to_quat(0, 0, 0), np.zeros(3)
+    q, w = oracle.euler_to_quat(0, 0, 0), np.zeros(3)
     worst = 0.0
     for _ in range(1000):
-        x, v, _ = reference_step(c.omega, c.zeta, c.period, x, v, np.r_[np.zeros(3), step])
+        x, v, _ = oracle.reference_step(c.omega, c.zeta, c.period, x, v, np.r_[np.zeros(3), step])
         _, _, _, q, w, _ = (np.array(a).ravel() for a in f(np.zeros(3), np.zeros(3), q, w,
                                                             np.zeros(3), q_d))
-        worst = max(worst, np.abs(quat_to_euler(q) - x[3:]).max())
+        worst = max(worst, np.abs(oracle.quat_to_euler(q) - x[3:]).max())
     print(f"sphere vs Euler reference, 0.04 rad steps: max difference {worst:.1e} rad")
     assert worst <= 0.05 * np.abs(step).max()
 
 
-def test_quaternion_spec_generates_verified_functions_and_its_loop(quaternion_dir):
-    """attitude = "quaternion": the generated controller functions equal the oracle's quaternion
-    law (double 1e-12, float 1e-5) at attitudes anywhere, pitch +-90 deg included; the folder
-    has the embedded loop and the SIL plant with 7-number poses (tests/test_quaternion_sil.py)."""
+def test_quaternion_spec_generates_verified_functions_and_its_loop(quaternion_dir, default_dir):
+    """attitude = "quaternion": the same function list as the Euler folder, every function equal
+    to the oracle's (double 1e-12, float 1e-5) at attitudes anywhere, pitch +-90 deg included;
+    the folder has the embedded loop and the SIL plant with 7-number poses."""
     from codegen.bindings.loop import LoopLibrary
     from codegen.verify.functions import verify
 
     man = json.loads((quaternion_dir / "manifest.json").read_text())
     assert man["control"]["attitude"] == "quaternion"
-    names = {f["name"] for f in man["functions"]}
-    assert {"control_step", "diagnostics", "reference_model", "reference_accel", "lyapunov",
-            "quaternion_plant"} <= names
+    names = [f["name"] for f in man["functions"]]
+    euler = json.loads((default_dir / "manifest.json").read_text())
+    assert names == [f["name"] for f in euler["functions"]]       # one list for both attitudes
+    assert {"control_law", "regressor", "adaptation", "control_step", "diagnostics",
+            "reference_model", "reference_accel", "lyapunov", "plant_dynamics", "plant_rk4"} <= set(names)
     assert (quaternion_dir / "runtime" / "uvac_loop.c").exists()
     report = verify(quaternion_dir, samples=200)
     print(report.table())
@@ -277,21 +249,16 @@ def test_V_e_plus_the_integral_of_L_is_constant_along_a_run_through_90_deg():
     """RK4 of the closed loop with adaptation (30 % wrong estimates) and int L_q as one more
     state, the reference pitching at 0.3 rad/s through nose-up vertical and on over the pole:
     V_e(t) + int_0^t L_q dt stays V_e(0), and the vehicle follows the reference over the pole."""
-    from codegen.oracle.quaternion import Rquat
-    ql = QuaternionLaw(ControlModel(specmod.load_spec(specmod.DEFAULT_VEHICLE)))
-    cm = ql.cm
+    cm = ControlModel(quaternion_spec(specmod.DEFAULT_VEHICLE))
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(ql, theta_hat, adapt=True)
-    _, L, V_e = ql.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
+    state, rhs = closed_loop(cm, theta_hat, adapt=True)
+    _, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
     f = ca.Function("f", [state], [ca.vertcat(rhs, L), V_e])
-    parts = {"p": [0.5, -0.3, 2.0], "q": _quat(0.1, 1.2, 0.2), "nu": [0.05, 0, 0, 0, 0.1, 0],
-             "p_r": [0.0, 0.0, 2.0], "q_r": _quat(0.0, 1.3, 0.0), "pr_dot": np.zeros(3),
-             "w_r": [0.0, 0.3, 0.0], "pr_ddot": np.zeros(3), "w_r_dot": np.zeros(3)}
     theta0 = cm.theta_b_nominal * np.where(np.array(cm.gamma) > 0, 1.3, 1.0)
-    x = np.concatenate([np.asarray(parts[k], dtype=float) for k in STATE] + [theta0, [0.0]])
+    x = np.r_[0.5, -0.3, 2.0, _quat(0.1, 1.2, 0.2), 0.05, 0, 0, 0, 0.1, 0, 0.0, 0.0, 2.0,
+              _quat(0.0, 1.3, 0.0), np.zeros(3), 0.0, 0.3, 0.0, np.zeros(6), theta0, 0.0]
     rate = lambda s: np.array(f(s[:-1])[0]).ravel()  # noqa: E731
     V0 = float(f(x[:-1])[1])
-    i_q = sum(SIZES[k] for k in STATE[:STATE.index("q")])
     dt, worst, nose_up = 0.005, 0.0, 0.0
     for _ in range(2000):
         k1 = rate(x)
@@ -300,8 +267,8 @@ def test_V_e_plus_the_integral_of_L_is_constant_along_a_run_through_90_deg():
         k4 = rate(x + dt * k3)
         x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         worst = max(worst, abs(float(f(x[:-1])[1]) + x[-1] - V0) / V0)
-        nose_up = max(nose_up, -Rquat(x[i_q:i_q + 4])[2, 0])     # -down component of body x
-    nose_north = Rquat(x[i_q:i_q + 4])[0, 0]
+        nose_up = max(nose_up, -oracle.Rquat(x[3:7])[2, 0])     # -down component of body x
+    nose_north = oracle.Rquat(x[3:7])[0, 0]
     print(f"max |V_e + int L_q - V_e(0)| / V_e(0) = {worst:.2e} over 10 s; nose within "
           f"{np.degrees(np.arccos(min(nose_up, 1.0))):.2f} deg of straight up, north component "
           f"at the end {nose_north:.2f}")

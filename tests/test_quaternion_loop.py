@@ -1,5 +1,5 @@
 """The embedded loop with attitude = "quaternion" against the oracle's quaternion tick
-(codegen/oracle/quaternion_tick.py), tick by tick: every input element faulted, non-unit
+(codegen/oracle/tick.py, quaternion attitude), tick by tick: every input element faulted, non-unit
 quaternions, attitudes through +-90 deg (no pitch fault), the diagnostics schedule."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import pytest
 
 from codegen import oracle
 from codegen.bindings.loop import FAULT_INPUT, FAULT_PITCH, FAULT_SETPOINT, FLAG_SAFE_OUTPUT, LoopLibrary
-from codegen.oracle.quaternion import euler_to_quat
+from codegen.oracle import euler_to_quat
 from test_loop import _lockstep as lockstep   # the Euler loop's tick-by-tick comparison
 
 

@@ -4,9 +4,9 @@ and what flies on it: `simulate`, `mission`, `campaign`.
 - the quaternion plant is the Euler plant in other coordinates: from the same state under the
   same commands, current and external wrench, both SIL plants (each its own generated code and
   RK4) reach the same pose and velocity;
-- the C engine (C loop + quaternion SIL) and the python engine (the oracle's quaternion tick +
-  a Python plant with the generated forward dynamics) give the same run tick for tick, with
-  thrust lag, rate limit, deadband, delay and noise;
+- the C engine (C loop + quaternion SIL) and the python engine (the oracle's tick + the plant's
+  mirror in Python) give the same run tick for tick, with thrust lag, rate limit, deadband,
+  delay and noise; the continuous law keeps dV/dt = -L;
 - through pitch +-90 deg: the quaternion loop tracks the pitch loop and the vertical hold, the
   Euler loop of the same vehicle faults; level flight gives the Euler loop's tracking.
 """
@@ -19,7 +19,7 @@ import pytest
 from codegen import spec as specmod
 from codegen.bindings.loop import FAULT_MASK, FAULT_PITCH, LoopLibrary
 from codegen.cli.main import main as uvac
-from codegen.oracle.quaternion import euler_to_quat, quat_to_euler
+from codegen.oracle import euler_to_quat, quat_to_euler
 from codegen.sim.health import run_health
 from codegen.sim.scenarios import SIM_SCENARIOS
 from codegen.sim.simulator import SimConfig, Simulator
@@ -117,5 +117,22 @@ def test_cli_flies_a_quaternion_folder(quaternion_dir, tmp_path, capsys):
                  "-o", str(tmp_path / "campaign")]) in (0, 1)
     assert (tmp_path / "campaign" / "runs.csv").read_text().count("\n") == 3
     capsys.readouterr()
-    assert uvac(["simulate", spec, *gen, "--control-period", "0", "--engine", "python"]) == 2
-    assert "is the Euler law's" in capsys.readouterr().err
+    # the continuous law flies both attitudes: V decays along it as the paper's identity says
+    assert uvac(["simulate", spec, *gen, "--control-period", "0", "--engine", "python",
+                 "--scenario", "station", "--duration", "5", "--initial-error", "0.3,0,0,0,0.2,0",
+                 "--no-adaptive", "--csv", str(tmp_path / "continuous.csv")]) == 0
+    assert "engine python" in capsys.readouterr().out
+
+
+def test_continuous_law_in_quaternions_keeps_dV_dt_equal_minus_L(sims):
+    """Exact parameters, the quaternion law evaluated continuously through a 60 deg pitch error:
+    finite-difference dV/dt = -L along the run (the paper's identity, at any attitude)."""
+    h = 0.002
+    r = sims["quaternion"].run(SIM_SCENARIOS["station"], SimConfig(
+        duration=10.0, control_period=0.0, plant_step=h, adaptive=False,
+        initial_error=np.array([0.5, -0.3, 0.4, 0.1, 1.0, 0.3])))
+    V, L = r["V"], r["L"]
+    rel = np.abs((V[2:] - V[:-2]) / (2 * h) + L[1:-1]) / L[1:-1]
+    print(f"V: {V[0]:.3g} -> {V[-1]:.3g}; max |dV/dt + L| / L = {rel.max():.2e}")
+    assert V[-1] < 1e-2 * V[0] and rel.max() <= 1e-3
+    assert np.abs(np.linalg.norm(r.stacked("q", 4), axis=1) - 1).max() < 1e-12

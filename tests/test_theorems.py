@@ -13,24 +13,29 @@ import pytest
 from codegen import spec as specmod
 from codegen.control.law import ControlModel, psi_b
 from codegen.model import dynamics, kinematics
+from codegen.model.functions import plant_rate
 from codegen.model.parameters import unpack
 
 
-def _closed_loop(cm: ControlModel, theta_hat_sym, projection=False, adapt=True, bias=None):
-    """bias: a constant the plant feels as + psi_b(eta) b (force NED, moment body), or none."""
+def closed_loop(cm: ControlModel, theta_hat_sym, projection=False, adapt=True, bias=None):
+    """(state, its rate) of the closed loop, either attitude: the plant with the true parameters,
+    tau = the law, the reference moving with its own rates (its accelerations held along the
+    instant: V does not depend on them). bias: a constant the plant feels as + psi_b(eta) b
+    (force NED, moment body), or none."""
     sx = cm.sym
-    theta_true = ca.DM(cm.layout.nominal)
-    p = unpack(cm.layout, theta_true)
+    p = unpack(cm.layout, ca.DM(cm.layout.nominal))
     tau = cm.tau(theta_hat_sym)
     if bias is not None:
-        tau = tau + ca.mtimes(psi_b(sx["eta"]), ca.DM(bias))
-    nu_dot = dynamics.forward_dynamics(p, sx["eta"], sx["nu"], tau, ca.SX.zeros(6))
-    eta_dot = ca.mtimes(kinematics.J(sx["eta"]), sx["nu"])
-    jerk = ca.SX.zeros(6)  # xr_ddot held constant along the instant: V does not depend on it
+        tau = tau + ca.mtimes(psi_b(cm.err), ca.DM(bias))
+    eta_dot, nu_dot = plant_rate(p, sx["eta"], sx["nu"], tau, ca.SX.zeros(3), cm.attitude.name)
+    x_r_dot = sx["xr_dot"] if cm.attitude.pose == 6 else \
+        ca.vertcat(sx["xr_dot"][0:3], 0.5 * ca.mtimes(kinematics.Tquat(sx["x_r"][3:7]), sx["xr_dot"][3:6]))
     state = ca.vertcat(sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"], theta_hat_sym)
-    rhs = ca.vertcat(eta_dot, nu_dot, sx["xr_dot"], sx["xr_ddot"], jerk,
+    rhs = ca.vertcat(eta_dot, nu_dot, x_r_dot, sx["xr_ddot"], ca.SX.zeros(6),
                      cm.theta_hat_dot(theta_hat_sym, projection) if adapt else ca.SX.zeros(theta_hat_sym.shape[0]))
     return state, rhs
+
+
 
 
 def _random_states(rng, n, cm, theta_hat_spread=0.0):
@@ -50,7 +55,7 @@ def cm(request):
 
 def test_theorem1_dV_dt_equals_minus_L_pointwise(cm):
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(cm, theta_hat, adapt=False)
+    state, rhs = closed_loop(cm, theta_hat, adapt=False)
     V, L, _ = cm.lyapunov(theta_hat, theta_hat)  # exact parameters: theta_hat = theta_true
     f = ca.Function("f", [state], [ca.jtimes(V, state, rhs), L, V])
     worst = 0.0
@@ -65,7 +70,7 @@ def test_theorem1_dV_dt_equals_minus_L_pointwise(cm):
 def test_theorem1_fails_with_half_damping_term(cm):
     """The check can tell: with 1/2 sigma_q^T D sigma_q the identity breaks."""
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(cm, theta_hat, adapt=False)
+    state, rhs = closed_loop(cm, theta_hat, adapt=False)
     V, L, _ = cm.lyapunov(theta_hat, theta_hat)
     M, D_L, d_Q = cm.unpack_base(theta_hat)
     D = D_L + ca.diag(d_Q * ca.fabs(cm.sym["nu"]))
@@ -80,7 +85,7 @@ def test_theorem1_fails_with_half_damping_term(cm):
 def test_theorem2_dVe_dt(cm, projection):
     """theta_hat != theta: dV_e/dt = -L for the pure law, <= -L with projection."""
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(cm, theta_hat, projection)
+    state, rhs = closed_loop(cm, theta_hat, projection)
     V, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
     f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
     worst = -np.inf
@@ -110,7 +115,7 @@ def test_theorem2_with_a_bias_in_the_plant(projection):
     bias = 0.4 * cm.scale[-6:] * rng.uniform(-1, 1, 6)
     truth = np.r_[cm.theta_b_nominal[:-6], bias]
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(cm, theta_hat, projection, bias=bias)
+    state, rhs = closed_loop(cm, theta_hat, projection, bias=bias)
     V, L, V_e = cm.lyapunov(ca.DM(truth), theta_hat)
     f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
     worst = -np.inf
@@ -129,7 +134,7 @@ def test_theorem2_fails_when_the_law_ignores_the_bias():
     bias = 0.4 * cm.scale[-6:] * rng.uniform(-1, 1, 6)
     truth = np.r_[cm.theta_b_nominal[:-6], bias]
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
-    state, rhs = _closed_loop(cm, theta_hat, bias=2 * bias)   # the plant's bias is not truth's
+    state, rhs = closed_loop(cm, theta_hat, bias=2 * bias)   # the plant's bias is not truth's
     V, L, V_e = cm.lyapunov(ca.DM(truth), theta_hat)
     f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L])
     residuals = [abs(float(a) + float(b)) / float(b) for a, b in
@@ -187,7 +192,7 @@ def test_known_groups_and_per_parameter_bounds():
     assert len(restoring) == 4 and np.all(cm.gamma[restoring] == 0)
     theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
     for projection in (False, True):
-        state, rhs = _closed_loop(cm, theta_hat, projection)
+        state, rhs = closed_loop(cm, theta_hat, projection)
         _, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
         f = ca.Function("f", [state], [ca.jtimes(V_e, state, rhs), L, rhs[-len(cm.base.names):]])
         rng = np.random.default_rng(5)

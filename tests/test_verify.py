@@ -47,7 +47,7 @@ def test_verifier_catches_a_model_bug(tmp_path, monkeypatch):
 
 
 def test_samples_cover_the_edge_cases():
-    from codegen.verify.functions import sample_inputs
+    from codegen.verify.samples import sample_inputs
 
     spec = specmod.load_spec(specmod.DEFAULT_VEHICLE)
     from codegen.model.parameters import theta_layout

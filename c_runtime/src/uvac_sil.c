@@ -70,26 +70,7 @@ static void thrusters_step(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real 
 }
 
 #if UVAC_QUATERNION
-/* tau_s = tau + [R(q)^T F; M]: the external force F is given in NED, its moment M in body axes.
- * (The Euler plant's generated plant_rk4 turns it at each stage itself.) */
-static void external_wrench(const UVAC_PREFIX(plant) *p, const uvac_real *eta, const uvac_real *tau,
-                            uvac_real *tau_s) {
-  const uvac_real *F = p->external;
-  /* R(q)^T F = F - 2 q0 (eps x F) + 2 eps x (eps x F), q = [q0; eps] normalised (RK4 stages
-   * are not exactly unit) */
-  const uvac_real *q = eta + 3;
-  uvac_real n = UVAC_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  uvac_real w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  uvac_real c0 = y * F[2] - z * F[1], c1 = z * F[0] - x * F[2], c2 = x * F[1] - y * F[0];
-  tau_s[0] = tau[0] + F[0] - 2 * w * c0 + 2 * (y * c2 - z * c1);
-  tau_s[1] = tau[1] + F[1] - 2 * w * c1 + 2 * (z * c0 - x * c2);
-  tau_s[2] = tau[2] + F[2] - 2 * w * c2 + 2 * (x * c1 - y * c0);
-  tau_s[3] = tau[3] + F[3];
-  tau_s[4] = tau[4] + F[4];
-  tau_s[5] = tau[5] + F[5];
-}
-
-/* q / |q|: RK4 drifts off the unit sphere by O(h^5) a step */
+/* q / |q| of a measured quaternion after its noise rotation */
 static void normalise_quaternion(uvac_real *q) {
   uvac_real n = UVAC_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   int i;
@@ -102,35 +83,14 @@ int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real
   int i;
   thrusters_step(p, n, h, fbar);
   UVAC_PREFIX(wrench)(fbar, tau);
-#if UVAC_QUATERNION
   {
-    uvac_real tau_s[6], k_eta[4][N_P], k_nu[4][6], eta[N_P], nu[6];
-    const uvac_real half = UVAC_R(0.5) * h, sixth = h / UVAC_R(6.0);
-    int s, external = 0;
-    for (i = 0; i < 6; ++i) external |= p->external[i] != 0; /* no rotation of a zero wrench */
-    for (s = 0; s < 4; ++s) {
-      uvac_real a = s == 0 ? 0 : (s == 3 ? h : half);
-      for (i = 0; i < N_P; ++i) eta[i] = p->eta[i] + (s ? a * k_eta[s - 1][i] : 0);
-      for (i = 0; i < 6; ++i) nu[i] = p->nu[i] + (s ? a * k_nu[s - 1][i] : 0);
-      if (external) external_wrench(p, eta, tau, tau_s);
-      UVAC_PREFIX(quaternion_plant)(eta, nu, external ? tau_s : tau, p->current, p->theta, k_eta[s],
-                                    k_nu[s]);
-    }
-    for (i = 0; i < N_P; ++i)
-      p->eta[i] += sixth * (k_eta[0][i] + 2 * k_eta[1][i] + 2 * k_eta[2][i] + k_eta[3][i]);
-    for (i = 0; i < 6; ++i)
-      p->nu[i] += sixth * (k_nu[0][i] + 2 * k_nu[1][i] + 2 * k_nu[2][i] + k_nu[3][i]);
-    normalise_quaternion(p->eta + 3);
-  }
-#else
-  {
-    /* the four stages in one generated call, the external wrench turned at each stage */
+    /* the four stages in one generated call, the external wrench turned at each stage, a
+     * quaternion normalised after the step */
     uvac_real eta[N_P], nu[6];
     UVAC_PREFIX(plant_rk4)(p->eta, p->nu, tau, p->current, p->theta, p->external, &h, eta, nu);
     for (i = 0; i < N_P; ++i) p->eta[i] = eta[i];
     for (i = 0; i < 6; ++i) p->nu[i] = nu[i];
   }
-#endif
   for (i = 0; i < N_P; ++i) {
     if (!isfinite(p->eta[i])) return -1;
   }

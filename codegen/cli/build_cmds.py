@@ -21,7 +21,7 @@ from codegen.verify.generation import ensure_generated, golden_differences
 MODEL_FUNCTIONS = ("kinematics", "mass_matrix", "coriolis", "damping", "restoring",
                    "inverse_dynamics", "forward_dynamics", "plant_dynamics")
 CONTROL_FUNCTIONS = ("control_law", "regressor", "adaptation", "lyapunov", "reference_model",
-                     "control_step", "diagnostics", "plant_rk4")
+                     "control_step", "diagnostics", "reference_accel", "plant_rk4")
 
 
 def _scenario_programs(spec) -> dict:

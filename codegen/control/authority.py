@@ -27,7 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from codegen.control.allocation import allocation
-from codegen.facts import DOF_NAMES, ssa
+from codegen.control.reference import reference_run
+from codegen.facts import DOF_NAMES
 
 HOVER_SHARE = 0.5            # W - B may take at most half of the vertical authority
 MIN_TILT = math.radians(30)  # the loop should hold at least this roll / pitch
@@ -97,54 +98,6 @@ def top_speed(D_L: float, d_Q: float, force: float | None) -> float | None:
     if d_Q > 0:
         return float((-D_L + math.sqrt(D_L * D_L + 4 * d_Q * force)) / (2 * d_Q))
     return float(force / D_L) if D_L > 0 else math.inf
-
-
-def transition(omega, zeta, t):
-    """The reference model's state transition over a time t, per DOF: the entries (p00, p01,
-    p10, p11) of e^{A t}, A = [[0, 1], [-omega^2, -2 zeta omega]], for arrays of t (broadcast
-    against omega). From e^{A t} = e^{s t} (cosh(q t) I + sinh(q t) / q (A - s I)), s = -zeta
-    omega, q^2 = omega^2 (zeta^2 - 1), written with exponents of real part <= 0 (no overflow)."""
-    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
-    s = -zeta * omega
-    q = np.sqrt((omega * omega * (zeta * zeta - 1.0)).astype(complex))
-    up, down = np.exp((s + q) * t), np.exp((s - q) * t)
-    cosh = (0.5 * (up + down)).real                              # e^{st} cosh(qt)
-    tiny = np.abs(q) < 1e-9 * np.maximum(omega, 1e-300)
-    sinh = np.where(tiny, t * np.exp(s * t), ((up - down) / (2 * np.where(tiny, 1.0, q))).real)
-    zw = zeta * omega
-    return cosh + zw * sinh, sinh, -omega * omega * sinh, cosh - zw * sinh
-
-
-def reference_run(omega, zeta, period: float, setpoints: np.ndarray):
-    """(x_r, x_r', x_r'') of the reference model (9) over a set-point program (N, 6), started at
-    the first set point, at the control period: the exact (zero-order-hold) steps of the
-    generated code, each constant stretch of set points in closed form, and the yaw set point
-    moved to the nearest equivalent angle where it changes (the reference turns the short way).
-    omega may be (K, 6), K reference models side by side: then every output is (N, K, 6)."""
-    omega = np.asarray(omega, dtype=float)
-    batch = omega.reshape(-1, 6)
-    zeta = np.asarray(zeta, dtype=float)
-    w2, d = batch ** 2, 2 * zeta * batch
-    setpoints = np.asarray(setpoints, dtype=float)
-    n = len(setpoints)
-    changes = np.flatnonzero(np.any(setpoints[1:] != setpoints[:-1], axis=1)) + 1
-    starts = np.concatenate([[0], changes]).astype(int)
-    stops = np.concatenate([changes, [n]]).astype(int)
-    xs, vs, acc = (np.empty((n,) + batch.shape) for _ in range(3))
-    x = np.repeat(setpoints[:1], len(batch), axis=0)
-    v = np.zeros_like(x)
-    for k0, k1 in zip(starts, stops):
-        target = np.repeat(setpoints[k0][None, :], len(batch), axis=0)
-        target[:, 5] = x[:, 5] + ssa(target[:, 5] - x[:, 5])
-        y0 = x - target
-        t = (np.arange(1, k1 - k0 + 1) * period)[:, None, None]
-        p00, p01, p10, p11 = transition(batch, zeta, t)
-        xs[k0:k1] = target + p00 * y0 + p01 * v
-        vs[k0:k1] = p10 * y0 + p11 * v
-        acc[k0:k1] = w2 * (target - xs[k0:k1]) - d * vs[k0:k1]
-        x, v = xs[k1 - 1].copy(), vs[k1 - 1].copy()
-    out = xs, vs, acc
-    return out if omega.ndim == 2 else tuple(a[:, 0, :] for a in out)
 
 
 def _forces(spec, x, v, a) -> np.ndarray:

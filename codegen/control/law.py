@@ -1,4 +1,5 @@
-"""The paper's control law, regressor, adaptive law and Lyapunov functions in CasADi SX.
+"""The paper's control law, regressor, adaptive law and Lyapunov functions in CasADi SX, written
+once for both attitudes (the tracking errors, J and R come from control/attitude.py).
 
 Body-frame form of (19)-(21) (docs/design.md, "The control law"), e = eta - x_r (yaw wrapped):
     sigma   = t11 e_dot + T12 e                         inertial sliding vector, e_dot = J nu - xr_dot
@@ -18,71 +19,23 @@ Lyapunov functions (12), (11), (26):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import casadi as ca
 import numpy as np
 
-from codegen.model import dynamics, kinematics
-from codegen.model.parameters import ThetaLayout, theta_layout, unpack
+from codegen.model import dynamics
+from codegen.model.parameters import theta_layout, unpack
+from codegen.control.attitude import ATTITUDES, Errors
 from codegen.control.authority import pure_wrench
 from codegen.control.base import BaseParameters, base_parameters, with_bias
 from codegen.control.bounds import bias_box, physical_bounds, sizes
-from codegen.control.gains import Gains, optimal_gains
-from codegen.facts import ssa
+from codegen.control.gains import optimal_gains
+
+STATE = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")   # the law's inputs besides the estimates
 
 
-@dataclass(frozen=True)
-class Errors:
-    e: ca.SX
-    e_dot: ca.SX
-    sigma: ca.SX
-    sigma_q: ca.SX
-    s_q: ca.SX
-    s_q_dot: ca.SX
-
-
-def tracking_errors(gains: Gains, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
-    """e, e_dot, sigma (inertial), sigma_q = J^-1 sigma, s_q (21) and its exact derivative.
-
-    Closed forms, no symbolic differentiation: d/dt R^T = -S(omega) R^T, so the linear half of
-    s_q_dot is R^T a_dot - omega x s_q; the angular half takes d/dt T^-1 along the Euler rates
-    T omega; and sigma_q = J^-1 (t11 (J nu - xr_dot) + T12 e) = t11 nu - s_q.
-    """
-    phi, theta = eta[3], eta[4]
-    R = kinematics.Rzyx(phi, theta, eta[5])
-    T_inv = kinematics.Tzyx_inv(phi, theta)
-    omega = nu[3:6]
-    T12 = ca.DM(gains.T12)
-    d = eta - x_r
-    e = ca.vertcat(d[0:5], ssa(d[5], ca))
-    Theta_dot = ca.mtimes(kinematics.Tzyx(phi, theta), omega)
-    e_dot = ca.vertcat(ca.mtimes(R, nu[0:3]), Theta_dot) - xr_dot
-    sigma = gains.t11 * e_dot + T12 * e
-    a = gains.t11 * xr_dot - T12 * e
-    a_dot = gains.t11 * xr_ddot - T12 * e_dot
-    s_lin, s_ang = ca.mtimes(R.T, a[0:3]), ca.mtimes(T_inv, a[3:6])
-    T_inv_dot = kinematics.Tzyx_inv_dot(phi, theta, Theta_dot[0], Theta_dot[1])
-    s_q_dot = ca.vertcat(ca.mtimes(R.T, a_dot[0:3]) - ca.cross(omega, s_lin),
-                         ca.mtimes(T_inv, a_dot[3:6]) + ca.mtimes(T_inv_dot, a[3:6]))
-    s_q = ca.vertcat(s_lin, s_ang)
-    return Errors(e, e_dot, sigma, gains.t11 * nu - s_q, s_q, s_q_dot)
-
-
-def psi_b(eta) -> ca.SX:
-    """blkdiag(R(Theta)^T, I3): how the bias b (NED force, body moment) enters the body dynamics."""
-    R = kinematics.Rzyx(eta[3], eta[4], eta[5])
-    return ca.diagcat(R.T, ca.SX.eye(3))
-
-
-def _h(gains: Gains, layout: ThetaLayout, theta, eta, nu, err: Errors):
-    """(1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(eta), linear in theta."""
-    p = unpack(layout, theta)
-    M = p.M_RB + p.M_A
-    C = dynamics.m2c(M, nu)
-    D = dynamics.damping(p, nu)
-    return (ca.mtimes(M, err.s_q_dot) + ca.mtimes(C, err.s_q) + ca.mtimes(D, err.s_q)) * (1 / gains.t11) \
-        + dynamics.gvect(p, eta)
+def psi_b(err: Errors) -> ca.SX:
+    """blkdiag(R^T, I3): how the bias b (NED force, body moment) enters the body dynamics."""
+    return ca.diagcat(err.R.T, ca.SX.eye(3))
 
 
 class ControlModel:
@@ -95,21 +48,25 @@ class ControlModel:
         self.spec = spec
         self.gains = optimal_gains(c.r, c.q1, c.q2)
         self.layout = theta_layout(spec)
-        sx = {k: ca.SX.sym(k, 6) for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")}
+        self.attitude = ATTITUDES[c.attitude]
+        sx = {k: ca.SX.sym(k, self.attitude.ports()[k].shape[0])
+              for k in ("eta", "x_r", "xr_dot", "xr_ddot")}
+        sx["nu"] = ca.SX.sym("nu", 6)
         self.sym = sx
         theta = ca.SX.sym("theta", self.layout.size)
-        self.err = tracking_errors(self.gains, sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"])
-        h = _h(self.gains, self.layout, theta, sx["eta"], sx["nu"], self.err)
+        self.err = self.attitude.errors(self.gains.t11, np.asarray(self.gains.T12, dtype=float),
+                                        *(sx[k] for k in STATE))
+        h = self._h(theta)
         psi_full = ca.jacobian(h, theta)
         self.psi_full = psi_full
         self.theta_sym = theta
-        states = [sx[k] for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")]
+        states = [sx[k] for k in STATE]
         self.base: BaseParameters = base_parameters(ca.Function("psi_full", states, [psi_full]),
                                                     self.layout.names)
         self.psi = psi_full[:, list(self.base.columns)]
         if "bias" in c.adapt:
             self.base = with_bias(self.base)
-            self.psi = ca.horzcat(self.psi, -psi_b(sx["eta"]))
+            self.psi = ca.horzcat(self.psi, -psi_b(self.err))
         self.theta_b_nominal = self.base.P @ self.layout.nominal
         # the bias box half-widths (control/bounds.py bias_box): never estimate a bias the
         # thrusters cannot cancel; one allocation for the sizes and the bounds
@@ -166,18 +123,25 @@ class ControlModel:
         return M, D_L, d_Q
 
     # -- the law ------------------------------------------------------------------------------
+    def _h(self, theta):
+        """(1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g, linear in theta."""
+        p, nu, err = unpack(self.layout, theta), self.sym["nu"], self.err
+        M = p.M_RB + p.M_A
+        C = dynamics.m2c(M, nu)
+        D = dynamics.damping(p, nu)
+        return (ca.mtimes(M, err.s_q_dot) + ca.mtimes(C, err.s_q) + ca.mtimes(D, err.s_q)) \
+            * (1 / self.gains.t11) + self.attitude.restoring(p, self.sym["eta"], err)
+
     def tau(self, theta_hat):
         """(19): tau = psi_q theta_hat + u_q*, with psi_q theta_hat evaluated as h(theta) at the
         base entries (h is linear in theta, the other columns at zero): no 6 x n_b regressor is
         formed, which halves the operations of the law."""
-        J = kinematics.J(self.sym["eta"])
         # products with the reciprocals of the constant gains, not divisions by them
-        u_star = -ca.mtimes(J.T, self.err.sigma * ca.DM(1 / self.gains.r)) * (1 / self.gains.t11)
+        u_star = -ca.mtimes(self.err.J.T, self.err.sigma * ca.DM(1 / self.gains.r)) * (1 / self.gains.t11)
         n_theta = len(self.base.columns)
-        full = self.full_theta(theta_hat)
-        tau = _h(self.gains, self.layout, full, self.sym["eta"], self.sym["nu"], self.err) + u_star
+        tau = self._h(self.full_theta(theta_hat)) + u_star
         if self.base.names[n_theta:]:
-            tau -= ca.mtimes(psi_b(self.sym["eta"]), theta_hat[n_theta:])
+            tau -= ca.mtimes(psi_b(self.err), theta_hat[n_theta:])
         return tau
 
     def full_theta(self, theta_hat):
@@ -197,11 +161,11 @@ class ControlModel:
     def psi_T_sigma_q(self):
         """psi_q^T sigma_q as the gradient of the scalar sigma_q^T h(theta) (reverse mode: about
         the cost of h itself, against 6 n_b products for the regressor's transpose)."""
-        sx, theta = self.sym, self.theta_sym
-        phi = ca.dot(self.err.sigma_q, _h(self.gains, self.layout, theta, sx["eta"], sx["nu"], self.err))
+        theta = self.theta_sym
+        phi = ca.dot(self.err.sigma_q, self._h(theta))
         out = ca.gradient(phi, theta)[list(self.base.columns)]
         if len(self.base.names) > len(self.base.columns):
-            out = ca.vertcat(out, -ca.mtimes(psi_b(sx["eta"]).T, self.err.sigma_q))
+            out = ca.vertcat(out, -ca.mtimes(psi_b(self.err).T, self.err.sigma_q))
         return out
 
     def theta_hat_dot(self, theta_hat, projection: bool):

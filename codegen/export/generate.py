@@ -19,7 +19,7 @@ from codegen import __version__
 from codegen import spec as specmod
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
                            manifest_section)
-from codegen.model.functions import ModelFunction, model_functions, plant_rk4, quaternion_plant
+from codegen.model.functions import ModelFunction, model_functions, plant_rk4
 from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
@@ -69,15 +69,12 @@ def control_model(spec):
 def exported_functions(spec, cm=None) -> list[ExportedFunction]:
     from codegen.control.functions import control_functions
 
-    layout = theta_layout(spec)
-    functions = model_functions(layout, spec.name)
-    if cm is not None:
+    attitude = spec.control.attitude if spec.control is not None else "euler"
+    functions = model_functions(theta_layout(spec), spec.name, attitude)
+    if cm is not None:   # the controller and the SIL's RK4 step of its plant, one call per step
         functions += control_functions(cm, spec.name)
-        if cm.spec.control.attitude == "quaternion":   # the SIL plant's pose is [p; q]
-            functions.append(quaternion_plant(layout, spec.name))
-        else:   # the SIL's RK4 step of the Euler plant, one call per step
-            functions.append(plant_rk4(next(f for f in functions if f.name == "plant_dynamics"),
-                                       spec.name))
+        functions.append(plant_rk4(next(f for f in functions if f.name == "plant_dynamics"),
+                                   spec.name, attitude))
     out = []
     for mf in functions:
         f = row_major(mf.function)

@@ -12,8 +12,8 @@ import casadi as ca
 
 from codegen.model import dynamics
 from codegen.model import kinematics
+from codegen.model.integrate import rk4
 from codegen.model.parameters import ThetaLayout, unpack
-from codegen.model.quaternion import Rquat, Tquat
 
 
 @dataclass(frozen=True)
@@ -55,13 +55,23 @@ def _inputs(n_theta: int) -> dict[str, Port]:
     }
 
 
-def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
-    """All model functions of a vehicle, named `<prefix>_<function>`."""
+QUATERNION_POSE = Port("eta", (7, 1), "m, -", "NED position and unit quaternion body -> NED, "
+                       "scalar first")
+
+
+def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -> list[ModelFunction]:
+    """All model functions of a vehicle, named `<prefix>_<function>`; the plant's pose is the
+    attitude's (the other functions take Euler angles)."""
     n = layout.size
     ports = _inputs(n)
     sym = {name: ca.SX.sym(name, *p.shape) for name, p in ports.items()}
     eta, nu, nu_dot, nu_c, tau, theta, v_c = (sym[k] for k in ("eta", "nu", "nu_dot", "nu_c", "tau", "theta", "v_c"))
     p = unpack(layout, theta)
+    # the plant's pose is the attitude's; the other functions take Euler angles
+    quaternion = attitude == "quaternion"
+    plant_ports = dict(ports, eta=QUATERNION_POSE) if quaternion else ports
+    plant_eta = ca.SX.sym("eta", 7) if quaternion else eta
+    eta_dot, nu_dot_plant = plant_rate(p, plant_eta, nu, tau, v_c, attitude)
     mat = lambda name, desc, unit="": Port(name, (6, 6), unit, desc)  # noqa: E731
     vec = lambda name, desc, unit="": Port(name, (6, 1), unit, desc)  # noqa: E731
 
@@ -93,77 +103,64 @@ def model_functions(layout: ThetaLayout, prefix: str) -> list[ModelFunction]:
          [(vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"),
            dynamics.forward_dynamics(p, eta, nu, tau, nu_c))]),
         ("plant_dynamics", "state derivative of the plant: eta_dot = J nu and nu_dot under tau, with "
-         "a current given in NED (nu_c = [R^T v_c; 0]): what a simulator integrates",
+         "a current given in NED (nu_c = [R^T v_c; 0]): what a simulator integrates"
+         + ("; pose [p; q]: p_dot = R(q) v, q_dot = 1/2 T(q) omega" if quaternion else ""),
          ("eta", "nu", "tau", "v_c", "theta"),
-         [(vec("eta_dot", "pose rate", "m/s, rad/s"), ca.mtimes(kinematics.J(eta), nu)),
-          (vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"),
-           dynamics.forward_dynamics(p, eta, nu, tau, ca.vertcat(
-               ca.mtimes(kinematics.Rzyx(eta[3], eta[4], eta[5]).T, v_c), ca.SX.zeros(3))))]),
+         [(Port("eta_dot", (7, 1), "m/s, 1/s", "pose rate [p_dot; q_dot]") if quaternion
+           else vec("eta_dot", "pose rate", "m/s, rad/s"), eta_dot),
+          (vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"), nu_dot_plant)]),
     ]
     out = []
     for short, description, in_names, outs in table:
-        in_ports = tuple(ports[k] for k in in_names)
+        plant = short == "plant_dynamics"
+        in_ports = tuple((plant_ports if plant else ports)[k] for k in in_names)
         out_ports = tuple(port for port, _ in outs)
-        f = ca.Function(f"{prefix}_{short}", [sym[k] for k in in_names], [e for _, e in outs],
-                        list(in_names), [port.name for port in out_ports])
+        f = ca.Function(f"{prefix}_{short}",
+                        [plant_eta if plant and k == "eta" else sym[k] for k in in_names],
+                        [e for _, e in outs], list(in_names), [port.name for port in out_ports])
         out.append(ModelFunction(short, description, in_ports, out_ports, f))
     return out
 
 
-def plant_rk4(plant: ModelFunction, prefix: str) -> ModelFunction:
+def plant_rate(p, eta, nu, tau, v_c, attitude: str):
+    """(pose rate, nu_dot) of the plant under tau with a current v_c given in NED (nu_c =
+    [R^T v_c; 0]); the restoring force of a quaternion pose from R's bottom row (any attitude)."""
+    R = kinematics.rotation(eta, attitude)
+    nu_c = ca.vertcat(ca.mtimes(R.T, v_c), ca.SX.zeros(3))
+    g = dynamics.gvect_down(p, R[2, :].T) if attitude == "quaternion" else None
+    return (kinematics.pose_rate(eta, nu, attitude),
+            dynamics.forward_dynamics(p, eta, nu, tau, nu_c, g))
+
+
+def plant_rk4(plant: ModelFunction, prefix: str, attitude: str = "euler") -> ModelFunction:
     """One classical RK4 step of plant_dynamics over h, under the generalised force tau plus a
     constant external wrench (force given in NED, turned into the body by each stage's R^T;
-    moment in body axes): what the SIL integrates. One generated call instead of four, and with
-    the exporter's cse the stages share what depends on theta alone (the factorisation of M).
-    Generated with an Euler-attitude controller, whose SIL plant it is."""
+    moment in body axes), a quaternion normalised after the step: what the SIL integrates. One
+    generated call instead of four, and with the exporter's cse the stages share what depends on
+    theta alone (the factorisation of M)."""
     ports = {p.name: p for p in plant.inputs}
-    eta, nu, tau, v_c = (ca.SX.sym(k, 6 if k != "v_c" else 3) for k in ("eta", "nu", "tau", "v_c"))
+    pose = ports["eta"].shape[0]
+    eta, nu, tau, v_c = (ca.SX.sym(k, pose if k == "eta" else (3 if k == "v_c" else 6))
+                         for k in ("eta", "nu", "tau", "v_c"))
     theta = ca.SX.sym("theta", ports["theta"].shape[0])
     external, h = ca.SX.sym("external", 6), ca.SX.sym("h")
 
     def rate(e, n):
-        R = kinematics.Rzyx(e[3], e[4], e[5])
+        R = kinematics.rotation(e, attitude)
         tau_s = tau + ca.vertcat(ca.mtimes(R.T, external[0:3]), external[3:6])
         return plant.function(e, n, tau_s, v_c, theta)
 
-    k1 = rate(eta, nu)
-    k2 = rate(eta + h / 2 * k1[0], nu + h / 2 * k1[1])
-    k3 = rate(eta + h / 2 * k2[0], nu + h / 2 * k2[1])
-    k4 = rate(eta + h * k3[0], nu + h * k3[1])
-    step = [x + h / 6 * (a + 2 * b + 2 * c + d) for x, a, b, c, d in zip((eta, nu), k1, k2, k3, k4)]
+    step = list(rk4(rate, (eta, nu), h))
+    if attitude == "quaternion":   # RK4 leaves the unit sphere by O(h^5) a step
+        step[0] = ca.vertcat(step[0][0:3], step[0][3:7] / ca.norm_2(step[0][3:7]))
     ins = (ports["eta"], ports["nu"], ports["tau"], ports["v_c"], ports["theta"],
            Port("external", (6, 1), "N, N m", "constant external wrench: force in NED, moment in "
                 "body axes", "zeros"),
            Port("h", (1, 1), "s", "step", "zeros"))
-    outs = (Port("eta_next", (6, 1), "m, rad", "pose after the step"),
+    outs = (Port("eta_next", (pose, 1), ports["eta"].unit, "pose after the step"),
             Port("nu_next", (6, 1), "m/s, rad/s", "body velocity after the step"))
     f = ca.Function(f"{prefix}_plant_rk4", [eta, nu, tau, v_c, theta, external, h], step,
                     [p.name for p in ins], [p.name for p in outs])
     return ModelFunction("plant_rk4", "one RK4 step of plant_dynamics over h with a constant "
                          "external wrench (force in NED, moment in body axes): what the SIL "
                          "integrates", ins, outs, f)
-
-
-def quaternion_plant(layout: ThetaLayout, prefix: str) -> ModelFunction:
-    """The plant's state derivative with a unit-quaternion pose [p; q] (Fossen (2.83)): what the
-    SIL plant of a folder with ``attitude = "quaternion"`` integrates, at any attitude. R comes
-    from q / |q|; q_dot = 1/2 T(q) omega keeps |q| in continuous time."""
-    ports = _inputs(layout.size)
-    pose = Port("eta", (7, 1), "m, -", "NED position and unit quaternion body -> NED, scalar first")
-    eta, nu, tau, theta, v_c = (ca.SX.sym(k, n) for k, n in
-                                (("eta", 7), ("nu", 6), ("tau", 6), ("theta", layout.size), ("v_c", 3)))
-    p = unpack(layout, theta)
-    q = eta[3:7]
-    R = Rquat(q / ca.norm_2(q))   # a rotation also at RK4 stages off the unit sphere
-    nu_c = ca.vertcat(ca.mtimes(R.T, v_c), ca.SX.zeros(3))
-    g = dynamics.gvect_down(p, R[2, :].T)
-    eta_dot = ca.vertcat(ca.mtimes(R, nu[0:3]), 0.5 * ca.mtimes(Tquat(q), nu[3:6]))
-    nu_dot = dynamics.forward_dynamics(p, None, nu, tau, nu_c, g)
-    outputs = (Port("eta_dot", (7, 1), "m/s, 1/s", "pose rate [p_dot; q_dot]"),
-               Port("nu_dot", (6, 1), "m/s^2, rad/s^2", "body acceleration"))
-    f = ca.Function(f"{prefix}_quaternion_plant", [eta, nu, tau, v_c, theta], [eta_dot, nu_dot],
-                    ["eta", "nu", "tau", "v_c", "theta"], ["eta_dot", "nu_dot"])
-    return ModelFunction("quaternion_plant", "state derivative of the plant in quaternion "
-                         "kinematics: p_dot = R(q) v, q_dot = 1/2 T(q) omega and nu_dot under tau, "
-                         "a current given in NED (nu_c = [R^T v_c; 0]): what the SIL integrates",
-                         (pose, ports["nu"], ports["tau"], ports["v_c"], ports["theta"]), outputs, f)

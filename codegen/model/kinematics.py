@@ -1,4 +1,5 @@
-"""Kinematics in CasADi SX: J(eta), its inverse and the time derivative of the inverse.
+"""Kinematics in CasADi SX of both attitudes: Euler angles (J(eta), its inverse and the time
+derivative of the inverse) and the unit quaternion (R(q), T(q), products).
 
 Fossen (2011) section 2.2: eta_dot = J(eta) nu with J = blkdiag(R_zyx, T_zyx).
 T_zyx is singular at pitch = +-90 deg (the Euler-angle singularity, paper assumption A9).
@@ -86,3 +87,67 @@ def J_inv_dot(eta: ca.SX, nu: ca.SX) -> ca.SX:
     eta_dot = ca.mtimes(J(eta), nu)
     dvec = ca.jtimes(ca.vec(Ji), eta, eta_dot)
     return ca.reshape(dvec, 6, 6)
+
+
+# --- unit quaternion, scalar first: q = [eta; eps] rotates body -> NED (Fossen (2011) 2.2.2) ----
+# Nothing here is singular at any attitude; the formulas hold for any q, and equal the rotation
+# only when |q| = 1.
+
+def Rquat(q) -> ca.SX:
+    """Rotation matrix body -> NED of the unit quaternion q: I + 2 eta S(eps) + 2 S(eps)^2
+    (Fossen (2011) (2.72))."""
+    S = Smtrx(q[1:4])
+    return ca.SX.eye(3) + 2 * q[0] * S + 2 * ca.mtimes(S, S)
+
+
+def Tquat(q) -> ca.SX:
+    """4 x 3 with q_dot = 1/2 Tquat(q) omega, omega the body angular velocity (Fossen (2.78))."""
+    return ca.vertcat(-q[1:4].T, q[0] * ca.SX.eye(3) + Smtrx(q[1:4]))
+
+
+def quat_product(a, b) -> ca.SX:
+    """Hamilton product a (x) b: the rotation b, then a (R(a (x) b) = R(a) R(b))."""
+    return ca.vertcat(a[0] * b[0] - ca.dot(a[1:4], b[1:4]),
+                      a[0] * b[1:4] + b[0] * a[1:4] + ca.cross(a[1:4], b[1:4]))
+
+
+def quat_conj(q) -> ca.SX:
+    """Conjugate [eta; -eps]: the inverse rotation of a unit quaternion."""
+    return ca.vertcat(q[0], -q[1:4])
+
+
+def T_err(q) -> ca.SX:
+    """d/dt (2 eps) = T_err(q) omega: eta I + S(eps) (rows 2-4 of Tquat). 2 eps is the attitude
+    error of the quaternion law: for small rotations it is the rotation vector."""
+    return q[0] * ca.SX.eye(3) + Smtrx(q[1:4])
+
+
+def T_err_inv(q) -> ca.SX:
+    """T_err(q)^-1 in closed form: (eta^2 I + eps eps^T - eta S(eps)) / (eta |q|^2).
+
+    Singular only at eta = 0: a rotation error of exactly 180 deg, never at an attitude."""
+    eta, eps = q[0], q[1:4]
+    n2 = eta * eta + ca.dot(eps, eps)
+    return (eta * eta * ca.SX.eye(3) + ca.mtimes(eps, eps.T) - eta * Smtrx(eps)) / (eta * n2)
+
+
+# --- the pose of either attitude: [p; Euler angles] (6) or [p; q] (7) --------------------------
+
+POSE = {"euler": 6, "quaternion": 7}
+
+
+def rotation(pose, attitude: str) -> ca.SX:
+    """R body -> NED of a pose; a quaternion pose's q is taken as q / |q| (a rotation also at RK4
+    stages off the unit sphere)."""
+    if attitude == "quaternion":
+        return Rquat(pose[3:7] / ca.norm_2(pose[3:7]))
+    return Rzyx(pose[3], pose[4], pose[5])
+
+
+def pose_rate(pose, nu, attitude: str) -> ca.SX:
+    """d/dt of a pose under the body velocity nu: J(eta) nu, or [R(q) v; 1/2 T(q) omega]
+    (q_dot keeps |q| in continuous time)."""
+    if attitude == "quaternion":
+        return ca.vertcat(ca.mtimes(rotation(pose, attitude), nu[0:3]),
+                          0.5 * ca.mtimes(Tquat(pose[3:7]), nu[3:6]))
+    return ca.mtimes(J(pose), nu)

@@ -22,30 +22,35 @@ from .base import (BIAS_NAMES, BaseLayout, base_from_parameters, base_layout, ba
 from .dynamics import (coriolis, damping, damping_matrix, forward_dynamics, gvect,
                        inverse_dynamics, m2c, mass_matrix, nu_c_dot, restoring)
 from .gains import optimal_gains, riccati_residual
-from .kinematics import DOF_NAMES, J, J_inv, J_inv_dot, Rzyx, Smtrx, T_inv, Tzyx, ssa
+from .attitude import ATTITUDES, EULER, QUATERNION
+from .kinematics import (DOF_NAMES, J, J_inv, J_inv_dot, Rquat, Rzyx, Smtrx, T_inv, Tquat, Tzyx,
+                         euler_to_quat, quat_conj, quat_mult, quat_to_euler, ssa)
 from .law import (adaptation, closed_loop_rhs, control_law, diagnostics, h_term, lyapunov,
                   regressor, sliding_terms, tracking_errors)
 from .parameters import (M_RB_matrix, ThetaLayout, ThetaNameError, VehicleParameters,
                          pack_theta, theta_layout, unpack_theta)
-from .reference import reference_rhs, reference_step, wrap_setpoint
+from .reference import (reference_rhs, reference_step, rotation_vector, sphere_accel, sphere_step,
+                        wrap_setpoint)
 from .setup import ControllerSetup, box_is_physical, controller_setup, folder_setup
 from .tick import OracleLoop, replay
-from .quaternion_tick import QuaternionOracleLoop
 from .vehicle import (Vehicle, allocation_matrices, base_map, read_vehicle, regressor_rank,
                       theta_nominal, theta_values)
 
 __all__ = [
     "FUNCTIONS", "evaluate", "OracleInputError", "DOF_NAMES",
     "Smtrx", "Rzyx", "Tzyx", "T_inv", "J", "J_inv", "J_inv_dot", "ssa",
+    "quat_mult", "quat_conj", "Rquat", "Tquat", "euler_to_quat", "quat_to_euler",
+    "ATTITUDES", "EULER", "QUATERNION",
     "M_RB_matrix", "mass_matrix", "m2c", "nu_c_dot", "coriolis", "damping_matrix", "damping",
     "gvect", "restoring", "inverse_dynamics", "forward_dynamics",
     "ThetaLayout", "ThetaNameError", "VehicleParameters", "theta_layout", "unpack_theta",
     "pack_theta",
     "BIAS_NAMES", "BaseLayout", "bias_of", "base_names", "base_layout", "unpack_base", "pack_base", "base_from_parameters",
     "optimal_gains", "riccati_residual", "wrap_setpoint", "reference_rhs", "reference_step",
+    "rotation_vector", "sphere_step", "sphere_accel",
     "tracking_errors", "sliding_terms", "h_term", "control_law", "regressor", "adaptation",
     "lyapunov", "diagnostics", "closed_loop_rhs",
-    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop", "QuaternionOracleLoop",
+    "allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command", "OracleLoop",
     "replay",
     "Vehicle", "ControllerSetup", "read_vehicle", "theta_values", "theta_nominal", "base_map",
     "regressor_rank", "allocation_matrices", "controller_setup", "folder_setup",

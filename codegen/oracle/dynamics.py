@@ -159,13 +159,14 @@ def restoring(eta: np.ndarray, params: VehicleParameters) -> np.ndarray:
     return gvect(params.W_minus_B, params.rW_minus_rB, float(eta[3]), float(eta[4]))
 
 
-def _velocity_terms(eta, nu, nu_c, params) -> tuple[np.ndarray, np.ndarray]:
-    """``n(eta, nu) = C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta)`` and ``nu_c_dot``."""
+def _velocity_terms(eta, nu, nu_c, params, g=None) -> tuple[np.ndarray, np.ndarray]:
+    """``n(eta, nu) = C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta)`` and ``nu_c_dot``
+    (``g``: the restoring force, default g(eta) of the Euler angles)."""
     nu_r = nu - nu_c
     C_RB = m2c(params.M_RB, nu)
     C_A = m2c(params.M_A, nu_r)
     D = damping_matrix(params.D_L, params.d_Q, nu_r)
-    n = C_RB @ nu + (C_A + D) @ nu_r + restoring(eta, params)
+    n = C_RB @ nu + (C_A + D) @ nu_r + (restoring(eta, params) if g is None else g)
     return n, nu_c_dot(nu, nu_c)
 
 
@@ -192,14 +193,15 @@ def inverse_dynamics(eta: np.ndarray, nu: np.ndarray, nu_dot: np.ndarray, nu_c: 
 
 
 def forward_dynamics(eta: np.ndarray, nu: np.ndarray, tau: np.ndarray, nu_c: np.ndarray,
-                     params: VehicleParameters) -> np.ndarray:
+                     params: VehicleParameters, g=None) -> np.ndarray:
     """Acceleration produced by a generalised force (solves the linear system, no M^-1).
 
     .. math::
         (M_{RB} + M_A)\\dot\\nu = \\tau - C_{RB}(\\nu)\\nu - C_A(\\nu_r)\\nu_r - D(\\nu_r)\\nu_r
         - g(\\eta) + M_A\\dot\\nu_c
 
-    Fossen (2011) sec. 10.3, solved for ``nu_dot``; ``nu_c_dot`` depends on ``nu`` only.
+    Fossen (2011) sec. 10.3, solved for ``nu_dot``; ``nu_c_dot`` depends on ``nu`` only. ``g``:
+    the restoring force, default g(eta) of the Euler angles (a quaternion pose passes its own).
     """
-    n, ncd = _velocity_terms(eta, nu, nu_c, params)
+    n, ncd = _velocity_terms(eta, nu, nu_c, params, g)
     return np.linalg.solve(params.M_RB + params.M_A, tau - n + params.M_A @ ncd)

@@ -21,7 +21,8 @@ import math
 
 import numpy as np
 
-__all__ = ["DOF_NAMES", "Smtrx", "Rzyx", "Tzyx", "T_inv", "J", "J_inv", "J_inv_dot", "ssa"]
+__all__ = ["DOF_NAMES", "Smtrx", "Rzyx", "Tzyx", "T_inv", "J", "J_inv", "J_inv_dot", "ssa",
+           "quat_mult", "quat_conj", "Rquat", "Tquat", "euler_to_quat", "quat_to_euler"]
 
 #: the six degrees of freedom in SNAME order: the order of eta, nu and tau
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -190,3 +191,55 @@ def ssa(angle):
     """
     wrapped = np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
     return float(wrapped) if np.ndim(wrapped) == 0 else wrapped
+
+
+# --- unit quaternion, scalar first, q rotates body -> NED (Fossen (2011) 2.2.2) ---------------
+
+def quat_mult(a, b) -> np.ndarray:
+    """Hamilton product a (x) b, R(a (x) b) = R(a) R(b)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.r_[a[0] * b[0] - a[1:] @ b[1:], a[0] * b[1:] + b[0] * a[1:] + np.cross(a[1:], b[1:])]
+
+
+def quat_conj(q) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    return np.r_[q[0], -q[1:]]
+
+
+def Rquat(q) -> np.ndarray:
+    """R = I + 2 eta S(eps) + 2 S(eps)^2 (Fossen (2011) (2.72))."""
+    q = np.asarray(q, dtype=float)
+    S = Smtrx(q[1:])
+    return np.eye(3) + 2 * q[0] * S + 2 * S @ S
+
+
+def Tquat(q) -> np.ndarray:
+    """q_dot = 1/2 Tquat(q) omega (4 x 3)."""
+    q = np.asarray(q, dtype=float)
+    return np.vstack([-q[1:], q[0] * np.eye(3) + Smtrx(q[1:])])
+
+
+def euler_to_quat(phi: float, theta: float, psi: float) -> np.ndarray:
+    """Unit quaternion of R_zyx(phi, theta, psi), scalar part >= 0; defined at every pitch."""
+    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
+    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
+    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
+    q = np.array([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                  cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy])
+    return q if q[0] >= 0 else -q
+
+
+def quat_to_euler(q) -> np.ndarray:
+    """(phi, theta, psi) of a unit quaternion, or of each row of an (n, 4) array; at pitch +-90 deg
+    roll and yaw are not separable (the Euler singularity), and roll is returned as 0."""
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = np.moveaxis(q / np.linalg.norm(q, axis=-1, keepdims=True), -1, 0)
+    # the entries of Rquat(q) that the angles need
+    r00, r01, r10, r11 = 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * y + w * z), 1 - 2 * (x * x + z * z)
+    r20, r21, r22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+    # atan2 of the bottom row: full precision near +-90 deg, where arcsin(R[2, 0]) loses half
+    theta = np.arctan2(-r20, np.hypot(r21, r22))
+    pole = np.abs(r20) > 1 - 1e-12
+    phi = np.where(pole, 0.0, np.arctan2(r21, r22))
+    psi = np.where(pole, np.arctan2(-r01, r11), np.arctan2(r10, r00))
+    return np.stack([phi, theta, psi], axis=-1)

@@ -46,10 +46,11 @@ from functools import lru_cache
 
 import numpy as np
 
+from .attitude import EULER, attitude as _attitude
 from .base import base_layout, bias_of, unpack_base
-from .dynamics import gvect, m2c
-from .kinematics import J, J_inv, J_inv_dot, Rzyx, ssa
-from .reference import YAW, reference_rhs
+from .dynamics import m2c
+from .kinematics import J
+from .reference import reference_rhs
 from .shapes import as_diag6, as_vec6, last_call
 
 __all__ = ["tracking_errors", "sliding_terms", "h_term", "control_law", "regressor",
@@ -60,17 +61,15 @@ __all__ = ["tracking_errors", "sliding_terms", "h_term", "control_law", "regress
 # Control law (19)-(21) in the body frame
 # ---------------------------------------------------------------------------------------------
 
-def tracking_errors(eta, nu, x_r, xr_dot):
-    """``e = eta - x_r`` (yaw wrapped with ssa) and ``e_dot = J(eta) nu - xr_dot``."""
-    eta, nu = as_vec6("eta", eta), as_vec6("nu", nu)
-    x_r, xr_dot = as_vec6("x_r", x_r), as_vec6("xr_dot", xr_dot)
-    e = eta - x_r
-    e[YAW] = ssa(e[YAW])
-    return e, J(eta) @ nu - xr_dot
+def tracking_errors(eta, nu, x_r, xr_dot, attitude=EULER):
+    """``e = eta - x_r`` (yaw wrapped with ssa) and ``e_dot = J(eta) nu - xr_dot``; quaternion
+    poses: ``e = [p - p_r; 2 eps_e]``, ``e_dot = J_q (nu - nu_r)``."""
+    st = _attitude(attitude).errors(eta, nu, x_r, xr_dot, None, 1.0, np.zeros(6))
+    return st["e"], st["e_dot"]
 
 
 @last_call
-def sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11: float, T12) -> dict[str, np.ndarray]:
+def sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11: float, T12, attitude=EULER) -> dict[str, np.ndarray]:
     """Errors, sliding vectors and the reference velocity of the law.
 
     .. math::
@@ -82,71 +81,67 @@ def sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11: float, T12) -> dict[str, n
         \\dot s_q = \\dot J^{-1}(\\eta,\\nu)(t_{11}\\dot x_r - T_{12}\\tilde x)
                   + J^{-1}(\\eta)(t_{11}\\ddot x_r - T_{12}\\dot{\\tilde x})
 
+    (the attitude's: :mod:`codegen.oracle.attitude`).
+
     Returns
     -------
-    dict with ``e, e_dot, sigma, sigma_q, s_q, s_q_dot`` (6,) and ``J, J_inv`` (6, 6).
+    dict with ``e, e_dot, sigma, sigma_q, s_q, s_q_dot`` (6,) and ``J, R``.
     """
-    T12 = as_diag6("T12", T12)
-    xr_dot, xr_ddot = as_vec6("xr_dot", xr_dot), as_vec6("xr_ddot", xr_ddot)
-    eta, nu = as_vec6("eta", eta), as_vec6("nu", nu)
-    e, e_dot = tracking_errors(eta, nu, x_r, xr_dot)
-    Jm, Ji = J(eta), J_inv(eta)
-    sigma = t11 * e_dot + T12 * e
-    w = t11 * xr_dot - T12 * e
-    s_q = Ji @ w
-    s_q_dot = J_inv_dot(eta, nu) @ w + Ji @ (t11 * xr_ddot - T12 * e_dot)
-    return {"e": e, "e_dot": e_dot, "sigma": sigma, "sigma_q": Ji @ sigma, "s_q": s_q,
-            "s_q_dot": s_q_dot, "J": Jm, "J_inv": Ji}
+    return _attitude(attitude).errors(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
 
 
-def psi_b(eta) -> np.ndarray:
-    """``blkdiag(R(Theta)^T, I3)``: a bias of NED force and body moment in the body dynamics."""
+def _psi_b(st) -> np.ndarray:
+    """``blkdiag(R^T, I3)``: a bias of NED force and body moment in the body dynamics."""
     out = np.eye(6)
-    out[:3, :3] = Rzyx(float(eta[3]), float(eta[4]), float(eta[5])).T
+    out[:3, :3] = st["R"].T
     return out
 
 
-def _h_from(M, D_L, d_Q, restoring, eta, nu, s_q, s_q_dot, t11, bias=None) -> np.ndarray:
-    """``(1/t11)[M s_q_dot + C(nu) s_q + D(nu) s_q] + g(eta) - psi_b(eta) b``, C = m2c(M, nu)
+def _h_from(M, D_L, d_Q, restoring, eta, nu, st, t11, attitude, bias=None) -> np.ndarray:
+    """``(1/t11)[M s_q_dot + C(nu) s_q + D(nu) s_q] + g - psi_b b``, C = m2c(M, nu)
     (the law cancels the bias b the plant feels as + psi_b b)."""
     D = D_L + np.diag(d_Q * np.abs(nu))
-    h = ((M @ s_q_dot + m2c(M, nu) @ s_q + D @ s_q) / t11
-         + gvect(float(restoring[0]), restoring[1:4], float(eta[3]), float(eta[4])))
-    return h if bias is None else h - psi_b(eta) @ bias
+    h = ((M @ st["s_q_dot"] + m2c(M, nu) @ st["s_q"] + D @ st["s_q"]) / t11
+         + attitude.restoring(restoring, eta, st))
+    return h if bias is None else h - _psi_b(st) @ bias
 
 
-def h_term(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12) -> np.ndarray:
+def h_term(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12,
+           attitude=EULER) -> np.ndarray:
     """Model-based part of the law (19), linear in ``theta_b``.
 
     .. math:: h(\\theta_b) = \\tfrac1{t_{11}}\\,[M\\dot s_q + C(\\nu)s_q + D(\\nu)s_q] + g(\\eta),
               \\quad C(\\nu) = \\mathrm{m2c}(M,\\nu),\\; D(\\nu) = D_L + \\mathrm{diag}(d_Q|\\nu|)
     """
-    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
+    att = _attitude(attitude)
+    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12, att)
     M, D_L, d_Q, rest = unpack_base(theta_b, names)
-    return _h_from(M, D_L, d_Q, rest, as_vec6("eta", eta), as_vec6("nu", nu), st["s_q"],
-                   st["s_q_dot"], t11, bias_of(theta_b, names))
+    return _h_from(M, D_L, d_Q, rest, att.pose("eta", eta), as_vec6("nu", nu), st, t11, att,
+                   bias_of(theta_b, names))
 
 
 def control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_b, names, t11: float, T12,
-                r) -> dict[str, np.ndarray]:
+                r, attitude=EULER) -> dict[str, np.ndarray]:
     """Optimal control law in the body frame, paper eqs. (19)-(21).
 
     .. math::
         \\tau = h(\\theta_b) + u_q^*,\\qquad
         u_q^* = -\\tfrac1{t_{11}} J^T(\\eta) R^{-1}\\sigma\\ \\text{(20)}
 
-    with ``h`` from :func:`h_term` and ``sigma, s_q, s_q_dot`` from :func:`sliding_terms`.
+    with ``h`` from :func:`h_term` and ``sigma, s_q, s_q_dot`` from :func:`sliding_terms`
+    (J is J_q with quaternion poses).
 
     Returns
     -------
     dict with ``tau, sigma, s_q, s_q_dot`` (the brief's outputs) plus ``h, u_star, sigma_q,
     e, e_dot`` (all (6,)).
     """
+    att = _attitude(attitude)
     r = as_diag6("r", r)
-    eta, nu = as_vec6("eta", eta), as_vec6("nu", nu)
-    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
+    eta, nu = att.pose("eta", eta), as_vec6("nu", nu)
+    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12, att)
     M, D_L, d_Q, rest = unpack_base(theta_b, names)
-    h = _h_from(M, D_L, d_Q, rest, eta, nu, st["s_q"], st["s_q_dot"], t11, bias_of(theta_b, names))
+    h = _h_from(M, D_L, d_Q, rest, eta, nu, st, t11, att, bias_of(theta_b, names))
     u_star = -(st["J"].T @ (st["sigma"] / r)) / t11
     return {"tau": h + u_star, "sigma": st["sigma"], "s_q": st["s_q"], "s_q_dot": st["s_q_dot"],
             "h": h, "u_star": u_star, "sigma_q": st["sigma_q"], "e": st["e"],
@@ -167,39 +162,41 @@ def _cross_rows(A: np.ndarray, v: np.ndarray) -> np.ndarray:
                             A[:, 0] * v[1] - A[:, 1] * v[0]])
 
 
-def _h_batch(M, D_L, d_Q, rest, bias, eta, nu, s_q, s_q_dot, t11) -> np.ndarray:
+def _h_batch(M, D_L, d_Q, rest, bias, eta, nu, st, t11, attitude) -> np.ndarray:
     """:func:`_h_from` for a stack of parameter sets (first axis k), the same formula vectorised:
     ``C(nu) s = [[0, -S(a)], [-S(a), -S(b)]] s`` (m2c, Fossen Theorem 3.2) with ``S(a) x = a x x``."""
+    s_q, s_q_dot = st["s_q"], st["s_q_dot"]
     M = 0.5 * (M + M.transpose(0, 2, 1))
     a = M[:, :3, :3] @ nu[:3] + M[:, :3, 3:] @ nu[3:]
     b = M[:, 3:, :3] @ nu[:3] + M[:, 3:, 3:] @ nu[3:]
     Cs = np.concatenate([-_cross_rows(a, s_q[3:]), -_cross_rows(a, s_q[:3]) - _cross_rows(b, s_q[3:])],
                         axis=1)
     Ds = D_L @ s_q + d_Q * (np.abs(nu) * s_q)
-    # g is linear in (W - B, r_g W - r_b B): gvect at the four unit coefficient sets
-    phi, theta = float(eta[3]), float(eta[4])
-    G = np.column_stack([gvect(1.0, np.zeros(3), phi, theta),
-                         *(gvect(0.0, e, phi, theta) for e in np.eye(3))])
-    return (M @ s_q_dot + Cs + Ds) / t11 + rest @ G.T - bias @ psi_b(eta).T
+    # g is linear in (W - B, r_g W - r_b B): g at the four unit coefficient sets
+    G = attitude.restoring_basis(eta, st)
+    return (M @ s_q_dot + Cs + Ds) / t11 + rest @ G.T - bias @ _psi_b(st).T
+
+
+def _regressor_from(eta, nu, x_r, xr_dot, xr_ddot, names, t11, T12, att) -> np.ndarray:
+    """Columns h(e_k) of the regressor: h evaluated at each unit vector of theta_b (batched)."""
+    return _regressor(att.pose("eta", eta), as_vec6("nu", nu), x_r, xr_dot, xr_ddot,
+                      tuple(base_layout(names).names), t11, T12, att)
 
 
 @last_call
-def _regressor_from(eta, nu, s_q, s_q_dot, names, t11) -> np.ndarray:
-    """Columns h(e_k) of the regressor: h evaluated at each unit vector of theta_b (batched)."""
-    names = tuple(base_layout(names).names)
-    return _h_batch(*_unit_parameters(names), eta, nu, s_q, s_q_dot, t11).T
+def _regressor(eta, nu, x_r, xr_dot, xr_ddot, names, t11, T12, att) -> np.ndarray:
+    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12, att)
+    return _h_batch(*_unit_parameters(names), eta, nu, st, t11, att).T
 
 
-def regressor(eta, nu, x_r, xr_dot, xr_ddot, names, t11: float, T12) -> np.ndarray:
+def regressor(eta, nu, x_r, xr_dot, xr_ddot, names, t11: float, T12, attitude=EULER) -> np.ndarray:
     """Regressor ``psi`` (6, n_b) with ``h(theta_b) = psi theta_b``.
 
     Built without symbolic algebra: h is linear in theta_b (M, m2c(M, nu), D and gvect are all
     linear in their coefficients), so column k is h evaluated at the unit vector e_k,
     ``psi[:, k] = h(e_k)``. It takes no theta, so it cannot depend on it.
     """
-    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
-    return _regressor_from(as_vec6("eta", eta), as_vec6("nu", nu), st["s_q"], st["s_q_dot"], names,
-                           t11)
+    return _regressor_from(eta, nu, x_r, xr_dot, xr_ddot, names, t11, T12, _attitude(attitude))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -229,7 +226,7 @@ def _bound(name: str, value, n: int, default: float) -> np.ndarray:
 
 
 def adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, names, t11: float, T12, gamma,
-               lower=None, upper=None) -> np.ndarray:
+               lower=None, upper=None, attitude=EULER) -> np.ndarray:
     """Adaptive law (27) with optional projection.
 
     .. math:: \\dot{\\hat\\theta} = -t_{11}\\,\\Gamma\\,\\psi^T\\sigma_q,\\qquad
@@ -254,9 +251,9 @@ def adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, names, t11: float, T12,
     hi = _bound("upper", upper, n, np.inf)
     if not np.any(g > 0):
         return np.zeros(n)
-    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12)
-    psi = _regressor_from(as_vec6("eta", eta), as_vec6("nu", nu), st["s_q"], st["s_q_dot"], names,
-                          t11)
+    att = _attitude(attitude)
+    st = sliding_terms(eta, nu, x_r, xr_dot, xr_ddot, t11, T12, att)
+    psi = _regressor_from(eta, nu, x_r, xr_dot, xr_ddot, names, t11, T12, att)
     rate = -t11 * g * (psi.T @ st["sigma_q"])
     blocked = ((theta_hat >= hi) & (rate > 0)) | ((theta_hat <= lo) & (rate < 0))
     rate[blocked] = 0.0
@@ -268,7 +265,7 @@ def adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, names, t11: float, T12,
 # ---------------------------------------------------------------------------------------------
 
 def lyapunov(eta, nu, x_r, xr_dot, theta_b, theta_hat, names, t11: float, T12, K, r, q1: float,
-             q2, gamma) -> dict[str, float]:
+             q2, gamma, attitude=EULER) -> dict[str, float]:
     """Lyapunov function, its dissipation and the adaptive extension.
 
     .. math::
@@ -291,11 +288,9 @@ def lyapunov(eta, nu, x_r, xr_dot, theta_b, theta_hat, names, t11: float, T12, K
     ``V_theta`` (= V_e - V), all floats.
     """
     n = len(base_layout(names).names)
-    eta, nu = as_vec6("eta", eta), as_vec6("nu", nu)
-    e, e_dot = tracking_errors(eta, nu, x_r, xr_dot)
-    sigma = t11 * e_dot + as_diag6("T12", T12) * e
-    V, L, damping_term = _v_and_l(nu, e, e_dot, sigma, J_inv(eta) @ sigma, theta_b, names, K, r,
-                                  q1, q2)
+    st = _attitude(attitude).errors(eta, nu, x_r, xr_dot, None, t11, T12)
+    V, L, damping_term = _v_and_l(as_vec6("nu", nu), st["e"], st["e_dot"], st["sigma"],
+                                  st["sigma_q"], theta_b, names, K, r, q1, q2)
     V_theta = parameter_energy(theta_hat, theta_b, gamma, n)
     return {"V": float(V), "L": float(L), "V_e": float(V) + V_theta,
             "damping_term": damping_term, "V_theta": V_theta}
@@ -340,7 +335,7 @@ def diagnostics(nu, e, sigma, sigma_q, theta_b, names, t11: float, T12, K, r, q1
 # ---------------------------------------------------------------------------------------------
 
 def closed_loop_rhs(eta, nu, x_r, xr_dot, x_d, theta_true_b, theta_hat_b, names, t11: float,
-                    T12, r, omega, zeta, gamma=None, lower=None, upper=None):
+                    T12, r, omega, zeta, gamma=None, lower=None, upper=None):  # Euler poses
     """Vector field of plant + continuous reference model + control law + adaptive law.
 
     .. math::
@@ -363,8 +358,9 @@ def closed_loop_rhs(eta, nu, x_r, xr_dot, x_d, theta_true_b, theta_hat_b, names,
     law = control_law(eta, nu, x_r, xr_vel, xr_acc, theta_hat_b, names, t11, T12, r)
     M, D_L, d_Q, rest = unpack_base(theta_true_b, names)
     D = D_L + np.diag(d_Q * np.abs(nu))
-    n_terms = ((m2c(M, nu) + D) @ nu + gvect(float(rest[0]), rest[1:4], float(eta[3]), float(eta[4]))
-               - psi_b(eta) @ bias_of(theta_true_b, names))    # the plant feels + psi_b b
+    st = {"R": EULER.rotation(eta)}
+    n_terms = ((m2c(M, nu) + D) @ nu + EULER.restoring(rest, eta, st)
+               - _psi_b(st) @ bias_of(theta_true_b, names))    # the plant feels + psi_b b
     nu_dot = np.linalg.solve(M, law["tau"] - n_terms)
     theta_hat_dot = adaptation(eta, nu, x_r, xr_vel, xr_acc, theta_hat_b, names, t11, T12,
                                gamma, lower, upper)

@@ -1,5 +1,6 @@
 """Reference model (9) per DOF: its continuous right-hand side and its exact zero-order-hold
-step (closed form, no matrix exponential), the yaw set point moved to turn the short way."""
+step (closed form, no matrix exponential), the yaw set point moved to turn the short way; and
+the quaternion variant's filter on the attitude sphere (docs/design.md, "Quaternion attitude")."""
 
 from __future__ import annotations
 
@@ -7,10 +8,11 @@ import math
 
 import numpy as np
 
-from .kinematics import ssa
+from .kinematics import quat_conj, quat_mult, ssa
 from .shapes import as_diag6, as_vec6
 
-__all__ = ["YAW", "wrap_setpoint", "reference_rhs", "reference_step"]
+__all__ = ["YAW", "wrap_setpoint", "reference_rhs", "reference_step", "rotation_vector",
+           "sphere_step", "sphere_accel"]
 
 
 YAW = 5  #: index of yaw in eta / x_r / x_d
@@ -137,3 +139,48 @@ def reference_step(omega, zeta, h: float, x_r, xr_dot, x_d):
         v_next[i] = v
     acc = omega ** 2 * (x_d - x_next) - 2.0 * zeta * omega * v_next
     return x_next, v_next, acc
+
+
+def rotation_vector(q) -> np.ndarray:
+    """Rotation vector of the shorter of q, -q: 2 atan2(|eps|, eta) eps / |eps|, |a| <= pi."""
+    q = np.asarray(q, dtype=float)
+    q = -q if q[0] < 0 else q
+    s = float(np.linalg.norm(q[1:]))
+    if s == 0.0:
+        return 2 * q[1:] / q[0]
+    return 2 * np.arctan2(s, q[0]) * q[1:] / s
+
+
+def sphere_accel(omega, zeta, p_r, pr_dot, q_r, w_r, p_d, q_d) -> np.ndarray:
+    """The filter's accelerations at a state: omega^2 (p_d - p_r) - 2 zeta omega pr_dot and
+    -Omega^2 log(q_d^* (x) q_r) - 2 Z Omega w_r."""
+    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+    a = rotation_vector(quat_mult(quat_conj(q_d), q_r))
+    return np.r_[omega[:3] ** 2 * (np.asarray(p_d) - p_r) - 2 * zeta[:3] * omega[:3] * pr_dot,
+                 -omega[3:] ** 2 * a - 2 * zeta[3:] * omega[3:] * w_r]
+
+
+def sphere_step(omega, zeta, period: float, p_r, pr_dot, q_r, w_r, p_d, q_d):
+    """One period of the reference on the sphere: position by the exact step of (9), attitude
+    w_r_dot = -Omega^2 log(q_d^* (x) q_r) - 2 Z Omega w_r, q_r_dot = 1/2 q_r (x) [0; w_r] by one
+    RK4 step, q_r normalised. Returns p_r, pr_dot, pr_ddot, q_r, w_r, w_r_dot after the step."""
+    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+    six = lambda x: np.r_[np.asarray(x, dtype=float), np.zeros(3)]  # noqa: E731
+    x_n, v_n, a_n = reference_step(np.r_[omega[:3], np.ones(3)], np.r_[zeta[:3], np.ones(3)],
+                                   period, six(p_r), six(pr_dot), six(p_d))
+    W, Z = omega[3:], zeta[3:]
+    q_d = np.asarray(q_d, dtype=float)
+
+    def rates(q, w):
+        a = rotation_vector(quat_mult(quat_conj(q_d), q))
+        return 0.5 * quat_mult(q, np.r_[0.0, w]), -W * W * a - 2 * Z * W * w
+
+    q, w, h = np.asarray(q_r, dtype=float), np.asarray(w_r, dtype=float), float(period)
+    k1 = rates(q, w)
+    k2 = rates(q + 0.5 * h * k1[0], w + 0.5 * h * k1[1])
+    k3 = rates(q + 0.5 * h * k2[0], w + 0.5 * h * k2[1])
+    k4 = rates(q + h * k3[0], w + h * k3[1])
+    q_n = q + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+    q_n = q_n / np.linalg.norm(q_n)
+    w_n = w + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    return x_n[:3], v_n[:3], a_n[:3], q_n, w_n, rates(q_n, w_n)[1]

@@ -25,8 +25,8 @@ from typing import Mapping, Optional
 import numpy as np
 
 from .allocation import _dof_indices, allocation_matrix, command, min_norm_allocation, saturate
+from .attitude import attitude
 from .law import adaptation, control_law, lyapunov
-from .reference import reference_rhs, reference_step
 
 __all__ = ["OracleLoop", "replay"]
 
@@ -92,6 +92,9 @@ class OracleLoop:
             raise ValueError("the setup carries no loop conventions (flags, config defaults): "
                              "build it with folder_setup() or pass the manifest's loop section")
         self.bits = dict(setup.loop["flags"])          # the C loop's flag bits, by name
+        self.attitude = attitude(setup.attitude)        # poses of 6 (Euler) or 7 (quaternion)
+        self.POSE = self.attitude.POSE
+        self.tolerance = float(setup.loop.get("quaternion_tolerance", 0.0))
         self.config = _config(config, setup.loop["config_defaults"])
         self.period = float(setup.period)
         self.names = list(setup.names)
@@ -254,40 +257,35 @@ class OracleLoop:
         return {"V": ly["V"], "L": ly["L"], "sigma_norm": float(np.linalg.norm(law["sigma"])),
                 "wrench_error": float(np.linalg.norm(wrench_gap[self.dofs]))}
 
-    # -- the pieces the quaternion variant replaces (codegen/oracle/quaternion_tick.py) ------
-    POSE = 6   # numbers in eta, x_d and x_r
-
+    # -- the attitude's pieces (codegen/oracle/attitude.py) ---------------------------------
     def valid_pose(self, pose) -> bool:
-        return True
+        return self.attitude.valid(pose, self.tolerance)
 
     def singular(self, eta) -> bool:
-        """Pitch within pitch_margin of +-90 deg: T(Theta) blows up there."""
-        return abs(math.cos(float(eta[4]))) < math.sin(self.config["pitch_margin"])
+        return self.attitude.singular(eta, self.config["pitch_margin"])
 
     def normalise(self, pose):
-        return pose
+        return self.attitude.normalise(pose)
 
     def reference_accel(self, x_r, xr_dot, x_d):
-        return reference_rhs(self.omega, self.zeta, x_r, xr_dot, x_d)[1]
+        return self.attitude.reference_accel(self.omega, self.zeta, x_r, xr_dot, x_d)
 
     def reference_step(self, x_d):
-        return reference_step(self.omega, self.zeta, self.period, self.x_r, self.xr_dot, x_d)
+        return self.attitude.reference_step(self.omega, self.zeta, self.period, self.x_r,
+                                            self.xr_dot, x_d)
 
     def law(self, eta, nu, x_r, xr_dot, xr_ddot, theta_hat) -> dict:
         return control_law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names, self.t11,
-                           self.T12, self.r)
+                           self.T12, self.r, self.attitude)
 
     def rate(self, law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat):
         bounds = {"lower": self.lower, "upper": self.upper} if self.projection else {}
         return adaptation(eta, nu, x_r, xr_dot, xr_ddot, theta_hat, self.names, self.t11,
-                          self.T12, self.gamma, **bounds)
+                          self.T12, self.gamma, **bounds, attitude=self.attitude)
 
     def lyapunov(self, law, eta, nu, x_r, xr_dot, theta_hat) -> dict:
         return lyapunov(eta, nu, x_r, xr_dot, theta_hat, theta_hat, self.names, self.t11,
-                        self.T12, self.K, self.r, self.q1, self.q2, self.gamma)
-
-
-_SCALARS = ("V", "L", "sigma_norm", "wrench_error", "scale")
+                        self.T12, self.K, self.r, self.q1, self.q2, self.gamma, self.attitude)
 
 
 def replay(setup, measurements, setpoints, config: Optional[Mapping] = None) -> dict:
@@ -295,34 +293,30 @@ def replay(setup, measurements, setpoints, config: Optional[Mapping] = None) -> 
 
     Parameters
     ----------
-    measurements : (N, 12) array_like, rows ``[eta | nu]``
-    setpoints : (N, 6) array_like, rows ``x_d``
+    measurements : (N, P + 6) array_like, rows ``[eta | nu]`` (P: the attitude's pose, 6 or 7)
+    setpoints : (N, P) array_like, rows ``x_d``
 
     Returns
     -------
     dict of arrays over the N ticks: the step outputs ``tau, tau_achieved`` (N, 6), ``f, n``
     (N, m), ``V, L, sigma_norm, wrench_error, scale`` (N,), ``flags`` (N,) int64, and the state
-    after each tick ``x_r, xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b), ``started`` (N,)
-    bool.
+    after each tick ``x_r`` (N, P), ``xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b),
+    ``started`` (N,) bool.
     """
+    loop = OracleLoop(setup, config)
+    P = loop.POSE
     meas = np.asarray(measurements, dtype=float)
     sps = np.asarray(setpoints, dtype=float)
-    if meas.ndim != 2 or meas.shape[1] != 12:
-        raise ValueError(f"measurements must be (N, 12), got {meas.shape}")
-    if sps.shape != (meas.shape[0], 6):
-        raise ValueError(f"setpoints must be ({meas.shape[0]}, 6), got {sps.shape}")
-    loop = OracleLoop(setup, config)
-    N, m, nb = meas.shape[0], loop.m, loop.theta_hat.size
-    out = {"tau": np.zeros((N, 6)), "tau_achieved": np.zeros((N, 6)), "f": np.zeros((N, m)),
-           "n": np.zeros((N, m)), **{k: np.zeros(N) for k in _SCALARS},
-           "flags": np.zeros(N, dtype=np.int64), "x_r": np.zeros((N, 6)),
-           "xr_dot": np.zeros((N, 6)), "xr_ddot": np.zeros((N, 6)),
-           "theta_hat": np.zeros((N, nb)), "started": np.zeros(N, dtype=bool)}
-    for k in range(N):
-        res = loop.step(meas[k, :6], meas[k, 6:], sps[k])
-        for key, val in res.items():
-            out[key][k] = val
-        out["x_r"][k], out["xr_dot"][k], out["xr_ddot"][k] = loop.x_r, loop.xr_dot, loop.xr_ddot
-        out["theta_hat"][k] = loop.theta_hat
-        out["started"][k] = loop.started
+    if meas.ndim != 2 or meas.shape[1] != P + 6:
+        raise ValueError(f"measurements must be (N, {P + 6}), got {meas.shape}")
+    if sps.shape != (meas.shape[0], P):
+        raise ValueError(f"setpoints must be ({meas.shape[0]}, {P}), got {sps.shape}")
+    rows = []
+    for k in range(meas.shape[0]):
+        with np.errstate(all="ignore"):
+            res = loop.step(meas[k, :P], meas[k, P:], sps[k])
+        rows.append(dict(res, x_r=loop.x_r, xr_dot=loop.xr_dot, xr_ddot=loop.xr_ddot,
+                         theta_hat=loop.theta_hat, started=loop.started))
+    out = {key: np.array([r[key] for r in rows]) for key in rows[0]}
+    out["flags"] = out["flags"].astype(np.int64)
     return out

@@ -24,6 +24,7 @@ import numpy as np
 from .allocation import min_norm_allocation, thrust
 from .base import BIAS_NAMES, base_from_parameters
 from .kinematics import DOF_NAMES, Smtrx
+from .attitude import EULER
 from .law import _h_from
 from .parameters import M_RB_matrix, VehicleParameters, pack_theta, unpack_theta
 
@@ -226,7 +227,8 @@ def regressor_rank(theta_names: Sequence[str], states: int = 40, seed: int = 7) 
     for _ in range(states):
         eta = np.r_[rng.normal(0, 1, 3), rng.uniform(-1.2, 1.2, 3)]
         nu, s_q, s_q_dot = (rng.normal(0, 1, 6) for _ in range(3))
-        rows.append(np.column_stack([_h_from(M, D_L, d_Q, rest, eta, nu, s_q, s_q_dot, 1.0)
+        st = {"s_q": s_q, "s_q_dot": s_q_dot}
+        rows.append(np.column_stack([_h_from(M, D_L, d_Q, rest, eta, nu, st, 1.0, EULER)
                                      for M, D_L, d_Q, rest in decoded]))
     s = np.linalg.svd(np.vstack(rows), compute_uv=False)
     return int(np.sum(s > 1e-9 * s[0]))

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.facts import DOF_NAMES
+from codegen.facts import DOF_NAMES, FAULT_MASK, FLAG_SATURATED
 
 
 @dataclass(frozen=True)
@@ -68,50 +68,35 @@ def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
     return runs
 
 
-_LOOPS: dict = {}  # per worker process: the loop library of a generated folder
+_SIMULATORS: dict = {}  # per worker process: the simulator of a generated folder
 
 
 def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
-    """One mission in C (batch), returning the run with its metrics."""
-    from codegen.bindings.loop import LoopLibrary, thruster_dynamics
+    """One mission of the simulator's C engine (batch), returning the run with its metrics."""
     from codegen.sim.health import run_health
-    from codegen.sim.results import loop_pose, result_from_log
-    from codegen.sim.simulator import SCENARIOS
+    from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 
-    lp = _LOOPS.get(gen_dir)
-    if lp is None:
-        lp = _LOOPS[gen_dir] = LoopLibrary(Path(gen_dir), "double")
-    man = lp.manifest
-    T = lp.period
-    ticks = int(round(cfg.duration / T)) + 1
-    setpoints = np.array([loop_pose(SCENARIOS["mission"].setpoint(k * T), lp.quaternion)
-                          for k in range(ticks)])
-    P = np.array(man["control"]["P"])
-    pos, ang, vel, rate = cfg.noise
-    noise = [pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3
-    state = lp.new_state(lp.config(start_at_setpoint=1))
-    dyn = thruster_dynamics(man)
-    if cfg.thrust_lag is not None:
-        dyn["time_constant"] = [cfg.thrust_lag] * len(dyn["time_constant"])
-    plant = lp.plant(setpoints[0], run.current, run.theta, P @ np.array(run.theta), noise, run.seed,
-                     thrusters=dyn, delay=cfg.delay, external=run.external)
-    log = lp.sil_run(state, plant, setpoints, 5)
-    cols = lp.columns(log)
-    e, f, n = cols["e"], cols["f"], cols["n"]
-    flags = cols["flags"].astype(int)
-    last = cols["t"] >= cfg.duration - 30.0
-    control = man["control"]
-    adapted = [p["gamma"] > 0 for p in control["theta_b"]]
-    health = run_health(result_from_log(log, man, [p["name"] for p in control["theta_b"]], adapted),
-                        control, truth=P @ np.array(run.theta))
+    sim = _SIMULATORS.get(gen_dir)
+    if sim is None:
+        sim = _SIMULATORS[gen_dir] = Simulator(Path(gen_dir))
+    T = sim.control["period"]
+    r = sim.run(SCENARIOS["mission"], SimConfig(
+        duration=cfg.duration, current=np.array(run.current), external=np.array(run.external),
+        plant_theta=np.array(run.theta), seed=run.seed, noise=cfg.noise,
+        thrust_lag=cfg.thrust_lag, delay=cfg.delay), engine="c")
+    e = r.stacked("e")
+    f, n = (np.column_stack([r[f"{k}_{t}"] for t in r.thrusters]) for k in ("f", "n"))
+    flags = r["flags"].astype(int)
+    last = r.t >= cfg.duration - 30.0
+    health = run_health(r, sim.control, truth=sim.P @ np.array(run.theta))
     rms_dof = np.sqrt(np.mean(e[last] ** 2, axis=0))
     run.metrics = {
         "rms": float(np.sqrt(np.mean(np.sum(e * e, axis=1)))),
         "rms_last30": float(np.sqrt(np.mean(np.sum(e[last] ** 2, axis=1)))),
         "energy": float(np.abs(f).sum() * T),
         "max_thrust": float(np.abs(f).max()),
-        "saturated_s": float((flags & 0x100 > 0).sum() * T),
-        "fault_ticks": int((flags & 0xFF > 0).sum()),
+        "saturated_s": float((flags & FLAG_SATURATED > 0).sum() * T),
+        "fault_ticks": int((flags & FAULT_MASK > 0).sum()),
         "finite": bool(np.all(np.isfinite(n))),
         "ticks": int(len(e)),
         **{f"rms_last30_{d}": float(v) for d, v in zip(DOF_NAMES, rms_dof)},

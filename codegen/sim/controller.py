@@ -14,8 +14,9 @@ Only the law differs. The tick, in order (the embedded loop's, c_runtime/src/uva
    ``plant_dynamics``; thruster lag / rate limit / deadband) stepped with the commands,
    ``plant_step`` per sub-step.
 
-The log has the row layout of the C loop's ``sil_run`` (codegen.bindings.loop.LOG_FIELDS), so the
-results, metrics and plots of the C loop apply unchanged. :class:`PaperLaw` is the paper's law on
+The closed loop is the simulator's one Python loop (codegen/sim/simulator.py ``fly``, the
+python engine's too) and its log row (``Simulator.row``: the layout of the C loop's ``sil_run``),
+so the results, metrics and plots of the C loop apply unchanged. :class:`PaperLaw` is the paper's law on
 this interface (the generated ``control_step``, Euler adaptation, projection): it reproduces the
 C loop's run, which is what shows the interface shares everything but the law.
 
@@ -29,13 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.facts import DOF_NAMES, FLAG_RECOVERED, FLAG_SATURATED, ssa
-from codegen.sim.plant import Measurements, seed_state
-from codegen.sim.results import SimConfig, SimResult, result_from_log
+from codegen.errors import InputError
+from codegen.facts import DOF_NAMES, FLAG_RECOVERED, FLAG_SATURATED
+from codegen.sim.plant import CPlant, Measurements, seed_state
+from codegen.sim.results import SimConfig, SimResult, tracking_error
 from codegen.sim.scenarios import Scenario
-from codegen.sim.simulator import Simulator
+from codegen.sim.simulator import Simulator, fly
 
-__all__ = ["Law", "VehicleModel", "PaperLaw", "LawRunner"]
+__all__ = ["Law", "VehicleModel", "PaperLaw", "LawRunner", "LawTick"]
 
 
 class VehicleModel:
@@ -77,9 +79,7 @@ class VehicleModel:
 def errors(model: VehicleModel, eta, nu, x_r, xr_dot):
     """(e, e_dot, J, J^-1, d/dt J^-1): e = eta - x_r (yaw wrapped), e_dot = J nu - x_r' (NED)."""
     J, J_inv, J_inv_dot = model.kinematics(eta, nu)
-    e = np.asarray(eta, float) - x_r
-    e[5] = ssa(e[5])
-    return e, J @ nu - xr_dot, J, J_inv, J_inv_dot
+    return tracking_error(eta, x_r, False), J @ nu - xr_dot, J, J_inv, J_inv_dot
 
 
 class Law:
@@ -146,24 +146,51 @@ class PaperLaw(Law):
         self.theta_hat = np.array(x, float)
 
 
+class LawTick:
+    """The shared tick of every compared law (steps 2-4 above): the reference model, the law's
+    wrench, allocation, saturation and the clamped commands of the loop library. Its
+    ``theta_hat`` and reference ``x_r, xr_dot, xr_ddot`` are the ones :func:`fly` logs."""
+
+    def __init__(self, runner: "LawRunner", law: Law):
+        self.runner, self.law, self.ref, self.saturated = runner, law, None, False
+
+    theta_hat = property(lambda self: self.law.theta_hat)
+    x_r = property(lambda self: self.ref[0])
+    xr_dot = property(lambda self: self.ref[1])
+    xr_ddot = property(lambda self: self.ref[2])
+
+    def step(self, eta, nu, x_d) -> dict | None:
+        """The tick's output (None: the law's wrench is not finite, which ends the run)."""
+        r, lp = self.runner, self.runner.loop
+        if self.ref is None:   # started at the set-point (x_r' = x_r'' = 0), as the C loop
+            self.ref, flags = (x_d.copy(), np.zeros(6), np.zeros(6)), FLAG_RECOVERED
+        else:
+            self.ref, flags = tuple(a.copy() for a in r.reference(x_r=self.x_r, xr_dot=self.xr_dot,
+                                                                  x_d=x_d)), 0
+        tau = np.asarray(self.law.wrench(eta, nu, *self.ref, self.saturated), float)
+        if not np.all(np.isfinite(tau)):
+            return None
+        f, scale, self.saturated = lp.saturate(lp.allocate(tau))
+        gap = (tau - lp.wrench(f))[r.controlled]
+        return {"tau": tau, "f": f, "n": np.clip(lp.thrust_to_command(f), r.n_min, r.n_max),
+                "flags": flags | (FLAG_SATURATED if self.saturated else 0),
+                "wrench_error": float(np.sqrt(np.sum(gap * gap))), "scale": scale}
+
+
 class LawRunner:
     """Runs any :class:`Law` on a generated vehicle's SIL plant with the shared tick."""
 
     def __init__(self, gen_dir: Path):
-        from codegen.bindings.loop import LoopLibrary
-
         self.sim = Simulator(gen_dir)
         self.lib = self.sim.lib
-        self.loop = LoopLibrary(gen_dir, "double")
+        self.loop = self.sim.loop()
         man = self.lib.manifest
         self.period = float(man["control"]["period"])
-        self._reference = self.lib.bind("reference_model")
-        self._lyapunov = self.lib.bind("lyapunov")
+        self.reference = self.lib.bind("reference_model")
         thrusters = man["allocation"]["thrusters"]
         self.n_min = np.array([t["model"]["n_min"] for t in thrusters], float)
         self.n_max = np.array([t["model"]["n_max"] for t in thrusters], float)
         self.controlled = [DOF_NAMES.index(d) for d in man["allocation"]["controlled_dofs"]]
-        self.P = np.array(man["control"]["P"], float)
 
     def model(self, theta_b_hat) -> VehicleModel:
         return VehicleModel(self.lib, theta_b_hat)
@@ -176,65 +203,20 @@ class LawRunner:
         simulator; cfg.control_period must be the generated one."""
         T = self.period
         if cfg.control_period not in (None, T):
-            raise ValueError(f"control period: the laws run at the generated {T} s")
+            raise InputError(f"control period: the laws run at the generated {T} s")
         n_sub = int(round(T / cfg.plant_step))
         if n_sub < 1 or abs(n_sub * cfg.plant_step - T) > 1e-12:
-            raise ValueError(f"control period {T} s must be a multiple of the plant step {cfg.plant_step} s")
-        ticks = int(round(cfg.duration / T)) + 1
-        setpoints = np.array([scenario.setpoint(k * T) for k in range(ticks)])
+            raise InputError(f"control period {T} s must be a multiple of the plant step {cfg.plant_step} s")
+        setpoints = self.sim.setpoints(scenario, cfg.duration)
         realism = self.sim.realism(cfg)
         theta = self.sim.theta if theta_true is None else np.asarray(theta_true, float)
-        theta_b = self.P @ theta
+        theta_b = self.sim.P @ theta
         hat = self.sim.initial_estimate(cfg) if theta_b_hat is None else np.asarray(theta_b_hat, float)
         law.reset(self.model(hat), cfg.adaptive)
         eta0 = setpoints[0] + np.asarray(cfg.initial_error, float)
-        plant = self.loop.plant(eta0, np.asarray(cfg.current, float), theta, theta_b,
-                                thrusters=realism["thrusters"])
+        plant = CPlant(self.loop, self.loop.plant(eta0, np.asarray(cfg.current, float), theta,
+                                                  theta_b, thrusters=realism["thrusters"]))
         sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]))
-        rows = self._fly(law, plant, sensors, setpoints, n_sub, theta_b, progress)
-        return result_from_log(np.array(rows), self.lib.manifest, self.sim.base_names,
-                               self.sim.adapted_mask)
-
-    def _fly(self, law, plant, sensors, setpoints, n_sub, theta_b, progress):
-        lp, T = self.loop, self.period
-        h = T / n_sub
-        ref, saturated, rows = None, False, []
-        for k, x_d in enumerate(setpoints):
-            eta, nu = np.array(plant.eta[:]), np.array(plant.nu[:])
-            m_eta, m_nu = sensors.measure(eta, nu)
-            f_actual = np.array(plant.f[:])
-            theta_used = law.theta_hat.copy()
-            ref, flags = self._reference_step(ref, x_d)
-            tau = np.asarray(law.wrench(m_eta, m_nu, *ref, saturated), float)
-            if not np.all(np.isfinite(tau)):
-                break
-            f_sat, scale, saturated = lp.saturate(lp.allocate(tau))
-            n = np.clip(lp.thrust_to_command(f_sat), self.n_min, self.n_max)
-            flags |= FLAG_SATURATED if saturated else 0
-            rows.append(self._row(k * T, eta, nu, ref, tau, theta_b, theta_used, f_sat, n, flags,
-                                  scale, m_eta, m_nu, f_actual))
-            if any(lp.plant_step(plant, n, h) != 0 for _ in range(n_sub)):
-                break
-            if progress and k % max(1, len(setpoints) // 50) == 0:
-                progress(k * T, (len(setpoints) - 1) * T)
-        return rows
-
-    def _reference_step(self, ref, x_d):
-        """The shared reference model: started at the set-point (x_r' = x_r'' = 0), then one
-        exact step of the generated reference_model per tick."""
-        if ref is None:
-            return (x_d.copy(), np.zeros(6), np.zeros(6)), FLAG_RECOVERED
-        return tuple(a.copy() for a in self._reference(x_r=ref[0], xr_dot=ref[1], x_d=x_d)), 0
-
-    def _row(self, t, eta, nu, ref, tau, theta_b, theta_used, f_sat, n, flags, scale, m_eta,
-             m_nu, f_actual):
-        x_r, xr_dot, xr_ddot = ref
-        e = eta - x_r
-        e[5] = ssa(eta[5] - x_r[5])
-        V, L, V_e = (float(v[0]) for v in self._lyapunov(
-            eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot, xr_ddot=xr_ddot, theta_b=theta_b,
-            theta_hat=theta_used))
-        achieved = self.loop.wrench(f_sat)
-        werr = float(np.sqrt(sum((tau[i] - achieved[i]) ** 2 for i in self.controlled)))
-        return np.concatenate([[t], eta, nu, x_r, e, tau, [V, L, V_e], theta_used, f_sat, n,
-                               [flags, werr, scale], m_eta, m_nu, f_actual])
+        rows = fly(LawTick(self, law), plant, sensors, setpoints, n_sub, T, self.sim.row(theta_b),
+                   progress)
+        return self.sim.result(np.array(rows))

@@ -1,15 +1,17 @@
-"""The SIL plant's thrusters and measurements in Python: the mirror of c_runtime/src/uvac_sil.c.
+"""The plants of the Python closed loop (codegen/sim/simulator.py ``fly``): the SIL plant of C
+(:class:`CPlant`) and its mirror in Python (:class:`PythonPlant`, the python engine's, which
+checks uvac_sil.c tick for tick), and the mirror of its sensors (:class:`Measurements`).
 
-The python engine of the simulator (the oracle's tick around the plant in Python) uses these so
-that it agrees with the C engine tick for tick, with thruster dynamics, measurement delay and
-noise. The arithmetic and the order of the operations are those of uvac_sil.c (double
+The mirror's arithmetic and the order of its operations are those of uvac_sil.c (double
 precision); see uvac_sil.h for the model:
 
 * thrust target F_i(n_i), zero where |n_i| < deadband_i;
 * first-order lag over a plant step h (exact with the target held):
   f+ = target + (f - target) e^{-h/T}, mean over the step target + (f - target)(1 - e^{-h/T}) T/h;
 * then the rate limit: where |f+ - f| > r h, a ramp f+ = f +- r h with mean f +- r h / 2;
-* the rigid body sees the mean thrust of the step;
+* the rigid body sees the mean thrust of the step: the generated plant_dynamics with the true
+  parameters, a current and an external wrench (force NED, moment body), by the one RK4 of
+  codegen/model/integrate.py, a quaternion normalised after every step;
 * the loop sees the plant state ``delay`` ticks ago, plus Gaussian noise (xorshift64* and
   Box-Muller, drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero); with a
   quaternion pose [p; q] the attitude draws d make a small body rotation, q (x) [1; d/2],
@@ -22,6 +24,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from codegen import oracle
+from codegen.model.integrate import rk4
 
 MASK = (1 << 64) - 1
 DEFAULT_RNG = 0x9E3779B97F4A7C15   # plant_init()'s generator state
@@ -115,3 +120,58 @@ class Measurements:
         q, h = m_eta[3:], d[3:] / 2
         turned = np.r_[q[0] - q[1:] @ h, q[1:] + q[0] * h + np.cross(q[1:], h)]
         return np.r_[m_eta[:3] + d[:3], turned / np.sqrt(turned @ turned)], m_nu
+
+
+class CPlant:
+    """The SIL plant of c_runtime/src/uvac_sil.c through the loop library: ``eta, nu, f`` (copies)
+    and ``advance(n, h, steps)`` (False when the state left the finite numbers)."""
+
+    def __init__(self, lp, plant):
+        self.lp, self.plant = lp, plant
+
+    eta = property(lambda self: np.array(self.plant.eta[:]))
+    nu = property(lambda self: np.array(self.plant.nu[:]))
+    f = property(lambda self: np.array(self.plant.f[:]))
+
+    def advance(self, n, h: float, steps: int) -> bool:
+        return all(self.lp.plant_step(self.plant, n, h) == 0 for _ in range(steps))
+
+
+class PythonPlant:
+    """uvac_sil.c's plant in Python: the thrusters of :class:`Thrusters` with the oracle's thrust
+    curves and allocation matrix, and the rigid body (:meth:`body_step`)."""
+
+    def __init__(self, lib, setup, theta, eta0, current=(0.0, 0.0, 0.0), external=None,
+                 thrusters=None):
+        self._rate = lib.bind("plant_dynamics")
+        self.theta = np.asarray(theta, dtype=float)
+        self.v_c = np.asarray(current, dtype=float)
+        self.external = np.zeros(6) if external is None else np.asarray(external, dtype=float)
+        self.att = oracle.ATTITUDES[setup.attitude]
+        self.models = [t["model"] for t in setup.thrusters]
+        self.B = oracle.allocation_matrix(setup.thrusters)
+        self.actuators = Thrusters(**thrusters)
+        self.eta, self.nu = np.array(eta0, dtype=float), np.zeros(6)
+
+    @property
+    def f(self):
+        return self.actuators.f.copy()
+
+    def rate(self, eta, nu, tau):
+        """(pose rate, nu_dot) under tau, the current and the external wrench."""
+        if self.external.any():
+            tau = tau + np.r_[self.att.rotation(eta).T @ self.external[:3], self.external[3:]]
+        return tuple(a.copy() for a in self._rate(eta=eta, nu=nu, tau=tau, v_c=self.v_c,
+                                                  theta=self.theta))
+
+    def body_step(self, eta, nu, tau, h: float):
+        """One RK4 step of the rigid body over h with tau held, a quaternion normalised."""
+        eta, nu = rk4(lambda e, n: self.rate(e, n, tau), (eta, nu), h)
+        return self.att.normalise(eta), nu
+
+    def advance(self, n, h: float, steps: int) -> bool:
+        target = np.array([oracle.thrust(m, x) for m, x in zip(self.models, n)])
+        for _ in range(steps):
+            tau = self.B @ self.actuators.step(n, target, h)
+            self.eta, self.nu = self.body_step(self.eta, self.nu, tau, h)
+        return bool(np.all(np.isfinite(self.eta)) and np.all(np.isfinite(self.nu)))

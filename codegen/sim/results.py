@@ -10,7 +10,8 @@ import numpy as np
 
 from codegen.facts import FAULT_MASK, ssa
 
-__all__ = ["SimConfig", "SimResult", "result_from_log", "loop_pose", "euler_columns"]
+__all__ = ["SimConfig", "SimResult", "result_from_log", "loop_pose", "euler_columns",
+           "tracking_error"]
 
 
 @dataclass
@@ -27,6 +28,7 @@ class SimConfig:
     external: np.ndarray = field(default_factory=lambda: np.zeros(6))
     log_every: int = 1                     # log every n-th tick (plant step when continuous)
     seed: int = 0                          # sign pattern of the parameter error, noise seed
+    plant_theta: np.ndarray | None = None  # the plant's true theta (None: the spec's nominal)
     # the SIL plant's realism (None: the spec's thrust models; not for the continuous law)
     thrust_lag: float | None = None        # s, first-order lag of every thruster
     rate_limit: float | None = None        # N/s, largest |df/dt| of every thruster (0: none)
@@ -92,26 +94,51 @@ class SimResult:
 
 
 class _Log:
-    def __init__(self, base_names, adapted_mask):
+    """The continuous law's log: t, eta, nu, x_r, e, tau, V, L, V_e and the adapted estimates."""
+
+    def __init__(self, base_names, adapted_mask, quaternion: bool):
         self.names = [n for n, a in zip(base_names, adapted_mask) if a]
-        self.mask = adapted_mask
+        self.mask, self.quaternion = adapted_mask, quaternion
         self.rows = []
 
     def add(self, t, eta, nu, x_r, tau, V, L, V_e, theta_hat):
-        e = eta - x_r
-        e[5] = ssa(e[5])
+        e = tracking_error(eta, x_r, self.quaternion)
         self.rows.append(np.concatenate([[t], eta, nu, x_r, e, tau, [V, L, V_e], theta_hat[self.mask]]))
 
     def result(self) -> SimResult:
-        data = np.array(self.rows)
-        keys = (["t"] + [f"{p}_{i}" for p in ("eta", "nu", "xr", "e", "tau") for i in range(6)]
-                + ["V", "L", "V_e"] + [f"theta_hat_{n}" for n in self.names])
-        return SimResult({k: data[:, i] for i, k in enumerate(keys)}, self.names)
+        data, P = np.array(self.rows), 7 if self.quaternion else 6
+        blocks, col = {}, 0
+        for key, width in (("t", 1), ("eta", P), ("nu", 6), ("xr", P), ("e", 6), ("tau", 6),
+                           ("V", 1), ("L", 1), ("V_e", 1), ("theta_hat", len(self.names))):
+            blocks[key], col = data[:, col:col + width], col + width
+        cols = {"t": blocks["t"][:, 0]}
+        if self.quaternion:   # q itself, and the Euler angles of q where eta has angles
+            for key, prefix in (("eta", "q"), ("xr", "qr")):
+                cols.update({f"{prefix}_{i}": blocks[key][:, 3 + i] for i in range(4)})
+                blocks[key] = euler_columns(blocks[key])
+        for key in ("eta", "nu", "xr", "e", "tau"):
+            cols.update({f"{key}_{i}": blocks[key][:, i] for i in range(6)})
+        cols.update({k: blocks[k][:, 0] for k in ("V", "L", "V_e")})
+        cols.update({f"theta_hat_{n}": blocks["theta_hat"][:, j] for j, n in enumerate(self.names)})
+        return SimResult(cols, self.names)
+
+
+def tracking_error(eta, x_r, quaternion: bool) -> np.ndarray:
+    """e of the logs (uvac_sil.c's): eta - x_r, yaw wrapped; with quaternion poses
+    [p - p_r; 2 eps_e], q_e = q_r^* (x) q signed for the shorter rotation."""
+    eta, x_r = np.asarray(eta, dtype=float), np.asarray(x_r, dtype=float)
+    if quaternion:
+        from codegen.oracle import quat_conj, quat_mult
+        q_e = quat_mult(quat_conj(x_r[3:]), eta[3:])
+        return np.r_[eta[:3] - x_r[:3], (2.0 if q_e[0] >= 0 else -2.0) * q_e[1:]]
+    e = eta - x_r
+    e[5] = ssa(e[5])
+    return e
 
 
 def loop_pose(x, quaternion: bool) -> np.ndarray:
     """The loop's pose of [p; Euler angles]: itself, or [p; q] for a quaternion folder."""
-    from codegen.oracle.quaternion import euler_to_quat
+    from codegen.oracle import euler_to_quat
     x = np.asarray(x, dtype=float)
     return np.r_[x[:3], euler_to_quat(*x[3:6])] if quaternion else x
 
@@ -119,7 +146,7 @@ def loop_pose(x, quaternion: bool) -> np.ndarray:
 def euler_columns(poses: np.ndarray) -> np.ndarray:
     """[p; Euler angles] of each row of quaternion poses [p; q], each angle unwrapped along the
     rows (a heading through 180 deg stays continuous, as the Euler plant's)."""
-    from codegen.oracle.quaternion import quat_to_euler
+    from codegen.oracle import quat_to_euler
     return np.column_stack([poses[:, :3], np.unwrap(quat_to_euler(poses[:, 3:]), axis=0)])
 
 
@@ -127,7 +154,7 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     """The columns of a tick log (the row layout of uvac_sil.h, codegen.bindings.loop.LOG_FIELDS):
     both engines write their rows in that layout. A quaternion pose [p; q] gives the Euler angles
     of q in the eta, xr and eta_meas columns (what plots and checks read) and q in q_0..q_3,
-    qr_0..qr_3."""
+    qr_0..qr_3, q_meas_0..q_meas_3."""
     from codegen.bindings.loop import log_layout
 
     names = [t["name"] for t in manifest["allocation"]["thrusters"]]
@@ -136,7 +163,7 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     cols = {"t": rows[:, 0]}
     block = {k: rows[:, lay[k]] for k in ("eta", "nu", "x_r", "e", "tau", "eta_meas", "nu_meas")}
     if pose == 7:
-        for key, prefix in (("eta", "q"), ("x_r", "qr")):
+        for key, prefix in (("eta", "q"), ("x_r", "qr"), ("eta_meas", "q_meas")):
             for i in range(4):
                 cols[f"{prefix}_{i}"] = block[key][:, 3 + i]
         block.update({k: euler_columns(block[k]) for k in ("eta", "x_r", "eta_meas")})

@@ -54,33 +54,18 @@ PAPER_START = {"r1": 0.5, "q2_lin": 1.0, "q2_rot": 4.0, "K_theta_factor": 1.0}  
 
 # --- the bandwidth of a law's closed loop ---------------------------------------------------
 
-def _plant_tick(plant_dynamics, theta, eta, nu, tau, period, n_sub):
-    """The rigid body over one period with tau held (RK4, n_sub steps): the SIL plant with ideal
-    thrusters."""
-    h = period / n_sub
-
-    def f(e, n):
-        a, b = plant_dynamics(eta=e, nu=n, tau=tau, theta=theta)
-        return a.copy(), b.copy()
-
-    for _ in range(n_sub):
-        a1, b1 = f(eta, nu)
-        a2, b2 = f(eta + h / 2 * a1, nu + h / 2 * b1)
-        a3, b3 = f(eta + h / 2 * a2, nu + h / 2 * b2)
-        a4, b4 = f(eta + h * a3, nu + h * b3)
-        eta = eta + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-        nu = nu + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
-    return eta, nu
-
-
 def linearise(runner: LawRunner, law: Law, x_d=HOVER, n_sub: int = 5):
     """(A, B, K) of the loop opened at the plant input, about hover: x+ = A x + B u, y = K x,
     with x = [eta, nu, law state], u the wrench applied to the plant (about the hover wrench)
     and y the law's wrench; the controller's model exact, the reference held at x_d, one control
     period per step, central differences."""
+    from codegen import oracle
+    from codegen.sim.plant import PythonPlant
+
     law.reset(runner.model(runner.sim.theta_b), adaptive=True)
-    plant = runner.lib.bind("plant_dynamics")
-    theta, T = runner.sim.theta, runner.period
+    T = runner.period
+    plant = PythonPlant(runner.lib, oracle.folder_setup(runner.lib.gen_dir), runner.sim.theta,
+                        x_d, thrusters={"time_constant": [], "rate_limit": [], "deadband": []})
     x0 = np.concatenate([x_d, np.zeros(6), law.state()])
     zero = np.zeros(6)
 
@@ -93,7 +78,9 @@ def linearise(runner: LawRunner, law: Law, x_d=HOVER, n_sub: int = 5):
     def tick(x, u):
         wrench(x)                                  # advances the law's own state
         state = law.state()
-        eta, nu = _plant_tick(plant, theta, x[:6], x[6:12], u0 + u, T, n_sub)
+        eta, nu = x[:6], x[6:12]
+        for _ in range(n_sub):   # the rigid body over one period, the wrench held
+            eta, nu = plant.body_step(eta, nu, u0 + u, T / n_sub)
         return np.concatenate([eta, nu, state])
 
     def jac(fun, x):

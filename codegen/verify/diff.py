@@ -2,7 +2,7 @@
 
 Every function that both folders generate with the same signature is evaluated in both compiled
 libraries (each common precision) at the same inputs: rung 1's adversarial samples
-(:func:`codegen.verify.functions.sample_inputs`) around OLD's nominal parameters. Even samples
+(:func:`codegen.verify.samples.sample_inputs`) around OLD's nominal parameters. Even samples
 leave the parameter inputs (theta, theta_hat, theta_b) to each folder's own nominal values, so a
 changed coefficient shows in every function that uses it; odd samples pass the same perturbed
 parameters to both, so a changed formula shows even where the nominal values agree. The
@@ -26,9 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from codegen.bindings.clib import Library, read_manifest
-from codegen.verify.functions import (CONTROL_FUNCTIONS, DOUBLE_BOUND, FLOAT_BOUND,
-                                      FLOAT_BOUND_BY_FUNCTION, NORM_FLOOR, sample_control_inputs,
-                                      sample_inputs)
+from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION, NORM_FLOOR
+from codegen.verify.samples import controller_samples, sample_control_inputs, sample_inputs
 from codegen.verify.manifest_diff import manifest_changes, signature
 
 PARAMETER_INPUTS = ("theta", "theta_hat", "theta_b")
@@ -155,12 +154,13 @@ def _call(lib, f: dict, xin: dict, nominal: bool) -> dict:
     return lib.call(f["name"], **{k: v for k, v in args.items() if v is not None})
 
 
-def _compare_functions(report: DiffReport, libs: dict, common: list[dict], samples) -> None:
+def _compare_functions(report: DiffReport, libs: dict, common: list[dict], samples,
+                       manifest: dict) -> None:
     for precision, (old, new) in libs.items():
         for f in common:
             stats = {p["name"]: OutputDiff(f["name"], p["name"], precision) for p in f["outputs"]}
             for k, (x, xc) in enumerate(samples):
-                xin = xc if f["name"] in CONTROL_FUNCTIONS else x
+                xin = xc if controller_samples(f["name"], manifest) else x
                 a, b = _call(old, f, xin, k % 2 == 0), _call(new, f, xin, k % 2 == 0)
                 for name, st in stats.items():
                     st.add(b[name], a[name])
@@ -202,7 +202,7 @@ def compare(old_dir: Path, new_dir: Path, samples: int = 64, seed: int = 0,
     common = [fo[n] for n in fo if n in fnew and n not in report.signature_changed]
     libs = {p: (Library(old_dir, p), Library(new_dir, p)) for p in common_p}
     rng = np.random.default_rng(seed)
-    _compare_functions(report, libs, common, _inputs(rng, samples, mo))
+    _compare_functions(report, libs, common, _inputs(rng, samples, mo), mo)
     if [t["name"] for t in mo["allocation"]["thrusters"]] == \
             [t["name"] for t in mn["allocation"]["thrusters"]]:
         _compare_allocation(report, libs, mo, rng)

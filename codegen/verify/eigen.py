@@ -9,9 +9,9 @@ the Eigen harness in double, float and fixed point; a markdown report; a verdict
   flying the SIL plant) against the double closed loop: tracking RMS and its difference.
 - Eigen<Q32> (Q15.16) as the deliberately narrow format: its overflows must be detected.
 
-A folder generated with ``attitude = "quaternion"`` has no SIL plant yet, so no mission: its
-Eigen tick is checked against the oracle's quaternion tick over scripted ticks instead
-(:mod:`codegen.verify.eigen_quaternion`).
+Both attitudes fly the same missions; a folder with ``attitude = "quaternion"`` has its Eigen
+tick checked against the oracle's tick over the scripted ticks through pitch +-90 deg too
+(:func:`codegen.verify.scripts.scripted_ticks`), where the Euler law is undefined.
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ import numpy as np
 BOUNDS = {"double": 1e-9, "float": 1e-2, "oracle": 1e-9}
 FLOAT_REPLAY = 10.0   # s
 QUATERNION_BOUNDS = {"double": BOUNDS["double"], "float": BOUNDS["float"], "q64": 1e-3}
+N_BOUND = 1e-7   # commands |n| in double, as the C loop's
 Q64_FRAC = 32
 Q64_MAX = 2.0 ** 31
 # fixed-point closed loop vs double closed loop: |RMS_q64 - RMS_double| <= this + 1 % of RMS
@@ -55,6 +56,8 @@ def _rel(a, b, floor=1.0):
 
 
 def _mission(sim, duration, loop=None):
+    """A mission of the C loop: (result, its measurements, set-points, loop config), the poses
+    the loop's (quaternion folders: [p; q], from the log's q columns)."""
     from codegen.sim.simulator import SCENARIOS, SimConfig
     cfg = SimConfig(duration=duration, adaptive=True, param_error=0.3, current=np.array([0.15, -0.1, 0.0]))
     if loop is not None:
@@ -63,9 +66,10 @@ def _mission(sim, duration, loop=None):
         r = sim.run(SCENARIOS["mission"], cfg, engine="c")
     finally:
         sim._loop = None
-    T = sim.control["period"]
-    meas = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas")])
-    sps = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
+    pose = [r.stacked("eta_meas", 3), r.stacked("q_meas", 4)] if sim.quaternion else \
+        [r.stacked("eta_meas")]
+    meas = np.column_stack(pose + [r.stacked("nu_meas")])
+    sps = sim.setpoints(SCENARIOS["mission"], duration)[:len(r.t)]
     config = {"adaptive": True, "start_at_setpoint": True, "theta_hat0": sim.initial_estimate(cfg)}
     return r, meas, sps, config
 
@@ -84,10 +88,7 @@ def _fixed_closed_loop(gen_dir, sim, scalar, duration, config, sps):
     for k in range(len(sps)):
         eta, nu = np.array(plant.eta[:]), np.array(plant.nu[:])
         out = tick.step(eta, nu, sps[k])
-        x_r = tick.state()["x_r"]
-        e = eta - np.asarray(x_r)
-        e[5] = (e[5] + math.pi) % (2 * math.pi) - math.pi
-        errors.append(e)
+        errors.append(sim.tracking_error(eta, tick.state()["x_r"]))
         for _ in range(5):
             lp.plant_step(plant, out["n"], T / 5)
     e = np.array(errors)
@@ -97,15 +98,11 @@ def _fixed_closed_loop(gen_dir, sim, scalar, duration, config, sps):
 def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float = 30.0) -> VehicleResult:
     from codegen.bindings import eigen
     from codegen.bindings.loop import LoopLibrary
-    from codegen import oracle as oracle_tick
-    from codegen.oracle import folder_setup
+    from codegen import oracle
     from codegen.sim.simulator import Simulator
 
-    if folder_setup(gen_dir).attitude == "quaternion":   # scripted ticks, not missions
-        return verify_quaternion(Path(gen_dir))
-
     sim = Simulator(gen_dir)
-    res = VehicleResult(sim.lib.manifest["vehicle"])
+    res = VehicleResult(sim.lib.manifest["vehicle"] + (" (quaternion attitude)" if sim.quaternion else ""))
     names = [t for t in sim.lib.manifest["allocation"]["thrusters"]]
     r, meas, sps, config = _mission(sim, duration)
     f_c = np.column_stack([r[f"f_{t['name']}"] for t in names])
@@ -117,7 +114,7 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     res.add("Eigen<double> vs C loop, flag mismatches", float((d["flags"] != r["flags"].astype(int)).sum()), 0)
 
     k = int(round(oracle_seconds / sim.control["period"])) + 1
-    o = oracle_tick.replay(folder_setup(gen_dir), meas[:k], sps[:k], config)
+    o = oracle.replay(oracle.folder_setup(gen_dir), meas[:k], sps[:k], config)
     res.add(f"oracle vs C loop ({oracle_seconds:g} s), max rel tau", _rel(o["tau"], r.stacked("tau")[:k]), BOUNDS["oracle"])
 
     rf, meas_f, sps_f, _ = _mission(sim, 60.0, LoopLibrary(gen_dir, "float"))
@@ -157,6 +154,8 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
         detected = int(q32["overflows"][-1])
         res.add("Q32 (Q15.16) 40 km from the origin: overflows counted (must be > 0)", float(detected),
                 None, ok=detected > 0)
+    if sim.quaternion:
+        _through_the_poles(Path(gen_dir), res)
     return res
 
 
@@ -167,9 +166,9 @@ def report(results: list[VehicleResult]) -> str:
              "(independent C++ re-implementation, `c_runtime/eigen/`) and the numpy oracle. "
              "Relative errors are ‖Δ‖/max(‖ref‖, 1 N) per tick. Q64 = Q31.32 in int64 "
              "(LSB 2^-32 ≈ 2.3e-10, range ±2^31); Q32 = Q15.16. A quaternion-attitude folder "
-             "(no SIL plant yet): scripted ticks through pitch ±90° with faulted inputs, the "
-             "Eigen tick against the oracle's quaternion tick (Q64 on the fault-free script: "
-             "fixed point has no NaN).", ""]
+             "flies the same missions, then scripted ticks through pitch ±90° with faulted "
+             "inputs, the Eigen tick against the oracle's (Q64 on the fault-free script: fixed "
+             "point has no NaN).", ""]
     for res in results:
         lines += [f"## {res.vehicle}", "", "| check | value | bound | |", "| --- | --- | --- | --- |"]
         for check, value, bound, ok in res.rows:
@@ -197,27 +196,56 @@ def report(results: list[VehicleResult]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def verify_quaternion(gen_dir: Path) -> VehicleResult:
-    """`uvac verify --eigen` for a quaternion folder: the script through Eigen<double> and
-    Eigen<float> against the oracle's tick; Eigen<Q64> (when fixed_point.hpp is there) over the
-    fault-free script, since fixed point has no NaN to fault on."""
+def pole_configs(setup) -> dict[str, dict]:
+    """Loop configs of the scripted ticks: adaptive from a 30 % wrong estimate holding its
+    output; fixed estimates starting at the measured pose, the diagnostics every third tick."""
+    th0 = 1.3 * np.asarray(setup.theta_b_nominal, dtype=float)
+    return {"adaptive-hold": {"adaptive": True, "start_at_setpoint": True, "theta_hat0": th0,
+                              "safe_output": "hold"},
+            "every-3rd": {"adaptive": False, "start_at_setpoint": False, "theta_hat0": th0,
+                          "diagnostics_every": 3}}
+
+
+def _rel_rows(a, b, floor=1.0) -> np.ndarray:
+    a, b = np.atleast_2d(a.T).T, np.atleast_2d(b.T).T
+    return np.linalg.norm(a - b, axis=1) / np.maximum(np.linalg.norm(b, axis=1), floor)
+
+
+def compare_ticks(gen_dir: Path, scalar: str, config: dict, meas, sps, reference: dict) -> dict:
+    """Eigen<scalar> vs ``reference`` (the oracle's :func:`codegen.oracle.replay`) over scripted
+    ticks: the largest relative differences of tau, f, V, L (floor 1), |n|, x_r, and the ticks
+    whose flags differ."""
+    from codegen.bindings import eigen
+
+    e, ref = eigen.replay(gen_dir, scalar, meas, sps, config), reference
+    return {"ticks": len(meas), "tau": float(_rel_rows(e["tau"], ref["tau"]).max()),
+            "f": float(_rel_rows(e["f"], ref["f"]).max()), "n": float(np.abs(e["n"] - ref["n"]).max()),
+            "V": float(_rel_rows(e["V"], ref["V"]).max()), "L": float(_rel_rows(e["L"], ref["L"]).max()),
+            "x_r": float(np.abs(e["x_r"] - ref["x_r"]).max()),
+            "flag_mismatches": np.flatnonzero(e["flags"] != ref["flags"]).tolist(),
+            "flags": e["flags"], "ref_flags": ref["flags"], "scale": e["scale"],
+            "ref_scale": ref["scale"], "overflows": int(e["overflows"][-1])}
+
+
+def _through_the_poles(gen_dir: Path, res: VehicleResult) -> None:
+    """A quaternion folder: the scripted ticks through Eigen<double> and Eigen<float> against
+    the oracle's tick; Eigen<Q64> (when fixed_point.hpp is there) over the fault-free script,
+    since fixed point has no NaN to fault on."""
     from codegen import oracle
     from codegen.bindings import eigen
     from codegen.facts import FLAG_SATURATED
-    from codegen.verify.eigen_quaternion import (N_BOUND, compare, configs, oracle_replay,
-                                                 scripted_ticks)
+    from codegen.verify.scripts import scripted_ticks
 
     setup = oracle.folder_setup(gen_dir)
-    res = VehicleResult(f"{Path(gen_dir).name} (quaternion attitude, scripted ticks)")
     runs = [("double", True), ("float", True)] + ([("q64", False)] if eigen.has_fixed_point() else [])
-    for label, config in configs(setup).items():
+    for label, config in pole_configs(setup).items():
         for faults in sorted({f for _, f in runs}, reverse=True):
             meas, sps = scripted_ticks(faults=faults)
-            ref = oracle_replay(setup, meas, sps, config)
+            ref = oracle.replay(setup, meas, sps, config)
             for scalar in [s for s, f in runs if f == faults]:
-                d = compare(gen_dir, scalar, config, meas, sps, ref)
+                d = compare_ticks(gen_dir, scalar, config, meas, sps, ref)
                 name = {"q64": "Q64"}.get(scalar, scalar)
-                where = f"Eigen<{name}> vs oracle, {label} ({d['ticks']} ticks)"
+                where = f"Eigen<{name}> vs oracle through the poles, {label} ({d['ticks']} ticks)"
                 res.add(f"{where}, max rel tau", d["tau"], QUATERNION_BOUNDS[scalar])
                 res.add(f"{where}, max rel f", d["f"], QUATERNION_BOUNDS[scalar])
                 k = np.asarray(d["flag_mismatches"], dtype=int)
@@ -231,4 +259,3 @@ def verify_quaternion(gen_dir: Path) -> VehicleResult:
                     res.add(f"{where}, max rel V, L", max(d["V"], d["L"]), QUATERNION_BOUNDS[scalar])
                 if scalar == "q64":
                     res.add(f"{where}, overflows", float(d["overflows"]), 0)
-    return res

@@ -38,7 +38,7 @@ def quaternion_variant(gen_dir: Path, build_root: Path) -> Path | None:
 def quaternion_rows(rows: np.ndarray) -> np.ndarray:
     """PIL inputs of the Euler loop ([eta 6, nu 6, x_d 6] per tick) for the quaternion loop:
     [p, q, nu, p_d, q_d], each attitude converted (a NaN angle gives a NaN quaternion)."""
-    from codegen.oracle.quaternion import euler_to_quat
+    from codegen.oracle import euler_to_quat
 
     def pose(x):
         return np.r_[x[:3], euler_to_quat(*x[3:6])]

@@ -2,21 +2,17 @@
 computed by the independent oracle from the folder's manifest (names) and spec.toml (numbers).
 
 * **Functions:** every generated function at :data:`SAMPLES` inputs drawn like rung 1's
-  (:func:`codegen.verify.functions.sample_inputs`: the zero state at the nominal parameters,
+  (:func:`codegen.verify.samples.sample_inputs`: the zero state at the nominal parameters,
   pitch within 1e-3 rad of +-90 deg, large velocities and current, angles far outside (-pi, pi],
   zero velocity, a generic state), rounded to float so that both builds see the same inputs.
   Bounds: the measured ones of rung 1 (``DOUBLE_BOUND``, ``FLOAT_BOUND``,
   ``FLOAT_BOUND_BY_FUNCTION``).
 * **Loop:** a short closed loop of the oracle's tick (:class:`codegen.oracle.OracleLoop`) and the
-  oracle's plant (RK4 of plant_dynamics, 30 % parameter error, a current), measured in float,
-  with set-point steps that saturate the thrusters and every fault kind injected into the
-  measurements; three segments with different configs (safe output zero; hold with the
-  diagnostics every third tick; hold with the range limits opened so that huge inputs reach the
-  law and fault internally). The FAULT_INTERNAL ticks
-  need inputs beyond float's range: only the double build replays that segment.
-  With ``attitude = "quaternion"`` the segments, the plant (quaternion kinematics) and the tick
-  (:class:`codegen.oracle.QuaternionOracleLoop`) are those of
-  :mod:`codegen.verify.quaternion_vectors`: no pitch fault, poles crossed, non-unit quaternions.
+  oracle's plant (plant_rk4's oracle, 30 % parameter error, a current), measured in float, over
+  the segments of the folder's attitude (:mod:`codegen.verify.scripts`: set-point steps that
+  saturate the thrusters and every fault kind injected into the measurements; with
+  ``attitude = "quaternion"`` no pitch fault, poles crossed, non-unit quaternions). The
+  FAULT_INTERNAL ticks need inputs beyond float's range: only the double build replays them.
 
 Deterministic: fixed seed and schedule, no clock, no C.
 """
@@ -32,10 +28,10 @@ import numpy as np
 from codegen import oracle
 from codegen.export.check_program import (LOOP_CHECKS, SEGMENT_INTS, SEGMENT_REALS,
                                           ReferenceVectors, function_layout, loop_layout)
-from codegen.verify.functions import (CONTROL_FUNCTIONS, DOUBLE_BOUND, FLOAT_BOUND,
-                                      FLOAT_BOUND_BY_FUNCTION, function_oracles, plant_rk4_oracle,
-                                      sample_control_inputs, sample_inputs)
-from codegen.verify import quaternion_vectors as qv
+from codegen.verify import scripts
+from codegen.verify.functions import (DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION,
+                                      function_oracles, plant_rk4_oracle)
+from codegen.verify.samples import controller_samples, sample_pairs
 
 SAMPLES, SEED = 6, 14
 # The loop's bounds (tests/test_loop.py measures them over whole missions): double = the
@@ -48,7 +44,6 @@ LOOP_FLOAT_BOUND = 1e-2
 LOOP_DOUBLE_BOUND, LOOP_DOUBLE_N = 1e-9, 1e-7
 PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
 CURRENT = np.array([0.15, -0.1, 0.0])   # NED current [m/s]
-INF, NAN = float("inf"), float("nan")
 
 
 def f32(x) -> np.ndarray:
@@ -60,18 +55,14 @@ def f32(x) -> np.ndarray:
 def function_vectors(manifest: dict, spec_path: Path):
     """({function: (input rows, output rows)}, bounds {precision: {function: bound}})."""
     checks, setup = function_oracles(manifest, spec_path)
-    names = [p["name"] for p in manifest["theta"]]
-    nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
-    rng = np.random.default_rng(SEED)
     rows = {f["name"]: ([], []) for f in function_layout(manifest)}
     missing = sorted(set(rows) - set(checks))
     if missing:
         raise ValueError(f"no oracle for generated function(s) {missing}")
-    for x in sample_inputs(rng, SAMPLES, nominal, names):
-        xc = {**x, **sample_control_inputs(rng, x, setup.theta_b_nominal, setup.attitude)} if setup else x
+    for x, xc in sample_pairs(np.random.default_rng(SEED), SAMPLES, manifest, spec_path, setup):
         x, xc = ({k: f32(v) for k, v in d.items()} for d in (x, xc))
         for f in function_layout(manifest):
-            xin = xc if f["name"] in CONTROL_FUNCTIONS else x
+            xin = xc if controller_samples(f["name"], manifest) else x
             args = {p["name"]: xin[p["name"]] for p in f["inputs"]}
             want = checks[f["name"]](args)
             rows[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
@@ -83,52 +74,17 @@ def function_vectors(manifest: dict, spec_path: Path):
 
 # --- the loop ---------------------------------------------------------------------------------
 
-def _set(what: str, i: int, value: float):
-    return (what, i, value)
+def _plant(theta, names, att):
+    """step(x, tau, T) of the oracle's plant (plant_rk4's oracle, a current, no external wrench),
+    x = [eta; nu]; a step that leaves the finite numbers is refused (x unchanged)."""
+    P = att.POSE
 
-
-# tick -> corruptions of the measurement / set-point (what, index, value)
-FAULTS_ZERO = {
-    20: [_set("eta", 1, NAN)], 21: [_set("nu", 4, INF)],                      # FAULT_INPUT
-    35: [_set("x_d", 5, NAN)],                                                # FAULT_SETPOINT
-    36: [_set("eta", 2, -INF), _set("x_d", 0, NAN)],                         # both
-    50: [_set("eta", 0, 5000.0)], 60: [_set("nu", 0, 12.0)],                 # FAULT_RANGE
-    70: [_set("nu", 5, -9.0)],
-    95: [_set("eta", 4, np.radians(85.0))], 96: [_set("eta", 4, -np.radians(88.0))],  # PITCH
-    120: [_set("nu", 1, 6.0), _set("eta", 4, np.radians(86.0))],             # RANGE + PITCH
-}
-FAULTS_HOLD = {10: [_set("eta", 4, np.radians(85.0))], 11: [_set("eta", 3, NAN)],
-               20: [_set("nu", 3, 7.0)]}
-HUGE = [_set("eta", 0, 1e300), _set("nu", 0, 1e300)]   # finite, in range: the law overflows
-OPEN = {"max_position": 1e308, "max_linear_speed": 1e308}
-SEGMENTS = (
-    # name, ticks, double only, config, initial pose, set-points {first tick: x_d}, faults
-    ("mission, safe output zero", 160, False, {"start_at_setpoint": True, "safe_output": "zero"},
-     [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
-     {0: [1.5, -1.0, 2.0, 0.0, 0.0, 1.0], 80: [0.5, 0.5, 1.0, 0.0, 0.0, -2.8]}, FAULTS_ZERO),
-    ("safe output hold, diagnostics every 3rd tick", 30, False,
-     {"safe_output": "hold", "diagnostics_every": 3},
-     [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, FAULTS_HOLD),
-    # FAULT_INTERNAL needs inputs beyond float's range, with the range limits opened to 1e308;
-    # one tick only: on the restart after it (x_r = eta, e = 0) whether the law overflows depends
-    # on the order of its sums, which is not the law's meaning
-    ("internal fault, limits opened, hold", 20, True, dict(OPEN, safe_output="hold"),
-     [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, {10: HUGE}),
-)
-
-
-def _rk4(x, tau, T, theta, names):
-    out = plant_rk4_oracle({"eta": x[:6], "nu": x[6:], "tau": tau, "v_c": CURRENT, "theta": theta,
-                            "external": np.zeros(6), "h": T}, names)
-    nxt = np.r_[out["eta_next"], out["nu_next"]]
-    return nxt if np.all(np.isfinite(nxt)) else x
-
-
-def _variant(setup, theta, names):
-    """(loop class, segments, plant step(x, tau, T)) of the folder's attitude."""
-    if setup.attitude == "quaternion":
-        return oracle.QuaternionOracleLoop, qv.SEGMENTS, qv.plant(theta, names, CURRENT)
-    return oracle.OracleLoop, SEGMENTS, lambda x, tau, T: _rk4(x, tau, T, theta, names)
+    def step(x, tau, T):
+        out = plant_rk4_oracle({"eta": x[:P], "nu": x[P:], "tau": tau, "v_c": CURRENT,
+                                "theta": theta, "external": np.zeros(6), "h": T}, names, att)
+        nxt = np.r_[out["eta_next"], out["nu_next"]]
+        return nxt if np.all(np.isfinite(nxt)) else x
+    return step
 
 
 def _corrupt(row, pose: int, faults) -> None:
@@ -143,9 +99,9 @@ def _corrupt(row, pose: int, faults) -> None:
             row[offsets[what] + i] = value
 
 
-def _segment(setup, loop_class, step_plant, ticks, config, eta0, setpoints, faults):
+def _segment(setup, step_plant, ticks, config, eta0, setpoints, faults):
     """Closed loop of the oracle's tick and plant: (inputs, outputs, flags) per tick."""
-    loop = loop_class(setup, config)
+    loop = oracle.OracleLoop(setup, config)
     B = oracle.allocation_matrix(setup.thrusters)
     x = np.r_[np.asarray(eta0, dtype=float), np.zeros(6)]
     x_d = None
@@ -168,13 +124,13 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
     names = [p["name"] for p in manifest["theta"]]
     theta = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
     theta_hat0 = (1.0 - PARAM_ERROR) * setup.theta_b_nominal
-    loop_class, table, step_plant = _variant(setup, theta, names)
+    step_plant = _plant(theta, names, oracle.ATTITUDES[setup.attitude])
     segments, inputs, outputs, flags = [], [], [], []
-    notes = [qv.NOTE] if _quaternion(manifest) else []
-    for name, ticks, double_only, config, eta0, setpoints, faults in table:
+    notes = [scripts.NOTE] if _quaternion(manifest) else []
+    for name, ticks, double_only, config, eta0, setpoints, faults in scripts.SEGMENTS[setup.attitude]:
         cfg = dict(config, theta_hat0=theta_hat0)
-        ins, outs, fl = _segment(setup, loop_class, step_plant, ticks, cfg, eta0, setpoints, faults)
-        full = loop_class(setup, cfg).config
+        ins, outs, fl = _segment(setup, step_plant, ticks, cfg, eta0, setpoints, faults)
+        full = oracle.OracleLoop(setup, cfg).config
         seg = {"first": len(inputs), "ticks": ticks, "double_only": int(double_only),
                "theta_hat0": theta_hat0,
                **{k: full[k] for k in SEGMENT_REALS},
@@ -197,7 +153,7 @@ def _coverage(manifest: dict, flags, inputs, config) -> str:
     bits = manifest["loop"]["flags"]
     counts = {name.lower(): sum(1 for f in flags if f & bit) for name, bit in bits.items()}
     if _quaternion(manifest):
-        counts.update(qv.pose_coverage(inputs, config["pitch_margin"],
+        counts.update(scripts.pose_coverage(inputs, config["pitch_margin"],
                                        manifest["loop"]["quaternion_tolerance"]))
     return ", ".join(f"{n} {c}" for n, c in counts.items() if c)
 
@@ -210,7 +166,7 @@ def coverage(vectors: ReferenceVectors, manifest: dict, double_only: bool | None
     """Number of loop ticks with each flag bit set (tests check every fault kind is there), over
     every segment or (double_only False / True) those both builds replay / only double does.
     With ``attitude = "quaternion"`` also the ticks of each class of
-    :func:`codegen.verify.quaternion_vectors.pose_coverage` (attitudes within pitch_margin of
+    :func:`codegen.verify.scripts.pose_coverage` (attitudes within pitch_margin of
     +-90 deg, non-unit and normalised quaternions); FAULT_PITCH is counted too (it must be 0)."""
     segs = [s for s in vectors.segments if double_only is None or bool(s["double_only"]) == double_only]
     flags = [f for s in segs for f in vectors.loop_flags[s["first"]:s["first"] + s["ticks"]]]
@@ -218,7 +174,7 @@ def coverage(vectors: ReferenceVectors, manifest: dict, double_only: bool | None
     if _quaternion(manifest):
         for s in segs:
             rows = vectors.loop_inputs[s["first"]:s["first"] + s["ticks"]]
-            for k, c in qv.pose_coverage(rows, s["pitch_margin"],
+            for k, c in scripts.pose_coverage(rows, s["pitch_margin"],
                                          manifest["loop"]["quaternion_tolerance"]).items():
                 counts[k] = counts.get(k, 0) + c
     return counts

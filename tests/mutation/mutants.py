@@ -36,10 +36,10 @@ MUTANTS = (
     Mutant("t11-no-sqrt", "control", "t11 = r1 q1 (the square root of (13) dropped)",
            "codegen/control/gains.py",
            "t11 = float(np.sqrt(r1 * q1))", "t11 = float(r1 * q1)", VERIFY, verify=True),
-    Mutant("restart-yaw-unwrapped", "loop", "reference restart takes ssa(x_d[5]) instead of "
-           "x_r[5] + ssa(x_d[5] - x_r[5])", "c_runtime/src/uvac_loop.c",
-           "i == 5 ? x_r[5] + UVAC_PREFIX(ssa)(x_d[5] - x_r[5]) : x_d[i]",
-           "i == 5 ? UVAC_PREFIX(ssa)(x_d[5]) : x_d[i]",
+    Mutant("restart-yaw-unwrapped", "control", "reference acceleration (the loop's restart) takes "
+           "ssa(x_d[5]) instead of x_r[5] + ssa(x_d[5] - x_r[5])", "codegen/control/reference.py",
+           "    x_d = ca.vertcat(x_d[0:5], x_r[5] + ssa(x_d[5] - x_r[5], ca))\n    return W * W",
+           "    x_d = ca.vertcat(x_d[0:5], ssa(x_d[5], ca))\n    return W * W",
            (LOOP, "-k", "restart")),
     Mutant("nan-check-skips-nu5", "loop", "the NaN/Inf input check skips nu[5]",
            "c_runtime/src/uvac_loop.c", "!all_finite(m->nu, 6)", "!all_finite(m->nu, 5)",
@@ -70,8 +70,8 @@ MUTANTS = (
            "codegen/control/law.py", "rate = -self.gains.t11 * ca.DM(self.gamma)",
            "rate = -ca.DM(self.gamma)", VERIFY),
     Mutant("reference-half-period", "control", "reference model discretised for half the period",
-           "codegen/control/reference.py", "Phi, _ = discrete_reference(omega, zeta, h)",
-           "Phi, _ = discrete_reference(omega, zeta, h / 2)", VERIFY),
+           "codegen/control/reference.py", "p00, p01, p10, p11 = transition(omega, zeta, h)",
+           "p00, p01, p10, p11 = transition(omega, zeta, h / 2)", VERIFY),
     Mutant("float-double-literals", "export", "float build keeps double literals",
            "codegen/export/casadi_backend.py",
            'line = _DOUBLE_LITERAL.sub(lambda m: m.group(1) + "F", line)',
@@ -117,8 +117,9 @@ MUTANTS = (
            "return UVAC_FABS(n2 - UVAC_R(1.0)) <= UVAC_QUATERNION_TOLERANCE;", "return n2 == n2;",
            ("tests/test_quaternion_loop.py",)),
     Mutant("quaternion-sil-not-normalised", "sil", "the quaternion SIL plant's q not normalised "
-           "after the RK4 step", "c_runtime/src/uvac_sil.c",
-           "  normalise_quaternion(p->eta + 3);\n", "",
+           "after the RK4 step", "codegen/model/functions.py",
+           "step[0] = ca.vertcat(step[0][0:3], step[0][3:7] / ca.norm_2(step[0][3:7]))",
+           "step[0] = ca.vertcat(step[0][0:3], step[0][3:7])",
            ("tests/test_quaternion_sil.py", "-k", "plant_is or engines")),
     Mutant("eigen-quaternion-T-solve-sign", "eigen", "the Eigen quaternion tick's closed-form "
            "T_e^-1 with the cross product's sign flipped", "c_runtime/eigen/uvac_tick_quaternion.hpp",
@@ -164,8 +165,8 @@ MUTANTS = (
            "long back = p->ticks < p->delay ? p->ticks : p->delay - (p->delay > 0);",
            (LOOP, "-k", "engines_agree")),
     Mutant("bias-force-not-rotated-back", "control", "the bias force enters the body through R "
-           "instead of R^T", "codegen/control/law.py", "return ca.diagcat(R.T, ca.SX.eye(3))",
-           "return ca.diagcat(R, ca.SX.eye(3))", VERIFY, verify=True),
+           "instead of R^T", "codegen/control/law.py", "return ca.diagcat(err.R.T, ca.SX.eye(3))",
+           "return ca.diagcat(err.R, ca.SX.eye(3))", VERIFY, verify=True),
     Mutant("stale-vectors-kept", "verify", "uvac verify writes the new code without deleting the "
            "old reference vectors first", "codegen/verify/generation.py",
            "(Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)", "None",

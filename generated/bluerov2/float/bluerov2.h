@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2` instead.
  * vehicle spec sha256 1988004bb098a95ca9c4a64810904851b52f88e30d25267177dc6aa456757a2a; CasADi 3.8.2; precision float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, plant_rk4 2015.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, reference_accel 26, plant_rk4 2015.
  */
 #ifndef BLUEROV2_H
 #define BLUEROV2_H
@@ -307,6 +307,14 @@ int bluerov2_diagnostics(const bluerov2_real *nu, const bluerov2_real *e, const 
  *   out xr_ddot_next [6] reference acceleration
  */
 int bluerov2_reference_model(const bluerov2_real *x_r, const bluerov2_real *xr_dot, const bluerov2_real *x_d, bluerov2_real *x_r_next, bluerov2_real *xr_dot_next, bluerov2_real *xr_ddot_next);
+
+/* reference_accel: the reference filter's acceleration at a state (the loop's restart)
+ *   in  x_r        [6] reference position (reference model state) (m, rad)
+ *   in  xr_dot     [6] reference velocity (NED, Euler rates) (m/s, rad/s); may be NULL: zeros
+ *   in  x_d        [6] set-point (yaw wrapped to the nearest equivalent) (m, rad)
+ *   out xr_ddot    [6] reference acceleration
+ */
+int bluerov2_reference_accel(const bluerov2_real *x_r, const bluerov2_real *xr_dot, const bluerov2_real *x_d, bluerov2_real *xr_ddot);
 
 /* plant_rk4: one RK4 step of plant_dynamics over h with a constant external wrench (force in NED, moment in body axes): what the SIL integrates
  *   in  eta        [6] NED position and Euler angles [x y z phi theta psi] (m, rad)

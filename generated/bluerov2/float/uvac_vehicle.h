@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2` instead.
  * vehicle spec sha256 1988004bb098a95ca9c4a64810904851b52f88e30d25267177dc6aa456757a2a; CasADi 3.8.2; precision float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, plant_rk4 2015.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, reference_accel 26, plant_rk4 2015.
  */
 /* Binding of the generic embedded loop (c_runtime/) to this vehicle and precision. */
 #ifndef UVAC_VEHICLE_H

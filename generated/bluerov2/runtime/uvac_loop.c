@@ -42,17 +42,6 @@ static void normalised(const uvac_real *pose, uvac_real *out) {
   for (i = 0; i < 3; ++i) out[i] = pose[i];
   for (i = 3; i < 7; ++i) out[i] = pose[i] / n;
 }
-#else
-/* continuous reference model (9) acceleration, yaw set-point moved next to the reference */
-static void reference_accel(const uvac_real *x_r, const uvac_real *xr_dot, const uvac_real *x_d,
-                            uvac_real *xr_ddot) {
-  int i;
-  for (i = 0; i < 6; ++i) {
-    uvac_real target = i == 5 ? x_r[5] + UVAC_PREFIX(ssa)(x_d[5] - x_r[5]) : x_d[i];
-    uvac_real w = UVAC_PREFIX(ref_omega)[i], z = UVAC_PREFIX(ref_zeta)[i];
-    xr_ddot[i] = w * w * (target - x_r[i]) - UVAC_R(2.0) * z * w * xr_dot[i];
-  }
-}
 #endif
 
 void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
@@ -196,11 +185,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   if (!st->started || st->faulted) {
     for (i = 0; i < N_P; ++i) x_r[i] = (!st->started && c->start_at_setpoint) ? x_d[i] : eta[i];
     for (i = 0; i < 6; ++i) xr_dot[i] = 0;
-#if UVAC_QUATERNION
-    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, x_d, xr_ddot);
-#else
-    reference_accel(x_r, xr_dot, x_d, xr_ddot);
-#endif
+    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, x_d, xr_ddot); /* the filter's, at rest */
     flags |= UVAC_FLAG_RECOVERED;
   } else {
     rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, x_d, x_r, xr_dot, xr_ddot);

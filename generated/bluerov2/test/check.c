@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2` instead.
  * vehicle spec sha256 1988004bb098a95ca9c4a64810904851b52f88e30d25267177dc6aa456757a2a; CasADi 3.8.2; precision double and float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, plant_rk4 2015.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 464, regressor 331, adaptation 767, lyapunov 454, control_step 705, diagnostics 186, reference_model 75, reference_accel 26, plant_rk4 2015.
  */
 /* `make check`: replays the reference vectors of test/vectors.h (computed by uvac's independent
  * oracle when this folder was generated) through every generated function and the
@@ -401,6 +401,22 @@ static void check_reference_model(tally *t) {
   report(t, "reference_model", rc ? (real)HUGE_VAL : worst, BOUND(reference_model), rc ? "(returned an error)" : where);
 }
 
+static void check_reference_accel(tally *t) {
+  real in[18], out[6], worst = 0, e;
+  const char *where = "";
+  int s, i, rc = 0;
+  for (s = 0; s < VEC_SAMPLES; ++s) {
+    for (i = 0; i < 18; ++i) in[i] = (real)vec_reference_accel_in[s][i];
+    rc |= bluerov2_reference_accel(in + 0, in + 6, in + 12, out + 0);
+    e = rel_error(out + 0, vec_reference_accel_out[s] + 0, 6, NORM_FLOOR);
+    if (worse(e, worst)) {
+      worst = e;
+      where = "xr_ddot";
+    }
+  }
+  report(t, "reference_accel", rc ? (real)HUGE_VAL : worst, BOUND(reference_accel), rc ? "(returned an error)" : where);
+}
+
 static void check_plant_rk4(tally *t) {
   real in[75], out[12], worst = 0, e;
   const char *where = "";
@@ -515,6 +531,7 @@ int main(void) {
   check_control_step(&t);
   check_diagnostics(&t);
   check_reference_model(&t);
+  check_reference_accel(&t);
   check_plant_rk4(&t);
   check_loop(&t);
   printf("%d passed, %d failed\n", t.passed, t.failed);

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 2733f6e9269d53ba62775fc022cff4f1b1464e5d1cd610b82cac1538fc38b9f4; CasADi 3.8.2; precision float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 485, regressor 337, adaptation 825, lyapunov 470, control_step 748, diagnostics 186, reference_model 75, plant_rk4 2015.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 485, regressor 337, adaptation 825, lyapunov 470, control_step 748, diagnostics 186, reference_model 75, reference_accel 26, plant_rk4 2015.
  */
 #include "bluerov2_heavy.h"
 #include "bluerov2_heavy_model.h"
@@ -374,6 +374,21 @@ int bluerov2_heavy_reference_model(const bluerov2_heavy_real *x_r, const bluerov
   (void)iw;
   (void)w;
   return bluerov2_heavy_reference_model_casadi(arg, res, iw, w, 0);
+}
+
+int bluerov2_heavy_reference_accel(const bluerov2_heavy_real *x_r, const bluerov2_heavy_real *xr_dot, const bluerov2_heavy_real *x_d, bluerov2_heavy_real *xr_ddot) {
+  /* work sizes of the CasADi function, fixed at generation time */
+  const casadi_real *arg[3] = {0};
+  casadi_real *res[1] = {0};
+  casadi_int iw[1];
+  casadi_real w[1];
+  arg[0] = x_r ? x_r : bluerov2_heavy_zeros;
+  arg[1] = xr_dot ? xr_dot : bluerov2_heavy_zeros;
+  arg[2] = x_d ? x_d : bluerov2_heavy_zeros;
+  res[0] = xr_ddot;
+  (void)iw;
+  (void)w;
+  return bluerov2_heavy_reference_accel_casadi(arg, res, iw, w, 0);
 }
 
 int bluerov2_heavy_plant_rk4(const bluerov2_heavy_real *eta, const bluerov2_heavy_real *nu, const bluerov2_heavy_real *tau, const bluerov2_heavy_real *v_c, const bluerov2_heavy_real *theta, const bluerov2_heavy_real *external, const bluerov2_heavy_real *h, bluerov2_heavy_real *eta_next, bluerov2_heavy_real *nu_next) {

@@ -2,7 +2,7 @@
  * DO NOT EDIT: regenerate with `uvac generate bluerov2_heavy` instead.
  * vehicle spec sha256 2733f6e9269d53ba62775fc022cff4f1b1464e5d1cd610b82cac1538fc38b9f4; CasADi 3.8.2; precision float.
  * Frames: NED earth frame, body x forward / y starboard / z down (SNAME); SI units, rad.
- * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 485, regressor 337, adaptation 825, lyapunov 470, control_step 748, diagnostics 186, reference_model 75, plant_rk4 2015.
+ * Operation counts: kinematics 102, mass_matrix 18, coriolis 138, damping 24, restoring 23, inverse_dynamics 368, forward_dynamics 471, plant_dynamics 534, control_law 485, regressor 337, adaptation 825, lyapunov 470, control_step 748, diagnostics 186, reference_model 75, reference_accel 26, plant_rk4 2015.
  */
 /* Thrust allocation (22), saturation and thrust <-> command maps of bluerov2_heavy.
  * Allocation over the controlled DOFs surge, sway, heave, roll, pitch, yaw: f = T tau_S with
