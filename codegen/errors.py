@@ -46,3 +46,8 @@ class EigenUnavailable(CLibError):
 
 class TargetError(UvacError, RuntimeError):
     """A cross build, a qemu run or a footprint measurement failed."""
+
+
+class CodegenError(UvacError, RuntimeError):
+    """CasADi's generated C no longer matches a rewrite of codegen/export/casadi_backend.py (a
+    CasADi other than the supported one): the C would not be what uvac verifies."""
