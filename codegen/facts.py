@@ -5,6 +5,10 @@
   gets the flags through the generated uvac_vehicle.h, the Eigen harness and the oracle through
   the manifest's ``loop`` section, so every witness agrees on names and bits without importing
   this module);
+* the C/Python interface of the loop: its structs, the SIL plant, the sil_run() log row and the
+  init() error codes (``LOOP_STRUCTS``, ``LOG_ROW``, ``INIT_ERRORS``: the generated
+  uvac_vehicle.h declares them, codegen.bindings.loop builds its ctypes classes from them, and
+  tests/test_struct_layout.py compares both against the compiled C);
 * the smallest signed angle ``ssa``, for numpy and CasADi alike;
 * where the hand-written C lives.
 """
@@ -64,6 +68,145 @@ LOOP_CONFIG_DEFAULTS = {
     "diagnostics_every": 1,                 # V, L, |sigma|, wrench error every k-th tick; 0 never
     "theta_hat0": None,                     # None: the nominal theta_b
 }
+
+# -- the loop's C/Python interface -----------------------------------------------------------
+# A field is (name, C type, count, comment). C type: "real" (uvac_real, the build's precision),
+# "int", "unsigned", "long", "unsigned long", "unsigned long long", or the name of a struct
+# above it (nested). Count: 1 (a scalar), a number, a size ("N_POSE", "N_THETA_B",
+# "N_THRUSTERS", "N_THETA", "SIL_MAX_DELAY"; UVAC_<size> in C) or "<size> + k", or a tuple of
+# these for a 2-D array. The comments are the C header's (units, frames).
+SIL_MAX_DELAY = 64   # ticks of measurement delay the SIL plant can hold (its ring of past states)
+
+LOOP_STRUCTS = {
+    "config": (
+        ("pitch_margin", "real", 1, "rad, fault when |pitch| is within this of 90 deg "
+                                    "(default 10 deg)"),
+        ("max_position", "real", 1, "m, |x|, |y|, |z| limit (default 1000)"),
+        ("max_linear_speed", "real", 1, "m/s, |u|, |v|, |w| limit (default 5)"),
+        ("max_angular_speed", "real", 1, "rad/s, |p|, |q|, |r| limit (default 5)"),
+        ("safe_output", "int", 1, "UVAC_SAFE_ZERO (default) or UVAC_SAFE_HOLD"),
+        ("adaptive", "int", 1, "1: adapt theta_hat (27) (default), 0: fixed estimates"),
+        ("start_at_setpoint", "int", 1, "1: reference starts at x_d, 0: at the measured pose "
+                                        "(default)"),
+        ("diagnostics_every", "int", 1, "V, L, |sigma|, wrench error at every k-th tick (default "
+                                        "1); 0: never (they read 0 and "
+                                        "UVAC_FLAG_DIAGNOSTICS_SKIPPED is set)"),
+        ("theta_hat0", "real", "N_THETA_B", "initial estimates (default: nominal theta_b)")),
+    "measurement": (
+        ("eta", "real", "N_POSE", "NED position [m], then Euler angles [rad] (6) or the unit "
+                                  "quaternion body -> NED, scalar first (7, attitude = "
+                                  "quaternion)"),
+        ("nu", "real", 6, "body velocity [m/s, rad/s]")),
+    "setpoint": (
+        ("x_d", "real", "N_POSE", "NED set-point [m], then Euler angles [rad] or quaternion"),),
+    "output": (
+        ("tau", "real", 6, "commanded generalised force of the law [N, N m]"),
+        ("tau_achieved", "real", 6, "wrench of the saturated thrusts B f [N, N m]"),
+        ("f", "real", "N_THRUSTERS", "thrusts after saturation [N]"),
+        ("n", "real", "N_THRUSTERS", "thruster commands, within [command_min, command_max]"),
+        ("V", "real", 1, "Lyapunov function (12), estimates as truth (see "
+                         "config.diagnostics_every)"),
+        ("L", "real", 1, "dissipation (11), estimates as truth (see config.diagnostics_every)"),
+        ("sigma_norm", "real", 1, "|sigma| of the sliding vector"),
+        ("wrench_error", "real", 1, "|tau_S - (B f)_S| over the controlled DOFs [N, N m]"),
+        ("scale", "real", 1, "saturation scale s in (0, 1]"),
+        ("flags", "unsigned", 1, "UVAC_FAULT_* and UVAC_FLAG_* bits")),
+    "state": (
+        ("config", "config", 1, "the config init() accepted"),
+        ("sin_pitch_margin", "real", 1, "sin(config.pitch_margin), once at init()"),
+        ("pitch_clear", "real", 1, "|pitch| at or below it passes the pitch check without a cos "
+                                   "(pi/2 - margin - 0.01 rad)"),
+        ("x_r", "real", "N_POSE", "reference pose (as eta)"),
+        ("xr_dot", "real", 6, "its rates (quaternion: NED linear, then the reference's body "
+                              "angular)"),
+        ("xr_ddot", "real", 6, "its accelerations (as xr_dot)"),
+        ("theta_hat", "real", "N_THETA_B", "parameter estimates"),
+        ("f_last", "real", "N_THRUSTERS", "thrusts of the last valid tick [N] (UVAC_SAFE_HOLD)"),
+        ("n_last", "real", "N_THRUSTERS", "commands of the last valid tick (UVAC_SAFE_HOLD)"),
+        ("started", "int", 1, "the reference has been started"),
+        ("faulted", "int", 1, "the previous tick was a fault"),
+        ("ticks", "unsigned long", 1, "calls of step()")),
+    # the SIL plant of uvac_sil.h (host simulation and tests, not firmware)
+    "plant": (
+        ("eta", "real", "N_POSE", "state: NED pose (as the measurement's eta)"),
+        ("nu", "real", 6, "state: body velocity [m/s, rad/s]"),
+        ("f", "real", "N_THRUSTERS", "state: thrust of each thruster [N]"),
+        ("current", "real", 3, "m/s, ocean current in NED (constant)"),
+        ("external", "real", 6, "constant external wrench (a tether, a ballast error): force along "
+                                "north, east, down [N], moment about the body axes [N m]"),
+        ("theta", "real", "N_THETA", "true parameters of the plant"),
+        ("theta_b", "real", "N_THETA_B", "true base parameters (for V, L, V_e in the log)"),
+        ("time_constant", "real", "N_THRUSTERS", "s, first-order lag of the thrust "
+                                                 "(0: instantaneous)"),
+        ("rate_limit", "real", "N_THRUSTERS", "N/s, largest |df/dt| (0: none)"),
+        ("deadband", "real", "N_THRUSTERS", "|n| below this gives no thrust"),
+        ("noise", "real", 12, "std dev of the measurement noise: position [m], attitude [rad] "
+                              "(Euler angles, or a small body rotation for a quaternion pose), "
+                              "nu (6)"),
+        ("delay", "int", 1, "measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY"),
+        ("ticks", "long", 1, "ticks run so far (the position in past[])"),
+        ("past", "real", ("SIL_MAX_DELAY + 1", "N_POSE + 6"), "plant [eta, nu] at the last "
+                                                              "ticks (ring)"),
+        ("rng", "unsigned long long", 1, "state of the noise generator (xorshift64*), not 0")),
+}
+
+# a row of the sil_run() log, (name, count, comment) in column order
+LOG_ROW = (
+    ("t", 1, "s, time of the tick"),
+    ("eta", "N_POSE", "the plant's true pose"),
+    ("nu", 6, "the plant's true body velocity"),
+    ("x_r", "N_POSE", "reference pose"),
+    ("e", 6, "eta - x_r, yaw wrapped; quaternion: [p - p_r; 2 eps_e], q_e = q_r^* (x) q with "
+             "eta_e >= 0"),
+    ("tau", 6, "commanded generalised force [N, N m]"),
+    ("V", 1, "Lyapunov function (12), true state and parameters"),
+    ("L", 1, "dissipation (11), true state and parameters"),
+    ("V_e", 1, "V plus the parameter-error energy (26)"),
+    ("theta_hat", "N_THETA_B", "estimates used at the tick"),
+    ("f", "N_THRUSTERS", "commanded thrust after saturation [N]"),
+    ("n", "N_THRUSTERS", "thruster commands"),
+    ("flags", 1, "out.flags"),
+    ("wrench_error", 1, "out.wrench_error [N, N m]"),
+    ("scale", 1, "out.scale"),
+    ("eta_meas", "N_POSE", "the pose the loop saw (delayed, noisy)"),
+    ("nu_meas", 6, "the body velocity the loop saw (delayed, noisy)"),
+    ("f_actual", "N_THRUSTERS", "delivered thrust [N]"),
+)
+
+# init(): the config field of each UVAC_INIT_<FIELD> code -1, -2, ... (checked in this order)
+# and the rule it broke; config_error() gives "<field>: <rule>" (0: UVAC_INIT_OK, "ok")
+INIT_ERRORS = {
+    "pitch_margin": "must be finite, > 0 and < pi/2 rad",
+    "max_position": "must be finite and > 0 m",
+    "max_linear_speed": "must be finite and > 0 m/s",
+    "max_angular_speed": "must be finite and > 0 rad/s",
+    "safe_output": "must be UVAC_SAFE_ZERO or UVAC_SAFE_HOLD",
+    "adaptive": "must be 0 or 1",
+    "start_at_setpoint": "must be 0 or 1",
+    "theta_hat0": "must be finite",
+    "diagnostics_every": "must be >= 0",
+}
+
+
+def count_dims(count, sizes: dict[str, int]) -> tuple[int, ...]:
+    """The array dimensions of a table count, () for a scalar; ``sizes`` {size name: value} of
+    the vehicle (SIL_MAX_DELAY is known here)."""
+    if count == 1:
+        return ()
+    sizes = dict(sizes, SIL_MAX_DELAY=SIL_MAX_DELAY)
+
+    def dim(d) -> int:
+        if isinstance(d, int):
+            return d
+        name, _, k = d.partition("+")
+        return sizes[name.strip()] + (int(k) if k else 0)
+    return tuple(dim(d) for d in (count if isinstance(count, tuple) else (count,)))
+
+
+def init_messages() -> list[str]:
+    """config_error() of codes 0, -1, -2, ...: "ok", then "<field>: <rule>"."""
+    return ["ok"] + [f"{field}: {rule}" for field, rule in INIT_ERRORS.items()]
+
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 RUNTIME_DIR = REPO_ROOT / "c_runtime"       # the hand-written loop, SIL plant, Eigen, targets
