@@ -20,40 +20,15 @@
 extern "C" {
 #endif
 
-#define UVAC_SIL_MAX_DELAY 64 /* ticks of measurement delay the plant can hold */
+/* The plant struct UVAC_PREFIX(plant), UVAC_SIL_MAX_DELAY (the ticks of delay its ring holds)
+ * and the sil_run() log row (UVAC_SIL_LOG_<FIELD>: the first column of each field, and
+ * UVAC_SIL_LOG_COLS) come with uvac_vehicle.h: generated, with their comments, from the table in
+ * codegen/facts.py (LOOP_STRUCTS["plant"], LOG_ROW) that the ctypes bindings are built from. */
 
-typedef struct {
-  uvac_real eta[UVAC_N_POSE], nu[6];    /* state: NED pose, body velocity */
-  uvac_real f[UVAC_N_THRUSTERS];        /* state: thrust of each thruster [N] */
-  uvac_real current[3];                 /* m/s, ocean current in NED (constant) */
-  uvac_real external[6];                /* constant external wrench (a tether, a ballast error):
-                                           force along north, east, down [N], moment about the
-                                           body axes [N m] */
-  uvac_real theta[UVAC_N_THETA];        /* true parameters of the plant */
-  uvac_real theta_b[UVAC_N_THETA_B];    /* true base parameters (for V, L, V_e in the log) */
-  uvac_real time_constant[UVAC_N_THRUSTERS]; /* s, first-order lag of the thrust (0: instantaneous) */
-  uvac_real rate_limit[UVAC_N_THRUSTERS];    /* N/s, largest |df/dt| (0: none) */
-  uvac_real deadband[UVAC_N_THRUSTERS];      /* |n| below this gives no thrust */
-  uvac_real noise[12];                  /* std dev of the measurement noise: position [m], attitude
-                                           [rad] (Euler angles, or a small body rotation for a
-                                           quaternion pose), nu (6) */
-  int delay;                            /* measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY */
-  long ticks;                           /* ticks run so far (the position in past[]) */
-  uvac_real past[UVAC_SIL_MAX_DELAY + 1][UVAC_N_POSE + 6]; /* plant [eta, nu] at the last ticks (ring) */
-  unsigned long long rng;               /* state of the noise generator (xorshift64*), not 0 */
-} UVAC_PREFIX(plant);
-
-/* log row of sil_run() (P = UVAC_N_POSE):
- *   t, eta[P], nu[6] (the plant's true state), x_r[P], e[6] (eta - x_r, yaw wrapped; quaternion:
- *   [p - p_r; 2 eps_e], q_e = q_r^* (x) q with eta_e >= 0), tau[6],
- *   V, L, V_e (true state and parameters), theta_hat[N_THETA_B] (used at the tick),
- *   f[N] (commanded thrust after saturation), n[N], flags, wrench_error, scale,
- *   eta_meas[P], nu_meas[6] (what the loop saw: delayed, noisy), f_actual[N] (delivered thrust) */
-#define UVAC_SIL_LOG_COLS \
-  (1 + 3 * UVAC_N_POSE + 24 + 3 + UVAC_N_THETA_B + 2 * UVAC_N_THRUSTERS + 3 + UVAC_N_THRUSTERS)
-
-/* UVAC_SIL_LOG_COLS, so foreign callers (ctypes) can check their row layout */
+/* UVAC_SIL_LOG_COLS and sizeof(UVAC_PREFIX(plant)), so foreign callers (ctypes) can check their
+ * row and plant layouts */
 int UVAC_PREFIX(sil_log_cols)(void);
+int UVAC_PREFIX(sil_plant_size)(void);
 
 /* Nominal parameters, zero current and external wrench, ideal thrusters, no delay or noise, at rest at eta0. */
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *plant, const uvac_real *eta0);

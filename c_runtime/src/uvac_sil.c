@@ -9,6 +9,8 @@
 
 int UVAC_PREFIX(sil_log_cols)(void) { return UVAC_SIL_LOG_COLS; }
 
+int UVAC_PREFIX(sil_plant_size)(void) { return (int)sizeof(UVAC_PREFIX(plant)); }
+
 void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   int i, k;
   for (i = 0; i < N_P; ++i) p->eta[i] = eta0[i];
@@ -170,6 +172,11 @@ static void measure(UVAC_PREFIX(plant) *p, UVAC_PREFIX(measurement) *m) {
 #endif
 }
 
+static void put(uvac_real *dst, const uvac_real *src, int n) {
+  int i;
+  for (i = 0; i < n; ++i) dst[i] = src[i];
+}
+
 /* e of the log: eta - x_r with the yaw wrapped, or [p - p_r; 2 eps_e] of q_e = q_r^* (x) q
  * signed for the shorter rotation (eta_e >= 0) */
 static void tracking_error(const uvac_real *eta, const uvac_real *x_r, uvac_real *e) {
@@ -206,29 +213,29 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
     for (i = 0; i < UVAC_N_THETA_B; ++i) theta_used[i] = st->theta_hat[i];
     for (i = 0; i < N_F; ++i) f_actual[i] = p->f[i];
     UVAC_PREFIX(step)(st, &m, &sp, &out);
-    if (log) {
+    if (log) { /* each field at its column of the generated row layout (UVAC_SIL_LOG_*) */
       uvac_real *row = log + k * UVAC_SIL_LOG_COLS;
       UVAC_PREFIX(lyapunov)(p->eta, p->nu, st->x_r, st->xr_dot, st->xr_ddot, p->theta_b, theta_used,
                             &V, &L, &V_e);
-      *row++ = (uvac_real)p->ticks * UVAC_PERIOD;
       tracking_error(p->eta, st->x_r, e);
-      for (i = 0; i < N_P; ++i) *row++ = p->eta[i];
-      for (i = 0; i < 6; ++i) *row++ = p->nu[i];
-      for (i = 0; i < N_P; ++i) *row++ = st->x_r[i];
-      for (i = 0; i < 6; ++i) *row++ = e[i];
-      for (i = 0; i < 6; ++i) *row++ = out.tau[i];
-      *row++ = V;
-      *row++ = L;
-      *row++ = V_e;
-      for (i = 0; i < UVAC_N_THETA_B; ++i) *row++ = theta_used[i];
-      for (i = 0; i < N_F; ++i) *row++ = out.f[i];
-      for (i = 0; i < N_F; ++i) *row++ = out.n[i];
-      *row++ = (uvac_real)out.flags;
-      *row++ = out.wrench_error;
-      *row++ = out.scale;
-      for (i = 0; i < N_P; ++i) *row++ = m.eta[i];
-      for (i = 0; i < 6; ++i) *row++ = m.nu[i];
-      for (i = 0; i < N_F; ++i) *row++ = f_actual[i];
+      row[UVAC_SIL_LOG_T] = (uvac_real)p->ticks * UVAC_PERIOD;
+      put(row + UVAC_SIL_LOG_ETA, p->eta, N_P);
+      put(row + UVAC_SIL_LOG_NU, p->nu, 6);
+      put(row + UVAC_SIL_LOG_X_R, st->x_r, N_P);
+      put(row + UVAC_SIL_LOG_E, e, 6);
+      put(row + UVAC_SIL_LOG_TAU, out.tau, 6);
+      row[UVAC_SIL_LOG_V] = V;
+      row[UVAC_SIL_LOG_L] = L;
+      row[UVAC_SIL_LOG_V_E] = V_e;
+      put(row + UVAC_SIL_LOG_THETA_HAT, theta_used, UVAC_N_THETA_B);
+      put(row + UVAC_SIL_LOG_F, out.f, N_F);
+      put(row + UVAC_SIL_LOG_N, out.n, N_F);
+      row[UVAC_SIL_LOG_FLAGS] = (uvac_real)out.flags;
+      row[UVAC_SIL_LOG_WRENCH_ERROR] = out.wrench_error;
+      row[UVAC_SIL_LOG_SCALE] = out.scale;
+      put(row + UVAC_SIL_LOG_ETA_MEAS, m.eta, N_P);
+      put(row + UVAC_SIL_LOG_NU_MEAS, m.nu, 6);
+      put(row + UVAC_SIL_LOG_F_ACTUAL, f_actual, N_F);
     }
     p->ticks++;
     for (s = 0; s < substeps; ++s) {

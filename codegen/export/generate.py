@@ -25,6 +25,7 @@ from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
 from codegen.export.check_program import check_files
 from codegen.export.jinja_env import environment
+from codegen.export.loop_interface import loop_interface
 from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
                              uses_work_vector, work_sizes)
 
@@ -282,7 +283,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
         literal_precision = precision if precision in PRECISIONS else "double"
         loop = {"flags": [{"name": k, "value": f"0x{v[0]:02X}u", "meaning": v[1]}
                           for k, v in FLAGS.items()],
-                "safe_outputs": SAFE_OUTPUTS,
+                "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
                 "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
                              for k, v in LOOP_CONFIG_DEFAULTS.items()
                              if isinstance(v, float)}}

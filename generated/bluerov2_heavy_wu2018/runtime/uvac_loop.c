@@ -67,18 +67,8 @@ void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
   copy(config->theta_hat0, UVAC_PREFIX(theta_b_nominal), N_B);
 }
 
-static const char *const config_errors[] = {
-    "ok",
-    "pitch_margin: must be finite, > 0 and < pi/2 rad",
-    "max_position: must be finite and > 0 m",
-    "max_linear_speed: must be finite and > 0 m/s",
-    "max_angular_speed: must be finite and > 0 rad/s",
-    "safe_output: must be UVAC_SAFE_ZERO or UVAC_SAFE_HOLD",
-    "adaptive: must be 0 or 1",
-    "start_at_setpoint: must be 0 or 1",
-    "theta_hat0: must be finite",
-    "diagnostics_every: must be >= 0",
-};
+/* entry -code: the texts generated with the UVAC_INIT_* codes (uvac_vehicle.h) */
+static const char *const config_errors[] = {UVAC_INIT_MESSAGES};
 
 const char *UVAC_PREFIX(config_error)(int code) {
   int k = -code;
