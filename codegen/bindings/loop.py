@@ -1,7 +1,10 @@
 """ctypes access to the embedded loop (c_runtime/) built with one vehicle's generated code.
 
-The struct layouts are declared here once, from the manifest's sizes, and checked against the
-C sizeof of each struct (loop_sizes()) before anything is called.
+The ctypes structures are built from the table the C header is generated from
+(codegen/facts.py ``LOOP_STRUCTS``, ``LOG_ROW``), with the vehicle's sizes from the manifest, and
+checked against the C sizeof of each struct (loop_sizes(), sil_plant_size()) and the log row's
+width (sil_log_cols()) before anything is called; tests/test_struct_layout.py compares every
+field's offset and type.
 """
 
 from __future__ import annotations
@@ -14,23 +17,27 @@ import numpy as np
 
 from codegen.bindings.clib import read_manifest
 from codegen.errors import CLibError
+from codegen.export.loop_interface import interface_sizes
 from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,  # noqa: F401
                            FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT,
-                           FLAG_SATURATED, RUNTIME_DIR, SAFE_OUTPUTS)
+                           FLAG_SATURATED, LOG_ROW, LOOP_STRUCTS, RUNTIME_DIR, SAFE_OUTPUTS,
+                           SIL_MAX_DELAY, count_dims)
 
 
 _CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
+# the table's scalar C types ("real" is the precision's); on LP64, ctypes' c_ulonglong is c_ulong
+SCALAR_CTYPES = {"int": ctypes.c_int, "unsigned": ctypes.c_uint, "long": ctypes.c_long,
+                 "unsigned long": ctypes.c_ulong, "unsigned long long": ctypes.c_ulonglong}
 
 SAFE_ZERO, SAFE_HOLD = SAFE_OUTPUTS["zero"], SAFE_OUTPUTS["hold"]
-MAX_DELAY = 64   # UVAC_SIL_MAX_DELAY of uvac_sil.h: ticks of measurement delay the plant holds
+MAX_DELAY = SIL_MAX_DELAY   # UVAC_SIL_MAX_DELAY: ticks of measurement delay the plant holds
 
 
 def LOG_FIELDS(n_b: int, m: int, pose: int = 6) -> list[tuple[str, int]]:
-    """(name, width) of the columns of a sil_run() log row, in order (uvac_sil.h); pose 6
-    (Euler angles) or 7 (quaternion)."""
-    return [("t", 1), ("eta", pose), ("nu", 6), ("x_r", pose), ("e", 6), ("tau", 6), ("V", 1),
-            ("L", 1), ("V_e", 1), ("theta_hat", n_b), ("f", m), ("n", m), ("flags", 1),
-            ("wrench_error", 1), ("scale", 1), ("eta_meas", pose), ("nu_meas", 6), ("f_actual", m)]
+    """(name, width) of the columns of a sil_run() log row, in order (codegen/facts.py LOG_ROW,
+    UVAC_SIL_LOG_* of uvac_vehicle.h); pose 6 (Euler angles) or 7 (quaternion)."""
+    sizes = {"N_POSE": pose, "N_THETA_B": n_b, "N_THRUSTERS": m}
+    return [(name, (count_dims(count, sizes) or (1,))[0]) for name, count, _ in LOG_ROW]
 
 
 def log_layout(n_b: int, m: int, pose: int = 6) -> dict[str, slice]:
@@ -39,6 +46,22 @@ def log_layout(n_b: int, m: int, pose: int = 6) -> dict[str, slice]:
     for name, width in LOG_FIELDS(n_b, m, pose):
         out[name] = slice(col, col + width)
         col += width
+    return out
+
+
+def struct_types(manifest: dict, precision: str) -> dict[str, type]:
+    """{struct name: ctypes.Structure} of the loop's structs and the SIL plant for a folder's
+    manifest and a precision, field by field from codegen/facts.py LOOP_STRUCTS."""
+    sizes, real = interface_sizes(manifest), _CTYPE[precision]
+    out: dict[str, type] = {}
+    for name, fields in LOOP_STRUCTS.items():
+        members = []
+        for field, c_type, count, _ in fields:
+            t = real if c_type == "real" else SCALAR_CTYPES.get(c_type) or out[c_type]
+            for d in reversed(count_dims(count, sizes)):
+                t = t * d
+            members.append((field, t))
+        out[name] = type(name.capitalize(), (ctypes.Structure,), {"_fields_": members})
     return out
 
 
@@ -81,38 +104,9 @@ class LoopLibrary:
         self.period = self.manifest["control"]["period"]
         self.quaternion = self.manifest["control"].get("attitude", "euler") == "quaternion"
         pose = 7 if self.quaternion else 6
-
-        class Config(ctypes.Structure):
-            _fields_ = [("pitch_margin", R), ("max_position", R), ("max_linear_speed", R),
-                        ("max_angular_speed", R), ("safe_output", ctypes.c_int),
-                        ("adaptive", ctypes.c_int), ("start_at_setpoint", ctypes.c_int),
-                        ("diagnostics_every", ctypes.c_int),
-                        ("theta_hat0", R * n_b)]
-
-        class Measurement(ctypes.Structure):
-            _fields_ = [("eta", R * pose), ("nu", R * 6)]
-
-        class Setpoint(ctypes.Structure):
-            _fields_ = [("x_d", R * pose)]
-
-        class Output(ctypes.Structure):
-            _fields_ = [("tau", R * 6), ("tau_achieved", R * 6), ("f", R * m), ("n", R * m),
-                        ("V", R), ("L", R), ("sigma_norm", R), ("wrench_error", R), ("scale", R),
-                        ("flags", ctypes.c_uint)]
-
-        class State(ctypes.Structure):
-            _fields_ = [("config", Config), ("sin_pitch_margin", R), ("pitch_clear", R), ("x_r", R * pose), ("xr_dot", R * 6), ("xr_ddot", R * 6),
-                        ("theta_hat", R * n_b), ("f_last", R * m), ("n_last", R * m),
-                        ("started", ctypes.c_int), ("faulted", ctypes.c_int),
-                        ("ticks", ctypes.c_ulong)]
-
-        class Plant(ctypes.Structure):
-            _fields_ = [("eta", R * pose), ("nu", R * 6), ("f", R * m), ("current", R * 3),
-                        ("external", R * 6), ("theta", R * n_theta), ("theta_b", R * n_b), ("time_constant", R * m),
-                        ("rate_limit", R * m), ("deadband", R * m), ("noise", R * 12),
-                        ("delay", ctypes.c_int), ("ticks", ctypes.c_long),
-                        ("past", R * ((pose + 6) * (MAX_DELAY + 1))), ("rng", ctypes.c_ulonglong)]
-
+        types = struct_types(self.manifest, precision)
+        Config, Measurement, Setpoint = types["config"], types["measurement"], types["setpoint"]
+        Output, State, Plant = types["output"], types["state"], types["plant"]
         self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
         self.Output, self.State, self.Plant = Output, State, Plant
         self.pose = pose
@@ -152,11 +146,13 @@ class LoopLibrary:
         fn = self._fn(f"{self.prefix}_loop_sizes", ctypes.c_int, [ctypes.POINTER(ctypes.c_int)] * 5)
         sizes = [ctypes.c_int() for _ in range(5)]
         fn(*sizes)
+        plant = self._fn(f"{self.prefix}_sil_plant_size", ctypes.c_int, [])()
         for (name, cls), got in zip((("config", self.Config), ("state", self.State),
                                      ("measurement", self.Measurement), ("setpoint", self.Setpoint),
-                                     ("output", self.Output)), sizes):
-            if ctypes.sizeof(cls) != got.value:
-                raise CLibError(f"{self.prefix}_{name}: C sizeof {got.value} != ctypes {ctypes.sizeof(cls)}")
+                                     ("output", self.Output), ("plant", self.Plant)),
+                                    [s.value for s in sizes] + [plant]):
+            if ctypes.sizeof(cls) != got:
+                raise CLibError(f"{self.prefix}_{name}: C sizeof {got} != ctypes {ctypes.sizeof(cls)}")
 
     # -- the loop ----------------------------------------------------------------------------
     def config(self, **fields):
