@@ -173,3 +173,24 @@ def test_version(capsys):
     assert exc.value.code == 0
     out = capsys.readouterr().out
     assert out.startswith("uvac ") and "casadi" in out
+
+
+def test_an_internal_error_is_exit_1_naming_the_command_and_where_to_report(monkeypatch, capsys,
+                                                                             default_dir):
+    """A ValueError from inside a run is uvac's bug, not bad input: exit 1, one line; --debug
+    gives the traceback. The same run with a bad setting read where it is given is exit 2."""
+    from codegen.sim import simulator
+
+    def broken(self, *args, **kwargs):
+        raise ValueError("operands could not be broadcast together")
+
+    gen = ["--gen", str(default_dir)]
+    assert main(["simulate", V, *gen, "--plant-step", "0.003"]) == 2      # InputError: 2
+    assert "must be a multiple of the plant step" in capsys.readouterr().err
+    monkeypatch.setattr(simulator.Simulator, "run", broken)
+    assert main(["simulate", V, *gen]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("uvac simulate: internal error: ValueError")
+    assert "report it" in err and "--debug" in err
+    with pytest.raises(ValueError, match="broadcast"):
+        main(["--debug", "simulate", V, *gen])

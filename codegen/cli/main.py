@@ -3,8 +3,10 @@ turns every UvacError into its exit status:
 
     0  success (warnings may have been printed; --strict turns them into 1)
     1  a check, build, C call or target failed; a file could not be read or written;
-       --strict with warnings
-    2  bad input: the spec or the command-line arguments
+       --strict with warnings; an internal error (a bug: one line naming the command and where
+       to report it, the traceback with --debug)
+    2  bad input: the spec, the command-line arguments or a setting read from them (the
+       UvacError subclasses whose exit_code is 2, raised where the input is read)
   130  interrupted (Ctrl-C)
 """
 
@@ -45,6 +47,8 @@ def parser() -> argparse.ArgumentParser:
         epilog=f"shipped vehicles: {vehicles}. Frames: NED / SNAME body axes; SI units.")
     p.add_argument("--version", action="version", version=version(),
                    help="the versions of uvac, casadi and python, then exit")
+    p.add_argument("--debug", action="store_true",
+                   help="on an internal error, print the traceback (for a bug report)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in (build_cmds, verify_cmds, sim_cmds, diff_cmds, compare_cmds):
         group.register(sub)
@@ -73,6 +77,13 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"uvac {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:        # not the user's input: a bug of uvac
+        if args.debug:
+            raise
+        print(f"uvac {args.command}: internal error: {type(exc).__name__}: {exc} (a bug in uvac, "
+              f"not in your input; please report it with the output of `uvac --debug "
+              f"{args.command} ...` on the project's issue tracker, README.md)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -62,11 +62,8 @@ def cmd_simulate(args) -> int:
     def progress(t, total):
         print(f"\r  simulating {t:6.1f} / {total:.1f} s", end="", file=sys.stderr, flush=True)
 
-    try:
-        result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
-                         progress if sys.stderr.isatty() else None)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
+    result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
+                     progress if sys.stderr.isatty() else None)
     if sys.stderr.isatty():
         print(file=sys.stderr)
     total, _ = result.rms_error()
