@@ -29,6 +29,7 @@ from codegen.control.authority import pure_wrench
 from codegen.control.base import BaseParameters, base_parameters, with_bias
 from codegen.control.bounds import bias_box, physical_bounds, sizes
 from codegen.control.gains import optimal_gains
+from codegen.errors import InputError
 
 STATE = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")   # the law's inputs besides the estimates
 
@@ -43,7 +44,7 @@ class ControlModel:
 
     def __init__(self, spec):
         if spec.control is None:
-            raise ValueError(f"{spec.name}: the spec has no [control] table")
+            raise InputError(f"{spec.name}: the spec has no [control] table")
         c = spec.control
         self.spec = spec
         self.gains = optimal_gains(c.r, c.q1, c.q2)

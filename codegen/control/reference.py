@@ -1,6 +1,6 @@
 """Reference model (9) of both attitudes, in one place: the linear filter per DOF and its exact
 zero-order-hold steps (the generated reference_model, the authority analysis), and the filter on
-the attitude sphere of the quaternion variant (docs/design.md, "Quaternion attitude").
+the attitude sphere of the quaternion variant (docs/design.md, "The quaternion law").
 
 Linear, per DOF: x_r'' + K_d x_r' + K_p x_r = K_p x_d (K_p = omega^2, K_d = 2 zeta omega), x_d
 held over each period; the yaw set-point moved to the nearest equivalent angle (the reference

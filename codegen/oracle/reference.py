@@ -1,6 +1,6 @@
 """Reference model (9) per DOF: its continuous right-hand side and its exact zero-order-hold
 step (closed form, no matrix exponential), the yaw set point moved to turn the short way; and
-the quaternion variant's filter on the attitude sphere (docs/design.md, "Quaternion attitude")."""
+the quaternion variant's filter on the attitude sphere (docs/design.md, "The quaternion law")."""
 
 from __future__ import annotations
 

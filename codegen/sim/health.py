@@ -78,7 +78,7 @@ class Health:
         if self.pitch_faults:
             out.append(f"{self.pitch_faults} of them pitch faults: the Euler law stops within "
                        "pitch_margin of +-90 deg; a spec with [control] attitude = \"quaternion\" "
-                       "flies through (docs/design.md, Quaternion attitude)")
+                       "flies through (docs/design.md, The quaternion law)")
         if self.saturated > SATURATED:
             out.append(f"thrusters saturated {self.saturated:.0%} of the run (above "
                        f"{SATURATED:.0%}): the reference asks more than they give (uvac check)")
