@@ -72,15 +72,15 @@ typedef bluerov2_heavy_real uvac_real;
  * (checked in this order); config_error() gives its "field: rule" text */
 enum {
   UVAC_INIT_OK = 0,
-  UVAC_INIT_PITCH_MARGIN = -1,      /* must be finite, > 0 and < pi/2 rad */
-  UVAC_INIT_MAX_POSITION = -2,      /* must be finite and > 0 m */
-  UVAC_INIT_MAX_LINEAR_SPEED = -3,  /* must be finite and > 0 m/s */
+  UVAC_INIT_PITCH_MARGIN = -1, /* must be finite, > 0 and < pi/2 rad */
+  UVAC_INIT_MAX_POSITION = -2, /* must be finite and > 0 m */
+  UVAC_INIT_MAX_LINEAR_SPEED = -3, /* must be finite and > 0 m/s */
   UVAC_INIT_MAX_ANGULAR_SPEED = -4, /* must be finite and > 0 rad/s */
-  UVAC_INIT_SAFE_OUTPUT = -5,       /* must be UVAC_SAFE_ZERO or UVAC_SAFE_HOLD */
-  UVAC_INIT_ADAPTIVE = -6,          /* must be 0 or 1 */
+  UVAC_INIT_SAFE_OUTPUT = -5, /* must be UVAC_SAFE_ZERO or UVAC_SAFE_HOLD */
+  UVAC_INIT_ADAPTIVE = -6, /* must be 0 or 1 */
   UVAC_INIT_START_AT_SETPOINT = -7, /* must be 0 or 1 */
-  UVAC_INIT_THETA_HAT0 = -8,        /* must be finite */
-  UVAC_INIT_DIAGNOSTICS_EVERY = -9  /* must be >= 0 */
+  UVAC_INIT_THETA_HAT0 = -8, /* must be finite */
+  UVAC_INIT_DIAGNOSTICS_EVERY = -9 /* must be >= 0 */
 };
 /* the config_error() texts, entry -code for each code above (a macro: uvac_loop.c holds the
  * one array) */
@@ -96,27 +96,25 @@ enum {
   "theta_hat0: must be finite", \
   "diagnostics_every: must be >= 0"
 
-/* the loop's structs, all owned by the caller */
+/* the loop's structs, all owned by the caller; the last, the SIL plant of uvac_sil.h (host
+ * simulation and tests, not firmware), holds up to UVAC_SIL_MAX_DELAY ticks of measurement delay */
+#define UVAC_SIL_MAX_DELAY 64
+
 typedef struct {
-  uvac_real pitch_margin;               /* rad, fault when |pitch| is within this of 90 deg
-                                         * (default 10 deg) */
-  uvac_real max_position;               /* m, |x|, |y|, |z| limit (default 1000) */
-  uvac_real max_linear_speed;           /* m/s, |u|, |v|, |w| limit (default 5) */
-  uvac_real max_angular_speed;          /* rad/s, |p|, |q|, |r| limit (default 5) */
-  int safe_output;                      /* UVAC_SAFE_ZERO (default) or UVAC_SAFE_HOLD */
-  int adaptive;                         /* 1: adapt theta_hat (27) (default), 0: fixed estimates */
-  int start_at_setpoint;                /* 1: reference starts at x_d, 0: at the measured pose
-                                         * (default) */
-  int diagnostics_every;                /* V, L, |sigma|, wrench error at every k-th tick
-                                         * (default 1); 0: never (they read 0 and
-                                         * UVAC_FLAG_DIAGNOSTICS_SKIPPED is set) */
+  uvac_real pitch_margin; /* rad, fault when |pitch| is within this of 90 deg (default 10 deg) */
+  uvac_real max_position; /* m, |x|, |y|, |z| limit (default 1000) */
+  uvac_real max_linear_speed; /* m/s, |u|, |v|, |w| limit (default 5) */
+  uvac_real max_angular_speed; /* rad/s, |p|, |q|, |r| limit (default 5) */
+  int safe_output; /* UVAC_SAFE_ZERO (default) or UVAC_SAFE_HOLD */
+  int adaptive; /* 1: adapt theta_hat (27) (default), 0: fixed estimates */
+  int start_at_setpoint; /* 1: reference starts at x_d, 0: at the measured pose (default) */
+  int diagnostics_every; /* V, L, |sigma|, wrench error at every k-th tick (default 1); 0: never (they read 0 and UVAC_FLAG_DIAGNOSTICS_SKIPPED is set) */
   uvac_real theta_hat0[UVAC_N_THETA_B]; /* initial estimates (default: nominal theta_b) */
 } UVAC_PREFIX(config);
 
 typedef struct {
-  uvac_real eta[UVAC_N_POSE]; /* NED position [m], then Euler angles [rad] (6) or the unit
-                               * quaternion body -> NED, scalar first (7, attitude = quaternion) */
-  uvac_real nu[6];            /* body velocity [m/s, rad/s] */
+  uvac_real eta[UVAC_N_POSE]; /* NED position [m], then Euler angles [rad] (6) or the unit quaternion body -> NED, scalar first (7, attitude = quaternion) */
+  uvac_real nu[6]; /* body velocity [m/s, rad/s] */
 } UVAC_PREFIX(measurement);
 
 typedef struct {
@@ -124,91 +122,71 @@ typedef struct {
 } UVAC_PREFIX(setpoint);
 
 typedef struct {
-  uvac_real tau[6];              /* commanded generalised force of the law [N, N m] */
-  uvac_real tau_achieved[6];     /* wrench of the saturated thrusts B f [N, N m] */
+  uvac_real tau[6]; /* commanded generalised force of the law [N, N m] */
+  uvac_real tau_achieved[6]; /* wrench of the saturated thrusts B f [N, N m] */
   uvac_real f[UVAC_N_THRUSTERS]; /* thrusts after saturation [N] */
   uvac_real n[UVAC_N_THRUSTERS]; /* thruster commands, within [command_min, command_max] */
-  uvac_real V;                   /* Lyapunov function (12), estimates as truth (see
-                                  * config.diagnostics_every) */
-  uvac_real L;                   /* dissipation (11), estimates as truth (see
-                                  * config.diagnostics_every) */
-  uvac_real sigma_norm;          /* |sigma| of the sliding vector */
-  uvac_real wrench_error;        /* |tau_S - (B f)_S| over the controlled DOFs [N, N m] */
-  uvac_real scale;               /* saturation scale s in (0, 1] */
-  unsigned flags;                /* UVAC_FAULT_* and UVAC_FLAG_* bits */
+  uvac_real V; /* Lyapunov function (12), estimates as truth (see config.diagnostics_every) */
+  uvac_real L; /* dissipation (11), estimates as truth (see config.diagnostics_every) */
+  uvac_real sigma_norm; /* |sigma| of the sliding vector */
+  uvac_real wrench_error; /* |tau_S - (B f)_S| over the controlled DOFs [N, N m] */
+  uvac_real scale; /* saturation scale s in (0, 1] */
+  unsigned flags; /* UVAC_FAULT_* and UVAC_FLAG_* bits */
 } UVAC_PREFIX(output);
 
 typedef struct {
-  UVAC_PREFIX(config) config;          /* the config init() accepted */
-  uvac_real sin_pitch_margin;          /* sin(config.pitch_margin), once at init() */
-  uvac_real pitch_clear;               /* |pitch| at or below it passes the pitch check without a
-                                        * cos (pi/2 - margin - 0.01 rad) */
-  uvac_real x_r[UVAC_N_POSE];          /* reference pose (as eta) */
-  uvac_real xr_dot[6];                 /* its rates (quaternion: NED linear, then the reference's
-                                        * body angular) */
-  uvac_real xr_ddot[6];                /* its accelerations (as xr_dot) */
+  UVAC_PREFIX(config) config; /* the config init() accepted */
+  uvac_real sin_pitch_margin; /* sin(config.pitch_margin), once at init() */
+  uvac_real pitch_clear; /* |pitch| at or below it passes the pitch check without a cos (pi/2 - margin - 0.01 rad) */
+  uvac_real x_r[UVAC_N_POSE]; /* reference pose (as eta) */
+  uvac_real xr_dot[6]; /* its rates (quaternion: NED linear, then the reference's body angular) */
+  uvac_real xr_ddot[6]; /* its accelerations (as xr_dot) */
   uvac_real theta_hat[UVAC_N_THETA_B]; /* parameter estimates */
-  uvac_real f_last[UVAC_N_THRUSTERS];  /* thrusts of the last valid tick [N] (UVAC_SAFE_HOLD) */
-  uvac_real n_last[UVAC_N_THRUSTERS];  /* commands of the last valid tick (UVAC_SAFE_HOLD) */
-  int started;                         /* the reference has been started */
-  int faulted;                         /* the previous tick was a fault */
-  unsigned long ticks;                 /* calls of step() */
+  uvac_real f_last[UVAC_N_THRUSTERS]; /* thrusts of the last valid tick [N] (UVAC_SAFE_HOLD) */
+  uvac_real n_last[UVAC_N_THRUSTERS]; /* commands of the last valid tick (UVAC_SAFE_HOLD) */
+  int started; /* the reference has been started */
+  int faulted; /* the previous tick was a fault */
+  unsigned long ticks; /* calls of step() */
 } UVAC_PREFIX(state);
 
-/* the SIL plant of uvac_sil.h (host simulation and tests, not firmware) */
-#define UVAC_SIL_MAX_DELAY 64 /* ticks of measurement delay the plant can hold */
-
 typedef struct {
-  uvac_real eta[UVAC_N_POSE];                   /* state: NED pose (as the measurement's eta) */
-  uvac_real nu[6];                              /* state: body velocity [m/s, rad/s] */
-  uvac_real f[UVAC_N_THRUSTERS];                /* state: thrust of each thruster [N] */
-  uvac_real current[3];                         /* m/s, ocean current in NED (constant) */
-  uvac_real external[6];                        /* constant external wrench (a tether, a ballast
-                                                 * error): force along north, east, down [N],
-                                                 * moment about the body axes [N m] */
-  uvac_real theta[UVAC_N_THETA];                /* true parameters of the plant */
-  uvac_real theta_b[UVAC_N_THETA_B];            /* true base parameters (for V, L, V_e in the
-                                                 * log) */
-  uvac_real time_constant[UVAC_N_THRUSTERS];    /* s, first-order lag of the thrust (0:
-                                                 * instantaneous) */
-  uvac_real rate_limit[UVAC_N_THRUSTERS];       /* N/s, largest |df/dt| (0: none) */
-  uvac_real deadband[UVAC_N_THRUSTERS];         /* |n| below this gives no thrust */
-  uvac_real noise[12];                          /* std dev of the measurement noise: position
-                                                 * [m], attitude [rad] (Euler angles, or a small
-                                                 * body rotation for a quaternion pose), nu (6) */
-  int delay;                                    /* measurement delay [ticks], 0 ..
-                                                 * UVAC_SIL_MAX_DELAY */
-  long ticks;                                   /* ticks run so far (the position in past[]) */
-  uvac_real past[UVAC_SIL_MAX_DELAY + 1][UVAC_N_POSE + 6]; /* plant [eta, nu] at the last ticks
-                                                            * (ring) */
-  unsigned long long rng;                       /* state of the noise generator (xorshift64*),
-                                                 * not 0 */
+  uvac_real eta[UVAC_N_POSE]; /* state: NED pose (as the measurement's eta) */
+  uvac_real nu[6]; /* state: body velocity [m/s, rad/s] */
+  uvac_real f[UVAC_N_THRUSTERS]; /* state: thrust of each thruster [N] */
+  uvac_real current[3]; /* m/s, ocean current in NED (constant) */
+  uvac_real external[6]; /* constant external wrench (a tether, a ballast error): force along north, east, down [N], moment about the body axes [N m] */
+  uvac_real theta[UVAC_N_THETA]; /* true parameters of the plant */
+  uvac_real theta_b[UVAC_N_THETA_B]; /* true base parameters (for V, L, V_e in the log) */
+  uvac_real time_constant[UVAC_N_THRUSTERS]; /* s, first-order lag of the thrust (0: instantaneous) */
+  uvac_real rate_limit[UVAC_N_THRUSTERS]; /* N/s, largest |df/dt| (0: none) */
+  uvac_real deadband[UVAC_N_THRUSTERS]; /* |n| below this gives no thrust */
+  uvac_real noise[12]; /* std dev of the measurement noise: position [m], attitude [rad] (Euler angles, or a small body rotation for a quaternion pose), nu (6) */
+  int delay; /* measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY */
+  long ticks; /* ticks run so far (the position in past[]) */
+  uvac_real past[UVAC_SIL_MAX_DELAY + 1][UVAC_N_POSE + 6]; /* plant [eta, nu] at the last ticks (ring) */
+  unsigned long long rng; /* state of the noise generator (xorshift64*), not 0 */
 } UVAC_PREFIX(plant);
 
 /* a row of the sil_run() log (n_ticks x UVAC_SIL_LOG_COLS, row-major): the first column of each
  * field; e, V, L and V_e are of the true state and parameters, *_meas what the loop saw */
-#define UVAC_SIL_LOG_T 0              /* t: s, time of the tick */
-#define UVAC_SIL_LOG_ETA 1            /* eta[UVAC_N_POSE]: the plant's true pose */
-#define UVAC_SIL_LOG_NU 7             /* nu[6]: the plant's true body velocity */
-#define UVAC_SIL_LOG_X_R 13           /* x_r[UVAC_N_POSE]: reference pose */
-#define UVAC_SIL_LOG_E 19             /* e[6]: eta - x_r, yaw wrapped; quaternion: [p - p_r; 2
-                                       * eps_e], q_e = q_r^* (x) q with eta_e >= 0 */
-#define UVAC_SIL_LOG_TAU 25           /* tau[6]: commanded generalised force [N, N m] */
-#define UVAC_SIL_LOG_V 31             /* V: Lyapunov function (12), true state and parameters */
-#define UVAC_SIL_LOG_L 32             /* L: dissipation (11), true state and parameters */
-#define UVAC_SIL_LOG_V_E 33           /* V_e: V plus the parameter-error energy (26) */
-#define UVAC_SIL_LOG_THETA_HAT 34     /* theta_hat[UVAC_N_THETA_B]: estimates used at the tick */
-#define UVAC_SIL_LOG_F 77             /* f[UVAC_N_THRUSTERS]: commanded thrust after saturation
-                                       * [N] */
-#define UVAC_SIL_LOG_N 85             /* n[UVAC_N_THRUSTERS]: thruster commands */
-#define UVAC_SIL_LOG_FLAGS 93         /* flags: out.flags */
-#define UVAC_SIL_LOG_WRENCH_ERROR 94  /* wrench_error: out.wrench_error [N, N m] */
-#define UVAC_SIL_LOG_SCALE 95         /* scale: out.scale */
-#define UVAC_SIL_LOG_ETA_MEAS 96      /* eta_meas[UVAC_N_POSE]: the pose the loop saw (delayed,
-                                       * noisy) */
-#define UVAC_SIL_LOG_NU_MEAS 102      /* nu_meas[6]: the body velocity the loop saw (delayed,
-                                       * noisy) */
-#define UVAC_SIL_LOG_F_ACTUAL 108     /* f_actual[UVAC_N_THRUSTERS]: delivered thrust [N] */
+#define UVAC_SIL_LOG_T 0 /* t: s, time of the tick */
+#define UVAC_SIL_LOG_ETA 1 /* eta[UVAC_N_POSE]: the plant's true pose */
+#define UVAC_SIL_LOG_NU 7 /* nu[6]: the plant's true body velocity */
+#define UVAC_SIL_LOG_X_R 13 /* x_r[UVAC_N_POSE]: reference pose */
+#define UVAC_SIL_LOG_E 19 /* e[6]: eta - x_r, yaw wrapped; quaternion: [p - p_r; 2 eps_e], q_e = q_r^* (x) q with eta_e >= 0 */
+#define UVAC_SIL_LOG_TAU 25 /* tau[6]: commanded generalised force [N, N m] */
+#define UVAC_SIL_LOG_V 31 /* V: Lyapunov function (12), true state and parameters */
+#define UVAC_SIL_LOG_L 32 /* L: dissipation (11), true state and parameters */
+#define UVAC_SIL_LOG_V_E 33 /* V_e: V plus the parameter-error energy (26) */
+#define UVAC_SIL_LOG_THETA_HAT 34 /* theta_hat[UVAC_N_THETA_B]: estimates used at the tick */
+#define UVAC_SIL_LOG_F 77 /* f[UVAC_N_THRUSTERS]: commanded thrust after saturation [N] */
+#define UVAC_SIL_LOG_N 85 /* n[UVAC_N_THRUSTERS]: thruster commands */
+#define UVAC_SIL_LOG_FLAGS 93 /* flags: out.flags */
+#define UVAC_SIL_LOG_WRENCH_ERROR 94 /* wrench_error: out.wrench_error [N, N m] */
+#define UVAC_SIL_LOG_SCALE 95 /* scale: out.scale */
+#define UVAC_SIL_LOG_ETA_MEAS 96 /* eta_meas[UVAC_N_POSE]: the pose the loop saw (delayed, noisy) */
+#define UVAC_SIL_LOG_NU_MEAS 102 /* nu_meas[6]: the body velocity the loop saw (delayed, noisy) */
+#define UVAC_SIL_LOG_F_ACTUAL 108 /* f_actual[UVAC_N_THRUSTERS]: delivered thrust [N] */
 #define UVAC_SIL_LOG_COLS 116
 
 #endif /* UVAC_VEHICLE_H */
