@@ -57,9 +57,6 @@ class Euler:
                            "zeros"),
             "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
             "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
-            "e": Port("e", (6, 1), "m, rad", f"{self.error_text} (control_step)"),
-            "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
-            "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),
         }
 
     def errors(self, t11: float, T12: np.ndarray, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
@@ -110,9 +107,6 @@ class Quaternion:
                            "zeros"),
             "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "their derivatives", "zeros"),
             "x_d": Port("x_d", (7, 1), pose, "set-point position and attitude quaternion"),
-            "e": Port("e", (6, 1), "m, rad", f"{self.error_text} (control_step)"),
-            "sigma": Port("sigma", (6, 1), "", "sliding vector (control_step)"),
-            "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J_q^-1 sigma (control_step)"),
         }
 
     def errors(self, t11: float, T12: np.ndarray, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from codegen.model.functions import ModelFunction, Port
+from codegen.model.functions import ModelFunction, Port, functions_of
 from codegen.control.law import STATE, ControlModel
 
 
@@ -20,6 +20,9 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
         "theta_hat": Port("theta_hat", (n_b, 1), base[0], "estimated base parameters", *base[1:]),
         "theta_b": Port("theta_b", (n_b, 1), base[0], "true base parameters (for V, L)", *base[1:]),
         **att.ports(),
+        "e": Port("e", (6, 1), "m, rad", f"{att.error_text} (control_step)"),
+        "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
+        "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),
     }
     sym = dict(cm.sym, theta_hat=ca.SX.sym("theta_hat", n_b), theta_b=ca.SX.sym("theta_b", n_b),
                x_d=ca.SX.sym("x_d", att.pose), **{k: ca.SX.sym(k, 6) for k in ("e", "sigma", "sigma_q")})
@@ -71,10 +74,4 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
          ("x_r", "xr_dot", "x_d"),
          [(vec("xr_ddot", "reference acceleration"), att.reference_accel(c, *reference))]),
     ]
-    out = []
-    for short, description, in_names, outs in table:
-        f = ca.Function(f"{prefix}_{short}", [sym[k] for k in in_names], [e for _, e in outs],
-                        list(in_names), [p.name for p, _ in outs])
-        out.append(ModelFunction(short, description, tuple(ports[k] for k in in_names),
-                                 tuple(p for p, _ in outs), f))
-    return out
+    return functions_of(table, sym, ports, prefix)

@@ -69,9 +69,8 @@ def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -
     p = unpack(layout, theta)
     # the plant's pose is the attitude's; the other functions take Euler angles
     quaternion = attitude == "quaternion"
-    plant_ports = dict(ports, eta=QUATERNION_POSE) if quaternion else ports
-    plant_eta = ca.SX.sym("eta", 7) if quaternion else eta
-    eta_dot, nu_dot_plant = plant_rate(p, plant_eta, nu, tau, v_c, attitude)
+    plant_sym = dict(sym, eta=ca.SX.sym("eta", 7)) if quaternion else sym
+    eta_dot, nu_dot_plant = plant_rate(p, plant_sym["eta"], nu, tau, v_c, attitude)
     mat = lambda name, desc, unit="": Port(name, (6, 6), unit, desc)  # noqa: E731
     vec = lambda name, desc, unit="": Port(name, (6, 1), unit, desc)  # noqa: E731
 
@@ -102,6 +101,8 @@ def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -
         ("forward_dynamics", "nu_dot(eta, nu, tau)", ("eta", "nu", "tau", "nu_c", "theta"),
          [(vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"),
            dynamics.forward_dynamics(p, eta, nu, tau, nu_c))]),
+    ]
+    plant = [
         ("plant_dynamics", "state derivative of the plant: eta_dot = J nu and nu_dot under tau, with "
          "a current given in NED (nu_c = [R^T v_c; 0]): what a simulator integrates"
          + ("; pose [p; q]: p_dot = R(q) v, q_dot = 1/2 T(q) omega" if quaternion else ""),
@@ -110,15 +111,21 @@ def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -
            else vec("eta_dot", "pose rate", "m/s, rad/s"), eta_dot),
           (vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"), nu_dot_plant)]),
     ]
+    return (functions_of(table, sym, ports, prefix)
+            + functions_of(plant, plant_sym, dict(ports, eta=QUATERNION_POSE) if quaternion else ports,
+                           prefix))
+
+
+def functions_of(table, sym: dict, ports: dict, prefix: str) -> list[ModelFunction]:
+    """The ModelFunctions of a table of (name, description, input names, [(Port, expression)]):
+    CasADi Functions named `<prefix>_<name>` of the symbols ``sym``, the inputs' Ports from
+    ``ports``."""
     out = []
     for short, description, in_names, outs in table:
-        plant = short == "plant_dynamics"
-        in_ports = tuple((plant_ports if plant else ports)[k] for k in in_names)
-        out_ports = tuple(port for port, _ in outs)
-        f = ca.Function(f"{prefix}_{short}",
-                        [plant_eta if plant and k == "eta" else sym[k] for k in in_names],
-                        [e for _, e in outs], list(in_names), [port.name for port in out_ports])
-        out.append(ModelFunction(short, description, in_ports, out_ports, f))
+        f = ca.Function(f"{prefix}_{short}", [sym[k] for k in in_names], [e for _, e in outs],
+                        list(in_names), [p.name for p, _ in outs])
+        out.append(ModelFunction(short, description, tuple(ports[k] for k in in_names),
+                                 tuple(p for p, _ in outs), f))
     return out
 
 
