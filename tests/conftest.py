@@ -53,7 +53,8 @@ SLOW = (
     "test_golden.py::test_generation_is_deterministic_across_processes",  # two fresh processes
     "test_targets.py::test_pil_comparison_catches_a_wrong_flag",
     "test_check.py::test_make_check_passes_on_a_copy_outside_the_repository[clang",
-    "test_quaternion_sim.py::",                               # model-level flights, ~1 min
+    "test_quaternion_sim.py::",                               # 75-240 s flights, ~1 min
+    "test_eigen_verify.py::test_eigen_verification_of_a_quaternion_folder",  # a harness build
     "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m7]",
 )
 

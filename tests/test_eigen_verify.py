@@ -26,3 +26,16 @@ def test_a_violated_bound_fails_the_verdict():
     res = VehicleResult("x")
     res.add("something", 2e-10, 1e-10)
     assert not res.ok
+
+
+def test_eigen_verification_of_a_quaternion_folder(quaternion_dir):
+    """The same report for attitude = "quaternion": the missions of the Euler folder (7-number
+    poses through the harness, the oracle and fixed point), then the scripted ticks through the
+    poles."""
+    from codegen.verify.eigen import report, verify_vehicle
+
+    res = verify_vehicle(quaternion_dir, duration=40.0, oracle_seconds=10.0)
+    text = report([res])
+    print(text)
+    assert res.ok, text
+    assert "Eigen<double> vs C loop, max rel tau" in text and "through the poles" in text
