@@ -12,20 +12,57 @@ from dataclasses import dataclass
 import numpy as np
 
 TABLE_POINTS = 193      # uniform thrust grid of the inverse table (cubic Hermite initial guess)
-NEWTON_STEPS = 1        # Newton steps from the Hermite guess: |F(n) - f| <= 1e-6 N (T200: 3.2e-7
-                        # measured; 65 points and two steps gave 6.7e-10 for 18 % more
-                        # instructions per tick on the M4F, a table 1 KB smaller)
+MAX_STEPS = 16          # safeguarded Newton steps the generator may choose for a curve
+THRUST_BOUND = 1e-6     # N: |F(n(f)) - f| of the double build, every curve, the whole range
+FLOAT_EPS = float(np.finfo(np.float32).eps)
+CHECK_POINTS = 24       # thrusts per table interval at which the inverse is measured (+ nodes, 0)
+
+
+@dataclass(frozen=True)
+class Horner:
+    """sum c_p n^p in Horner form as the generated C evaluates it: ``coefficients`` descending,
+    in n^2 when every power shares one parity (``step2``; times n at the end when ``odd``)."""
+
+    coefficients: tuple[float, ...]
+    step2: bool
+    odd: bool
+
+    @classmethod
+    def of(cls, powers, coefficients) -> "Horner":
+        terms = {p: c for p, c in zip(powers, coefficients) if c != 0}
+        if all(p % 2 == 1 for p in terms) or all(p % 2 == 0 for p in terms):
+            odd = all(p % 2 == 1 for p in terms)
+            q = {(p - odd) // 2: c for p, c in terms.items()}
+            return cls(tuple(q.get(k, 0.0) for k in range(max(q), -1, -1)), True, odd)
+        return cls(tuple(terms.get(k, 0.0) for k in range(max(terms), -1, -1)), False, False)
+
+    def __call__(self, n, dtype=np.float64):
+        """The C's evaluation in ``dtype`` (the float build's coefficients rounded to float)."""
+        n = np.asarray(n, dtype=dtype)
+        x = n * n if self.step2 else n
+        acc = np.full_like(n, self.coefficients[0])
+        for c in self.coefficients[1:]:
+            acc = acc * x + dtype(c)
+        return acc * n if self.odd else acc
 
 
 @dataclass(frozen=True)
 class InverseTable:
-    """n at uniformly spaced thrusts f_k = f_lo + k (f_hi - f_lo) / (N - 1) of one model."""
+    """The inverse of one polynomial model F over its thrust range [f_lo, f_hi]: n at N uniform
+    thrusts f_k = f_lo + k (f_hi - f_lo) / (N - 1) (bisection), the Hermite slopes dn/df there
+    (limited to keep the interpolant monotone where F' vanishes), and the safeguarded Newton
+    steps that reach ``bound`` (N) in double and float over the whole range."""
 
     model: str
     f_lo: float
     f_hi: float
     n: np.ndarray
-    slope: np.ndarray   # dn/df = 1 / F'(n) at the nodes, for the Hermite interpolation
+    slope: np.ndarray   # dn/df at the nodes, times the spacing (Fritsch-Carlson limited)
+    F: Horner
+    dF: Horner
+    steps: int
+    bound: dict         # precision -> |F(n(f)) - f| it is guaranteed below [N]
+    error: dict         # precision -> the largest measured over the check grid [N]
 
 
 @dataclass(frozen=True)
@@ -68,7 +105,10 @@ def allocation(spec) -> Allocation:
 
 def _inverse_table(model, f_lo: float, f_hi: float) -> InverseTable:
     """Invert the strictly increasing F on [n_min, n_max] at uniform thrusts in [f_lo, f_hi]
-    by bisection."""
+    by bisection; choose the fewest safeguarded Newton steps that keep |F(n(f)) - f| within the
+    bounds in both precisions (a SpecError naming the model when MAX_STEPS do not)."""
+    from codegen.spec import SpecError
+
     targets = np.linspace(f_lo, f_hi, TABLE_POINTS)
     lo = np.full(TABLE_POINTS, model.n_min)
     hi = np.full(TABLE_POINTS, model.n_max)
@@ -77,4 +117,80 @@ def _inverse_table(model, f_lo: float, f_hi: float) -> InverseTable:
         below = model.thrust(mid) < targets
         lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
     n = 0.5 * (lo + hi)
-    return InverseTable(model.name, float(f_lo), float(f_hi), n, 1.0 / model.derivative(n))
+    spacing = (f_hi - f_lo) / (TABLE_POINTS - 1)
+    F = Horner.of(model.powers, model.coefficients)
+    dF = Horner.of(*zip(*[(p - 1, c * p) for p, c in zip(model.powers, model.coefficients) if p]))
+    slope = _limited_slopes(n, model.derivative(n), spacing)
+    f = _check_grid(f_lo, f_hi)
+    exact = _bisect(model, f)
+    # float: the error of n's own rounding where F is steep, and of F's evaluation in float
+    bound = {"double": THRUST_BOUND,
+             "float": 8 * FLOAT_EPS * float(np.max(np.abs(model.derivative(exact)) * np.maximum(np.abs(exact), 1.0)
+                                                   + np.abs(f)))}
+    table = InverseTable(model.name, float(f_lo), float(f_hi), n, slope, F, dF, 0, bound, {})
+    for steps in range(1, MAX_STEPS + 1):
+        error = {p: float(np.max(np.abs(model.thrust(command_of(table, f, steps, dtype)) - f)))
+                 for p, dtype in (("double", np.float64), ("float", np.float32))}
+        if all(error[p] <= bound[p] for p in bound):
+            return InverseTable(model.name, float(f_lo), float(f_hi), n, slope, F, dF, steps,
+                                bound, error)
+    raise SpecError(f"thrust_models.{model.name}: the command inversion cannot reach "
+                    f"|F(n(f)) - f| <= {bound['double']:g} N (double) and {bound['float']:.2g} N "
+                    f"(float) in {MAX_STEPS} Newton steps over [{f_lo:g}, {f_hi:g}] N (worst "
+                    f"{error['double']:.2g} N, {error['float']:.2g} N): a curve too flat or too "
+                    "curved for the loop; fit a smoother polynomial")
+
+
+def _limited_slopes(n: np.ndarray, dF: np.ndarray, spacing: float) -> np.ndarray:
+    """dn/df times the spacing at the nodes, limited to three times the neighbouring secants
+    (Fritsch-Carlson): where F' vanishes (a pure cubic at n = 0) dn/df is infinite, and the
+    Hermite guess must stay between its nodes."""
+    secant = np.diff(n)
+    with np.errstate(divide="ignore"):
+        m = np.where(dF > 0, spacing / np.where(dF > 0, dF, 1.0), np.inf)
+    limit = 3 * np.minimum(np.r_[secant, secant[-1]], np.r_[secant[0], secant])
+    return np.minimum(m, limit)
+
+
+def _check_grid(f_lo: float, f_hi: float) -> np.ndarray:
+    """CHECK_POINTS thrusts in every table interval, its nodes, 0 and thrusts just beside 0."""
+    k = np.arange((TABLE_POINTS - 1) * CHECK_POINTS + 1) / CHECK_POINTS
+    tiny = np.array([0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6, 1e-3, -1e-3])
+    f = np.r_[f_lo + k * (f_hi - f_lo) / (TABLE_POINTS - 1), tiny]
+    return f[(f >= f_lo) & (f <= f_hi)]
+
+
+def _bisect(model, f: np.ndarray) -> np.ndarray:
+    lo, hi = np.full(f.shape, model.n_min), np.full(f.shape, model.n_max)
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        below = model.thrust(mid) < f
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def command_of(table: InverseTable, f, steps: int, dtype=np.float64) -> np.ndarray:
+    """The generated thrust_to_command of one model, in numpy with the C's order of operations
+    (``dtype`` float32 for the float build): the table's interval [n_k, n_k+1] holding f, the
+    monotone Hermite guess in it, then ``steps`` Newton steps that stay inside the bracket the
+    residuals leave (a step out of it, or F' = 0, bisects)."""
+    c = lambda v: dtype(v)  # noqa: E731
+    N = len(table.n)
+    nodes, slopes = table.n.astype(dtype), table.slope.astype(dtype)
+    f = np.asarray(f, dtype=dtype)
+    x = (f - c(table.f_lo)) * c((N - 1) / (table.f_hi - table.f_lo))
+    x = np.minimum(np.maximum(x, c(0)), c(N - 1))
+    i = np.minimum(x.astype(int), N - 2)
+    t = x - i.astype(dtype)
+    p0, m0, m1 = nodes[i], slopes[i], slopes[i + 1]
+    lo, hi = p0, nodes[i + 1]
+    d = hi - p0
+    n = p0 + t * (m0 + t * (c(3) * d - c(2) * m0 - m1 + t * (m0 + m1 - c(2) * d)))
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            r = table.F(n, dtype) - f
+            above = r > 0
+            hi, lo = np.where(above, n, hi), np.where(above, lo, n)
+            step = n - r / table.dF(n, dtype)
+            n = np.where((step >= lo) & (step <= hi), step, c(0.5) * (lo + hi))
+    return n.astype(np.float64)

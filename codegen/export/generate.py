@@ -20,7 +20,7 @@ from codegen import spec as specmod
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
                            manifest_section)
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4
-from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
+from codegen.control.allocation import TABLE_POINTS, allocation
 from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
 from codegen.export.check_program import check_files
@@ -93,18 +93,6 @@ def _c_literal(value: float, precision: str) -> str:
     return text + ("F" if precision == "float" else "")
 
 
-def _horner(powers, coefficients):
-    """Horner coefficients (descending) of sum c_p n^p; in n^2 when all powers share parity."""
-    terms = {p: c for p, c in zip(powers, coefficients) if c != 0}
-    if all(p % 2 == 1 for p in terms):
-        q = {(p - 1) // 2: c for p, c in terms.items()}
-        return [q.get(k, 0.0) for k in range(max(q), -1, -1)], True, True
-    if all(p % 2 == 0 for p in terms):
-        q = {p // 2: c for p, c in terms.items()}
-        return [q.get(k, 0.0) for k in range(max(q), -1, -1)], True, False
-    return [terms.get(k, 0.0) for k in range(max(terms), -1, -1)], False, False
-
-
 def _dot_terms(row, names, lit) -> str:
     """`c0 * x0 + c2 * x2 ...` over the nonzero coefficients (left to right, as a loop from 0
     would sum them: the same result bit for bit), or a zero literal."""
@@ -130,16 +118,15 @@ def allocation_context(spec, alloc, precision: str) -> dict:
         if mo.kind == "quadratic":
             entry.update(K=lit(mo.K), formula=f"F = {mo.K:g} |n| n")
         else:
-            horner, step2, odd = _horner(mo.powers, mo.coefficients)
-            dp = [(p - 1, c * p) for p, c in zip(mo.powers, mo.coefficients) if p > 0]
-            dhorner, dstep2, dodd = _horner([p for p, _ in dp], [c for _, c in dp])
             table = alloc.tables[mo.name]
-            entry.update(horner=[lit(c) for c in horner], step2=step2, odd=odd,
-                         dhorner=[lit(c) for c in dhorner], dstep2=dstep2, dodd=dodd,
+            entry.update(F={"coefficients": [lit(c) for c in table.F.coefficients],
+                            "step2": table.F.step2, "odd": table.F.odd},
+                         dF={"coefficients": [lit(c) for c in table.dF.coefficients],
+                             "step2": table.dF.step2, "odd": table.dF.odd},
                          table=[lit(v) for v in table.n], f_lo=lit(table.f_lo), f_hi=lit(table.f_hi),
                          inv_spacing=lit((len(table.n) - 1) / (table.f_hi - table.f_lo)),
-                         slopes=[lit(v * (table.f_hi - table.f_lo) / (len(table.n) - 1))
-                                 for v in table.slope],
+                         slopes=[lit(v) for v in table.slope], steps=table.steps,
+                         bound=table.bound[precision if precision in table.bound else "double"],
                          formula="F = " + " + ".join(f"{c:g} n^{p}" for p, c in zip(mo.powers, mo.coefficients)))
         models.append(entry)
     cname = {m["name"]: m["cname"] for m in models}
@@ -167,7 +154,10 @@ def allocation_manifest(spec, alloc) -> dict:
         "controlled_dofs": [DOF_NAMES[i] for i in alloc.dofs], "weights": alloc.weights.tolist(),
         "B": alloc.B.tolist(), "T": alloc.T.tolist(), "square": alloc.square,
         "condition": alloc.condition, "saturation": "direction-preserving uniform scaling",
-        "inverse": {"table_points": TABLE_POINTS, "newton_steps": NEWTON_STEPS},
+        "inverse": {"table_points": TABLE_POINTS,
+                    "curves": {name: {"newton_steps": t.steps, "bound_N": t.bound,
+                                      "measured_N": t.error}
+                               for name, t in alloc.tables.items()}},
         "thrusters": [{"name": t.name, "position": t.position.tolist(),
                        "direction": t.direction.tolist(), "thrust_min": t.thrust_min,
                        "thrust_max": t.thrust_max,
@@ -288,7 +278,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
                     alloc=allocation_context(spec, alloc, literal_precision),
                     control=control_context(literal_precision),
                     math=MATH[literal_precision], zero=_c_literal(0.0, literal_precision),
-                    one=_c_literal(1.0, literal_precision), newton_steps=NEWTON_STEPS,
+                    one=_c_literal(1.0, literal_precision),
                     real_size=REAL_SIZE.get(precision, 0),
                     theta=[dict(p, literal=_c_literal(p["nominal"], literal_precision),
                                 nominal_text=f"{p['nominal']:.6g}") for p in man["theta"]],
