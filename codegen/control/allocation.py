@@ -122,7 +122,7 @@ def _inverse_table(model, f_lo: float, f_hi: float) -> InverseTable:
     dF = Horner.of(*zip(*[(p - 1, c * p) for p, c in zip(model.powers, model.coefficients) if p]))
     slope = _limited_slopes(n, model.derivative(n), spacing)
     f = _check_grid(f_lo, f_hi)
-    exact = _bisect(model, f)
+    exact = bisect_command(model, f)
     # float: the error of n's own rounding where F is steep, and of F's evaluation in float
     bound = {"double": THRUST_BOUND,
              "float": 8 * FLOAT_EPS * float(np.max(np.abs(model.derivative(exact)) * np.maximum(np.abs(exact), 1.0)
@@ -160,7 +160,10 @@ def _check_grid(f_lo: float, f_hi: float) -> np.ndarray:
     return f[(f >= f_lo) & (f <= f_hi)]
 
 
-def _bisect(model, f: np.ndarray) -> np.ndarray:
+def bisect_command(model, f) -> np.ndarray:
+    """The command n in [n_min, n_max] with F(n) = f, by bisection to the last bit (f within the
+    model's thrust range)."""
+    f = np.asarray(f, dtype=float)
     lo, hi = np.full(f.shape, model.n_min), np.full(f.shape, model.n_max)
     for _ in range(80):
         mid = 0.5 * (lo + hi)

@@ -20,7 +20,7 @@ from codegen import spec as specmod
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
                            manifest_section)
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4
-from codegen.control.allocation import TABLE_POINTS, allocation
+from codegen.control.allocation import TABLE_POINTS, allocation, bisect_command
 from codegen.control.authority import authority
 from codegen.model.parameters import theta_layout
 from codegen.export.check_program import check_files
@@ -251,8 +251,13 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             # the README's table of out.n[i]: the spec's [[thrusters]] order
             "thruster_rows": [{"index": i, "name": t.name, "n_min": f"{t.model.n_min:g}",
                                "n_max": f"{t.model.n_max:g}", "f_min": f"{t.thrust_min:g}",
-                               "f_max": f"{t.thrust_max:g}", "model": t.model.name}
-                              for i, t in enumerate(spec.thrusters)]}
+                               "f_max": f"{t.thrust_max:g}", "model": t.model.name,
+                               "command_min": f"{float(bisect_command(t.model, t.thrust_min)):.4g}",
+                               "command_max": f"{float(bisect_command(t.model, t.thrust_max)):.4g}",
+                               "direction": ", ".join(f"{d:.4g}" for d in t.direction)}
+                              for i, t in enumerate(spec.thrusters)],
+            "controlled": [DOF_NAMES[i] for i in spec.controlled_dofs],
+            "uncontrolled": [d for i, d in enumerate(DOF_NAMES) if i not in spec.controlled_dofs]}
 
     alloc = allocation(spec)
 

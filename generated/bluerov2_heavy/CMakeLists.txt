@@ -30,9 +30,8 @@ foreach(precision double float)
   target_include_directories(bluerov2_heavy_${precision} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${precision})
   set_target_properties(bluerov2_heavy_${precision} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(bluerov2_heavy_${precision} PRIVATE -Wall -Wextra -pedantic -Wdouble-promotion -Wfloat-conversion -ffp-contract=off)
-  find_library(MATH_LIBRARY m)
-  if(MATH_LIBRARY)
-    target_link_libraries(bluerov2_heavy_${precision} PUBLIC ${MATH_LIBRARY})
+  if(NOT MSVC)   # libm by name, after the model (and the loop) on the link line; a cross
+    target_link_libraries(bluerov2_heavy_${precision} PUBLIC m)   # toolchain's find_library finds none
   endif()
   add_library(bluerov2_heavy_loop_${precision} STATIC runtime/uvac_loop.c)
   target_include_directories(bluerov2_heavy_loop_${precision} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime)
