@@ -18,7 +18,11 @@ from codegen.facts import FLAG_DIAGNOSTICS_SKIPPED
 from codegen.oracle import folder_setup
 from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 from codegen.verify.spec_checks import INVERSE_BOUND
-from codegen.verify.vectors import LOOP_DOUBLE_N, LOOP_FLOAT_BOUND
+from codegen.verify.vectors import LOOP_FLOAT_BOUND
+
+# the shipped vehicles' commands n, C against the oracle's bisection: the T200 inversion leaves
+# |F(n) - f| <= 1e-6 N, i.e. |dn| <= 1e-6 / min F' ~ 1e-7 (3.6e-8 measured)
+LOOP_DOUBLE_N = 1e-7
 
 VEHICLES = specmod.shipped_vehicles()
 # float loop vs the double oracle replaying the float run's measurements over a 60 s mission:

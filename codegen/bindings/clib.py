@@ -83,12 +83,13 @@ class Library:
     outputs as float64 arrays shaped as in the manifest (matrices (rows, cols)).
     """
 
-    def __init__(self, gen_dir: Path, precision: str = "double", *, build_first: bool = True):
+    def __init__(self, gen_dir: Path, precision: str = "double", *, build_first: bool = True,
+                 cflags: str = "-O2"):
         self.gen_dir = Path(gen_dir)
         self.precision = precision
         self.manifest = read_manifest(self.gen_dir)
         self.prefix = self.manifest["prefix"]
-        path = build(self.gen_dir, precision) if build_first else \
+        path = build(self.gen_dir, precision, cflags) if build_first else \
             self.gen_dir / self.manifest["precisions"][precision]["library"]
         try:
             self._lib = ctypes.CDLL(str(path.resolve()))

@@ -87,7 +87,7 @@ def thruster_dynamics(manifest: dict) -> dict[str, list[float]]:
 class LoopLibrary:
     """The loop of one vehicle and precision: structs, init/step and the SIL batch runner."""
 
-    def __init__(self, gen_dir: Path, precision: str = "double"):
+    def __init__(self, gen_dir: Path, precision: str = "double", cflags: str = "-O2"):
         self.gen_dir = Path(gen_dir)
         self.manifest = read_manifest(self.gen_dir)
         if not self.manifest.get("control"):
@@ -95,7 +95,7 @@ class LoopLibrary:
         self.prefix = self.manifest["prefix"]
         self.precision = precision
         self.dtype = np.float64 if precision == "double" else np.float32
-        self._lib = ctypes.CDLL(str(build_loop(self.gen_dir, precision)))
+        self._lib = ctypes.CDLL(str(build_loop(self.gen_dir, precision, cflags)))
         R = _CTYPE[precision]
         n_b = len(self.manifest["control"]["theta_b"])
         m = len(self.manifest["allocation"]["thrusters"])

@@ -53,6 +53,11 @@ def cmd_check(args) -> int:
         print("no [control] table: generate, build, verify and eval work for the model functions; "
               "simulate, mission, margins, campaign, longrun, report and the embedded loop need "
               "the controller (add [control], docs/controller.md)")
+    if a.errors:
+        for e in a.errors:
+            print(f"error: {e}", file=sys.stderr)
+        print(f"spec refused: {len(a.errors)} error(s)", file=sys.stderr)
+        return 2
     warnings = warn(a.warnings)
     print("spec OK" + (f" ({warnings} warning(s): the spec is valid, the thrusters may not "
                        "follow its reference)" if warnings else ""))

@@ -14,9 +14,14 @@ what the reference model asks of them, before the first dive (``uvac check``, th
   that would fit is found by bisection.
 * **Hover margin**: |W - B| against the vertical authority it needs, and the largest static tilt
   the roll and pitch authority can hold against the restoring moment.
+* **Static load**: the wrench that holds the vehicle at rest, level, g(0) = (0, 0, -(W - B),
+  -(y_g W - y_b B), x_g W - x_b B, 0), through the allocation of the controlled DOFs.
 
-Warnings, not errors: the spec stays valid. Thresholds: a demand above the authority; W - B above
-HOVER_SHARE of the vertical authority; a holdable tilt below MIN_TILT.
+An error (``errors``: `uvac check` and `uvac generate` refuse the spec, exit 2) when the static
+load takes any thruster beyond its limit: the vehicle cannot hold depth or level trim, whatever
+the tuning. Warnings, not errors, for what a slower reference or a calmer mission avoids: a
+demand above the authority; W - B above HOVER_SHARE of the vertical authority; a holdable tilt
+below MIN_TILT; a static load in a DOF the loop does not control (the vehicle drifts in it).
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ import numpy as np
 
 from codegen.control.allocation import allocation
 from codegen.control.reference import reference_run
+from codegen.errors import SpecError
 from codegen.facts import DOF_NAMES
 
 HOVER_SHARE = 0.5            # W - B may take at most half of the vertical authority
@@ -46,16 +52,24 @@ class Authority:
     negative: list
     top_positive: list
     top_negative: list
-    hover_share: float          # |W - B| / the vertical authority it needs
+    hover_share: float | None   # |W - B| / the vertical authority it needs (None: heave free)
     max_tilt: list              # [roll, pitch] rad the thrusters can hold (pi/2: any)
+    static_load: float          # largest thruster share of its limit holding g(0) (> 1: cannot)
     demands: dict = field(default_factory=dict)     # case -> [Demand per DOF]
     warnings: list = field(default_factory=list)
+    errors: list = field(default_factory=list)
+
+    def refuse(self) -> "Authority":
+        """Raise SpecError when the thrusters cannot hold the vehicle (``errors``)."""
+        if self.errors:
+            raise SpecError([f"thrust authority: {e}" for e in self.errors])
+        return self
 
     def as_manifest(self) -> dict:
         return {"dofs": list(DOF_NAMES), "units": list(UNITS), "positive": self.positive,
                 "negative": self.negative, "top_speed_positive": self.top_positive,
                 "top_speed_negative": self.top_negative, "hover_share": self.hover_share,
-                "max_tilt_rad": self.max_tilt,
+                "max_tilt_rad": self.max_tilt, "static_load_share": self.static_load,
                 "unit_step": [d.as_dict() for d in self.demands.get("unit step", [])],
                 "warnings": list(self.warnings)}
 
@@ -89,6 +103,41 @@ def pure_wrench(spec, alloc=None) -> tuple[list, list]:
                 a = np.where(d > 1e-15, hi / d, np.where(d < -1e-15, lo / d, np.inf))
             out[dof] = float(a.min())
     return pos, neg
+
+
+def static_wrench(spec) -> np.ndarray:
+    """g(0): the restoring wrench at rest, level (what the thrusters must give to hold there)."""
+    W, B, rg, rb = spec.W, spec.B, spec.r_g, spec.r_b
+    return np.array([0.0, 0.0, -(W - B), -(rg[1] * W - rb[1] * B), rg[0] * W - rb[0] * B, 0.0])
+
+
+def thruster_share(spec, alloc, tau: np.ndarray) -> np.ndarray:
+    """Per thruster, the share of its limit (of the sign asked) the allocation of tau takes."""
+    f = alloc.T @ tau[list(alloc.dofs)]
+    lo = np.array([t.thrust_min for t in spec.thrusters])
+    hi = np.array([t.thrust_max for t in spec.thrusters])
+    return np.where(f >= 0, f / hi, f / lo)
+
+
+def _static_checks(spec, alloc, out: "Authority") -> None:
+    g0 = static_wrench(spec)
+    loose = [DOF_NAMES[i] for i in range(6) if i not in alloc.dofs and abs(g0[i]) > 0]
+    if loose:
+        out.warnings.append(
+            f"static load in {', '.join(loose)}, which the loop does not control: the vehicle "
+            f"drifts there at rest (g(0) = {np.round(g0, 4).tolist()} N, N m)")
+    if out.static_load > 1.0:
+        share = thruster_share(spec, alloc, g0)
+        j = int(np.argmax(share))
+        needs = ", ".join(f"{DOF_NAMES[i]} {g0[i]:+.4g} {UNITS[i]}" for i in alloc.dofs
+                          if g0[i] != 0)
+        what = "depth" if 2 in alloc.dofs and g0[2] != 0 else "level trim"
+        out.errors.append(
+            f"the vehicle cannot hold {what}: at rest and level it needs {needs} from the "
+            f"thrusters (W - B = {spec.W - spec.B:+.6g} N, and the CG/CB offsets), which takes "
+            f"thruster '{spec.thrusters[j].name}' to {share[j]:.3g} x its limit; trim the weight "
+            "and buoyancy ([rigid_body] mass, [restoring] volume and r_b) or fit stronger "
+            "thrusters")
 
 
 def top_speed(D_L: float, d_Q: float, force: float | None) -> float | None:
@@ -186,13 +235,16 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
     D_L, d_Q = np.diag(spec.D_L), spec.d_Q
     tops = [[top_speed(D_L[i], d_Q[i], f[i]) for i in range(6)] for f in (pos, neg)]
     W_B = spec.W - spec.B
-    needed = neg[2] if W_B > 0 else pos[2]        # sinking: upward force, which is -Z
-    hover = abs(W_B) / needed if needed else (math.inf if W_B else 0.0)
+    needed = (neg[2] if W_B > 0 else pos[2]) if 2 in alloc.dofs else None  # sinking: -Z, up
+    hover = (None if needed is None else
+             abs(W_B) / needed if needed else (math.inf if W_B else 0.0))
     Z = abs(spec.r_g[2] * spec.W - spec.r_b[2] * spec.B)
     tilt = [None if pos[i] is None else
             (math.pi / 2 if Z == 0 else math.asin(min(1.0, min(pos[i], neg[i]) / Z)))
             for i in (3, 4)]
-    out = Authority(pos, neg, tops[0], tops[1], float(hover), tilt)
+    share = thruster_share(spec, alloc, static_wrench(spec))
+    out = Authority(pos, neg, tops[0], tops[1], hover, tilt, float(np.max(share)))
+    _static_checks(spec, alloc, out)
     cases = {} if spec.control is None else {"unit step": unit_steps(spec), **(scenarios or {})}
     for name, prog in cases.items():
         out.demands[name] = demand(spec, prog, pos, neg)
@@ -211,7 +263,7 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
                "the restoring moment alone needs more")
         out.warnings.append(f"{name}: the reference asks more than the thrusters give in {parts}; "
                             f"{fit}")
-    if hover > HOVER_SHARE:
+    if hover is not None and hover > HOVER_SHARE and not out.errors:
         out.warnings.append(f"heave: W - B = {W_B:+.3g} N takes {hover:.0%} of the vertical "
                             f"authority it needs ({needed:.3g} N): little is left to manoeuvre")
     for axis, t in zip(("roll", "pitch"), tilt):
@@ -238,7 +290,9 @@ def table(spec, a: Authority) -> list[str]:
         lines.append(f"  {dof:<6} +{a.positive[i]:<8.3g} -{a.negative[i]:<8.3g} {UNITS[i]:<4} "
                      f"top speed +{a.top_positive[i]:.3g} / -{a.top_negative[i]:.3g} "
                      f"{SPEED_UNITS[i]}")
-    lines.append(f"  hover: |W - B| is {a.hover_share:.0%} of the vertical authority it needs; "
+    hover = ("heave not controlled" if a.hover_share is None else
+             f"|W - B| is {a.hover_share:.0%} of the vertical authority it needs")
+    lines.append(f"  hover: {hover}; at rest the busiest thruster takes {a.static_load:.0%} of its limit; "
                  f"max static tilt roll {_tilt(a.max_tilt[0])}, pitch {_tilt(a.max_tilt[1])}")
     if not a.demands:
         return lines

@@ -92,13 +92,27 @@ def inputs_always_given(code: str) -> str:
     return _OPTIONAL_READ.sub(lambda m: f"arg[{m.group(1)}][{m.group(2)}]", code)
 
 
+FLT_MAX, FLT_TRUE_MIN = 3.4028234663852886e38, 1.401298464324817e-45
+
+
+def float_literal(text: str) -> str:
+    """A decimal literal of a float build: `text` with F, or `0.F` where float rounds the value
+    to zero (a 1e-50 that double kept; C would give 0 and -Werror=overflow refuse the text);
+    CodegenError where it exceeds float's range."""
+    value = abs(float(text))
+    if value > FLT_MAX * (1 + 2 ** -24):
+        raise CodegenError(f"the constant {text} exceeds float's range ({FLT_MAX:.4g}): the spec's "
+                           "numbers are out of scale for a float build")
+    return "0.F" if 0 < value <= FLT_TRUE_MIN / 2 else text + "F"
+
+
 def floatify(code: str) -> str:
     """Rewrite generated C so a float build uses float maths and float literals only."""
     out = []
     for line in code.splitlines(keepends=True):
         if _is_code(line):   # preprocessor lines and comments keep their numbers
             line = _MATH_CALL.sub(lambda m: m.group(1) + "f(", line)
-            line = _DOUBLE_LITERAL.sub(lambda m: m.group(1) + "F", line)
+            line = _DOUBLE_LITERAL.sub(lambda m: float_literal(m.group(1)), line)
         out.append(line)
     return "".join(out)
 

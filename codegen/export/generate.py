@@ -26,8 +26,9 @@ from codegen.model.parameters import theta_layout
 from codegen.export.check_program import check_files
 from codegen.export.jinja_env import environment
 from codegen.export.loop_interface import loop_interface
-from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
-                             uses_work_vector, work_sizes)
+from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, float_literal,
+                                           generate_c, op_count, row_major, uses_work_vector,
+                                           work_sizes)
 
 # template -> output path (relative to the vehicle folder); "{p}" is the precision folder
 PER_PRECISION_TEMPLATES = {"vehicle.h.j2": "{p}/{prefix}.h", "vehicle.c.j2": "{p}/{prefix}.c",
@@ -90,7 +91,7 @@ def _c_literal(value: float, precision: str) -> str:
     text = repr(float(value))
     if "e" not in text and "." not in text and "inf" not in text and "nan" not in text:
         text += ".0"
-    return text + ("F" if precision == "float" else "")
+    return float_literal(text) if precision == "float" else text
 
 
 def _dot_terms(row, names, lit) -> str:
@@ -196,7 +197,7 @@ def manifest(spec, ctx: list[dict], cm=None) -> dict:
     layout = theta_layout(spec)
     return {
         "allocation": allocation_manifest(spec, allocation(spec)),
-        "authority": authority(spec).as_manifest(),   # what the thrusters can do (uvac check)
+        "authority": authority(spec).refuse().as_manifest(),   # what the thrusters can do (uvac check)
         "control": control_manifest(cm) if cm is not None else None,
         "loop": manifest_section(),   # the embedded loop's flag bits and config defaults
         "tool": "uvac", "tool_version": __version__, "casadi_version": ca.__version__,

@@ -36,8 +36,9 @@ ENGINES = ("c", "python")
 class Simulator:
     """Closed loop of one generated vehicle (double precision library)."""
 
-    def __init__(self, gen_dir: Path):
-        self.lib = Library(gen_dir, "double")
+    def __init__(self, gen_dir: Path, cflags: str = "-O2"):
+        self.lib = Library(gen_dir, "double", cflags=cflags)
+        self.cflags = cflags
         man = self.lib.manifest
         if not man.get("control"):
             raise InputError(f"{gen_dir}: generated without a [control] table; nothing to simulate")
@@ -66,7 +67,7 @@ class Simulator:
         """The C loop library of the folder (double), built on first use."""
         from codegen.bindings.loop import LoopLibrary
         if self._loop is None:
-            self._loop = LoopLibrary(self.lib.gen_dir, "double")
+            self._loop = LoopLibrary(self.lib.gen_dir, "double", self.cflags)
         return self._loop
 
     def run(self, scenario: Scenario, cfg: SimConfig, engine: str | None = None,

@@ -204,8 +204,10 @@ def dump_toml(data: dict) -> str:
     def value(v):
         if isinstance(v, bool):
             return "true" if v else "false"
-        if isinstance(v, (int, float)):
-            return repr(v)
+        if isinstance(v, int):
+            return repr(int(v))
+        if isinstance(v, float):   # a numpy float's repr is not TOML
+            return repr(float(v))
         if isinstance(v, str):
             return json.dumps(v, ensure_ascii=False)
         if isinstance(v, dict):

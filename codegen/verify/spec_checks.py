@@ -26,8 +26,9 @@ ALLOCATE_BOUND = {"double": 1e-12, "float": 2e-7}   # allocate() on unit wrenche
 CURVE_BOUND = {"double": 1e-12, "float": 5e-6}
 RESIDUAL_BOUND = 1e-12           # residuals of (13) and of B_S T = I, relative to their scale
 CONDITION_BOUND = 1e6            # cond(B_S): above it the allocation amplifies rounding
-# |F(n(f)) - f| [N] of the generated inversion over the thrust limits (measured 3.2e-7 N in
-# double with one Newton step); far below any thruster's resolution (~0.01 N)
+# |F(n(f)) - f| [N] of the closed-form inversion of a quadratic model over the thrust limits;
+# a polynomial's is the bound the generator chose its Newton steps for, stated in the manifest
+# (allocation.inverse.curves); far below any thruster's resolution (~0.01 N)
 INVERSE_BOUND = {"double": 1e-6, "float": 1e-4}
 
 
@@ -169,10 +170,13 @@ def _allocation_checks(a, v, libs, man, const, out) -> None:
         out.append(SpecCheck("thrust curve F(n) (generated command_to_thrust())", f"C {p}",
                              _rel(F_c, F_o), CURVE_BOUND[p]))
         n = np.array([lib.map_vector("thrust_to_command", row, m) for row in grid])
-        worst = max(float(np.abs(oracle.thrust(t["model"], n[:, i]) - grid[:, i]).max())
-                    for i, t in enumerate(v.thrusters))
-        out.append(SpecCheck("thrust inversion |F(n(f)) - f| over the limits", f"C {p}", worst,
-                             INVERSE_BOUND[p], "N"))
+        for name in dict.fromkeys(t["model"]["name"] for t in v.thrusters):   # one check a curve
+            users = [i for i, t in enumerate(v.thrusters) if t["model"]["name"] == name]
+            worst = max(float(np.abs(oracle.thrust(v.thrusters[i]["model"], n[:, i])
+                                     - grid[:, i]).max()) for i in users)
+            stated = a["inverse"]["curves"].get(name, {}).get("bound_N", INVERSE_BOUND)[p]
+            out.append(SpecCheck(f"thrust inversion |F(n(f)) - f| of {name} (manifest's bound)",
+                                 f"C {p}", worst, stated, "N"))
 
 
 def table(checks: list[SpecCheck]) -> str:

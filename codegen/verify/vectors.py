@@ -32,16 +32,17 @@ from codegen.verify import scripts
 from codegen.verify.functions import (DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION,
                                       function_oracles, plant_rk4_oracle)
 from codegen.verify.samples import controller_samples, sample_pairs
+from codegen.verify.spec_checks import INVERSE_BOUND
 
 SAMPLES, SEED = 6, 14
 # The loop's bounds (tests/test_loop.py measures them over whole missions): double = the
-# oracle to 1e-9, the commands n to 1e-7 absolute (quadratic thrusters: n = sqrt(f/K) has an
-# infinite slope at f = 0; polynomial ones: the inverse's one Newton step leaves
-# |F(n) - f| <= 1e-6 N, i.e. |dn| <= 1e-6 / min F' ~ 1e-7 for the T200 (3.6e-8 measured) where
-# the oracle bisects to the last bit); float against the double oracle: 1e-2 (measured max
-# 5.2e-3 over 60 s, the estimates drifting by accumulated rounding).
+# oracle to 1e-9 relative; the commands as the thrusts they give, |F(n) - F(n_oracle)| [N], to
+# twice the inversion's stated bound (the oracle bisects to the last bit; where a curve is flat,
+# a pure cubic at n = 0 or a quadratic's sqrt, n itself is ill-conditioned) plus 1e-9 of the
+# largest thrust; float against the double oracle: 1e-2 (measured max 5.2e-3 over 60 s, the
+# estimates drifting by accumulated rounding), of the largest thrust for F(n).
 LOOP_FLOAT_BOUND = 1e-2
-LOOP_DOUBLE_BOUND, LOOP_DOUBLE_N = 1e-9, 1e-7
+LOOP_DOUBLE_BOUND = 1e-9
 PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
 CURRENT = np.array([0.15, -0.1, 0.0])   # NED current [m/s]
 
@@ -142,10 +143,15 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
         flags += fl
         notes.append(f"loop segment {len(segments) - 1} ({name}{', double only' if double_only else ''}): "
                      f"{ticks} ticks, " + _coverage(manifest, fl, ins, full))
+    alloc = manifest["allocation"]
+    top = max(max(-t["thrust_min"], t["thrust_max"]) for t in alloc["thrusters"])
+    inverse = max([c["bound_N"]["double"] for c in alloc["inverse"]["curves"].values()]
+                  + [INVERSE_BOUND["double"]])
     bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND,
-                         "loop_n": LOOP_DOUBLE_N,
+                         "loop_n": 2 * inverse + LOOP_DOUBLE_BOUND * top,
                          "loop_scale": LOOP_DOUBLE_BOUND},
               "float": {f"loop_{k}": LOOP_FLOAT_BOUND for k in LOOP_CHECKS}}
+    bounds["float"]["loop_n"] = LOOP_FLOAT_BOUND * top
     return segments, inputs, outputs, flags, bounds, notes
 
 
