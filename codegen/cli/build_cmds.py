@@ -10,10 +10,10 @@ import numpy as np
 
 from codegen import spec as specmod
 from codegen.bindings.clib import Library, build_all, read_manifest
-from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, add_vehicle, finish,
-                                gen_dir_of, output_dir, warn)
+from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, command, finish,
+                                generated, output_dir, say, warn)
 from codegen.errors import CLibError, UsageError
-from codegen.verify.generation import ensure_generated, golden_differences
+from codegen.verify.generation import golden_differences
 
 
 # what `uvac eval` can call, known before anything is generated (tests/test_cli_errors.py
@@ -72,13 +72,10 @@ def cmd_generate(args) -> int:
 
 
 def cmd_build(args) -> int:
-    spec = specmod.load_spec(args.vehicle)
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
+    gen_dir = generated(args, specmod.load_spec(args.vehicle))
     precisions = read_manifest(gen_dir)["precisions"]
     for precision in precisions:
-        print(f"compiling {gen_dir}/{precision}/*.c (make -C {gen_dir} PRECISION={precision}) ...",
-              file=sys.stderr, flush=True)
+        say(f"compiling {gen_dir}/{precision}/*.c (make -C {gen_dir} PRECISION={precision}) ...")
     for lib in build_all(gen_dir, precisions):
         print(f"built {lib}")
     return 0
@@ -110,9 +107,7 @@ def cmd_eval(args) -> int:
         why = " (it needs a [control] table)" if args.function in CONTROL_FUNCTIONS else ""
         raise UsageError(f"FUNCTION: {args.function!r} is not generated for {spec.name}{why}; "
                          f"choose from {', '.join(known)}")
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
-    lib = Library(gen_dir, args.precision)
+    lib = Library(generated(args, spec), args.precision)
     try:
         out = lib.call(args.function, **arrays)
     except CLibError as exc:
@@ -144,7 +139,7 @@ def cmd_golden(args) -> int:
         if differences:   # the bytes differ: does it matter? (uvac diff's verdict)
             print(f"{gen_dir}: uvac diff verdict: {golden_verdict(spec, gen_dir)}")
     if stale:
-        print("generated files differ from a regeneration: run `make golden` and commit", file=sys.stderr)
+        say("generated files differ from a regeneration: run `make golden` and commit")
         return EXIT_FAIL
     return 0
 
@@ -156,21 +151,19 @@ def register(sub) -> None:
     add_strict(s)
     s.set_defaults(run=cmd_check)
 
-    s = sub.add_parser("generate", help="generate C code, header, manifest and build files")
-    add_vehicle(s)
+    s = command(sub, "generate", cmd_generate,
+                help="generate C code, header, manifest and build files")
     add_out(s, "generated/<vehicle>")
     s.add_argument("--precision", choices=("double", "float"), help="only this precision (default both)")
-    s.set_defaults(run=cmd_generate)
 
-    s = sub.add_parser("build", help="compile the generated code for the host (both precisions)")
-    add_vehicle(s)
+    s = command(sub, "build", cmd_build,
+                help="compile the generated code for the host (both precisions)")
     add_gen(s)
-    s.set_defaults(run=cmd_build)
 
-    s = sub.add_parser("eval", help="evaluate one generated function in the compiled C, print JSON",
-                       description="Evaluate one generated function in the compiled C. Example: "
-                       "uvac eval bluerov2_heavy restoring --input '{\"eta\": [0,0,0,0.1,0,0]}'")
-    add_vehicle(s, required=True)
+    s = command(sub, "eval", cmd_eval, required=True,
+                help="evaluate one generated function in the compiled C, print JSON",
+                description="Evaluate one generated function in the compiled C. Example: "
+                "uvac eval bluerov2_heavy restoring --input '{\"eta\": [0,0,0,0.1,0,0]}'")
     s.add_argument("function", metavar="FUNCTION", help=f"{', '.join(MODEL_FUNCTIONS)}; with a "
                    f"[control] table also {', '.join(CONTROL_FUNCTIONS)}")
     s.add_argument("--precision", choices=("double", "float"), default="double",
@@ -179,7 +172,6 @@ def register(sub) -> None:
                    "nu_c, theta (controller: x_r, xr_dot, xr_ddot, x_d, theta_hat, theta_b) as numbers "
                    "or row-major (nested) lists; omitted inputs take defaults")
     add_gen(s)
-    s.set_defaults(run=cmd_eval)
 
     s = sub.add_parser("golden", help="compare generated/ with a fresh regeneration (or --update it)")
     s.add_argument("vehicles", nargs="*", metavar="VEHICLE", help="default: every shipped vehicle")

@@ -1,12 +1,7 @@
-"""What the command modules share: the common options (one meaning each across commands), output
-paths checked before any work, number lists, the SIL realism options, warnings and --strict.
-
-Options, the same everywhere:
-    VEHICLE        a shipped vehicle name or a path to a spec .toml
-    -o, --out DIR  where the command writes what it makes (generate: the generated folder)
-    --gen DIR      the generated folder a command reads (default generated/<vehicle>)
-    --strict       warnings (thrust authority, run health) make the exit status 1
-"""
+"""What the command modules share: the parser of a vehicle command, the common options (one
+meaning each across commands: the table of docs/cli.md), the generated folder, output paths
+checked before any work, option checks, number lists, the SIL realism options, status lines on
+stderr, reports, warnings and --strict."""
 
 from __future__ import annotations
 
@@ -18,18 +13,25 @@ import numpy as np
 
 from codegen import spec as specmod
 from codegen.errors import UsageError
+from codegen.verify.generation import ensure_generated
 
-EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_FAIL = 0, 1
+# `uvac diff`'s verdicts beyond equivalent (0): changed, incompatible (API or theta layout)
+EXIT_CHANGED, EXIT_INCOMPATIBLE = 3, 4
 
 
-def add_vehicle(s, required: bool = False) -> None:
+def command(sub, name: str, run, *, required: bool = False, **parser_kw):
+    """The parser of `uvac NAME VEHICLE ...`, which calls run(args); VEHICLE is optional (the
+    default vehicle) unless required."""
+    s = sub.add_parser(name, **parser_kw)
+    s.set_defaults(run=run)
+    what = "shipped vehicle name or path to a spec .toml"
     if required:
-        s.add_argument("vehicle", metavar="VEHICLE",
-                       help="shipped vehicle name or path to a spec .toml")
+        s.add_argument("vehicle", metavar="VEHICLE", help=what)
     else:
         s.add_argument("vehicle", nargs="?", default=specmod.DEFAULT_VEHICLE, metavar="VEHICLE",
-                       help="shipped vehicle name or path to a spec .toml (default "
-                            f"{specmod.DEFAULT_VEHICLE})")
+                       help=f"{what} (default {specmod.DEFAULT_VEHICLE})")
+    return s
 
 
 def add_gen(s) -> None:
@@ -45,27 +47,41 @@ def add_strict(s) -> None:
     s.add_argument("--strict", action="store_true",
                    help="exit with status 1 when there are warnings (for CI)")
 
-# `uvac diff`'s verdicts beyond equivalent (0): changed, incompatible (API or theta layout)
-EXIT_CHANGED, EXIT_INCOMPATIBLE = 3, 4
+
+def say(msg: str) -> None:
+    """A line on stderr (what a command is doing; its results go to stdout)."""
+    print(msg, file=sys.stderr, flush=True)
+
+
+def status(msg: str) -> None:
+    """A progress line on stderr, overwritten by the next one."""
+    print(f"\r{msg}", end="", file=sys.stderr, flush=True)
 
 
 def gen_dir_of(args, spec) -> Path:
     """The generated folder a command reads (--gen), checked before any work: a folder, or one
     that can be created (it is generated there when missing or stale)."""
-    if getattr(args, "gen", None):
+    if args.gen:
         return output_dir(args.gen, "--gen")
     return Path("generated") / spec.name
 
 
-def _writable_ancestor(path: Path, option: str) -> None:
-    """The nearest existing ancestor of path must be a folder we may write into."""
-    probe = path
-    while not probe.exists():
-        if probe.parent == probe:
-            break
+def generated(args, spec) -> Path:
+    """gen_dir_of(args, spec), generated first when it is missing or stale."""
+    gen_dir = gen_dir_of(args, spec)
+    ensure_generated(spec, gen_dir, log=say)
+    return gen_dir
+
+
+def _writable(folder: Path, option: str, target: Path) -> None:
+    """The nearest existing of folder and its ancestors must be a folder we may write into
+    (target: the path the option names)."""
+    probe = folder
+    while not probe.exists() and probe.parent != probe:
         probe = probe.parent
     if probe.exists() and not probe.is_dir():
-        raise UsageError(f"{option}: {probe} is a file, not a folder (cannot create {path})")
+        also = "" if probe == target else f" (cannot create {folder})"
+        raise UsageError(f"{option}: {probe} is a file, not a folder{also}")
     if not os.access(probe, os.W_OK | os.X_OK):
         raise UsageError(f"{option}: cannot write into {probe} (permission denied)")
 
@@ -74,14 +90,13 @@ def output_dir(path, option: str) -> Path:
     """An output folder, checked before any work: an existing writable folder, or one that can be
     created (it is not created here, so a bad argument leaves nothing behind)."""
     path = Path(path)
-    if path.exists():
-        if not path.is_dir():
-            raise UsageError(f"{option}: {path} is a file, not a folder")
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise UsageError(f"{option}: cannot write into {path} (permission denied)")
-        return path
-    _writable_ancestor(path, option)
+    _writable(path, option, path)
     return path
+
+
+def out_dir_of(args, spec, *default) -> Path:
+    """The folder a command writes into: --out (checked), else out/<vehicle>/*default."""
+    return output_dir(args.out, "--out") if args.out else Path("out", spec.name, *default)
 
 
 def output_file(path, option: str, suffix: str | None = None) -> Path:
@@ -93,8 +108,16 @@ def output_file(path, option: str, suffix: str | None = None) -> Path:
         raise UsageError(f"{option}: {path} must end in {suffix}")
     if path.exists() and not os.access(path, os.W_OK):
         raise UsageError(f"{option}: cannot write {path} (permission denied)")
-    _writable_ancestor(path.parent, option)
+    _writable(path.parent, option, path)
     return path
+
+
+def write_report(out_dir: Path, name: str, text: str, also: str = "") -> None:
+    """Write text to out_dir/name, print it and where it went (and also)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / name).write_text(text)
+    print(text)
+    print(f"wrote {out_dir / name}{also}")
 
 
 def control_spec(name, command: str):
@@ -106,13 +129,19 @@ def control_spec(name, command: str):
     return spec
 
 
+def require(ok: bool, option: str, rule: str, value) -> None:
+    """Bad input unless ok: `option: rule (got value)`."""
+    if not ok:
+        raise UsageError(f"{option}: {rule} (got {value})")
+
+
 def floats(text: str, n: int, option: str) -> np.ndarray:
     try:
         values = [float(x) for x in text.split(",")]
     except ValueError:
         raise UsageError(f"{option}: expected {n} comma-separated numbers (got {text!r})") from None
-    if len(values) != n or not all(np.isfinite(values)):
-        raise UsageError(f"{option}: expected {n} finite comma-separated numbers (got {text!r})")
+    require(len(values) == n and all(np.isfinite(values)), option,
+            f"expected {n} finite comma-separated numbers", repr(text))
     return np.array(values)
 
 
@@ -122,17 +151,14 @@ def realism_options(args) -> dict:
     for option in ("thrust_lag", "rate_limit", "deadband"):
         value = getattr(args, option, None)
         if value is not None:
-            if not (np.isfinite(value) and value >= 0):
-                raise UsageError(f"--{option.replace('_', '-')}: must be >= 0 (got {value})")
+            require(np.isfinite(value) and value >= 0, f"--{option.replace('_', '-')}",
+                    "must be >= 0", value)
             out[option] = value
-    delay = getattr(args, "delay", 0) or 0
-    if not 0 <= delay <= 64:
-        raise UsageError(f"--delay: must be 0..64 control ticks (got {delay})")
-    out["delay"] = delay
+    out["delay"] = getattr(args, "delay", 0) or 0
+    require(0 <= out["delay"] <= 64, "--delay", "must be 0..64 control ticks", out["delay"])
     if getattr(args, "noise", None):
         noise = floats(args.noise, 4, "--noise")
-        if np.any(noise < 0):
-            raise UsageError(f"--noise: std devs must be >= 0 (got {args.noise})")
+        require(np.all(noise >= 0), "--noise", "std devs must be >= 0", args.noise)
         out["noise"] = tuple(float(x) for x in noise)
     return out
 

@@ -3,31 +3,22 @@ uuv_simulator's sliding mode on the same missions (docs/compare.md)."""
 
 from __future__ import annotations
 
-import sys
 import time
-from pathlib import Path
 
-from codegen.cli.common import (add_gen, add_out, add_realism_options, add_vehicle, control_spec,
-                                floats, gen_dir_of, output_dir, realism_options)
+from codegen.cli.common import (add_gen, add_out, add_realism_options, command, control_spec,
+                                floats, generated, out_dir_of, realism_options, require, say)
 from codegen.errors import UsageError
-from codegen.verify.generation import ensure_generated
-
-
-def _say(msg: str) -> None:
-    print(msg, file=sys.stderr, flush=True)
 
 
 def cmd_compare(args) -> int:
     spec = control_spec(args.vehicle, "compare")
-    if args.campaign is not None and args.campaign < 1:
-        raise UsageError(f"--campaign: must be >= 1 runs per law (got {args.campaign})")
-    if not 0 < args.duration_scale <= 1:
-        raise UsageError(f"--duration-scale: must be in (0, 1] (got {args.duration_scale})")
-    if not 0 <= args.param_spread < 1:
-        raise UsageError(f"--param-spread: must be in [0, 1) (got {args.param_spread})")
-    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name / "compare"
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=_say)
+    require(args.campaign is None or args.campaign >= 1, "--campaign", "must be >= 1 runs per law",
+            args.campaign)
+    require(0 < args.duration_scale <= 1, "--duration-scale", "must be in (0, 1]",
+            args.duration_scale)
+    require(0 <= args.param_spread < 1, "--param-spread", "must be in [0, 1)", args.param_spread)
+    out_dir = out_dir_of(args, spec, "compare")
+    gen_dir = generated(args, spec)
     out_dir.mkdir(parents=True, exist_ok=True)
     if args.tune:
         return _tune(args, spec, gen_dir, out_dir)
@@ -38,10 +29,10 @@ def cmd_compare(args) -> int:
             f"tuned gains of {c.source} (normalised by this vehicle's model)" if c.source else
             "untuned: the published default gains")
     if note:
-        _say(f"{spec.name}: no frozen gains of its own; using the {note}")
+        say(f"{spec.name}: no frozen gains of its own; using the {note}")
     t0 = time.perf_counter()
     results = cmp.run_matrix(c, args.duration_scale, realism_options(args),
-                             progress=lambda run, cond, law: _say(f"  {run}, {cond}: {law}"))
+                             progress=lambda run, cond, law: say(f"  {run}, {cond}: {law}"))
     text = cmp.table(results, spec.name) + _gains_text(c) + (f"\nGains: {note}.\n" if note else "")
     cmp.plot(results, out_dir / "compare.png", f"{spec.name}: the laws on the same missions")
     if args.campaign:
@@ -52,7 +43,7 @@ def cmd_compare(args) -> int:
                              current=args.current, duration=120.0 * args.duration_scale,
                              seed=args.seed)
         metrics = cmp.run_campaign(c, cfg, args.dask, args.workers,
-                                   progress=lambda law, n, total: _say(f"  campaign {law}: {n}/{total}"))
+                                   progress=lambda law, n, total: say(f"  campaign {law}: {n}/{total}"))
         text += "\n" + cmp.campaign_table(metrics, cfg, spec.name)
         cmp.campaign_plot(metrics, out_dir / "compare_campaign.png",
                           f"{spec.name}: {args.campaign} sampled plants per law")
@@ -81,9 +72,9 @@ def _tune(args, spec, gen_dir, out_dir) -> int:
     command = f"uvac compare {spec.name} --tune" + (f" --evals {args.evals}" if args.evals != tuning.MAX_EVALS else "")
     for law in laws:
         t0 = time.perf_counter()
-        _say(f"tuning {law} ({args.evals} evaluations) ...")
+        say(f"tuning {law} ({args.evals} evaluations) ...")
         e = tuning.tune(law, spec.path, gen_dir, out_dir / "tune", args.evals,
-                        progress=lambda n, best: _say(f"  {law}: {n} evaluations, best cost {best:.4g}"))
+                        progress=lambda n, best: say(f"  {law}: {n} evaluations, best cost {best:.4g}"))
         tuning.write_tuned(spec.name, {law: e}, command)
         print(f"{law}: cost {e['cost']:.4g}, gains "
               + ", ".join(f"{k} = {v:.4g}" for k, v in e["gains"].items())
@@ -95,9 +86,8 @@ def _tune(args, spec, gen_dir, out_dir) -> int:
 def register(sub) -> None:
     from codegen.sim.tuning import MAX_EVALS
 
-    s = sub.add_parser("compare", help="the paper's law against ArduSub's PID, Fossen's nonlinear "
-                       "PID and sliding mode on the same missions: table, plots, campaign")
-    add_vehicle(s)
+    s = command(sub, "compare", cmd_compare, help="the paper's law against ArduSub's PID, Fossen's "
+                "nonlinear PID and sliding mode on the same missions: table, plots, campaign")
     add_out(s, "out/<vehicle>/compare")
     add_gen(s)
     s.add_argument("--duration-scale", type=float, default=1.0, metavar="F",
@@ -118,4 +108,3 @@ def register(sub) -> None:
     s.add_argument("--laws", metavar="A,B", help="--tune: only these laws (paper, ardusub, fossen, smc)")
     s.add_argument("--evals", type=int, default=MAX_EVALS, metavar="N",
                    help=f"--tune: cost evaluations per law (default {MAX_EVALS})")
-    s.set_defaults(run=cmd_compare)

@@ -10,7 +10,7 @@ import tempfile
 from pathlib import Path
 
 from codegen import spec as specmod
-from codegen.cli.common import EXIT_CHANGED, EXIT_INCOMPATIBLE, EXIT_OK
+from codegen.cli.common import EXIT_CHANGED, EXIT_INCOMPATIBLE, EXIT_OK, require
 from codegen.errors import UsageError
 
 
@@ -35,8 +35,7 @@ def _folder(text: str, label: str, tmp: Path) -> Path:
 def cmd_diff(args) -> int:
     from codegen.verify.diff import CHANGED, INCOMPATIBLE, compare
 
-    if args.samples < 2:
-        raise UsageError(f"--samples: must be >= 2 (got {args.samples})")
+    require(args.samples >= 2, "--samples", "must be >= 2", args.samples)
     with tempfile.TemporaryDirectory(prefix="uvac-diff-") as tmp:
         old = _folder(args.old, "OLD", Path(tmp))
         new = _folder(args.new, "NEW", Path(tmp))

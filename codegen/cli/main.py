@@ -1,14 +1,5 @@
 """`uvac`: the command line. Library code raises; only the command modules print, and main()
-turns every UvacError into its exit status:
-
-    0  success (warnings may have been printed; --strict turns them into 1)
-    1  a check, build, C call or target failed; a file could not be read or written;
-       --strict with warnings; an internal error (a bug: one line naming the command and where
-       to report it, the traceback with --debug)
-    2  bad input: the spec, the command-line arguments or a setting read from them (the
-       UvacError subclasses whose exit_code is 2, raised where the input is read)
-  130  interrupted (Ctrl-C)
-"""
+turns every UvacError into its exit status (the table of docs/cli.md, "Exit status")."""
 
 from __future__ import annotations
 
@@ -84,7 +75,3 @@ def main(argv=None) -> int:
               f"not in your input; please report it with the output of `uvac --debug "
               f"{args.command} ...` on the project's issue tracker, README.md)", file=sys.stderr)
         return 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -10,16 +10,11 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.cli.common import (add_gen, add_out, add_realism_options, add_strict, add_vehicle,
-                                control_spec, finish, floats, gen_dir_of, output_dir,
-                                output_file, realism_options, warn)
+from codegen.cli.common import (add_gen, add_out, add_realism_options, add_strict, command,
+                                control_spec, finish, floats, generated, out_dir_of, output_file,
+                                realism_options, require, say, status, warn, write_report)
 from codegen.errors import UsageError
 from codegen.facts import DOF_NAMES
-from codegen.verify.generation import ensure_generated
-
-
-def _stderr(msg: str) -> None:
-    print(msg, file=sys.stderr)
 
 
 def _simulate_config(args):
@@ -28,15 +23,13 @@ def _simulate_config(args):
 
     if args.scenario not in SIM_SCENARIOS:
         raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SIM_SCENARIOS)}")
-    for option, value in (("--duration", args.duration), ("--plant-step", args.plant_step)):
-        if not value > 0:
-            raise UsageError(f"{option}: must be > 0 (got {value})")
-    if args.control_period is not None and not args.control_period >= 0:
-        raise UsageError(f"--control-period: must be >= 0 (got {args.control_period})")
+    require(args.duration > 0, "--duration", "must be > 0", args.duration)
+    require(args.plant_step > 0, "--plant-step", "must be > 0", args.plant_step)
+    require(args.control_period is None or args.control_period >= 0, "--control-period",
+            "must be >= 0", args.control_period)
     if args.control_period == 0 and args.engine == "c":
         raise UsageError("--engine c: the continuous law (--control-period 0) runs in python only")
-    if not args.param_error >= 0:
-        raise UsageError(f"--param-error: must be >= 0 (got {args.param_error})")
+    require(args.param_error >= 0, "--param-error", "must be >= 0", args.param_error)
     return SimConfig(duration=args.duration, control_period=args.control_period,
                      plant_step=args.plant_step, adaptive=args.adaptive,
                      param_error=args.param_error,
@@ -47,7 +40,7 @@ def _simulate_config(args):
 
 def cmd_simulate(args) -> int:
     from codegen.sim.health import run_health
-    from codegen.sim.plots import plot_runs
+    from codegen.sim.plots import ERROR_NAMES, plot_runs
     from codegen.sim.scenarios import SIM_SCENARIOS as SCENARIOS
     from codegen.sim.simulator import Simulator
 
@@ -55,12 +48,10 @@ def cmd_simulate(args) -> int:
     cfg = _simulate_config(args)
     csv_path = output_file(args.csv, "--csv", ".csv") if args.csv else None
     png_path = output_file(args.plot, "--plot", ".png") if args.plot else None
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=_stderr)
-    sim = Simulator(gen_dir)
+    sim = Simulator(generated(args, spec))
 
     def progress(t, total):
-        print(f"\r  simulating {t:6.1f} / {total:.1f} s", end="", file=sys.stderr, flush=True)
+        status(f"  simulating {t:6.1f} / {total:.1f} s")
 
     result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
                      progress if sys.stderr.isatty() else None)
@@ -76,8 +67,7 @@ def cmd_simulate(args) -> int:
           + ("[p - p_r; 2 eps_e of q_r* q]" if quaternion else "eta - x_r")
           + ", m and rad; position in NED)")
     print("RMS per DOF, last 30 s: " + ", ".join(
-        f"{d} {v:.3g}" for d, v in zip(("north", "east", "down", "roll", "pitch", "yaw"),
-                                        per_dof_last)))
+        f"{d} {v:.3g}" for d, v in zip(ERROR_NAMES, per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
           f"{np.abs(result.stacked('tau')).max():.4g} (N or N m)")
     warnings = warn(run_health(result, sim.control).warnings
@@ -130,10 +120,10 @@ def _progress_printer():
     def progress(label, t, total):
         pct = int(100 * t / total) if total else 100
         if tty:
-            print(f"\r  mission {label:<13} {pct:3d} %", end="", file=sys.stderr, flush=True)
+            status(f"  mission {label:<13} {pct:3d} %")
         elif pct // 25 != shown.get(label, -1):
             shown[label] = pct // 25
-            print(f"  mission {label}: {pct} %", file=sys.stderr, flush=True)
+            say(f"  mission {label}: {pct} %")
 
     return progress
 
@@ -142,11 +132,10 @@ def cmd_mission(args) -> int:
     from codegen.sim.mission import run_mission
 
     spec = control_spec(args.vehicle, "mission")
-    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
+    out_dir = out_dir_of(args, spec)
     realism = realism_options(args)
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=_stderr)
-    _stderr(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...")
+    gen_dir = generated(args, spec)
+    say(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...")
     table, _, health = run_mission(gen_dir, out_dir, _progress_printer(), realism=realism)
     if sys.stderr.isatty():
         print(file=sys.stderr)
@@ -159,32 +148,24 @@ def cmd_campaign(args) -> int:
     from codegen.sim.campaign import CampaignConfig, run_campaign, write_outputs
 
     spec = control_spec(args.vehicle, "campaign")
-    if args.runs < 1:
-        raise UsageError(f"--runs: must be >= 1 (got {args.runs})")
-    if not 0 <= args.param_spread < 1:
-        raise UsageError(f"--param-spread: must be in [0, 1) (got {args.param_spread})")
+    require(args.runs >= 1, "--runs", "must be >= 1", args.runs)
+    require(0 <= args.param_spread < 1, "--param-spread", "must be in [0, 1)", args.param_spread)
     if not (args.current >= 0 and args.duration > 0):
         raise UsageError("--current must be >= 0 m/s and --duration > 0 s")
-    if not args.ballast >= 0:
-        raise UsageError(f"--ballast: must be >= 0 N (got {args.ballast})")
+    require(args.ballast >= 0, "--ballast", "must be >= 0 N", args.ballast)
     if args.dask and args.workers:
         raise UsageError("--workers: the local process count has no effect with --dask")
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers: must be >= 1 (got {args.workers})")
+    require(args.workers is None or args.workers >= 1, "--workers", "must be >= 1", args.workers)
     realism = realism_options(args)
     cfg = CampaignConfig(runs=args.runs, param_spread=args.param_spread,
                          noise=tuple(floats(args.noise, 4, "--noise")), current=args.current,
                          ballast=args.ballast, duration=args.duration, seed=args.seed,
                          thrust_lag=realism.get("thrust_lag"), delay=realism["delay"])
-    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name / "campaign"
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=_stderr)
-
-    def progress(done, total):
-        print(f"\r  {done}/{total} runs", end="", file=sys.stderr, flush=True)
-
+    out_dir = out_dir_of(args, spec, "campaign")
+    gen_dir = generated(args, spec)
     t0 = time.perf_counter()
-    runs = run_campaign(gen_dir, cfg, args.dask, args.workers, progress)
+    runs = run_campaign(gen_dir, cfg, args.dask, args.workers,
+                        lambda done, total: status(f"  {done}/{total} runs"))
     print(file=sys.stderr)
     text, unhealthy = write_outputs(runs, cfg, out_dir, spec.name)
     print(text)
@@ -200,16 +181,14 @@ def cmd_margins(args) -> int:
     from codegen.sim import margins as mg
 
     spec = control_spec(args.vehicle, "margins")
-    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
-    _stderr(f"bisecting the thrust-lag and delay margins of {spec.name} (3 loops) ...")
+    out_dir = out_dir_of(args, spec)
+    say(f"bisecting the thrust-lag and delay margins of {spec.name} (3 loops) ...")
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as build:   # the loops' variants: nothing to keep
-        results = mg.margins(spec.path, Path(build), progress=lambda loop: _stderr(f"  {loop}"))
-    text = mg.report(spec.name, spec.control.period, results)
-    (out_dir / "margins.md").write_text(text)
+        results = mg.margins(spec.path, Path(build), progress=lambda loop: say(f"  {loop}"))
     mg.plot(results, out_dir / "margins.png", f"{spec.name}: stability margins (C loop, SIL plant)")
-    print(text)
-    print(f"wrote {out_dir / 'margins.md'}, {out_dir / 'margins.png'}")
+    write_report(out_dir, "margins.md", mg.report(spec.name, spec.control.period, results),
+                 f", {out_dir / 'margins.png'}")
     return 0
 
 
@@ -218,38 +197,33 @@ def cmd_longrun(args) -> int:
     from codegen.sim.longrun import long_run, report
 
     spec = control_spec(args.vehicle, "longrun")
-    if not args.hours > 0:
-        raise UsageError(f"--hours: must be > 0 (got {args.hours})")
-    out = output_dir(args.out, "--out") if args.out else Path("out") / spec.name / "longrun"
+    require(args.hours > 0, "--hours", "must be > 0", args.hours)
+    out = out_dir_of(args, spec, "longrun")
     results = []
     for projection in (False, True):
         gen = generate_variant(spec.path, projection, out / "generated")
+        label = "projection" if projection else "pure law"
 
-        def progress(t, total, p=projection):
-            print(f"\r  {'projection' if p else 'pure law'}: {t:7.0f} / {total:.0f} s", end="",
-                  file=sys.stderr, flush=True)
+        def progress(t, total, label=label):
+            status(f"  {label}: {t:7.0f} / {total:.0f} s")
 
         results.append(long_run(gen, 3600.0 * args.hours, progress=progress))
         print(file=sys.stderr)
-    text = report(spec.name, results)
-    (out / "report.md").write_text(text)
-    print(text)
-    print(f"wrote {out / 'report.md'}")
+    write_report(out, "report.md", report(spec.name, results))
     bad = [r for r in results if not r.commands_ok or (r.projection and r.min_margin < 0)]
     return 1 if bad else 0
 
 
-def _register_simulate(sub) -> None:
+def register(sub) -> None:
     from codegen.sim.scenarios import SIM_SCENARIOS as SCENARIOS
 
-    s = sub.add_parser("simulate", help="closed-loop simulation: the C loop against the SIL plant "
-                       "(default), or the oracle's tick in Python; CSV and PNG",
-                       description="Closed-loop simulation: plant = generated forward dynamics "
-                       "with the true parameters (RK4) and the thrusters' dynamics, controller = "
-                       "the embedded C loop (engine c, default) or the independent oracle's tick "
-                       "(engine python). Scenarios: " + "; ".join(
-                           f"{k}: {v.description}" for k, v in SCENARIOS.items()))
-    add_vehicle(s)
+    s = command(sub, "simulate", cmd_simulate, help="closed-loop simulation: the C loop against "
+                "the SIL plant (default), or the oracle's tick in Python; CSV and PNG",
+                description="Closed-loop simulation: plant = generated forward dynamics "
+                "with the true parameters (RK4) and the thrusters' dynamics, controller = "
+                "the embedded C loop (engine c, default) or the independent oracle's tick "
+                "(engine python). Scenarios: " + "; ".join(
+                    f"{k}: {v.description}" for k, v in SCENARIOS.items()))
     s.add_argument("--scenario", default="square", metavar="NAME", help=f"{', '.join(SCENARIOS)} (default square)")
     s.add_argument("--duration", type=float, default=120.0, metavar="T", help="seconds (default 120)")
     s.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True,
@@ -277,22 +251,16 @@ def _register_simulate(sub) -> None:
     s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
     add_gen(s)
     add_strict(s)
-    s.set_defaults(run=cmd_simulate)
 
-
-def register(sub) -> None:
-    _register_simulate(sub)
-    s = sub.add_parser("mission", help="the main job: a 120 s mission of the C loop, adaptive and "
-                       "non-adaptive, with CSV, plot, summary table and run health")
-    add_vehicle(s)
+    s = command(sub, "mission", cmd_mission, help="the main job: a 120 s mission of the C loop, "
+                "adaptive and non-adaptive, with CSV, plot, summary table and run health")
     add_out(s, "out/<vehicle>")
     add_gen(s)
     add_realism_options(s)
     add_strict(s)
-    s.set_defaults(run=cmd_mission)
 
-    s = sub.add_parser("campaign", help="Monte-Carlo campaign of the C loop over sampled plants")
-    add_vehicle(s)
+    s = command(sub, "campaign", cmd_campaign,
+                help="Monte-Carlo campaign of the C loop over sampled plants")
     s.add_argument("--runs", type=int, default=100, metavar="N", help="missions (default 100)")
     s.add_argument("--param-spread", type=float, default=0.3, metavar="X",
                    help="true parameters within +-X (relative, uniform) of nominal (default 0.3)")
@@ -311,17 +279,12 @@ def register(sub) -> None:
     add_out(s, "out/<vehicle>/campaign")
     add_gen(s)
     add_strict(s)
-    s.set_defaults(run=cmd_campaign)
 
-    s = sub.add_parser("margins", help="thrust-lag and delay limits of the non-adaptive, adaptive "
-                       "and projected loops (bisection), table and plot")
-    add_vehicle(s)
+    s = command(sub, "margins", cmd_margins, help="thrust-lag and delay limits of the "
+                "non-adaptive, adaptive and projected loops (bisection), table and plot")
     add_out(s, "out/<vehicle>")
-    s.set_defaults(run=cmd_margins)
 
-    s = sub.add_parser("longrun", help="hours of noisy square runs, the pure adaptive law against "
-                       "projection (estimate drift, margins to the bounds)")
-    add_vehicle(s)
+    s = command(sub, "longrun", cmd_longrun, help="hours of noisy square runs, the pure adaptive "
+                "law against projection (estimate drift, margins to the bounds)")
     s.add_argument("--hours", type=float, default=1.0, help="length of each run (default 1)")
     add_out(s, "out/<vehicle>/longrun")
-    s.set_defaults(run=cmd_longrun)

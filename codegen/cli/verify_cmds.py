@@ -6,8 +6,8 @@ import sys
 from pathlib import Path
 
 from codegen import spec as specmod
-from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_vehicle, control_spec,
-                                gen_dir_of, output_dir)
+from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, command, control_spec, gen_dir_of,
+                                generated, out_dir_of, output_dir, say, status, write_report)
 from codegen.bindings.clib import PendingBuild
 from codegen.errors import UsageError
 from codegen.export.casadi_backend import PRECISIONS
@@ -31,12 +31,12 @@ def cmd_verify(args) -> int:
     gen_dir = gen_dir_of(args, spec)
 
     def progress(done, total):
-        print(f"\r  {done}/{total} samples", end="", file=sys.stderr, flush=True)
+        status(f"  {done}/{total} samples")
 
     # the compilers start as soon as the code is on disk and run while the oracle computes
     # the reference vectors (in a forked process) and its cases: neither needs the C
     building = []   # started by a generation; else verify() starts the build itself
-    vectors = ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr),
+    vectors = ensure_generated(spec, gen_dir, log=say,
                                on_code=lambda: building.append(PendingBuild(gen_dir, PRECISIONS)))
     try:
         report = verify(gen_dir, samples=samples, seed=args.seed,
@@ -51,8 +51,8 @@ def cmd_verify(args) -> int:
     print(f"vehicle {spec.name} ({gen_dir})")
     print(report.table())
     if not report.ok:
-        print(f"FAILED: {len(report.spec_failures)} spec-level check(s) and "
-              f"{len(report.failures)} output(s) above their bound", file=sys.stderr)
+        say(f"FAILED: {len(report.spec_failures)} spec-level check(s) and "
+            f"{len(report.failures)} output(s) above their bound")
         return EXIT_FAIL
     print(f"verification passed ({report.samples} samples)")
     return 0
@@ -69,23 +69,18 @@ def verify_eigen(args) -> int:
     out = output_dir(args.out, "--out") if args.out else Path("out")
     ok, why = eigen.available()
     if not ok:
-        print(f"uvac verify --eigen: {why}", file=sys.stderr)
+        say(f"uvac verify --eigen: {why}")
         return EXIT_FAIL
     names = specmod.shipped_vehicles() if args.all else [args.vehicle]
     results = []
     for name in names:
         spec = specmod.load_spec(name)
-        gen_dir = gen_dir_of(args, spec)
-        ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
-        print(f"verifying {spec.name} with the Eigen harness ...", file=sys.stderr)
+        gen_dir = generated(args, spec)
+        say(f"verifying {spec.name} with the Eigen harness ...")
         results.append(verify_vehicle(gen_dir))
-    text = report(results)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "eigen-report.md").write_text(text)
-    print(text)
-    print(f"wrote {out / 'eigen-report.md'}")
+    write_report(out, "eigen-report.md", report(results))
     if not all(r.ok for r in results):
-        print("FAILED: a bound is violated (see the table)", file=sys.stderr)
+        say("FAILED: a bound is violated (see the table)")
         return EXIT_FAIL
     return 0
 
@@ -95,35 +90,29 @@ def cmd_report(args) -> int:
     from codegen.verify.target_check import check_section
 
     spec = control_spec(args.vehicle, "report")
-    out_dir = output_dir(args.out, "--out") if args.out else Path("out") / spec.name
+    out_dir = out_dir_of(args, spec)
     missing = tg.toolchain_missing()
     if missing:
-        print(f"uvac report: cannot build for the targets: {missing}", file=sys.stderr)
+        say(f"uvac report: cannot build for the targets: {missing}")
         return EXIT_FAIL
-    gen_dir = gen_dir_of(args, spec)
-    ensure_generated(spec, gen_dir, log=lambda msg: print(msg, file=sys.stderr))
-    print(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...", file=sys.stderr)
+    gen_dir = generated(args, spec)
+    say(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...")
     try:
         text = target_report.report(gen_dir, gen_dir / "build" / "targets")
         lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
     except tg.TargetError as exc:
-        print(f"uvac report: {exc}", file=sys.stderr)
+        say(f"uvac report: {exc}")
         return EXIT_FAIL
-    text += "\n".join(lines) + "\n"
-    out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "report.md").write_text(text)
-    print(text)
-    print(f"wrote {out_dir / 'report.md'}")
+    write_report(out_dir, "report.md", text + "\n".join(lines) + "\n")
     if not all(r.ok for r in runs):
-        print("FAILED: make check failed on a target (see the table)", file=sys.stderr)
+        say("FAILED: make check failed on a target (see the table)")
         return EXIT_FAIL
     return 0
 
 
 def register(sub) -> None:
-    s = sub.add_parser("verify", help="generated C (double and float) vs the independent oracle; "
-                       "with --eigen the C loop vs the oracle vs the Eigen harness")
-    add_vehicle(s)
+    s = command(sub, "verify", cmd_verify, help="generated C (double and float) vs the independent "
+                "oracle; with --eigen the C loop vs the oracle vs the Eigen harness")
     add_gen(s)
     s.add_argument("--samples", type=int, default=None, metavar="N",
                    help="random samples, >= 1 (default 1000)")
@@ -132,10 +121,8 @@ def register(sub) -> None:
                    "oracle and the Eigen harness in double, float and fixed point (markdown report)")
     s.add_argument("--all", action="store_true", help="with --eigen: every shipped vehicle")
     add_out(s, "out (with --eigen: eigen-report.md)")
-    s.set_defaults(run=cmd_verify)
 
-    s = sub.add_parser("report", help="footprint and cost on Cortex-M4F / Cortex-M7 (cross build, qemu)")
-    add_vehicle(s)
+    s = command(sub, "report", cmd_report,
+                help="footprint and cost on Cortex-M4F / Cortex-M7 (cross build, qemu)")
     add_gen(s)
     add_out(s, "out/<vehicle>")
-    s.set_defaults(run=cmd_report)
