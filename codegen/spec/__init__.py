@@ -1,10 +1,6 @@
-"""Vehicle spec: a TOML file -> a validated, immutable :class:`VehicleSpec`.
-
-The spec is the single description of a vehicle (rigid body, added mass, damping, restoring,
-thrusters, allocation, controller). Conventions (docs/design.md): SI units, angles in rad, body
-frame x forward / y starboard / z down (SNAME), earth frame NED, added mass and damping in
-*matrix* sign (``M_A = -[X_udot ...] >= 0``, ``D_L = -[X_u ...] >= 0``). The format is
-documented key by key in docs/spec.md.
+"""Vehicle spec: a TOML file -> a validated, immutable :class:`VehicleSpec`, the single
+description of a vehicle; the format key by key in docs/spec.md, the conventions (SI, SNAME body
+axes, NED, added mass and damping in *matrix* sign) in docs/design.md.
 
 Validation collects every problem before raising one :class:`SpecError`; each problem names the
 field and the rule, says what was expected and what was found, and suggests a fix where one is

@@ -27,8 +27,6 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["parse_spec", "load_spec", "resolve", "shipped_vehicles", "dump_toml"]
-
 
 def _canonical(obj, key=None):
     """Plain data, integers of float fields as floats (powers stay integers)."""
@@ -92,8 +90,7 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
         p.add("thrust_models", "must define at least one model, e.g. [thrust_models.T200]")
     for key, mt in (t or {}).items():
         mt = _table(p, t, key, f"thrust_models.{key}")
-        models[key] = None if mt is None else _parse_thrust_model(p, key, mt,
-                                                                  f"thrust_models.{key}")
+        models[key] = None if mt is None else _parse_thrust_model(p, key, mt)
     thrusters, poses = [], None
     if "thrusters" in data:
         thrusters, poses = _parse_thrusters(p, data["thrusters"], models)

@@ -25,10 +25,7 @@ def _fmt(v) -> str:
         return "true" if v else "false"
     if isinstance(v, dict):
         return "a table"
-    if isinstance(v, (str, list, tuple)):
-        s = json.dumps(v, default=str)
-    else:
-        s = repr(v)
+    s = json.dumps(v, default=str) if isinstance(v, (str, list, tuple)) else repr(v)
     return s if len(s) <= 70 else s[:67] + "..."
 
 

@@ -9,28 +9,21 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["DEFAULT_VEHICLE", "SI_UNITS", "THRUST_KINDS", "ADAPT_GROUPS", "ATTITUDES", "DEFAULT_ADAPT", "schema_keys"]
-
-
 DEFAULT_VEHICLE = "bluerov2_heavy"
-
-
 SI_UNITS = {"length": "m", "mass": "kg", "time": "s", "angle": "rad", "force": "N",
             "body_frame": "x forward, y starboard, z down (SNAME)", "earth_frame": "NED"}
-
-
 THRUST_KINDS = ("polynomial", "quadratic")
-
+ATTITUDES = ("euler", "quaternion")                       # control.attitude
+ADAPT_GROUPS = ("mass", "damping", "restoring", "bias")   # groups of the base parameter set
+DEFAULT_ADAPT = ("mass", "damping", "restoring")          # adapted when `adapt` is not given
 
 # Top-level tables, name -> required
 _TABLES = {"vehicle": True, "units": True, "rigid_body": True, "added_mass": True,
            "damping": True, "restoring": True, "thrust_models": True, "thrusters": True,
            "allocation": False, "control": False}
 
-
 # Optional keys of every thrust model: the command range and the thruster's dynamics (SIL plant)
 _DYNAMICS_KEYS = ("n_range", "time_constant", "rate_limit", "deadband")
-
 
 # Keys of each table: (required, optional).
 _KEYS = {
@@ -48,37 +41,17 @@ _KEYS = {
                 ("adapt", "K_theta", "projection", "bounds_percent", "bounds", "attitude")),
 }
 
-
-ATTITUDES = ("euler", "quaternion")                       # control.attitude
-ADAPT_GROUPS = ("mass", "damping", "restoring", "bias")   # groups of the base parameter set
-DEFAULT_ADAPT = ("mass", "damping", "restoring")          # adapted when `adapt` is not given
-
-
 _C_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")        # vehicle name: prefix of every C symbol
+_THRUSTER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")  # thruster name
 
-
-_THRUSTER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
-
-
-_SYM_RTOL = 1e-9      # symmetry, relative to the largest |entry|
-
-
-_PSD_RTOL = 1e-9      # smallest eigenvalue >= -_PSD_RTOL * largest |eigenvalue|
-
-
-_TRIANGLE_RTOL = 1e-9
-
-
-_UNIT_TOL = 1e-6      # | |d| - 1 | of a thruster direction
-
-
-_RANK_RTOL = 1e-9     # singular values below _RANK_RTOL * sigma_max count as zero
-
-
+# Tolerances and limits of the checks
+_SYM_RTOL = 1e-9       # symmetry, relative to the largest |entry|
+_PSD_RTOL = 1e-9       # smallest eigenvalue >= -_PSD_RTOL * largest |eigenvalue|
+_TRIANGLE_RTOL = 1e-9  # principal moments: I1 + I2 >= I3 (1 - _TRIANGLE_RTOL)
+_UNIT_TOL = 1e-6       # | |d| - 1 | of a thruster direction
+_RANK_RTOL = 1e-9      # singular values below _RANK_RTOL * sigma_max count as zero
 _MAX_MAGNITUDE = 1e12  # |any number| in a spec
-
-
-_GRID = 10001         # points on n_range where a thrust curve's derivative is checked
+_GRID = 10001          # points on n_range where a thrust curve's derivative is checked
 
 
 def schema_keys() -> list[str]:
@@ -89,8 +62,7 @@ def schema_keys() -> list[str]:
         if table == "thrust_models":
             keys = {k for kind in THRUST_KINDS for group in _KEYS[kind] for k in group}
             out += [f"thrust_models.<name>.{k}" for k in sorted(keys)]
-        elif table == "thrusters":
-            out += [f"thrusters[].{k}" for group in _KEYS[table] for k in group]
         else:
-            out += [f"{table}.{k}" for group in _KEYS[table] for k in group]
+            prefix = "thrusters[]" if table == "thrusters" else table
+            out += [f"{prefix}.{k}" for group in _KEYS[table] for k in group]
     return out

@@ -122,7 +122,6 @@ def _parse_damping(p, t):
 
 
 def _parse_restoring(p, t):
-    return (_get_number(p, t, "rho", "restoring.rho", positive=True),
-            _get_number(p, t, "g", "restoring.g", positive=True),
-            _get_number(p, t, "volume", "restoring.volume", positive=True),
-            _get_vector(p, t, "r_b", "restoring.r_b", 3, " [x, y, z] in m"))
+    rho, g, volume = (_get_number(p, t, k, f"restoring.{k}", positive=True)
+                      for k in ("rho", "g", "volume"))
+    return rho, g, volume, _get_vector(p, t, "r_b", "restoring.r_b", 3, " [x, y, z] in m")

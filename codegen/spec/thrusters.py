@@ -13,7 +13,8 @@ from codegen.spec.schema import _DYNAMICS_KEYS, _GRID, _KEYS, _THRUSTER_NAME, _U
 from codegen.spec.types import Thruster, ThrustModel
 
 
-def _parse_thrust_model(p, name, t, where):
+def _parse_thrust_model(p, name, t):
+    where = f"thrust_models.{name}"
     kind = t.get("kind")
     if kind not in THRUST_KINDS:
         if "kind" in t:

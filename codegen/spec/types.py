@@ -11,8 +11,6 @@ import numpy as np
 
 from codegen.spec.physics import _b_alloc, _m_rb
 
-__all__ = ["ThrustModel", "Thruster", "ControlSpec", "VehicleSpec", "base_parameter_names"]
-
 
 @dataclass(frozen=True)
 class ThrustModel:
