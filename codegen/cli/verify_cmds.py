@@ -92,17 +92,12 @@ def cmd_report(args) -> int:
     spec = control_spec(args.vehicle, "report")
     out_dir = out_dir_of(args, spec)
     missing = tg.toolchain_missing()
-    if missing:
-        say(f"uvac report: cannot build for the targets: {missing}")
-        return EXIT_FAIL
+    if missing:     # a TargetError, like a failed build or run: main() prints it, exit 1
+        raise tg.TargetError(f"cannot build for the targets: {missing}")
     gen_dir = generated(args, spec)
     say(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...")
-    try:
-        text = target_report.report(gen_dir, gen_dir / "build" / "targets")
-        lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
-    except tg.TargetError as exc:
-        say(f"uvac report: {exc}")
-        return EXIT_FAIL
+    text = target_report.report(gen_dir, gen_dir / "build" / "targets")
+    lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
     write_report(out_dir, "report.md", text + "\n".join(lines) + "\n")
     if not all(r.ok for r in runs):
         say("FAILED: make check failed on a target (see the table)")
