@@ -127,8 +127,7 @@ def cmd_golden(args) -> int:
         spec = specmod.load_spec(name)
         gen_dir = root / spec.name
         if args.update:
-            out = output_dir(gen_dir, "--root")       # checked before the (slow) rendering
-            changed = generate(spec, out)[1]
+            changed = generate(spec, output_dir(gen_dir, "--root"))[1]  # checked before rendering
             print(f"{gen_dir}: {len(changed)} file(s) updated")
             continue
         differences = golden_differences(spec, gen_dir)

@@ -12,8 +12,7 @@ from codegen.errors import UvacError
 
 
 def version() -> str:
-    from importlib.metadata import PackageNotFoundError
-    from importlib.metadata import version as dist_version
+    from importlib.metadata import PackageNotFoundError, version as dist_version
 
     import casadi
     try:
