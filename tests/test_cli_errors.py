@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -98,6 +99,27 @@ CASES = [
     (["longrun", V, "--out", "afile/x"], "afile is a file"),
 ]
 
+# the promises of docs/cli.md a user saw broken: an output that cannot be written is exit 2
+# before any work and nothing is written (not one file of a command with two outputs); a typo in
+# --gen does not create folders outside the working folder; a subcommand's argument error points
+# to that command's help. /proc: a folder root may write into by its permissions, but not create
+# files in (a check by os.access alone passes it)
+PROMISES = [
+    (["mission", V, "-o", "/proc/x"], "--out: cannot write into /proc"),
+    (["report", V, "-o", "/proc/r"], "--out: cannot write into /proc"),
+    (["simulate", V, "--csv", "adir/missing/x.csv"], "--csv: the folder adir/missing does not exist"),
+    (["simulate", V, "--csv", "ok.csv", "--plot", "/proc/x.png"], "--plot: cannot write into /proc"),
+    (["verify", V, "--gen", "/nonexistent-uvac/gen"], "outside the working folder"),
+    (["simulate", V, "--bogus"], "unrecognized arguments: --bogus (see uvac simulate --help)"),
+    (["verify", V, "--samples", "x"], "(see uvac verify --help)"),
+    (["campaign", V, "-o", "/proc/c"], "--out: cannot write into /proc"),
+    (["margins", V, "-o", "/proc/m"], "--out: cannot write into /proc"),
+    (["longrun", V, "-o", "/proc/l"], "--out: cannot write into /proc"),
+    (["compare", V, "-o", "/proc/c"], "--out: cannot write into /proc"),
+    (["generate", V, "-o", "/proc/g"], "--out: cannot write into /proc"),
+    (["verify", V, "--eigen", "-o", "/proc/e"], "--out: cannot write into /proc"),
+]
+
 
 @pytest.fixture
 def workdir(tmp_path, monkeypatch):
@@ -137,6 +159,13 @@ def test_bad_arguments_exit_2_with_one_line(workdir, capsys, args, fragment):
     assert fragment in lines[0], lines[0]
     assert "Traceback" not in err + out
     assert _tree(workdir) == before, "a rejected command left files behind"
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+@pytest.mark.parametrize("args,fragment", PROMISES, ids=[" ".join(a) for a, _ in PROMISES])
+def test_outputs_are_checked_before_any_work(workdir, capsys, args, fragment):
+    test_bad_arguments_exit_2_with_one_line(workdir, capsys, args, fragment)
+    assert not Path("/nonexistent-uvac").exists()
 
 
 def test_the_installed_entry_point_gives_one_line(workdir):

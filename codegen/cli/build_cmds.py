@@ -69,7 +69,7 @@ def cmd_generate(args) -> int:
     from codegen.verify.generation import generate
 
     spec = specmod.load_spec(args.vehicle)
-    gen_dir = output_dir(args.out, "--out") if args.out else Path("generated") / spec.name
+    gen_dir = args.out or Path("generated") / spec.name
     precisions = (args.precision,) if args.precision else PRECISIONS
     files, changed = generate(spec, gen_dir, precisions)  # rendered (vectors too) before written
     print(f"{gen_dir}: {len(files)} files ({len(changed)} changed), precision {', '.join(precisions)}")
@@ -132,7 +132,11 @@ def cmd_golden(args) -> int:
         spec = specmod.load_spec(name)
         gen_dir = root / spec.name
         if args.update:
-            changed = generate(spec, output_dir(gen_dir, "--root"))[1]  # checked before rendering
+            try:
+                output_dir(gen_dir)   # checked before rendering
+            except UsageError as exc:
+                raise UsageError(f"--root: {exc}") from None
+            changed = generate(spec, gen_dir)[1]
             print(f"{gen_dir}: {len(changed)} file(s) updated")
             continue
         differences = golden_differences(spec, gen_dir)

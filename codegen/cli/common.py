@@ -5,8 +5,10 @@ stderr, reports, warnings and --strict."""
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -35,12 +37,19 @@ def command(sub, name: str, run, *, required: bool = False, **parser_kw):
 
 
 def add_gen(s) -> None:
-    s.add_argument("--gen", metavar="DIR", help="the generated folder to use (default "
-                   "generated/<vehicle>; regenerated when missing or stale)")
+    s.add_argument("--gen", metavar="DIR", type=_checked(gen_folder),
+                   help="the generated folder to use (default generated/<vehicle>; regenerated "
+                   "when missing or stale; a missing one only inside the working folder)")
 
 
 def add_out(s, default: str) -> None:
-    s.add_argument("-o", "--out", metavar="DIR", help=f"output folder (default {default})")
+    s.add_argument("-o", "--out", metavar="DIR", type=_checked(output_dir),
+                   help=f"output folder (default {default})")
+
+
+def add_output_file(s, option: str, suffix: str, help: str) -> None:
+    s.add_argument(option, metavar="FILE", type=_checked(lambda p: output_file(p, suffix)),
+                   help=f"{help} (its folder must exist)")
 
 
 def add_strict(s) -> None:
@@ -59,11 +68,9 @@ def status(msg: str) -> None:
 
 
 def gen_dir_of(args, spec) -> Path:
-    """The generated folder a command reads (--gen), checked before any work: a folder, or one
-    that can be created (it is generated there when missing or stale)."""
-    if args.gen:
-        return output_dir(args.gen, "--gen")
-    return Path("generated") / spec.name
+    """The generated folder a command reads: --gen (checked as it was parsed), else
+    generated/<vehicle>."""
+    return args.gen or Path("generated") / spec.name
 
 
 def generated(args, spec) -> Path:
@@ -73,42 +80,76 @@ def generated(args, spec) -> Path:
     return gen_dir
 
 
-def _writable(folder: Path, option: str, target: Path) -> None:
-    """The nearest existing of folder and its ancestors must be a folder we may write into
+# Every output path is checked where it is parsed (argparse calls the checks as the options'
+# types, so a bad path stops the command before any work and names the option), the defaults
+# where a command computes them, before its work. A check writes nothing: it creates and removes
+# a probe file in the nearest existing folder, which also catches what permissions do not (a
+# read-only mount, /proc, a full quota).
+
+def _checked(check):
+    """An argparse type of a path option: check(Path), its UsageError as argparse's error."""
+    def convert(text: str) -> Path:
+        try:
+            return check(Path(text))
+        except UsageError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    return convert
+
+
+def _writable(folder: Path, target: Path) -> None:
+    """The nearest existing of folder and its ancestors must be a folder we can create files in
     (target: the path the option names)."""
     probe = folder
     while not probe.exists() and probe.parent != probe:
         probe = probe.parent
-    if probe.exists() and not probe.is_dir():
+    if not probe.is_dir():
         also = "" if probe == target else f" (cannot create {folder})"
-        raise UsageError(f"{option}: {probe} is a file, not a folder{also}")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise UsageError(f"{option}: cannot write into {probe} (permission denied)")
+        raise UsageError(f"{probe} is a file, not a folder{also}")
+    try:
+        with tempfile.NamedTemporaryFile(dir=probe, prefix=".uvac-probe-"):
+            pass
+    except OSError as exc:
+        raise UsageError(f"cannot write into {probe} ({exc.strerror or exc})") from None
 
 
-def output_dir(path, option: str) -> Path:
-    """An output folder, checked before any work: an existing writable folder, or one that can be
-    created (it is not created here, so a bad argument leaves nothing behind)."""
-    path = Path(path)
-    _writable(path, option, path)
+def output_dir(path: Path) -> Path:
+    """An output folder: an existing one we can write into, or one that can be created (it is
+    created when the command writes, so a bad argument leaves nothing behind)."""
+    _writable(path, path)
     return path
 
 
+def gen_folder(path: Path) -> Path:
+    """A generated folder to read or (re)generate: an output folder; a missing one only inside
+    the working folder (a typo must not create folders elsewhere: create it first to generate
+    there)."""
+    if not path.exists() and not path.absolute().is_relative_to(Path.cwd()):
+        raise UsageError(f"{path} does not exist and is outside the working folder; create it "
+                         f"first (mkdir -p {path}) to generate there")
+    return output_dir(path)
+
+
 def out_dir_of(args, spec, *default) -> Path:
-    """The folder a command writes into: --out (checked), else out/<vehicle>/*default."""
-    return output_dir(args.out, "--out") if args.out else Path("out", spec.name, *default)
+    """The folder a command writes into: --out (checked as parsed), else out/<vehicle>/*default
+    (checked here)."""
+    return args.out or output_dir(Path("out", spec.name, *default))
 
 
-def output_file(path, option: str, suffix: str | None = None) -> Path:
-    """An output file, checked before any work (its folder is created when it is written)."""
-    path = Path(path)
+def output_file(path: Path, suffix: str | None = None) -> Path:
+    """An output file in an existing folder (a missing folder is most likely a typo)."""
     if path.is_dir():
-        raise UsageError(f"{option}: {path} is a folder; give a file name")
+        raise UsageError(f"{path} is a folder; give a file name")
     if suffix and path.suffix.lower() != suffix:
-        raise UsageError(f"{option}: {path} must end in {suffix}")
+        raise UsageError(f"{path} must end in {suffix}")
+    folder = path.parent
+    if not folder.exists():
+        above = next((p for p in folder.parents if p.exists()), None)
+        if above is not None and not above.is_dir():
+            raise UsageError(f"{above} is a file, not a folder")
+        raise UsageError(f"the folder {folder} does not exist; create it first")
     if path.exists() and not os.access(path, os.W_OK):
-        raise UsageError(f"{option}: cannot write {path} (permission denied)")
-    _writable(path.parent, option, path)
+        raise UsageError(f"cannot write {path} (permission denied)")
+    _writable(folder, path)
     return path
 
 

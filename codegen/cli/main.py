@@ -42,11 +42,15 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in (build_cmds, verify_cmds, sim_cmds, diff_cmds, compare_cmds):
         group.register(sub)
+    p.subcommands = sub.choices
     return p
 
 
 def main(argv=None) -> int:
-    args = parser().parse_args(argv)
+    p = parser()
+    args, unknown = p.parse_known_args(argv)
+    if unknown:     # the subcommand's error: it points to that command's help
+        p.subcommands[args.command].error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
         return args.run(args)
     except specmod.SpecError as exc:

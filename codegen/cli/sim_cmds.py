@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.cli.common import (add_gen, add_out, add_realism_options, add_strict, command,
-                                control_spec, finish, floats, generated, out_dir_of, output_file,
+from codegen.cli.common import (add_gen, add_out, add_output_file, add_realism_options, add_strict,
+                                command, control_spec, finish, floats, generated, out_dir_of,
                                 realism_options, require, say, status, warn, write_report)
 from codegen.errors import UsageError
 from codegen.facts import DOF_NAMES
@@ -46,8 +46,7 @@ def cmd_simulate(args) -> int:
 
     spec = control_spec(args.vehicle, "simulate")
     cfg = _simulate_config(args)
-    csv_path = output_file(args.csv, "--csv", ".csv") if args.csv else None
-    png_path = output_file(args.plot, "--plot", ".png") if args.plot else None
+    csv_path, png_path = args.csv, args.plot   # checked as they were parsed
     sim = Simulator(generated(args, spec))
 
     def progress(t, total):
@@ -247,8 +246,8 @@ def register(sub) -> None:
                    help="largest |df/dt| of every thruster (default: the spec's; 0 none)")
     s.add_argument("--deadband", type=float, metavar="COMMAND",
                    help="|n| below which a thruster gives no thrust (default: the spec's)")
-    s.add_argument("--csv", metavar="FILE", help="write the log as CSV (floats with 9 digits)")
-    s.add_argument("--plot", metavar="FILE", help="write a PNG plot")
+    add_output_file(s, "--csv", ".csv", "write the log as CSV (floats with 9 digits)")
+    add_output_file(s, "--plot", ".png", "write a PNG plot")
     add_gen(s)
     add_strict(s)
 

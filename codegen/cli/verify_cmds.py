@@ -66,7 +66,8 @@ def verify_eigen(args) -> int:
         raise UsageError("--samples: has no effect with --eigen (it replays whole missions)")
     if args.all and args.gen:
         raise UsageError("--gen: names one generated folder, not one per vehicle (--all)")
-    out = output_dir(args.out, "--out") if args.out else Path("out")
+    out = args.out or output_dir(Path("out") if args.all else Path("out", specmod.load_spec(
+        args.vehicle).name))
     ok, why = eigen.available()
     if not ok:
         say(f"uvac verify --eigen: {why}")
@@ -115,7 +116,7 @@ def register(sub) -> None:
     s.add_argument("--eigen", action="store_true", help="instead: missions through the C loop, the "
                    "oracle and the Eigen harness in double, float and fixed point (markdown report)")
     s.add_argument("--all", action="store_true", help="with --eigen: every shipped vehicle")
-    add_out(s, "out (with --eigen: eigen-report.md)")
+    add_out(s, "with --eigen: out/<vehicle>, with --all out; eigen-report.md")
 
     s = command(sub, "report", cmd_report,
                 help="footprint and cost on Cortex-M4F / Cortex-M7 (cross build, qemu)")
