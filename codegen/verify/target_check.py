@@ -9,12 +9,11 @@ lines come back over semihosting and its exit status is qemu's.
 from __future__ import annotations
 
 import re
-import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from codegen.errors import TargetError
-from codegen.verify.targets import COMMON_FLAGS, TARGET_DIR, Target, run_qemu
+from codegen.verify.targets import TARGET_DIR, Target, cross_build, run_qemu
 
 _LINE = re.compile(r"^(\S+)\s+(\S+)\s+(\S+)\s+(ok|FAIL)\b\s*(.*)$")
 _SUMMARY = re.compile(r"^(\d+) passed, (\d+) failed$", re.M)
@@ -62,13 +61,6 @@ def parse_check_output(text: str) -> list[CheckRun]:
     return runs
 
 
-def _run(cmd, what: str, cwd=None):
-    proc = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, cwd=cwd)
-    if proc.returncode != 0:
-        raise TargetError(f"{what} failed:\n{' '.join(map(str, cmd))}\n{proc.stdout}{proc.stderr}")
-    return proc
-
-
 def build_check_target(gen_dir: Path, target: Target, build_dir: Path) -> Path:
     """Cross-compile test/check.c with the folder's sources of the target's precision."""
     gen_dir, build_dir = Path(gen_dir).resolve(), Path(build_dir).resolve()
@@ -76,18 +68,8 @@ def build_check_target(gen_dir: Path, target: Target, build_dir: Path) -> Path:
     precision = gen_dir / target.precision
     sources = sorted(precision.glob("*.c")) + sorted((gen_dir / "runtime").glob("*.c")) + \
         [gen_dir / "test" / "check.c", TARGET_DIR / "startup.c"]
-    flags = [*COMMON_FLAGS, *target.cpu_flags, "-ffunction-sections", "-fdata-sections",
-             f"-I{precision}", f"-I{gen_dir / 'runtime'}", f"-I{gen_dir / 'test'}"]
-    objects = []
-    for src in sources:
-        obj = build_dir / (src.stem + ".o")
-        _run(["arm-none-eabi-gcc", *flags, "-c", src, "-o", obj], f"{target.name} compile of {src.name}")
-        objects.append(obj)
-    elf = build_dir / "check.elf"
-    _run(["arm-none-eabi-gcc", *target.cpu_flags, "-nostartfiles", "--specs=rdimon.specs",
-          "-Wl,--gc-sections", "-T", TARGET_DIR / "mps2.ld", *objects, "-o", elf, "-lm"],
-         f"{target.name} link of the check program")
-    return elf
+    return cross_build(target, sources, [precision, gen_dir / "runtime", gen_dir / "test"],
+                       build_dir / "check.elf", f"{target.name} link of the check program")
 
 
 def check_on_target(gen_dir: Path, target: Target, build_dir: Path) -> CheckRun:

@@ -86,6 +86,7 @@ def _sources(gen_dir: Path, precision: str) -> list[Path]:
 
 
 def _run(cmd, what: str, cwd=None):
+    cmd = [str(c) for c in cmd]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
     if proc.returncode != 0:
         raise TargetError(f"{what} failed:\n{' '.join(map(str, cmd))}\n{proc.stdout}{proc.stderr}")
@@ -97,10 +98,9 @@ def build_host(gen_dir: Path, precision: str, build_dir: Path) -> Path:
     build_dir = Path(build_dir).resolve()
     build_dir.mkdir(parents=True, exist_ok=True)
     exe = build_dir / "pil_host"
-    cmd = ["gcc", *COMMON_FLAGS, f"-I{Path(gen_dir) / precision}", f"-I{RUNTIME_DIR / 'include'}",
-           f"-I{build_dir}", *map(str, _sources(gen_dir, precision)), str(TARGET_DIR / "pil_main.c"),
-           "-o", str(exe), "-lm"]
-    _run(cmd, "host PIL build")
+    _run(["gcc", *COMMON_FLAGS, f"-I{Path(gen_dir) / precision}", f"-I{RUNTIME_DIR / 'include'}",
+          f"-I{build_dir}", *_sources(gen_dir, precision), TARGET_DIR / "pil_main.c", "-o", exe,
+          "-lm"], "host PIL build")
     return exe
 
 
@@ -109,21 +109,33 @@ def build_target(gen_dir: Path, target: Target, build_dir: Path, cycles: bool = 
     information and the link writes a map, for the footprint report."""
     build_dir = Path(build_dir).resolve()
     build_dir.mkdir(parents=True, exist_ok=True)
-    flags = [*COMMON_FLAGS, *target.cpu_flags, "-ffunction-sections", "-fdata-sections",
-             f"-I{Path(gen_dir).resolve() / target.precision}", f"-I{RUNTIME_DIR / 'include'}", f"-I{build_dir}"]
-    objects = []
-    for src in _sources(gen_dir, target.precision) + [TARGET_DIR / "pil_main.c", TARGET_DIR / "startup.c"]:
-        obj = build_dir / (src.stem + ".o")
-        extra = ["-fstack-usage", "-fcallgraph-info=su"] if src.parent != TARGET_DIR else []
-        if src.name == "pil_main.c" and cycles:
-            extra.append("-DPIL_CYCLES")
-        _run(["arm-none-eabi-gcc", *flags, *extra, "-c", str(src), "-o", str(obj)],
-             f"{target.name} compile of {src.name}", cwd=build_dir)
-        objects.append(obj)
+
+    def extra(src: Path) -> list[str]:
+        flags = ["-fstack-usage", "-fcallgraph-info=su"] if src.parent != TARGET_DIR else []
+        return flags + (["-DPIL_CYCLES"] if src.name == "pil_main.c" and cycles else [])
+
     elf = build_dir / ("pil_cycles.elf" if cycles else "pil.elf")
+    return cross_build(target, _sources(gen_dir, target.precision) + [TARGET_DIR / "pil_main.c",
+                                                                      TARGET_DIR / "startup.c"],
+                       [Path(gen_dir).resolve() / target.precision, RUNTIME_DIR / "include", build_dir],
+                       elf, f"{target.name} link", extra, link_map=True)
+
+
+def cross_build(target: Target, sources: list[Path], includes: list[Path], elf: Path, what: str,
+                extra=lambda src: [], link_map: bool = False) -> Path:
+    """Compile each source for the target's core (``extra(src)``: its own flags) in elf's folder
+    and link them with the PIL start-up's linker script into elf (with a map, on request)."""
+    flags = [*COMMON_FLAGS, *target.cpu_flags, "-ffunction-sections", "-fdata-sections",
+             *(f"-I{inc}" for inc in includes)]
+    objects = []
+    for src in sources:
+        obj = elf.parent / (src.stem + ".o")
+        _run(["arm-none-eabi-gcc", *flags, *extra(src), "-c", src, "-o", obj],
+             f"{target.name} compile of {src.name}", cwd=elf.parent)
+        objects.append(obj)
     _run(["arm-none-eabi-gcc", *target.cpu_flags, "-nostartfiles", "--specs=rdimon.specs",
-          "-Wl,--gc-sections", f"-Wl,-Map={elf.with_suffix('.map')}", "-T", str(TARGET_DIR / "mps2.ld"),
-          *map(str, objects), "-o", str(elf), "-lm"], f"{target.name} link")
+          "-Wl,--gc-sections", *([f"-Wl,-Map={elf.with_suffix('.map')}"] if link_map else []),
+          "-T", TARGET_DIR / "mps2.ld", *objects, "-o", elf, "-lm"], what)
     return elf
 
 
@@ -151,28 +163,30 @@ def parse_outputs(text: str) -> list[list[str]]:
     return lines
 
 
-def _ordered(bits: int, width: int) -> int:
-    """IEEE bit pattern -> integer whose order and differences are the ULP distance."""
-    sign = 1 << (width - 1)
-    return bits if bits < sign else sign - bits
-
-
-def ulp_distance(host: list[list[str]], target: list[list[str]], precision: str):
-    """(max ULP distance, fraction of values bit-identical, flag mismatches) over all outputs."""
-    width = 64 if precision == "double" else 32
+def compare_outputs(host: list[list[str]], target: list[list[str]], precision: str,
+                    m: int) -> tuple[float, dict, int]:
+    """(fraction of output values bit-identical (+0 and -0 alike), {group: max |host - target|}
+    for tau and n in ULPs of the group's largest |value| that tick (so values near zero do not
+    count ULPs of their own tiny magnitude), flag mismatches) over all ticks."""
+    dtype = np.float64 if precision == "double" else np.float32
+    utype = np.uint64 if precision == "double" else np.uint32
     if len(host) != len(target):
         raise TargetError(f"{len(host)} host ticks but {len(target)} target ticks")
-    worst, same, total, flag_mismatch = 0, 0, 0, 0
+    same, total, flag_mismatch = 0, 0, 0
+    worst = {"tau": 0.0, "n": 0.0}
     for h, t in zip(host, target):
         if h[0] != t[0] or len(h) != len(t):
             raise TargetError(f"tick lines differ in shape: {h[:2]} vs {t[:2]}")
         flag_mismatch += h[-1] != t[-1]
-        for a, b in zip(h[1:-1], t[1:-1]):
-            d = abs(_ordered(int(a, 16), width) - _ordered(int(b, 16), width))
-            worst = max(worst, d)
-            same += d == 0
-            total += 1
-    return worst, same / max(total, 1), flag_mismatch
+        hb, tb = (np.array([int(x, 16) for x in line[1:-1]], dtype=utype) for line in (h, t))
+        hv, tv = hb.view(dtype).astype(np.float64), tb.view(dtype).astype(np.float64)
+        same += int(np.count_nonzero((hb == tb) | ((hv == 0) & (tv == 0))))
+        total += hb.size
+        for name, sl in (("tau", slice(0, 6)), ("n", slice(6, 6 + m))):
+            scale = max(np.abs(hv[sl]).max(), np.finfo(dtype).tiny)
+            ulp = float(np.spacing(dtype(scale)))
+            worst[name] = max(worst[name], float(np.abs(hv[sl] - tv[sl]).max()) / ulp)
+    return same / max(total, 1), worst, flag_mismatch
 
 
 # --- footprint -----------------------------------------------------------------------------------
@@ -289,24 +303,6 @@ class PilResult:
         return self.flag_mismatches == 0 and all(v <= bound for v in self.max_ulp.values())
 
 
-def scaled_ulp(host: list[list[str]], target: list[list[str]], precision: str, m: int) -> dict:
-    """Max |host - target| per output group (tau, n), in ULPs of the group's largest |value| that
-    tick (so values near zero do not count ULPs of their own tiny magnitude)."""
-    dtype = np.float64 if precision == "double" else np.float32
-    utype = np.uint64 if precision == "double" else np.uint32
-    out = {"tau": 0.0, "n": 0.0}
-    if len(host) != len(target):
-        raise TargetError(f"{len(host)} host ticks but {len(target)} target ticks")
-    for h, t in zip(host, target):
-        hv = np.array([int(x, 16) for x in h[1:-1]], dtype=utype).view(dtype).astype(np.float64)
-        tv = np.array([int(x, 16) for x in t[1:-1]], dtype=utype).view(dtype).astype(np.float64)
-        for name, sl in (("tau", slice(0, 6)), ("n", slice(6, 6 + m))):
-            scale = max(np.abs(hv[sl]).max(), np.finfo(dtype).tiny)
-            ulp = float(np.spacing(dtype(scale)))
-            out[name] = max(out[name], float(np.abs(hv[sl] - tv[sl]).max()) / ulp)
-    return out
-
-
 def pil_check(gen_dir: Path, target: Target, build_dir: Path, inputs=None, perturb=None) -> PilResult:
     """Replay the recorded inputs on the host build and on the emulated core; compare."""
     build_dir.mkdir(parents=True, exist_ok=True)
@@ -320,5 +316,5 @@ def pil_check(gen_dir: Path, target: Target, build_dir: Path, inputs=None, pertu
     if perturb:
         tgt = perturb(tgt)
     m = len(host[0]) - 8
-    _, identical, flags = ulp_distance(host, tgt, target.precision)
-    return PilResult(target.name, len(host), identical, scaled_ulp(host, tgt, target.precision, m), flags, m)
+    identical, max_ulp, flags = compare_outputs(host, tgt, target.precision, m)
+    return PilResult(target.name, len(host), identical, max_ulp, flags, m)
