@@ -16,8 +16,8 @@ import numpy as np
 
 from codegen.errors import CLibError
 
-_CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
-_NUMPY = {"double": np.float64, "float": np.float32}
+CTYPES = {"double": ctypes.c_double, "float": ctypes.c_float}   # the real of each precision
+DTYPES = {"double": np.float64, "float": np.float32}
 
 
 def read_manifest(gen_dir: Path) -> dict:
@@ -37,18 +37,9 @@ def _make_command(gen_dir: Path, precision: str, cflags: str) -> tuple[list[str]
     return cmd, gen_dir / manifest["precisions"][precision]["library"]
 
 
-def _built(returncode: int, output: str, gen_dir: Path, precision: str) -> None:
-    if returncode != 0:
-        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{output}")
-
-
 def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
     """Compile the shared library of one precision with the generated Makefile; returns its path."""
-    gen_dir = Path(gen_dir)
-    cmd, library = _make_command(gen_dir, precision, cflags)
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    _built(proc.returncode, proc.stdout + proc.stderr, gen_dir, precision)
-    return library
+    return PendingBuild(gen_dir, (precision,), cflags).result()[0]
 
 
 class PendingBuild:
@@ -67,7 +58,8 @@ class PendingBuild:
     def result(self) -> list[Path]:
         for precision, proc, _ in self._jobs:
             stdout, stderr = proc.communicate()
-            _built(proc.returncode, stdout + stderr, self.gen_dir, precision)
+            if proc.returncode != 0:
+                raise CLibError(f"building {self.gen_dir} ({precision}) failed:\n{stdout}{stderr}")
         return [library for _, _, library in self._jobs]
 
 
@@ -94,8 +86,8 @@ class Library:
             self._lib = ctypes.CDLL(str(path.resolve()))
         except OSError as exc:
             raise CLibError(f"loading {path}: {exc}") from exc
-        self._real = _CTYPE[precision]
-        self._dtype = _NUMPY[precision]
+        self._real = CTYPES[precision]
+        self._dtype = DTYPES[precision]
         self._check_sizes()
         self.functions = {f["name"]: f for f in self.manifest["functions"]}
         self._entry = {name: self._declare(f) for name, f in self.functions.items()}
@@ -111,17 +103,14 @@ class Library:
         expected = self.manifest["precisions"][self.precision]["real_size"]
         checks = [(f"{self.prefix}_real_size", expected),
                   (f"{self.prefix}_model_casadi_real_size", expected),
-                  (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"])]
+                  (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"]),
+                  (f"{self.prefix}_n_theta", len(self.manifest["theta"]))]
         for symbol, want in checks:
             fn = self._symbol(symbol)
             fn.restype, fn.argtypes = ctypes.c_int, []
             got = fn()
             if got != want:
                 raise CLibError(f"{symbol}() = {got}, manifest says {want}: library and manifest disagree")
-        n_theta = self._symbol(f"{self.prefix}_n_theta")
-        n_theta.restype, n_theta.argtypes = ctypes.c_int, []
-        if n_theta() != len(self.manifest["theta"]):
-            raise CLibError(f"{self.prefix}_n_theta() = {n_theta()}, manifest has {len(self.manifest['theta'])}")
 
     def _declare(self, f: dict):
         fn = self._symbol(f["c_symbol"])

@@ -22,22 +22,54 @@ from typing import Mapping, Optional
 import numpy as np
 
 from codegen.bindings.clib import read_manifest
-from codegen.bindings.eigen_build import (EIGEN_DIR, available, build, find_compiler,  # noqa: F401
-                                          find_eigen, has_fixed_point)
+from codegen.bindings.eigen_build import available, build, has_fixed_point  # noqa: F401
 from codegen.errors import CLibError, EigenUnavailable
 from codegen.facts import LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG
 
 SCALARS = ("double", "float", "q64", "q32")
 
 
-# --- build -----------------------------------------------------------------------------------
-
-
-# --- ctypes wrapper --------------------------------------------------------------------------
-
 _P = ctypes.POINTER
-_D = ctypes.c_double
-_PD = _P(ctypes.c_double)
+_D, _I, _V = ctypes.c_double, ctypes.c_int, ctypes.c_void_p
+_PD, _PI, _PLL = _P(ctypes.c_double), _P(ctypes.c_int), _P(ctypes.c_longlong)
+# (name, restype, argtypes) of the harness's functions: scalar-independent ones, and those of
+# each scalar s (uvac_eigen_<name>_<s>)
+_COMMON = [
+    ("uvac_eigen_n_signals", _I, []),
+    ("uvac_eigen_signal_name", ctypes.c_char_p, [_I]),
+    ("uvac_eigen_sizes", None, [_PI] * 4),
+    ("uvac_eigen_pose_size", _I, []),
+    ("uvac_eigen_vehicle_name", ctypes.c_char_p, []),
+    ("uvac_eigen_spec_hash", ctypes.c_char_p, []),
+    ("uvac_eigen_has_scalar", _I, [ctypes.c_char_p]),
+    ("uvac_eigen_last_error", ctypes.c_char_p, []),
+    ("uvac_eigen_config_error", ctypes.c_char_p, [_I]),
+]
+_PER_SCALAR = [
+    ("create", _V, []),
+    ("destroy", None, [_V]),
+    ("configure", _I, [_V, _D, _D, _D, _D, _I, _I, _I, _I, _PD]),
+    ("step", ctypes.c_uint, [_V, _PD, _PD, _PD, _PD, _PD, _PD, _PD, _PD]),
+    ("last_output", None, [_V, _PD, _PD, _PD, _PD]),
+    ("state", None, [_V, _PD, _PD, _PD, _PD, _PI, _PI]),
+    ("run", ctypes.c_long, [_V, ctypes.c_long, _PD, _PD, _PD]),
+    ("range", _I, [_V, _I, _PD, _PD, _PLL, _PLL, _PLL]),
+    ("reset_ranges", None, [_V]),
+    ("record_ranges", None, [_V, _I]),
+    ("overflows", ctypes.c_longlong, []),
+    ("reset_overflows", None, []),
+    ("bisection_iterations", _I, [_V]),
+    ("command", _D, [_V, _I, _D]),
+    ("thrust", _D, [_V, _I, _D]),
+    ("n_constants", _I, [_V]),
+    ("constant", ctypes.c_char_p, [_V, _I, _PD, _PD, _PI]),
+]
+
+
+def _declare(lib, symbol: str, restype, argtypes):
+    fn = getattr(lib, symbol)
+    fn.restype, fn.argtypes = restype, argtypes
+    return fn
 
 
 def _ptr(arr: np.ndarray):
@@ -74,9 +106,9 @@ class EigenTick:
         self.gen_dir = Path(gen_dir)
         self.scalar = scalar
         self.manifest = read_manifest(self.gen_dir)
-        self._lib = ctypes.CDLL(str(build(self.gen_dir, require=(scalar,))))
-        lib = self._lib
-        self._declare_common()
+        self._lib = lib = ctypes.CDLL(str(build(self.gen_dir, require=(scalar,))))
+        for symbol, res, args in _COMMON:
+            _declare(lib, symbol, res, args)
         if not lib.uvac_eigen_has_scalar(scalar.encode()):
             raise EigenUnavailable(f"scalar {scalar!r} is not compiled into the harness "
                                    "(fixed_point.hpp missing from c_runtime/eigen/)")
@@ -90,57 +122,14 @@ class EigenTick:
         if self.n_b != len(self.manifest["control"]["theta_b"]) or \
                 self.m != len(self.manifest["allocation"]["thrusters"]):
             raise CLibError("Eigen harness sizes disagree with the manifest (stale build?)")
-        s = scalar
-        self._fn = {}
-        for name, res, args in [
-            ("create", ctypes.c_void_p, []),
-            ("destroy", None, [ctypes.c_void_p]),
-            ("configure", ctypes.c_int, [ctypes.c_void_p, _D, _D, _D, _D, ctypes.c_int,
-                                         ctypes.c_int, ctypes.c_int, ctypes.c_int, _PD]),
-            ("step", ctypes.c_uint, [ctypes.c_void_p, _PD, _PD, _PD, _PD, _PD, _PD, _PD, _PD]),
-            ("last_output", None, [ctypes.c_void_p, _PD, _PD, _PD, _PD]),
-            ("state", None, [ctypes.c_void_p, _PD, _PD, _PD, _PD, _P(ctypes.c_int),
-                             _P(ctypes.c_int)]),
-            ("run", ctypes.c_long, [ctypes.c_void_p, ctypes.c_long, _PD, _PD, _PD]),
-            ("range", ctypes.c_int, [ctypes.c_void_p, ctypes.c_int, _PD, _PD,
-                                     _P(ctypes.c_longlong), _P(ctypes.c_longlong),
-                                     _P(ctypes.c_longlong)]),
-            ("reset_ranges", None, [ctypes.c_void_p]),
-            ("record_ranges", None, [ctypes.c_void_p, ctypes.c_int]),
-            ("overflows", ctypes.c_longlong, []),
-            ("reset_overflows", None, []),
-            ("bisection_iterations", ctypes.c_int, [ctypes.c_void_p]),
-            ("command", ctypes.c_double, [ctypes.c_void_p, ctypes.c_int, _D]),
-            ("thrust", ctypes.c_double, [ctypes.c_void_p, ctypes.c_int, _D]),
-            ("n_constants", ctypes.c_int, [ctypes.c_void_p]),
-            ("constant", ctypes.c_char_p, [ctypes.c_void_p, ctypes.c_int, _PD, _PD,
-                                           _P(ctypes.c_int)]),
-        ]:
-            fn = getattr(lib, f"uvac_eigen_{name}_{s}")
-            fn.restype, fn.argtypes = res, args
-            self._fn[name] = fn
+        self._fn = {name: _declare(lib, f"uvac_eigen_{name}_{scalar}", res, args)
+                    for name, res, args in _PER_SCALAR}
         self._h = self._fn["create"]()
         if not self._h:
             raise CLibError(f"Eigen harness ({scalar}): {lib.uvac_eigen_last_error().decode()}")
         self.signals = [lib.uvac_eigen_signal_name(i).decode()
                         for i in range(lib.uvac_eigen_n_signals())]
         self.configure(config)
-
-    def _declare_common(self) -> None:
-        lib = self._lib
-        for name, res, args in [
-            ("uvac_eigen_n_signals", ctypes.c_int, []),
-            ("uvac_eigen_signal_name", ctypes.c_char_p, [ctypes.c_int]),
-            ("uvac_eigen_sizes", None, [_P(ctypes.c_int)] * 4),
-            ("uvac_eigen_pose_size", ctypes.c_int, []),
-            ("uvac_eigen_vehicle_name", ctypes.c_char_p, []),
-            ("uvac_eigen_spec_hash", ctypes.c_char_p, []),
-            ("uvac_eigen_has_scalar", ctypes.c_int, [ctypes.c_char_p]),
-            ("uvac_eigen_last_error", ctypes.c_char_p, []),
-            ("uvac_eigen_config_error", ctypes.c_char_p, [ctypes.c_int]),
-        ]:
-            fn = getattr(lib, name)
-            fn.restype, fn.argtypes = res, args
 
     def __del__(self):
         h = getattr(self, "_h", None)

@@ -106,14 +106,11 @@ def build(gen_dir: Path, force: bool = False, scalars=None, require=None) -> Pat
     needed = set(wanted if require is None else require)
     held_file = out_dir / "scalars.txt"  # what the library holds
     held = set(held_file.read_text().split()) if held_file.is_file() else set(every)
-    inputs = [EIGEN_DIR / "shim.cpp", EIGEN_DIR / "uvac_tick.hpp",
-              EIGEN_DIR / "uvac_tick_quaternion.hpp", header]
-    if has_fixed_point():
-        inputs.append(EIGEN_DIR / "fixed_point.hpp")
     flags_file = out_dir / "cxxflags.txt"
-    flags_text = " ".join([cxx, *CXXFLAGS, *eigen_flags]) + "\n"
-    _write_if_changed(flags_file, flags_text)
-    inputs.append(flags_file)
+    _write_if_changed(flags_file, " ".join([cxx, *CXXFLAGS, *eigen_flags]) + "\n")
+    sources = ["shim.cpp", "uvac_tick.hpp", "uvac_tick_quaternion.hpp"] + \
+        (["fixed_point.hpp"] if has_fixed_point() else [])
+    inputs = [EIGEN_DIR / name for name in sources] + [header, flags_file]
     if not force and lib.is_file() and needed <= held:
         built = lib.stat().st_mtime_ns
         if all(p.stat().st_mtime_ns <= built for p in inputs):
@@ -123,7 +120,6 @@ def build(gen_dir: Path, force: bool = False, scalars=None, require=None) -> Pat
     held_bits = 1 | (2 if "float" in wanted else 0) | (4 if "q64" in wanted else 0)
     base = [cxx, *CXXFLAGS, *eigen_flags, f"-I{EIGEN_DIR}", f"-I{out_dir}",
             f"-DUVAC_EIGEN_HELD={held_bits}"]
-    # translation units (double + common, float, q64 + q32) compiled in parallel
     parts = sorted({PARTS[s] for s in wanted})
     objs = [f"{tmp}.part{p}.o" for p in parts]
     procs = [(cmd, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.bindings.clib import read_manifest
+from codegen.bindings.clib import CTYPES, DTYPES, read_manifest
 from codegen.errors import CLibError
 from codegen.export.loop_interface import interface_sizes
 from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,  # noqa: F401
@@ -23,13 +23,10 @@ from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,
                            FLAG_SATURATED, LOG_ROW, LOOP_STRUCTS, RUNTIME_DIR, SAFE_OUTPUTS,
                            SIL_MAX_DELAY, count_dims)
 
-
-_CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
 # the table's scalar C types ("real" is the precision's); on LP64, ctypes' c_ulonglong is c_ulong
 SCALAR_CTYPES = {"int": ctypes.c_int, "unsigned": ctypes.c_uint, "long": ctypes.c_long,
                  "unsigned long": ctypes.c_ulong, "unsigned long long": ctypes.c_ulonglong}
 
-SAFE_ZERO, SAFE_HOLD = SAFE_OUTPUTS["zero"], SAFE_OUTPUTS["hold"]
 MAX_DELAY = SIL_MAX_DELAY   # UVAC_SIL_MAX_DELAY: ticks of measurement delay the plant holds
 
 
@@ -52,7 +49,7 @@ def log_layout(n_b: int, m: int, pose: int = 6) -> dict[str, slice]:
 def struct_types(manifest: dict, precision: str) -> dict[str, type]:
     """{struct name: ctypes.Structure} of the loop's structs and the SIL plant for a folder's
     manifest and a precision, field by field from codegen/facts.py LOOP_STRUCTS."""
-    sizes, real = interface_sizes(manifest), _CTYPE[precision]
+    sizes, real = interface_sizes(manifest), CTYPES[precision]
     out: dict[str, type] = {}
     for name, fields in LOOP_STRUCTS.items():
         members = []
@@ -94,41 +91,37 @@ class LoopLibrary:
             raise CLibError(f"{gen_dir}: generated without a [control] table: no loop to build")
         self.prefix = self.manifest["prefix"]
         self.precision = precision
-        self.dtype = np.float64 if precision == "double" else np.float32
+        self.dtype = DTYPES[precision]
         self._lib = ctypes.CDLL(str(build_loop(self.gen_dir, precision)))
-        R = _CTYPE[precision]
-        n_b = len(self.manifest["control"]["theta_b"])
-        m = len(self.manifest["allocation"]["thrusters"])
-        n_theta = len(self.manifest["theta"])
-        self.n_b, self.m, self.n_theta = n_b, m, n_theta
+        self._R = R = CTYPES[precision]
+        self.n_b = n_b = len(self.manifest["control"]["theta_b"])
+        self.m = m = len(self.manifest["allocation"]["thrusters"])
         self.period = self.manifest["control"]["period"]
         self.quaternion = self.manifest["control"].get("attitude", "euler") == "quaternion"
-        pose = 7 if self.quaternion else 6
+        self.pose = pose = 7 if self.quaternion else 6
         types = struct_types(self.manifest, precision)
         Config, Measurement, Setpoint = types["config"], types["measurement"], types["setpoint"]
         Output, State, Plant = types["output"], types["state"], types["plant"]
         self.Config, self.Measurement, self.Setpoint = Config, Measurement, Setpoint
         self.Output, self.State, self.Plant = Output, State, Plant
-        self.pose = pose
         self.log_layout = log_layout(n_b, m, pose)
         self.log_cols = sum(w for _, w in LOG_FIELDS(n_b, m, pose))
         self._check_sizes()
         p, P = self.prefix, ctypes.POINTER
+        PR = P(R)
         self._default_config = self._fn(f"{p}_default_config", None, [P(Config)])
         self._init = self._fn(f"{p}_init", ctypes.c_int, [P(State), P(Config)])
         self._config_error = self._fn(f"{p}_config_error", ctypes.c_char_p, [ctypes.c_int])
         self._step = self._fn(f"{p}_step", ctypes.c_uint, [P(State), P(Measurement), P(Setpoint), P(Output)])
-        self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), P(R)])
+        self._plant_init = self._fn(f"{p}_plant_init", None, [P(Plant), PR])
         self._sil_run = self._fn(f"{p}_sil_run", ctypes.c_long,
-                                 [P(State), P(Plant), P(R), ctypes.c_long, ctypes.c_int, P(R)])
-        self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), P(R), R])
-        PR = P(R)
+                                 [P(State), P(Plant), PR, ctypes.c_long, ctypes.c_int, PR])
+        self._plant_step = self._fn(f"{p}_plant_step", ctypes.c_int, [P(Plant), PR, R])
         self._allocate = self._fn(f"{p}_allocate", ctypes.c_int, [PR, PR])
         self._saturate = self._fn(f"{p}_saturate", ctypes.c_int, [PR, PR, PR])
         self._wrench = self._fn(f"{p}_wrench", None, [PR, PR])
         self._to_command = self._fn(f"{p}_thrust_to_command", None, [PR, PR])
         self._to_thrust = self._fn(f"{p}_command_to_thrust", None, [PR, PR])
-        self._R = R
 
     def _fn(self, name, restype, argtypes):
         try:
@@ -193,10 +186,13 @@ class LoopLibrary:
         arr = np.zeros(n, dtype=self.dtype)
         return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
 
+    def _map(self, fn, x, n_in: int, n_out: int) -> np.ndarray:
+        (_, px), (y, py) = self._vec(x, n_in), self._out(n_out)
+        fn(px, py)
+        return y.astype(float)
+
     def allocate(self, tau) -> np.ndarray:
-        (_, t), (f, pf) = self._vec(tau, 6), self._out(self.m)
-        self._allocate(t, pf)
-        return f.astype(float)
+        return self._map(self._allocate, tau, 6, self.m)
 
     def saturate(self, f) -> tuple[np.ndarray, float, bool]:
         (_, pf), (fs, pfs) = self._vec(f, self.m), self._out(self.m)
@@ -205,19 +201,13 @@ class LoopLibrary:
         return fs.astype(float), float(scale.value), bool(saturated)
 
     def wrench(self, f) -> np.ndarray:
-        (_, pf), (tau, pt) = self._vec(f, self.m), self._out(6)
-        self._wrench(pf, pt)
-        return tau.astype(float)
+        return self._map(self._wrench, f, self.m, 6)
 
     def thrust_to_command(self, f) -> np.ndarray:
-        (_, pf), (n, pn) = self._vec(f, self.m), self._out(self.m)
-        self._to_command(pf, pn)
-        return n.astype(float)
+        return self._map(self._to_command, f, self.m, self.m)
 
     def command_to_thrust(self, n) -> np.ndarray:
-        (_, pn), (f, pf) = self._vec(n, self.m), self._out(self.m)
-        self._to_thrust(pn, pf)
-        return f.astype(float)
+        return self._map(self._to_thrust, n, self.m, self.m)
 
     def columns(self, log: np.ndarray) -> dict[str, np.ndarray]:
         """A sil_run() log split by field (see :func:`log_layout`); 1-wide fields as vectors."""

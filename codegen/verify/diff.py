@@ -26,19 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from codegen.bindings.clib import Library, read_manifest
-from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION, NORM_FLOOR
+from codegen.verify.functions import NORM_FLOOR, bound
 from codegen.verify.samples import controller_samples, sample_control_inputs, sample_inputs
 from codegen.verify.manifest_diff import manifest_changes, signature
 
 PARAMETER_INPUTS = ("theta", "theta_hat", "theta_b")
-ALLOCATION_FUNCTIONS = ("allocate", "thrust_to_command", "command_to_thrust")
 EQUIVALENT, CHANGED, INCOMPATIBLE = "equivalent", "changed", "incompatible"
-
-
-def bound(precision: str, function: str) -> float:
-    if precision == "double":
-        return DOUBLE_BOUND
-    return FLOAT_BOUND_BY_FUNCTION.get(function, FLOAT_BOUND)
 
 
 @dataclass

@@ -51,7 +51,10 @@ class VehicleResult:
         return all(r[3] for r in self.rows)
 
 
-def _rel(a, b, floor=1.0):
+def _rel(a, b, floor=1.0) -> float:
+    """The largest relative difference over the ticks, |a - b| / max(|b|, floor) (rows of a
+    tick's vector, or one number a tick)."""
+    a, b = np.atleast_2d(a.T).T, np.atleast_2d(b.T).T
     return float((np.linalg.norm(a - b, axis=1) / np.maximum(np.linalg.norm(b, axis=1), floor)).max())
 
 
@@ -74,7 +77,7 @@ def _mission(sim, duration, loop=None):
     return r, meas, sps, config
 
 
-def _fixed_closed_loop(gen_dir, sim, scalar, duration, config, sps):
+def _fixed_closed_loop(gen_dir, sim, scalar, config, sps):
     """The Eigen controller in `scalar` flying the C SIL plant (double), tick by tick."""
     from codegen.bindings.eigen import EigenTick
     from codegen.bindings.loop import LoopLibrary
@@ -124,7 +127,7 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
             _rel(fl["tau"], rf.stacked("tau")[:kf]), BOUNDS["float"])
     e_f = rf.stacked("e")
     rms_c = float(np.sqrt(np.mean(np.sum(e_f * e_f, axis=1))))
-    rms_e, _ = _fixed_closed_loop(gen_dir, sim, "float", 60.0, config, sps_f)
+    rms_e, _ = _fixed_closed_loop(gen_dir, sim, "float", config, sps_f)
     res.add(f"Eigen<float> closed loop (60 s): |RMS - RMS of the float C loop| (C: {rms_c:.4g})",
             abs(rms_e - rms_c), Q64_TRACKING_ABS + 0.01 * rms_c)
 
@@ -138,10 +141,9 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
         res.add("Eigen<Q64> constants that saturate", float(len(q["saturated_constants"])), 0)
         res.headroom = {s: math.log2(Q64_MAX / max(abs(lo), abs(hi), 2.0 ** -Q64_FRAC))
                         for s, (lo, hi) in q["ranges"].items() if np.isfinite(lo) and np.isfinite(hi)}
-        rms_d, _ = _fixed_closed_loop(gen_dir, sim, "double", min(duration, 60.0), config,
-                                      sps[:int(round(min(duration, 60.0) / sim.control["period"])) + 1])
-        rms_q, ovf = _fixed_closed_loop(gen_dir, sim, "q64", min(duration, 60.0), config,
-                                        sps[:int(round(min(duration, 60.0) / sim.control["period"])) + 1])
+        sps_60 = sps[:int(round(min(duration, 60.0) / sim.control["period"])) + 1]
+        rms_d, _ = _fixed_closed_loop(gen_dir, sim, "double", config, sps_60)
+        rms_q, ovf = _fixed_closed_loop(gen_dir, sim, "q64", config, sps_60)
         res.add("Q64 closed loop: RMS |e| (double closed loop: %.5g)" % rms_d, rms_q, None)
         res.add("Q64 closed loop: |RMS_q64 - RMS_double|", abs(rms_q - rms_d), Q64_TRACKING_ABS + 0.01 * rms_d)
         res.add("Q64 closed loop overflows", float(ovf), 0)
@@ -206,11 +208,6 @@ def pole_configs(setup) -> dict[str, dict]:
                           "diagnostics_every": 3}}
 
 
-def _rel_rows(a, b, floor=1.0) -> np.ndarray:
-    a, b = np.atleast_2d(a.T).T, np.atleast_2d(b.T).T
-    return np.linalg.norm(a - b, axis=1) / np.maximum(np.linalg.norm(b, axis=1), floor)
-
-
 def compare_ticks(gen_dir: Path, scalar: str, config: dict, meas, sps, reference: dict) -> dict:
     """Eigen<scalar> vs ``reference`` (the oracle's :func:`codegen.oracle.replay`) over scripted
     ticks: the largest relative differences of tau, f, V, L (floor 1), |n|, x_r, and the ticks
@@ -218,9 +215,9 @@ def compare_ticks(gen_dir: Path, scalar: str, config: dict, meas, sps, reference
     from codegen.bindings import eigen
 
     e, ref = eigen.replay(gen_dir, scalar, meas, sps, config), reference
-    return {"ticks": len(meas), "tau": float(_rel_rows(e["tau"], ref["tau"]).max()),
-            "f": float(_rel_rows(e["f"], ref["f"]).max()), "n": float(np.abs(e["n"] - ref["n"]).max()),
-            "V": float(_rel_rows(e["V"], ref["V"]).max()), "L": float(_rel_rows(e["L"], ref["L"]).max()),
+    return {"ticks": len(meas), "tau": _rel(e["tau"], ref["tau"]), "f": _rel(e["f"], ref["f"]),
+            "n": float(np.abs(e["n"] - ref["n"]).max()), "V": _rel(e["V"], ref["V"]),
+            "L": _rel(e["L"], ref["L"]),
             "x_r": float(np.abs(e["x_r"] - ref["x_r"]).max()),
             "flag_mismatches": np.flatnonzero(e["flags"] != ref["flags"]).tolist(),
             "flags": e["flags"], "ref_flags": ref["flags"], "scale": e["scale"],

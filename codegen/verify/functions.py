@@ -30,39 +30,39 @@ FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4, "plant_rk
 NORM_FLOOR = 1e-9
 
 
+def bound(precision: str, function: str) -> float:
+    """The rung-1 bound on the norm-wise relative error of a function's outputs."""
+    if precision == "double":
+        return DOUBLE_BOUND
+    return FLOAT_BOUND_BY_FUNCTION.get(function, FLOAT_BOUND)
+
+
 @dataclass
 class ErrorStat:
     max_abs: float = 0.0
     max_rel: float = 0.0
-    worst_sample: int = -1
 
-    def add(self, got: np.ndarray, want: np.ndarray, sample: int) -> None:
+    def add(self, got: np.ndarray, want: np.ndarray) -> None:
         diff = float(np.linalg.norm(got - want))
         rel = diff / max(float(np.linalg.norm(want)), NORM_FLOOR)
         self.max_abs = max(self.max_abs, diff)
         if rel > self.max_rel:
-            self.max_rel, self.worst_sample = rel, sample
+            self.max_rel = rel
 
 
 @dataclass
 class Report:
     samples: int
     rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
-    bounds: dict[str, float] = field(default_factory=lambda: {"double": DOUBLE_BOUND, "float": FLOAT_BOUND})
     near_singular: int = 0  # model samples with pitch within 1e-3 rad of +-90 deg
     spec: list = field(default_factory=list)  # SpecCheck rows (codegen.verify_spec)
 
     def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
         return self.rows.setdefault((precision, fn, out), ErrorStat())
 
-    def bound(self, precision: str, fn: str) -> float:
-        if precision == "float":
-            return FLOAT_BOUND_BY_FUNCTION.get(fn, self.bounds["float"])
-        return self.bounds[precision]
-
     @property
     def failures(self) -> list[tuple[str, str, str]]:
-        return [k for k, s in self.rows.items() if not s.max_rel <= self.bound(k[0], k[1])]
+        return [k for k, s in self.rows.items() if not s.max_rel <= bound(k[0], k[1])]
 
     @property
     def spec_failures(self) -> list:
@@ -81,14 +81,15 @@ class Report:
         head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
                 f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
         lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
-                 f"|c - o| / |o|; double bound {self.bounds['double']:.0e}", head, "-" * len(head)]
+                 f"|c - o| / |o|; double bound {DOUBLE_BOUND:.0e}", head, "-" * len(head)]
         keys = list(dict.fromkeys((fn, out) for _, fn, out in self.rows))   # the manifest's order
         for fn, out in keys:
             d = self.rows.get(("double", fn, out), ErrorStat())
             f = self.rows.get(("float", fn, out), ErrorStat())
             bad = [p for p in ("double", "float") if (p, fn, out) in self.failures]
             lines.append(f"{fn:<18} {out:<10} {d.max_abs:11.2e} {d.max_rel:11.2e} {f.max_abs:11.2e} "
-                         f"{f.max_rel:11.2e} {self.bound('float', fn):11.0e}  {'FAIL ' + ','.join(bad) if bad else 'ok'}")
+                         f"{f.max_rel:11.2e} {bound('float', fn):11.0e}  "
+                         f"{'FAIL ' + ','.join(bad) if bad else 'ok'}")
         return "\n".join(lines)
 
 
@@ -228,14 +229,14 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     # preallocated ctypes buffers per function: the per-call marshalling was ~1 s of 500 samples
     bound = {(p, fn): libs[p].bind(fn) for p, calls in (cases[0][1] if cases else {}).items()
              for fn, _, _ in calls}
-    for k, (near_singular, per_precision) in enumerate(cases):
+    for near_singular, per_precision in cases:
         report.near_singular += near_singular
         for precision, calls in per_precision.items():
             for fn, args, want in calls:
                 f = bound[precision, fn]
                 for out, got in zip(f.output_names, f(**args)):
                     report.stat(precision, fn, out).add(np.asarray(got, dtype=np.float64),
-                                                        want[out], k)
+                                                        want[out])
     return report
 
 

@@ -80,11 +80,11 @@ def spec_checks(manifest: dict, spec_path, libs: dict) -> list[SpecCheck]:
     _allocation_checks(manifest["allocation"], v, libs, man, const, out)
     c = manifest.get("control")
     if c:
-        _control_checks(c, v, spec_path, names, theta, libs, man, const, out)
+        _control_checks(c, spec_path, names, man, const, out)
     return out
 
 
-def _control_checks(c, v, spec_path, names, theta, libs, man, const, out) -> None:
+def _control_checks(c, spec_path, names, man, const, out) -> None:
     base = [p["name"] for p in c["theta_b"]]
     setup = oracle.controller_setup(spec_path, base, names)
     P = oracle.base_map(names, base)

@@ -114,11 +114,11 @@ def build_target(gen_dir: Path, target: Target, build_dir: Path, cycles: bool = 
         flags = ["-fstack-usage", "-fcallgraph-info=su"] if src.parent != TARGET_DIR else []
         return flags + (["-DPIL_CYCLES"] if src.name == "pil_main.c" and cycles else [])
 
+    sources = _sources(gen_dir, target.precision) + [TARGET_DIR / "pil_main.c",
+                                                     TARGET_DIR / "startup.c"]
+    includes = [Path(gen_dir).resolve() / target.precision, RUNTIME_DIR / "include", build_dir]
     elf = build_dir / ("pil_cycles.elf" if cycles else "pil.elf")
-    return cross_build(target, _sources(gen_dir, target.precision) + [TARGET_DIR / "pil_main.c",
-                                                                      TARGET_DIR / "startup.c"],
-                       [Path(gen_dir).resolve() / target.precision, RUNTIME_DIR / "include", build_dir],
-                       elf, f"{target.name} link", extra, link_map=True)
+    return cross_build(target, sources, includes, elf, f"{target.name} link", extra, link_map=True)
 
 
 def cross_build(target: Target, sources: list[Path], includes: list[Path], elf: Path, what: str,

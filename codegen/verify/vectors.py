@@ -29,8 +29,7 @@ from codegen import oracle
 from codegen.export.check_program import (LOOP_CHECKS, SEGMENT_INTS, SEGMENT_REALS,
                                           ReferenceVectors, function_layout, loop_layout)
 from codegen.verify import scripts
-from codegen.verify.functions import (DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION,
-                                      function_oracles, plant_rk4_oracle)
+from codegen.verify.functions import bound, function_oracles, plant_rk4_oracle
 from codegen.verify.samples import controller_samples, sample_pairs
 
 SAMPLES, SEED = 6, 14
@@ -67,9 +66,7 @@ def function_vectors(manifest: dict, spec_path: Path):
             want = checks[f["name"]](args)
             rows[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
             rows[f["name"]][1].append(np.concatenate([np.ravel(want[p["name"]]) for p in f["outputs"]]))
-    bounds = {"double": {fn: DOUBLE_BOUND for fn in rows},
-              "float": {fn: FLOAT_BOUND_BY_FUNCTION.get(fn, FLOAT_BOUND) for fn in rows}}
-    return rows, bounds
+    return rows, {p: {fn: bound(p, fn) for fn in rows} for p in ("double", "float")}
 
 
 # --- the loop ---------------------------------------------------------------------------------
@@ -140,22 +137,26 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
         inputs += ins
         outputs += outs
         flags += fl
+        counts = _counts(manifest, fl, [(ins, full["pitch_margin"])]).items()
         notes.append(f"loop segment {len(segments) - 1} ({name}{', double only' if double_only else ''}): "
-                     f"{ticks} ticks, " + _coverage(manifest, fl, ins, full))
-    bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND,
-                         "loop_n": LOOP_DOUBLE_N,
+                     f"{ticks} ticks, " + ", ".join(f"{n.lower()} {c}" for n, c in counts if c))
+    bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND, "loop_n": LOOP_DOUBLE_N,
                          "loop_scale": LOOP_DOUBLE_BOUND},
               "float": {f"loop_{k}": LOOP_FLOAT_BOUND for k in LOOP_CHECKS}}
     return segments, inputs, outputs, flags, bounds, notes
 
 
-def _coverage(manifest: dict, flags, inputs, config) -> str:
+def _counts(manifest: dict, flags, runs) -> dict[str, int]:
+    """Ticks with each flag bit set; with ``attitude = "quaternion"`` also the ticks of each class
+    of :func:`codegen.verify.scripts.pose_coverage` over ``runs`` [(inputs, pitch_margin)]."""
     bits = manifest["loop"]["flags"]
-    counts = {name.lower(): sum(1 for f in flags if f & bit) for name, bit in bits.items()}
+    counts = {name: sum(1 for f in flags if f & bit) for name, bit in bits.items()}
     if _quaternion(manifest):
-        counts.update(scripts.pose_coverage(inputs, config["pitch_margin"],
-                                       manifest["loop"]["quaternion_tolerance"]))
-    return ", ".join(f"{n} {c}" for n, c in counts.items() if c)
+        for rows, margin in runs:
+            for k, c in scripts.pose_coverage(rows, margin,
+                                              manifest["loop"]["quaternion_tolerance"]).items():
+                counts[k] = counts.get(k, 0) + c
+    return counts
 
 
 def _quaternion(manifest: dict) -> bool:
@@ -170,14 +171,8 @@ def coverage(vectors: ReferenceVectors, manifest: dict, double_only: bool | None
     +-90 deg, non-unit and normalised quaternions); FAULT_PITCH is counted too (it must be 0)."""
     segs = [s for s in vectors.segments if double_only is None or bool(s["double_only"]) == double_only]
     flags = [f for s in segs for f in vectors.loop_flags[s["first"]:s["first"] + s["ticks"]]]
-    counts = {name: sum(1 for f in flags if f & bit) for name, bit in manifest["loop"]["flags"].items()}
-    if _quaternion(manifest):
-        for s in segs:
-            rows = vectors.loop_inputs[s["first"]:s["first"] + s["ticks"]]
-            for k, c in scripts.pose_coverage(rows, s["pitch_margin"],
-                                         manifest["loop"]["quaternion_tolerance"]).items():
-                counts[k] = counts.get(k, 0) + c
-    return counts
+    return _counts(manifest, flags, [(vectors.loop_inputs[s["first"]:s["first"] + s["ticks"]],
+                                      s["pitch_margin"]) for s in segs])
 
 
 # --- everything -------------------------------------------------------------------------------
