@@ -121,9 +121,7 @@ class Library:
 
     @property
     def theta_nominal(self) -> np.ndarray:
-        n = len(self.manifest["theta"])
-        arr = (self._real * n).in_dll(self._lib, f"{self.prefix}_theta_nominal")
-        return np.array(arr[:], dtype=np.float64)
+        return self.constant("theta_nominal", len(self.manifest["theta"]))
 
     def constant(self, symbol: str, n: int, integer: bool = False) -> np.ndarray:
         """The exported constant array ``<prefix>_<symbol>[n]`` as float64 (or int) values."""
@@ -158,29 +156,20 @@ class Library:
         unknown = set(inputs) - known
         if unknown:
             raise CLibError(f"{name}: unknown input(s) {sorted(unknown)} (takes {sorted(known)})")
-        keep, args = [], []
+        given = {}
         for p in f["inputs"]:
             value = inputs.get(p["name"])
             if value is None:
                 if p["default"] is None:
                     raise CLibError(f"{name}: input {p['name']!r} is required")
-                args.append(None)  # the C wrapper applies the default for NULL
-                continue
-            arr = np.ascontiguousarray(np.asarray(value, dtype=np.float64).reshape(-1), dtype=self._dtype)
+                continue  # NULL: the C wrapper applies the default
+            arr = np.asarray(value, dtype=np.float64).reshape(-1)
             want = p["shape"][0] * p["shape"][1]
             if arr.size != want:
                 raise CLibError(f"{name}: input {p['name']!r} must have {want} elements (got {arr.size})")
-            keep.append(arr)
-            args.append(arr.ctypes.data_as(ctypes.POINTER(self._real)))
-        outs = {}
-        for p in f["outputs"]:
-            arr = np.zeros(p["shape"][0] * p["shape"][1], dtype=self._dtype)
-            outs[p["name"]] = arr
-            args.append(arr.ctypes.data_as(ctypes.POINTER(self._real)))
-        rc = self._entry[name](*args)
-        if rc != 0:
-            raise CLibError(f"{f['c_symbol']} returned {rc}")
-        return {p["name"]: _shaped(outs[p["name"]], p["shape"]) for p in f["outputs"]}
+            given[p["name"]] = arr
+        outs = BoundFunction(self, name)(**given)
+        return {p["name"]: a.astype(np.float64) for p, a in zip(f["outputs"], outs)}
 
 
 class BoundFunction:
@@ -214,9 +203,3 @@ class BoundFunction:
         if rc != 0:
             raise CLibError(f"{self.name} returned {rc}")
         return [a.reshape(s) if s[1] > 1 else a for a, s in zip(self._out, self._shapes)]
-
-
-def _shaped(arr: np.ndarray, shape) -> np.ndarray:
-    rows, cols = shape
-    out = arr.astype(np.float64)
-    return out.reshape(rows, cols) if cols > 1 else out

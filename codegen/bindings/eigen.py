@@ -76,17 +76,6 @@ def _ptr(arr: np.ndarray):
     return arr.ctypes.data_as(_PD)
 
 
-def _config(config: Optional[Mapping]) -> dict:
-    cfg = dict(DEFAULT_CONFIG)
-    if config:
-        unknown = sorted(set(config) - set(DEFAULT_CONFIG))
-        if unknown:
-            raise ValueError(f"unknown loop config key(s) {unknown}; known: "
-                             f"{sorted(DEFAULT_CONFIG)}")
-        cfg.update(config)
-    return cfg
-
-
 class EigenTick:
     """One instance of the Eigen tick of a generated vehicle, in one scalar.
 
@@ -140,7 +129,11 @@ class EigenTick:
     # -- config and state ---------------------------------------------------------------------
     def configure(self, config: Optional[Mapping] = None) -> None:
         """Apply a loop config and reset the state (like the C loop's init())."""
-        cfg = _config(config)
+        unknown = sorted(set(config or ()) - set(DEFAULT_CONFIG))
+        if unknown:
+            raise ValueError(f"unknown loop config key(s) {unknown}; known: "
+                             f"{sorted(DEFAULT_CONFIG)}")
+        cfg = {**DEFAULT_CONFIG, **(config or {})}
         safe = cfg["safe_output"]
         if isinstance(safe, str):
             if safe not in ("zero", "hold"):
@@ -215,9 +208,8 @@ class EigenTick:
             block = log[:, col:col + width]
             out[key] = block[:, 0].copy() if width == 1 else block.copy()
             col += width
-        out["flags"] = out["flags"].astype(np.int64)
-        out["started"] = out["started"].astype(bool)
-        out["overflows"] = out["overflows"].astype(np.int64)
+        for key, dtype in (("flags", np.int64), ("started", bool), ("overflows", np.int64)):
+            out[key] = out[key].astype(dtype)
         return out
 
     def command(self, i: int, f: float) -> float:

@@ -234,22 +234,16 @@ class LoopLibrary:
             raise ValueError(f"eta0: must have {self.pose} numbers, the loop's pose (got {len(eta0)})")
         self._plant_init(ctypes.byref(p), (self._R * self.pose)(*eta0))
         dyn = thrusters if thrusters is not None else thruster_dynamics(self.manifest)
-        for key in ("time_constant", "rate_limit", "deadband"):
-            getattr(p, key)[:] = [float(v) for v in dyn[key]]
+        fields = {key: dyn[key] for key in ("time_constant", "rate_limit", "deadband")}
         if not 0 <= int(delay) <= MAX_DELAY:
             raise ValueError(f"delay: must be 0..{MAX_DELAY} ticks (got {delay})")
         p.delay = int(delay)
-        p.current[:] = list(map(float, current))
-        if external is not None:
-            p.external[:] = list(map(float, external))
-        if noise is not None:
-            p.noise[:] = list(map(float, noise))
         if seed is not None:
             p.rng = (int(seed) * 0x9E3779B97F4A7C15 + 1) % 2**64 or 1
-        if theta is not None:
-            p.theta[:] = list(map(float, theta))
-        if theta_b is not None:
-            p.theta_b[:] = list(map(float, theta_b))
+        fields.update(current=current, external=external, noise=noise, theta=theta, theta_b=theta_b)
+        for key, values in fields.items():
+            if values is not None:
+                getattr(p, key)[:] = [float(v) for v in values]
         return p
 
     def sil_run(self, state, plant, setpoints: np.ndarray, substeps: int, log=None) -> np.ndarray:

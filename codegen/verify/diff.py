@@ -73,11 +73,7 @@ class DiffReport:
 
     @property
     def changed_functions(self) -> list[str]:
-        seen = []
-        for o in self.outputs:
-            if o.changed and o.function not in seen:
-                seen.append(o.function)
-        return seen
+        return list(dict.fromkeys(o.function for o in self.outputs if o.changed))
 
     @property
     def verdict(self) -> str:
@@ -142,9 +138,8 @@ def _inputs(rng, samples: int, man: dict) -> list[tuple[dict, dict]]:
 
 
 def _call(lib, f: dict, xin: dict, nominal: bool) -> dict:
-    args = {p["name"]: (None if nominal and p["name"] in PARAMETER_INPUTS else xin[p["name"]])
-            for p in f["inputs"]}
-    return lib.call(f["name"], **{k: v for k, v in args.items() if v is not None})
+    return lib.call(f["name"], **{p["name"]: xin[p["name"]] for p in f["inputs"]
+                                  if not (nominal and p["name"] in PARAMETER_INPUTS)})
 
 
 def _compare_functions(report: DiffReport, libs: dict, common: list[dict], samples,

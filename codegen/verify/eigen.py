@@ -1,13 +1,8 @@
 """`uvac verify --eigen` / `make verify-eigen`: the missions through the C loop, the oracle and
-the Eigen harness in double, float and fixed point; a markdown report; a verdict.
-
-- Eigen<double> vs the C loop (double): tau, f, n at every tick of every shipped mission.
-- Eigen<float> vs the float C loop, replaying the float run's measurements.
-- the oracle (numpy) vs the C loop over the first 30 s of each mission.
-- Eigen<Q64> (Q31.32): replay error against Eigen<double> in relative terms and in LSB, overflow
-  count, range headroom in bits per signal; and its own closed loop (the fixed-point controller
-  flying the SIL plant) against the double closed loop: tracking RMS and its difference.
-- Eigen<Q32> (Q15.16) as the deliberately narrow format: its overflows must be detected.
+the Eigen harness in double, float and fixed point (Q64 = Q31.32 replayed and in its own closed
+loop against double, with its headroom per signal; Q32 = Q15.16, the deliberately narrow format
+whose overflows must be detected); a markdown report; a verdict (docs/verification.md, "The
+Eigen harness").
 
 Both attitudes fly the same missions; a folder with ``attitude = "quaternion"`` has its Eigen
 tick checked against the oracle's tick over the scripted ticks through pitch +-90 deg too

@@ -1,8 +1,5 @@
-"""Rung 1 of the verification ladder: generated C (double and float) against the oracle.
-
-Inputs are random and adversarial: attitudes anywhere (also far outside (-pi, pi]), pitch within
-1e-3 rad of +-90 deg, zero states, large velocities and currents, and parameter vectors perturbed
-around the nominal one (with non-zero couplings), kept physical (M positive definite).
+"""Rung 1 of the verification ladder: generated C (double and float) against the oracle, over
+the random and adversarial inputs of :mod:`codegen.verify.samples` (docs/verification.md).
 
 The float build is judged against the oracle evaluated at the float-rounded inputs, so the bound
 measures the arithmetic of the float code, not the rounding of its inputs.
@@ -73,11 +70,9 @@ class Report:
         return not self.failures and not self.spec_failures and self.samples > 0
 
     def table(self) -> str:
+        """The spec-level checks, then one line per function output."""
         from codegen.verify.spec_checks import table as spec_table
 
-        return spec_table(self.spec) + "\n\n" + self.function_table()
-
-    def function_table(self) -> str:
         head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
                 f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
         lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
@@ -90,7 +85,7 @@ class Report:
             lines.append(f"{fn:<18} {out:<10} {d.max_abs:11.2e} {d.max_rel:11.2e} {f.max_abs:11.2e} "
                          f"{f.max_rel:11.2e} {bound('float', fn):11.0e}  "
                          f"{'FAIL ' + ','.join(bad) if bad else 'ok'}")
-        return "\n".join(lines)
+        return spec_table(self.spec) + "\n\n" + "\n".join(lines)
 
 
 def control_oracle(setup):

@@ -52,10 +52,6 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=No
     done. Returns a callable that waits for that process and raises if it failed (None when
     nothing was generated). The old vectors go first, so an interrupted run leaves the folder
     stale."""
-    if on_code is None:
-        pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_folder,
-                                  required=(VECTORS_FILE,))
-        return None
     pending = []
 
     def render_files(spec, precisions):
@@ -66,8 +62,8 @@ def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, on_code=No
         pending.append(_vectors_meanwhile(files, Path(gen_dir)))
         return files   # written already: the pipeline finds nothing changed
 
-    pipeline.ensure_generated(spec, gen_dir, precisions, log, render_files=render_files,
-                              required=(VECTORS_FILE,))
+    pipeline.ensure_generated(spec, gen_dir, precisions, log, required=(VECTORS_FILE,),
+                              render_files=render_folder if on_code is None else render_files)
     return pending[0] if pending else None
 
 

@@ -3,20 +3,8 @@ reference vectors (:mod:`codegen.verify.vectors`: a short closed loop of the ora
 set-point steps that saturate and every fault kind injected into the measurements) and the
 scripted ticks through pitch +-90 deg of the Eigen report (:mod:`codegen.verify.eigen`).
 
-* **Euler segments**: a mission with faults of every kind (NaN / Inf, range, pitch), safe output
-  zero; hold with the diagnostics every third tick; hold with the range limits opened so that
-  huge inputs reach the law and fault internally (inputs beyond float's range: double only).
-* **Quaternion segments** (mirroring the Euler ones, minus the pitch fault): a mission with
-  set-point steps that saturate and a yaw step the short way round, NaN / +-Inf in every input
-  element class, non-unit measured and set-point quaternions (faults), nearly unit ones that the
-  loop normalises, the set-point quaternion's sign flipped, range faults and recovery; a pitch-up
-  through +90 deg with hold output and diagnostics every third tick, faulted at the pole; a
-  nose-down vertical hold (-90 deg) with fixed estimates; the internal fault (double only).
-* **Scripted ticks** (``scripted_ticks``, poses [p; q]): pitch swept from -100 deg to +100 deg,
-  through both poles, the set-point the same sweep 0.3 s ahead; the set-point quaternion given as
-  -q_d for a stretch and the measured one as -q for another; yaw across +-180 deg; and faulted
-  ticks: NaN / Inf in eta, nu and x_d, non-unit quaternions beyond the tolerance (faults) and
-  within it (normalised), a range fault, two consecutive faults.
+Each segment of the two tables (one per attitude) names what it covers and maps ticks to the
+corruptions injected; docs/selftest.md, "The reference vectors", says what each run shows.
 
 Deterministic: no clock, no random numbers, no C.
 """
@@ -172,7 +160,9 @@ def _faults(meas: np.ndarray, sps: np.ndarray) -> None:
 
 def scripted_ticks(n: int = N_TICKS, faults: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(measurements (n, 13) [p; q | nu], set-points (n, 7) [p_d; q_d]): the first n ticks of
-    the script above (with its faults, when asked for, where they fall within them)."""
+    a script that sweeps pitch from -100 deg to +100 deg through both poles, the set-point the
+    same sweep 0.3 s ahead, yaw across +-180 deg, stretches given as -q_d and as -q (with the
+    faults of ``_faults``, when asked for, where they fall within the n ticks)."""
     full = max(n, N_TICKS)
     k = np.arange(full)
     pitch = -1.75 + 3.5 * k / (N_TICKS - 1)            # -100 deg .. +100 deg over N_TICKS

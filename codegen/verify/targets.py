@@ -49,7 +49,6 @@ TARGETS = {
 }
 
 
-
 def toolchain_missing() -> str | None:
     """Why the target tests cannot run here, or None."""
     for tool in ("arm-none-eabi-gcc", "qemu-system-arm"):

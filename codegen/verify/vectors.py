@@ -2,19 +2,15 @@
 computed by the independent oracle from the folder's manifest (names) and spec.toml (numbers).
 
 * **Functions:** every generated function at :data:`SAMPLES` inputs drawn like rung 1's
-  (:func:`codegen.verify.samples.sample_inputs`: the zero state at the nominal parameters,
-  pitch within 1e-3 rad of +-90 deg, large velocities and current, angles far outside (-pi, pi],
-  zero velocity, a generic state), rounded to float so that both builds see the same inputs.
-  Bounds: the measured ones of rung 1 (``DOUBLE_BOUND``, ``FLOAT_BOUND``,
-  ``FLOAT_BOUND_BY_FUNCTION``).
+  (:mod:`codegen.verify.samples`), rounded to float so that both builds see the same inputs,
+  with rung 1's bounds (:func:`codegen.verify.functions.bound`).
 * **Loop:** a short closed loop of the oracle's tick (:class:`codegen.oracle.OracleLoop`) and the
   oracle's plant (plant_rk4's oracle, 30 % parameter error, a current), measured in float, over
-  the segments of the folder's attitude (:mod:`codegen.verify.scripts`: set-point steps that
-  saturate the thrusters and every fault kind injected into the measurements; with
-  ``attitude = "quaternion"`` no pitch fault, poles crossed, non-unit quaternions). The
-  FAULT_INTERNAL ticks need inputs beyond float's range: only the double build replays them.
+  the segments of the folder's attitude (:mod:`codegen.verify.scripts`). The FAULT_INTERNAL
+  ticks need inputs beyond float's range: only the double build replays them.
 
-Deterministic: fixed seed and schedule, no clock, no C.
+docs/selftest.md, "The reference vectors", says what they cover. Deterministic: fixed seed
+and schedule, no clock, no C.
 """
 
 from __future__ import annotations
