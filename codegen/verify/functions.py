@@ -185,12 +185,9 @@ def function_oracles(manifest: dict, spec_path):
     the manifest."""
     names = [p["name"] for p in manifest["theta"]]
     checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
-    generated = {f["name"] for f in manifest["functions"]}
     att = oracle.ATTITUDES[(manifest.get("control") or {}).get("attitude", "euler")]
-    if "plant_dynamics" in generated:
-        checks["plant_dynamics"] = lambda x: plant_oracle(x, names, att)
-    if "plant_rk4" in generated:
-        checks["plant_rk4"] = lambda x: plant_rk4_oracle(x, names, att)
+    checks["plant_dynamics"] = lambda x: plant_oracle(x, names, att)
+    checks["plant_rk4"] = lambda x: plant_rk4_oracle(x, names, att)
     setup = None
     if manifest.get("control"):
         setup = oracle.controller_setup(spec_path, [p["name"] for p in manifest["control"]["theta_b"]], names)

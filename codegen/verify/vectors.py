@@ -48,7 +48,8 @@ def f32(x) -> np.ndarray:
 # --- the functions ----------------------------------------------------------------------------
 
 def function_vectors(manifest: dict, spec_path: Path):
-    """({function: (input rows, output rows)}, bounds {precision: {function: bound}})."""
+    """({function: (input rows, output rows)}, bounds {precision: {function: bound}}, the
+    oracle's ControllerSetup or None)."""
     checks, setup = function_oracles(manifest, spec_path)
     rows = {f["name"]: ([], []) for f in function_layout(manifest)}
     missing = sorted(set(rows) - set(checks))
@@ -62,7 +63,7 @@ def function_vectors(manifest: dict, spec_path: Path):
             want = checks[f["name"]](args)
             rows[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
             rows[f["name"]][1].append(np.concatenate([np.ravel(want[p["name"]]) for p in f["outputs"]]))
-    return rows, {p: {fn: bound(p, fn) for fn in rows} for p in ("double", "float")}
+    return rows, {p: {fn: bound(p, fn) for fn in rows} for p in ("double", "float")}, setup
 
 
 # --- the loop ---------------------------------------------------------------------------------
@@ -178,12 +179,11 @@ def reference_vectors(manifest: dict, spec_text: str) -> ReferenceVectors:
     with tempfile.TemporaryDirectory() as tmp:
         spec_path = Path(tmp) / "spec.toml"
         spec_path.write_text(spec_text, encoding="utf-8")
-        rows, bounds = function_vectors(manifest, spec_path)
+        rows, bounds, setup = function_vectors(manifest, spec_path)
         vec = ReferenceVectors(functions=rows, bounds=bounds,
                                notes=[f"functions: {SAMPLES} samples (seed {SEED}), inputs rounded "
                                       "to float"])
         if loop_layout(manifest) is not None:
-            _, setup = function_oracles(manifest, spec_path)
             segs, ins, outs, fl, loop_bounds, notes = loop_vectors(manifest, spec_path, setup)
             for p in bounds:
                 bounds[p].update(loop_bounds[p])
