@@ -26,19 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from codegen.bindings.clib import Library, read_manifest
-from codegen.verify.functions import DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION, NORM_FLOOR
+from codegen.verify.functions import NORM_FLOOR, bound
 from codegen.verify.samples import controller_samples, sample_control_inputs, sample_inputs
 from codegen.verify.manifest_diff import manifest_changes, signature
 
 PARAMETER_INPUTS = ("theta", "theta_hat", "theta_b")
-ALLOCATION_FUNCTIONS = ("allocate", "thrust_to_command", "command_to_thrust")
 EQUIVALENT, CHANGED, INCOMPATIBLE = "equivalent", "changed", "incompatible"
-
-
-def bound(precision: str, function: str) -> float:
-    if precision == "double":
-        return DOUBLE_BOUND
-    return FLOAT_BOUND_BY_FUNCTION.get(function, FLOAT_BOUND)
 
 
 @dataclass
@@ -80,11 +73,7 @@ class DiffReport:
 
     @property
     def changed_functions(self) -> list[str]:
-        seen = []
-        for o in self.outputs:
-            if o.changed and o.function not in seen:
-                seen.append(o.function)
-        return seen
+        return list(dict.fromkeys(o.function for o in self.outputs if o.changed))
 
     @property
     def verdict(self) -> str:
@@ -149,9 +138,8 @@ def _inputs(rng, samples: int, man: dict) -> list[tuple[dict, dict]]:
 
 
 def _call(lib, f: dict, xin: dict, nominal: bool) -> dict:
-    args = {p["name"]: (None if nominal and p["name"] in PARAMETER_INPUTS else xin[p["name"]])
-            for p in f["inputs"]}
-    return lib.call(f["name"], **{k: v for k, v in args.items() if v is not None})
+    return lib.call(f["name"], **{p["name"]: xin[p["name"]] for p in f["inputs"]
+                                  if not (nominal and p["name"] in PARAMETER_INPUTS)})
 
 
 def _compare_functions(report: DiffReport, libs: dict, common: list[dict], samples,

@@ -2,19 +2,15 @@
 computed by the independent oracle from the folder's manifest (names) and spec.toml (numbers).
 
 * **Functions:** every generated function at :data:`SAMPLES` inputs drawn like rung 1's
-  (:func:`codegen.verify.samples.sample_inputs`: the zero state at the nominal parameters,
-  pitch within 1e-3 rad of +-90 deg, large velocities and current, angles far outside (-pi, pi],
-  zero velocity, a generic state), rounded to float so that both builds see the same inputs.
-  Bounds: the measured ones of rung 1 (``DOUBLE_BOUND``, ``FLOAT_BOUND``,
-  ``FLOAT_BOUND_BY_FUNCTION``).
+  (:mod:`codegen.verify.samples`), rounded to float so that both builds see the same inputs,
+  with rung 1's bounds (:func:`codegen.verify.functions.bound`).
 * **Loop:** a short closed loop of the oracle's tick (:class:`codegen.oracle.OracleLoop`) and the
   oracle's plant (plant_rk4's oracle, 30 % parameter error, a current), measured in float, over
-  the segments of the folder's attitude (:mod:`codegen.verify.scripts`: set-point steps that
-  saturate the thrusters and every fault kind injected into the measurements; with
-  ``attitude = "quaternion"`` no pitch fault, poles crossed, non-unit quaternions). The
-  FAULT_INTERNAL ticks need inputs beyond float's range: only the double build replays them.
+  the segments of the folder's attitude (:mod:`codegen.verify.scripts`). The FAULT_INTERNAL
+  ticks need inputs beyond float's range: only the double build replays them.
 
-Deterministic: fixed seed and schedule, no clock, no C.
+docs/selftest.md, "The reference vectors", says what they cover. Deterministic: fixed seed
+and schedule, no clock, no C.
 """
 
 from __future__ import annotations
@@ -29,8 +25,7 @@ from codegen import oracle
 from codegen.export.check_program import (LOOP_CHECKS, SEGMENT_INTS, SEGMENT_REALS,
                                           ReferenceVectors, function_layout, loop_layout)
 from codegen.verify import scripts
-from codegen.verify.functions import (DOUBLE_BOUND, FLOAT_BOUND, FLOAT_BOUND_BY_FUNCTION,
-                                      function_oracles, plant_rk4_oracle)
+from codegen.verify.functions import bound, function_oracles, plant_rk4_oracle
 from codegen.verify.samples import controller_samples, sample_pairs
 
 SAMPLES, SEED = 6, 14
@@ -53,7 +48,8 @@ def f32(x) -> np.ndarray:
 # --- the functions ----------------------------------------------------------------------------
 
 def function_vectors(manifest: dict, spec_path: Path):
-    """({function: (input rows, output rows)}, bounds {precision: {function: bound}})."""
+    """({function: (input rows, output rows)}, bounds {precision: {function: bound}}, the
+    oracle's ControllerSetup or None)."""
     checks, setup = function_oracles(manifest, spec_path)
     rows = {f["name"]: ([], []) for f in function_layout(manifest)}
     missing = sorted(set(rows) - set(checks))
@@ -67,9 +63,7 @@ def function_vectors(manifest: dict, spec_path: Path):
             want = checks[f["name"]](args)
             rows[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
             rows[f["name"]][1].append(np.concatenate([np.ravel(want[p["name"]]) for p in f["outputs"]]))
-    bounds = {"double": {fn: DOUBLE_BOUND for fn in rows},
-              "float": {fn: FLOAT_BOUND_BY_FUNCTION.get(fn, FLOAT_BOUND) for fn in rows}}
-    return rows, bounds
+    return rows, {p: {fn: bound(p, fn) for fn in rows} for p in ("double", "float")}, setup
 
 
 # --- the loop ---------------------------------------------------------------------------------
@@ -140,22 +134,26 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
         inputs += ins
         outputs += outs
         flags += fl
+        counts = _counts(manifest, fl, [(ins, full["pitch_margin"])]).items()
         notes.append(f"loop segment {len(segments) - 1} ({name}{', double only' if double_only else ''}): "
-                     f"{ticks} ticks, " + _coverage(manifest, fl, ins, full))
-    bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND,
-                         "loop_n": LOOP_DOUBLE_N,
+                     f"{ticks} ticks, " + ", ".join(f"{n.lower()} {c}" for n, c in counts if c))
+    bounds = {"double": {"loop_tau": LOOP_DOUBLE_BOUND, "loop_n": LOOP_DOUBLE_N,
                          "loop_scale": LOOP_DOUBLE_BOUND},
               "float": {f"loop_{k}": LOOP_FLOAT_BOUND for k in LOOP_CHECKS}}
     return segments, inputs, outputs, flags, bounds, notes
 
 
-def _coverage(manifest: dict, flags, inputs, config) -> str:
+def _counts(manifest: dict, flags, runs) -> dict[str, int]:
+    """Ticks with each flag bit set; with ``attitude = "quaternion"`` also the ticks of each class
+    of :func:`codegen.verify.scripts.pose_coverage` over ``runs`` [(inputs, pitch_margin)]."""
     bits = manifest["loop"]["flags"]
-    counts = {name.lower(): sum(1 for f in flags if f & bit) for name, bit in bits.items()}
+    counts = {name: sum(1 for f in flags if f & bit) for name, bit in bits.items()}
     if _quaternion(manifest):
-        counts.update(scripts.pose_coverage(inputs, config["pitch_margin"],
-                                       manifest["loop"]["quaternion_tolerance"]))
-    return ", ".join(f"{n} {c}" for n, c in counts.items() if c)
+        for rows, margin in runs:
+            for k, c in scripts.pose_coverage(rows, margin,
+                                              manifest["loop"]["quaternion_tolerance"]).items():
+                counts[k] = counts.get(k, 0) + c
+    return counts
 
 
 def _quaternion(manifest: dict) -> bool:
@@ -170,14 +168,8 @@ def coverage(vectors: ReferenceVectors, manifest: dict, double_only: bool | None
     +-90 deg, non-unit and normalised quaternions); FAULT_PITCH is counted too (it must be 0)."""
     segs = [s for s in vectors.segments if double_only is None or bool(s["double_only"]) == double_only]
     flags = [f for s in segs for f in vectors.loop_flags[s["first"]:s["first"] + s["ticks"]]]
-    counts = {name: sum(1 for f in flags if f & bit) for name, bit in manifest["loop"]["flags"].items()}
-    if _quaternion(manifest):
-        for s in segs:
-            rows = vectors.loop_inputs[s["first"]:s["first"] + s["ticks"]]
-            for k, c in scripts.pose_coverage(rows, s["pitch_margin"],
-                                         manifest["loop"]["quaternion_tolerance"]).items():
-                counts[k] = counts.get(k, 0) + c
-    return counts
+    return _counts(manifest, flags, [(vectors.loop_inputs[s["first"]:s["first"] + s["ticks"]],
+                                      s["pitch_margin"]) for s in segs])
 
 
 # --- everything -------------------------------------------------------------------------------
@@ -187,12 +179,11 @@ def reference_vectors(manifest: dict, spec_text: str) -> ReferenceVectors:
     with tempfile.TemporaryDirectory() as tmp:
         spec_path = Path(tmp) / "spec.toml"
         spec_path.write_text(spec_text, encoding="utf-8")
-        rows, bounds = function_vectors(manifest, spec_path)
+        rows, bounds, setup = function_vectors(manifest, spec_path)
         vec = ReferenceVectors(functions=rows, bounds=bounds,
                                notes=[f"functions: {SAMPLES} samples (seed {SEED}), inputs rounded "
                                       "to float"])
         if loop_layout(manifest) is not None:
-            _, setup = function_oracles(manifest, spec_path)
             segs, ins, outs, fl, loop_bounds, notes = loop_vectors(manifest, spec_path, setup)
             for p in bounds:
                 bounds[p].update(loop_bounds[p])
