@@ -59,3 +59,15 @@ def test_samples_cover_the_edge_cases():
     assert any(np.all(x["eta"] == 0) and np.all(x["nu"] == 0) for x in xs)
     assert max(np.abs(x["nu"]).max() for x in xs) > 20
     assert max(np.abs(x["eta"][3:]).max() for x in xs) > 10
+
+
+def test_a_nan_output_fails_the_check():
+    """A NaN from the C is the worst error, not one that max() passes over."""
+    from codegen.verify.functions import Report
+
+    report = Report(samples=2)
+    stat = report.stat("double", "restoring", "g")
+    stat.add(np.array([1.0, 2.0]), np.array([1.0, 2.0]))
+    stat.add(np.array([np.nan, 2.0]), np.array([1.0, 2.0]))
+    stat.add(np.array([1.0, 2.0]), np.array([1.0, 2.0]))
+    assert report.failures == [("double", "restoring", "g")]

@@ -41,6 +41,7 @@ class ErrorStat:
 
     def add(self, got: np.ndarray, want: np.ndarray) -> None:
         diff = float(np.linalg.norm(got - want))
+        diff = diff if not np.isnan(diff) else np.inf   # a NaN output is the worst error
         rel = diff / max(float(np.linalg.norm(want)), NORM_FLOOR)
         self.max_abs = max(self.max_abs, diff)
         if rel > self.max_rel:
