@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import tomllib
 
 import numpy as np
 import pytest
@@ -74,3 +75,21 @@ def test_null_inputs_read_as_their_defaults(libraries):
     for k in given:
         np.testing.assert_array_equal(given[k], defaulted[k], err_msg=k)
     assert np.abs(given["tau"]).max() > 0
+
+
+def test_a_folder_rebuilt_in_the_same_process_is_loaded_anew(tmp_path):
+    """Regenerate a folder for a heavier vehicle and rebuild it: the process that loaded the
+    first build calls the second (dlopen alone would hand back the first by its name)."""
+    from codegen import spec as specmod
+    from codegen.spec import dump_toml
+    from codegen.verify.generation import generate
+    data = tomllib.loads(specmod.resolve("bluerov2").read_text())
+    folder = tmp_path / "v"
+    m, volume = data["rigid_body"]["mass"], data["restoring"]["volume"]
+    M11 = []
+    for k in (1, 2):    # twice the mass and the volume (still neutral enough to hold depth)
+        data["rigid_body"]["mass"], data["restoring"]["volume"] = k * m, k * volume
+        (tmp_path / "v.toml").write_text(dump_toml(data))
+        generate(specmod.load_spec(tmp_path / "v.toml"), folder)
+        M11.append(float(np.ravel(Library(folder, "double").call("mass_matrix")["M"])[0]))
+    assert M11[1] - M11[0] == pytest.approx(m)   # M_RB,11 = m: the new build answers

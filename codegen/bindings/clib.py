@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import json
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -16,8 +17,31 @@ import numpy as np
 
 from codegen.errors import CLibError
 
-_CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
-_NUMPY = {"double": np.float64, "float": np.float32}
+CTYPES = {"double": ctypes.c_double, "float": ctypes.c_float}   # the real of each precision
+DTYPES = {"double": np.float64, "float": np.float32}
+
+
+# what this process has loaded: path -> (the file's identity then, the file dlopen was given).
+# dlopen hands back a library it has loaded by the same name, so a folder regenerated and
+# rebuilt in one process (a notebook, a fuzz run, a test) would call the old code: a new build
+# is loaded from a copy under a name of its own
+_LOADED: dict[str, tuple] = {}
+
+
+def load_library(path: Path) -> ctypes.CDLL:
+    """ctypes.CDLL of the library at path as the file is now."""
+    path = Path(path).resolve()
+    try:
+        st = path.stat()
+        identity = (st.st_ino, st.st_mtime_ns, st.st_size)
+        seen, loaded = _LOADED.get(str(path), (identity, path))
+        if seen != identity:
+            loaded = path.with_name(f"{path.stem}-{st.st_mtime_ns}{path.suffix}")
+            shutil.copyfile(path, loaded)
+        _LOADED[str(path)] = identity, loaded
+        return ctypes.CDLL(str(loaded))
+    except OSError as exc:
+        raise CLibError(f"loading {path}: {exc}") from exc
 
 
 def read_manifest(gen_dir: Path) -> dict:
@@ -37,18 +61,9 @@ def _make_command(gen_dir: Path, precision: str, cflags: str) -> tuple[list[str]
     return cmd, gen_dir / manifest["precisions"][precision]["library"]
 
 
-def _built(returncode: int, output: str, gen_dir: Path, precision: str) -> None:
-    if returncode != 0:
-        raise CLibError(f"building {gen_dir} ({precision}) failed:\n{output}")
-
-
 def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
     """Compile the shared library of one precision with the generated Makefile; returns its path."""
-    gen_dir = Path(gen_dir)
-    cmd, library = _make_command(gen_dir, precision, cflags)
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    _built(proc.returncode, proc.stdout + proc.stderr, gen_dir, precision)
-    return library
+    return PendingBuild(gen_dir, (precision,), cflags).result()[0]
 
 
 class PendingBuild:
@@ -67,7 +82,8 @@ class PendingBuild:
     def result(self) -> list[Path]:
         for precision, proc, _ in self._jobs:
             stdout, stderr = proc.communicate()
-            _built(proc.returncode, stdout + stderr, self.gen_dir, precision)
+            if proc.returncode != 0:
+                raise CLibError(f"building {self.gen_dir} ({precision}) failed:\n{stdout}{stderr}")
         return [library for _, _, library in self._jobs]
 
 
@@ -91,12 +107,9 @@ class Library:
         self.prefix = self.manifest["prefix"]
         path = build(self.gen_dir, precision, cflags) if build_first else \
             self.gen_dir / self.manifest["precisions"][precision]["library"]
-        try:
-            self._lib = ctypes.CDLL(str(path.resolve()))
-        except OSError as exc:
-            raise CLibError(f"loading {path}: {exc}") from exc
-        self._real = _CTYPE[precision]
-        self._dtype = _NUMPY[precision]
+        self._lib = load_library(path)
+        self._real = CTYPES[precision]
+        self._dtype = DTYPES[precision]
         self._check_sizes()
         self.functions = {f["name"]: f for f in self.manifest["functions"]}
         self._entry = {name: self._declare(f) for name, f in self.functions.items()}
@@ -112,17 +125,14 @@ class Library:
         expected = self.manifest["precisions"][self.precision]["real_size"]
         checks = [(f"{self.prefix}_real_size", expected),
                   (f"{self.prefix}_model_casadi_real_size", expected),
-                  (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"])]
+                  (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"]),
+                  (f"{self.prefix}_n_theta", len(self.manifest["theta"]))]
         for symbol, want in checks:
             fn = self._symbol(symbol)
             fn.restype, fn.argtypes = ctypes.c_int, []
             got = fn()
             if got != want:
                 raise CLibError(f"{symbol}() = {got}, manifest says {want}: library and manifest disagree")
-        n_theta = self._symbol(f"{self.prefix}_n_theta")
-        n_theta.restype, n_theta.argtypes = ctypes.c_int, []
-        if n_theta() != len(self.manifest["theta"]):
-            raise CLibError(f"{self.prefix}_n_theta() = {n_theta()}, manifest has {len(self.manifest['theta'])}")
 
     def _declare(self, f: dict):
         fn = self._symbol(f["c_symbol"])
@@ -133,9 +143,7 @@ class Library:
 
     @property
     def theta_nominal(self) -> np.ndarray:
-        n = len(self.manifest["theta"])
-        arr = (self._real * n).in_dll(self._lib, f"{self.prefix}_theta_nominal")
-        return np.array(arr[:], dtype=np.float64)
+        return self.constant("theta_nominal", len(self.manifest["theta"]))
 
     def constant(self, symbol: str, n: int, integer: bool = False) -> np.ndarray:
         """The exported constant array ``<prefix>_<symbol>[n]`` as float64 (or int) values."""
@@ -170,29 +178,20 @@ class Library:
         unknown = set(inputs) - known
         if unknown:
             raise CLibError(f"{name}: unknown input(s) {sorted(unknown)} (takes {sorted(known)})")
-        keep, args = [], []
+        given = {}
         for p in f["inputs"]:
             value = inputs.get(p["name"])
             if value is None:
                 if p["default"] is None:
                     raise CLibError(f"{name}: input {p['name']!r} is required")
-                args.append(None)  # the C wrapper applies the default for NULL
-                continue
-            arr = np.ascontiguousarray(np.asarray(value, dtype=np.float64).reshape(-1), dtype=self._dtype)
+                continue  # NULL: the C wrapper applies the default
+            arr = np.asarray(value, dtype=np.float64).reshape(-1)
             want = p["shape"][0] * p["shape"][1]
             if arr.size != want:
                 raise CLibError(f"{name}: input {p['name']!r} must have {want} elements (got {arr.size})")
-            keep.append(arr)
-            args.append(arr.ctypes.data_as(ctypes.POINTER(self._real)))
-        outs = {}
-        for p in f["outputs"]:
-            arr = np.zeros(p["shape"][0] * p["shape"][1], dtype=self._dtype)
-            outs[p["name"]] = arr
-            args.append(arr.ctypes.data_as(ctypes.POINTER(self._real)))
-        rc = self._entry[name](*args)
-        if rc != 0:
-            raise CLibError(f"{f['c_symbol']} returned {rc}")
-        return {p["name"]: _shaped(outs[p["name"]], p["shape"]) for p in f["outputs"]}
+            given[p["name"]] = arr
+        outs = BoundFunction(self, name)(**given)
+        return {p["name"]: a.astype(np.float64) for p, a in zip(f["outputs"], outs)}
 
 
 class BoundFunction:
@@ -226,9 +225,3 @@ class BoundFunction:
         if rc != 0:
             raise CLibError(f"{self.name} returned {rc}")
         return [a.reshape(s) if s[1] > 1 else a for a, s in zip(self._out, self._shapes)]
-
-
-def _shaped(arr: np.ndarray, shape) -> np.ndarray:
-    rows, cols = shape
-    out = arr.astype(np.float64)
-    return out.reshape(rows, cols) if cols > 1 else out

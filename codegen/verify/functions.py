@@ -1,8 +1,5 @@
-"""Rung 1 of the verification ladder: generated C (double and float) against the oracle.
-
-Inputs are random and adversarial: attitudes anywhere (also far outside (-pi, pi]), pitch within
-1e-3 rad of +-90 deg, zero states, large velocities and currents, and parameter vectors perturbed
-around the nominal one (with non-zero couplings), kept physical (M positive definite).
+"""Rung 1 of the verification ladder: generated C (double and float) against the oracle, over
+the random and adversarial inputs of :mod:`codegen.verify.samples` (docs/verification.md).
 
 The float build is judged against the oracle evaluated at the float-rounded inputs, so the bound
 measures the arithmetic of the float code, not the rounding of its inputs.
@@ -30,39 +27,40 @@ FLOAT_BOUND_BY_FUNCTION = {"kinematics": 5e-4, "plant_dynamics": 5e-4, "plant_rk
 NORM_FLOOR = 1e-9
 
 
+def bound(precision: str, function: str) -> float:
+    """The rung-1 bound on the norm-wise relative error of a function's outputs."""
+    if precision == "double":
+        return DOUBLE_BOUND
+    return FLOAT_BOUND_BY_FUNCTION.get(function, FLOAT_BOUND)
+
+
 @dataclass
 class ErrorStat:
     max_abs: float = 0.0
     max_rel: float = 0.0
-    worst_sample: int = -1
 
-    def add(self, got: np.ndarray, want: np.ndarray, sample: int) -> None:
+    def add(self, got: np.ndarray, want: np.ndarray) -> None:
         diff = float(np.linalg.norm(got - want))
+        diff = diff if not np.isnan(diff) else np.inf   # a NaN output is the worst error
         rel = diff / max(float(np.linalg.norm(want)), NORM_FLOOR)
         self.max_abs = max(self.max_abs, diff)
         if rel > self.max_rel:
-            self.max_rel, self.worst_sample = rel, sample
+            self.max_rel = rel
 
 
 @dataclass
 class Report:
     samples: int
     rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
-    bounds: dict[str, float] = field(default_factory=lambda: {"double": DOUBLE_BOUND, "float": FLOAT_BOUND})
     near_singular: int = 0  # model samples with pitch within 1e-3 rad of +-90 deg
     spec: list = field(default_factory=list)  # SpecCheck rows (codegen.verify_spec)
 
     def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
         return self.rows.setdefault((precision, fn, out), ErrorStat())
 
-    def bound(self, precision: str, fn: str) -> float:
-        if precision == "float":
-            return FLOAT_BOUND_BY_FUNCTION.get(fn, self.bounds["float"])
-        return self.bounds[precision]
-
     @property
     def failures(self) -> list[tuple[str, str, str]]:
-        return [k for k, s in self.rows.items() if not s.max_rel <= self.bound(k[0], k[1])]
+        return [k for k, s in self.rows.items() if not s.max_rel <= bound(k[0], k[1])]
 
     @property
     def spec_failures(self) -> list:
@@ -73,23 +71,22 @@ class Report:
         return not self.failures and not self.spec_failures and self.samples > 0
 
     def table(self) -> str:
+        """The spec-level checks, then one line per function output."""
         from codegen.verify.spec_checks import table as spec_table
 
-        return spec_table(self.spec) + "\n\n" + self.function_table()
-
-    def function_table(self) -> str:
         head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
                 f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
         lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
-                 f"|c - o| / |o|; double bound {self.bounds['double']:.0e}", head, "-" * len(head)]
+                 f"|c - o| / |o|; double bound {DOUBLE_BOUND:.0e}", head, "-" * len(head)]
         keys = list(dict.fromkeys((fn, out) for _, fn, out in self.rows))   # the manifest's order
         for fn, out in keys:
             d = self.rows.get(("double", fn, out), ErrorStat())
             f = self.rows.get(("float", fn, out), ErrorStat())
             bad = [p for p in ("double", "float") if (p, fn, out) in self.failures]
             lines.append(f"{fn:<18} {out:<10} {d.max_abs:11.2e} {d.max_rel:11.2e} {f.max_abs:11.2e} "
-                         f"{f.max_rel:11.2e} {self.bound('float', fn):11.0e}  {'FAIL ' + ','.join(bad) if bad else 'ok'}")
-        return "\n".join(lines)
+                         f"{f.max_rel:11.2e} {bound('float', fn):11.0e}  "
+                         f"{'FAIL ' + ','.join(bad) if bad else 'ok'}")
+        return spec_table(self.spec) + "\n\n" + "\n".join(lines)
 
 
 def control_oracle(setup):
@@ -189,12 +186,9 @@ def function_oracles(manifest: dict, spec_path):
     the manifest."""
     names = [p["name"] for p in manifest["theta"]]
     checks = {fn: (lambda fn: lambda args: oracle.evaluate(fn, args, names))(fn) for fn in oracle.FUNCTIONS}
-    generated = {f["name"] for f in manifest["functions"]}
     att = oracle.ATTITUDES[(manifest.get("control") or {}).get("attitude", "euler")]
-    if "plant_dynamics" in generated:
-        checks["plant_dynamics"] = lambda x: plant_oracle(x, names, att)
-    if "plant_rk4" in generated:
-        checks["plant_rk4"] = lambda x: plant_rk4_oracle(x, names, att)
+    checks["plant_dynamics"] = lambda x: plant_oracle(x, names, att)
+    checks["plant_rk4"] = lambda x: plant_rk4_oracle(x, names, att)
     setup = None
     if manifest.get("control"):
         setup = oracle.controller_setup(spec_path, [p["name"] for p in manifest["control"]["theta_b"]], names)
@@ -228,14 +222,14 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     # preallocated ctypes buffers per function: the per-call marshalling was ~1 s of 500 samples
     bound = {(p, fn): libs[p].bind(fn) for p, calls in (cases[0][1] if cases else {}).items()
              for fn, _, _ in calls}
-    for k, (near_singular, per_precision) in enumerate(cases):
+    for near_singular, per_precision in cases:
         report.near_singular += near_singular
         for precision, calls in per_precision.items():
             for fn, args, want in calls:
                 f = bound[precision, fn]
                 for out, got in zip(f.output_names, f(**args)):
                     report.stat(precision, fn, out).add(np.asarray(got, dtype=np.float64),
-                                                        want[out], k)
+                                                        want[out])
     return report
 
 
