@@ -1,0 +1,97 @@
+"""Every valid spec flies: vehicles drawn over the space the schema accepts (tests/spec_space.py)
+and the explicit cases a new user met, each through the whole pipeline (generate, build double
+and float with the strict flags, `uvac verify`, the folder's `make check`, a closed-loop run).
+
+A spec that `uvac check` accepts and the pipeline cannot build is a bug of the generator or of
+`check`. `make test` flies UVAC_SPEC_SPACE_CASES = 25 drawn specs, `make fuzz` 500; a failure
+names the spec file it kept (rerun it with `uvac verify FILE`)."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from spec_space import _curve, _thrust, accepted, auv5, drawn_specs, fly_all, ring
+
+CASES = int(os.environ.get("UVAC_SPEC_SPACE_CASES", "25"))
+
+# the curves the user tried: even powers, a linear and a pure cubic (F' = 0 at n = 0), and the
+# kinds of the schema; each gives at least 80 N forward and 50 N reverse
+CURVES = {
+    "powers 3 2 1": {"kind": "polynomial", "powers": [3, 2, 1], "coefficients": [55.0, 15.0, 10.0]},
+    "powers 2 1": {"kind": "polynomial", "powers": [2, 1], "coefficients": [15.0, 65.0]},
+    "powers 5 3 2 1": {"kind": "polynomial", "powers": [5, 3, 2, 1],
+                       "coefficients": [20.0, 35.0, 15.0, 10.0]},
+    "linear": {"kind": "polynomial", "powers": [1], "coefficients": [80.0]},
+    "pure cubic": {"kind": "polynomial", "powers": [3], "coefficients": [80.0]},
+    "quadratic": {"kind": "quadratic", "K": 80.0},
+}
+# the 12-thruster vehicle's curve whose inversion missed its bound by 40x
+QUINTIC = {"kind": "polynomial", "powers": [1, 3, 5], "coefficients": [10.0, 200.0, -80.0]}
+
+
+def explicit_cases() -> list[dict]:
+    """The five-thruster AUV (asymmetric limits, 80 N / 50 N) with each curve; 3 and 12
+    thrusters with the quintic."""
+    cases = [auv5(curve, "auv5_" + name.replace(" ", "_")) for name, curve in CURVES.items()]
+    return cases + [ring(count, QUINTIC, f"ring{count}") for count in (3, 12)]
+
+
+def test_the_explicit_cases_fly(tmp_path):
+    cases = explicit_cases()
+    assert sorted(len(d["thrusters"]) for d in cases)[::len(cases) - 1] == [3, 12]
+    refused = [d["vehicle"]["name"] for d in cases if accepted(d) is None]
+    assert not refused, f"uvac check refuses {refused}"
+    failures = fly_all(cases, tmp_path)
+    assert not failures, "\n\n".join(failures)
+
+
+def test_drawn_specs_fly(tmp_path):
+    """CASES drawn specs `check` accepts, every one through the pipeline (two at a time)."""
+    specs = drawn_specs(CASES)
+    assert len(specs) == CASES
+    counts = [len(d["thrusters"]) for d in specs]
+    # the slice reaches what an unusual spec exercises
+    assert max(counts) > 8 and min(counts) <= 4, counts
+    failures = fly_all(specs, tmp_path)
+    assert not failures, "\n\n".join(failures)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.data())
+def test_the_inversion_meets_its_stated_bound_for_drawn_curves(data):
+    """For every curve the generator accepts, the C's inversion (its numpy mirror, the same
+    operations in the same order and precision) keeps |F(n(f)) - f| within the bound it states,
+    over the whole thrust range including f -> 0, in double and float; or the curve is refused."""
+    from codegen import spec as specmod
+    from codegen.control.allocation import _check_grid, allocation, command_of
+
+    curve = _curve(data.draw, "main")
+    assume(curve["kind"] == "polynomial")     # a quadratic's inverse is the closed form
+    lo, hi = (_thrust(curve, n) for n in curve.get("n_range", [-1.0, 1.0]))
+    vehicle = auv5(curve)
+    for t in vehicle["thrusters"]:   # the whole range of the curve
+        t["thrust_min"], t["thrust_max"] = math.ceil(lo * 1e3) / 1e3, math.floor(hi * 1e3) / 1e3
+    try:
+        spec = specmod.parse_spec(vehicle)
+    except specmod.SpecError:               # not a valid vehicle (not this test's subject)
+        assume(False)
+    try:
+        table = allocation(spec).tables["main"]
+    except specmod.SpecError as exc:      # refused, with the reason, by uvac check
+        assert "thrust_models.main: the command inversion cannot" in str(exc)
+        return
+    model = spec.thrusters[0].model
+    f_lo, f_hi = table.f_lo, table.f_hi
+    f = _check_grid(f_lo, f_hi)
+    f = np.r_[f, np.geomspace(1e-12, 1e-2, 40), -np.geomspace(1e-12, 1e-2, 40)]
+    f = f[(f >= f_lo) & (f <= f_hi)]
+    for precision, dtype in (("double", np.float64), ("float", np.float32)):
+        n = command_of(table, f, table.steps, dtype)
+        error = np.abs(model.thrust(n.astype(float)) - f).max()
+        assert error <= table.bound[precision], (precision, error, table.bound[precision])
+    assert table.bound["double"] <= 1e-6
