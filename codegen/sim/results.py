@@ -94,33 +94,21 @@ class SimResult:
 
 
 class _Log:
-    """The continuous law's log: t, eta, nu, x_r, e, tau, V, L, V_e and the adapted estimates."""
+    """The continuous law's log: t, eta, nu, x_r, e, tau, V, L, V_e and the estimates."""
+
+    KEYS = ("t", "eta", "nu", "x_r", "e", "tau", "V", "L", "V_e", "theta_hat")
 
     def __init__(self, base_names, adapted_mask, quaternion: bool):
-        self.names = [n for n, a in zip(base_names, adapted_mask) if a]
-        self.mask, self.quaternion = adapted_mask, quaternion
+        self.names, self.mask, self.quaternion = base_names, adapted_mask, quaternion
         self.rows = []
 
     def add(self, t, eta, nu, x_r, tau, V, L, V_e, theta_hat):
         e = tracking_error(eta, x_r, self.quaternion)
-        self.rows.append(np.concatenate([[t], eta, nu, x_r, e, tau, [V, L, V_e], theta_hat[self.mask]]))
+        self.rows.append((t, eta, nu, x_r, e, tau, V, L, V_e, theta_hat))
 
     def result(self) -> SimResult:
-        data, P = np.array(self.rows), 7 if self.quaternion else 6
-        blocks, col = {}, 0
-        for key, width in (("t", 1), ("eta", P), ("nu", 6), ("xr", P), ("e", 6), ("tau", 6),
-                           ("V", 1), ("L", 1), ("V_e", 1), ("theta_hat", len(self.names))):
-            blocks[key], col = data[:, col:col + width], col + width
-        cols = {"t": blocks["t"][:, 0]}
-        if self.quaternion:   # q itself, and the Euler angles of q where eta has angles
-            for key, prefix in (("eta", "q"), ("xr", "qr")):
-                cols.update({f"{prefix}_{i}": blocks[key][:, 3 + i] for i in range(4)})
-                blocks[key] = euler_columns(blocks[key])
-        for key in ("eta", "nu", "xr", "e", "tau"):
-            cols.update({f"{key}_{i}": blocks[key][:, i] for i in range(6)})
-        cols.update({k: blocks[k][:, 0] for k in ("V", "L", "V_e")})
-        cols.update({f"theta_hat_{n}": blocks["theta_hat"][:, j] for j, n in enumerate(self.names)})
-        return SimResult(cols, self.names)
+        block = {k: np.array(v, dtype=float) for k, v in zip(self.KEYS, zip(*self.rows))}
+        return SimResult(*_columns(block, self.quaternion, self.names, self.mask))
 
 
 def tracking_error(eta, x_r, quaternion: bool) -> np.ndarray:
@@ -150,42 +138,42 @@ def euler_columns(poses: np.ndarray) -> np.ndarray:
     return np.column_stack([poses[:, :3], np.unwrap(quat_to_euler(poses[:, 3:]), axis=0)])
 
 
+def _columns(block: dict, quaternion: bool, base_names, adapted_mask) -> tuple[dict, list]:
+    """(columns, adapted names) of the blocks of a log (a row a logged tick; t, V, L, V_e as
+    vectors) that both logs have: t, eta, nu, xr, e, tau, V, L, V_e and the adapted estimates.
+    A quaternion pose [p; q] (eta, x_r, eta_meas) gives q in q_i, qr_i, q_meas_i, and its Euler
+    angles take its place in ``block`` (what plots and checks read)."""
+    cols = {"t": block["t"]}
+    if quaternion:
+        for key, prefix in (("eta", "q"), ("x_r", "qr"), ("eta_meas", "q_meas")):
+            if key in block:
+                cols.update({f"{prefix}_{i}": block[key][:, 3 + i] for i in range(4)})
+                block[key] = euler_columns(block[key])
+    for key, prefix in (("eta", "eta"), ("nu", "nu"), ("x_r", "xr"), ("e", "e"), ("tau", "tau")):
+        cols.update({f"{prefix}_{i}": block[key][:, i] for i in range(6)})
+    cols.update({k: block[k] for k in ("V", "L", "V_e")})
+    adapted = [(j, n) for j, (n, a) in enumerate(zip(base_names, adapted_mask)) if a]
+    cols.update({f"theta_hat_{n}": block["theta_hat"][:, j] for j, n in adapted})
+    return cols, [n for _, n in adapted]
+
+
 def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:
     """The columns of a tick log (the row layout of uvac_sil.h, codegen.bindings.loop.LOG_FIELDS):
-    both engines write their rows in that layout. A quaternion pose [p; q] gives the Euler angles
-    of q in the eta, xr and eta_meas columns (what plots and checks read) and q in q_0..q_3,
-    qr_0..qr_3, q_meas_0..q_meas_3."""
+    both engines write their rows in that layout. Those of :func:`_columns`, then the thrusts,
+    commands, flags, wrench error, saturation scale, measurements and the thrusters' actual
+    thrusts."""
     from codegen.bindings.loop import log_layout
 
     names = [t["name"] for t in manifest["allocation"]["thrusters"]]
-    pose = 7 if manifest["control"].get("attitude", "euler") == "quaternion" else 6
-    lay = log_layout(len(base_names), len(names), pose)
-    cols = {"t": rows[:, 0]}
-    block = {k: rows[:, lay[k]] for k in ("eta", "nu", "x_r", "e", "tau", "eta_meas", "nu_meas")}
-    if pose == 7:
-        for key, prefix in (("eta", "q"), ("x_r", "qr"), ("eta_meas", "q_meas")):
-            for i in range(4):
-                cols[f"{prefix}_{i}"] = block[key][:, 3 + i]
-        block.update({k: euler_columns(block[k]) for k in ("eta", "x_r", "eta_meas")})
-    for key, prefix in (("eta", "eta"), ("nu", "nu"), ("x_r", "xr"), ("e", "e"), ("tau", "tau")):
-        for i in range(6):
-            cols[f"{prefix}_{i}"] = block[key][:, i]
-    for key in ("V", "L", "V_e"):
-        cols[key] = rows[:, lay[key].start]
-    theta = rows[:, lay["theta_hat"]]
-    adapted = [n for n, a in zip(base_names, adapted_mask) if a]
-    for j, (n, a) in enumerate(zip(base_names, adapted_mask)):
-        if a:
-            cols[f"theta_hat_{n}"] = theta[:, j]
-    for key in ("f", "n"):
-        for j, n in enumerate(names):
-            cols[f"{key}_{n}"] = rows[:, lay[key].start + j]
-    cols["flags"] = rows[:, lay["flags"].start]
-    cols["wrench_error"] = rows[:, lay["wrench_error"].start]
-    cols["saturation_scale"] = rows[:, lay["scale"].start]
-    for key, prefix in (("eta_meas", "eta"), ("nu_meas", "nu")):
-        for i in range(6):
-            cols[f"{prefix}_meas_{i}"] = block[key][:, i]
-    for j, n in enumerate(names):
-        cols[f"thrust_{n}"] = rows[:, lay["f_actual"].start + j]
+    quaternion = manifest["control"].get("attitude", "euler") == "quaternion"
+    lay = log_layout(len(base_names), len(names), 7 if quaternion else 6)
+    block = {k: rows[:, sl] for k, sl in lay.items()}
+    block.update({k: rows[:, lay[k].start]
+                  for k in ("t", "V", "L", "V_e", "flags", "wrench_error", "scale")})
+    cols, adapted = _columns(block, quaternion, base_names, adapted_mask)
+    cols.update({f"{key}_{n}": block[key][:, j] for key in ("f", "n") for j, n in enumerate(names)})
+    cols.update(flags=block["flags"], wrench_error=block["wrench_error"],
+                saturation_scale=block["scale"])
+    cols.update({f"{key}_{i}": block[key][:, i] for key in ("eta_meas", "nu_meas") for i in range(6)})
+    cols.update({f"thrust_{n}": block["f_actual"][:, j] for j, n in enumerate(names)})
     return SimResult(cols, adapted, names)
