@@ -17,7 +17,7 @@ import numpy as np
 from codegen.facts import ssa
 from codegen.sim.results import SimResult
 
-__all__ = ["plot_runs", "top_movers"]
+__all__ = ["plot_runs", "pyplot", "save"]
 
 STYLES = ("-", "--", ":", "-.")
 # e = eta - x_r: its position part is in NED (north, east, down), not along the body axes
@@ -26,18 +26,19 @@ LABELLED_ESTIMATES = 5      # the estimates that moved most get a legend entry
 START_UP = 0.05             # V's useful scale: the range after this share of the run
 
 
-def top_movers(result: SimResult, control: dict, truth, count: int = LABELLED_ESTIMATES):
-    """The adapted estimates as (name, relative error over time), the ones that moved most
-    first, split into the ``count`` to label and the rest; relative error =
-    (theta_hat - theta) / size, size the parameter's scale."""
-    out = []
-    for p, true in zip(control["theta_b"], truth):
-        key = f"theta_hat_{p['name']}"
-        if key in result.columns:
-            out.append((p["name"], (np.asarray(result[key]) - true) / p["scale"]))
-    out.sort(key=lambda item: -float(np.ptp(item[1])))
-    moved = [item for item in out[:count] if np.ptp(item[1]) > 0]
-    return moved, out[len(moved):]
+def pyplot():
+    """matplotlib.pyplot on the Agg backend: every picture here is a file, none a window."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def save(fig, path: Path, dpi: int = 80, **layout) -> None:
+    """Lay the figure out (``layout``: tight_layout's arguments), write the PNG, close it."""
+    fig.tight_layout(**layout)
+    fig.savefig(path, dpi=dpi)
+    pyplot().close(fig)
 
 
 def _setpoints(result: SimResult, setpoint: Callable | None) -> np.ndarray | None:
@@ -164,19 +165,24 @@ def _lyapunov(lyap, runs, first, styles) -> None:
 
 
 def _estimates(estimates, first, first_label, control, truth, colours) -> None:
-    """The estimate errors: all in grey, the ones that moved most labelled, with their
-    projection bounds dashed (an estimate flat on one is clamped there, not clipped)."""
-    moved, rest = top_movers(first, control, truth)
-    for _, rel in rest:
+    """The estimate errors (theta_hat - theta) / size, size the parameter's scale: all in grey,
+    the LABELLED_ESTIMATES that moved most labelled, with their projection bounds dashed (an
+    estimate flat on one is clamped there, not clipped)."""
+    errors = []
+    for p, true in zip(control["theta_b"], truth):
+        key = f"theta_hat_{p['name']}"
+        if key in first.columns:
+            errors.append((p, true, (np.asarray(first[key]) - true) / p["scale"]))
+    errors.sort(key=lambda item: -float(np.ptp(item[2])))
+    moved = [item for item in errors[:LABELLED_ESTIMATES] if np.ptp(item[2]) > 0]
+    rest = errors[len(moved):]
+    for _, _, rel in rest:
         estimates.plot(first.t, rel, color="0.75", lw=0.6)
-    bounds = {p["name"]: (p, true) for p, true in zip(control["theta_b"], truth)}
-    groups = {p["name"]: p.get("group") for p in control["theta_b"]}
-    for c, (name, rel) in enumerate(moved):
+    for c, (p, true, rel) in enumerate(moved):
         # a bias holds what currents and ballast errors need: its "truth" here is only 0
         estimates.plot(first.t, rel, color=colours[c], lw=1.2,
-                       label=name + (" (against 0)" if groups.get(name) == "bias" else ""))
+                       label=p["name"] + (" (against 0)" if p.get("group") == "bias" else ""))
         if control.get("projection"):
-            p, true = bounds[name]
             for edge in (p["lower"], p["upper"]):
                 estimates.axhline((edge - true) / p["scale"], color=colours[c], lw=0.6, ls="--")
     estimates.axhline(0.0, color="k", lw=0.6)
@@ -231,9 +237,7 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
     """One PNG of one or more runs of the same scenario (the first run gives the estimates and
     the thrusters). setpoint: t -> x_d of the scenario; truth: the plant's theta_b (default the
     nominal values)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     control = manifest["control"]
     truth = [p["nominal"] for p in control["theta_b"]] if truth is None else list(truth)
@@ -272,6 +276,4 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
         title += (f"; shaded red: {int(first.faulted().sum())} faulted ticks of the {first_label} "
                   "run (safe output)")
     fig.suptitle(title, fontsize=13)
-    fig.tight_layout(rect=(0, 0, 1, 0.98))
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save(fig, path, rect=(0, 0, 1, 0.98))
