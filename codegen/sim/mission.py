@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.facts import FLAG_SATURATED
 from codegen.sim.plots import plot_runs
 from codegen.sim.simulator import SCENARIOS, SimConfig, SimResult, Simulator
 
@@ -35,7 +36,7 @@ class RunSummary:
         flags = r["flags"].astype(int)
         total, per_dof = r.rms_error()
         return cls(label, total, per_dof, float(np.abs(f).sum() * period), float(np.abs(f).max()),
-                   float((flags & 0x100 > 0).sum() * period), int((flags & 0xFF > 0).sum()))
+                   float((flags & FLAG_SATURATED > 0).sum() * period), int(r.faulted().sum()))
 
 
 def describe_realism(realism: dict) -> str:
