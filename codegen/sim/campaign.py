@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.facts import DOF_NAMES, FAULT_MASK, FLAG_SATURATED
+from codegen.facts import DOF_NAMES
+from codegen.sim.plots import pyplot, save
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,16 @@ def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
     return runs
 
 
+def run_metrics(r, period: float, duration: float) -> dict:
+    """RMS |e| over a run of ``duration`` s and over its last 30 s, energy sum |f| dt [N s], the
+    largest thrust [N] and the time saturated [s]: what every campaign reports of a run."""
+    from codegen.sim.mission import RunSummary
+
+    s = RunSummary.of("", r, period)
+    return {"rms": s.rms_total, "rms_last30": r.rms_error(duration - 30.0)[0], "energy": s.energy,
+            "max_thrust": s.max_thrust, "saturated_s": s.time_saturated}
+
+
 _SIMULATORS: dict = {}  # per worker process: the simulator of a generated folder
 
 
@@ -79,26 +90,18 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     sim = _SIMULATORS.get(gen_dir)
     if sim is None:
         sim = _SIMULATORS[gen_dir] = Simulator(Path(gen_dir))
-    T = sim.control["period"]
     r = sim.run(SCENARIOS["mission"], SimConfig(
         duration=cfg.duration, current=np.array(run.current), external=np.array(run.external),
         plant_theta=np.array(run.theta), seed=run.seed, noise=cfg.noise,
         thrust_lag=cfg.thrust_lag, delay=cfg.delay), engine="c")
-    e = r.stacked("e")
-    f, n = (np.column_stack([r[f"{k}_{t}"] for t in r.thrusters]) for k in ("f", "n"))
-    flags = r["flags"].astype(int)
-    last = r.t >= cfg.duration - 30.0
+    n = np.column_stack([r[f"n_{t}"] for t in r.thrusters])
     health = run_health(r, sim.control, truth=sim.P @ np.array(run.theta))
-    rms_dof = np.sqrt(np.mean(e[last] ** 2, axis=0))
+    rms_dof = r.rms_error(cfg.duration - 30.0)[1]
     run.metrics = {
-        "rms": float(np.sqrt(np.mean(np.sum(e * e, axis=1)))),
-        "rms_last30": float(np.sqrt(np.mean(np.sum(e[last] ** 2, axis=1)))),
-        "energy": float(np.abs(f).sum() * T),
-        "max_thrust": float(np.abs(f).max()),
-        "saturated_s": float((flags & FLAG_SATURATED > 0).sum() * T),
-        "fault_ticks": int((flags & FAULT_MASK > 0).sum()),
+        **run_metrics(r, sim.control["period"], cfg.duration),
+        "fault_ticks": int(r.faulted().sum()),
         "finite": bool(np.all(np.isfinite(n))),
-        "ticks": int(len(e)),
+        "ticks": len(r.t),
         **{f"rms_last30_{d}": float(v) for d, v in zip(DOF_NAMES, rms_dof)},
         "drift": health.drift,
         "outside": len(health.outside),
@@ -208,13 +211,11 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
     """The distributions over the runs: per-DOF RMS errors of the last 30 s (position in m, angles
     in degrees), the total RMS, the time saturated and the largest estimate drift, with the
     health thresholds drawn where they apply."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.ticker import MaxNLocator
 
     from codegen.sim.health import DRIFT
 
+    plt = pyplot()
     def values(key):
         return np.array([r.metrics[key] for r in runs], float)
 
@@ -249,6 +250,4 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
     for a in ax:
         a.grid(alpha=0.3)
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save(fig, path)
