@@ -1,20 +1,16 @@
-"""`uvac compare`: the paper's law against the laws people fly today, on the same missions.
+"""`uvac compare`: the paper's law against the laws people fly today, on the same missions
+(the runs, conditions and laws: docs/compare.md).
 
-Every law flies the controller interface of codegen/sim/controller.py (same reference model,
-allocation, saturation, command inversion, SIL plant, thrusters, delay, noise), with the gains
-frozen by the tuning procedure of codegen/sim/tuning.py. The paper's law is its generated C loop
-(tuned weights, generated into the output folder), adaptive and with adaptation off.
-
-Runs: the main mission (120 s) and station keeping from an offset (60 s), each under three
-conditions: the controller's model exact ("nominal"), 30 % wrong in the adapted parameters
-(the simulator's sign pattern, seed 0: every law gets the same wrong model), and 30 % wrong with
-the mission current. Campaign mode: N sampled plants per law (codegen/sim/campaign.py's
-sampling and local / Dask back end), percentiles.
+Every law flies the controller interface of codegen/sim/controller.py with the gains frozen by
+codegen/sim/tuning.py; the paper's law is its generated C loop (tuned weights, generated into the
+output folder), adaptive and with adaptation off. Every law gets the same wrong model (the
+simulator's sign pattern, seed 0). Campaign mode: N sampled plants per law
+(codegen/sim/campaign.py's sampling and local / Dask back end), percentiles.
 """
 
 from __future__ import annotations
 
-import os
+import functools
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,8 +18,10 @@ from pathlib import Path
 import numpy as np
 
 from codegen.sim.baselines import BASELINES
+from codegen.sim.campaign import map_chunks, run_metrics, sample_runs
 from codegen.sim.controller import LawRunner, PaperLaw
 from codegen.sim.mission import MISSION, RunSummary
+from codegen.sim.plots import pyplot, save
 from codegen.sim.results import SimConfig
 from codegen.sim.scenarios import SCENARIOS
 from codegen.sim.tuning import PAPER_WEIGHTS, paper_folder, read_tuned
@@ -55,14 +53,13 @@ class Contenders:
         return PaperLaw(runner.lib) if law.startswith("paper") else BASELINES[law](**self.gains[law])
 
 
-_RUNNERS: dict = {}
-
-
 def _runner(folder: Path) -> LawRunner:
-    key = str(Path(folder).resolve())
-    if key not in _RUNNERS:
-        _RUNNERS[key] = LawRunner(Path(key))
-    return _RUNNERS[key]
+    return _runner_at(Path(folder).resolve())
+
+
+@functools.cache
+def _runner_at(folder: Path) -> LawRunner:   # one runner per folder and process
+    return LawRunner(folder)
 
 
 def contenders(spec, gen_dir: Path, out_dir: Path, tuned: dict | None = None) -> Contenders:
@@ -107,12 +104,9 @@ def run_matrix(c: Contenders, duration_scale: float = 1.0, realism: dict | None 
                 if progress:
                     progress(run, condition, law)
                 r = fly(c, law, run, config(condition, run, duration_scale, **(realism or {})))
-                out[(run, condition, law)] = (RunSummary.of(LABELS[law], r, _period(c)), r)
+                summary = RunSummary.of(LABELS[law], r, c.runner("ardusub").period)
+                out[(run, condition, law)] = (summary, r)
     return out
-
-
-def _period(c: Contenders) -> float:
-    return c.runner("ardusub").period
 
 
 def table(results: dict, vehicle: str) -> str:
@@ -141,9 +135,7 @@ def table(results: dict, vehicle: str) -> str:
 
 def plot(results: dict, path: Path, title: str) -> None:
     """Position and attitude error norms over time: a column per run, a row per condition."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(len(CONDITIONS), len(RUNS), figsize=(13, 10), squeeze=False)
     for j, run in enumerate(RUNS):
@@ -162,24 +154,13 @@ def plot(results: dict, path: Path, title: str) -> None:
             ax.legend(fontsize=7)
         axes[-1][j].set_xlabel("t [s]")
     fig.suptitle(title + " (legend: RMS ‖e‖; values below 1e-5 left out)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save(fig, path)
 
 
 # --- campaign: N sampled plants per law ---------------------------------------------------
 
-def campaign_metrics(result, period: float, duration: float) -> dict:
-    f = np.column_stack([result[f"f_{n}"] for n in result.thrusters])
-    total = result.rms_error()[0]
-    return {"rms": total, "rms_last30": result.rms_error(duration - 30.0)[0],
-            "energy": float(np.abs(f).sum() * period), "max_thrust": float(np.abs(f).max()),
-            "saturated_s": float(((result["flags"].astype(int) & 0x100) > 0).sum() * period),
-            "complete": len(result.t) == int(round(duration / period)) + 1}
-
-
 def _campaign_chunk(args) -> list:
-    """Worker: the runs of one chunk for one law, (law, run index, metrics) each."""
+    """Worker: the runs of one chunk for one law, (run index, metrics) each."""
     gen_dir, paper_dir, law, gains, runs, cfg = args
     c = Contenders(Path(gen_dir), Path(paper_dir), gains, "")
     runner = c.runner(law)
@@ -190,7 +171,8 @@ def _campaign_chunk(args) -> list:
                             adaptive=law != "paper, no adaptation")
         r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg, theta_true=run.theta,
                        theta_b_hat=runner.sim.theta_b)
-        out.append((law, run.index, campaign_metrics(r, runner.period, cfg.duration)))
+        complete = len(r.t) == int(round(cfg.duration / runner.period)) + 1
+        out.append((run.index, {**run_metrics(r, runner.period, cfg.duration), "complete": complete}))
     return out
 
 
@@ -198,23 +180,16 @@ def run_campaign(c: Contenders, cfg, dask_address=None, workers=None, progress=N
     """{law: [metrics per sampled run]}: every law on the same sampled plants, currents and
     noise seeds (codegen/sim/campaign.py's sampling), controllers starting from the nominal model."""
     from codegen.bindings.clib import read_manifest
-    from codegen.sim.campaign import map_chunks, sample_runs
 
     runs = sample_runs(read_manifest(c.gen_dir), cfg)
-    items = [(law, r) for law in LAWS for r in runs]
+    out = {}
+    for law in LAWS:
+        def args_of(chunk, law=law):
+            return str(c.gen_dir), str(c.paper_dir), law, c.gains, chunk, cfg
 
-    def args_of(chunk):
-        law = chunk[0][0]
-        return (str(c.gen_dir), str(c.paper_dir), law, c.gains, [r for _, r in chunk], cfg)
-
-    by_law = [[it for it in items if it[0] == law] for law in dict.fromkeys(i[0] for i in items)]
-    done = []
-    for part in by_law:
-        done += map_chunks(_campaign_chunk, args_of, part, dask_address, workers or os.cpu_count(),
-                           (lambda n, total, law=part[0][0]: progress(law, n, total)) if progress else None)
-    out: dict = {}
-    for law, index, metrics in sorted(done, key=lambda x: (LAWS.index(x[0]), x[1])):
-        out.setdefault(law, []).append(metrics)
+        step = (lambda n, total, law=law: progress(law, n, total)) if progress else None
+        done = map_chunks(_campaign_chunk, args_of, runs, dask_address, workers, step)
+        out[law] = [metrics for _, metrics in sorted(done, key=lambda x: x[0])]
     return out
 
 
@@ -246,9 +221,7 @@ def campaign_table(metrics: dict, cfg, vehicle: str) -> str:
 
 def campaign_plot(metrics: dict, path: Path, title: str) -> None:
     """Box plots per law: RMS ‖e‖ and energy over the sampled runs."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
     laws = list(metrics)
@@ -262,6 +235,4 @@ def campaign_plot(metrics: dict, path: Path, title: str) -> None:
     ax[0].set_yscale("log")
     ax[1].set_yscale("log")
     fig.suptitle(title + " (boxes: quartiles, whiskers: 5-95 %)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save(fig, path)
