@@ -216,6 +216,7 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
     from codegen.sim.health import DRIFT
 
     plt = pyplot()
+
     def values(key):
         return np.array([r.metrics[key] for r in runs], float)
 
