@@ -65,11 +65,11 @@ class Thrusters:
     rate_limit: np.ndarray
     deadband: np.ndarray
     f: np.ndarray = field(default=None)
+    DYNAMICS = ("time_constant", "rate_limit", "deadband")
 
     def __post_init__(self):
-        self.time_constant = np.asarray(self.time_constant, dtype=float)
-        self.rate_limit = np.asarray(self.rate_limit, dtype=float)
-        self.deadband = np.asarray(self.deadband, dtype=float)
+        for key in self.DYNAMICS:
+            setattr(self, key, np.asarray(getattr(self, key), dtype=float))
         if self.f is None:
             self.f = np.zeros(self.time_constant.size)
 
@@ -139,7 +139,8 @@ class CPlant:
 
 class PythonPlant:
     """uvac_sil.c's plant in Python: the thrusters of :class:`Thrusters` with the oracle's thrust
-    curves and allocation matrix, and the rigid body (:meth:`body_step`)."""
+    curves and allocation matrix, and the rigid body (:meth:`body_step`). ``thrusters``: the
+    keyword arguments of :class:`Thrusters` (None: no thrusters, the rigid body alone)."""
 
     def __init__(self, lib, setup, theta, eta0, current=(0.0, 0.0, 0.0), external=None,
                  thrusters=None):
@@ -150,7 +151,7 @@ class PythonPlant:
         self.att = oracle.ATTITUDES[setup.attitude]
         self.models = [t["model"] for t in setup.thrusters]
         self.B = oracle.allocation_matrix(setup.thrusters)
-        self.actuators = Thrusters(**thrusters)
+        self.actuators = Thrusters(**(thrusters or dict.fromkeys(Thrusters.DYNAMICS, ())))
         self.eta, self.nu = np.array(eta0, dtype=float), np.zeros(6)
 
     @property

@@ -1,19 +1,16 @@
-"""Closed-loop missions: the embedded loop against a plant, in C or in Python; one loop for both.
+"""Closed-loop missions: the embedded loop against a plant, in C or in Python; one loop for both
+(docs/simulation.md, "Engines"). The plant: the generated plant dynamics with the true (spec)
+parameters, RK4 with a fixed step, thrust f = F(n) of the commands, tau = B f held over the tick.
 
-Plant: the generated plant dynamics with the true (spec) parameters, RK4 with a fixed step,
-thrust f = F(n) of the commands, tau = B f held over the tick, optional current constant in NED.
+- engine "c": the embedded loop (c_runtime/src/uvac_loop.c) and the SIL plant, batch inside C;
+- engine "python": the oracle's tick (codegen/oracle/) around the plant's mirror
+  (codegen/sim/plant.py), flown by :func:`fly`, the one Python closed loop (the laws of
+  `uvac compare` fly it too, codegen/sim/controller.py);
+- control period 0 (python only): the law, reference model and adaptation run continuously
+  inside the integrator with ideal actuators, where the paper's dV/dt = -L holds exactly.
 
-Engines (the same mission, integrator, step and period, so their logs agree):
-- "c": the embedded loop (c_runtime/src/uvac_loop.c) and the SIL plant, batch inside C;
-- "python": the oracle's tick (codegen/oracle/, independent numpy) around the plant's mirror in
-  Python (codegen/sim/plant.py), flown by :func:`fly`, the one Python closed loop (the laws of
-  `uvac compare` fly it too, codegen/sim/controller.py).
-With a control period of 0 (python only) the law, reference model and adaptation run
-continuously inside the integrator with ideal actuators (tau applied as is): the setting in
-which the paper's dV/dt = -L holds exactly.
-
-Both attitudes fly in every engine. A quaternion folder's log gives the Euler angles of q in the
-eta and xr columns, q itself in q_0..q_3 and qr_0..qr_3, and e = [p - p_r; 2 eps_e].
+The same mission, integrator, step and period in each, so their logs agree. Both attitudes fly
+in every engine (a quaternion folder's log: :func:`codegen.sim.results.result_from_log`).
 """
 
 from __future__ import annotations
@@ -23,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen.bindings.clib import Library
-from codegen.bindings.loop import LOG_FIELDS
+from codegen.bindings.loop import LOG_FIELDS, MAX_DELAY, LoopLibrary, thruster_dynamics
 from codegen.errors import InputError
 from codegen.model.integrate import rk4
 from codegen.sim.results import (SimConfig, SimResult, _Log, loop_pose, result_from_log,
@@ -64,7 +61,6 @@ class Simulator:
 
     def loop(self):
         """The C loop library of the folder (double), built on first use."""
-        from codegen.bindings.loop import LoopLibrary
         if self._loop is None:
             self._loop = LoopLibrary(self.lib.gen_dir, "double")
         return self._loop
@@ -88,8 +84,9 @@ class Simulator:
                              f"[N m] (got {cfg.external})")
         eta0 = self.pose(scenario.setpoint(0.0) + np.asarray(cfg.initial_error, float))
         theta_hat = self.initial_estimate(cfg)
+        theta = self.theta if cfg.plant_theta is None else np.asarray(cfg.plant_theta, float)
         if period == 0:
-            return self._run_continuous(scenario, cfg, eta0, theta_hat, engine, progress)
+            return self._run_continuous(scenario, cfg, eta0, theta, theta_hat, engine, progress)
         if abs(period - self.control["period"]) > 1e-12:
             raise InputError(f"control period {period} s: the generated code runs at "
                              f"{self.control['period']} s (change [control] period and regenerate, "
@@ -99,7 +96,6 @@ class Simulator:
             raise InputError(f"control period {period} s must be a multiple of the plant step {h} s")
         n_sub = int(round(n_sub))
         setpoints = self.setpoints(scenario, cfg.duration)
-        theta = self.theta if cfg.plant_theta is None else np.asarray(cfg.plant_theta, float)
         realism = self.realism(cfg)
         env = dict(current=np.asarray(cfg.current, float), external=external)
         config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
@@ -135,8 +131,6 @@ class Simulator:
 
     def realism(self, cfg: SimConfig) -> dict:
         """The plant's thruster dynamics (the spec's, overridden by cfg), delay, noise and seed."""
-        from codegen.bindings.loop import MAX_DELAY, thruster_dynamics
-
         dyn = thruster_dynamics(self.lib.manifest)
         for key, value in (("time_constant", cfg.thrust_lag), ("rate_limit", cfg.rate_limit),
                            ("deadband", cfg.deadband)):
@@ -171,7 +165,7 @@ class Simulator:
     def result(self, rows: np.ndarray) -> SimResult:
         return result_from_log(rows, self.lib.manifest, self.base_names, self.adapted_mask)
 
-    def _run_continuous(self, scenario, cfg, eta, theta_hat, engine, progress) -> SimResult:
+    def _run_continuous(self, scenario, cfg, eta, theta, theta_hat, engine, progress) -> SimResult:
         """The law, reference model (9) and adaptation inside the integrator, ideal actuators."""
         if engine == "c":
             raise InputError("the continuous law (control period 0) runs in the python engine only")
@@ -182,11 +176,8 @@ class Simulator:
         from codegen import oracle
         from codegen.sim.plant import PythonPlant
 
-        setup = oracle.folder_setup(self.lib.gen_dir)
-        theta = self.theta if cfg.plant_theta is None else np.asarray(cfg.plant_theta, float)
-        plant = PythonPlant(self.lib, setup, theta, eta, np.asarray(cfg.current, float),
-                            np.asarray(cfg.external, float), {"time_constant": [], "rate_limit": [],
-                                                             "deadband": []})
+        plant = PythonPlant(self.lib, oracle.folder_setup(self.lib.gen_dir), theta, eta,
+                            np.asarray(cfg.current, float), np.asarray(cfg.external, float))
         law, adaptation = self.lib.bind("control_law"), self.lib.bind("adaptation")
         accel, att = self.lib.bind("reference_accel"), plant.att
         log = _Log(self.base_names, self.adapted_mask, self.quaternion)

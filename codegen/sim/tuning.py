@@ -1,27 +1,17 @@
-"""One tuning procedure for every compared law (`uvac compare --tune`, `make tune`).
+"""One tuning procedure for every compared law (`uvac compare --tune`, `make tune`); the
+procedure and its reasons: docs/compare.md, "Fair tuning".
 
-* **Plant**: the vehicle's nominal parameters, no current, no noise, the spec's thrusters; the
-  main mission (scenario ``mission``, 120 s).
-* **Runs per candidate**: two, the controller's model exact and 30 % wrong (the simulator's sign
-  pattern of seed ``TUNE_SEED``; the comparison itself uses seed 0).
-* **Cost**: the mean over the two runs of RMS|e| / ``E_SCALE`` + energy / ``ENERGY_SCALE``
-  (1 cm of RMS error weighs as much as 1000 N s of thrust impulse, about a third of the
-  mission's ~3200 N s). A run that ends early (non-finite wrench, diverging plant) costs ``FAIL``.
-* **Bandwidth limits**: per DOF, the gain crossover of the loop opened at the plant input
-  (law after rigid body, linearised about hover, ideal thrusters, exact model): what thruster
-  lag and delay see. It must stay within
-  ``BANDWIDTH_LIMIT``:
-  2 rad/s in translation (a position loop fed by DVL / USBL-rate position fixes) and 10 rad/s in
-  rotation (a crossover that loses ~17 degrees of phase to the 0.02 s thruster lag plus one tick
-  of delay). A candidate over a limit is not flown; it costs ``FAIL`` times (1 + the relative
-  excess).
-* **Search**: Nelder-Mead over the logarithms of the law's gains, from its published defaults,
-  ``MAX_EVALS`` cost evaluations.
-* **The paper's law**: its weights r1, q2 (translation, rotation) and a factor on K_theta, every
-  candidate generated and compiled as its own C. q1 stays 1: the law depends on it only through
-  q2/q1 (the position gain) and q1/K_theta (the adaptation speed), which the search covers.
-
-The result is frozen in ``TUNED_FILE`` (committed), which `uvac compare` reads.
+A candidate's bandwidths first: per DOF the gain crossover of the loop opened at the plant input
+(law after rigid body, linearised about ``HOVER``, ideal thrusters, exact model: what thruster lag
+and delay see) must stay within ``BANDWIDTH_LIMIT``; over a limit it is not flown and costs
+``FAIL`` times (1 + the relative excess). Then the main mission twice, the controller's model
+exact and ``TUNE_ERROR`` wrong (the simulator's sign pattern of seed ``TUNE_SEED``): the cost is
+the mean of RMS|e| / ``E_SCALE`` + energy / ``ENERGY_SCALE``, ``FAIL`` for a run that ends early.
+Nelder-Mead searches the logarithms of the law's gains, ``MAX_EVALS`` cost evaluations. The
+paper's law tunes its weights r1, q2 (translation, rotation) and a factor on K_theta, each
+candidate generated and compiled as its own C; q1 stays 1 (the law depends on it only through
+q2/q1 and q1/K_theta). The result is frozen in ``TUNED_FILE`` (committed), which `uvac compare`
+reads.
 """
 
 from __future__ import annotations
@@ -36,15 +26,18 @@ import numpy as np
 
 from codegen import spec as specmod
 from codegen.sim.controller import Law, LawRunner, PaperLaw
+from codegen.sim.mission import RunSummary
 from codegen.sim.results import SimConfig
 from codegen.sim.scenarios import SCENARIOS
 
 TUNED_FILE = Path(__file__).with_name("tuned_gains.json")
 TUNE_SEED = 1
 TUNE_ERROR = 0.3
-E_SCALE, ENERGY_SCALE = 0.01, 1000.0          # m (rad), N s
+E_SCALE, ENERGY_SCALE = 0.01, 1000.0          # m (rad), N s: about a third of the mission's
 FAIL = 1e3
-BANDWIDTH_LIMIT = np.array([2.0, 2.0, 2.0, 10.0, 10.0, 10.0])   # rad/s per DOF
+# rad/s per DOF: a position loop fed by DVL / USBL-rate position fixes; a rotation crossover
+# that loses ~17 degrees of phase to the 0.02 s thruster lag plus one tick of delay
+BANDWIDTH_LIMIT = np.array([2.0, 2.0, 2.0, 10.0, 10.0, 10.0])
 MAX_EVALS = 40
 HOVER = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])            # the station-keeping set-point
 # the shipped weights but for yaw (q2 = 4, not 1: one q2 per class); outside the rotation limit
@@ -64,8 +57,7 @@ def linearise(runner: LawRunner, law: Law, x_d=HOVER, n_sub: int = 5):
 
     law.reset(runner.model(runner.sim.theta_b), adaptive=True)
     T = runner.period
-    plant = PythonPlant(runner.lib, oracle.folder_setup(runner.lib.gen_dir), runner.sim.theta,
-                        x_d, thrusters={"time_constant": [], "rate_limit": [], "deadband": []})
+    plant = PythonPlant(runner.lib, oracle.folder_setup(runner.lib.gen_dir), runner.sim.theta, x_d)
     x0 = np.concatenate([x_d, np.zeros(6), law.state()])
     zero = np.zeros(6)
 
@@ -124,12 +116,10 @@ def tuning_configs(duration: float = 120.0) -> list[SimConfig]:
 
 def run_cost(result, period: float, duration: float) -> dict:
     """RMS |e|, energy and the cost term of one run (FAIL if it ended early)."""
-    f = np.column_stack([result[f"f_{n}"] for n in result.thrusters])
-    rms = result.rms_error()[0]
-    energy = float(np.abs(f).sum() * period)
-    complete = len(result.t) == int(round(duration / period)) + 1 and np.isfinite(rms)
-    return {"rms": rms, "energy": energy,
-            "cost": rms / E_SCALE + energy / ENERGY_SCALE if complete else FAIL}
+    s = RunSummary.of("", result, period)
+    complete = len(result.t) == int(round(duration / period)) + 1 and np.isfinite(s.rms_total)
+    return {"rms": s.rms_total, "energy": s.energy,
+            "cost": s.rms_total / E_SCALE + s.energy / ENERGY_SCALE if complete else FAIL}
 
 
 def evaluate(runner: LawRunner, law: Law, paper: bool = False, duration: float = 120.0) -> dict:
