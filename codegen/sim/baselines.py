@@ -1,24 +1,10 @@
 """The laws people fly today, on the controller interface of codegen/sim/controller.py.
 
-Each is written from its published description (docs/compare.md cites them and lists what was
-simplified). Notation: e = eta - x_r (NED, yaw wrapped), e' = J nu - x_r', nu_d = J^-1 x_r';
-M_d = diag(M_hat), tau_max the largest |tau_i| of the thrusters, hats the controller's model
-(codegen.sim.controller.VehicleModel: the same estimate for every law). Gains are normalised by
-M_d (rad/s, 1/s), so that one set means the same bandwidth in every DOF.
-
-* :class:`ArduSub`: ArduPilot's cascade (AC_PosControl, AC_AttitudeControl, AC_PID):
-  position P -> velocity PID (NED) + reference acceleration, times M_d, plus a fixed hover
-  throttle (the model's buoyancy offset at level attitude); angle P -> body-rate PID, times M_d.
-  AC_PID: P and I on the error low-passed at ``FLTE``, D on its derivative low-passed at
-  ``FLTD``; integrator clamped to +-IMAX and only allowed to shrink while the thrusters saturate.
-* :class:`FossenPID`: Fossen's nonlinear MIMO PID for dynamic positioning with restoring
-  compensation, tau = g_hat(eta) - J^T (K_p e + K_i z) - K_d (nu - nu_d), z' = e, with the
-  pole-placement gains K_p = M_d w^2, K_d = 2 zeta w M_d, K_i = K_p w / 10. No anti-windup (the
-  published algorithm has none).
-* :class:`SlidingMode`: uuv_simulator's model-based sliding-mode controller: s = nu - nu_r,
-  nu_r = J^-1 (x_r' - lambda e), tau = M_hat nu_r' + C_hat(nu) nu + D_hat(nu) nu + g_hat(eta)
-  - k s - rho (2/pi) atan(c s): equivalent control on the nominal model, a linear term and a
-  robust term with the arctan boundary layer. Constant bound rho, no integral term (uuv's default).
+Each is written from its published description; docs/compare.md ("The laws") cites them and lists
+what was simplified. Notation: e = eta - x_r (NED, yaw wrapped), e' = J nu - x_r',
+nu_d = J^-1 x_r'; M_d = diag(M_hat), tau_max the largest |tau_i| of the thrusters, hats the
+controller's model (codegen.sim.controller.VehicleModel: the same estimate for every law). Gains
+are normalised by M_d (rad/s, 1/s), so that one set means the same bandwidth in every DOF.
 """
 
 from __future__ import annotations
@@ -78,7 +64,11 @@ class PID:
 
 
 class ArduSub(Law):
-    """ArduSub's position and attitude cascade (see the module docstring)."""
+    """ArduPilot's cascade (AC_PosControl, AC_AttitudeControl, AC_PID): position P -> velocity
+    PID (NED) + reference acceleration, times M_d, plus a fixed hover throttle (the model's
+    buoyancy offset at level attitude); angle P -> body-rate PID, times M_d. AC_PID: P and I on
+    the error low-passed at ``FILT_E``, D on its derivative low-passed at ``FILT_D``; integrator
+    clamped to +-IMAX and only allowed to shrink while the thrusters saturate."""
 
     name = "ardusub"
     # tuned: position / angle P [1/s], velocity / rate P [1/s] (start: ArduSub's stock gains,
@@ -90,9 +80,6 @@ class ArduSub(Law):
     IMAX_FRACTION = np.array([0.444, 0.444, 0.222])     # ATC_RAT_RLL/PIT/YAW_IMAX of the output
     FILT_E = np.array([5.0, 5.0, 5.0, 0.0, 0.0, 5.0])   # Hz, VEL*_FLTE; RAT_YAW_FLTE
     FILT_D = np.array([5.0, 5.0, 5.0, 30.0, 30.0, 0.0])  # Hz, VEL*_FLTD; RAT_RLL/PIT_FLTD
-
-    def __init__(self, **gains):
-        self.gains = {**self.GAINS, **gains}
 
     def reset(self, model, adaptive=True):
         super().reset(model)
@@ -124,13 +111,13 @@ class ArduSub(Law):
 
 
 class FossenPID(Law):
-    """Fossen's nonlinear MIMO PID with restoring compensation (see the module docstring)."""
+    """Fossen's nonlinear MIMO PID for dynamic positioning with restoring compensation,
+    tau = g_hat(eta) - J^T (K_p e + K_i z) - K_d (nu - nu_d), z' = e, with the pole-placement
+    gains K_p = M_d w^2, K_d = 2 zeta w M_d, K_i = K_p w / 10. No anti-windup (the published
+    algorithm has none)."""
 
     name = "fossen"
     GAINS = {"wn_lin": 0.8, "wn_rot": 4.0, "zeta": 1.0}    # rad/s, rad/s, - (a start inside the limits)
-
-    def __init__(self, **gains):
-        self.gains = {**self.GAINS, **gains}
 
     def reset(self, model, adaptive=True):
         super().reset(model)
@@ -155,15 +142,15 @@ class FossenPID(Law):
 
 
 class SlidingMode(Law):
-    """uuv_simulator's model-based sliding-mode controller (see the module docstring)."""
+    """uuv_simulator's model-based sliding-mode controller: s = nu - nu_r, nu_r = J^-1 (x_r' -
+    lambda e), tau = M_hat nu_r' + C_hat(nu) nu + D_hat(nu) nu + g_hat(eta) - k s
+    - rho (2/pi) atan(c s): equivalent control on the nominal model, a linear term and a robust
+    term with the arctan boundary layer. Constant bound rho, no integral term (uuv's default)."""
 
     name = "smc"
     # lambda [rad/s]; k = kappa M_d [1/s]; rho = rho_frac tau_max; c: uuv's default slopes
     GAINS = {"lambda_lin": 0.5, "lambda_rot": 2.0, "kappa": 0.5, "rho_frac": 0.005}  # a start inside the limits
     C = np.array([50.0, 50.0, 50.0, 1.0, 1.0, 1.0])      # s/m, s/rad: boundary layer 1/c
-
-    def __init__(self, **gains):
-        self.gains = {**self.GAINS, **gains}
 
     def reset(self, model, adaptive=True):
         super().reset(model)

@@ -1,27 +1,18 @@
 """The controller interface of `uvac compare`: every law flies the same tick around the same plant.
 
-Only the law differs. The tick, in order (the embedded loop's, c_runtime/src/uvac_loop.c):
+Only the law differs. The tick, in the embedded loop's order (c_runtime/src/uvac_loop.c; step by
+step in docs/compare.md, "What is shared"): the measurement (the SIL plant's sensors,
+codegen/sim/plant.py), the reference model (9) started at the set-point, the **law** (a body
+wrench tau [N, N m] from the measurement and x_r, x_r', x_r'', told whether the previous tick
+saturated, for anti-windup), allocation (22), saturation and the clamped command inversion of the
+loop library, then the SIL plant of c_runtime/src/uvac_sil.c (``plant_step`` per sub-step).
 
-1. the measurement: the SIL plant's state ``delay`` ticks ago plus noise (the python mirror of
-   the SIL plant's sensors, codegen/sim/plant.py);
-2. the reference model (9): the generated ``reference_model``, started at the set-point on the
-   first tick (``start_at_setpoint``), as the C loop does;
-3. the **law**: a wrench tau [N, N m] in the body frame from the measurement and the reference
-   (x_r, x_r', x_r''), told whether the previous tick saturated (for anti-windup);
-4. allocation (22), direction-preserving saturation and command inversion, clamped to the command
-   range: the generated ``allocate``, ``saturate`` and ``thrust_to_command`` of the loop library;
-5. the plant: the SIL plant of c_runtime/src/uvac_sil.c (generated ``plant_rk4``, an RK4 step of
-   ``plant_dynamics``; thruster lag / rate limit / deadband) stepped with the commands,
-   ``plant_step`` per sub-step.
-
-The closed loop is the simulator's one Python loop (codegen/sim/simulator.py ``fly``, the
-python engine's too) and its log row (``Simulator.row``: the layout of the C loop's ``sil_run``),
-so the results, metrics and plots of the C loop apply unchanged. :class:`PaperLaw` is the paper's law on
-this interface (the generated ``control_step``, Euler adaptation, projection): it reproduces the
-C loop's run, which is what shows the interface shares everything but the law.
-
-Not part of the interface: the C loop's input checks and safe output (a law whose wrench is not
-finite ends the run, as a diverging plant ends ``sil_run``).
+The closed loop is the simulator's one Python loop (codegen/sim/simulator.py ``fly``) and its log
+row (``Simulator.row``: the layout of the C loop's ``sil_run``), so the results, metrics and plots
+of the C loop apply unchanged. :class:`PaperLaw`, the paper's law on this interface, reproduces
+the C loop's run: the interface shares everything but the law. Not part of it: the C loop's input
+checks and safe output (a law whose wrench is not finite ends the run, as a diverging plant ends
+``sil_run``).
 """
 
 from __future__ import annotations
@@ -91,7 +82,10 @@ class Law:
     a fixed model for the laws that do not adapt)."""
 
     name = "law"
-    gains: dict = {}
+    GAINS: dict = {}      # the tuned gains and their published defaults
+
+    def __init__(self, **gains):
+        self.gains = {**self.GAINS, **gains}
 
     def reset(self, model: VehicleModel, adaptive: bool = True) -> None:
         self.model = model
@@ -133,10 +127,7 @@ class PaperLaw(Law):
         tau = tau.copy()
         if self.adaptive:
             theta = self.theta_hat + self.period * rate
-            if self.projection:
-                theta = np.where(theta < self.lower, self.lower, theta)
-                theta = np.where(theta > self.upper, self.upper, theta)
-            self.theta_hat = theta
+            self.theta_hat = np.clip(theta, self.lower, self.upper) if self.projection else theta
         return tau
 
     def state(self):
