@@ -1,22 +1,12 @@
-"""Stability margins of the C loop against thruster lag and measurement delay (`uvac margins`).
+"""Stability margins of the C loop against thruster lag and measurement delay (`uvac margins`;
+docs/simulation.md, "Stability margins").
 
-For each loop -- non-adaptive, adaptive (the paper's pure law) and adaptive with projection --
-the largest thrust lag and the largest measurement delay at which the closed loop still settles,
-found by bisection: the lag without delay, the delay with the spec's own thruster lag, and both
-combined (the lag at one tick of delay, the delay at a 0.1 s lag).
-
-**Test run.** Station keeping at 2 m depth from an initial offset ``OFFSET`` (m, rad), with a
-30 % error in the adapted parameters (the simulator's fixed sign pattern), for ``DURATION`` s in
-the C loop against the SIL plant (spec thrust models with the swept lag; no current, no noise).
-
-**Criterion.** A run is *stable* when no tick faults and, over its last ``WINDOW`` s, every
-DOF's tracking error varies (peak to peak) by less than ``SETTLE`` of the initial error norm: the
-loop has settled on its (possibly offset) equilibrium instead of oscillating or diverging.
-
-**Bisection.** The margin is assumed monotone (stable below it, not above). For the lag the
-interval [0, LAG_MAX] is halved until it is shorter than ``LAG_TOL``; the reported limit is the
-largest lag shown stable. The delay is bisected over whole ticks in [0, MAX_DELAY]. A limit at
-the top of its range is reported as "at least".
+For each loop of ``LOOPS``, the largest thrust lag and the largest measurement delay at which the
+closed loop still settles (:func:`settling` below ``SETTLE``): the lag without delay, the delay
+with the spec's own thruster lag, and both combined (the lag at ``COMBINED_DELAY`` ticks, the
+delay at a ``COMBINED_LAG`` lag). The margin is assumed monotone (stable below it, not above) and
+bisected: the lag over [0, LAG_MAX] to ``LAG_TOL``, the delay over whole ticks; the limit is the
+largest value shown stable, "at least" when it is the top of its range.
 """
 
 from __future__ import annotations
@@ -27,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen.export.pipeline import generate_variant
+from codegen.sim.plots import pyplot, save
 from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 
 OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])   # initial pose error [m, rad]
@@ -51,12 +42,14 @@ class Margin:
 
 
 def settling(sim: Simulator, adaptive: bool, lag: float | None, delay: int) -> float:
-    """The criterion's metric of one test run: max over DOFs of the error's peak-to-peak over
-    the final window, relative to |e(0)| (inf when a tick faulted)."""
+    """The criterion's metric of one test run (station keeping at 2 m depth from ``OFFSET`` with
+    ``PARAM_ERROR`` in the adapted parameters, ``DURATION`` s of the C loop against the SIL plant,
+    no current, no noise): max over DOFs of the error's peak-to-peak over the last ``WINDOW`` s,
+    relative to |e(0)| (inf when a tick faulted or the run ended early)."""
     cfg = SimConfig(duration=DURATION, adaptive=adaptive, param_error=PARAM_ERROR,
                     initial_error=OFFSET, thrust_lag=lag, delay=delay)
     r = sim.run(SCENARIOS["station"], cfg, engine="c")
-    if np.any(r["flags"].astype(int) & 0xFF) or len(r.t) < DURATION / sim.control["period"]:
+    if r.faulted().any() or len(r.t) < DURATION / sim.control["period"]:
         return float("inf")
     e = r.stacked("e")
     last = r.t >= r.t[-1] - WINDOW
@@ -91,10 +84,7 @@ def loop_margins(sim: Simulator, loop: str, max_delay: int = 64) -> list[Margin]
             return metric < SETTLE
 
         lo, hi, tol = (0, max_delay, 1) if integer else (0.0, LAG_MAX, LAG_TOL)
-        if not stable(lo):
-            out.append(Margin(loop, sweep, float("nan"), False, len(curve), sorted(curve)))
-            continue
-        limit, at_least = _bisect(stable, lo, hi, tol, integer)
+        limit, at_least = _bisect(stable, lo, hi, tol, integer) if stable(lo) else (np.nan, False)
         out.append(Margin(loop, sweep, float(limit), at_least, len(curve), sorted(curve)))
     return out
 
@@ -135,9 +125,7 @@ def report(vehicle: str, period: float, results: list[Margin]) -> str:
 
 def plot(results: list[Margin], path: Path, title: str) -> None:
     """The settling metric of every bisection run against lag and delay, per loop."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     sweeps = list(dict.fromkeys(m.sweep for m in results))
     fig, axes = plt.subplots(1, len(sweeps), figsize=(4 * len(sweeps), 3.8))
@@ -162,6 +150,4 @@ def plot(results: list[Margin], path: Path, title: str) -> None:
         ax.legend(fontsize=7)
     axes[0].set_ylabel(f"error peak-to-peak / |e(0)|, last {WINDOW:g} s\n(stable below the dashed line)")
     fig.suptitle(f"{title}; a metric below 1e-6 is drawn at 1e-6")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save(fig, path, dpi=90)
