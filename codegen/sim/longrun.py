@@ -40,23 +40,18 @@ def long_run(gen_dir: Path, seconds: float = 3600.0, seed: int = 1, progress=Non
     lp = LoopLibrary(gen_dir, "double")
     man = lp.manifest
     control = man["control"]
-    lower = np.array([p["lower"] for p in control["theta_b"]])
-    upper = np.array([p["upper"] for p in control["theta_b"]])
-    truth = np.array([p["nominal"] for p in control["theta_b"]])
-    scale = np.array([p["scale"] for p in control["theta_b"]])
     adapted = np.array([p["gamma"] > 0 for p in control["theta_b"]])
-    n_lo = np.array([t["model"]["n_min"] for t in man["allocation"]["thrusters"]])
-    n_hi = np.array([t["model"]["n_max"] for t in man["allocation"]["thrusters"]])
+    lower, upper, truth, scale = (np.array([p[k] for p in control["theta_b"]])[adapted]
+                                  for k in ("lower", "upper", "nominal", "scale"))
+    n_lo, n_hi = (np.array([t["model"][k] for t in man["allocation"]["thrusters"]])
+                  for k in ("n_min", "n_max"))
     T = lp.period
     state = lp.new_state(lp.config(start_at_setpoint=1))
-    pos, ang, vel, rate = NOISE
-    plant = lp.plant(SCENARIOS["square"].setpoint(0.0), noise=[pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3,
-                     seed=seed)
+    plant = lp.plant(SCENARIOS["square"].setpoint(0.0), noise=np.repeat(NOISE, 3), seed=seed)
     per_chunk = int(round(CHUNK / T))
     chunks = int(round(seconds / CHUNK))
-    min_margin, max_drift, sat, faults, ok = np.inf, 0.0, 0, 0, True
+    min_margin, max_drift, drift, sat, faults, ok = np.inf, 0.0, 0.0, 0, 0, True
     sq_err, n_err = 0.0, 0
-    drift = 0.0
     for c in range(chunks):
         t0 = c * CHUNK
         angle = 2 * np.pi * t0 / CURRENT_PERIOD
@@ -64,10 +59,9 @@ def long_run(gen_dir: Path, seconds: float = 3600.0, seed: int = 1, progress=Non
         sps = np.array([SCENARIOS["square"].setpoint(t0 + k * T) for k in range(per_chunk)])
         cols = lp.columns(lp.sil_run(state, plant, sps, 5))
         theta = cols["theta_hat"][:, adapted]
-        span = (upper - lower)[adapted]
-        margin = np.minimum(theta - lower[adapted], upper[adapted] - theta) / span
+        margin = np.minimum(theta - lower, upper - theta) / (upper - lower)
         min_margin = min(min_margin, float(margin.min()))
-        drift_t = np.abs(theta - truth[adapted]) / scale[adapted]
+        drift_t = np.abs(theta - truth) / scale
         drift = float(drift_t[-1].max())
         max_drift = max(max_drift, float(drift_t.max()))
         n = cols["n"]
