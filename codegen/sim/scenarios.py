@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import Callable
 
 import numpy as np
@@ -37,23 +38,16 @@ def _square_path(t, depth_before):
     return np.array([x, y, 3.0, 0.0, 0.0, psi])
 
 
-def _square(t):
-    return _square_path(t, 3.0)
-
-
-def _mission(t):
-    return _square_path(t, 1.0)
-
-
 SCENARIOS = {
     "station": Scenario("station", "hold 2 m depth at the origin, heading north", _station),
     "depth-step": Scenario("depth-step", "2 m depth, step to 5 m at t = 5 s", _depth_step),
     "square": Scenario("square", "5 m square at 3 m depth, 25 s per side with yaw turns "
-                       "(0, 90, 180, -90 deg), starting at t = 5 s", _square),
+                       "(0, 90, 180, -90 deg), starting at t = 5 s",
+                       partial(_square_path, depth_before=3.0)),
     "mission": Scenario("mission", "1 m depth, then at t = 5 s down to 3 m and round the 5 m "
-                        "square with yaw turns (the main job of `make run`)", _mission),
+                        "square with yaw turns (the main job of `make run`)",
+                        partial(_square_path, depth_before=1.0)),
 }
-
 
 
 def _pitch_loop(t):
@@ -81,9 +75,9 @@ DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 12
              "pitch-loop": 75.0, "vertical-hold": 40.0}
 
 
-# the set-point entries that one body DOF alone moves: depth by heave, the Euler angles by roll,
-# pitch and yaw (north and east take surge and sway together, or a turn)
-_POSE_DOF = {2: 2, 3: 3, 4: 4, 5: 5}
+# the set-point entries that one body DOF alone moves (entry i by DOF i): depth by heave, the
+# Euler angles by roll, pitch and yaw (north and east take surge and sway together, or a turn)
+_POSE_DOFS = (2, 3, 4, 5)
 
 
 def moved_uncontrolled(scenario: Scenario, controlled_dofs, duration: float) -> list[int]:
@@ -92,5 +86,4 @@ def moved_uncontrolled(scenario: Scenario, controlled_dofs, duration: float) -> 
     adaptive law (docs/controller.md, "Vehicles that control fewer than six DOFs")."""
     times = np.arange(0.0, duration + 1e-9, 0.1)
     x_d = np.array([scenario.setpoint(float(t)) for t in times])
-    return [dof for entry, dof in _POSE_DOF.items()
-            if dof not in controlled_dofs and np.ptp(x_d[:, entry]) > 1e-9]
+    return [dof for dof in _POSE_DOFS if dof not in controlled_dofs and np.ptp(x_d[:, dof]) > 1e-9]
