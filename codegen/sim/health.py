@@ -1,17 +1,10 @@
-"""Run health: what a closed-loop run did that an operator must know about.
-
-A run is unhealthy when any of these holds (the thresholds, documented in docs/simulation.md):
-
-* it faulted: a tick with a fault bit (the loop gave its safe output);
-* the thrusters were saturated more than ``SATURATED`` of the run (the loop could not do what
-  it was asked: the reference model is too fast for the thrusters, see ``uvac check``);
-* an estimate drifted more than ``DRIFT`` times its size away from the plant's value
-  (|theta_hat - theta| / s, theta the plant's, s the size of docs/controller.md);
-* an estimate left its physical range (the projection box: positive masses and damping, kept
-  signs, a positive definite M), whether or not the loop ran with projection;
-* the tracking error grew: the RMS of the last quarter of the run above ``GROWTH`` times the RMS
-  of the three quarters before it (a loop that settles, or follows the set-point changes of a
-  scenario, stays well below; one that diverges does not).
+"""Run health: what a closed-loop run did that an operator must know about (the rules:
+docs/simulation.md, "Run health"). A run is unhealthy when a tick faulted (the safe output), the
+thrusters were saturated more than ``SATURATED`` of the run, an estimate drifted more than
+``DRIFT`` times its size from the plant's value or left its physical range (the projection box,
+projection on or not), or the RMS error of the last quarter is above ``GROWTH`` times that of the
+three quarters before (a loop that settles, or follows a scenario's set-point changes, stays well
+below; one that diverges does not).
 """
 
 from __future__ import annotations
