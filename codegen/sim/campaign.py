@@ -14,6 +14,7 @@ import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -111,8 +112,7 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     return run
 
 
-def _run_many(args) -> list[Run]:
-    gen_dir, runs, cfg = args
+def _run_many(gen_dir: str, cfg: CampaignConfig, runs: list[Run]) -> list[Run]:
     return [run_one(gen_dir, r, cfg) for r in runs]
 
 
@@ -122,34 +122,32 @@ def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = 
     gen_dir = str(Path(gen_dir).resolve())
     manifest = json.loads((Path(gen_dir) / "manifest.json").read_text())
     runs = sample_runs(manifest, cfg)
-    done = map_chunks(_run_many, lambda chunk: (gen_dir, chunk, cfg), runs, dask_address,
-                      workers, progress)
+    done = map_chunks(partial(_run_many, gen_dir, cfg), runs, dask_address, workers, progress)
     return sorted(done, key=lambda r: r.index)
 
 
-def map_chunks(work, args_of, items: list, dask_address: str | None = None,
-               workers: int | None = None, progress=None) -> list:
-    """work(args_of(chunk)) -> list over chunks of ``items``, on local processes or a Dask
-    cluster (the back end of every campaign); the results of all chunks, in completion order."""
+def map_chunks(work, items: list, dask_address: str | None = None, workers: int | None = None,
+               progress=None) -> list:
+    """work(chunk) -> list over chunks of ``items``, on local processes or a Dask cluster (the
+    back end of every campaign; ``work`` picklable); the results of all chunks, in completion
+    order."""
     workers = workers or os.cpu_count() or 1
-    chunks = [items[i::max(1, workers * 4)] for i in range(max(1, workers * 4))]
-    chunks = [c for c in chunks if c]
-    done: list = []
+    n = max(1, workers * 4)
+    chunks = [items[i::n] for i in range(n) if items[i::n]]
     if dask_address:
         from distributed import Client, as_completed
 
-        with Client(dask_address) as client:
-            futures = client.map(work, [args_of(c) for c in chunks], pure=False)
-            for fut in as_completed(futures):
-                done.extend(fut.result())
-                if progress:
-                    progress(len(done), len(items))
+        pool = Client(dask_address)
+        parts = (future.result() for future in as_completed(pool.map(work, chunks, pure=False)))
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for part in pool.map(work, [args_of(c) for c in chunks]):
-                done.extend(part)
-                if progress:
-                    progress(len(done), len(items))
+        pool = ProcessPoolExecutor(max_workers=workers)
+        parts = pool.map(work, chunks)
+    done: list = []
+    with pool:
+        for part in parts:
+            done.extend(part)
+            if progress:
+                progress(len(done), len(items))
     return done
 
 
