@@ -10,9 +10,9 @@ simulator's sign pattern, seed 0). Campaign mode: N sampled plants per law
 
 from __future__ import annotations
 
-import functools
 import textwrap
 from dataclasses import dataclass
+from functools import cache, partial
 from pathlib import Path
 
 import numpy as np
@@ -47,18 +47,14 @@ class Contenders:
     source: str            # which vehicle's frozen gains ("" when untuned)
 
     def runner(self, law: str) -> LawRunner:
-        return _runner(self.paper_dir if law.startswith("paper") else self.gen_dir)
+        return _runner(Path(self.paper_dir if law.startswith("paper") else self.gen_dir).resolve())
 
     def make(self, law: str, runner: LawRunner):
         return PaperLaw(runner.lib) if law.startswith("paper") else BASELINES[law](**self.gains[law])
 
 
-def _runner(folder: Path) -> LawRunner:
-    return _runner_at(Path(folder).resolve())
-
-
-@functools.cache
-def _runner_at(folder: Path) -> LawRunner:   # one runner per folder and process
+@cache
+def _runner(folder: Path) -> LawRunner:   # one runner per folder and process
     return LawRunner(folder)
 
 
@@ -159,9 +155,8 @@ def plot(results: dict, path: Path, title: str) -> None:
 
 # --- campaign: N sampled plants per law ---------------------------------------------------
 
-def _campaign_chunk(args) -> list:
+def _campaign_chunk(gen_dir: str, paper_dir: str, law: str, gains: dict, cfg, runs) -> list:
     """Worker: the runs of one chunk for one law, (run index, metrics) each."""
-    gen_dir, paper_dir, law, gains, runs, cfg = args
     c = Contenders(Path(gen_dir), Path(paper_dir), gains, "")
     runner = c.runner(law)
     out = []
@@ -171,8 +166,9 @@ def _campaign_chunk(args) -> list:
                             adaptive=law != "paper, no adaptation")
         r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg, theta_true=run.theta,
                        theta_b_hat=runner.sim.theta_b)
-        complete = len(r.t) == int(round(cfg.duration / runner.period)) + 1
-        out.append((run.index, {**run_metrics(r, runner.period, cfg.duration), "complete": complete}))
+        metrics = run_metrics(r, runner.period, cfg.duration)
+        metrics["complete"] = len(r.t) == int(round(cfg.duration / runner.period)) + 1
+        out.append((run.index, metrics))
     return out
 
 
@@ -184,11 +180,9 @@ def run_campaign(c: Contenders, cfg, dask_address=None, workers=None, progress=N
     runs = sample_runs(read_manifest(c.gen_dir), cfg)
     out = {}
     for law in LAWS:
-        def args_of(chunk, law=law):
-            return str(c.gen_dir), str(c.paper_dir), law, c.gains, chunk, cfg
-
+        work = partial(_campaign_chunk, str(c.gen_dir), str(c.paper_dir), law, c.gains, cfg)
         step = (lambda n, total, law=law: progress(law, n, total)) if progress else None
-        done = map_chunks(_campaign_chunk, args_of, runs, dask_address, workers, step)
+        done = map_chunks(work, runs, dask_address, workers, step)
         out[law] = [metrics for _, metrics in sorted(done, key=lambda x: x[0])]
     return out
 
