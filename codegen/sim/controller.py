@@ -183,9 +183,6 @@ class LawRunner:
         self.n_max = np.array([t["model"]["n_max"] for t in thrusters], float)
         self.controlled = [DOF_NAMES.index(d) for d in man["allocation"]["controlled_dofs"]]
 
-    def model(self, theta_b_hat) -> VehicleModel:
-        return VehicleModel(self.lib, theta_b_hat)
-
     def run(self, law: Law, scenario: Scenario, cfg: SimConfig, theta_true=None,
             theta_b_hat=None, progress=None) -> SimResult:
         """Fly ``law`` on the scenario. The law's model is ``theta_b_hat`` (default: the
@@ -203,7 +200,7 @@ class LawRunner:
         theta = self.sim.theta if theta_true is None else np.asarray(theta_true, float)
         theta_b = self.sim.P @ theta
         hat = self.sim.initial_estimate(cfg) if theta_b_hat is None else np.asarray(theta_b_hat, float)
-        law.reset(self.model(hat), cfg.adaptive)
+        law.reset(VehicleModel(self.lib, hat), cfg.adaptive)
         eta0 = setpoints[0] + np.asarray(cfg.initial_error, float)
         plant = CPlant(self.loop, self.loop.plant(eta0, np.asarray(cfg.current, float), theta,
                                                   theta_b, thrusters=realism["thrusters"]))

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen import spec as specmod
-from codegen.sim.controller import Law, LawRunner, PaperLaw
+from codegen.sim.controller import Law, LawRunner, PaperLaw, VehicleModel
 from codegen.sim.mission import RunSummary
 from codegen.sim.results import SimConfig
 from codegen.sim.scenarios import SCENARIOS
@@ -55,7 +55,7 @@ def linearise(runner: LawRunner, law: Law, x_d=HOVER, n_sub: int = 5):
     from codegen import oracle
     from codegen.sim.plant import PythonPlant
 
-    law.reset(runner.model(runner.sim.theta_b), adaptive=True)
+    law.reset(VehicleModel(runner.lib, runner.sim.theta_b), adaptive=True)
     T = runner.period
     plant = PythonPlant(runner.lib, oracle.folder_setup(runner.lib.gen_dir), runner.sim.theta, x_d)
     x0 = np.concatenate([x_d, np.zeros(6), law.state()])
@@ -109,11 +109,6 @@ def law_bandwidth(runner: LawRunner, law: Law) -> np.ndarray:
 
 # --- the cost ----------------------------------------------------------------------------
 
-def tuning_configs(duration: float = 120.0) -> list[SimConfig]:
-    return [SimConfig(duration=duration, param_error=0.0, seed=TUNE_SEED),
-            SimConfig(duration=duration, param_error=TUNE_ERROR, seed=TUNE_SEED)]
-
-
 def run_cost(result, period: float, duration: float) -> dict:
     """RMS |e|, energy and the cost term of one run (FAIL if it ended early)."""
     s = RunSummary.of("", result, period)
@@ -130,7 +125,8 @@ def evaluate(runner: LawRunner, law: Law, paper: bool = False, duration: float =
     if excess > 0:
         return {**out, "cost": FAIL * (1 + excess), "runs": []}
     runs = []
-    for cfg in tuning_configs(duration):
+    for error in (0.0, TUNE_ERROR):
+        cfg = SimConfig(duration=duration, param_error=error, seed=TUNE_SEED)
         r = (runner.sim.run(SCENARIOS["mission"], cfg, engine="c") if paper
              else runner.run(law, SCENARIOS["mission"], cfg))
         runs.append(run_cost(r, runner.period, duration))
