@@ -62,14 +62,13 @@ def _useful_log_limits(values: list[np.ndarray], t: np.ndarray) -> tuple[float, 
     return float(tail.min()) / 3.0, float(tail.max()) * 3.0
 
 
-def _min_span(ax, span: float, axis: str = "y") -> None:
-    """At least ``span`` on the axis, centred on the data: a station keeping run should not
+def _min_span(ax, span: float) -> None:
+    """At least ``span`` on the y axis, centred on the data: a station keeping run should not
     draw rounding noise as motion."""
-    get, set_ = (ax.get_ylim, ax.set_ylim) if axis == "y" else (ax.get_xlim, ax.set_xlim)
-    lo, hi = sorted(get())
+    lo, hi = sorted(ax.get_ylim())
     if hi - lo < span:
         mid = 0.5 * (lo + hi)
-        set_(mid - span / 2, mid + span / 2)
+        ax.set_ylim(mid - span / 2, mid + span / 2)
 
 
 def _fault_spans(result: SimResult) -> list[tuple[float, float]]:
@@ -201,12 +200,11 @@ def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, c
     their limits, and saturation (tau for ideal actuators)."""
     names = first.thrusters
     if names:
-        limits = {t["name"]: (t["thrust_min"], t["thrust_max"]) for t in manifest["allocation"]["thrusters"]}
         for c, name in enumerate(names):
             thrust.plot(first.t, first[f"f_{name}"], color=colours[c % len(colours)], lw=0.8,
                         label=name)
-        lo = min(v[0] for v in limits.values())
-        hi = max(v[1] for v in limits.values())
+        lo = min(t["thrust_min"] for t in manifest["allocation"]["thrusters"])
+        hi = max(t["thrust_max"] for t in manifest["allocation"]["thrusters"])
         for bound in (lo, hi):
             thrust.axhline(bound, color="tab:red", lw=1, ls="--")
         thrust.set_ylabel("commanded thrust f [N]")

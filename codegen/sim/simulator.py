@@ -67,10 +67,8 @@ class Simulator:
 
     def run(self, scenario: Scenario, cfg: SimConfig, engine: str | None = None,
             progress=None) -> SimResult:
-        """Run a mission. engine "c": the embedded loop and SIL plant inside C (batch);
-        "python": the oracle's tick in Python around the plant's mirror; with a control period
-        of 0 (python only) the law runs continuously with ideal actuators (tau applied as is).
-        Default: "c", or "python" for the continuous law."""
+        """Run a mission in an engine of the module docstring: "c" by default, "python" for the
+        continuous law (control period 0)."""
         period = self.control["period"] if cfg.control_period is None else cfg.control_period
         engine = engine or ("python" if period == 0 else "c")
         if engine not in ENGINES:
