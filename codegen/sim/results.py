@@ -174,6 +174,7 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     cols.update({f"{key}_{n}": block[key][:, j] for key in ("f", "n") for j, n in enumerate(names)})
     cols.update(flags=block["flags"], wrench_error=block["wrench_error"],
                 saturation_scale=block["scale"])
-    cols.update({f"{key}_{i}": block[key][:, i] for key in ("eta_meas", "nu_meas") for i in range(6)})
+    cols.update({f"{key}_{i}": block[key][:, i] for key in ("eta_meas", "nu_meas")
+                 for i in range(6)})
     cols.update({f"thrust_{n}": block["f_actual"][:, j] for j, n in enumerate(names)})
     return SimResult(cols, adapted, names)
