@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from codegen.facts import FAULT_PITCH
+from codegen.facts import FAULT_MASK, FAULT_PITCH, FLAG_SATURATED
 
 SATURATED = 0.20      # fraction of the ticks
 DRIFT = 1.0           # |theta_hat - theta| / size
@@ -39,11 +39,7 @@ def estimates_outside(result, control: dict) -> list[EstimateExcursion]:
     """The adapted estimates of a run (SimResult) that left their physical range, worst first
     (by the excursion relative to the range's width). ``control`` is a manifest's section."""
     out = []
-    for p in control["theta_b"]:
-        key = f"theta_hat_{p['name']}"
-        if key not in result.columns:
-            continue
-        v = np.asarray(result[key], dtype=float)
+    for _, p, v in result.estimates(control):
         lo, hi = float(p["lower"]), float(p["upper"])
         # the clamp of the loop puts an estimate exactly on its bound; only beyond is outside
         if v.min() < lo or v.max() > hi:
@@ -107,17 +103,14 @@ def run_health(result, control: dict, truth=None) -> Health:
     truth: the plant's base parameters theta_b (default: the spec's nominal values)."""
     truth = [p["nominal"] for p in control["theta_b"]] if truth is None else list(truth)
     flags = np.asarray(result["flags"], dtype=int) if "flags" in result.columns else np.zeros(1, int)
-    faults = int(np.count_nonzero(flags & 0xFF))
-    saturated = float(np.count_nonzero(flags & 0x100)) / max(len(flags), 1)
+    faults = int(np.count_nonzero(flags & FAULT_MASK))
+    saturated = float(np.count_nonzero(flags & FLAG_SATURATED)) / max(len(flags), 1)
     drift, drift_name, adapting = 0.0, "-", False
-    for p, true in zip(control["theta_b"], truth):
-        key = f"theta_hat_{p['name']}"
-        if key in result.columns:
-            v = np.asarray(result[key], dtype=float)
-            adapting |= bool(np.any(v != v[0]))
-            d = float(np.max(np.abs(v - true)) / p["scale"])
-            if d > drift:
-                drift, drift_name = d, p["name"]
+    for j, p, v in result.estimates(control):
+        adapting |= bool(np.any(v != v[0]))
+        d = float(np.max(np.abs(v - truth[j])) / p["scale"])
+        if d > drift:
+            drift, drift_name = d, p["name"]
     e = np.linalg.norm(result.stacked("e"), axis=1)
     q = len(e) // 4
     growth = 0.0

@@ -167,11 +167,7 @@ def _estimates(estimates, first, first_label, control, truth, colours) -> None:
     """The estimate errors (theta_hat - theta) / size, size the parameter's scale: all in grey,
     the LABELLED_ESTIMATES that moved most labelled, with their projection bounds dashed (an
     estimate flat on one is clamped there, not clipped)."""
-    errors = []
-    for p, true in zip(control["theta_b"], truth):
-        key = f"theta_hat_{p['name']}"
-        if key in first.columns:
-            errors.append((p, true, (np.asarray(first[key]) - true) / p["scale"]))
+    errors = [(p, truth[j], (v - truth[j]) / p["scale"]) for j, p, v in first.estimates(control)]
     errors.sort(key=lambda item: -float(np.ptp(item[2])))
     moved = [item for item in errors[:LABELLED_ESTIMATES] if np.ptp(item[2]) > 0]
     rest = errors[len(moved):]

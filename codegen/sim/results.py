@@ -73,6 +73,13 @@ class SimResult:
             return np.zeros(len(self.t), bool)
         return (np.asarray(self.columns["flags"], dtype=int) & FAULT_MASK) != 0
 
+    def estimates(self, control: dict) -> list[tuple[int, dict, np.ndarray]]:
+        """(index, entry, estimate over the run) of each logged (adapted) base parameter of a
+        manifest's control section."""
+        keys = [f"theta_hat_{p['name']}" for p in control["theta_b"]]
+        return [(j, p, np.asarray(self.columns[k], dtype=float))
+                for j, (p, k) in enumerate(zip(control["theta_b"], keys)) if k in self.columns]
+
     def stacked(self, prefix: str, n: int = 6) -> np.ndarray:
         return np.column_stack([self.columns[f"{prefix}_{i}"] for i in range(n)])
 
