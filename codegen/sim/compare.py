@@ -23,12 +23,11 @@ from codegen.sim.controller import LawRunner, PaperLaw
 from codegen.sim.mission import MISSION, RunSummary
 from codegen.sim.plots import pyplot, save
 from codegen.sim.results import SimConfig
-from codegen.sim.scenarios import SCENARIOS
+from codegen.sim.scenarios import SCENARIOS, STATION_OFFSET
 from codegen.sim.tuning import PAPER_WEIGHTS, paper_folder, read_tuned
 
-OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])     # station keeping: initial pose error [m, rad]
 RUNS = {"mission": ("mission", MISSION["duration"], np.zeros(6)),
-        "station": ("station", 60.0, OFFSET)}
+        "station": ("station", 60.0, STATION_OFFSET)}
 CONDITIONS = {"nominal": (0.0, (0.0, 0.0, 0.0)),
               "30 % error": (MISSION["param_error"], (0.0, 0.0, 0.0)),
               "30 % error + current": (MISSION["param_error"], MISSION["current"])}

@@ -18,9 +18,9 @@ import numpy as np
 
 from codegen.export.pipeline import generate_variant
 from codegen.sim.plots import pyplot, save
+from codegen.sim.scenarios import STATION_OFFSET as OFFSET
 from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
 
-OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])   # initial pose error [m, rad]
 PARAM_ERROR = 0.3
 DURATION = 60.0      # s
 WINDOW = 20.0        # s, the final window that must be settled

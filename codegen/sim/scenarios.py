@@ -70,6 +70,9 @@ ATTITUDE_SCENARIOS = {
 }
 SIM_SCENARIOS = {**SCENARIOS, **ATTITUDE_SCENARIOS}   # what `uvac simulate --scenario` takes
 
+# the initial pose error [m, rad] of the station-keeping runs of `uvac margins` and `uvac compare`
+STATION_OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])
+
 # how long each scenario runs by default [s] (its reference has settled by then)
 DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 120.0,
              "pitch-loop": 75.0, "vertical-hold": 40.0}
