@@ -1,9 +1,6 @@
-"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents.
-
-Each run samples true parameters (every physical parameter scaled by 1 + spread U(-1, 1), kept
-physical: masses and damping >= 0, M positive definite), a current of random direction and a
-noise seed. The controller starts from the nominal estimates and adapts. Runs go to the local
-cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
+"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents
+(docs/robustness.md). The controller starts from the nominal estimates and adapts. Runs go to the
+local cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
 function either way.
 """
 
@@ -47,6 +44,9 @@ class Run:
 
 
 def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
+    """The campaign's runs: true parameters (every physical parameter scaled by 1 + spread
+    U(-1, 1), kept physical: masses and damping >= 0, M positive definite), a current of random
+    direction, a ballast error and a noise seed each."""
     from codegen.oracle import evaluate
 
     names = [p["name"] for p in manifest["theta"]]

@@ -1,9 +1,7 @@
-"""Long noisy runs (`make longrun`): an hour of the square path in the C loop with measurement
-noise, a slowly rotating current and the thruster limits, once with the paper's pure adaptive law
-and once with projection, to show the estimate drift that projection prevents.
-
-The plant has the nominal parameters and the controller starts from them: every change of the
-estimates is drift driven by noise, current and saturation, not learning.
+"""Long noisy runs (`make longrun`; docs/robustness.md): an hour of the square path in the C loop
+with measurement noise, a slowly rotating current and the thruster limits, the paper's pure
+adaptive law against projection. The plant has the nominal parameters and the controller starts
+from them: every change of the estimates is drift (noise, current, saturation), not learning.
 """
 
 from __future__ import annotations
