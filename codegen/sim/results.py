@@ -10,8 +10,8 @@ import numpy as np
 
 from codegen.facts import FAULT_MASK, ssa
 
-__all__ = ["SimConfig", "SimResult", "result_from_log", "loop_pose", "euler_columns",
-           "tracking_error"]
+__all__ = ["SimConfig", "SimResult", "result_from_log", "continuous_result", "loop_pose",
+           "euler_columns", "tracking_error"]
 
 
 @dataclass
@@ -100,24 +100,6 @@ class SimResult:
                 w.writerow([f"{v:.9g}" for v in row])
 
 
-class _Log:
-    """The continuous law's log: t, eta, nu, x_r, e, tau, V, L, V_e and the estimates."""
-
-    KEYS = ("t", "eta", "nu", "x_r", "e", "tau", "V", "L", "V_e", "theta_hat")
-
-    def __init__(self, base_names, adapted_mask, quaternion: bool):
-        self.names, self.mask, self.quaternion = base_names, adapted_mask, quaternion
-        self.rows = []
-
-    def add(self, t, eta, nu, x_r, tau, V, L, V_e, theta_hat):
-        e = tracking_error(eta, x_r, self.quaternion)
-        self.rows.append((t, eta, nu, x_r, e, tau, V, L, V_e, theta_hat))
-
-    def result(self) -> SimResult:
-        block = {k: np.array(v, dtype=float) for k, v in zip(self.KEYS, zip(*self.rows))}
-        return SimResult(*_columns(block, self.quaternion, self.names, self.mask))
-
-
 def tracking_error(eta, x_r, quaternion: bool) -> np.ndarray:
     """e of the logs (uvac_sil.c's): eta - x_r, yaw wrapped; with quaternion poses
     [p - p_r; 2 eps_e], q_e = q_r^* (x) q signed for the shorter rotation."""
@@ -162,6 +144,14 @@ def _columns(block: dict, quaternion: bool, base_names, adapted_mask) -> tuple[d
     adapted = [(j, n) for j, (n, a) in enumerate(zip(base_names, adapted_mask)) if a]
     cols.update({f"theta_hat_{n}": block["theta_hat"][:, j] for j, n in adapted})
     return cols, [n for _, n in adapted]
+
+
+def continuous_result(rows: list, quaternion: bool, base_names, adapted_mask) -> SimResult:
+    """The columns of the continuous law's log: a row (t, eta, nu, x_r, e, tau, V, L, V_e,
+    theta_hat) per logged plant step."""
+    keys = ("t", "eta", "nu", "x_r", "e", "tau", "V", "L", "V_e", "theta_hat")
+    block = {k: np.array(v, dtype=float) for k, v in zip(keys, zip(*rows))}
+    return SimResult(*_columns(block, quaternion, base_names, adapted_mask))
 
 
 def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:

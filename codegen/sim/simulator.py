@@ -23,8 +23,8 @@ from codegen.bindings.clib import Library
 from codegen.bindings.loop import LOG_FIELDS, MAX_DELAY, LoopLibrary, thruster_dynamics
 from codegen.errors import InputError
 from codegen.model.integrate import rk4
-from codegen.sim.results import (SimConfig, SimResult, _Log, loop_pose, result_from_log,
-                                 tracking_error)
+from codegen.sim.results import (SimConfig, SimResult, continuous_result, loop_pose,
+                                 result_from_log, tracking_error)
 from codegen.sim.scenarios import SCENARIOS, Scenario  # noqa: F401  (the simulator's scenarios)
 
 ENGINES = ("c", "python")
@@ -178,7 +178,7 @@ class Simulator:
                             np.asarray(cfg.current, float), np.asarray(cfg.external, float))
         law, adaptation = self.lib.bind("control_law"), self.lib.bind("adaptation")
         accel, att = self.lib.bind("reference_accel"), plant.att
-        log = _Log(self.base_names, self.adapted_mask, self.quaternion)
+        log = []
         theta_b = self.P @ theta
 
         def pose_rate(x, v):   # the reference's pose: x_r' = xr_dot, or [pr_dot; 1/2 q_r (x) w_r]
@@ -207,14 +207,15 @@ class Simulator:
             if k % cfg.log_every == 0:
                 V, L, V_e = (float(v[0]) for v in self.lyapunov(**state, theta_b=theta_b,
                                                                theta_hat=y[5]))
-                log.add(y[0], y[1], y[2], y[3], tau, V, L, V_e, y[5])
+                e = self.tracking_error(y[1], y[3])
+                log.append((y[0], y[1], y[2], y[3], e, tau, V, L, V_e, y[5]))
             if k == steps:
                 break
             y = rk4(stage, y, h)
             y = (y[0], att.normalise(y[1]), y[2], att.normalise(y[3]), y[4], y[5])
             if progress and k % max(1, steps // 50) == 0:
                 progress(k * h, cfg.duration)
-        return log.result()
+        return continuous_result(log, self.quaternion, self.base_names, self.adapted_mask)
 
 
 def fly(tick, plant, sensors, setpoints, n_sub: int, period: float, row, progress=None) -> list:
