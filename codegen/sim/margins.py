@@ -91,8 +91,7 @@ def loop_margins(sim: Simulator, loop: str, max_delay: int = 64) -> list[Margin]
 
 def margins(spec_path, root: Path, progress=None) -> list[Margin]:
     """Every margin of every loop of a spec (variants generated under root)."""
-    folders = {p: generate_variant(spec_path, p, root) for p in (False, True)}
-    sims = {p: Simulator(d) for p, d in folders.items()}
+    sims = {p: Simulator(generate_variant(spec_path, p, root)) for p in (False, True)}
     out = []
     for loop, (_, projection) in LOOPS.items():
         if progress:
