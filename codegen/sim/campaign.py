@@ -1,9 +1,6 @@
-"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents.
-
-Each run samples true parameters (every physical parameter scaled by 1 + spread U(-1, 1), kept
-physical: masses and damping >= 0, M positive definite), a current of random direction and a
-noise seed. The controller starts from the nominal estimates and adapts. Runs go to the local
-cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
+"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents
+(docs/robustness.md). The controller starts from the nominal estimates and adapts. Runs go to the
+local cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
 function either way.
 """
 
@@ -14,11 +11,13 @@ import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
-from codegen.facts import DOF_NAMES, FAULT_MASK, FLAG_SATURATED
+from codegen.facts import DOF_NAMES
+from codegen.sim.plots import pyplot, save
 
 
 @dataclass(frozen=True)
@@ -45,6 +44,9 @@ class Run:
 
 
 def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
+    """The campaign's runs: true parameters (every physical parameter scaled by 1 + spread
+    U(-1, 1), kept physical: masses and damping >= 0, M positive definite), a current of random
+    direction, a ballast error and a noise seed each."""
     from codegen.oracle import evaluate
 
     names = [p["name"] for p in manifest["theta"]]
@@ -68,6 +70,16 @@ def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
     return runs
 
 
+def run_metrics(r, period: float, duration: float) -> dict:
+    """RMS |e| over a run of ``duration`` s and over its last 30 s, energy sum |f| dt [N s], the
+    largest thrust [N] and the time saturated [s]: what every campaign reports of a run."""
+    from codegen.sim.mission import RunSummary
+
+    s = RunSummary.of("", r, period)
+    return {"rms": s.rms_total, "rms_last30": r.rms_error(duration - 30.0)[0], "energy": s.energy,
+            "max_thrust": s.max_thrust, "saturated_s": s.time_saturated}
+
+
 _SIMULATORS: dict = {}  # per worker process: the simulator of a generated folder
 
 
@@ -79,26 +91,18 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     sim = _SIMULATORS.get(gen_dir)
     if sim is None:
         sim = _SIMULATORS[gen_dir] = Simulator(Path(gen_dir))
-    T = sim.control["period"]
     r = sim.run(SCENARIOS["mission"], SimConfig(
         duration=cfg.duration, current=np.array(run.current), external=np.array(run.external),
         plant_theta=np.array(run.theta), seed=run.seed, noise=cfg.noise,
         thrust_lag=cfg.thrust_lag, delay=cfg.delay), engine="c")
-    e = r.stacked("e")
-    f, n = (np.column_stack([r[f"{k}_{t}"] for t in r.thrusters]) for k in ("f", "n"))
-    flags = r["flags"].astype(int)
-    last = r.t >= cfg.duration - 30.0
+    n = np.column_stack([r[f"n_{t}"] for t in r.thrusters])
     health = run_health(r, sim.control, truth=sim.P @ np.array(run.theta))
-    rms_dof = np.sqrt(np.mean(e[last] ** 2, axis=0))
+    rms_dof = r.rms_error(cfg.duration - 30.0)[1]
     run.metrics = {
-        "rms": float(np.sqrt(np.mean(np.sum(e * e, axis=1)))),
-        "rms_last30": float(np.sqrt(np.mean(np.sum(e[last] ** 2, axis=1)))),
-        "energy": float(np.abs(f).sum() * T),
-        "max_thrust": float(np.abs(f).max()),
-        "saturated_s": float((flags & FLAG_SATURATED > 0).sum() * T),
-        "fault_ticks": int((flags & FAULT_MASK > 0).sum()),
+        **run_metrics(r, sim.control["period"], cfg.duration),
+        "fault_ticks": int(r.faulted().sum()),
         "finite": bool(np.all(np.isfinite(n))),
-        "ticks": int(len(e)),
+        "ticks": len(r.t),
         **{f"rms_last30_{d}": float(v) for d, v in zip(DOF_NAMES, rms_dof)},
         "drift": health.drift,
         "outside": len(health.outside),
@@ -108,8 +112,7 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     return run
 
 
-def _run_many(args) -> list[Run]:
-    gen_dir, runs, cfg = args
+def _run_many(gen_dir: str, cfg: CampaignConfig, runs: list[Run]) -> list[Run]:
     return [run_one(gen_dir, r, cfg) for r in runs]
 
 
@@ -119,34 +122,32 @@ def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = 
     gen_dir = str(Path(gen_dir).resolve())
     manifest = json.loads((Path(gen_dir) / "manifest.json").read_text())
     runs = sample_runs(manifest, cfg)
-    done = map_chunks(_run_many, lambda chunk: (gen_dir, chunk, cfg), runs, dask_address,
-                      workers, progress)
+    done = map_chunks(partial(_run_many, gen_dir, cfg), runs, dask_address, workers, progress)
     return sorted(done, key=lambda r: r.index)
 
 
-def map_chunks(work, args_of, items: list, dask_address: str | None = None,
-               workers: int | None = None, progress=None) -> list:
-    """work(args_of(chunk)) -> list over chunks of ``items``, on local processes or a Dask
-    cluster (the back end of every campaign); the results of all chunks, in completion order."""
+def map_chunks(work, items: list, dask_address: str | None = None, workers: int | None = None,
+               progress=None) -> list:
+    """work(chunk) -> list over chunks of ``items``, on local processes or a Dask cluster (the
+    back end of every campaign; ``work`` picklable); the results of all chunks, in completion
+    order."""
     workers = workers or os.cpu_count() or 1
-    chunks = [items[i::max(1, workers * 4)] for i in range(max(1, workers * 4))]
-    chunks = [c for c in chunks if c]
-    done: list = []
+    n = max(1, workers * 4)
+    chunks = [items[i::n] for i in range(n) if items[i::n]]
     if dask_address:
         from distributed import Client, as_completed
 
-        with Client(dask_address) as client:
-            futures = client.map(work, [args_of(c) for c in chunks], pure=False)
-            for fut in as_completed(futures):
-                done.extend(fut.result())
-                if progress:
-                    progress(len(done), len(items))
+        pool = Client(dask_address)
+        parts = (future.result() for future in as_completed(pool.map(work, chunks, pure=False)))
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for part in pool.map(work, [args_of(c) for c in chunks]):
-                done.extend(part)
-                if progress:
-                    progress(len(done), len(items))
+        pool = ProcessPoolExecutor(max_workers=workers)
+        parts = pool.map(work, chunks)
+    done: list = []
+    with pool:
+        for part in parts:
+            done.extend(part)
+            if progress:
+                progress(len(done), len(items))
     return done
 
 
@@ -208,12 +209,11 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
     """The distributions over the runs: per-DOF RMS errors of the last 30 s (position in m, angles
     in degrees), the total RMS, the time saturated and the largest estimate drift, with the
     health thresholds drawn where they apply."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.ticker import MaxNLocator
 
     from codegen.sim.health import DRIFT
+
+    plt = pyplot()
 
     def values(key):
         return np.array([r.metrics[key] for r in runs], float)
@@ -249,6 +249,4 @@ def plot_campaign(runs: list[Run], path: Path, title: str) -> None:
     for a in ax:
         a.grid(alpha=0.3)
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save(fig, path)

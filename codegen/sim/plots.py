@@ -17,7 +17,7 @@ import numpy as np
 from codegen.facts import ssa
 from codegen.sim.results import SimResult
 
-__all__ = ["plot_runs", "top_movers"]
+__all__ = ["plot_runs", "pyplot", "save"]
 
 STYLES = ("-", "--", ":", "-.")
 # e = eta - x_r: its position part is in NED (north, east, down), not along the body axes
@@ -26,18 +26,19 @@ LABELLED_ESTIMATES = 5      # the estimates that moved most get a legend entry
 START_UP = 0.05             # V's useful scale: the range after this share of the run
 
 
-def top_movers(result: SimResult, control: dict, truth, count: int = LABELLED_ESTIMATES):
-    """The adapted estimates as (name, relative error over time), the ones that moved most
-    first, split into the ``count`` to label and the rest; relative error =
-    (theta_hat - theta) / size, size the parameter's scale."""
-    out = []
-    for p, true in zip(control["theta_b"], truth):
-        key = f"theta_hat_{p['name']}"
-        if key in result.columns:
-            out.append((p["name"], (np.asarray(result[key]) - true) / p["scale"]))
-    out.sort(key=lambda item: -float(np.ptp(item[1])))
-    moved = [item for item in out[:count] if np.ptp(item[1]) > 0]
-    return moved, out[len(moved):]
+def pyplot():
+    """matplotlib.pyplot on the Agg backend: every picture here is a file, none a window."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def save(fig, path: Path, dpi: int = 80, **layout) -> None:
+    """Lay the figure out (``layout``: tight_layout's arguments), write the PNG, close it."""
+    fig.tight_layout(**layout)
+    fig.savefig(path, dpi=dpi)
+    pyplot().close(fig)
 
 
 def _setpoints(result: SimResult, setpoint: Callable | None) -> np.ndarray | None:
@@ -61,14 +62,13 @@ def _useful_log_limits(values: list[np.ndarray], t: np.ndarray) -> tuple[float, 
     return float(tail.min()) / 3.0, float(tail.max()) * 3.0
 
 
-def _min_span(ax, span: float, axis: str = "y") -> None:
-    """At least ``span`` on the axis, centred on the data: a station keeping run should not
+def _min_span(ax, span: float) -> None:
+    """At least ``span`` on the y axis, centred on the data: a station keeping run should not
     draw rounding noise as motion."""
-    get, set_ = (ax.get_ylim, ax.set_ylim) if axis == "y" else (ax.get_xlim, ax.set_xlim)
-    lo, hi = sorted(get())
+    lo, hi = sorted(ax.get_ylim())
     if hi - lo < span:
         mid = 0.5 * (lo + hi)
-        set_(mid - span / 2, mid + span / 2)
+        ax.set_ylim(mid - span / 2, mid + span / 2)
 
 
 def _fault_spans(result: SimResult) -> list[tuple[float, float]]:
@@ -164,19 +164,20 @@ def _lyapunov(lyap, runs, first, styles) -> None:
 
 
 def _estimates(estimates, first, first_label, control, truth, colours) -> None:
-    """The estimate errors: all in grey, the ones that moved most labelled, with their
-    projection bounds dashed (an estimate flat on one is clamped there, not clipped)."""
-    moved, rest = top_movers(first, control, truth)
-    for _, rel in rest:
+    """The estimate errors (theta_hat - theta) / size, size the parameter's scale: all in grey,
+    the LABELLED_ESTIMATES that moved most labelled, with their projection bounds dashed (an
+    estimate flat on one is clamped there, not clipped)."""
+    errors = [(p, truth[j], (v - truth[j]) / p["scale"]) for j, p, v in first.estimates(control)]
+    errors.sort(key=lambda item: -float(np.ptp(item[2])))
+    moved = [item for item in errors[:LABELLED_ESTIMATES] if np.ptp(item[2]) > 0]
+    rest = errors[len(moved):]
+    for _, _, rel in rest:
         estimates.plot(first.t, rel, color="0.75", lw=0.6)
-    bounds = {p["name"]: (p, true) for p, true in zip(control["theta_b"], truth)}
-    groups = {p["name"]: p.get("group") for p in control["theta_b"]}
-    for c, (name, rel) in enumerate(moved):
+    for c, (p, true, rel) in enumerate(moved):
         # a bias holds what currents and ballast errors need: its "truth" here is only 0
         estimates.plot(first.t, rel, color=colours[c], lw=1.2,
-                       label=name + (" (against 0)" if groups.get(name) == "bias" else ""))
+                       label=p["name"] + (" (against 0)" if p.get("group") == "bias" else ""))
         if control.get("projection"):
-            p, true = bounds[name]
             for edge in (p["lower"], p["upper"]):
                 estimates.axhline((edge - true) / p["scale"], color=colours[c], lw=0.6, ls="--")
     estimates.axhline(0.0, color="k", lw=0.6)
@@ -195,12 +196,11 @@ def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, c
     their limits, and saturation (tau for ideal actuators)."""
     names = first.thrusters
     if names:
-        limits = {t["name"]: (t["thrust_min"], t["thrust_max"]) for t in manifest["allocation"]["thrusters"]}
         for c, name in enumerate(names):
             thrust.plot(first.t, first[f"f_{name}"], color=colours[c % len(colours)], lw=0.8,
                         label=name)
-        lo = min(v[0] for v in limits.values())
-        hi = max(v[1] for v in limits.values())
+        lo = min(t["thrust_min"] for t in manifest["allocation"]["thrusters"])
+        hi = max(t["thrust_max"] for t in manifest["allocation"]["thrusters"])
         for bound in (lo, hi):
             thrust.axhline(bound, color="tab:red", lw=1, ls="--")
         thrust.set_ylabel("commanded thrust f [N]")
@@ -231,9 +231,7 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
     """One PNG of one or more runs of the same scenario (the first run gives the estimates and
     the thrusters). setpoint: t -> x_d of the scenario; truth: the plant's theta_b (default the
     nominal values)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     control = manifest["control"]
     truth = [p["nominal"] for p in control["theta_b"]] if truth is None else list(truth)
@@ -272,6 +270,4 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
         title += (f"; shaded red: {int(first.faulted().sum())} faulted ticks of the {first_label} "
                   "run (safe output)")
     fig.suptitle(title, fontsize=13)
-    fig.tight_layout(rect=(0, 0, 1, 0.98))
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save(fig, path, rect=(0, 0, 1, 0.98))
