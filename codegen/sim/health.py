@@ -1,17 +1,10 @@
-"""Run health: what a closed-loop run did that an operator must know about.
-
-A run is unhealthy when any of these holds (the thresholds, documented in docs/simulation.md):
-
-* it faulted: a tick with a fault bit (the loop gave its safe output);
-* the thrusters were saturated more than ``SATURATED`` of the run (the loop could not do what
-  it was asked: the reference model is too fast for the thrusters, see ``uvac check``);
-* an estimate drifted more than ``DRIFT`` times its size away from the plant's value
-  (|theta_hat - theta| / s, theta the plant's, s the size of docs/controller.md);
-* an estimate left its physical range (the projection box: positive masses and damping, kept
-  signs, a positive definite M), whether or not the loop ran with projection;
-* the tracking error grew: the RMS of the last quarter of the run above ``GROWTH`` times the RMS
-  of the three quarters before it (a loop that settles, or follows the set-point changes of a
-  scenario, stays well below; one that diverges does not).
+"""Run health: what a closed-loop run did that an operator must know about (the rules:
+docs/simulation.md, "Run health"). A run is unhealthy when a tick faulted (the safe output), the
+thrusters were saturated more than ``SATURATED`` of the run, an estimate drifted more than
+``DRIFT`` times its size from the plant's value or left its physical range (the projection box,
+projection on or not), or the RMS error of the last quarter is above ``GROWTH`` times that of the
+three quarters before (a loop that settles, or follows a scenario's set-point changes, stays well
+below; one that diverges does not).
 """
 
 from __future__ import annotations
@@ -20,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from codegen.facts import FAULT_PITCH
+from codegen.facts import FAULT_MASK, FAULT_PITCH, FLAG_SATURATED
 
 SATURATED = 0.20      # fraction of the ticks
 DRIFT = 1.0           # |theta_hat - theta| / size
@@ -46,11 +39,7 @@ def estimates_outside(result, control: dict) -> list[EstimateExcursion]:
     """The adapted estimates of a run (SimResult) that left their physical range, worst first
     (by the excursion relative to the range's width). ``control`` is a manifest's section."""
     out = []
-    for p in control["theta_b"]:
-        key = f"theta_hat_{p['name']}"
-        if key not in result.columns:
-            continue
-        v = np.asarray(result[key], dtype=float)
+    for _, p, v in result.estimates(control):
         lo, hi = float(p["lower"]), float(p["upper"])
         # the clamp of the loop puts an estimate exactly on its bound; only beyond is outside
         if v.min() < lo or v.max() > hi:
@@ -114,17 +103,14 @@ def run_health(result, control: dict, truth=None) -> Health:
     truth: the plant's base parameters theta_b (default: the spec's nominal values)."""
     truth = [p["nominal"] for p in control["theta_b"]] if truth is None else list(truth)
     flags = np.asarray(result["flags"], dtype=int) if "flags" in result.columns else np.zeros(1, int)
-    faults = int(np.count_nonzero(flags & 0xFF))
-    saturated = float(np.count_nonzero(flags & 0x100)) / max(len(flags), 1)
+    faults = int(np.count_nonzero(flags & FAULT_MASK))
+    saturated = float(np.count_nonzero(flags & FLAG_SATURATED)) / max(len(flags), 1)
     drift, drift_name, adapting = 0.0, "-", False
-    for p, true in zip(control["theta_b"], truth):
-        key = f"theta_hat_{p['name']}"
-        if key in result.columns:
-            v = np.asarray(result[key], dtype=float)
-            adapting |= bool(np.any(v != v[0]))
-            d = float(np.max(np.abs(v - true)) / p["scale"])
-            if d > drift:
-                drift, drift_name = d, p["name"]
+    for j, p, v in result.estimates(control):
+        adapting |= bool(np.any(v != v[0]))
+        d = float(np.max(np.abs(v - truth[j])) / p["scale"])
+        if d > drift:
+            drift, drift_name = d, p["name"]
     e = np.linalg.norm(result.stacked("e"), axis=1)
     q = len(e) // 4
     growth = 0.0
