@@ -76,6 +76,13 @@ LOOP_CONFIG_DEFAULTS = {
 # "N_THRUSTERS", "N_THETA", "SIL_MAX_DELAY"; UVAC_<size> in C) or "<size> + k", or a tuple of
 # these for a 2-D array. The comments are the C header's (units, frames).
 SIL_MAX_DELAY = 64   # ticks of measurement delay the SIL plant can hold (its ring of past states)
+# why the SIL plant stopped (plant.stopped; 0: it runs): name -> (code, reason). The plant has
+# water all round it: it stops, and sil_run with it, when the CO rises above the sea surface
+# z = 0 (NED), instead of flying on into the air
+PLANT_STOPS = {"NONFINITE": (1, "the plant's state left the finite numbers"),
+               "SURFACED": (2, "the vehicle rose above the sea surface (z < 0 m, NED): the "
+                               "thrusters cannot hold it down")}
+PLANT_STOP_NAMES = {code: name for name, (code, _) in PLANT_STOPS.items()}
 
 LOOP_STRUCTS = {
     "config": (
@@ -145,6 +152,8 @@ LOOP_STRUCTS = {
                               "nu (6)"),
         ("delay", "int", 1, "measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY"),
         ("ticks", "long", 1, "ticks run so far (the position in past[])"),
+        ("stopped", "int", 1, "0: the plant runs; else why it stopped (UVAC_PLANT_NONFINITE, "
+                              "UVAC_PLANT_SURFACED): sil_run runs no tick after"),
         ("past", "real", ("SIL_MAX_DELAY + 1", "N_POSE + 6"), "plant [eta, nu] at the last "
                                                               "ticks (ring)"),
         ("rng", "unsigned long long", 1, "state of the noise generator (xorshift64*), not 0")),

@@ -43,7 +43,7 @@ def explicit_cases() -> list[dict]:
 
 def test_the_explicit_cases_fly(tmp_path):
     cases = explicit_cases()
-    assert sorted(len(d["thrusters"]) for d in cases)[::len(cases) - 1] == [3, 12]
+    assert {3, 12} <= {len(d["thrusters"]) for d in cases}
     refused = [d["vehicle"]["name"] for d in cases if accepted(d) is None]
     assert not refused, f"uvac check refuses {refused}"
     failures = fly_all(cases, tmp_path)

@@ -35,13 +35,15 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *plant, const uvac_real *eta0);
 
 /* One step of h seconds under the commands n[N_THRUSTERS]: the thrusters' dynamics (exact for
  * the lag with the target held; a ramp where the rate limit binds), then RK4 of the rigid body
- * with the mean thrust of the step. Returns 0, or -1 if the state became non-finite. */
+ * with the mean thrust of the step. Returns 0, or -1 when the plant stopped: its state became
+ * non-finite, or the vehicle rose above the sea surface (z < 0); plant->stopped says which
+ * (UVAC_PLANT_NONFINITE, UVAC_PLANT_SURFACED). */
 int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *plant, const uvac_real *n, uvac_real h);
 
 /* Run n_ticks control ticks: measurement = plant state delay ticks ago (+ Gaussian noise of
  * std plant->noise), set-point k = setpoints[P k .. P k + P - 1]; the plant advances substeps steps per
  * tick. log (n_ticks x UVAC_SIL_LOG_COLS, row-major) may be NULL. Returns the number of ticks
- * run (n_ticks unless the plant diverged), or -1 if plant->delay is out of range. */
+ * run (n_ticks unless the plant stopped, plant->stopped), or -1 if plant->delay is out of range. */
 long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *state, UVAC_PREFIX(plant) *plant,
                           const uvac_real *setpoints, long n_ticks, int substeps, uvac_real *log);
 

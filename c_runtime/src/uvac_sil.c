@@ -25,6 +25,7 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
     for (i = 0; i < N_X; ++i) p->past[k][i] = 0;
   p->delay = 0;
   p->ticks = 0;
+  p->stopped = 0;
   p->rng = 0x9E3779B97F4A7C15ull;
 }
 
@@ -94,12 +95,13 @@ int UVAC_PREFIX(plant_step)(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real
     for (i = 0; i < 6; ++i) p->nu[i] = nu[i];
   }
   for (i = 0; i < N_P; ++i) {
-    if (!isfinite(p->eta[i])) return -1;
+    if (!isfinite(p->eta[i])) p->stopped = UVAC_PLANT_NONFINITE;
   }
   for (i = 0; i < 6; ++i) {
-    if (!isfinite(p->nu[i])) return -1;
+    if (!isfinite(p->nu[i])) p->stopped = UVAC_PLANT_NONFINITE;
   }
-  return 0;
+  if (!p->stopped && p->eta[2] < 0) p->stopped = UVAC_PLANT_SURFACED; /* z of NED: above the sea */
+  return p->stopped ? -1 : 0;
 }
 
 /* the measurement of this tick: the plant state `delay` ticks ago (the oldest one held before
@@ -168,6 +170,7 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
   int i, s;
   if (p->delay < 0 || p->delay > UVAC_SIL_MAX_DELAY) return -1;
   for (k = 0; k < n_ticks; ++k) {
+    if (p->stopped) return k;
     measure(p, &m);
     for (i = 0; i < N_P; ++i) sp.x_d[i] = setpoints[N_P * k + i];
     for (i = 0; i < UVAC_N_THETA_B; ++i) theta_used[i] = st->theta_hat[i];

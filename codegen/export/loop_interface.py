@@ -9,7 +9,8 @@ from __future__ import annotations
 import json
 import re
 
-from codegen.facts import INIT_ERRORS, LOG_ROW, LOOP_STRUCTS, SIL_MAX_DELAY, count_dims, init_messages
+from codegen.facts import (INIT_ERRORS, LOG_ROW, LOOP_STRUCTS, PLANT_STOPS, SIL_MAX_DELAY, count_dims,
+                           init_messages)
 
 C_TYPES = {"real": "uvac_real", "int": "int", "unsigned": "unsigned", "long": "long",
            "unsigned long": "unsigned long", "unsigned long long": "unsigned long long"}
@@ -44,6 +45,8 @@ def loop_interface(manifest: dict) -> dict | None:
         {"decl": f"{C_TYPES.get(t) or f'UVAC_PREFIX({t})'} {field}{c_dims(count)};", "comment": comment}
         for field, t, count, comment in fields]} for name, fields in LOOP_STRUCTS.items()]
     return {"structs": structs, "sil_max_delay": SIL_MAX_DELAY, "log": log, "log_cols": column,
+            "stops": [{"code": f"UVAC_PLANT_{name}", "value": code, "reason": reason}
+                      for name, (code, reason) in PLANT_STOPS.items()],
             "init": [{"code": f"UVAC_INIT_{field.upper()}", "value": -k, "rule": rule}
                      for k, (field, rule) in enumerate(INIT_ERRORS.items(), 1)],
             "messages": [json.dumps(m) for m in init_messages()]}

@@ -13,7 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from codegen.facts import FAULT_MASK, FAULT_PITCH, FLAG_SATURATED
+from codegen.facts import FAULT_MASK, FLAG_SATURATED, FLAGS, PLANT_STOPS
+
+# the fault bits a run counts: name -> (bit, meaning), as out.flags spells them
+FAULTS = {name.removeprefix("FAULT_"): v for name, v in FLAGS.items() if name.startswith("FAULT_")}
 
 SATURATED = 0.20      # fraction of the ticks
 DRIFT = 1.0           # |theta_hat - theta| / size
@@ -56,14 +59,20 @@ class Health:
     drift_name: str
     growth: float                    # RMS |e| last quarter / the three quarters before
     outside: list = field(default_factory=list)
-    pitch_faults: int = 0            # of the fault ticks, those of FAULT_PITCH
     adapting: bool = True            # some estimate moved during the run (False: non-adaptive)
+    faults: dict = field(default_factory=dict)   # fault kind (INPUT, RANGE, ...) -> its ticks
+    stopped: str | None = None       # why the plant stopped before the end (PLANT_STOPS)
+    stopped_at: float = 0.0          # s, the last tick logged
 
     @property
     def warnings(self) -> list[str]:
         out = []
+        if self.stopped:
+            out.append(f"the run stopped at t = {self.stopped_at:.2f} s: "
+                       f"{PLANT_STOPS[self.stopped][1]}")
         if self.fault_ticks:
-            out.append(f"{self.fault_ticks} tick(s) faulted (safe output)")
+            kinds = "; ".join(f"{kind} {n} ({FAULTS[kind][1]})" for kind, n in self.faults.items())
+            out.append(f"{self.fault_ticks} tick(s) faulted (safe output): {kinds}")
         if self.pitch_faults:
             out.append(f"{self.pitch_faults} of them pitch faults: the Euler law stops within "
                        "pitch_margin of +-90 deg; a spec with [control] attitude = \"quaternion\" "
@@ -83,9 +92,17 @@ class Health:
                        f"of the three quarters before (above {GROWTH:g}x)")
         return out
 
+    @property
+    def pitch_faults(self) -> int:
+        return self.faults.get("PITCH", 0)
+
     def lines(self) -> list[str]:
         """The health section of a summary (markdown lines)."""
-        return [f"- fault ticks: {self.fault_ticks}",
+        kinds = ", ".join(f"{kind} {n}" for kind, n in self.faults.items())
+        stop = (f"stopped at t = {self.stopped_at:.2f} s: {PLANT_STOPS[self.stopped][1]}"
+                if self.stopped else "ran to the end")
+        return [f"- run: {stop}",
+                f"- fault ticks: {self.fault_ticks}" + (f" ({kinds})" if kinds else ""),
                 f"- time saturated: {self.saturated:.1%} of the run (warning above {SATURATED:.0%})",
                 (f"- largest estimate drift: {self.drift_name} {self.drift:.3g}x its size "
                  f"(warning above {DRIFT:g}x)" if self.adapting else
@@ -118,5 +135,7 @@ def run_health(result, control: dict, truth=None) -> Health:
         second = np.sqrt(np.mean(e[:-q] ** 2))
         last = np.sqrt(np.mean(e[-q:] ** 2))
         growth = float(last / second) if second > 0 else (np.inf if last > 0 else 0.0)
+    kinds = {kind: int(np.count_nonzero(flags & bit)) for kind, (bit, _) in FAULTS.items()}
     return Health(faults, saturated, drift, drift_name, growth, estimates_outside(result, control),
-                  int(np.count_nonzero(flags & FAULT_PITCH)), adapting)
+                  adapting, {kind: n for kind, n in kinds.items() if n}, result.stopped,
+                  float(result.t[-1]) if len(result.t) else 0.0)

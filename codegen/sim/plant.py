@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from codegen import oracle
+from codegen.facts import PLANT_STOP_NAMES
 from codegen.model.integrate import rk4
 
 MASK = (1 << 64) - 1
@@ -122,12 +123,24 @@ class Measurements:
         return np.r_[m_eta[:3] + d[:3], turned / np.sqrt(turned @ turned)], m_nu
 
 
+def stop_of(eta, nu) -> str | None:
+    """Why the plant stops at this state (codegen.facts.PLANT_STOPS), None while it runs: as
+    uvac_sil.c's plant_step decides."""
+    if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(nu))):
+        return "NONFINITE"
+    return "SURFACED" if eta[2] < 0 else None
+
+
 class CPlant:
     """The SIL plant of c_runtime/src/uvac_sil.c through the loop library: ``eta, nu, f`` (copies)
-    and ``advance(n, h, steps)`` (False when the state left the finite numbers)."""
+    and ``advance(n, h, steps)`` (False when the plant stopped: ``stopped`` says why)."""
 
     def __init__(self, lp, plant):
         self.lp, self.plant = lp, plant
+
+    @property
+    def stopped(self) -> str | None:
+        return PLANT_STOP_NAMES.get(self.plant.stopped)
 
     eta = property(lambda self: np.array(self.plant.eta[:]))
     nu = property(lambda self: np.array(self.plant.nu[:]))
@@ -153,6 +166,7 @@ class PythonPlant:
         self.B = oracle.allocation_matrix(setup.thrusters)
         self.actuators = Thrusters(**(thrusters or dict.fromkeys(Thrusters.DYNAMICS, ())))
         self.eta, self.nu = np.array(eta0, dtype=float), np.zeros(6)
+        self.stopped = None
 
     @property
     def f(self):
@@ -171,8 +185,12 @@ class PythonPlant:
         return self.att.normalise(eta), nu
 
     def advance(self, n, h: float, steps: int) -> bool:
+        """steps plant steps under the commands n; False when the plant stopped (``stopped``)."""
         target = np.array([oracle.thrust(m, x) for m, x in zip(self.models, n)])
         for _ in range(steps):
             tau = self.B @ self.actuators.step(n, target, h)
             self.eta, self.nu = self.body_step(self.eta, self.nu, tau, h)
-        return bool(np.all(np.isfinite(self.eta)) and np.all(np.isfinite(self.nu)))
+            self.stopped = stop_of(self.eta, self.nu)
+            if self.stopped:
+                return False
+        return True

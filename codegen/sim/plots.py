@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from codegen.facts import ssa
+from codegen.facts import FLAG_SATURATED, ssa
 from codegen.sim.results import SimResult
 
 __all__ = ["plot_runs", "pyplot", "save"]
@@ -207,10 +207,12 @@ def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, c
         thrust.set_title(f"commanded thrusts ({first_label}; dashed: the limits {lo:g} / {hi:g} N)")
         thrust.legend(fontsize=7, ncol=4, loc="best")
         for label, r in runs.items():
-            sat = (np.asarray(r["flags"], dtype=int) & 0x100) > 0
+            sat = (np.asarray(r["flags"], dtype=int) & FLAG_SATURATED) > 0
+            faulted = f", faulted {r.faulted().mean():.0%} (safe output)" if r.faulted().any() else ""
             saturation.plot(r.t, 1.0 - np.asarray(r["saturation_scale"]), styles[label],
                             color="tab:red", lw=1,
-                            label=f"1 - scale ({label}), saturated {sat.mean():.0%} of the run")
+                            label=f"1 - scale ({label}), saturated {sat.mean():.0%} of the run"
+                            f"{faulted}")
         saturation.set_ylim(-0.05, 1.05)
         saturation.set_ylabel("1 - saturation scale")
         saturation.set_title("saturation: 0 = the thrusters deliver the wrench, 1 = none of it")

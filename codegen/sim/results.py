@@ -54,6 +54,7 @@ class SimResult:
     columns: dict[str, np.ndarray]
     adapted: list[str]
     thrusters: list[str] = field(default_factory=list)  # empty for ideal actuators (continuous)
+    stopped: str | None = None    # why the plant stopped before the end (codegen.facts.PLANT_STOPS)
 
     def __getitem__(self, key):
         return self.columns[key]
@@ -65,7 +66,7 @@ class SimResult:
     def head(self, rows: int) -> "SimResult":
         """The first ``rows`` rows of the log."""
         return SimResult({k: v[:rows] for k, v in self.columns.items()}, self.adapted,
-                         self.thrusters)
+                         self.thrusters, self.stopped)
 
     def faulted(self) -> np.ndarray:
         """Per tick: a fault bit is set (the loop gave its safe output); all False without flags."""

@@ -22,6 +22,7 @@ import numpy as np
 from codegen.bindings.clib import Library
 from codegen.bindings.loop import LOG_FIELDS, MAX_DELAY, LoopLibrary, thruster_dynamics
 from codegen.errors import InputError
+from codegen.facts import PLANT_STOP_NAMES
 from codegen.model.integrate import rk4
 from codegen.sim.results import (SimConfig, SimResult, continuous_result, loop_pose,
                                  result_from_log, tracking_error)
@@ -110,7 +111,9 @@ class Simulator:
                     logs.append(lp.sil_run(state, plant, setpoints[chunk], n_sub))
                     if progress:
                         progress(chunk[-1] * period, (len(setpoints) - 1) * period)
-            return self.result(np.vstack(logs))
+                if plant.stopped:
+                    break
+            return self.result(np.vstack(logs), PLANT_STOP_NAMES.get(plant.stopped))
         from codegen import oracle
         from codegen.sim.plant import Measurements, PythonPlant, seed_state
 
@@ -120,7 +123,7 @@ class Simulator:
                                pose=eta0.size)
         rows = fly(oracle.OracleLoop(setup, config), plant, sensors, setpoints, n_sub, period,
                    self.row(self.P @ theta), progress)
-        return self.result(np.array(rows))
+        return self.result(np.array(rows), plant.stopped)
 
     def setpoints(self, scenario: Scenario, duration: float) -> np.ndarray:
         """The loop's set-point of every tick of a run."""
@@ -161,8 +164,10 @@ class Simulator:
             return np.concatenate([np.ravel(values[name]).astype(float) for name, _ in fields])
         return row
 
-    def result(self, rows: np.ndarray) -> SimResult:
-        return result_from_log(rows, self.lib.manifest, self.base_names, self.adapted_mask)
+    def result(self, rows: np.ndarray, stopped: str | None = None) -> SimResult:
+        result = result_from_log(rows, self.lib.manifest, self.base_names, self.adapted_mask)
+        result.stopped = stopped
+        return result
 
     def _run_continuous(self, scenario, cfg, eta, theta, theta_hat, engine, progress) -> SimResult:
         """The law, reference model (9) and adaptation inside the integrator, ideal actuators."""
@@ -173,7 +178,7 @@ class Simulator:
                              "sensors: thrust lag, rate limit, deadband, delay and noise need a "
                              "control period")
         from codegen import oracle
-        from codegen.sim.plant import PythonPlant
+        from codegen.sim.plant import PythonPlant, stop_of
 
         plant = PythonPlant(self.lib, oracle.folder_setup(self.lib.gen_dir), theta, eta,
                             np.asarray(cfg.current, float), np.asarray(cfg.external, float))
@@ -199,7 +204,7 @@ class Simulator:
             return first.pop("k1") if "k1" in first and first["y"] is y[1] else rates(*y)[0]
 
         y = (0.0, eta, np.zeros(6), self.pose(scenario.setpoint(0.0)), np.zeros(6), theta_hat)
-        h = cfg.plant_step
+        h, stopped = cfg.plant_step, None
         steps = int(round(cfg.duration / h))
         for k in range(steps + 1):
             y = (k * h, *y[1:])   # time is a state: the stages see t + h/2 and t + h
@@ -214,9 +219,14 @@ class Simulator:
                 break
             y = rk4(stage, y, h)
             y = (y[0], att.normalise(y[1]), y[2], att.normalise(y[3]), y[4], y[5])
+            stopped = stop_of(y[1], y[2])
+            if stopped:
+                break
             if progress and k % max(1, steps // 50) == 0:
                 progress(k * h, cfg.duration)
-        return continuous_result(log, self.quaternion, self.base_names, self.adapted_mask)
+        result = continuous_result(log, self.quaternion, self.base_names, self.adapted_mask)
+        result.stopped = stopped
+        return result
 
 
 def fly(tick, plant, sensors, setpoints, n_sub: int, period: float, row, progress=None) -> list:
