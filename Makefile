@@ -38,10 +38,14 @@ system-deps:
 	fi; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
-	    echo "installing Debian packages:$$missing"; \
-	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	        --no-install-recommends $$missing; } >/dev/null 2>&1 \
-	      || echo "NOTE: could not install$$missing; the tests that need them will be skipped"; \
+	    echo "installing Debian packages:$$missing (waiting up to 5 min for apt's lock)"; \
+	    log=$$(mktemp); \
+	    { apt-get -o DPkg::Lock::Timeout=300 update -qq \
+	      && DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq \
+	        --no-install-recommends $$missing; } >$$log 2>&1 \
+	      || { tail -n 15 $$log; \
+	           echo "NOTE: could not install$$missing (apt's last lines above); the tests that need them will be skipped"; }; \
+	    rm -f $$log; \
 	  else \
 	    echo "NOTE: missing Debian packages:$$missing (needs root and apt-get); the tests that need them will be skipped"; \
 	  fi; \

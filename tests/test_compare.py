@@ -145,6 +145,8 @@ def test_compare_command_short_run(tmp_path):
                   "Fossen nonlinear PID", "sliding mode (uuv_simulator)", "Campaign"):
         assert label in text
     assert text.count("| 30 % error + current |") == 10
+    assert "## mission: the 4.8 s main mission" in text          # 120 s x 0.04, as flown
+    assert "thrust lag 0.02 s (the spec's time_constant)" in text
     for name in ("compare.png", "compare_campaign.png"):
         assert (out / name).stat().st_size > 10_000
 
@@ -153,3 +155,23 @@ def test_compare_command_short_run(tmp_path):
                                   ["--tune", "--laws", "pid"]])
 def test_compare_bad_arguments_exit_2(argv, tmp_path):
     assert main(["compare", "--out", str(tmp_path)] + argv) == 2
+
+
+def test_a_user_vehicle_flies_the_paper_law_with_its_own_weights(tmp_path):
+    """No frozen gains of its own: the paper's law is its own [control] (the folder as generated),
+    not the default vehicle's tuned weights."""
+    import tomllib
+
+    from codegen import spec as specmod
+    from codegen.sim.compare import contenders
+    from codegen.spec import dump_toml
+
+    data = tomllib.loads(specmod.resolve("bluerov2_heavy").read_text())
+    data["vehicle"]["name"] = "my_rov"
+    data["control"]["R"] = 0.37
+    path = tmp_path / "my_rov.toml"
+    path.write_text(dump_toml(data))
+    spec = specmod.load_spec(path)
+    c = contenders(spec, tmp_path / "gen", tmp_path / "out")
+    assert c.paper_dir == tmp_path / "gen" and c.source == "bluerov2_heavy"
+    assert c.gains["paper"]["r"] == [0.37] * 6

@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -117,3 +118,14 @@ def test_golden_prints_the_verdict_when_bytes_differ(tmp_path, capsys):
     out = capsys.readouterr().out
     assert f"{folder}: STALE" in out
     assert re.search(rf"^{re.escape(str(folder))}: uvac diff verdict: changed: damping", out, re.M), out
+
+
+def test_diff_leaves_the_folders_it_compares_as_they_were(generated_dirs, default_text, tmp_path):
+    """A CI checkout compared with `uvac diff OLD NEW` stays clean: the libraries are built in
+    copies, no build/ appears in OLD or NEW."""
+    old = tmp_path / "old"
+    new = _generate(default_text, tmp_path, "new")
+    shutil.copytree(generated_dirs[DEFAULT], old, ignore=shutil.ignore_patterns("build"))
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    assert main(["diff", str(old), str(new), "--samples", "2", "--precision", "double"]) == EXIT_OK
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before

@@ -64,9 +64,18 @@ def test_bisection_brackets_the_boundary():
 
     limit, at_least = margins._bisect(stable, 0.0, 2.0, 0.005)
     assert not at_least and 0.3137 - 0.005 <= limit <= 0.3137 and stable(limit)
-    assert len(calls) <= 11       # the top of the range, then log2(2 / 0.005) < 9 halvings
+    # the top of the range, log2(2 / 0.005) < 9 halvings, then CHECKS values below the limit
+    assert len(calls) <= 11 + margins.CHECKS
     assert margins._bisect(lambda x: x <= 6, 0, 64, 1, integer=True) == (6, False)
     assert margins._bisect(lambda x: True, 0, 64, 1, integer=True) == (64, True)
+
+
+def test_a_boundary_that_is_not_monotone_is_met_at_its_first_crossing():
+    """Stable up to 0.3 s, unstable, stable again from 0.5 to 0.8 s: the bisection alone would
+    land near 0.8 s; the checks below it find the gap and the margin is 0.3 s."""
+    limit, at_least = margins._bisect(lambda x: x <= 0.3 or 0.5 <= x <= 0.8, 0.0, 2.0, 0.005)
+    assert 0.295 <= limit <= 0.3 and not at_least
+    assert margins._bisect(lambda x: x <= 3 or 6 <= x <= 20, 0, 64, 1, integer=True)[0] == 3
 
 
 def test_settling_metric_separates_a_limit_cycle(variants):

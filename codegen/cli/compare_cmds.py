@@ -33,7 +33,8 @@ def cmd_compare(args) -> int:
     t0 = time.perf_counter()
     results = cmp.run_matrix(c, args.duration_scale, realism_options(args),
                              progress=lambda run, cond, law: say(f"  {run}, {cond}: {law}"))
-    text = cmp.table(results, spec.name) + _gains_text(c) + (f"\nGains: {note}.\n" if note else "")
+    text = (cmp.table(results, spec.name, args.duration_scale) + _plant_text(spec, args)
+            + _gains_text(c) + (f"\nGains: {note}.\n" if note else ""))
     cmp.plot(results, out_dir / "compare.png", f"{spec.name}: the laws on the same missions")
     if args.campaign:
         from codegen.sim.campaign import CampaignConfig
@@ -54,10 +55,23 @@ def cmd_compare(args) -> int:
     return 0
 
 
+def _plant_text(spec, args) -> str:
+    """The plant every law flew: the spec's thrusters (or the realism options)."""
+    lags = sorted({t.model.time_constant for t in spec.thrusters})
+    lag = (f"{args.thrust_lag:g} s (--thrust-lag)" if args.thrust_lag is not None else
+           " / ".join(f"{x:g}" for x in lags) + " s (the spec's time_constant)")
+    return (f"Plant: {spec.name}'s true parameters and thrusters, thrust lag {lag}, measurement "
+            f"delay {args.delay} tick(s).\n\n")
+
+
 def _gains_text(c) -> str:
     lines = ["Gains (frozen by `uvac compare --tune`, codegen/sim/tuned_gains.json):", ""]
+    def text(v) -> str:
+        return f"[{', '.join(f'{x:.4g}' for x in v)}]" if isinstance(v, list) else f"{v:.4g}"
+
     for law, gains in c.gains.items():
-        lines.append(f"- {law}: " + ", ".join(f"{k} = {v:.4g}" for k, v in gains.items()))
+        own = " (the spec's [control] weights)" if law == "paper" and c.paper_dir == c.gen_dir else ""
+        lines.append(f"- {law}{own}: " + ", ".join(f"{k} = {text(v)}" for k, v in gains.items()))
     return "\n".join(lines) + "\n"
 
 

@@ -6,6 +6,7 @@ Exit status: 0 equivalent (within rounding), 3 changed, 4 incompatible (API or t
 
 from __future__ import annotations
 
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -15,7 +16,8 @@ from codegen.errors import UsageError
 
 
 def _folder(text: str, label: str, tmp: Path) -> Path:
-    """A generated folder as given, or the spec (name or .toml) generated into tmp."""
+    """A copy in tmp of the generated folder given (its libraries are built there: a checkout
+    compared in CI is left as it was), or the spec (name or .toml) generated into tmp."""
     from codegen.verify.diff import is_generated_folder
 
     path = Path(text)
@@ -23,7 +25,9 @@ def _folder(text: str, label: str, tmp: Path) -> Path:
         if not is_generated_folder(path):
             raise UsageError(f"{label}: {text} is a folder without a generated manifest.json "
                              "(give a generated folder, a shipped vehicle name or a spec .toml)")
-        return path
+        copy = tmp / label / path.name
+        shutil.copytree(path, copy, ignore=shutil.ignore_patterns("build"))
+        return copy
     from codegen.export.generate import render, write_files
 
     spec = specmod.load_spec(text)    # a SpecError names the field; unknown names exit 2

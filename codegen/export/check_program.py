@@ -82,13 +82,15 @@ def loop_layout(manifest: dict) -> dict | None:
 class ReferenceVectors:
     """The numbers of test/vectors.h (computed by the oracle, see ``codegen.verify.vectors``).
 
-    ``functions``: {name: (input rows, output rows)} in the layout of :func:`function_layout`;
+    ``functions``: {name: (input rows, output rows)} in the layout of :func:`function_layout`,
+    ``edges`` likewise (the controller's edge rows, replayed by the double build only);
     ``bounds``: {"double" | "float": {function or "loop_<check>": bound}}; ``loop_*`` are empty
     without a loop; ``segments``: dicts with first, ticks, the config fields and theta_hat0;
     ``notes``: lines for the header comment (what the samples and the ticks cover)."""
 
     functions: dict
     bounds: dict
+    edges: dict = field(default_factory=dict)   # {name: (input rows, output rows)}, double only
     segments: list = field(default_factory=list)
     loop_inputs: list = field(default_factory=list)
     loop_outputs: list = field(default_factory=list)
@@ -147,7 +149,9 @@ def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
         ins, outs = vectors.functions[f["name"]]
         if any(len(r) != f["n_in"] for r in ins) or any(len(r) != f["n_out"] for r in outs):
             raise ValueError(f"reference vectors of {f['name']}: rows do not match the layout")
-        functions.append(dict(f, in_rows=_rows(ins), out_rows=_rows(outs)))
+        edge_ins, edge_outs = vectors.edges.get(f["name"], ([], []))
+        functions.append(dict(f, in_rows=_rows(ins), out_rows=_rows(outs), edges=len(edge_ins),
+                              edge_in_rows=_rows(edge_ins), edge_out_rows=_rows(edge_outs)))
     samples = {len(v[0]) for v in vectors.functions.values()}
     if len(samples) != 1:
         raise ValueError("reference vectors: every function needs the same number of samples")

@@ -24,7 +24,7 @@ from codegen.sim.mission import MISSION, RunSummary
 from codegen.sim.plots import pyplot, save
 from codegen.sim.results import SimConfig
 from codegen.sim.scenarios import SCENARIOS, STATION_OFFSET
-from codegen.sim.tuning import PAPER_WEIGHTS, paper_folder, read_tuned
+from codegen.sim.tuning import paper_folder, read_tuned
 
 RUNS = {"mission": ("mission", MISSION["duration"], np.zeros(6)),
         "station": ("station", 60.0, STATION_OFFSET)}
@@ -67,8 +67,15 @@ def contenders(spec, gen_dir: Path, out_dir: Path, tuned: dict | None = None) ->
     laws = tuned[source]["laws"] if source else {}
     gains = {name: dict(laws[name]["gains"]) if name in laws else dict(cls.GAINS)
              for name, cls in BASELINES.items()}
-    gains["paper"] = dict(laws["paper"]["gains"]) if "paper" in laws else dict(PAPER_WEIGHTS)
-    paper_dir = paper_folder(spec.path, gains["paper"], Path(out_dir) / "generated" / f"{spec.name}_tuned")
+    if source == spec.name and "paper" in laws:   # its own frozen weights, generated
+        gains["paper"] = dict(laws["paper"]["gains"])
+        paper_dir = paper_folder(spec.path, gains["paper"],
+                                 Path(out_dir) / "generated" / f"{spec.name}_tuned")
+    else:   # the weights of its own [control] table: the folder as generated
+        c = spec.control
+        gains["paper"] = {"r": [float(x) for x in c.r], "q1": float(c.q1),
+                          "q2": [float(x) for x in c.q2]}
+        paper_dir = Path(gen_dir)
     return Contenders(Path(gen_dir), paper_dir, gains, source)
 
 
@@ -104,14 +111,15 @@ def run_matrix(c: Contenders, duration_scale: float = 1.0, realism: dict | None 
     return out
 
 
-def table(results: dict, vehicle: str) -> str:
-    """Markdown: per run, one row per (condition, law)."""
+def table(results: dict, vehicle: str, duration_scale: float = 1.0) -> str:
+    """Markdown: per run (its duration scaled), one row per (condition, law)."""
     dofs = ("x [m]", "y [m]", "z [m]", "roll", "pitch", "yaw")
     head = (["condition", "law", "RMS ‖e‖"] + [f"RMS {d}" for d in dofs]
             + ["energy [N s]", "max thrust [N]", "saturated [s]"])
     lines = [f"# `uvac compare {vehicle}`", ""]
     for run in RUNS:
         name, duration, offset = RUNS[run]
+        duration *= duration_scale
         what = (f"the {duration:g} s main mission" if run == "mission" else
                 f"{duration:g} s of station keeping from an offset of {offset.tolist()} m, rad")
         lines += [f"## {run}: {what}", "", "| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]

@@ -4,9 +4,10 @@ docs/simulation.md, "Stability margins").
 For each loop of ``LOOPS``, the largest thrust lag and the largest measurement delay at which the
 closed loop still settles (:func:`settling` below ``SETTLE``): the lag without delay, the delay
 with the spec's own thruster lag, and both combined (the lag at ``COMBINED_DELAY`` ticks, the
-delay at a ``COMBINED_LAG`` lag). The margin is assumed monotone (stable below it, not above) and
-bisected: the lag over [0, LAG_MAX] to ``LAG_TOL``, the delay over whole ticks; the limit is the
-largest value shown stable, "at least" when it is the top of its range.
+delay at a ``COMBINED_LAG`` lag, each also stable in its single sweep's condition). Bisected:
+the lag over [0, LAG_MAX] to ``LAG_TOL``, the delay over whole ticks, then ``CHECKS`` values below
+the limit checked (a boundary that is not monotone is met at its first crossing); the limit is
+the largest value shown stable, "at least" when it is the top of its range.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ SETTLE = 0.01        # peak-to-peak of each DOF's error in the window, relative 
 LAG_MAX, LAG_TOL = 2.0, 0.005      # s
 COMBINED_DELAY = 1                 # ticks, for the lag limit with delay
 COMBINED_LAG = 0.1                 # s, for the delay limit with lag
+CHECKS = 4                         # values below a bisected limit that must be stable too
 LOOPS = {"non-adaptive": (False, False), "adaptive": (True, False), "projection": (True, True)}
 
 
@@ -57,31 +59,51 @@ def settling(sim: Simulator, adaptive: bool, lag: float | None, delay: int) -> f
 
 
 def _bisect(stable, lo, hi, tol, integer=False):
-    """Largest value in [lo, hi] with stable(value), assuming stable(lo) and monotonicity;
-    returns (limit, at_least)."""
+    """Largest value in [lo, hi] with stable(value) and every value tried below it stable
+    (stable(lo) given): bisection, then CHECKS values evenly spread below the limit; where one of
+    them is unstable (a boundary that is not monotone) the limit is bisected again below it.
+    Returns (limit, at_least)."""
     if stable(hi):
-        return hi, True
-    while hi - lo > tol:
-        mid = (lo + hi) // 2 if integer else 0.5 * (lo + hi)
-        if mid in (lo, hi):
-            break
-        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
-    return lo, False
+        limit, at_least = hi, True
+    else:
+        while hi - lo > tol:
+            mid = (lo + hi) // 2 if integer else 0.5 * (lo + hi)
+            if mid in (lo, hi):
+                break
+            lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+        limit, at_least = lo, False
+    below = np.linspace(0, limit, CHECKS + 2)[1:-1]
+    previous = 0
+    for x in sorted(set(np.floor(below).astype(int).tolist()) if integer else below):
+        if 0 < x < limit and not stable(x):
+            return _bisect(stable, previous, x, tol, integer)[0], False
+        previous = x
+    return limit, at_least
 
 
 def loop_margins(sim: Simulator, loop: str, max_delay: int = 64) -> list[Margin]:
+    """The four margins of one loop. A combined one asks the single sweep's condition too (the
+    lag at 1 tick of delay must also settle without delay; the delay at a 0.1 s lag also with
+    the spec's lag), so that it never exceeds the single margin."""
     adaptive = LOOPS[loop][0]
     out = []
-    for sweep, integer, fixed in (("lag", False, {"delay": 0}), ("delay (spec lag)", True, {"lag": None}),
-                                  (f"lag @ {COMBINED_DELAY} tick", False, {"delay": COMBINED_DELAY}),
-                                  (f"delay @ {COMBINED_LAG:g} s", True, {"lag": COMBINED_LAG})):
+    for sweep, integer, fixed in (("lag", False, ({"delay": 0},)),
+                                  ("delay (spec lag)", True, ({"lag": None},)),
+                                  (f"lag @ {COMBINED_DELAY} tick", False,
+                                   ({"delay": COMBINED_DELAY}, {"delay": 0})),
+                                  (f"delay @ {COMBINED_LAG:g} s", True,
+                                   ({"lag": COMBINED_LAG}, {"lag": None}))):
         curve = []
 
         def stable(x, fixed=fixed, integer=integer, curve=curve):
-            args = dict(fixed, **({"delay": int(x)} if integer else {"lag": float(x)}))
-            metric = settling(sim, adaptive, args["lag"], args["delay"])
-            curve.append((float(x), metric))
-            return metric < SETTLE
+            for k, other in enumerate(fixed):
+                args = dict(other, **({"delay": int(x)} if integer else {"lag": float(x)}))
+                metric = settling(sim, adaptive, args["lag"], args["delay"])
+                if k == 0:
+                    curve.append((float(x), metric))
+                if not metric < SETTLE:
+                    return False
+            return True
 
         lo, hi, tol = (0, max_delay, 1) if integer else (0.0, LAG_MAX, LAG_TOL)
         limit, at_least = _bisect(stable, lo, hi, tol, integer) if stable(lo) else (np.nan, False)

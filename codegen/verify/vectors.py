@@ -38,6 +38,11 @@ SAMPLES, SEED = 6, 14
 # estimates drifting by accumulated rounding), of the largest thrust for F(n).
 LOOP_FLOAT_BOUND = 1e-2
 LOOP_DOUBLE_BOUND = 1e-9
+# the edge rows (edge_inputs): the yaw errors eta - x_r [rad] around the wrap at +-pi; an estimate
+# just inside / outside a bound is 0.5 % of it away (a literal 1 % off lands beyond); states
+# drawn to find both signs of every adapted estimate's rate
+WRAP_ERRORS = (np.pi - 0.01, -np.pi + 0.01, np.pi + 0.01, -np.pi - 0.01, 5.0, -5.0)
+EDGE_STEP, EDGE_POOL = 0.005, 64
 PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
 CURRENT = np.array([0.15, -0.1, 0.0])   # NED current [m/s]
 
@@ -56,15 +61,71 @@ def function_vectors(manifest: dict, spec_path: Path):
     missing = sorted(set(rows) - set(checks))
     if missing:
         raise ValueError(f"no oracle for generated function(s) {missing}")
+    layout = function_layout(manifest)
+
+    def add(to, f, xin) -> None:
+        args = {p["name"]: xin[p["name"]] for p in f["inputs"]}
+        want = checks[f["name"]](args)
+        to[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
+        to[f["name"]][1].append(np.concatenate([np.ravel(want[p["name"]]) for p in f["outputs"]]))
+
     for x, xc in sample_pairs(np.random.default_rng(SEED), SAMPLES, manifest, spec_path, setup):
         x, xc = ({k: f32(v) for k, v in d.items()} for d in (x, xc))
-        for f in function_layout(manifest):
-            xin = xc if controller_samples(f["name"], manifest) else x
-            args = {p["name"]: xin[p["name"]] for p in f["inputs"]}
-            want = checks[f["name"]](args)
-            rows[f["name"]][0].append(np.concatenate([np.ravel(args[p["name"]]) for p in f["inputs"]]))
-            rows[f["name"]][1].append(np.concatenate([np.ravel(want[p["name"]]) for p in f["outputs"]]))
-    return rows, {p: {fn: bound(p, fn) for fn in rows} for p in ("double", "float")}, setup
+        for f in layout:
+            add(rows, f, xc if controller_samples(f["name"], manifest) else x)
+    edges = {}
+    if setup is not None:
+        controllers = [f for f in layout if controller_samples(f["name"], manifest)
+                       and f["name"] not in ("plant_rk4", "plant_dynamics")]
+        edges = {f["name"]: ([], []) for f in controllers}
+        for xc in edge_inputs(manifest, spec_path, setup, checks["adaptation"]):
+            for f in controllers:   # not rounded to float: only the double build replays them
+                add(edges, f, xc)
+    return rows, {p: {fn: bound(p, fn) for fn in rows} for p in ("double", "float")}, setup, edges
+
+
+def edge_inputs(manifest: dict, spec_path: Path, setup, adaptation) -> list[dict]:
+    """Controller inputs at the edges random samples miss, so that every constant of the
+    generated code meets a row whose output it decides (a literal 1 % off fails `make check`):
+    yaw errors just inside and beyond +-pi (the wrap, Euler angles), and with projection the
+    estimates on, just inside and just outside each bound where the adaptation pushes outwards
+    (the rate of theta_hat_k does not depend on theta_hat: a state with rate_k > 0 probes the
+    upper bound, one with rate_k < 0 the lower; states are picked until every adapted estimate
+    has both). Double only: on a bound the float build's rounded literal decides otherwise."""
+    rng = np.random.default_rng(SEED + 1)
+    pool = [xc for _, xc in sample_pairs(rng, EDGE_POOL, manifest, spec_path, setup)]
+    out = []
+    if setup.attitude == "euler":
+        for xc, error in zip(pool, WRAP_ERRORS):
+            x_r = xc["x_r"].copy()
+            x_r[5] = xc["eta"][5] - error
+            out.append(dict(xc, x_r=x_r))
+    control = manifest["control"]
+    if not control["projection"]:
+        return out
+    params = control["theta_b"]
+    # on a bound: the generated literal and the oracle's own value may differ in the last bit;
+    # the outer of the two is on both
+    lower = np.minimum([p["lower"] for p in params], setup.lower)
+    upper = np.maximum([p["upper"] for p in params], setup.upper)
+    scale = np.array([p["scale"] for p in params])
+    nominal = np.array([p["nominal"] for p in params])
+    wanted = {(k, s) for k, p in enumerate(params) if p["gamma"] > 0 for s in (1, -1)}
+    rates = [adaptation({**{k: xc[k] for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")},
+                         "theta_hat": nominal})["theta_hat_dot"] for xc in pool]
+    while wanted:   # the state that probes the most bounds not yet probed, until all are
+        j = max(range(len(pool)), key=lambda i: len(wanted & set(enumerate(np.sign(rates[i])))))
+        sign, rate = np.sign(rates[j]), rates[j]
+        if not wanted & set(enumerate(sign)):
+            break   # no state of the pool pushes the rest outwards (a rate always of one sign)
+        wanted -= set(enumerate(sign))
+        bound = np.where(rate > 0, upper, lower)          # the bound it pushes towards
+        outward = np.where(rate > 0, 1.0, -1.0)
+        step = EDGE_STEP * np.where(bound != 0, np.abs(bound), scale)
+        for offset in (0.0, -1.0, 1.0):                   # on, just inside, just outside
+            theta_hat = np.where(sign != 0, bound + offset * outward * step, nominal)
+            out.append(dict(pool[j], theta_hat=theta_hat))
+    return out
 
 
 # --- the loop ---------------------------------------------------------------------------------
@@ -186,10 +247,12 @@ def reference_vectors(manifest: dict, spec_text: str) -> ReferenceVectors:
     with tempfile.TemporaryDirectory() as tmp:
         spec_path = Path(tmp) / "spec.toml"
         spec_path.write_text(spec_text, encoding="utf-8")
-        rows, bounds, setup = function_vectors(manifest, spec_path)
-        vec = ReferenceVectors(functions=rows, bounds=bounds,
-                               notes=[f"functions: {SAMPLES} samples (seed {SEED}), inputs rounded "
-                                      "to float"])
+        rows, bounds, setup, edges = function_vectors(manifest, spec_path)
+        notes = [f"functions: {SAMPLES} samples (seed {SEED}), inputs rounded to float"]
+        if edges:
+            notes.append(f"controller functions: {len(next(iter(edges.values()))[0])} edge rows "
+                         "(double only)")
+        vec = ReferenceVectors(functions=rows, bounds=bounds, edges=edges, notes=notes)
         if loop_layout(manifest) is not None:
             segs, ins, outs, fl, loop_bounds, notes = loop_vectors(manifest, spec_path, setup)
             for p in bounds:
