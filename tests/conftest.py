@@ -56,6 +56,7 @@ SLOW = (
     "test_quaternion_sim.py::",                               # 75-240 s flights, ~1 min
     "test_eigen_verify.py::test_eigen_verification_of_a_quaternion_folder",  # a harness build
     "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m7]",
+    "test_selftest_literals.py::test_every_corrupted_literal_fails_make_check",  # ~300 builds
 )
 
 

@@ -128,11 +128,12 @@ def _inputs(rng, samples: int, man: dict) -> list[tuple[dict, dict]]:
     """(model inputs, controller inputs) per sample, from OLD's nominal parameters."""
     names = [p["name"] for p in man["theta"]]
     nominal = np.array([p["nominal"] for p in man["theta"]])
-    theta_b = np.array([p["nominal"] for p in (man.get("control") or {}).get("theta_b", [])])
+    base = (man.get("control") or {}).get("theta_b", [])
+    theta_b, scale = (np.array([p[k] for p in base]) for k in ("nominal", "scale"))
     out = []
     for x in sample_inputs(rng, samples, nominal, names):
-        xc = {**x, **sample_control_inputs(rng, x, theta_b, man["control"].get("attitude", "euler"))} \
-            if man.get("control") else x
+        xc = {**x, **sample_control_inputs(rng, x, theta_b, man["control"].get("attitude", "euler"),
+                                           scale)} if man.get("control") else x
         out.append((x, xc))
     return out
 

@@ -26,7 +26,8 @@ def sample_pairs(rng, n: int, manifest: dict, spec_path, setup=None):
     names = [p["name"] for p in manifest["theta"]]
     nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
     for x in sample_inputs(rng, n, nominal, names):
-        yield x, ({**x, **sample_control_inputs(rng, x, setup.theta_b_nominal, setup.attitude)}
+        yield x, ({**x, **sample_control_inputs(rng, x, setup.theta_b_nominal, setup.attitude,
+                                                setup.scale)}
                   if setup is not None else x)
 
 
@@ -103,8 +104,17 @@ def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: 
                "v_c": v_c, "external": external, "h": h}
 
 
-def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: str = "euler") -> dict:
-    """Controller inputs around a model sample: reference near the pose, estimates +-50 %.
+def _around(rng, nominal: np.ndarray, scale) -> np.ndarray:
+    """nominal x U(0.5, 1.5); where the nominal is 0 (a coupling), its scale x U(-0.5, 0.5) from
+    the same draws, so that the constants that multiply it (its K_theta, ...) meet a non-zero."""
+    u = rng.uniform(0.5, 1.5, nominal.size)
+    return nominal * u if scale is None else np.where(nominal != 0, nominal * u, (u - 1.0) * scale)
+
+
+def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: str = "euler",
+                          scale=None) -> dict:
+    """Controller inputs around a model sample: reference near the pose, estimates +-50 %
+    (couplings of nominal 0: +-50 % of their ``scale``).
 
     Euler angles: pitch is kept within +-80 deg: near +-90 deg the law's sums cancel at the
     1/cos(theta) scale of J (condition ~1e6 at 1e-6 rad), so its outputs are ill-conditioned in
@@ -113,7 +123,7 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
     within ~60 deg of it, either quaternion sign.
     """
     if attitude == "quaternion":
-        return _quaternion_inputs(rng, x, theta_b_nominal)
+        return _quaternion_inputs(rng, x, theta_b_nominal, scale)
     eta = x["eta"].copy()
     if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
         eta[4] = rng.uniform(-np.radians(80), np.radians(80))
@@ -124,8 +134,8 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
     # computes to 1e-12. No random draw: the other samples stay as they were
     return {"eta": eta, "nu": x["nu"], "h": _short_step(x, max(abs(np.cos(eta[4])), 1e-3)), "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
             "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
-            "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
-            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            "theta_hat": _around(rng, theta_b_nominal, scale),
+            "theta_b": _around(rng, theta_b_nominal, scale),
             # the diagnostics' inputs, as control_step gives them (any values: V, L are plain
             # functions of them)
             "e": np.r_[rng.normal(0, 1, 3), rng.uniform(-np.pi, np.pi, 3)],
@@ -144,7 +154,7 @@ def _unit(rng) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
-def _quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
+def _quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray, scale) -> dict:
     q = _unit(rng)
     if rng.uniform() < 0.25:
         q = oracle.euler_to_quat(rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * np.pi / 2,
@@ -158,8 +168,8 @@ def _quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
     return {"eta": np.r_[p, q], "nu": x["nu"], "h": _short_step(x, 1.0), "x_r": np.r_[p_r, q_r],
             "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
             "x_d": np.r_[p_r + rng.normal(0, 3, 3), _unit(rng)],
-            "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
-            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
+            "theta_hat": _around(rng, theta_b_nominal, scale),
+            "theta_b": _around(rng, theta_b_nominal, scale),
             "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3)],
             "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
 
