@@ -64,18 +64,14 @@ def Tzyx_inv_dot(phi, theta, phi_dot, theta_dot) -> ca.SX:
     )
 
 
-def _blkdiag(a: ca.SX, b: ca.SX) -> ca.SX:
-    return ca.diagcat(a, b)
-
-
 def J(eta: ca.SX) -> ca.SX:
     """J(eta) = blkdiag(R_zyx, T_zyx) (Fossen (2011) (2.40))."""
-    return _blkdiag(Rzyx(eta[3], eta[4], eta[5]), Tzyx(eta[3], eta[4]))
+    return ca.diagcat(Rzyx(eta[3], eta[4], eta[5]), Tzyx(eta[3], eta[4]))
 
 
 def J_inv(eta: ca.SX) -> ca.SX:
     """J^-1(eta) = blkdiag(R^T, T^-1), written in closed form (no symbolic inverse)."""
-    return _blkdiag(Rzyx(eta[3], eta[4], eta[5]).T, Tzyx_inv(eta[3], eta[4]))
+    return ca.diagcat(Rzyx(eta[3], eta[4], eta[5]).T, Tzyx_inv(eta[3], eta[4]))
 
 
 def J_inv_dot(eta: ca.SX, nu: ca.SX) -> ca.SX:
@@ -132,9 +128,6 @@ def T_err_inv(q) -> ca.SX:
 
 
 # --- the pose of either attitude: [p; Euler angles] (6) or [p; q] (7) --------------------------
-
-POSE = {"euler": 6, "quaternion": 7}
-
 
 def rotation(pose, attitude: str) -> ca.SX:
     """R body -> NED of a pose; a quaternion pose's q is taken as q / |q| (a rotation also at RK4
