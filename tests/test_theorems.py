@@ -156,7 +156,7 @@ def test_regressor_is_linear_in_theta(cm):
 
 
 def test_base_set_rank(cm):
-    assert cm.base.rank == 21 + (6 if cm.layout.D_L_diagonal else 36) + 6 + 4
+    assert cm.base.rank == 21 + (6 if cm.spec.D_L_diagonal else 36) + 6 + 4
     assert all(f"M_{i}{j}" in cm.base.names for i in range(1, 7) for j in range(i, 7))
 
 

@@ -23,7 +23,7 @@ import casadi as ca
 import numpy as np
 
 from codegen.model import dynamics
-from codegen.model.parameters import theta_layout, unpack
+from codegen.model.parameters import mass_and_damping, theta_layout, unpack
 from codegen.control.attitude import ATTITUDES, Errors
 from codegen.control.authority import pure_wrench
 from codegen.control.base import BaseParameters, base_parameters, with_bias
@@ -109,19 +109,8 @@ class ControlModel:
         return sizes(self.base.names, self.theta_b_nominal, self.spec.W, self._bias_box)
 
     def unpack_base(self, theta_b):
-        """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""
-        idx = {n: k for k, n in enumerate(self.base.names)}
-        M = ca.SX(6, 6)
-        for i in range(6):
-            for j in range(i, 6):
-                M[i, j] = M[j, i] = theta_b[idx[f"M_{i + 1}{j + 1}"]]
-        D_L = ca.SX(6, 6)
-        for n, k in idx.items():
-            if n.startswith("DL_"):
-                i, j = (int(n[3]) - 1, int(n[3]) - 1) if len(n) == 4 else (int(n[3]) - 1, int(n[4]) - 1)
-                D_L[i, j] = theta_b[k]
-        d_Q = ca.vertcat(*[theta_b[idx[f"DQ_{i + 1}"]] for i in range(6)])
-        return M, D_L, d_Q
+        """M (6x6), D_L and d_Q from a base vector (names M_ij, DL_*, DQ_*)."""
+        return mass_and_damping(self.base.names, theta_b, "M")
 
     # -- the law ------------------------------------------------------------------------------
     def _h(self, theta):

@@ -41,7 +41,6 @@ class ThetaLayout:
 
     parameters: tuple[Parameter, ...]
     nominal: np.ndarray
-    D_L_diagonal: bool
 
     @property
     def names(self) -> list[str]:
@@ -50,9 +49,6 @@ class ThetaLayout:
     @property
     def size(self) -> int:
         return len(self.parameters)
-
-    def index(self, name: str) -> int:
-        return self.names.index(name)
 
     def as_manifest(self) -> list[dict]:
         return [
@@ -100,7 +96,7 @@ def theta_layout(spec) -> ThetaLayout:
     for k, axis in enumerate("xyz"):
         add(f"{axis}gW_minus_{axis}bB", "N m", f"{axis}_g W - {axis}_b B", "restoring",
             spec.r_g[k] * W - spec.r_b[k] * B)
-    return ThetaLayout(tuple(params), np.array(values), bool(spec.D_L_diagonal))
+    return ThetaLayout(tuple(params), np.array(values))
 
 
 @dataclass(frozen=True)
@@ -131,18 +127,22 @@ def unpack(layout: ThetaLayout, theta: ca.SX) -> SymbolicParameters:
         ca.horzcat(m * ca.SX.eye(3), -Smtrx(m_rg)),
         ca.horzcat(Smtrx(m_rg), I_O),
     )
-    M_A = ca.SX(6, 6)
-    for i in range(6):
-        for j in range(i, 6):
-            M_A[i, j] = M_A[j, i] = t(f"MA_{i + 1}{j + 1}")
-    D_L = ca.SX(6, 6)
-    if layout.D_L_diagonal:
-        for i in range(6):
-            D_L[i, i] = t(f"DL_{i + 1}")
-    else:
-        for i in range(6):
-            for j in range(6):
-                D_L[i, j] = t(f"DL_{i + 1}{j + 1}")
-    d_Q = ca.vertcat(*[t(f"DQ_{i + 1}") for i in range(6)])
+    M_A, D_L, d_Q = mass_and_damping(layout.names, theta, "MA")
     r_WB = ca.vertcat(*[t(f"{a}gW_minus_{a}bB") for a in "xyz"])
     return SymbolicParameters(M_RB, M_A, D_L, d_Q, t("W_minus_B"), r_WB)
+
+
+def mass_and_damping(names, vector, mass: str) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """(M, D_L, d_Q) of a vector of named entries: M symmetric from ``<mass>_ij`` (i <= j), D_L
+    from DL_i (a diagonal) or DL_ij, d_Q from DQ_i. The prefix is MA for theta's M_A, M for the
+    controller's base set (M = M_RB + M_A)."""
+    idx = {name: k for k, name in enumerate(names)}
+    M, D_L = ca.SX(6, 6), ca.SX(6, 6)
+    for i in range(6):
+        for j in range(i, 6):
+            M[i, j] = M[j, i] = vector[idx[f"{mass}_{i + 1}{j + 1}"]]
+    for name, k in idx.items():
+        if name.startswith("DL_"):     # DL_i: D_L(i, i); DL_ij: D_L(i, j)
+            D_L[int(name[3]) - 1, int(name[-1]) - 1] = vector[k]
+    d_Q = ca.vertcat(*[vector[idx[f"DQ_{i + 1}"]] for i in range(6)])
+    return M, D_L, d_Q
