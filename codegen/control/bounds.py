@@ -62,12 +62,11 @@ def bias_box(positive, negative, restoring_adapted: bool) -> np.ndarray:
     return np.array([min(per_dof[0], per_dof[1])] * 2 + per_dof[2:])
 
 
-def sizes(names, nominal, weight: float, bias=None) -> np.ndarray:
+def sizes(names, nominal, weight: float, bias) -> np.ndarray:
     """s_k of every base parameter (module docstring), in its own units; bias: bias_box()."""
     entries = [_entry(n) for n in names]
     value = {e: x for e, x in zip(entries, np.abs(np.asarray(nominal, dtype=float)))}
     mass = [value["M", i, i] for i in range(6)]
-    bias = np.zeros(6) if bias is None else np.asarray(bias, dtype=float)
 
     def diagonal(kind, i):
         if kind == "M":
@@ -89,13 +88,11 @@ def sizes(names, nominal, weight: float, bias=None) -> np.ndarray:
     return out
 
 
-def physical_bounds(names, nominal, weight: float, percent: float, user: dict | None = None,
-                    bias=None):
+def physical_bounds(names, nominal, size, percent: float, user: dict):
     """(lower, upper, problems): the box of the module docstring and why it may be unphysical
-    (an empty list when every matrix in it is); bias: bias_box()."""
+    (an empty list when every matrix in it is); size: sizes()."""
     p = percent / 100.0
     v = np.asarray(nominal, dtype=float)
-    size = sizes(names, v, weight, bias)
     lower, upper = np.empty_like(v), np.empty_like(v)
     for k, (name, x) in enumerate(zip(names, v)):
         kind, i, j = _entry(name)
@@ -106,7 +103,7 @@ def physical_bounds(names, nominal, weight: float, percent: float, user: dict | 
         else:
             half = p * abs(x) if x != 0 else p * size[k] / 2
             lower[k], upper[k] = x - half, x + half
-    for name, (lo, hi) in (user or {}).items():
+    for name, (lo, hi) in user.items():
         k = list(names).index(name)
         lower[k], upper[k] = lo, hi
     return lower, upper, box_problems(names, lower, upper)

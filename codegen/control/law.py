@@ -26,10 +26,10 @@ from codegen.model import dynamics
 from codegen.model.parameters import mass_and_damping, theta_layout, unpack
 from codegen.control.attitude import ATTITUDES, Errors
 from codegen.control.authority import pure_wrench
-from codegen.control.base import BaseParameters, base_parameters, with_bias
+from codegen.control.base import base_parameters, with_bias
 from codegen.control.bounds import bias_box, physical_bounds, sizes
 from codegen.control.gains import optimal_gains
-from codegen.errors import InputError
+from codegen.errors import InputError, SpecError
 
 STATE = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")   # the law's inputs besides the estimates
 
@@ -54,25 +54,22 @@ class ControlModel:
               for k in ("eta", "x_r", "xr_dot", "xr_ddot")}
         sx["nu"] = ca.SX.sym("nu", 6)
         self.sym = sx
-        theta = ca.SX.sym("theta", self.layout.size)
-        self.err = self.attitude.errors(self.gains.t11, np.asarray(self.gains.T12, dtype=float),
-                                        *(sx[k] for k in STATE))
-        h = self._h(theta)
-        psi_full = ca.jacobian(h, theta)
-        self.psi_full = psi_full
-        self.theta_sym = theta
+        self.theta_sym = ca.SX.sym("theta", self.layout.size)
         states = [sx[k] for k in STATE]
-        self.base: BaseParameters = base_parameters(ca.Function("psi_full", states, [psi_full]),
-                                                    self.layout.names)
-        self.psi = psi_full[:, list(self.base.columns)]
+        self.err = self.attitude.errors(self.gains.t11, self.gains.T12, *states)
+        self.psi_full = ca.jacobian(self._h(self.theta_sym), self.theta_sym)
+        self.base = base_parameters(ca.Function("psi_full", states, [self.psi_full]),
+                                    self.layout.names)
+        self.psi = self.psi_full[:, list(self.base.columns)]
         if "bias" in c.adapt:
             self.base = with_bias(self.base)
             self.psi = ca.horzcat(self.psi, -psi_b(self.err))
         self.theta_b_nominal = self.base.P @ self.layout.nominal
-        # the bias box half-widths (control/bounds.py bias_box): never estimate a bias the
-        # thrusters cannot cancel; one allocation for the sizes and the bounds
-        self._bias_box = bias_box(*pure_wrench(spec), "restoring" in c.adapt)
-        self.scale = self._scales()
+        # the size of each base parameter in its own units (control/bounds.py): the gain
+        # normalisation of (26) and the width of the bounds of zero entries; the bias entries'
+        # from the thrust the allocation gives (never estimate a bias the thrusters cannot cancel)
+        self.scale = sizes(self.base.names, self.theta_b_nominal, spec.W,
+                           bias_box(*pure_wrench(spec), "restoring" in c.adapt))
         # K_theta = diag(K_group / scale^2): K_group is the gain on the relative error theta_i/scale_i,
         # so one number per group serves parameters of very different size (kg vs kg m^2).
         self.gamma = np.array([s * s / c.K_theta[g] if g in c.adapt else 0.0
@@ -84,16 +81,13 @@ class ControlModel:
         """Projection bounds that keep the estimates physical (control/bounds.py), with the
         spec's per-parameter [min, max]; the nominal (true) value must lie inside, or projection
         would pull the estimate away from the truth (and void V_e's decrease)."""
-        from codegen.spec import SpecError
-
         missing = sorted(n for n in user if n not in self.base.names)
         if missing:
             raise SpecError([f"control.bounds.{n}: not a base parameter of this spec (bias "
                              "bounds need \"bias\" in control.adapt)" for n in missing],
                             self.spec.path)
-        lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal,
-                                                 self.spec.W, self.spec.control.bounds_percent,
-                                                 user, self._bias_box)
+        lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal, self.scale,
+                                                 self.spec.control.bounds_percent, user)
         for name, (lo, hi) in sorted(user.items()):
             v = self.theta_b_nominal[self.base.names.index(name)]
             if not lo <= v <= hi:
@@ -102,11 +96,6 @@ class ControlModel:
         if problems:
             raise SpecError(problems, self.spec.path)
         return lower, upper
-
-    def _scales(self) -> np.ndarray:
-        """Size of each base parameter in its own units (control/bounds.py): the gain
-        normalisation of (26) and the width of the bounds of zero entries."""
-        return sizes(self.base.names, self.theta_b_nominal, self.spec.W, self._bias_box)
 
     def unpack_base(self, theta_b):
         """M (6x6), D_L and d_Q from a base vector (names M_ij, DL_*, DQ_*)."""
