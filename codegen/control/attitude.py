@@ -85,12 +85,8 @@ class Euler:
     def restoring(self, p, eta, err: Errors) -> ca.SX:
         return dynamics.gvect(p, eta)
 
-    def reference_step(self, c, x_r, xr_dot, x_d):
-        return reference.reference_step(c.omega, c.zeta, c.period, x_r, xr_dot, x_d)
-
-    def reference_accel(self, c, x_r, xr_dot, x_d):
-        return reference.reference_accel(c.omega, c.zeta, x_r, xr_dot, x_d)
-
+    reference_step = staticmethod(reference.reference_step)
+    reference_accel = staticmethod(reference.reference_accel)
     reference_text = "(9) one exact step of {period:g} s (x_d held), yaw set-point wrapped"
 
 
@@ -143,12 +139,8 @@ class Quaternion:
     def restoring(self, p, eta, err: Errors) -> ca.SX:
         return dynamics.gvect_down(p, err.R[2, :].T)     # R^T e_3: NED down in the body frame
 
-    def reference_step(self, c, x_r, xr_dot, x_d):
-        return reference.sphere_step(c.omega, c.zeta, c.period, x_r, xr_dot, x_d)
-
-    def reference_accel(self, c, x_r, xr_dot, x_d):
-        return reference.sphere_accel(c.omega, c.zeta, x_r, xr_dot, x_d)
-
+    reference_step = staticmethod(reference.sphere_step)
+    reference_accel = staticmethod(reference.sphere_accel)
     reference_text = ("one {period:g} s step on the sphere (x_d held): position exact, attitude "
                       "RK4, q_r normalised; turns the short way")
 

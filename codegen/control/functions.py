@@ -32,7 +32,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     V, L, V_e = cm.lyapunov(theta_b, theta_hat)
     V_hat, L_hat = cm.diagnostics(sym["nu"], sym["e"], sym["sigma"], sym["sigma_q"], theta_hat)
     reference = (sym["x_r"], sym["xr_dot"], sym["x_d"])
-    x_n, v_n, a_n = att.reference_step(c, *reference)
+    x_n, v_n, a_n = att.reference_step(c.omega, c.zeta, c.period, *reference)
     sigma = vec("sigma", "inertial sliding vector t11 e_dot + T12 e")
     table = [
         ("control_law", "(19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma",
@@ -72,6 +72,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
           (vec("xr_ddot_next", "reference acceleration"), a_n)]),
         ("reference_accel", "the reference filter's acceleration at a state (the loop's restart)",
          ("x_r", "xr_dot", "x_d"),
-         [(vec("xr_ddot", "reference acceleration"), att.reference_accel(c, *reference))]),
+         [(vec("xr_ddot", "reference acceleration"),
+           att.reference_accel(c.omega, c.zeta, *reference))]),
     ]
     return functions_of(table, sym, ports, prefix)

@@ -80,21 +80,16 @@ def reference_run(omega, zeta, period: float, setpoints: np.ndarray):
 def reference_step(omega, zeta, h: float, x_r: ca.SX, xr_dot: ca.SX, x_d: ca.SX):
     """One exact step of (9); the yaw set-point is first moved to the nearest equivalent angle
     (the reference turns the short way). Returns (x_r+, xr_dot+, xr_ddot+)."""
-    p00, p01, p10, p11 = transition(omega, zeta, h)
+    p00, p01, p10, p11 = (ca.DM(p) for p in transition(omega, zeta, h))
     x_d = ca.vertcat(x_d[0:5], x_r[5] + ssa(x_d[5] - x_r[5], ca))
-    xn, vn, an = [], [], []
-    for i in range(6):
-        # in error coordinates y = x_r - x_d (x_d held): [y; v]+ = Phi [y; v]. The same exact
-        # step as Phi [x; v] + Gamma x_d, but the equilibrium x_r = x_d is exact in floating point
-        # (with Gamma, Phi_00 + Gamma_0 != 1 after rounding left x_r ~1e-4 m off in float)
-        y = x_r[i] - x_d[i]
-        x = x_d[i] + float(p00[i]) * y + float(p01[i]) * xr_dot[i]
-        v = float(p10[i]) * y + float(p11[i]) * xr_dot[i]
-        w, z = float(omega[i]), float(zeta[i])
-        xn.append(x)
-        vn.append(v)
-        an.append(w * w * (x_d[i] - x) - 2 * z * w * v)
-    return ca.vertcat(*xn), ca.vertcat(*vn), ca.vertcat(*an)
+    # in error coordinates y = x_r - x_d (x_d held): [y; v]+ = Phi [y; v]. The same exact step as
+    # Phi [x; v] + Gamma x_d, but the equilibrium x_r = x_d is exact in floating point (with
+    # Gamma, Phi_00 + Gamma_0 != 1 after rounding left x_r ~1e-4 m off in float)
+    y = x_r - x_d
+    x = x_d + p00 * y + p01 * xr_dot
+    v = p10 * y + p11 * xr_dot
+    W, Z = ca.DM(np.asarray(omega, dtype=float)), ca.DM(np.asarray(zeta, dtype=float))
+    return x, v, W * W * (x_d - x) - 2 * Z * W * v
 
 
 def reference_accel(omega, zeta, x_r, xr_dot, x_d):
