@@ -41,8 +41,10 @@ class ModelFunction:
     function: ca.Function = field(compare=False)
 
 
-def _inputs(n_theta: int) -> dict[str, Port]:
-    return {
+def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -> list[ModelFunction]:
+    """All model functions of a vehicle, named `<prefix>_<function>`; the plant's pose is the
+    attitude's (the other functions take Euler angles)."""
+    ports = {
         "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles [x y z phi theta psi]"),
         "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity [u v w p q r]", "zeros"),
         "nu_dot": Port("nu_dot", (6, 1), "m/s^2, rad/s^2", "body acceleration", "zeros"),
@@ -50,26 +52,16 @@ def _inputs(n_theta: int) -> dict[str, Port]:
                      "ocean current velocity in the body frame (constant and irrotational in NED)",
                      "zeros"),
         "tau": Port("tau", (6, 1), "N, N m", "generalised force [X Y Z K M N] on the body"),
-        "theta": Port("theta", (n_theta, 1), "see theta layout", "parameter vector", "nominal"),
+        "theta": Port("theta", (layout.size, 1), "see theta layout", "parameter vector", "nominal"),
         "v_c": Port("v_c", (3, 1), "m/s", "ocean current in NED (constant)", "zeros"),
     }
-
-
-QUATERNION_POSE = Port("eta", (7, 1), "m, -", "NED position and unit quaternion body -> NED, "
-                       "scalar first")
-
-
-def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -> list[ModelFunction]:
-    """All model functions of a vehicle, named `<prefix>_<function>`; the plant's pose is the
-    attitude's (the other functions take Euler angles)."""
-    n = layout.size
-    ports = _inputs(n)
     sym = {name: ca.SX.sym(name, *p.shape) for name, p in ports.items()}
-    eta, nu, nu_dot, nu_c, tau, theta, v_c = (sym[k] for k in ("eta", "nu", "nu_dot", "nu_c", "tau", "theta", "v_c"))
+    eta, nu, nu_dot, nu_c, tau, theta, v_c = sym.values()
     p = unpack(layout, theta)
-    # the plant's pose is the attitude's; the other functions take Euler angles
     quaternion = attitude == "quaternion"
     plant_sym = dict(sym, eta=ca.SX.sym("eta", 7)) if quaternion else sym
+    plant_ports = dict(ports, eta=Port("eta", (7, 1), "m, -", "NED position and unit quaternion "
+                                       "body -> NED, scalar first")) if quaternion else ports
     eta_dot, nu_dot_plant = plant_rate(p, plant_sym["eta"], nu, tau, v_c, attitude)
     mat = lambda name, desc, unit="": Port(name, (6, 6), unit, desc)  # noqa: E731
     vec = lambda name, desc, unit="": Port(name, (6, 1), unit, desc)  # noqa: E731
@@ -112,8 +104,7 @@ def model_functions(layout: ThetaLayout, prefix: str, attitude: str = "euler") -
           (vec("nu_dot", "body acceleration", "m/s^2, rad/s^2"), nu_dot_plant)]),
     ]
     return (functions_of(table, sym, ports, prefix)
-            + functions_of(plant, plant_sym, dict(ports, eta=QUATERNION_POSE) if quaternion else ports,
-                           prefix))
+            + functions_of(plant, plant_sym, plant_ports, prefix))
 
 
 def functions_of(table, sym: dict, ports: dict, prefix: str) -> list[ModelFunction]:
@@ -140,17 +131,14 @@ def plant_rate(p, eta, nu, tau, v_c, attitude: str):
 
 
 def plant_rk4(plant: ModelFunction, prefix: str, attitude: str = "euler") -> ModelFunction:
-    """One classical RK4 step of plant_dynamics over h, under the generalised force tau plus a
-    constant external wrench (force given in NED, turned into the body by each stage's R^T;
-    moment in body axes), a quaternion normalised after the step: what the SIL integrates. One
-    generated call instead of four, and with the exporter's cse the stages share what depends on
-    theta alone (the factorisation of M)."""
-    ports = {p.name: p for p in plant.inputs}
-    pose = ports["eta"].shape[0]
-    eta, nu, tau, v_c = (ca.SX.sym(k, pose if k == "eta" else (3 if k == "v_c" else 6))
-                         for k in ("eta", "nu", "tau", "v_c"))
-    theta = ca.SX.sym("theta", ports["theta"].shape[0])
-    external, h = ca.SX.sym("external", 6), ca.SX.sym("h")
+    """One classical RK4 step of plant_dynamics over h, under tau plus a constant external wrench
+    (its force turned into the body by each stage's R^T), a quaternion normalised after the step:
+    what the SIL integrates. One generated call instead of four, and with the exporter's cse the
+    stages share what depends on theta alone (the factorisation of M)."""
+    ins = plant.inputs + (Port("external", (6, 1), "N, N m", "constant external wrench: force in "
+                               "NED, moment in body axes", "zeros"),
+                          Port("h", (1, 1), "s", "step", "zeros"))
+    eta, nu, tau, v_c, theta, external, h = (ca.SX.sym(p.name, *p.shape) for p in ins)
 
     def rate(e, n):
         R = kinematics.rotation(e, attitude)
@@ -160,11 +148,7 @@ def plant_rk4(plant: ModelFunction, prefix: str, attitude: str = "euler") -> Mod
     step = list(rk4(rate, (eta, nu), h))
     if attitude == "quaternion":   # RK4 leaves the unit sphere by O(h^5) a step
         step[0] = ca.vertcat(step[0][0:3], step[0][3:7] / ca.norm_2(step[0][3:7]))
-    ins = (ports["eta"], ports["nu"], ports["tau"], ports["v_c"], ports["theta"],
-           Port("external", (6, 1), "N, N m", "constant external wrench: force in NED, moment in "
-                "body axes", "zeros"),
-           Port("h", (1, 1), "s", "step", "zeros"))
-    outs = (Port("eta_next", (pose, 1), ports["eta"].unit, "pose after the step"),
+    outs = (Port("eta_next", ins[0].shape, ins[0].unit, "pose after the step"),
             Port("nu_next", (6, 1), "m/s, rad/s", "body velocity after the step"))
     f = ca.Function(f"{prefix}_plant_rk4", [eta, nu, tau, v_c, theta, external, h], step,
                     [p.name for p in ins], [p.name for p in outs])
