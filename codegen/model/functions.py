@@ -25,10 +25,6 @@ class Port:
     default: str | None = None  # "zeros", "nominal" or None (required)
     nominal: str = "theta"      # which nominal vector a "nominal" default means (theta, theta_b)
 
-    @property
-    def size(self) -> int:
-        return self.shape[0] * self.shape[1]
-
 
 @dataclass(frozen=True)
 class ModelFunction:
