@@ -36,12 +36,9 @@ class Gains:
 
 
 def optimal_gains(r, q1: float, q2) -> Gains:
-    """Solve (13) for t11, T12, K from R = diag(r) (all equal), Q1 = q1 I, Q2 = diag(q2)."""
+    """Solve (13) for t11, T12, K from R = diag(r), Q1 = q1 I, Q2 = diag(q2), the weights as the
+    spec reader validated them (codegen/spec/control_table.py: R = r1 I, r1 > 0, q1 > 0)."""
     r, q2 = np.asarray(r, float).reshape(6), np.asarray(q2, float).reshape(6)
-    if np.any(r <= 0) or not q1 > 0:
-        raise GainError(f"control.R and control.q1 must be > 0 (got R = {r.tolist()}, q1 = {q1})")
-    if np.ptp(r) > 0:
-        raise GainError(f"control.R: with T11 = t11*I, (13) needs R = r1*I (got {r.tolist()})")
     r1 = float(r[0])
     t11 = float(np.sqrt(r1 * q1))
     T12 = np.sqrt(r1 * q2)
