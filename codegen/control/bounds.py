@@ -1,29 +1,9 @@
-"""Size and projection bounds of each base parameter, in the parameter's own units.
-
-**Size** s_k (the gain normalisation of (26), Gamma_k = s_k^2 / K_group, and the width of the
-bounds of entries that are zero), with M_ii, D_ii the nominal diagonals of the same DOFs:
-
-* M_ii: |M_ii|;  D_L,ii: max(|D_ii|, 0.1 M_ii / 1 s);  d_Q,i: max(|d_Q,i|, 0.1 M_ii / 1 m);
-* a coupling X_ij (off-diagonal of M or D_L): max(|X_ij|, 0.1 sqrt(s(X_ii) s(X_jj)));
-* W - B: max(|W - B|, 0.01 W);  a restoring moment r_g W - r_b B: max(|.|, W * 1 cm).
-
-So a zero or tiny entry is sized by the DOFs it belongs to, never by entries of other units.
-A bias entry (group "bias", nominal 0) is sized by the thrust it may take, h_k below.
-
-**Bounds** with p = bounds_percent / 100 (< 1), keeping each estimate physical:
-
-* a diagonal entry of M, D_L or d_Q: [v (1 - p), v (1 + p)] when v > 0, [0, p s] when v = 0;
-* any other entry (coupling, restoring term): v +- p |v| when v != 0 (its sign is kept),
-  +- p s / 2 when v = 0;
-* a bias entry: [-h_k, h_k], h_k the smaller of the pure thrust of either sign along its DOF
-  (``uvac check``'s authority; the horizontal NED forces take the smaller of surge and sway, as
-  the vehicle may face any way): never estimate a bias the thrusters cannot cancel; roll and
-  pitch get h_k = 0 (not adapted) when the restoring group is adapted, which models them;
-* ``control.bounds`` replaces the box of a parameter by the user's [min, max].
-
-The box is then checked physical as a whole: every M in it positive definite and every D_L in it
-dissipative (symmetric part >= 0), by Gershgorin's theorem on the matrix scaled by the lower
-bounds of its diagonal (sufficient). A box that fails is an error naming the row.
+"""Size and projection bounds of each base parameter, in the parameter's own units, by the rules
+of docs/controller.md: "Adaptation" (the size s_k: the gain normalisation of (26), Gamma_k =
+s_k^2 / K_group, and the width of the bounds of zero entries; a zero or tiny entry is sized by
+the DOFs it belongs to, never by entries of other units), "Projection" (the box, p =
+bounds_percent / 100 < 1, then checked physical as a whole) and "Adaptive bias" (a bias entry is
+sized by the thrust its DOF can take: never estimate a bias the thrusters cannot cancel).
 """
 
 from __future__ import annotations
@@ -39,7 +19,7 @@ MOMENT_ARM = 0.01       # m: zero restoring moment: sized by W times 1 cm
 
 
 def _entry(name: str):
-    """(kind, i, j) of a base name: kind M, DL, DQ or R (restoring); 0-based indices."""
+    """(kind, i, j) of a base name: kind M, DL, DQ, R (restoring) or B (bias); 0-based indices."""
     if name in RESTORING:
         return "R", RESTORING.index(name), None
     if name in BIAS_NAMES:
@@ -51,10 +31,12 @@ def _entry(name: str):
 
 
 def bias_box(positive, negative, restoring_adapted: bool) -> np.ndarray:
-    """h_k of the six bias entries from the pure wrench per DOF and sign (None: not controlled,
-    h = 0, so the entry is not adapted). With the restoring group adapted, the roll and pitch
-    moments get h = 0 too: a constant roll/pitch moment (ballast, CG offset) is what that group
-    models, and an integrator on the fast roll/pitch loops costs thrust-lag margin."""
+    """h_k of the six bias entries: the smaller of the pure wrench of either sign along the DOF
+    (None: not controlled, h = 0, so the entry is not adapted); north and east both take the
+    smaller of surge and sway, as the vehicle may face any way. With the restoring group adapted,
+    the roll and pitch moments get h = 0 too: a constant roll/pitch moment (ballast, CG offset) is
+    what that group models, and an integrator on the fast roll/pitch loops costs thrust-lag
+    margin."""
     per_dof = [min(p, n) if p is not None and n is not None else 0.0
                for p, n in zip(positive, negative)]
     if restoring_adapted:
@@ -63,7 +45,7 @@ def bias_box(positive, negative, restoring_adapted: bool) -> np.ndarray:
 
 
 def sizes(names, nominal, weight: float, bias) -> np.ndarray:
-    """s_k of every base parameter (module docstring), in its own units; bias: bias_box()."""
+    """s_k of every base parameter ("Adaptation"), in its own units; bias: bias_box()."""
     entries = [_entry(n) for n in names]
     value = {e: x for e, x in zip(entries, np.abs(np.asarray(nominal, dtype=float)))}
     mass = [value["M", i, i] for i in range(6)]
@@ -89,8 +71,9 @@ def sizes(names, nominal, weight: float, bias) -> np.ndarray:
 
 
 def physical_bounds(names, nominal, size, percent: float, user: dict):
-    """(lower, upper, problems): the box of the module docstring and why it may be unphysical
-    (an empty list when every matrix in it is); size: sizes()."""
+    """(lower, upper, problems): the box ("Projection"; ``user``: control.bounds, replacing a
+    parameter's box) and why it may be unphysical (an empty list when no matrix in it can be);
+    size: sizes()."""
     p = percent / 100.0
     v = np.asarray(nominal, dtype=float)
     lower, upper = np.empty_like(v), np.empty_like(v)
