@@ -1,20 +1,7 @@
 """The paper's control law, regressor, adaptive law and Lyapunov functions in CasADi SX, written
-once for both attitudes (the tracking errors, J and R come from control/attitude.py).
-
-Body-frame form of (19)-(21) (docs/design.md, "The control law"), e = eta - x_r (yaw wrapped):
-    sigma   = t11 e_dot + T12 e                         inertial sliding vector, e_dot = J nu - xr_dot
-    s_q     = J^-1(eta) (t11 xr_dot - T12 e)             (21)
-    s_q_dot = d/dt s_q, exact through eta_dot = J nu (no acceleration measurement needed)
-    tau     = psi_q theta_b + u_q*,  psi_q theta_b = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(eta)   (18), (19)
-    u_q*    = -(1/t11) J^T R^-1 sigma                    (20)
-Adaptive law (27), scaled so that dV_e/dt = -L exactly:  theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma.
-Adaptive bias (group "bias"): a constant b = [b_f (NED force); b_m (body moment)] entering the
-dynamics as psi_b(eta) b, psi_b = blkdiag(R^T, I3); the law cancels it with the extra regressor
-columns -psi_b, so theta_b gets six entries whose rows of P are zero and (27) adapts them as the rest.
-Lyapunov functions (12), (11), (26):
-    V   = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e,   sigma_q = J^-1 sigma
-    L   = 1/2 z^T Q z + 1/2 u^T R u + sigma_q^T D(nu) sigma_q,   z = [e_dot; e], u = -R^-1 sigma
-    V_e = V + 1/2 theta_tilde^T K_theta theta_tilde  (adapted parameters only)
+once for both attitudes (the tracking errors, J and R come from control/attitude.py). The
+equations, in the body frame with the paper's numbers, are in docs/design.md, "The control law";
+the bias group in docs/controller.md, "Adaptive bias".
 """
 
 from __future__ import annotations
@@ -103,7 +90,7 @@ class ControlModel:
 
     # -- the law ------------------------------------------------------------------------------
     def _h(self, theta):
-        """(1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g, linear in theta."""
+        """psi_q theta = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g (18), linear in theta."""
         p, nu, err = unpack(self.layout, theta), self.sym["nu"], self.err
         M = p.M_RB + p.M_A
         C = dynamics.m2c(M, nu)
@@ -112,9 +99,10 @@ class ControlModel:
             * (1 / self.gains.t11) + self.attitude.restoring(p, self.sym["eta"], err)
 
     def tau(self, theta_hat):
-        """(19): tau = psi_q theta_hat + u_q*, with psi_q theta_hat evaluated as h(theta) at the
-        base entries (h is linear in theta, the other columns at zero): no 6 x n_b regressor is
-        formed, which halves the operations of the law."""
+        """(19)-(20): tau = psi_q theta_hat + u_q*, u_q* = -(1/t11) J^T R^-1 sigma, with psi_q
+        theta_hat evaluated as h(theta) at the base entries (h is linear in theta, the other
+        columns at zero): no 6 x n_b regressor is formed, which halves the operations of the law.
+        The bias entries enter through -psi_b."""
         # products with the reciprocals of the constant gains, not divisions by them
         u_star = -ca.mtimes(self.err.J.T, self.err.sigma * ca.DM(1 / self.gains.r)) * (1 / self.gains.t11)
         n_theta = len(self.base.columns)
@@ -148,7 +136,8 @@ class ControlModel:
         return out
 
     def theta_hat_dot(self, theta_hat, projection: bool):
-        """(27) with Gamma = K_theta^-1 (0 for known parameters); optional projection."""
+        """(27): theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma, Gamma = K_theta^-1 (0 for known
+        parameters; t11 makes dV_e/dt = -L exact); optional projection."""
         rate = -self.gains.t11 * ca.DM(self.gamma) * self.psi_T_sigma_q()
         if not projection:
             return rate
@@ -160,7 +149,8 @@ class ControlModel:
         return ca.vertcat(*out)
 
     def v_and_l(self, theta_b, nu, e, e_dot, sigma, sigma_q):
-        """(12), (11) with M, D from theta_b."""
+        """V = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e (12) and L = 1/2 (q1 e_dot^T e_dot + e^T Q2 e)
+        + 1/2 sigma^T R^-1 sigma + sigma_q^T D(nu) sigma_q (11), with M, D from theta_b."""
         g = self.gains
         M, D_L, d_Q = self.unpack_base(theta_b)
         D = D_L + ca.diag(d_Q * ca.fabs(nu))
