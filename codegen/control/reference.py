@@ -1,20 +1,11 @@
 """Reference model (9) of both attitudes, in one place: the linear filter per DOF and its exact
 zero-order-hold steps (the generated reference_model, the authority analysis), and the filter on
-the attitude sphere of the quaternion variant (docs/design.md, "The quaternion law").
+the attitude sphere of the quaternion variant (docs/design.md, "The quaternion law": its
+"Reference model on the sphere").
 
 Linear, per DOF: x_r'' + K_d x_r' + K_p x_r = K_p x_d (K_p = omega^2, K_d = 2 zeta omega), x_d
 held over each period; the yaw set-point moved to the nearest equivalent angle (the reference
 turns the short way).
-
-Sphere, with q_r the reference quaternion and w_r its body rate (position as above):
-
-    q_de  = q_d^* (x) q_r (the reference relative to the set-point), taken with eta >= 0
-    a     = log(q_de) = 2 atan2(|eps|, eta) eps / |eps|     rotation vector, |a| <= pi: the short way
-    w_r_dot = -Omega^2 a - 2 Z Omega w_r,   q_r_dot = 1/2 q_r (x) [0; w_r]
-
-Omega, Z: the spec's omega, zeta of roll, pitch, yaw (about the reference's own axes). For small
-errors a is the roll/pitch/yaw error, so near level flight this is the Euler filter. One period
-is one classical RK4 step of (q_r, w_r), q_r then normalised (local error O((omega T)^5)).
 """
 
 from __future__ import annotations
@@ -111,7 +102,9 @@ def rotation_vector(q) -> ca.SX:
 
 
 def attitude_rates(omega, zeta, q_r, w_r, q_d):
-    """(q_r_dot, w_r_dot) of the filter on the sphere."""
+    """(q_r_dot, w_r_dot) of the filter on the sphere: w_r_dot = -Omega^2 a - 2 Z Omega w_r,
+    q_r_dot = 1/2 q_r (x) [0; w_r], a the rotation vector of q_d^* (x) q_r (the reference relative
+    to the set-point); Omega, Z the spec's omega, zeta of roll, pitch, yaw."""
     W, Z = ca.DM(omega[3:6]), ca.DM(zeta[3:6])
     a = rotation_vector(quat_product(quat_conj(q_d), q_r))
     w_dot = -W * W * a - 2 * Z * W * w_r
@@ -121,7 +114,9 @@ def attitude_rates(omega, zeta, q_r, w_r, q_d):
 
 def sphere_step(omega, zeta, period: float, x_r, xr_dot, x_d):
     """One period of the quaternion reference, poses [p; q], rates [NED linear; body angular]:
-    (x_r+, xr_dot+, xr_ddot+), the accelerations those of the filter at the new state."""
+    (x_r+, xr_dot+, xr_ddot+), the accelerations those of the filter at the new state. The
+    position steps exactly by (9), the attitude by one classical RK4 step of (q_r, w_r), q_r then
+    normalised (local error O((omega T)^5))."""
     six = lambda x: ca.vertcat(x[0:3], ca.SX.zeros(3))  # noqa: E731
     ones = np.ones(3)
     lin = np.r_[np.asarray(omega, dtype=float)[0:3], ones], np.r_[np.asarray(zeta, dtype=float)[0:3], ones]
