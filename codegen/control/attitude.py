@@ -1,5 +1,7 @@
 """The attitude axis of the controller: everything the law's two attitude representations do
-differently, behind one small interface (docs/design.md, "The attitude axis").
+differently, behind one small interface (docs/design.md, "The attitude axis"; the quaternion
+law's equations and why they hold, its singularity at a 180 deg error and the sign of q_e:
+"The quaternion law").
 
 * :class:`Euler`: poses [p; Phi] of 6 numbers, Phi = (phi, theta, psi) zyx angles;
   J = blkdiag(R_zyx, T_zyx), singular at pitch +-90 deg; e = eta - x_r with the yaw wrapped.
@@ -10,10 +12,6 @@ differently, behind one small interface (docs/design.md, "The attitude axis").
       e     = [p - p_r; 2 eps_e]                 2 eps_e: the rotation vector for small errors
       nu_r  = [R^T pr_dot; R_e^T w_r],   J_q = blkdiag(R(q), T_e),   T_e = eta_e I + S(eps_e)
       e_dot = J_q (nu - nu_r)                    exact: d/dt 2 eps_e = T_e omega_e
-
-  T_e is singular only at eta_e = 0 (a 180 deg error); q_e and -q_e give the same law (T_e^-1 and
-  eps_e both change sign), so it always acts along the shorter rotation. Near zero error e, e_dot
-  and J_q are the Euler law's to first order, so the same weights give the same loop.
 
 Either way the law (control/law.py) is written once over ``errors``: e, e_dot, sigma = t11 e_dot
 + T12 e, sigma_q = J^-1 sigma = t11 nu - s_q, s_q of (21) with its exact time derivative (closed

@@ -1,10 +1,6 @@
-"""Base parameter set: the identifiable combinations of theta in the regressor.
-
-Only M = M_RB + M_A enters the control law, so the 47 physical parameters have 37 identifiable
-combinations (21 entries of M, 12 damping, 4 restoring). The set is found automatically: the
-regressor's columns are stacked over random states and taken greedily in a preferred order
-(added mass, damping, restoring, then rigid body); every dependent column is expressed in the
-chosen ones, theta_b = P theta.
+"""Base parameter set: the identifiable combinations theta_b = P theta of the regressor's
+parameters (only M = M_RB + M_A enters the law: for the shipped vehicles 37 of the 47), found
+automatically (docs/controller.md, "Base parameters").
 """
 
 from __future__ import annotations
@@ -44,7 +40,9 @@ def _base_name(name: str) -> str:
 
 def base_parameters(psi_of_theta_columns: ca.Function, theta_names: list[str],
                     n_states: int = 40, seed: int = 1) -> BaseParameters:
-    """Choose the base set from a Function mapping random states to the 6 x n_theta regressor."""
+    """Choose the base set from a Function mapping random states to the 6 x n_theta regressor:
+    its columns stacked over random states, taken greedily in a preferred order (added mass,
+    damping, restoring, then rigid body); every dependent column expressed in the chosen ones."""
     rng = np.random.default_rng(seed)
     n_in = psi_of_theta_columns.n_in()
     rows = []
