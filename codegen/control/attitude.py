@@ -47,15 +47,14 @@ class Euler:
     name, pose = "euler", 6
     error_text = "tracking error eta - x_r, yaw wrapped"
 
-    def ports(self) -> dict[str, Port]:
-        return {
-            "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles (measured)"),
-            "x_r": Port("x_r", (6, 1), "m, rad", "reference position (reference model state)"),
-            "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference velocity (NED, Euler rates)",
-                           "zeros"),
-            "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
-            "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
-        }
+    ports = {   # the pose and reference inputs of the controller functions
+        "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles (measured)"),
+        "x_r": Port("x_r", (6, 1), "m, rad", "reference position (reference model state)"),
+        "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference velocity (NED, Euler rates)",
+                       "zeros"),
+        "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
+        "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
+    }
 
     def errors(self, t11: float, T12: np.ndarray, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
         """d/dt R^T = -S(omega) R^T, so the linear half of s_q_dot is R^T a_dot - omega x s_q;
@@ -92,16 +91,14 @@ class Quaternion:
     name, pose = "quaternion", 7
     error_text = "tracking error [p - p_r; 2 eps_e]"
 
-    def ports(self) -> dict[str, Port]:
-        pose = "m, -"
-        return {
-            "eta": Port("eta", (7, 1), pose, "NED position and unit quaternion body->NED (measured)"),
-            "x_r": Port("x_r", (7, 1), pose, "reference position and attitude quaternion"),
-            "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference NED velocity and body rate",
-                           "zeros"),
-            "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "their derivatives", "zeros"),
-            "x_d": Port("x_d", (7, 1), pose, "set-point position and attitude quaternion"),
-        }
+    ports = {
+        "eta": Port("eta", (7, 1), "m, -", "NED position and unit quaternion body->NED (measured)"),
+        "x_r": Port("x_r", (7, 1), "m, -", "reference position and attitude quaternion"),
+        "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference NED velocity and body rate",
+                       "zeros"),
+        "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "their derivatives", "zeros"),
+        "x_d": Port("x_d", (7, 1), "m, -", "set-point position and attitude quaternion"),
+    }
 
     def errors(self, t11: float, T12: np.ndarray, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
         """The position half as the Euler law's (R^T a, a = t11 pr_dot - T12 e_p); the attitude

@@ -19,7 +19,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
         "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
         "theta_hat": Port("theta_hat", (n_b, 1), base[0], "estimated base parameters", *base[1:]),
         "theta_b": Port("theta_b", (n_b, 1), base[0], "true base parameters (for V, L)", *base[1:]),
-        **att.ports(),
+        **att.ports,
         "e": Port("e", (6, 1), "m, rad", f"{att.error_text} (control_step)"),
         "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
         "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),

@@ -37,7 +37,7 @@ class ControlModel:
         self.gains = optimal_gains(c.r, c.q1, c.q2)
         self.layout = theta_layout(spec)
         self.attitude = ATTITUDES[c.attitude]
-        sx = {k: ca.SX.sym(k, self.attitude.ports()[k].shape[0])
+        sx = {k: ca.SX.sym(k, self.attitude.ports[k].shape[0])
               for k in ("eta", "x_r", "xr_dot", "xr_ddot")}
         sx["nu"] = ca.SX.sym("nu", 6)
         self.sym = sx
