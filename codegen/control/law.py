@@ -106,24 +106,12 @@ class ControlModel:
         # products with the reciprocals of the constant gains, not divisions by them
         u_star = -ca.mtimes(self.err.J.T, self.err.sigma * ca.DM(1 / self.gains.r)) * (1 / self.gains.t11)
         n_theta = len(self.base.columns)
-        tau = self._h(self.full_theta(theta_hat)) + u_star
+        theta = ca.SX.zeros(self.layout.size)   # the base entries in their columns, 0 elsewhere
+        theta[list(self.base.columns)] = theta_hat[0:n_theta]
+        tau = self._h(theta) + u_star
         if self.base.names[n_theta:]:
             tau -= ca.mtimes(psi_b(self.err), theta_hat[n_theta:])
         return tau
-
-    def full_theta(self, theta_hat):
-        """The physical theta with the base entries of theta_hat in their columns, 0 elsewhere."""
-        full = ca.SX.zeros(self.layout.size)
-        for k, column in enumerate(self.base.columns):
-            full[column] = theta_hat[k]
-        return full
-
-    def parameter_energy(self, theta_b, theta_hat):
-        """1/2 theta_tilde^T K_theta theta_tilde over the adapted parameters (V_e - V of (26))."""
-        adapted = self.gamma > 0
-        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
-        tilde = theta_hat - theta_b
-        return 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
 
     def psi_T_sigma_q(self):
         """psi_q^T sigma_q as the gradient of the scalar sigma_q^T h(theta) (reverse mode: about
@@ -167,8 +155,11 @@ class ControlModel:
         return self.v_and_l(theta_b, nu, e, e_dot, sigma, sigma_q)
 
     def lyapunov(self, theta_b, theta_hat):
-        """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
+        """V (12), L (11) and V_e = V + 1/2 theta_tilde^T K_theta theta_tilde (26) over the adapted
+        parameters, theta_tilde = theta_hat - theta_b, with M, D from theta_b (the true ones)."""
         err = self.err
         V, L = self.v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
-        V_e = V + self.parameter_energy(theta_b, theta_hat)
-        return V, L, V_e
+        adapted = self.gamma > 0
+        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
+        tilde = theta_hat - theta_b
+        return V, L, V + 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
