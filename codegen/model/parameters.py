@@ -2,14 +2,9 @@
 
 theta is a run-time input of every generated model function, so the same C serves a plant with
 the true parameters and a controller with estimates. Everything in theta enters the dynamics
-linearly (that is what makes the regressor of the adaptive law possible):
-
-    rigid body (10)  m, m*r_g, the inertia tensor about CO (6 entries)
-    added mass (21)  upper triangle of the symmetric M_A
-    damping          D_L diagonal (6) or full (36), then d_Q (6)
-    restoring (4)    W - B and r_g W - r_b B
-
-The oracle interprets the same names on its own; the manifest carries this layout.
+linearly (what makes the regressor of the adaptive law possible); its groups and names:
+docs/spec.md, "The parameter vector theta". The oracle interprets the same names on its own; the
+manifest carries this layout.
 """
 
 from __future__ import annotations
