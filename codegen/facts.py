@@ -208,8 +208,7 @@ def init_messages() -> list[str]:
     return ["ok"] + [f"{field}: {rule}" for field, rule in INIT_ERRORS.items()]
 
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-RUNTIME_DIR = REPO_ROOT / "c_runtime"       # the hand-written loop, SIL plant, Eigen, targets
+RUNTIME_DIR = Path(__file__).resolve().parents[1] / "c_runtime"  # loop, SIL plant, Eigen, targets
 
 
 def ssa(angle, lib=np):
