@@ -1,7 +1,6 @@
-"""The controller functions the exporter generates, the same list for both attitudes (the same
-Port/ModelFunction description as the model): control_law, regressor, adaptation, lyapunov,
-control_step, diagnostics, reference_model, reference_accel. Pose ports have the attitude's 6 or
-7 numbers (control/attitude.py)."""
+"""The controller functions the exporter generates (docs/controller.md, "Generated functions"),
+one list for both attitudes, in the model's Port/ModelFunction description; pose ports have the
+attitude's 6 or 7 numbers (control/attitude.py)."""
 
 from __future__ import annotations
 

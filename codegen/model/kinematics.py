@@ -98,7 +98,7 @@ def Rquat(q) -> ca.SX:
 
 def Tquat(q) -> ca.SX:
     """4 x 3 with q_dot = 1/2 Tquat(q) omega, omega the body angular velocity (Fossen (2.78))."""
-    return ca.vertcat(-q[1:4].T, q[0] * ca.SX.eye(3) + Smtrx(q[1:4]))
+    return ca.vertcat(-q[1:4].T, T_err(q))
 
 
 def quat_product(a, b) -> ca.SX:
