@@ -1,7 +1,6 @@
-"""The controller functions the exporter generates, the same list for both attitudes (the same
-Port/ModelFunction description as the model): control_law, regressor, adaptation, lyapunov,
-control_step, diagnostics, reference_model, reference_accel. Pose ports have the attitude's 6 or
-7 numbers (control/attitude.py)."""
+"""The controller functions the exporter generates (docs/controller.md, "Generated functions"),
+one list for both attitudes, in the model's Port/ModelFunction description; pose ports have the
+attitude's 6 or 7 numbers (control/attitude.py)."""
 
 from __future__ import annotations
 
@@ -19,7 +18,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
         "nu": Port("nu", (6, 1), "m/s, rad/s", "body velocity (measured)", "zeros"),
         "theta_hat": Port("theta_hat", (n_b, 1), base[0], "estimated base parameters", *base[1:]),
         "theta_b": Port("theta_b", (n_b, 1), base[0], "true base parameters (for V, L)", *base[1:]),
-        **att.ports(),
+        **att.ports,
         "e": Port("e", (6, 1), "m, rad", f"{att.error_text} (control_step)"),
         "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
         "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),
@@ -32,7 +31,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     V, L, V_e = cm.lyapunov(theta_b, theta_hat)
     V_hat, L_hat = cm.diagnostics(sym["nu"], sym["e"], sym["sigma"], sym["sigma_q"], theta_hat)
     reference = (sym["x_r"], sym["xr_dot"], sym["x_d"])
-    x_n, v_n, a_n = att.reference_step(c, *reference)
+    x_n, v_n, a_n = att.reference_step(c.omega, c.zeta, c.period, *reference)
     sigma = vec("sigma", "inertial sliding vector t11 e_dot + T12 e")
     table = [
         ("control_law", "(19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma",
@@ -72,6 +71,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
           (vec("xr_ddot_next", "reference acceleration"), a_n)]),
         ("reference_accel", "the reference filter's acceleration at a state (the loop's restart)",
          ("x_r", "xr_dot", "x_d"),
-         [(vec("xr_ddot", "reference acceleration"), att.reference_accel(c, *reference))]),
+         [(vec("xr_ddot", "reference acceleration"),
+           att.reference_accel(c.omega, c.zeta, *reference))]),
     ]
     return functions_of(table, sym, ports, prefix)

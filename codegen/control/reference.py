@@ -1,20 +1,11 @@
 """Reference model (9) of both attitudes, in one place: the linear filter per DOF and its exact
 zero-order-hold steps (the generated reference_model, the authority analysis), and the filter on
-the attitude sphere of the quaternion variant (docs/design.md, "The quaternion law").
+the attitude sphere of the quaternion variant (docs/design.md, "The quaternion law": its
+"Reference model on the sphere").
 
 Linear, per DOF: x_r'' + K_d x_r' + K_p x_r = K_p x_d (K_p = omega^2, K_d = 2 zeta omega), x_d
 held over each period; the yaw set-point moved to the nearest equivalent angle (the reference
 turns the short way).
-
-Sphere, with q_r the reference quaternion and w_r its body rate (position as above):
-
-    q_de  = q_d^* (x) q_r (the reference relative to the set-point), taken with eta >= 0
-    a     = log(q_de) = 2 atan2(|eps|, eta) eps / |eps|     rotation vector, |a| <= pi: the short way
-    w_r_dot = -Omega^2 a - 2 Z Omega w_r,   q_r_dot = 1/2 q_r (x) [0; w_r]
-
-Omega, Z: the spec's omega, zeta of roll, pitch, yaw (about the reference's own axes). For small
-errors a is the roll/pitch/yaw error, so near level flight this is the Euler filter. One period
-is one classical RK4 step of (q_r, w_r), q_r then normalised (local error O((omega T)^5)).
 """
 
 from __future__ import annotations
@@ -80,21 +71,16 @@ def reference_run(omega, zeta, period: float, setpoints: np.ndarray):
 def reference_step(omega, zeta, h: float, x_r: ca.SX, xr_dot: ca.SX, x_d: ca.SX):
     """One exact step of (9); the yaw set-point is first moved to the nearest equivalent angle
     (the reference turns the short way). Returns (x_r+, xr_dot+, xr_ddot+)."""
-    p00, p01, p10, p11 = transition(omega, zeta, h)
+    p00, p01, p10, p11 = (ca.DM(p) for p in transition(omega, zeta, h))
     x_d = ca.vertcat(x_d[0:5], x_r[5] + ssa(x_d[5] - x_r[5], ca))
-    xn, vn, an = [], [], []
-    for i in range(6):
-        # in error coordinates y = x_r - x_d (x_d held): [y; v]+ = Phi [y; v]. The same exact
-        # step as Phi [x; v] + Gamma x_d, but the equilibrium x_r = x_d is exact in floating point
-        # (with Gamma, Phi_00 + Gamma_0 != 1 after rounding left x_r ~1e-4 m off in float)
-        y = x_r[i] - x_d[i]
-        x = x_d[i] + float(p00[i]) * y + float(p01[i]) * xr_dot[i]
-        v = float(p10[i]) * y + float(p11[i]) * xr_dot[i]
-        w, z = float(omega[i]), float(zeta[i])
-        xn.append(x)
-        vn.append(v)
-        an.append(w * w * (x_d[i] - x) - 2 * z * w * v)
-    return ca.vertcat(*xn), ca.vertcat(*vn), ca.vertcat(*an)
+    # in error coordinates y = x_r - x_d (x_d held): [y; v]+ = Phi [y; v]. The same exact step as
+    # Phi [x; v] + Gamma x_d, but the equilibrium x_r = x_d is exact in floating point (with
+    # Gamma, Phi_00 + Gamma_0 != 1 after rounding left x_r ~1e-4 m off in float)
+    y = x_r - x_d
+    x = x_d + p00 * y + p01 * xr_dot
+    v = p10 * y + p11 * xr_dot
+    W, Z = ca.DM(np.asarray(omega, dtype=float)), ca.DM(np.asarray(zeta, dtype=float))
+    return x, v, W * W * (x_d - x) - 2 * Z * W * v
 
 
 def reference_accel(omega, zeta, x_r, xr_dot, x_d):
@@ -116,7 +102,9 @@ def rotation_vector(q) -> ca.SX:
 
 
 def attitude_rates(omega, zeta, q_r, w_r, q_d):
-    """(q_r_dot, w_r_dot) of the filter on the sphere."""
+    """(q_r_dot, w_r_dot) of the filter on the sphere: w_r_dot = -Omega^2 a - 2 Z Omega w_r,
+    q_r_dot = 1/2 q_r (x) [0; w_r], a the rotation vector of q_d^* (x) q_r (the reference relative
+    to the set-point); Omega, Z the spec's omega, zeta of roll, pitch, yaw."""
     W, Z = ca.DM(omega[3:6]), ca.DM(zeta[3:6])
     a = rotation_vector(quat_product(quat_conj(q_d), q_r))
     w_dot = -W * W * a - 2 * Z * W * w_r
@@ -126,7 +114,9 @@ def attitude_rates(omega, zeta, q_r, w_r, q_d):
 
 def sphere_step(omega, zeta, period: float, x_r, xr_dot, x_d):
     """One period of the quaternion reference, poses [p; q], rates [NED linear; body angular]:
-    (x_r+, xr_dot+, xr_ddot+), the accelerations those of the filter at the new state."""
+    (x_r+, xr_dot+, xr_ddot+), the accelerations those of the filter at the new state. The
+    position steps exactly by (9), the attitude by one classical RK4 step of (q_r, w_r), q_r then
+    normalised (local error O((omega T)^5))."""
     six = lambda x: ca.vertcat(x[0:3], ca.SX.zeros(3))  # noqa: E731
     ones = np.ones(3)
     lin = np.r_[np.asarray(omega, dtype=float)[0:3], ones], np.r_[np.asarray(zeta, dtype=float)[0:3], ones]
