@@ -24,7 +24,7 @@ import numpy as np
 from codegen.bindings.clib import read_manifest
 from codegen.bindings.eigen_build import available, build, has_fixed_point  # noqa: F401
 from codegen.errors import CLibError, EigenUnavailable
-from codegen.facts import LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG
+from codegen.facts import LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG, SAFE_OUTPUTS
 
 SCALARS = ("double", "float", "q64", "q32")
 
@@ -39,7 +39,6 @@ _COMMON = [
     ("uvac_eigen_signal_name", ctypes.c_char_p, [_I]),
     ("uvac_eigen_sizes", None, [_PI] * 4),
     ("uvac_eigen_pose_size", _I, []),
-    ("uvac_eigen_vehicle_name", ctypes.c_char_p, []),
     ("uvac_eigen_spec_hash", ctypes.c_char_p, []),
     ("uvac_eigen_has_scalar", _I, [ctypes.c_char_p]),
     ("uvac_eigen_last_error", ctypes.c_char_p, []),
@@ -55,12 +54,10 @@ _PER_SCALAR = [
     ("run", ctypes.c_long, [_V, ctypes.c_long, _PD, _PD, _PD]),
     ("range", _I, [_V, _I, _PD, _PD, _PLL, _PLL, _PLL]),
     ("reset_ranges", None, [_V]),
-    ("record_ranges", None, [_V, _I]),
     ("overflows", ctypes.c_longlong, []),
     ("reset_overflows", None, []),
     ("bisection_iterations", _I, [_V]),
     ("command", _D, [_V, _I, _D]),
-    ("thrust", _D, [_V, _I, _D]),
     ("n_constants", _I, [_V]),
     ("constant", ctypes.c_char_p, [_V, _I, _PD, _PD, _PI]),
 ]
@@ -103,10 +100,9 @@ class EigenTick:
                                    "(fixed_point.hpp missing from c_runtime/eigen/)")
         if lib.uvac_eigen_spec_hash().decode() != self.manifest.get("spec_hash", ""):
             raise CLibError(f"{self.gen_dir}: the Eigen harness was built for another spec")
-        nb, nt, nc, nlog = (ctypes.c_int() for _ in range(4))
-        lib.uvac_eigen_sizes(ctypes.byref(nb), ctypes.byref(nt), ctypes.byref(nc),
-                             ctypes.byref(nlog))
-        self.n_b, self.m, self.n_controlled, self.n_log = nb.value, nt.value, nc.value, nlog.value
+        nb, nt, nlog = (ctypes.c_int() for _ in range(3))
+        lib.uvac_eigen_sizes(ctypes.byref(nb), ctypes.byref(nt), None, ctypes.byref(nlog))
+        self.n_b, self.m, self.n_log = nb.value, nt.value, nlog.value
         self.pose = int(lib.uvac_eigen_pose_size())
         if self.n_b != len(self.manifest["control"]["theta_b"]) or \
                 self.m != len(self.manifest["allocation"]["thrusters"]):
@@ -136,9 +132,9 @@ class EigenTick:
         cfg = {**DEFAULT_CONFIG, **(config or {})}
         safe = cfg["safe_output"]
         if isinstance(safe, str):
-            if safe not in ("zero", "hold"):
+            if safe not in SAFE_OUTPUTS:
                 raise ValueError(f'safe_output: must be "zero" or "hold", got {safe!r}')
-            safe = {"zero": 0, "hold": 1}[safe]
+            safe = SAFE_OUTPUTS[safe]
         th0 = cfg["theta_hat0"]
         self._theta0 = None
         if th0 is not None:
@@ -218,12 +214,6 @@ class EigenTick:
             raise IndexError(f"thruster index {i} outside 0..{self.m - 1}")
         return float(self._fn["command"](self._h, int(i), float(f)))
 
-    def thrust(self, i: int, n: float) -> float:
-        """Thrust F_i(n) [N] of thruster i, in the scalar of this instance."""
-        if not 0 <= i < self.m:
-            raise IndexError(f"thruster index {i} outside 0..{self.m - 1}")
-        return float(self._fn["thrust"](self._h, int(i), float(n)))
-
     def constants(self) -> list[dict]:
         """Every constant of the tick as stored in the scalar (construction and config):
         ``{"name", "exact", "stored", "overflow"}``; for fixed point, ``overflow`` marks a
@@ -257,9 +247,6 @@ class EigenTick:
 
     def reset_ranges(self) -> None:
         self._fn["reset_ranges"](self._h)
-
-    def record_ranges(self, on: bool = True) -> None:
-        self._fn["record_ranges"](self._h, int(bool(on)))
 
     def overflows(self) -> int:
         """Fixed-point overflow (saturation) count of this thread (0 for double/float)."""

@@ -137,8 +137,7 @@ def build(gen_dir: Path, force: bool = False, scalars=None, require=None) -> Pat
         if proc.returncode != 0:
             failures.append(f"{' '.join(cmd)}\n{proc.stdout}{proc.stderr}")
     for obj in objs:
-        if os.path.exists(obj):
-            os.unlink(obj)
+        Path(obj).unlink(missing_ok=True)
     if failures:
         os.unlink(tmp)
         raise CLibError(f"building the Eigen harness for {gen_dir} failed:\n" +
