@@ -53,11 +53,14 @@ def _rel(a, b, floor=1.0) -> float:
     return float((np.linalg.norm(a - b, axis=1) / np.maximum(np.linalg.norm(b, axis=1), floor)).max())
 
 
-def _mission(sim, duration, loop=None):
-    """A mission of the C loop: (result, its measurements, set-points, loop config), the poses
-    the loop's (quaternion folders: [p; q], from the log's q columns)."""
+def mission(sim, duration, loop=None):
+    """A mission of the C loop with the main job's parameter error and current
+    (:data:`codegen.sim.mission.MISSION`): (result, its measurements, set-points, loop config),
+    the poses the loop's (quaternion folders: [p; q], from the log's q columns)."""
+    from codegen.sim.mission import MISSION
     from codegen.sim.simulator import SCENARIOS, SimConfig
-    cfg = SimConfig(duration=duration, adaptive=True, param_error=0.3, current=np.array([0.15, -0.1, 0.0]))
+    cfg = SimConfig(duration=duration, adaptive=True, param_error=MISSION["param_error"],
+                    current=np.array(MISSION["current"]))
     if loop is not None:
         sim._loop = loop
     try:
@@ -76,11 +79,12 @@ def _fixed_closed_loop(gen_dir, sim, scalar, config, sps):
     """The Eigen controller in `scalar` flying the C SIL plant (double), tick by tick."""
     from codegen.bindings.eigen import EigenTick
     from codegen.bindings.loop import LoopLibrary
+    from codegen.sim.mission import MISSION
 
     lp = LoopLibrary(gen_dir, "double")
     tick = EigenTick(gen_dir, scalar, config)
     tick.reset_overflows()
-    plant = lp.plant(sps[0], (0.15, -0.1, 0.0), sim.theta, sim.theta_b)
+    plant = lp.plant(sps[0], MISSION["current"], sim.theta, sim.theta_b)
     T = lp.period
     errors = []
     for k in range(len(sps)):
@@ -101,27 +105,25 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
 
     sim = Simulator(gen_dir)
     res = VehicleResult(sim.lib.manifest["vehicle"] + (" (quaternion attitude)" if sim.quaternion else ""))
-    names = [t for t in sim.lib.manifest["allocation"]["thrusters"]]
-    r, meas, sps, config = _mission(sim, duration)
-    f_c = np.column_stack([r[f"f_{t['name']}"] for t in names])
-    n_c = np.column_stack([r[f"n_{t['name']}"] for t in names])
+    r, meas, sps, config = mission(sim, duration)
+    f_c = np.column_stack([r[f"f_{name}"] for name in r.thrusters])
+    n_c = np.column_stack([r[f"n_{name}"] for name in r.thrusters])
     d = eigen.replay(gen_dir, "double", meas, sps, config)
     res.add("Eigen<double> vs C loop, max rel tau", _rel(d["tau"], r.stacked("tau")), BOUNDS["double"])
     res.add("Eigen<double> vs C loop, max rel f", _rel(d["f"], f_c), BOUNDS["double"])
-    res.add("Eigen<double> vs C loop, max |n|", float(np.abs(d["n"] - n_c).max()), 1e-7)
+    res.add("Eigen<double> vs C loop, max |n|", float(np.abs(d["n"] - n_c).max()), N_BOUND)
     res.add("Eigen<double> vs C loop, flag mismatches", float((d["flags"] != r["flags"].astype(int)).sum()), 0)
 
     k = int(round(oracle_seconds / sim.control["period"])) + 1
     o = oracle.replay(oracle.folder_setup(gen_dir), meas[:k], sps[:k], config)
     res.add(f"oracle vs C loop ({oracle_seconds:g} s), max rel tau", _rel(o["tau"], r.stacked("tau")[:k]), BOUNDS["oracle"])
 
-    rf, meas_f, sps_f, _ = _mission(sim, 60.0, LoopLibrary(gen_dir, "float"))
+    rf, meas_f, sps_f, _ = mission(sim, 60.0, LoopLibrary(gen_dir, "float"))
     kf = int(round(FLOAT_REPLAY / sim.control["period"])) + 1
     fl = eigen.replay(gen_dir, "float", meas_f[:kf], sps_f[:kf], config)
     res.add(f"Eigen<float> vs float C loop ({FLOAT_REPLAY:g} s replay), max rel tau",
             _rel(fl["tau"], rf.stacked("tau")[:kf]), BOUNDS["float"])
-    e_f = rf.stacked("e")
-    rms_c = float(np.sqrt(np.mean(np.sum(e_f * e_f, axis=1))))
+    rms_c = rf.rms_error()[0]
     rms_e, _ = _fixed_closed_loop(gen_dir, sim, "float", config, sps_f)
     res.add(f"Eigen<float> closed loop (60 s): |RMS - RMS of the float C loop| (C: {rms_c:.4g})",
             abs(rms_e - rms_c), Q64_TRACKING_ABS + 0.01 * rms_c)

@@ -271,20 +271,19 @@ PIL_ULP_BOUND = {"double": 8, "float": 8}
 
 
 def record_inputs(gen_dir: Path) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs (ticks x 18: eta, nu, x_d) of a window of the host mission, with faults injected,
-    and the initial estimates; the same inputs are replayed on host and target."""
-    from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+    """Inputs (ticks x (2 poses + 6): eta, nu, x_d) of a window of the host mission
+    (:func:`codegen.verify.eigen.mission`), with faults injected, and the initial estimates;
+    the same inputs are replayed on host and target."""
+    from codegen.sim.simulator import Simulator
+    from codegen.verify.eigen import mission
 
     sim = Simulator(gen_dir)
-    cfg = SimConfig(duration=PIL_WINDOW[1] * sim.control["period"], param_error=0.3,
-                    current=np.array([0.15, -0.1, 0.0]))
-    r = sim.run(SCENARIOS["mission"], cfg, engine="c")
-    T = sim.control["period"]
-    setpoints = np.array([SCENARIOS["mission"].setpoint(k * T) for k in range(len(r.t))])
-    rows = np.column_stack([r.stacked("eta_meas"), r.stacked("nu_meas"), setpoints])[PIL_WINDOW[0]:PIL_WINDOW[1]]
+    _, meas, sps, config = mission(sim, PIL_WINDOW[1] * sim.control["period"])
+    rows = np.column_stack([meas, sps])[PIL_WINDOW[0]:PIL_WINDOW[1]]
+    pose = sps.shape[1]
     for tick, (what, i, value) in PIL_FAULTS.items():
-        rows[tick, {"eta": 0, "nu": 6, "x_d": 12}[what] + i] = value
-    return rows, sim.initial_estimate(cfg)
+        rows[tick, {"eta": 0, "nu": pose, "x_d": pose + 6}[what] + i] = value
+    return rows, config["theta_hat0"]
 
 
 @dataclass
