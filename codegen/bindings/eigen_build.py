@@ -77,7 +77,7 @@ def _write_if_changed(path: Path, text: str) -> None:
 PARTS = {"double": 1, "float": 3, "q64": 2, "q32": 2}
 
 
-def build(gen_dir: Path, force: bool = False, scalars=None, require=None) -> Path:
+def build(gen_dir: Path, scalars=None, require=None) -> Path:
     """Build (if stale) the harness of a generated folder; returns the shared library's path.
 
     Inputs: shim.cpp, uvac_tick.hpp, uvac_tick_quaternion.hpp, fixed_point.hpp (when present)
@@ -111,7 +111,7 @@ def build(gen_dir: Path, force: bool = False, scalars=None, require=None) -> Pat
     sources = ["shim.cpp", "uvac_tick.hpp", "uvac_tick_quaternion.hpp"] + \
         (["fixed_point.hpp"] if has_fixed_point() else [])
     inputs = [EIGEN_DIR / name for name in sources] + [header, flags_file]
-    if not force and lib.is_file() and needed <= held:
+    if lib.is_file() and needed <= held:
         built = lib.stat().st_mtime_ns
         if all(p.stat().st_mtime_ns <= built for p in inputs):
             return lib

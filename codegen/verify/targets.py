@@ -138,12 +138,12 @@ def cross_build(target: Target, sources: list[Path], includes: list[Path], elf: 
     return elf
 
 
-def run_qemu(elf: Path, target: Target, icount: bool = False, timeout: float = 120.0) -> tuple[int, str]:
+def run_qemu(elf: Path, target: Target, icount: bool = False) -> tuple[int, str]:
     cmd = ["qemu-system-arm", "-M", target.board, "-nographic", "-monitor", "none", "-serial", "none",
            "-semihosting-config", "enable=on,target=native", "-kernel", str(elf)]
     if icount:
         cmd[1:1] = ["-icount", "shift=6"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     return proc.returncode, proc.stdout
 
 
