@@ -258,24 +258,12 @@ class EigenTick:
 
 def replay(gen_dir: Path, scalar: str, measurements, setpoints,
            config: Optional[Mapping] = None) -> dict:
-    """Run a fresh :class:`EigenTick` over a recorded sequence (like
-    :func:`codegen.oracle.replay`).
-
-    Parameters
-    ----------
-    measurements : (N, P + 6) rows ``[eta | nu]``;  setpoints : (N, P) rows ``x_d``
-    (P = 6, or 7 for a quaternion folder)
-
-    Returns
-    -------
-    dict of arrays over the N ticks: ``tau, tau_achieved`` (N, 6), ``f, n`` (N, m), ``V, L,
-    sigma_norm, wrench_error, scale`` (N,), ``flags`` (N,) int64, the state after each tick
-    ``x_r`` (N, P), ``xr_dot, xr_ddot`` (N, 6), ``theta_hat`` (N, n_b), ``started`` (N,) bool, and
-    ``overflows`` (N,) the fixed-point overflow count of the ticks so far (the counter is reset
-    after construction: constants that saturate are in ``saturated_constants``);
-    plus ``ranges``: {signal: (min, max)} over the run, and ``saturated_constants``: the names
-    of the constants whose conversion to the scalar saturated.
-    """
+    """Run a fresh :class:`EigenTick` over a recorded sequence: the arguments and the arrays
+    of :func:`codegen.oracle.replay` (measurements (N, P + 6) ``[eta | nu]``, set-points (N, P),
+    P = 6, or 7 for a quaternion folder), plus ``overflows`` (N,): the fixed-point overflow count
+    of the ticks so far (the counter is reset after construction); ``ranges``: {signal: (min,
+    max)} over the run; ``saturated_constants``: the names of the constants whose conversion to
+    the scalar saturated."""
     tick = EigenTick(gen_dir, scalar, config)
     tick.reset_overflows()
     out = tick.run(measurements, setpoints)

@@ -1,19 +1,12 @@
-"""`uvac diff OLD NEW`: what a regeneration changes, numerically, with a verdict for CI.
+"""`uvac diff OLD NEW`: what a regeneration changes, numerically, with a verdict for CI
+(docs/selftest.md, "uvac diff": the inputs, the rounding bound and the verdicts).
 
-Every function that both folders generate with the same signature is evaluated in both compiled
-libraries (each common precision) at the same inputs: rung 1's adversarial samples
-(:func:`codegen.verify.samples.sample_inputs`) around OLD's nominal parameters. Even samples
-leave the parameter inputs (theta, theta_hat, theta_b) to each folder's own nominal values, so a
-changed coefficient shows in every function that uses it; odd samples pass the same perturbed
-parameters to both, so a changed formula shows even where the nominal values agree. The
-allocation's functions (allocate, thrust_to_command, command_to_thrust) are compared too when
-the thrusters agree.
-
-A difference is *rounding* when its norm-wise relative size |new - old| / max(|old|, 1e-9) is
-within the rung-1 bound of that function and precision (the bound each side is verified to).
-Verdict: **incompatible** (API or theta layout changed: see :mod:`codegen.verify.manifest_diff`)
-> **changed** (a function beyond rounding, a function added, a number or setting of the
-manifest) > **equivalent**.
+Inputs: rung 1's samples (:func:`codegen.verify.samples.sample_inputs`) around OLD's nominal
+parameters; even samples leave the parameter inputs (theta, theta_hat, theta_b) to each
+folder's own nominal values (a changed coefficient shows), odd samples pass the same perturbed
+ones to both (a changed formula shows where the nominal values agree). A difference is
+*rounding* within the rung-1 bound of the function and precision, the bound each side is
+verified to. The manifests: :mod:`codegen.verify.manifest_diff`.
 """
 
 from __future__ import annotations
