@@ -38,11 +38,10 @@ def quaternion_variant(gen_dir: Path, build_root: Path) -> Path | None:
 def quaternion_rows(rows: np.ndarray) -> np.ndarray:
     """PIL inputs of the Euler loop ([eta 6, nu 6, x_d 6] per tick) for the quaternion loop:
     [p, q, nu, p_d, q_d], each attitude converted (a NaN angle gives a NaN quaternion)."""
-    from codegen.oracle import euler_to_quat
+    from codegen.sim.results import loop_pose
 
-    def pose(x):
-        return np.r_[x[:3], euler_to_quat(*x[3:6])]
-    return np.array([np.r_[pose(r[0:6]), r[6:12], pose(r[12:18])] for r in rows])
+    return np.array([np.r_[loop_pose(r[0:6], True), r[6:12], loop_pose(r[12:18], True)]
+                     for r in rows])
 
 
 def measure(gen_dir: Path, target, build_dir: Path, rows, theta0) -> dict:
