@@ -44,8 +44,7 @@ class ErrorStat:
         diff = diff if not np.isnan(diff) else np.inf   # a NaN output is the worst error
         rel = diff / max(float(np.linalg.norm(want)), NORM_FLOOR)
         self.max_abs = max(self.max_abs, diff)
-        if rel > self.max_rel:
-            self.max_rel = rel
+        self.max_rel = max(self.max_rel, rel)
 
 
 @dataclass
@@ -53,7 +52,7 @@ class Report:
     samples: int
     rows: dict[tuple[str, str, str], ErrorStat] = field(default_factory=dict)  # (precision, fn, output)
     near_singular: int = 0  # model samples with pitch within 1e-3 rad of +-90 deg
-    spec: list = field(default_factory=list)  # SpecCheck rows (codegen.verify_spec)
+    spec: list = field(default_factory=list)  # SpecCheck rows (codegen.verify.spec_checks)
 
     def stat(self, precision: str, fn: str, out: str) -> ErrorStat:
         return self.rows.setdefault((precision, fn, out), ErrorStat())
@@ -200,7 +199,7 @@ def function_oracles(manifest: dict, spec_path):
 def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "float"),
            progress=None, spec_path=None, building=None) -> Report:
     """Compare every generated function with the oracle over `samples` random inputs, after the
-    spec-level checks (:mod:`codegen.verify_spec`).
+    spec-level checks (:mod:`codegen.verify.spec_checks`).
 
     The oracle takes every number from the spec file (default: the folder's verbatim copy
     ``spec.toml``) and only the names of theta and theta_b from the manifest. ``building``: a
