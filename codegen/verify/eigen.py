@@ -75,14 +75,13 @@ def mission(sim, duration, loop=None):
     return r, meas, sps, config
 
 
-def _fixed_closed_loop(gen_dir, sim, scalar, config, sps):
+def _closed_loop(sim, scalar, config, sps):
     """The Eigen controller in `scalar` flying the C SIL plant (double), tick by tick."""
     from codegen.bindings.eigen import EigenTick
-    from codegen.bindings.loop import LoopLibrary
     from codegen.sim.mission import MISSION
 
-    lp = LoopLibrary(gen_dir, "double")
-    tick = EigenTick(gen_dir, scalar, config)
+    lp = sim.loop()
+    tick = EigenTick(sim.lib.gen_dir, scalar, config)
     tick.reset_overflows()
     plant = lp.plant(sps[0], MISSION["current"], sim.theta, sim.theta_b)
     T = lp.period
@@ -124,7 +123,7 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
     res.add(f"Eigen<float> vs float C loop ({FLOAT_REPLAY:g} s replay), max rel tau",
             _rel(fl["tau"], rf.stacked("tau")[:kf]), BOUNDS["float"])
     rms_c = rf.rms_error()[0]
-    rms_e, _ = _fixed_closed_loop(gen_dir, sim, "float", config, sps_f)
+    rms_e, _ = _closed_loop(sim, "float", config, sps_f)
     res.add(f"Eigen<float> closed loop (60 s): |RMS - RMS of the float C loop| (C: {rms_c:.4g})",
             abs(rms_e - rms_c), Q64_TRACKING_ABS + 0.01 * rms_c)
 
@@ -139,8 +138,8 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
         res.headroom = {s: math.log2(Q64_MAX / max(abs(lo), abs(hi), 2.0 ** -Q64_FRAC))
                         for s, (lo, hi) in q["ranges"].items() if np.isfinite(lo) and np.isfinite(hi)}
         sps_60 = sps[:int(round(min(duration, 60.0) / sim.control["period"])) + 1]
-        rms_d, _ = _fixed_closed_loop(gen_dir, sim, "double", config, sps_60)
-        rms_q, ovf = _fixed_closed_loop(gen_dir, sim, "q64", config, sps_60)
+        rms_d, _ = _closed_loop(sim, "double", config, sps_60)
+        rms_q, ovf = _closed_loop(sim, "q64", config, sps_60)
         res.add("Q64 closed loop: RMS |e| (double closed loop: %.5g)" % rms_d, rms_q, None)
         res.add("Q64 closed loop: |RMS_q64 - RMS_double|", abs(rms_q - rms_d), Q64_TRACKING_ABS + 0.01 * rms_d)
         res.add("Q64 closed loop overflows", float(ovf), 0)
