@@ -1,23 +1,12 @@
 """The self-test of a generated folder (`make check`): the test program ``test/check.c``, the
 copy of the embedded loop in ``runtime/``, and the layout and text of the reference vectors
-``test/vectors.h`` that the program replays.
+``test/vectors.h`` that the program replays. The layout is defined here once, for both the
+program and the data; docs/selftest.md and the header's own comment describe it.
 
 The vectors' *numbers* come from the independent oracle, which the generator's layers must not
 call: a higher layer (``codegen.verify.vectors``) computes them and hands them to
 :func:`render_vectors`, as the Eigen harness's header is rendered from the oracle's numbers
-(``eigen_header.py``). The layout of the data is defined here once, for both the program and
-the data:
-
-* ``vec_<fn>_in[VEC_SAMPLES][n_in]``: the inputs of function ``<fn>`` in the order of its C
-  signature, each row-major, concatenated; ``vec_<fn>_out[VEC_SAMPLES][n_out]`` its outputs;
-* ``vec_loop_in[VEC_LOOP_TICKS][n_in]``: eta, nu, x_d of each tick (n_in = 18, or 20 with
-  ``attitude = "quaternion"``: 7-number poses [p; q]); ``vec_loop_out[..][6 + m + 1]``: tau, n,
-  scale of the oracle's tick; ``vec_loop_flags[..]``: its flags;
-* ``vec_segments[VEC_LOOP_SEGMENTS]``: runs of ticks from a fresh ``init()`` with their config,
-  and whether only the double build replays them (inputs beyond float's range).
-
-Every number is a double constant, exact (the shorter of Python's shortest round-trip decimal and
-the C99 hexadecimal form); the program converts it to the build's precision.
+(``eigen_header.py``).
 """
 
 from __future__ import annotations
@@ -27,6 +16,7 @@ from dataclasses import dataclass, field
 
 from codegen import __version__
 from codegen.export.jinja_env import environment
+from codegen.export.loop_interface import interface_sizes
 from codegen.facts import RUNTIME_DIR
 
 VECTORS_FILE = "test/vectors.h"
@@ -34,23 +24,18 @@ CHECK_FILE = "test/check.c"
 # verbatim copies of the embedded loop, so that the folder checks (and builds) on its own
 RUNTIME_FILES = {"runtime/uvac_loop.h": RUNTIME_DIR / "include" / "uvac_loop.h",
                  "runtime/uvac_loop.c": RUNTIME_DIR / "src" / "uvac_loop.c"}
-LOOP_POSE = {"euler": 6, "quaternion": 7}   # numbers in eta, x_d: [p; Euler angles] or [p; q]
 # vec_segment fields after first/ticks: the loop config of uvac_loop.h (theta_hat0 last)
 SEGMENT_INTS = ("safe_output", "adaptive", "start_at_setpoint", "diagnostics_every")
 SEGMENT_REALS = ("pitch_margin", "max_position", "max_linear_speed", "max_angular_speed")
 LOOP_CHECKS = ("tau", "n", "scale")   # bound names of the loop (scale: the saturation flag)
 
 
-def _size(port: dict) -> int:
-    rows, cols = port["shape"]
-    return rows * cols
-
-
-def _ports(ports: list[dict]) -> list[dict]:
+def _ports(sizes) -> list[dict]:
+    """[{name, offset, size}] of (name, size) pairs laid end to end in a row."""
     out, offset = [], 0
-    for p in ports:
-        out.append({"name": p["name"], "offset": offset, "size": _size(p)})
-        offset += _size(p)
+    for name, size in sizes:
+        out.append({"name": name, "offset": offset, "size": size})
+        offset += size
     return out
 
 
@@ -58,7 +43,8 @@ def function_layout(manifest: dict) -> list[dict]:
     """Per generated function: name, inputs and outputs as [{name, offset, size}], n_in, n_out."""
     out = []
     for f in manifest["functions"]:
-        ins, outs = _ports(f["inputs"]), _ports(f["outputs"])
+        ins = _ports((p["name"], math.prod(p["shape"])) for p in f["inputs"])
+        outs = _ports((p["name"], math.prod(p["shape"])) for p in f["outputs"])
         out.append({"name": f["name"], "inputs": ins, "outputs": outs,
                     "n_in": sum(p["size"] for p in ins), "n_out": sum(p["size"] for p in outs)})
     return out
@@ -69,13 +55,10 @@ def loop_layout(manifest: dict) -> dict | None:
     of eta and x_d (6 Euler, 7 quaternion), ``inputs`` [{name, offset, size}] of a row."""
     if not manifest.get("control"):
         return None
-    pose = LOOP_POSE[manifest["control"].get("attitude", "euler")]
-    m = len(manifest["allocation"]["thrusters"])
-    inputs = [("eta", 0, pose), ("nu", pose, 6), ("x_d", pose + 6, pose)]
-    outputs = [("tau", 0, 6), ("n", 6, m), ("scale", 6 + m, 1)]
-    return {"m": m, "n_b": len(manifest["control"]["theta_b"]), "pose": pose, "n_in": 2 * pose + 6,
-            "n_out": 7 + m, "inputs": [{"name": n, "offset": o, "size": s} for n, o, s in inputs],
-            "outputs": [{"name": n, "offset": o, "size": s} for n, o, s in outputs]}
+    sizes = interface_sizes(manifest)
+    pose, m = sizes["N_POSE"], sizes["N_THRUSTERS"]
+    return {"m": m, "n_b": sizes["N_THETA_B"], "pose": pose, "n_in": 2 * pose + 6, "n_out": 7 + m,
+            "inputs": _ports([("eta", pose), ("nu", 6), ("x_d", pose)])}
 
 
 @dataclass
@@ -103,12 +86,9 @@ def c_double(x) -> str:
         return "VEC_NAN"
     if math.isinf(x):
         return "VEC_INF" if x > 0 else "-VEC_INF"
-    text = x.hex()                      # e.g. -0x1.8000000000000p+3
-    mantissa, _, exponent = text.partition("p")
-    mantissa = mantissa.rstrip("0").rstrip(".")
-    hexa = f"{mantissa}p{exponent}"
-    decimal = repr(x)
-    return hexa if len(hexa) < len(decimal) else decimal
+    mantissa, _, exponent = x.hex().partition("p")     # e.g. -0x1.8000000000000p+3
+    hexa = f"{mantissa.rstrip('0').rstrip('.')}p{exponent}"
+    return min(repr(x), hexa, key=len)     # the decimal on a tie
 
 
 def _rows(rows, indent: str = "  ") -> str:
@@ -130,7 +110,7 @@ def check_files(env, manifest: dict) -> dict[str, str]:
     ctx = dict(_context(manifest), layout=function_layout(manifest), loop=loop,
                segment_ints=SEGMENT_INTS, segment_reals=SEGMENT_REALS, vectors_file=VECTORS_FILE)
     files = {CHECK_FILE: env.get_template("check.c.j2").render(ctx)}
-    if manifest.get("control"):
+    if loop:
         for rel, source in RUNTIME_FILES.items():
             files[rel] = (f"/* {rel}: a verbatim copy of c_runtime/{source.parent.name}/"
                           f"{source.name}, written by uvac {__version__} with the generated code "
@@ -140,10 +120,8 @@ def check_files(env, manifest: dict) -> dict[str, str]:
 
 def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
     """Text of test/vectors.h from the oracle's numbers, in the layout of this module."""
-
-    layout = function_layout(manifest)
     functions = []
-    for f in layout:
+    for f in function_layout(manifest):
         ins, outs = vectors.functions[f["name"]]
         if any(len(r) != f["n_in"] for r in ins) or any(len(r) != f["n_out"] for r in outs):
             raise ValueError(f"reference vectors of {f['name']}: rows do not match the layout")
