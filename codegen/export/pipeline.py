@@ -3,7 +3,6 @@ golden files differ from a regeneration."""
 
 from __future__ import annotations
 
-import copy
 import difflib
 import json
 import sys
@@ -72,7 +71,6 @@ def golden_differences(spec, gen_dir: Path, context: int = 2,
     return out
 
 
-
 def generate_variant(spec, projection: bool, root: Path) -> Path:
     """The spec (name or path) generated in double with projection on or off, under root
     (``<name>_projection`` or ``<name>_pure``): the loops that margins and long runs compare."""
@@ -81,7 +79,7 @@ def generate_variant(spec, projection: bool, root: Path) -> Path:
     else:  # pragma: no cover
         import tomli as tomllib
 
-    data = copy.deepcopy(tomllib.loads(specmod.resolve(spec).read_text()))
+    data = tomllib.loads(specmod.resolve(spec).read_text())
     data["control"]["projection"] = projection
     variant = specmod.parse_spec(data)
     out = Path(root) / f"{variant.name}_{'projection' if projection else 'pure'}"
