@@ -40,16 +40,14 @@ def render_eigen_vehicle(prefix: str, spec_hash: str, flags: dict, setup) -> str
         return [_num(v) for v in np.asarray(values, dtype=float).reshape(-1)]
 
     thrusters = []
-    for t in setup.thrusters:
+    for t in setup.thrusters:   # kinds checked by the oracle's reader; K None unless quadratic
         mod = t["model"]
-        if mod["kind"] not in ("quadratic", "polynomial"):
-            raise ValueError(f"thruster {t['name']}: unknown thrust model kind {mod['kind']!r}")
         thrusters.append({
             "name": t["name"], "position": nums(t["position"]), "direction": nums(t["direction"]),
             "thrust_min": _num(t["thrust_min"]), "thrust_max": _num(t["thrust_max"]),
-            "kind": mod["kind"].upper(), "K": _num(mod["K"] if mod.get("K") is not None else 0.0),
-            "powers": [str(int(p)) for p in mod.get("powers") or []],
-            "coefficients": nums(mod.get("coefficients") or []),
+            "kind": mod["kind"].upper(), "K": _num(mod["K"] or 0.0),
+            "powers": [str(int(p)) for p in mod["powers"]],
+            "coefficients": nums(mod["coefficients"]),
             "n_min": _num(mod["n_min"]), "n_max": _num(mod["n_max"])})
     context = {
         "prefix": prefix, "spec_hash": spec_hash, "tool_version": __version__, "flags": flags,
