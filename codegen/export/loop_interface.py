@@ -11,8 +11,8 @@ import re
 
 from codegen.facts import INIT_ERRORS, LOG_ROW, LOOP_STRUCTS, SIL_MAX_DELAY, count_dims, init_messages
 
-C_TYPES = {"real": "uvac_real", "int": "int", "unsigned": "unsigned", "long": "long",
-           "unsigned long": "unsigned long", "unsigned long long": "unsigned long long"}
+# the table's types in C: the build's real, a struct of the table, else a C scalar type as it is
+C_TYPES = {"real": "uvac_real", **{name: f"UVAC_PREFIX({name})" for name in LOOP_STRUCTS}}
 
 
 def interface_sizes(manifest: dict) -> dict[str, int]:
@@ -41,7 +41,7 @@ def loop_interface(manifest: dict) -> dict | None:
                     "comment": f"{name}{c_dims(count)}: {comment}"})
         column += (count_dims(count, sizes) or (1,))[0]
     structs = [{"name": name, "fields": [
-        {"decl": f"{C_TYPES.get(t) or f'UVAC_PREFIX({t})'} {field}{c_dims(count)};", "comment": comment}
+        {"decl": f"{C_TYPES.get(t, t)} {field}{c_dims(count)};", "comment": comment}
         for field, t, count, comment in fields]} for name, fields in LOOP_STRUCTS.items()]
     return {"structs": structs, "sil_max_delay": SIL_MAX_DELAY, "log": log, "log_cols": column,
             "init": [{"code": f"UVAC_INIT_{field.upper()}", "value": -k, "rule": rule}
