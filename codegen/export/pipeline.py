@@ -35,12 +35,10 @@ def check_owner(spec, gen_dir: Path) -> None:
                          "or choose another folder. Nothing was written")
 
 
-def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, render_files=render,
-                     required=()) -> None:
-    """Generate gen_dir when it is missing, was generated from another spec or tool version, or
-    lacks one of the ``required`` files. ``render_files(spec, precisions)`` renders the folder
-    (default: the generator's code alone; codegen.verify.generation passes the one that adds the
-    oracle's reference vectors)."""
+def ensure_generated(spec, gen_dir: Path, precisions, log, render_files, required=()) -> None:
+    """Generate gen_dir with ``render_files(spec, precisions)`` (codegen.verify.generation's adds
+    the oracle's reference vectors) when it is missing, was generated from another spec or tool
+    version, or lacks one of the ``required`` files; ``precisions`` None: all."""
     check_owner(spec, gen_dir)
     precisions = tuple(precisions or PRECISIONS)
     man = read_manifest_or_none(gen_dir)
