@@ -22,23 +22,18 @@ def _num(x) -> str:
     return repr(x)
 
 
-def _tolerance(setup) -> str | None:
-    """The quaternion tick's ||q|^2 - 1| tolerance (the manifest's loop section), or None for
-    the Euler attitude (the header then selects the Euler tick)."""
-    if getattr(setup, "attitude", "euler") != "quaternion":
-        return None
-    if not setup.loop or "quaternion_tolerance" not in setup.loop:
-        raise ValueError("quaternion attitude: the setup carries no loop quaternion_tolerance "
-                         "(build it with folder_setup())")
-    return _num(setup.loop["quaternion_tolerance"])
-
-
 def render_eigen_vehicle(prefix: str, spec_hash: str, flags: dict, setup) -> str:
     """Text of ``uvac_eigen_vehicle.hpp``: ``setup`` is a ControllerSetup of the oracle (period,
     gains, weights, reference model, base parameters with gains and bounds, thrusters)."""
     def nums(values):
         return [_num(v) for v in np.asarray(values, dtype=float).reshape(-1)]
 
+    tolerance = None   # the quaternion tick's bound on ||q|^2 - 1|; None: the Euler tick
+    if setup.attitude == "quaternion":
+        if "quaternion_tolerance" not in (setup.loop or {}):
+            raise ValueError("quaternion attitude: the setup carries no loop quaternion_tolerance "
+                             "(build it with folder_setup())")
+        tolerance = _num(setup.loop["quaternion_tolerance"])
     thrusters = []
     for t in setup.thrusters:   # kinds checked by the oracle's reader; K None unless quadratic
         mod = t["model"]
@@ -60,5 +55,5 @@ def render_eigen_vehicle(prefix: str, spec_hash: str, flags: dict, setup) -> str
                     for n, v, g, lo, hi in zip(setup.names, setup.theta_b_nominal, setup.gamma,
                                                setup.lower, setup.upper)],
         "dofs": [str(int(d)) for d in setup.dofs], "weights": nums(setup.weights),
-        "thrusters": thrusters, "quaternion_tolerance": _tolerance(setup)}
+        "thrusters": thrusters, "quaternion_tolerance": tolerance}
     return environment().get_template("eigen_vehicle.hpp.j2").render(context)
