@@ -91,26 +91,26 @@ def c_double(x) -> str:
     return min(repr(x), hexa, key=len)     # the decimal on a tie
 
 
-def _rows(rows, indent: str = "  ") -> str:
-    return ",\n".join(indent + "{" + ", ".join(c_double(v) for v in row) + "}" for row in rows)
+def _rows(rows) -> str:
+    return ",\n".join("  {" + ", ".join(c_double(v) for v in row) + "}" for row in rows)
 
 
 def _context(manifest: dict) -> dict:
+    """What check.c.j2 and vectors.h.j2 share: the banner's fields, the loop, the segment fields."""
     return {"prefix": manifest["prefix"], "PREFIX": manifest["prefix"].upper(),
-            "vehicle": manifest["vehicle"], "tool_version": __version__,
-            "regenerate": manifest["regenerate"],
-            "casadi_version": manifest["casadi_version"], "spec_hash": manifest["spec_hash"],
-            "precision": " and ".join(manifest["precisions"]),
-            "functions": [{"name": f["name"], "ops": f["ops"]} for f in manifest["functions"]]}
+            "vehicle": manifest["vehicle"], "regenerate": manifest["regenerate"],
+            "tool_version": __version__, "casadi_version": manifest["casadi_version"],
+            "spec_hash": manifest["spec_hash"], "precision": " and ".join(manifest["precisions"]),
+            "functions": [{"name": f["name"], "ops": f["ops"]} for f in manifest["functions"]],
+            "loop": loop_layout(manifest),
+            "segment_ints": SEGMENT_INTS, "segment_reals": SEGMENT_REALS}
 
 
 def check_files(env, manifest: dict) -> dict[str, str]:
     """test/check.c and (with a loop) the runtime/ copies, as {relative path: text}."""
-    loop = loop_layout(manifest)
-    ctx = dict(_context(manifest), layout=function_layout(manifest), loop=loop,
-               segment_ints=SEGMENT_INTS, segment_reals=SEGMENT_REALS, vectors_file=VECTORS_FILE)
+    ctx = dict(_context(manifest), layout=function_layout(manifest), vectors_file=VECTORS_FILE)
     files = {CHECK_FILE: env.get_template("check.c.j2").render(ctx)}
-    if loop:
+    if ctx["loop"]:
         for rel, source in RUNTIME_FILES.items():
             files[rel] = (f"/* {rel}: a verbatim copy of c_runtime/{source.parent.name}/"
                           f"{source.name}, written by uvac {__version__} with the generated code "
@@ -135,8 +135,7 @@ def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
                  "theta": ", ".join(c_double(v) for v in s["theta_hat0"])}
                 for s in vectors.segments]
     ctx = dict(_context(manifest), functions_layout=functions, samples=samples.pop(),
-               bounds=vectors.bounds, loop=loop_layout(manifest), segments=segments,
-               segment_ints=SEGMENT_INTS, segment_reals=SEGMENT_REALS,
+               bounds=vectors.bounds, segments=segments,
                loop_in=_rows(vectors.loop_inputs), loop_out=_rows(vectors.loop_outputs),
                loop_flags=[f"0x{int(v):04X}u" for v in vectors.loop_flags],
                ticks=len(vectors.loop_inputs), checks=LOOP_CHECKS, notes=vectors.notes,
