@@ -17,9 +17,8 @@ from codegen.export.generate import render, write_files
 
 def read_manifest_or_none(gen_dir: Path):
     """The folder's manifest.json as a dict, or None when it is missing or unreadable."""
-    path = Path(gen_dir) / "manifest.json"
     try:
-        return json.loads(path.read_text())
+        return json.loads((Path(gen_dir) / "manifest.json").read_text())
     except (OSError, json.JSONDecodeError):
         return None
 
