@@ -3,7 +3,6 @@ golden files differ from a regeneration."""
 
 from __future__ import annotations
 
-import copy
 import difflib
 import json
 import sys
@@ -18,9 +17,8 @@ from codegen.export.generate import render, write_files
 
 def read_manifest_or_none(gen_dir: Path):
     """The folder's manifest.json as a dict, or None when it is missing or unreadable."""
-    path = Path(gen_dir) / "manifest.json"
     try:
-        return json.loads(path.read_text())
+        return json.loads((Path(gen_dir) / "manifest.json").read_text())
     except (OSError, json.JSONDecodeError):
         return None
 
@@ -36,12 +34,10 @@ def check_owner(spec, gen_dir: Path) -> None:
                          "or choose another folder. Nothing was written")
 
 
-def ensure_generated(spec, gen_dir: Path, precisions=None, log=print, render_files=render,
-                     required=()) -> None:
-    """Generate gen_dir when it is missing, was generated from another spec or tool version, or
-    lacks one of the ``required`` files. ``render_files(spec, precisions)`` renders the folder
-    (default: the generator's code alone; codegen.verify.generation passes the one that adds the
-    oracle's reference vectors)."""
+def ensure_generated(spec, gen_dir: Path, precisions, log, render_files, required=()) -> None:
+    """Generate gen_dir with ``render_files(spec, precisions)`` (codegen.verify.generation's adds
+    the oracle's reference vectors) when it is missing, was generated from another spec or tool
+    version, or lacks one of the ``required`` files; ``precisions`` None: all."""
     check_owner(spec, gen_dir)
     precisions = tuple(precisions or PRECISIONS)
     man = read_manifest_or_none(gen_dir)
@@ -72,7 +68,6 @@ def golden_differences(spec, gen_dir: Path, context: int = 2,
     return out
 
 
-
 def generate_variant(spec, projection: bool, root: Path) -> Path:
     """The spec (name or path) generated in double with projection on or off, under root
     (``<name>_projection`` or ``<name>_pure``): the loops that margins and long runs compare."""
@@ -81,7 +76,7 @@ def generate_variant(spec, projection: bool, root: Path) -> Path:
     else:  # pragma: no cover
         import tomli as tomllib
 
-    data = copy.deepcopy(tomllib.loads(specmod.resolve(spec).read_text()))
+    data = tomllib.loads(specmod.resolve(spec).read_text())
     data["control"]["projection"] = projection
     variant = specmod.parse_spec(data)
     out = Path(root) / f"{variant.name}_{'projection' if projection else 'pure'}"
