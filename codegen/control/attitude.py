@@ -1,5 +1,7 @@
 """The attitude axis of the controller: everything the law's two attitude representations do
-differently, behind one small interface (docs/design.md, "The attitude axis").
+differently, behind one small interface (docs/design.md, "The attitude axis"; the quaternion
+law's equations and why they hold, its singularity at a 180 deg error and the sign of q_e:
+"The quaternion law").
 
 * :class:`Euler`: poses [p; Phi] of 6 numbers, Phi = (phi, theta, psi) zyx angles;
   J = blkdiag(R_zyx, T_zyx), singular at pitch +-90 deg; e = eta - x_r with the yaw wrapped.
@@ -10,10 +12,6 @@ differently, behind one small interface (docs/design.md, "The attitude axis").
       e     = [p - p_r; 2 eps_e]                 2 eps_e: the rotation vector for small errors
       nu_r  = [R^T pr_dot; R_e^T w_r],   J_q = blkdiag(R(q), T_e),   T_e = eta_e I + S(eps_e)
       e_dot = J_q (nu - nu_r)                    exact: d/dt 2 eps_e = T_e omega_e
-
-  T_e is singular only at eta_e = 0 (a 180 deg error); q_e and -q_e give the same law (T_e^-1 and
-  eps_e both change sign), so it always acts along the shorter rotation. Near zero error e, e_dot
-  and J_q are the Euler law's to first order, so the same weights give the same loop.
 
 Either way the law (control/law.py) is written once over ``errors``: e, e_dot, sigma = t11 e_dot
 + T12 e, sigma_q = J^-1 sigma = t11 nu - s_q, s_q of (21) with its exact time derivative (closed
@@ -49,15 +47,14 @@ class Euler:
     name, pose = "euler", 6
     error_text = "tracking error eta - x_r, yaw wrapped"
 
-    def ports(self) -> dict[str, Port]:
-        return {
-            "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles (measured)"),
-            "x_r": Port("x_r", (6, 1), "m, rad", "reference position (reference model state)"),
-            "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference velocity (NED, Euler rates)",
-                           "zeros"),
-            "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
-            "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
-        }
+    ports = {   # the pose and reference inputs of the controller functions
+        "eta": Port("eta", (6, 1), "m, rad", "NED position and Euler angles (measured)"),
+        "x_r": Port("x_r", (6, 1), "m, rad", "reference position (reference model state)"),
+        "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference velocity (NED, Euler rates)",
+                       "zeros"),
+        "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "reference acceleration", "zeros"),
+        "x_d": Port("x_d", (6, 1), "m, rad", "set-point (yaw wrapped to the nearest equivalent)"),
+    }
 
     def errors(self, t11: float, T12: np.ndarray, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
         """d/dt R^T = -S(omega) R^T, so the linear half of s_q_dot is R^T a_dot - omega x s_q;
@@ -85,12 +82,8 @@ class Euler:
     def restoring(self, p, eta, err: Errors) -> ca.SX:
         return dynamics.gvect(p, eta)
 
-    def reference_step(self, c, x_r, xr_dot, x_d):
-        return reference.reference_step(c.omega, c.zeta, c.period, x_r, xr_dot, x_d)
-
-    def reference_accel(self, c, x_r, xr_dot, x_d):
-        return reference.reference_accel(c.omega, c.zeta, x_r, xr_dot, x_d)
-
+    reference_step = staticmethod(reference.reference_step)
+    reference_accel = staticmethod(reference.reference_accel)
     reference_text = "(9) one exact step of {period:g} s (x_d held), yaw set-point wrapped"
 
 
@@ -98,16 +91,14 @@ class Quaternion:
     name, pose = "quaternion", 7
     error_text = "tracking error [p - p_r; 2 eps_e]"
 
-    def ports(self) -> dict[str, Port]:
-        pose = "m, -"
-        return {
-            "eta": Port("eta", (7, 1), pose, "NED position and unit quaternion body->NED (measured)"),
-            "x_r": Port("x_r", (7, 1), pose, "reference position and attitude quaternion"),
-            "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference NED velocity and body rate",
-                           "zeros"),
-            "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "their derivatives", "zeros"),
-            "x_d": Port("x_d", (7, 1), pose, "set-point position and attitude quaternion"),
-        }
+    ports = {
+        "eta": Port("eta", (7, 1), "m, -", "NED position and unit quaternion body->NED (measured)"),
+        "x_r": Port("x_r", (7, 1), "m, -", "reference position and attitude quaternion"),
+        "xr_dot": Port("xr_dot", (6, 1), "m/s, rad/s", "reference NED velocity and body rate",
+                       "zeros"),
+        "xr_ddot": Port("xr_ddot", (6, 1), "m/s^2, rad/s^2", "their derivatives", "zeros"),
+        "x_d": Port("x_d", (7, 1), "m, -", "set-point position and attitude quaternion"),
+    }
 
     def errors(self, t11: float, T12: np.ndarray, eta, nu, x_r, xr_dot, xr_ddot) -> Errors:
         """The position half as the Euler law's (R^T a, a = t11 pr_dot - T12 e_p); the attitude
@@ -143,12 +134,8 @@ class Quaternion:
     def restoring(self, p, eta, err: Errors) -> ca.SX:
         return dynamics.gvect_down(p, err.R[2, :].T)     # R^T e_3: NED down in the body frame
 
-    def reference_step(self, c, x_r, xr_dot, x_d):
-        return reference.sphere_step(c.omega, c.zeta, c.period, x_r, xr_dot, x_d)
-
-    def reference_accel(self, c, x_r, xr_dot, x_d):
-        return reference.sphere_accel(c.omega, c.zeta, x_r, xr_dot, x_d)
-
+    reference_step = staticmethod(reference.sphere_step)
+    reference_accel = staticmethod(reference.sphere_accel)
     reference_text = ("one {period:g} s step on the sphere (x_d held): position exact, attitude "
                       "RK4, q_r normalised; turns the short way")
 

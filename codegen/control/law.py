@@ -1,20 +1,7 @@
 """The paper's control law, regressor, adaptive law and Lyapunov functions in CasADi SX, written
-once for both attitudes (the tracking errors, J and R come from control/attitude.py).
-
-Body-frame form of (19)-(21) (docs/design.md, "The control law"), e = eta - x_r (yaw wrapped):
-    sigma   = t11 e_dot + T12 e                         inertial sliding vector, e_dot = J nu - xr_dot
-    s_q     = J^-1(eta) (t11 xr_dot - T12 e)             (21)
-    s_q_dot = d/dt s_q, exact through eta_dot = J nu (no acceleration measurement needed)
-    tau     = psi_q theta_b + u_q*,  psi_q theta_b = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g(eta)   (18), (19)
-    u_q*    = -(1/t11) J^T R^-1 sigma                    (20)
-Adaptive law (27), scaled so that dV_e/dt = -L exactly:  theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma.
-Adaptive bias (group "bias"): a constant b = [b_f (NED force); b_m (body moment)] entering the
-dynamics as psi_b(eta) b, psi_b = blkdiag(R^T, I3); the law cancels it with the extra regressor
-columns -psi_b, so theta_b gets six entries whose rows of P are zero and (27) adapts them as the rest.
-Lyapunov functions (12), (11), (26):
-    V   = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e,   sigma_q = J^-1 sigma
-    L   = 1/2 z^T Q z + 1/2 u^T R u + sigma_q^T D(nu) sigma_q,   z = [e_dot; e], u = -R^-1 sigma
-    V_e = V + 1/2 theta_tilde^T K_theta theta_tilde  (adapted parameters only)
+once for both attitudes (the tracking errors, J and R come from control/attitude.py). The
+equations, in the body frame with the paper's numbers, are in docs/design.md, "The control law";
+the bias group in docs/controller.md, "Adaptive bias".
 """
 
 from __future__ import annotations
@@ -23,13 +10,13 @@ import casadi as ca
 import numpy as np
 
 from codegen.model import dynamics
-from codegen.model.parameters import theta_layout, unpack
+from codegen.model.parameters import mass_and_damping, theta_layout, unpack
 from codegen.control.attitude import ATTITUDES, Errors
 from codegen.control.authority import pure_wrench
-from codegen.control.base import BaseParameters, base_parameters, with_bias
+from codegen.control.base import base_parameters, with_bias
 from codegen.control.bounds import bias_box, physical_bounds, sizes
 from codegen.control.gains import optimal_gains
-from codegen.errors import InputError
+from codegen.errors import InputError, SpecError
 
 STATE = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")   # the law's inputs besides the estimates
 
@@ -50,29 +37,26 @@ class ControlModel:
         self.gains = optimal_gains(c.r, c.q1, c.q2)
         self.layout = theta_layout(spec)
         self.attitude = ATTITUDES[c.attitude]
-        sx = {k: ca.SX.sym(k, self.attitude.ports()[k].shape[0])
+        sx = {k: ca.SX.sym(k, self.attitude.ports[k].shape[0])
               for k in ("eta", "x_r", "xr_dot", "xr_ddot")}
         sx["nu"] = ca.SX.sym("nu", 6)
         self.sym = sx
-        theta = ca.SX.sym("theta", self.layout.size)
-        self.err = self.attitude.errors(self.gains.t11, np.asarray(self.gains.T12, dtype=float),
-                                        *(sx[k] for k in STATE))
-        h = self._h(theta)
-        psi_full = ca.jacobian(h, theta)
-        self.psi_full = psi_full
-        self.theta_sym = theta
+        self.theta_sym = ca.SX.sym("theta", self.layout.size)
         states = [sx[k] for k in STATE]
-        self.base: BaseParameters = base_parameters(ca.Function("psi_full", states, [psi_full]),
-                                                    self.layout.names)
-        self.psi = psi_full[:, list(self.base.columns)]
+        self.err = self.attitude.errors(self.gains.t11, self.gains.T12, *states)
+        self.psi_full = ca.jacobian(self._h(self.theta_sym), self.theta_sym)
+        self.base = base_parameters(ca.Function("psi_full", states, [self.psi_full]),
+                                    self.layout.names)
+        self.psi = self.psi_full[:, list(self.base.columns)]
         if "bias" in c.adapt:
             self.base = with_bias(self.base)
             self.psi = ca.horzcat(self.psi, -psi_b(self.err))
         self.theta_b_nominal = self.base.P @ self.layout.nominal
-        # the bias box half-widths (control/bounds.py bias_box): never estimate a bias the
-        # thrusters cannot cancel; one allocation for the sizes and the bounds
-        self._bias_box = bias_box(*pure_wrench(spec), "restoring" in c.adapt)
-        self.scale = self._scales()
+        # the size of each base parameter in its own units (control/bounds.py): the gain
+        # normalisation of (26) and the width of the bounds of zero entries; the bias entries'
+        # from the thrust the allocation gives (never estimate a bias the thrusters cannot cancel)
+        self.scale = sizes(self.base.names, self.theta_b_nominal, spec.W,
+                           bias_box(*pure_wrench(spec), "restoring" in c.adapt))
         # K_theta = diag(K_group / scale^2): K_group is the gain on the relative error theta_i/scale_i,
         # so one number per group serves parameters of very different size (kg vs kg m^2).
         self.gamma = np.array([s * s / c.K_theta[g] if g in c.adapt else 0.0
@@ -84,16 +68,13 @@ class ControlModel:
         """Projection bounds that keep the estimates physical (control/bounds.py), with the
         spec's per-parameter [min, max]; the nominal (true) value must lie inside, or projection
         would pull the estimate away from the truth (and void V_e's decrease)."""
-        from codegen.spec import SpecError
-
         missing = sorted(n for n in user if n not in self.base.names)
         if missing:
             raise SpecError([f"control.bounds.{n}: not a base parameter of this spec (bias "
                              "bounds need \"bias\" in control.adapt)" for n in missing],
                             self.spec.path)
-        lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal,
-                                                 self.spec.W, self.spec.control.bounds_percent,
-                                                 user, self._bias_box)
+        lower, upper, problems = physical_bounds(self.base.names, self.theta_b_nominal, self.scale,
+                                                 self.spec.control.bounds_percent, user)
         for name, (lo, hi) in sorted(user.items()):
             v = self.theta_b_nominal[self.base.names.index(name)]
             if not lo <= v <= hi:
@@ -103,29 +84,13 @@ class ControlModel:
             raise SpecError(problems, self.spec.path)
         return lower, upper
 
-    def _scales(self) -> np.ndarray:
-        """Size of each base parameter in its own units (control/bounds.py): the gain
-        normalisation of (26) and the width of the bounds of zero entries."""
-        return sizes(self.base.names, self.theta_b_nominal, self.spec.W, self._bias_box)
-
     def unpack_base(self, theta_b):
-        """M (6x6), D(nu) pieces from a base vector (names M_ij, DL_*, DQ_*)."""
-        idx = {n: k for k, n in enumerate(self.base.names)}
-        M = ca.SX(6, 6)
-        for i in range(6):
-            for j in range(i, 6):
-                M[i, j] = M[j, i] = theta_b[idx[f"M_{i + 1}{j + 1}"]]
-        D_L = ca.SX(6, 6)
-        for n, k in idx.items():
-            if n.startswith("DL_"):
-                i, j = (int(n[3]) - 1, int(n[3]) - 1) if len(n) == 4 else (int(n[3]) - 1, int(n[4]) - 1)
-                D_L[i, j] = theta_b[k]
-        d_Q = ca.vertcat(*[theta_b[idx[f"DQ_{i + 1}"]] for i in range(6)])
-        return M, D_L, d_Q
+        """M (6x6), D_L and d_Q from a base vector (names M_ij, DL_*, DQ_*)."""
+        return mass_and_damping(self.base.names, theta_b, "M")
 
     # -- the law ------------------------------------------------------------------------------
     def _h(self, theta):
-        """(1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g, linear in theta."""
+        """psi_q theta = (1/t11)(M s_q_dot + C(nu) s_q + D(nu) s_q) + g (18), linear in theta."""
         p, nu, err = unpack(self.layout, theta), self.sym["nu"], self.err
         M = p.M_RB + p.M_A
         C = dynamics.m2c(M, nu)
@@ -134,30 +99,19 @@ class ControlModel:
             * (1 / self.gains.t11) + self.attitude.restoring(p, self.sym["eta"], err)
 
     def tau(self, theta_hat):
-        """(19): tau = psi_q theta_hat + u_q*, with psi_q theta_hat evaluated as h(theta) at the
-        base entries (h is linear in theta, the other columns at zero): no 6 x n_b regressor is
-        formed, which halves the operations of the law."""
+        """(19)-(20): tau = psi_q theta_hat + u_q*, u_q* = -(1/t11) J^T R^-1 sigma, with psi_q
+        theta_hat evaluated as h(theta) at the base entries (h is linear in theta, the other
+        columns at zero): no 6 x n_b regressor is formed, which halves the operations of the law.
+        The bias entries enter through -psi_b."""
         # products with the reciprocals of the constant gains, not divisions by them
         u_star = -ca.mtimes(self.err.J.T, self.err.sigma * ca.DM(1 / self.gains.r)) * (1 / self.gains.t11)
         n_theta = len(self.base.columns)
-        tau = self._h(self.full_theta(theta_hat)) + u_star
+        theta = ca.SX.zeros(self.layout.size)   # the base entries in their columns, 0 elsewhere
+        theta[list(self.base.columns)] = theta_hat[0:n_theta]
+        tau = self._h(theta) + u_star
         if self.base.names[n_theta:]:
             tau -= ca.mtimes(psi_b(self.err), theta_hat[n_theta:])
         return tau
-
-    def full_theta(self, theta_hat):
-        """The physical theta with the base entries of theta_hat in their columns, 0 elsewhere."""
-        full = ca.SX.zeros(self.layout.size)
-        for k, column in enumerate(self.base.columns):
-            full[column] = theta_hat[k]
-        return full
-
-    def parameter_energy(self, theta_b, theta_hat):
-        """1/2 theta_tilde^T K_theta theta_tilde over the adapted parameters (V_e - V of (26))."""
-        adapted = self.gamma > 0
-        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
-        tilde = theta_hat - theta_b
-        return 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
 
     def psi_T_sigma_q(self):
         """psi_q^T sigma_q as the gradient of the scalar sigma_q^T h(theta) (reverse mode: about
@@ -170,7 +124,8 @@ class ControlModel:
         return out
 
     def theta_hat_dot(self, theta_hat, projection: bool):
-        """(27) with Gamma = K_theta^-1 (0 for known parameters); optional projection."""
+        """(27): theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma, Gamma = K_theta^-1 (0 for known
+        parameters; t11 makes dV_e/dt = -L exact); optional projection."""
         rate = -self.gains.t11 * ca.DM(self.gamma) * self.psi_T_sigma_q()
         if not projection:
             return rate
@@ -182,7 +137,8 @@ class ControlModel:
         return ca.vertcat(*out)
 
     def v_and_l(self, theta_b, nu, e, e_dot, sigma, sigma_q):
-        """(12), (11) with M, D from theta_b."""
+        """V = 1/2 sigma_q^T M sigma_q + 1/2 e^T K e (12) and L = 1/2 (q1 e_dot^T e_dot + e^T Q2 e)
+        + 1/2 sigma^T R^-1 sigma + sigma_q^T D(nu) sigma_q (11), with M, D from theta_b."""
         g = self.gains
         M, D_L, d_Q = self.unpack_base(theta_b)
         D = D_L + ca.diag(d_Q * ca.fabs(nu))
@@ -199,8 +155,11 @@ class ControlModel:
         return self.v_and_l(theta_b, nu, e, e_dot, sigma, sigma_q)
 
     def lyapunov(self, theta_b, theta_hat):
-        """(12), (11), (26): V, L, V_e with M, D from theta_b (the true parameters)."""
+        """V (12), L (11) and V_e = V + 1/2 theta_tilde^T K_theta theta_tilde (26) over the adapted
+        parameters, theta_tilde = theta_hat - theta_b, with M, D from theta_b (the true ones)."""
         err = self.err
         V, L = self.v_and_l(theta_b, self.sym["nu"], err.e, err.e_dot, err.sigma, err.sigma_q)
-        V_e = V + self.parameter_energy(theta_b, theta_hat)
-        return V, L, V_e
+        adapted = self.gamma > 0
+        K_theta = np.where(adapted, 1.0 / np.where(adapted, self.gamma, 1.0), 0.0)
+        tilde = theta_hat - theta_b
+        return V, L, V + 0.5 * ca.dot(tilde, ca.DM(K_theta) * tilde)
