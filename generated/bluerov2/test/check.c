@@ -71,24 +71,38 @@ static void report(tally *t, const char *name, real error, real bound, const cha
     t->failed++;
 }
 
+#if defined(VEC_EDGES_kinematics) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_kinematics VEC_EDGES_kinematics
+#else
+#define EDGES_kinematics 0
+#endif
+
 static void check_kinematics(tally *t) {
   real in[12], out[108], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 12; ++i) in[i] = (real)vec_kinematics_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_kinematics; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_kinematics_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_kinematics_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_kinematics
+    if (s >= VEC_SAMPLES) {
+      vin = vec_kinematics_edge_in[s - VEC_SAMPLES];
+      vout = vec_kinematics_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 12; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_kinematics(in + 0, in + 6, out + 0, out + 36, out + 72);
-    e = rel_error(out + 0, vec_kinematics_out[s] + 0, 36, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "J";
     }
-    e = rel_error(out + 36, vec_kinematics_out[s] + 36, 36, NORM_FLOOR);
+    e = rel_error(out + 36, vout + 36, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "J_inv";
     }
-    e = rel_error(out + 72, vec_kinematics_out[s] + 72, 36, NORM_FLOOR);
+    e = rel_error(out + 72, vout + 72, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "J_inv_dot";
@@ -97,24 +111,38 @@ static void check_kinematics(tally *t) {
   report(t, "kinematics", rc ? (real)HUGE_VAL : worst, BOUND(kinematics), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_mass_matrix) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_mass_matrix VEC_EDGES_mass_matrix
+#else
+#define EDGES_mass_matrix 0
+#endif
+
 static void check_mass_matrix(tally *t) {
   real in[47], out[108], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 47; ++i) in[i] = (real)vec_mass_matrix_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_mass_matrix; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_mass_matrix_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_mass_matrix_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_mass_matrix
+    if (s >= VEC_SAMPLES) {
+      vin = vec_mass_matrix_edge_in[s - VEC_SAMPLES];
+      vout = vec_mass_matrix_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 47; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_mass_matrix(in + 0, out + 0, out + 36, out + 72);
-    e = rel_error(out + 0, vec_mass_matrix_out[s] + 0, 36, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "M";
     }
-    e = rel_error(out + 36, vec_mass_matrix_out[s] + 36, 36, NORM_FLOOR);
+    e = rel_error(out + 36, vout + 36, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "M_RB";
     }
-    e = rel_error(out + 72, vec_mass_matrix_out[s] + 72, 36, NORM_FLOOR);
+    e = rel_error(out + 72, vout + 72, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "M_A";
@@ -123,24 +151,38 @@ static void check_mass_matrix(tally *t) {
   report(t, "mass_matrix", rc ? (real)HUGE_VAL : worst, BOUND(mass_matrix), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_coriolis) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_coriolis VEC_EDGES_coriolis
+#else
+#define EDGES_coriolis 0
+#endif
+
 static void check_coriolis(tally *t) {
   real in[59], out[108], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 59; ++i) in[i] = (real)vec_coriolis_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_coriolis; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_coriolis_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_coriolis_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_coriolis
+    if (s >= VEC_SAMPLES) {
+      vin = vec_coriolis_edge_in[s - VEC_SAMPLES];
+      vout = vec_coriolis_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 59; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_coriolis(in + 0, in + 6, in + 12, out + 0, out + 36, out + 72);
-    e = rel_error(out + 0, vec_coriolis_out[s] + 0, 36, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "C";
     }
-    e = rel_error(out + 36, vec_coriolis_out[s] + 36, 36, NORM_FLOOR);
+    e = rel_error(out + 36, vout + 36, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "C_RB";
     }
-    e = rel_error(out + 72, vec_coriolis_out[s] + 72, 36, NORM_FLOOR);
+    e = rel_error(out + 72, vout + 72, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "C_A";
@@ -149,14 +191,28 @@ static void check_coriolis(tally *t) {
   report(t, "coriolis", rc ? (real)HUGE_VAL : worst, BOUND(coriolis), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_damping) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_damping VEC_EDGES_damping
+#else
+#define EDGES_damping 0
+#endif
+
 static void check_damping(tally *t) {
   real in[59], out[36], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 59; ++i) in[i] = (real)vec_damping_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_damping; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_damping_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_damping_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_damping
+    if (s >= VEC_SAMPLES) {
+      vin = vec_damping_edge_in[s - VEC_SAMPLES];
+      vout = vec_damping_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 59; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_damping(in + 0, in + 6, in + 12, out + 0);
-    e = rel_error(out + 0, vec_damping_out[s] + 0, 36, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 36, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "D";
@@ -165,14 +221,28 @@ static void check_damping(tally *t) {
   report(t, "damping", rc ? (real)HUGE_VAL : worst, BOUND(damping), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_restoring) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_restoring VEC_EDGES_restoring
+#else
+#define EDGES_restoring 0
+#endif
+
 static void check_restoring(tally *t) {
   real in[53], out[6], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 53; ++i) in[i] = (real)vec_restoring_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_restoring; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_restoring_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_restoring_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_restoring
+    if (s >= VEC_SAMPLES) {
+      vin = vec_restoring_edge_in[s - VEC_SAMPLES];
+      vout = vec_restoring_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 53; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_restoring(in + 0, in + 6, out + 0);
-    e = rel_error(out + 0, vec_restoring_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "g";
@@ -181,14 +251,28 @@ static void check_restoring(tally *t) {
   report(t, "restoring", rc ? (real)HUGE_VAL : worst, BOUND(restoring), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_inverse_dynamics) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_inverse_dynamics VEC_EDGES_inverse_dynamics
+#else
+#define EDGES_inverse_dynamics 0
+#endif
+
 static void check_inverse_dynamics(tally *t) {
   real in[71], out[6], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 71; ++i) in[i] = (real)vec_inverse_dynamics_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_inverse_dynamics; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_inverse_dynamics_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_inverse_dynamics_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_inverse_dynamics
+    if (s >= VEC_SAMPLES) {
+      vin = vec_inverse_dynamics_edge_in[s - VEC_SAMPLES];
+      vout = vec_inverse_dynamics_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 71; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_inverse_dynamics(in + 0, in + 6, in + 12, in + 18, in + 24, out + 0);
-    e = rel_error(out + 0, vec_inverse_dynamics_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "tau";
@@ -197,14 +281,28 @@ static void check_inverse_dynamics(tally *t) {
   report(t, "inverse_dynamics", rc ? (real)HUGE_VAL : worst, BOUND(inverse_dynamics), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_forward_dynamics) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_forward_dynamics VEC_EDGES_forward_dynamics
+#else
+#define EDGES_forward_dynamics 0
+#endif
+
 static void check_forward_dynamics(tally *t) {
   real in[71], out[6], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 71; ++i) in[i] = (real)vec_forward_dynamics_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_forward_dynamics; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_forward_dynamics_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_forward_dynamics_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_forward_dynamics
+    if (s >= VEC_SAMPLES) {
+      vin = vec_forward_dynamics_edge_in[s - VEC_SAMPLES];
+      vout = vec_forward_dynamics_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 71; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_forward_dynamics(in + 0, in + 6, in + 12, in + 18, in + 24, out + 0);
-    e = rel_error(out + 0, vec_forward_dynamics_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "nu_dot";
@@ -213,19 +311,33 @@ static void check_forward_dynamics(tally *t) {
   report(t, "forward_dynamics", rc ? (real)HUGE_VAL : worst, BOUND(forward_dynamics), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_plant_dynamics) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_plant_dynamics VEC_EDGES_plant_dynamics
+#else
+#define EDGES_plant_dynamics 0
+#endif
+
 static void check_plant_dynamics(tally *t) {
   real in[68], out[12], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 68; ++i) in[i] = (real)vec_plant_dynamics_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_plant_dynamics; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_plant_dynamics_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_plant_dynamics_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_plant_dynamics
+    if (s >= VEC_SAMPLES) {
+      vin = vec_plant_dynamics_edge_in[s - VEC_SAMPLES];
+      vout = vec_plant_dynamics_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 68; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_plant_dynamics(in + 0, in + 6, in + 12, in + 18, in + 21, out + 0, out + 6);
-    e = rel_error(out + 0, vec_plant_dynamics_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "eta_dot";
     }
-    e = rel_error(out + 6, vec_plant_dynamics_out[s] + 6, 6, NORM_FLOOR);
+    e = rel_error(out + 6, vout + 6, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "nu_dot";
@@ -234,24 +346,38 @@ static void check_plant_dynamics(tally *t) {
   report(t, "plant_dynamics", rc ? (real)HUGE_VAL : worst, BOUND(plant_dynamics), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_control_law) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_control_law VEC_EDGES_control_law
+#else
+#define EDGES_control_law 0
+#endif
+
 static void check_control_law(tally *t) {
   real in[67], out[18], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 67; ++i) in[i] = (real)vec_control_law_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_control_law; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_control_law_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_control_law_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_control_law
+    if (s >= VEC_SAMPLES) {
+      vin = vec_control_law_edge_in[s - VEC_SAMPLES];
+      vout = vec_control_law_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 67; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_control_law(in + 0, in + 6, in + 12, in + 18, in + 24, in + 30, out + 0, out + 6, out + 12);
-    e = rel_error(out + 0, vec_control_law_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "tau";
     }
-    e = rel_error(out + 6, vec_control_law_out[s] + 6, 6, NORM_FLOOR);
+    e = rel_error(out + 6, vout + 6, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "sigma";
     }
-    e = rel_error(out + 12, vec_control_law_out[s] + 12, 6, NORM_FLOOR);
+    e = rel_error(out + 12, vout + 12, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "s_q";
@@ -260,14 +386,28 @@ static void check_control_law(tally *t) {
   report(t, "control_law", rc ? (real)HUGE_VAL : worst, BOUND(control_law), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_regressor) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_regressor VEC_EDGES_regressor
+#else
+#define EDGES_regressor 0
+#endif
+
 static void check_regressor(tally *t) {
   real in[30], out[222], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 30; ++i) in[i] = (real)vec_regressor_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_regressor; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_regressor_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_regressor_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_regressor
+    if (s >= VEC_SAMPLES) {
+      vin = vec_regressor_edge_in[s - VEC_SAMPLES];
+      vout = vec_regressor_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 30; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_regressor(in + 0, in + 6, in + 12, in + 18, in + 24, out + 0);
-    e = rel_error(out + 0, vec_regressor_out[s] + 0, 222, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 222, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "psi";
@@ -276,14 +416,28 @@ static void check_regressor(tally *t) {
   report(t, "regressor", rc ? (real)HUGE_VAL : worst, BOUND(regressor), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_adaptation) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_adaptation VEC_EDGES_adaptation
+#else
+#define EDGES_adaptation 0
+#endif
+
 static void check_adaptation(tally *t) {
   real in[67], out[37], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 67; ++i) in[i] = (real)vec_adaptation_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_adaptation; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_adaptation_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_adaptation_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_adaptation
+    if (s >= VEC_SAMPLES) {
+      vin = vec_adaptation_edge_in[s - VEC_SAMPLES];
+      vout = vec_adaptation_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 67; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_adaptation(in + 0, in + 6, in + 12, in + 18, in + 24, in + 30, out + 0);
-    e = rel_error(out + 0, vec_adaptation_out[s] + 0, 37, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 37, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "theta_hat_dot";
@@ -292,24 +446,38 @@ static void check_adaptation(tally *t) {
   report(t, "adaptation", rc ? (real)HUGE_VAL : worst, BOUND(adaptation), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_lyapunov) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_lyapunov VEC_EDGES_lyapunov
+#else
+#define EDGES_lyapunov 0
+#endif
+
 static void check_lyapunov(tally *t) {
   real in[104], out[3], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 104; ++i) in[i] = (real)vec_lyapunov_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_lyapunov; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_lyapunov_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_lyapunov_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_lyapunov
+    if (s >= VEC_SAMPLES) {
+      vin = vec_lyapunov_edge_in[s - VEC_SAMPLES];
+      vout = vec_lyapunov_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 104; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_lyapunov(in + 0, in + 6, in + 12, in + 18, in + 24, in + 30, in + 67, out + 0, out + 1, out + 2);
-    e = rel_error(out + 0, vec_lyapunov_out[s] + 0, 1, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "V";
     }
-    e = rel_error(out + 1, vec_lyapunov_out[s] + 1, 1, NORM_FLOOR);
+    e = rel_error(out + 1, vout + 1, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "L";
     }
-    e = rel_error(out + 2, vec_lyapunov_out[s] + 2, 1, NORM_FLOOR);
+    e = rel_error(out + 2, vout + 2, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "V_e";
@@ -318,34 +486,48 @@ static void check_lyapunov(tally *t) {
   report(t, "lyapunov", rc ? (real)HUGE_VAL : worst, BOUND(lyapunov), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_control_step) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_control_step VEC_EDGES_control_step
+#else
+#define EDGES_control_step 0
+#endif
+
 static void check_control_step(tally *t) {
   real in[67], out[61], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 67; ++i) in[i] = (real)vec_control_step_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_control_step; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_control_step_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_control_step_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_control_step
+    if (s >= VEC_SAMPLES) {
+      vin = vec_control_step_edge_in[s - VEC_SAMPLES];
+      vout = vec_control_step_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 67; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_control_step(in + 0, in + 6, in + 12, in + 18, in + 24, in + 30, out + 0, out + 6, out + 12, out + 18, out + 24);
-    e = rel_error(out + 0, vec_control_step_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "tau";
     }
-    e = rel_error(out + 6, vec_control_step_out[s] + 6, 6, NORM_FLOOR);
+    e = rel_error(out + 6, vout + 6, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "sigma";
     }
-    e = rel_error(out + 12, vec_control_step_out[s] + 12, 6, NORM_FLOOR);
+    e = rel_error(out + 12, vout + 12, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "sigma_q";
     }
-    e = rel_error(out + 18, vec_control_step_out[s] + 18, 6, NORM_FLOOR);
+    e = rel_error(out + 18, vout + 18, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "e";
     }
-    e = rel_error(out + 24, vec_control_step_out[s] + 24, 37, NORM_FLOOR);
+    e = rel_error(out + 24, vout + 24, 37, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "theta_hat_dot";
@@ -354,19 +536,33 @@ static void check_control_step(tally *t) {
   report(t, "control_step", rc ? (real)HUGE_VAL : worst, BOUND(control_step), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_diagnostics) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_diagnostics VEC_EDGES_diagnostics
+#else
+#define EDGES_diagnostics 0
+#endif
+
 static void check_diagnostics(tally *t) {
   real in[61], out[2], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 61; ++i) in[i] = (real)vec_diagnostics_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_diagnostics; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_diagnostics_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_diagnostics_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_diagnostics
+    if (s >= VEC_SAMPLES) {
+      vin = vec_diagnostics_edge_in[s - VEC_SAMPLES];
+      vout = vec_diagnostics_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 61; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_diagnostics(in + 0, in + 6, in + 12, in + 18, in + 24, out + 0, out + 1);
-    e = rel_error(out + 0, vec_diagnostics_out[s] + 0, 1, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "V";
     }
-    e = rel_error(out + 1, vec_diagnostics_out[s] + 1, 1, NORM_FLOOR);
+    e = rel_error(out + 1, vout + 1, 1, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "L";
@@ -375,24 +571,38 @@ static void check_diagnostics(tally *t) {
   report(t, "diagnostics", rc ? (real)HUGE_VAL : worst, BOUND(diagnostics), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_reference_model) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_reference_model VEC_EDGES_reference_model
+#else
+#define EDGES_reference_model 0
+#endif
+
 static void check_reference_model(tally *t) {
   real in[18], out[18], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 18; ++i) in[i] = (real)vec_reference_model_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_reference_model; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_reference_model_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_reference_model_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_reference_model
+    if (s >= VEC_SAMPLES) {
+      vin = vec_reference_model_edge_in[s - VEC_SAMPLES];
+      vout = vec_reference_model_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 18; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_reference_model(in + 0, in + 6, in + 12, out + 0, out + 6, out + 12);
-    e = rel_error(out + 0, vec_reference_model_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "x_r_next";
     }
-    e = rel_error(out + 6, vec_reference_model_out[s] + 6, 6, NORM_FLOOR);
+    e = rel_error(out + 6, vout + 6, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "xr_dot_next";
     }
-    e = rel_error(out + 12, vec_reference_model_out[s] + 12, 6, NORM_FLOOR);
+    e = rel_error(out + 12, vout + 12, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "xr_ddot_next";
@@ -401,14 +611,28 @@ static void check_reference_model(tally *t) {
   report(t, "reference_model", rc ? (real)HUGE_VAL : worst, BOUND(reference_model), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_reference_accel) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_reference_accel VEC_EDGES_reference_accel
+#else
+#define EDGES_reference_accel 0
+#endif
+
 static void check_reference_accel(tally *t) {
   real in[18], out[6], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 18; ++i) in[i] = (real)vec_reference_accel_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_reference_accel; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_reference_accel_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_reference_accel_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_reference_accel
+    if (s >= VEC_SAMPLES) {
+      vin = vec_reference_accel_edge_in[s - VEC_SAMPLES];
+      vout = vec_reference_accel_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 18; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_reference_accel(in + 0, in + 6, in + 12, out + 0);
-    e = rel_error(out + 0, vec_reference_accel_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "xr_ddot";
@@ -417,19 +641,33 @@ static void check_reference_accel(tally *t) {
   report(t, "reference_accel", rc ? (real)HUGE_VAL : worst, BOUND(reference_accel), rc ? "(returned an error)" : where);
 }
 
+#if defined(VEC_EDGES_plant_rk4) && BLUEROV2_REAL_SIZE == 8
+#define EDGES_plant_rk4 VEC_EDGES_plant_rk4
+#else
+#define EDGES_plant_rk4 0
+#endif
+
 static void check_plant_rk4(tally *t) {
   real in[75], out[12], worst = 0, e;
   const char *where = "";
   int s, i, rc = 0;
-  for (s = 0; s < VEC_SAMPLES; ++s) {
-    for (i = 0; i < 75; ++i) in[i] = (real)vec_plant_rk4_in[s][i];
+  for (s = 0; s < VEC_SAMPLES + EDGES_plant_rk4; ++s) { /* the samples, then the edge rows */
+    const double *vin = vec_plant_rk4_in[s < VEC_SAMPLES ? s : 0];
+    const double *vout = vec_plant_rk4_out[s < VEC_SAMPLES ? s : 0];
+#if EDGES_plant_rk4
+    if (s >= VEC_SAMPLES) {
+      vin = vec_plant_rk4_edge_in[s - VEC_SAMPLES];
+      vout = vec_plant_rk4_edge_out[s - VEC_SAMPLES];
+    }
+#endif
+    for (i = 0; i < 75; ++i) in[i] = (real)vin[i];
     rc |= bluerov2_plant_rk4(in + 0, in + 6, in + 12, in + 18, in + 21, in + 68, in + 74, out + 0, out + 6);
-    e = rel_error(out + 0, vec_plant_rk4_out[s] + 0, 6, NORM_FLOOR);
+    e = rel_error(out + 0, vout + 0, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "eta_next";
     }
-    e = rel_error(out + 6, vec_plant_rk4_out[s] + 6, 6, NORM_FLOOR);
+    e = rel_error(out + 6, vout + 6, 6, NORM_FLOOR);
     if (worse(e, worst)) {
       worst = e;
       where = "nu_next";
@@ -438,11 +676,16 @@ static void check_plant_rk4(tally *t) {
   report(t, "plant_rk4", rc ? (real)HUGE_VAL : worst, BOUND(plant_rk4), rc ? "(returned an error)" : where);
 }
 
-static real abs_error(const real *got, const double *want, int n) {
-  real worst = 0, e;
+/* the commands compared as the thrusts they give, |F(n) - F(n_want)| [N]: where a curve is flat
+ * (F' = 0 at n = 0 for a pure cubic) n itself is ill-conditioned, F(n) is what is bounded */
+static real thrust_error(const real *n, const double *want) {
+  real n_want[UVAC_N_THRUSTERS], f[UVAC_N_THRUSTERS], f_want[UVAC_N_THRUSTERS], worst = 0, e;
   int i;
-  for (i = 0; i < n; ++i) {
-    e = CHECK_FABS(got[i] - (real)want[i]);
+  for (i = 0; i < UVAC_N_THRUSTERS; ++i) n_want[i] = (real)want[i];
+  bluerov2_command_to_thrust(n, f);
+  bluerov2_command_to_thrust(n_want, f_want);
+  for (i = 0; i < UVAC_N_THRUSTERS; ++i) {
+    e = CHECK_FABS(f[i] - f_want[i]);
     if (worse(e, worst)) worst = e;
   }
   return worst;
@@ -497,7 +740,7 @@ static void check_loop(tally *t) {
       ++replayed;
       e = rel_error(out.tau, want, 6, 1);
       if (worse(e, err_tau)) err_tau = e;
-      e = abs_error(out.n, want + 6, UVAC_N_THRUSTERS);
+      e = thrust_error(out.n, want + 6);
       if (worse(e, err_n)) err_n = e;
       if (diff == UVAC_FLAG_SATURATED && CHECK_FABS((real)want[6 + UVAC_N_THRUSTERS] - 1) <= BOUND(LOOP_SCALE))
         diff = 0; /* saturated by a hair on one side only: within rounding */
@@ -507,7 +750,7 @@ static void check_loop(tally *t) {
   }
   sprintf(detail, "(%ld ticks)", replayed);
   report(t, "loop.tau", err_tau, BOUND(LOOP_TAU), detail);
-  report(t, "loop.n", err_n, BOUND(LOOP_N), detail);
+  report(t, "loop.F(n) [N]", err_n, BOUND(LOOP_N), detail);
   report(t, "loop.flags", (real)mismatches, 0, "(ticks whose flags differ)");
 }
 

@@ -99,6 +99,8 @@ enum {
 /* the loop's structs, all owned by the caller; the last, the SIL plant of uvac_sil.h (host
  * simulation and tests, not firmware), holds up to UVAC_SIL_MAX_DELAY ticks of measurement delay */
 #define UVAC_SIL_MAX_DELAY 64
+#define UVAC_PLANT_NONFINITE 1 /* plant.stopped: the plant's state left the finite numbers */
+#define UVAC_PLANT_SURFACED 2 /* plant.stopped: the vehicle rose above the sea surface (z < 0 m, NED): the thrusters cannot hold it down */
 
 typedef struct {
   uvac_real pitch_margin; /* rad, fault when |pitch| is within this of 90 deg (default 10 deg) */
@@ -163,6 +165,7 @@ typedef struct {
   uvac_real noise[12]; /* std dev of the measurement noise: position [m], attitude [rad] (Euler angles, or a small body rotation for a quaternion pose), nu (6) */
   int delay; /* measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY */
   long ticks; /* ticks run so far (the position in past[]) */
+  int stopped; /* 0: the plant runs; else why it stopped (UVAC_PLANT_NONFINITE, UVAC_PLANT_SURFACED): sil_run runs no tick after */
   uvac_real past[UVAC_SIL_MAX_DELAY + 1][UVAC_N_POSE + 6]; /* plant [eta, nu] at the last ticks (ring) */
   unsigned long long rng; /* state of the noise generator (xorshift64*), not 0 */
 } UVAC_PREFIX(plant);
