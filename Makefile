@@ -80,10 +80,12 @@ bench: $(STAMP) system-deps
 	$(BIN)/pip install --quiet 'pin>=3'
 	$(BIN)/python tests/bench/run_bench.py
 
-## fuzz: 50,000 cases per property (model functions, step()) and 20,000 spec mutations
-fuzz: $(STAMP)
+## fuzz: 50,000 cases per property (model functions, step()), 20,000 spec mutations and 500
+## drawn vehicles through the whole pipeline (tests/spec_space.py; about 1 h on 2 cores)
+fuzz: $(STAMP) system-deps
 	UVAC_FUZZ_CASES=50000 $(BIN)/python -m pytest -q -p no:warnings tests/test_fuzz.py
 	UVAC_FUZZ_CASES=20000 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_fuzz.py
+	UVAC_SPEC_SPACE_CASES=500 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_space.py -k drawn_specs_fly
 
 ## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/<vehicle>/longrun/report.md
 longrun: $(STAMP)

@@ -149,6 +149,13 @@ MUTANTS = (
            "flipped in its t^2 coefficient", "codegen/export/templates/allocation.c.j2",
            "3 * d - 2 * m0 - m1", "3 * d - 2 * m0 + m1", (LOOP, "-k", "command_inversion_is_exact"),
            verify=True),
+    Mutant("unused-above-8-thrusters", "export", "an unused variable in the allocation of a "
+           "vehicle with more than 8 thrusters (only an unusual spec shows it: -Werror)",
+           "codegen/export/templates/allocation.c.j2",
+           "int {{ prefix }}_allocate(const real *tau, real *f) {\n",
+           "int {{ prefix }}_allocate(const real *tau, real *f) {\n"
+           "{% if alloc.m > 8 %}  int spare;\n{% endif %}",
+           ("tests/test_spec_space.py", "-k", "drawn_specs_fly")),
     # --- the SIL's realism (thruster dynamics, delay) and the bias regressor --------------------
     Mutant("sil-lag-end-thrust", "sil", "the rigid body sees the thrust at the end of the step, "
            "not its mean under the lag", "c_runtime/src/uvac_sil.c",
