@@ -41,6 +41,10 @@ FLAGS = {
                               "a fault)"),
     "FLAG_DIAGNOSTICS_SKIPPED": (0x800, "V, L, sigma_norm and wrench_error were not computed at "
                                         "this tick (config.diagnostics_every); they read 0"),
+    "FLAG_ALLOCATION_CAPPED": (0x1000, "the constrained allocation hit its iteration cap: the "
+                                       "thrusts are its best feasible iterate (not a fault)"),
+    "FLAG_THRUSTER_FAILED": (0x2000, "measurement.failed reports a failed thruster: allocated "
+                                     "around it (out.lost_dofs: the DOFs lost)"),
 }
 FAULT_MASK = 0xFF
 FAULT_INPUT, FAULT_RANGE, FAULT_PITCH, FAULT_SETPOINT, FAULT_INTERNAL = (
@@ -49,6 +53,16 @@ FAULT_INPUT, FAULT_RANGE, FAULT_PITCH, FAULT_SETPOINT, FAULT_INTERNAL = (
 FLAG_SATURATED, FLAG_SAFE_OUTPUT, FLAG_RECOVERED, FLAG_DIAGNOSTICS_SKIPPED = (
     FLAGS[k][0] for k in ("FLAG_SATURATED", "FLAG_SAFE_OUTPUT", "FLAG_RECOVERED",
                           "FLAG_DIAGNOSTICS_SKIPPED"))
+FLAG_ALLOCATION_CAPPED, FLAG_THRUSTER_FAILED = (
+    FLAGS[k][0] for k in ("FLAG_ALLOCATION_CAPPED", "FLAG_THRUSTER_FAILED"))
+
+# the constrained allocation (box QP, docs/loop.md): the iteration cap per tick is
+# QP_ITERATIONS_PER_THRUSTER * N_THRUSTERS (an iteration: one Cholesky of the free block); a DOF
+# k is lost under a failure mask when e_k keeps a residual above RANK_TOLERANCE after the
+# projection onto the healthy columns of B_S (Gram-Schmidt, a column kept when its residual is
+# above RANK_TOLERANCE of its norm)
+QP_ITERATIONS_PER_THRUSTER = 3
+RANK_TOLERANCE = 1e-4
 
 # attitude = "quaternion": a measured or set-point quaternion with ||q|^2 - 1| above this is an
 # input (set-point) fault; within it the loop normalises q (sensor quaternions are unit to ~1e-7)
@@ -103,7 +117,9 @@ LOOP_STRUCTS = {
         ("eta", "real", "N_POSE", "NED position [m], then Euler angles [rad] (6) or the unit "
                                   "quaternion body -> NED, scalar first (7, attitude = "
                                   "quaternion)"),
-        ("nu", "real", 6, "body velocity [m/s, rad/s]")),
+        ("nu", "real", 6, "body velocity [m/s, rad/s]"),
+        ("failed", "unsigned", 1, "thrusters reported failed (bit i: thruster i in the spec's "
+                                  "order; 0: none): allocated around, commanded to zero thrust")),
     "setpoint": (
         ("x_d", "real", "N_POSE", "NED set-point [m], then Euler angles [rad] or quaternion"),),
     "output": (
@@ -116,8 +132,12 @@ LOOP_STRUCTS = {
         ("L", "real", 1, "dissipation (11), estimates as truth (see config.diagnostics_every)"),
         ("sigma_norm", "real", 1, "|sigma| of the sliding vector"),
         ("wrench_error", "real", 1, "|tau_S - (B f)_S| over the controlled DOFs [N, N m]"),
-        ("scale", "real", 1, "saturation scale s in (0, 1]"),
-        ("flags", "unsigned", 1, "UVAC_FAULT_* and UVAC_FLAG_* bits")),
+        ("scale", "real", 1, "saturation scale s in (0, 1] (1 when the box QP allocated)"),
+        ("flags", "unsigned", 1, "UVAC_FAULT_* and UVAC_FLAG_* bits"),
+        ("iterations", "int", 1, "iterations of the box QP at this tick (0: the scaled "
+                                 "pseudo-inverse allocated)"),
+        ("lost_dofs", "unsigned", 1, "controlled DOFs the healthy thrusters cannot produce "
+                                     "(bit k: DOF k, surge 0 ... yaw 5)")),
     "state": (
         ("config", "config", 1, "the config init() accepted"),
         ("sin_pitch_margin", "real", 1, "sin(config.pitch_margin), once at init()"),
@@ -130,6 +150,10 @@ LOOP_STRUCTS = {
         ("theta_hat", "real", "N_THETA_B", "parameter estimates"),
         ("f_last", "real", "N_THRUSTERS", "thrusts of the last valid tick [N] (UVAC_SAFE_HOLD)"),
         ("n_last", "real", "N_THRUSTERS", "commands of the last valid tick (UVAC_SAFE_HOLD)"),
+        ("active", "int", "N_THRUSTERS", "the box QP's working set of the last valid tick (warm "
+                                         "start): -1 at thrust_min, 1 at thrust_max, 0 free"),
+        ("failed", "unsigned", 1, "the failure mask lost_dofs was computed for"),
+        ("lost_dofs", "unsigned", 1, "the lost DOFs of that mask"),
         ("started", "int", 1, "the reference has been started"),
         ("faulted", "int", 1, "the previous tick was a fault"),
         ("ticks", "unsigned long", 1, "calls of step()")),
@@ -232,4 +256,6 @@ def manifest_section() -> dict:
     return {"dof_names": list(DOF_NAMES),
             "flags": {k: v[0] for k, v in FLAGS.items()}, "fault_mask": FAULT_MASK,
             "safe_outputs": dict(SAFE_OUTPUTS), "config_defaults": dict(LOOP_CONFIG_DEFAULTS),
-            "quaternion_tolerance": QUATERNION_TOLERANCE}
+            "quaternion_tolerance": QUATERNION_TOLERANCE,
+            "qp_iterations_per_thruster": QP_ITERATIONS_PER_THRUSTER,
+            "rank_tolerance": RANK_TOLERANCE}

@@ -113,6 +113,7 @@ static void measure(UVAC_PREFIX(plant) *p, UVAC_PREFIX(measurement) *m) {
   const uvac_real *seen = p->past[(p->ticks - back) % RING];
   uvac_real d[6];
   int i;
+  m->failed = 0; /* no failed thrusters in the SIL plant (yet) */
   for (i = 0; i < N_P; ++i) p->past[p->ticks % RING][i] = p->eta[i];
   for (i = 0; i < 6; ++i) p->past[p->ticks % RING][N_P + i] = p->nu[i];
   for (i = 0; i < 6; ++i) {

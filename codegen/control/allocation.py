@@ -3,6 +3,15 @@ monotone inverse of each thrust curve.
 
 B (6 x m) has columns [d_i; r_i x d_i]. Over the controlled DOFs S (rows of B), the minimum
 W-norm solution of B_S f = tau_S is f = W^-1 B_S^T (B_S W^-1 B_S^T)^-1 tau_S (B_S^-1 if square).
+
+The constrained allocation (``[allocation] method = "constrained"``, and every vehicle's
+re-allocation around a failed thruster) solves the box QP
+
+    min 1/2 ||W_tau^1/2 (B_S f - tau_S)||^2 + 1/2 eps f^T W f   s.t.  f_min <= f <= f_max,
+
+i.e. min 1/2 f^T H f - (G tau_S)^T f with the generation-time constants H = B_S^T W_tau B_S + eps W
+(positive definite for eps > 0) and G = B_S^T W_tau; eps = epsilon lambda_max(B_S^T W_tau B_S)
+(epsilon the spec's relative weight). The solver is the loop's (c_runtime/src/uvac_loop.c).
 """
 
 from __future__ import annotations
@@ -74,6 +83,21 @@ class Allocation:
     square: bool
     tables: dict                # model name -> InverseTable (polynomial models)
     condition: float            # condition number of B_S
+    method: str = "scale"       # "scale" | "constrained" (the spec's allocation.method)
+    priority: np.ndarray = None  # k: W_tau over the controlled DOFs
+    epsilon: float = 0.0        # absolute effort weight eps (the spec's epsilon times lambda_max)
+    H: np.ndarray = None        # m x m: B_S^T W_tau B_S + eps W
+    G: np.ndarray = None        # m x k: B_S^T W_tau (the QP's linear term is G tau_S)
+
+
+def qp_tables(B_S: np.ndarray, priority: np.ndarray, weights: np.ndarray, epsilon: float):
+    """(H, G, eps) of the box QP: H = B_S^T W_tau B_S + eps W, G = B_S^T W_tau with
+    eps = epsilon lambda_max(B_S^T W_tau B_S) (W = diag(weights), W_tau = diag(priority))."""
+    G = B_S.T * priority
+    BtWB = G @ B_S
+    eps = float(epsilon * np.linalg.eigvalsh(BtWB)[-1])
+    H = BtWB + eps * np.diag(weights)
+    return 0.5 * (H + H.T), G, eps
 
 
 def allocation(spec) -> Allocation:
@@ -99,8 +123,12 @@ def allocation(spec) -> Allocation:
             users = [u for u in spec.thrusters if u.model.name == model.name]
             tables[model.name] = _inverse_table(model, min(u.thrust_min for u in users),
                                                 max(u.thrust_max for u in users))
-    return Allocation(B, dofs, np.asarray(spec.allocation_weights, float), T, k == m, tables,
-                      float(sv[0] / sv[-1]))
+    weights = np.asarray(spec.allocation_weights, float)
+    priority = (np.ones(6) if spec.allocation_priority is None
+                else np.asarray(spec.allocation_priority, float))[list(dofs)]
+    H, G, eps = qp_tables(B_S, priority, weights, spec.allocation_epsilon)
+    return Allocation(B, dofs, weights, T, k == m, tables, float(sv[0] / sv[-1]),
+                      spec.allocation_method, priority, eps, H, G)
 
 
 def _inverse_table(model, f_lo: float, f_hi: float) -> InverseTable:

@@ -134,6 +134,7 @@ def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
     if len(samples) != 1:
         raise ValueError("reference vectors: every function needs the same number of samples")
     segments = [{"head": ", ".join([str(int(s[k])) for k in ("first", "ticks", "double_only")]
+                                   + [f"0x{int(s.get('failed', 0)):X}u"]
                                    + [str(int(s[k])) for k in SEGMENT_INTS]
                                    + [c_double(s[k]) for k in SEGMENT_REALS]),
                  "theta": ", ".join(c_double(v) for v in s["theta_hat0"])}

@@ -17,8 +17,8 @@ import casadi as ca
 
 from codegen import __version__
 from codegen import spec as specmod
-from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TOLERANCE, SAFE_OUTPUTS,
-                           manifest_section)
+from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QP_ITERATIONS_PER_THRUSTER,
+                           QUATERNION_TOLERANCE, RANK_TOLERANCE, SAFE_OUTPUTS, manifest_section)
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4
 from codegen.control.allocation import TABLE_POINTS, allocation, bisect_command
 from codegen.control.authority import authority
@@ -140,6 +140,10 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             "T_terms": [_dot_terms(row, [f"tau[{d}]" for d in alloc.dofs], lit) for row in alloc.T],
             "B_terms": [_dot_terms(row, [f"f[{j}]" for j in range(alloc.B.shape[1])], lit)
                         for row in alloc.B],
+            "method": alloc.method, "epsilon": alloc.epsilon,
+            "priority": [f"{w:g}" for w in alloc.priority],
+            "H": [[lit(v) for v in row] for row in alloc.H],
+            "G": [[lit(v) for v in row] for row in alloc.G],
             "thrust_min": [lit(t.thrust_min) for t in spec.thrusters],
             "thrust_max": [lit(t.thrust_max) for t in spec.thrusters],
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],
@@ -155,6 +159,8 @@ def allocation_manifest(spec, alloc) -> dict:
         "controlled_dofs": [DOF_NAMES[i] for i in alloc.dofs], "weights": alloc.weights.tolist(),
         "B": alloc.B.tolist(), "T": alloc.T.tolist(), "square": alloc.square,
         "condition": alloc.condition, "saturation": "direction-preserving uniform scaling",
+        "method": alloc.method, "priority": alloc.priority.tolist(), "epsilon": alloc.epsilon,
+        "epsilon_relative": spec.allocation_epsilon, "H": alloc.H.tolist(), "G": alloc.G.tolist(),
         "inverse": {"table_points": TABLE_POINTS,
                     "curves": {name: {"newton_steps": t.steps, "bound_N": t.bound,
                                       "measured_N": t.error}
@@ -276,6 +282,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
         literal_precision = precision if precision in PRECISIONS else "double"
         loop = {"flags": [{"name": k, "value": f"0x{v[0]:02X}u", "meaning": v[1]}
                           for k, v in FLAGS.items()],
+                "qp_iterations_per_thruster": QP_ITERATIONS_PER_THRUSTER,
+                "rank_tolerance": _c_literal(RANK_TOLERANCE, "double"),
                 "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
                 "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
                              for k, v in LOOP_CONFIG_DEFAULTS.items()

@@ -11,7 +11,8 @@ import numpy as np
 
 from .kinematics import DOF_NAMES
 
-__all__ = ["allocation_matrix", "min_norm_allocation", "saturate", "thrust", "command"]
+__all__ = ["allocation_matrix", "min_norm_allocation", "box_qp_allocation", "lost_dofs",
+           "saturate", "thrust", "command"]
 
 
 def _dof_indices(dofs) -> list[int]:
@@ -86,6 +87,102 @@ def min_norm_allocation(B, dofs, weights, tau) -> np.ndarray:
         x = np.linalg.solve(A, rhs)
         x = x + np.linalg.solve(A, rhs - A @ x)     # iterative refinement
     return x[:m].copy()
+
+
+def _stacked(B, dofs, weights, priority, epsilon):
+    """(A, row weights sqrt(W_tau) over S, index) of the stacked least-squares form of the
+    allocation QP: A = [W_tau^1/2 B_S; sqrt(eps) W^1/2], eps = epsilon lambda_max(B_S^T W_tau B_S)."""
+    idx = _dof_indices(dofs)
+    B_S = np.asarray(B, dtype=float)[idx, :]
+    wt = np.asarray(priority, dtype=float).reshape(-1)
+    wt = wt[idx] if wt.shape == (6,) else wt
+    w = np.asarray(weights, dtype=float).reshape(-1)
+    eps = float(epsilon) * float(np.linalg.eigvalsh(B_S.T @ (wt[:, None] * B_S))[-1])
+    A = np.vstack([np.sqrt(wt)[:, None] * B_S, np.diag(np.sqrt(eps * w))])
+    return A, np.sqrt(wt), idx
+
+
+def box_qp_allocation(B, dofs, weights, priority, epsilon, tau, lo, hi) -> np.ndarray:
+    """The thrusts of the constrained allocation:
+
+    .. math:: \min_f \tfrac12 \|W_\tau^{1/2}(B_S f - \tau_S)\|^2 + \tfrac12 \epsilon f^T W f
+              \quad \text{s.t.} \quad lo \le f \le hi
+
+    with :math:`\epsilon` = ``epsilon`` times the largest eigenvalue of
+    :math:`B_S^T W_\tau B_S`, solved as the bounded least-squares problem
+    min ||A f - b|| (A = [W_tau^1/2 B_S; sqrt(eps) W^1/2], b = [W_tau^1/2 tau_S; 0]) by
+    scipy's BVLS (Stark and Parker), a different algorithm from the C's primal active set on the
+    normal equations; then its active set is re-solved by a QR least-squares step and accepted
+    when the result keeps the bounds and the KKT signs. ``lo == hi`` pins a thruster (a failed
+    one: [0, 0]). ``priority`` is per DOF (6, SNAME order) or over ``dofs``.
+    """
+    try:
+        from scipy.optimize import lsq_linear
+    except ImportError as exc:   # a test-only dependency (pyproject.toml [test])
+        raise ImportError("the oracle's constrained allocation needs scipy "
+                          "(pip install -e '.[test]')") from exc
+    A, sw, idx = _stacked(B, dofs, weights, priority, epsilon)
+    m = A.shape[1]
+    tau = np.asarray(tau, dtype=float).reshape(-1)
+    tau_S = tau[idx] if tau.shape == (6,) else tau
+    b = np.r_[sw * tau_S, np.zeros(m)]
+    lo = np.asarray(lo, dtype=float).reshape(m)
+    hi = np.asarray(hi, dtype=float).reshape(m)
+    if not np.all(lo <= hi):
+        raise ValueError(f"box_qp_allocation: lo <= hi is required (got {lo} and {hi})")
+    if not (np.all(np.isfinite(b)) and np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+        return np.full(m, np.nan)
+    f = lo.copy()
+    free = lo < hi
+    if np.any(free):
+        r = b - A[:, ~free] @ lo[~free]
+        res = lsq_linear(A[:, free], r, bounds=(lo[free], hi[free]), method="bvls", tol=1e-15,
+                         max_iter=100 * m)
+        f[free] = np.clip(res.x, lo[free], hi[free])
+        f = _polish(A, b, f, lo, hi)
+    return f
+
+
+def _polish(A, b, f, lo, hi):
+    """Re-solve the free thrusters of f's active set (thrusters at a bound within 1e-9 of their
+    range) by a least-squares step; keep it when it stays in the box and the multipliers of
+    the bounds have the KKT signs (gradient >= 0 at lo, <= 0 at hi, within rounding)."""
+    span = np.maximum(hi - lo, 1e-300)
+    at_lo = (f - lo) <= 1e-9 * span
+    at_hi = ((hi - f) <= 1e-9 * span) & ~at_lo
+    free = ~(at_lo | at_hi)
+    g = f.copy()
+    g[at_lo], g[at_hi] = lo[at_lo], hi[at_hi]
+    if np.any(free):
+        r = b - A[:, ~free] @ g[~free]
+        g[free] = np.linalg.lstsq(A[:, free], r, rcond=None)[0]
+    grad = A.T @ (A @ g - b)
+    tol = 1e-9 * (np.abs(A.T @ b).max() + 1e-300)
+    ok = (np.all(g >= lo) and np.all(g <= hi) and np.all(grad[at_lo & (lo < hi)] >= -tol)
+          and np.all(grad[at_hi & (lo < hi)] <= tol))
+    return g if ok else f
+
+
+def lost_dofs(B, dofs, failed, tolerance: float = 1e-4) -> int:
+    """Mask of the controlled DOFs (bit k: DOF k, SNAME order) that the thrusters not in the
+    mask ``failed`` (bit i: thruster i) cannot produce: DOF k is lost when e_k leaves a residual
+    above ``tolerance`` after its projection onto the range of the healthy columns of B_S (by
+    an SVD here, rank where singular values exceed ``tolerance`` of the largest)."""
+    idx = _dof_indices(dofs)
+    B_S = np.asarray(B, dtype=float)[idx, :]
+    healthy = [i for i in range(B_S.shape[1]) if not (int(failed) >> i) & 1]
+    if not healthy:
+        return sum(1 << k for k in idx)
+    U, s, _ = np.linalg.svd(B_S[:, healthy])
+    r = int(np.sum(s > tolerance * s[0])) if s[0] > 0 else 0
+    Ur = U[:, :r]
+    lost = 0
+    for j, k in enumerate(idx):
+        e = np.zeros(len(idx))
+        e[j] = 1.0
+        if np.linalg.norm(e - Ur @ (Ur.T @ e)) > tolerance:
+            lost |= 1 << k
+    return lost
 
 
 def saturate(f, f_min, f_max):

@@ -167,6 +167,9 @@ class ControllerSetup:
     vehicle: Vehicle = field(repr=False, default=None)
     loop: dict = field(repr=False, default=None)   # manifest "loop": flag bits, config defaults
     attitude: str = "euler"                         # control.attitude: "euler" | "quaternion"
+    method: str = "scale"                           # allocation.method: "scale" | "constrained"
+    priority: np.ndarray = None                     # W_tau per DOF (6, SNAME order)
+    epsilon: float = 1e-3                           # allocation.epsilon (relative)
 
 
 def controller_setup(spec_path: str | Path, base_names: Sequence[str],
@@ -199,7 +202,8 @@ def controller_setup(spec_path: str | Path, base_names: Sequence[str],
         omega=np.asarray(c["omega"], dtype=float), zeta=np.asarray(c["zeta"], dtype=float),
         projection=bool(c.get("projection", False)), scale=scale, gamma=gamma, lower=lower,
         upper=upper, thrusters=[dict(t) for t in v.thrusters], dofs=v.dofs, weights=v.weights,
-        vehicle=v, attitude=str(c.get("attitude", "euler")))
+        vehicle=v, attitude=str(c.get("attitude", "euler")), method=v.method,
+        priority=v.priority, epsilon=v.epsilon)
 
 
 def canonical_theta_names(D_L_full: bool) -> list[str]:

@@ -24,7 +24,8 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from .allocation import _dof_indices, allocation_matrix, command, min_norm_allocation, saturate
+from .allocation import (_dof_indices, allocation_matrix, box_qp_allocation, command, lost_dofs,
+                         min_norm_allocation, saturate)
 from .attitude import attitude
 from .law import adaptation, control_law, lyapunov
 
@@ -126,6 +127,11 @@ class OracleLoop:
         self.f_max = np.array([float(t["thrust_max"]) for t in self.thrusters])
         self.n_min = np.array([float(t["model"]["n_min"]) for t in self.thrusters])
         self.n_max = np.array([float(t["model"]["n_max"]) for t in self.thrusters])
+        self.method = str(getattr(setup, "method", "scale"))
+        self.priority = (np.ones(6) if getattr(setup, "priority", None) is None
+                         else np.asarray(setup.priority, dtype=float))
+        self.epsilon = float(getattr(setup, "epsilon", 1e-3))
+        self.rank_tolerance = float(setup.loop.get("rank_tolerance", 1e-4))
 
         th0 = self.config["theta_hat0"]
         th0 = self.theta_nominal if th0 is None else np.asarray(th0, dtype=float).reshape(-1)
@@ -147,6 +153,8 @@ class OracleLoop:
         self.f_last = np.zeros(self.m)
         self.n_last = np.zeros(self.m)
         self.ticks = 0
+        self.failed = 0          # the failure mask of the last tick and its lost DOFs
+        self.lost = 0
 
     # -- one tick -----------------------------------------------------------------------------
     def check_inputs(self, eta, nu, x_d) -> int:
@@ -166,24 +174,53 @@ class OracleLoop:
             flags |= self.bits["FAULT_SETPOINT"]
         return flags
 
+    def _failed_bits(self) -> int:
+        return self.bits["FLAG_THRUSTER_FAILED"] if self.failed else 0
+
     def _safe(self, flags: int) -> dict:
         self.restart_pending = True
+        off = self._off()
         if self.config["safe_output"] == "hold":
-            f, n = self.f_last.copy(), self.n_last.copy()
+            f, n = np.where(off, 0.0, self.f_last), np.where(off, 0.0, self.n_last)
         else:
             f, n = np.zeros(self.m), np.zeros(self.m)
         return {"tau": np.zeros(6), "tau_achieved": self.B @ f, "f": f, "n": n,
                 "V": 0.0, "L": 0.0, "sigma_norm": 0.0, "wrench_error": 0.0, "scale": 1.0,
-                "flags": int(flags | self.bits["FLAG_SAFE_OUTPUT"])}
+                "lost_dofs": self.lost,
+                "flags": int(flags | self.bits["FLAG_SAFE_OUTPUT"] | self._failed_bits())}
 
-    def step(self, eta, nu, x_d) -> dict:
-        """One control tick. Returns ``tau`` (6), ``tau_achieved`` (6, B f), ``f`` (m, after
+    def _off(self) -> np.ndarray:
+        """Per thruster: reported failed at this tick."""
+        return np.array([(self.failed >> i) & 1 == 1 for i in range(self.m)])
+
+    def allocate(self, tau):
+        """(f, scale, saturated) of steps 5-6: the box QP (method "constrained", or any failed
+        thruster: its box [0, 0]) or the pseudo-inverse (22) and the uniform scaling."""
+        off = self._off()
+        if self.method == "constrained" or off.any():
+            lo, hi = np.where(off, 0.0, self.f_min), np.where(off, 0.0, self.f_max)
+            f = box_qp_allocation(self.B, self.dofs, self.weights, self.priority, self.epsilon,
+                                  tau, lo, hi)
+            span = np.maximum(self.f_max - self.f_min, 1.0)
+            at_bound = (np.abs(f - lo) <= 1e-9 * span) | (np.abs(hi - f) <= 1e-9 * span)
+            return f, 1.0, bool(np.any(at_bound & ~off))
+        f_sat, s = saturate(min_norm_allocation(self.B, self.dofs, self.weights, tau),
+                            self.f_min, self.f_max)
+        return f_sat, s, s < 1.0
+
+    def step(self, eta, nu, x_d, failed: int = 0) -> dict:
+        """One control tick. ``failed``: the measurement's mask of failed thrusters (bit i:
+        thruster i). Returns ``tau`` (6), ``tau_achieved`` (6, B f), ``f`` (m, after
         saturation), ``n`` (m), ``V``, ``L``, ``sigma_norm``, ``wrench_error``, ``scale``,
-        ``flags`` (int)."""
+        ``lost_dofs`` (int), ``flags`` (int)."""
         eta = np.array(eta, dtype=float).reshape(self.POSE)
         nu = np.array(nu, dtype=float).reshape(6)
         x_d = np.array(x_d, dtype=float).reshape(self.POSE)
         self.ticks += 1
+        failed = int(failed) & ((1 << self.m) - 1)       # bits beyond the thrusters ignored
+        if failed != self.failed:
+            self.failed = failed
+            self.lost = lost_dofs(self.B, self.dofs, failed, self.rank_tolerance)
         every = self.config["diagnostics_every"]
         diagnose = every > 0 and self.ticks % every == 0
 
@@ -217,11 +254,10 @@ class OracleLoop:
                     theta_new = np.minimum(np.maximum(theta_new, self.lower), self.upper)
             else:
                 theta_new = theta_hat.copy()
-            # 5. allocation (22) over the controlled DOFs
-            f_alloc = min_norm_allocation(self.B, self.dofs, self.weights, tau)
-            # 6. saturation
-            f_sat, s = saturate(f_alloc, self.f_min, self.f_max)
-            if s < 1.0:
+            # 5. allocation (22) over the controlled DOFs; 6. saturation (or the box QP)
+            f_sat, s, saturated = self.allocate(tau)
+            f_alloc = f_sat
+            if saturated:
                 flags |= self.bits["FLAG_SATURATED"]
             tau_achieved = self.B @ f_sat
             # 7. command inversion
@@ -241,6 +277,7 @@ class OracleLoop:
         if not finite:
             return self._safe(self.bits["FAULT_INTERNAL"])
         n = np.minimum(np.maximum(n, self.n_min), self.n_max)
+        n[self._off()] = 0.0          # a failed thruster: the zero-thrust command
 
         # commit
         self.x_r, self.xr_dot, self.xr_ddot = x_r, xr_dot, xr_ddot
@@ -249,7 +286,8 @@ class OracleLoop:
         self.restart_pending = False
         self.f_last, self.n_last = f_sat.copy(), n.copy()
         return {"tau": tau.copy(), "tau_achieved": tau_achieved, "f": f_sat.copy(), "n": n,
-                **diag, "scale": s, "flags": int(flags)}
+                **diag, "scale": s, "lost_dofs": self.lost,
+                "flags": int(flags | self._failed_bits())}
 
     def _diagnostics(self, law, eta, nu, x_r, xr_dot, theta_hat, wrench_gap) -> dict:
         """V (12), L (11) with the estimate as truth, |sigma|, |tau - B f| over the controlled DOFs."""

@@ -68,6 +68,9 @@ class Vehicle:
     dofs: tuple
     weights: np.ndarray
     control: dict | None
+    method: str = "scale"          # allocation.method: "scale" | "constrained"
+    priority: np.ndarray = None    # allocation.priority: W_tau per DOF (6, SNAME order)
+    epsilon: float = 1e-3          # allocation.epsilon (relative; docs/spec.md's default)
 
     @property
     def W(self) -> float:
@@ -149,11 +152,16 @@ def read_vehicle(path: str | Path) -> Vehicle:
     alloc = data.get("allocation", {})
     dofs = tuple(sorted(DOF_NAMES.index(d) for d in alloc.get("controlled_dofs", DOF_NAMES)))
     weights = np.asarray(alloc.get("weights", [1.0] * len(thrusters)), dtype=float)
+    priority = np.ones(6)
+    for dof, w in alloc.get("priority", {}).items():
+        priority[DOF_NAMES.index(dof)] = float(w)
     return Vehicle(
         name=data["vehicle"]["name"], mass=mass, r_g=r_g, inertia_co=inertia, M_A=M_A, D_L=D_L,
         D_L_full=D_L_full, d_Q=d_Q, rho=float(rs["rho"]), g=float(rs["g"]),
         volume=float(rs["volume"]), r_b=_array(rs["r_b"], (3,), "restoring.r_b"),
-        thrusters=tuple(thrusters), dofs=dofs, weights=weights, control=data.get("control"))
+        thrusters=tuple(thrusters), dofs=dofs, weights=weights, control=data.get("control"),
+        method=str(alloc.get("method", "scale")), priority=priority,
+        epsilon=float(alloc.get("epsilon", 1e-3)))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -19,7 +19,8 @@ from codegen.spec.readers import _check_keys, _fmt, _frozen, _hint, _is_list, _P
 from codegen.spec.schema import _KEYS, _TABLES, DEFAULT_VEHICLE
 from codegen.spec.tables import (_parse_added_mass, _parse_damping, _parse_restoring,
                                      _parse_rigid_body, _parse_units, _parse_vehicle)
-from codegen.spec.thrusters import _parse_allocation, _parse_thrust_model, _parse_thrusters
+from codegen.spec.thrusters import (_parse_allocation, _parse_allocation_method, _parse_thrust_model,
+                                   _parse_thrusters)
 from codegen.spec.types import VehicleSpec
 
 if sys.version_info >= (3, 11):
@@ -95,6 +96,8 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
     if "thrusters" in data:
         thrusters, poses = _parse_thrusters(p, data["thrusters"], models)
     dofs, weights = _parse_allocation(p, top("allocation"), len(thrusters))
+    method, priority, epsilon = _parse_allocation_method(p, top("allocation"), dofs,
+                                                         len(thrusters))
     if poses is not None and dofs is not None:
         _check_rank(p, poses, dofs)
     control = _parse_control(p, top("control"), D_L_diag if D_L is not None else None)
@@ -107,7 +110,8 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
         M_A=_frozen(M_A), M_A_diagonal=M_A_diag, D_L=_frozen(D_L), D_L_diagonal=D_L_diag,
         d_Q=_frozen(d_Q), rho=rho, g=g, volume=volume, r_b=_frozen(r_b),
         thrusters=tuple(thrusters), controlled_dofs=dofs, allocation_weights=_frozen(weights),
-        data=_canonical(data), control=control,
+        data=_canonical(data), control=control, allocation_method=method,
+        allocation_priority=_frozen(priority), allocation_epsilon=epsilon,
         source=source if source is not None else dump_toml(data))
 
 

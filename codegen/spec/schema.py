@@ -14,6 +14,9 @@ SI_UNITS = {"length": "m", "mass": "kg", "time": "s", "angle": "rad", "force": "
             "body_frame": "x forward, y starboard, z down (SNAME)", "earth_frame": "NED"}
 THRUST_KINDS = ("polynomial", "quadratic")
 ATTITUDES = ("euler", "quaternion")                       # control.attitude
+ALLOCATION_METHODS = ("scale", "constrained")             # allocation.method (first: default)
+DEFAULT_EPSILON = 1e-3     # allocation.epsilon: effort weight relative to lambda_max(B_S^T W_tau B_S)
+MAX_CONSTRAINED_THRUSTERS = 12   # allocation.method = "constrained": the box QP's largest size
 ADAPT_GROUPS = ("mass", "damping", "restoring", "bias")   # groups of the base parameter set
 DEFAULT_ADAPT = ("mass", "damping", "restoring")          # adapted when `adapt` is not given
 
@@ -36,7 +39,7 @@ _KEYS = {
     "polynomial": (("kind", "powers", "coefficients"), _DYNAMICS_KEYS),
     "quadratic": (("kind", "K"), _DYNAMICS_KEYS),
     "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
-    "allocation": ((), ("controlled_dofs", "weights")),
+    "allocation": ((), ("controlled_dofs", "weights", "method", "priority", "epsilon")),
     "control": (("period", "R", "q1", "q2", "omega", "zeta"),
                 ("adapt", "K_theta", "projection", "bounds_percent", "bounds", "attitude")),
 }

@@ -9,7 +9,8 @@ import numpy as np
 from codegen.facts import DOF_NAMES
 from codegen.spec.readers import (_check_keys, _fmt, _frozen, _get_number,
                                       _get_vector, _hint, _is_list, _number, _vector)
-from codegen.spec.schema import _DYNAMICS_KEYS, _GRID, _KEYS, _THRUSTER_NAME, _UNIT_TOL, THRUST_KINDS
+from codegen.spec.schema import (ALLOCATION_METHODS, DEFAULT_EPSILON, MAX_CONSTRAINED_THRUSTERS,
+                                 _DYNAMICS_KEYS, _GRID, _KEYS, _THRUSTER_NAME, _UNIT_TOL, THRUST_KINDS)
 from codegen.spec.types import Thruster, ThrustModel
 
 
@@ -216,3 +217,56 @@ def _parse_allocation(p, t, n_thrusters):
             vals = [_number(p, x, f"{w}[{i}]", positive=True) for i, x in enumerate(v)]
             weights = None if None in vals else np.array(vals)
     return dofs, weights
+
+
+def _parse_allocation_method(p, t, dofs, n_thrusters):
+    """(method, priority, epsilon) of [allocation]: the allocator ("scale": the pseudo-inverse
+    (22) and uniform scaling; "constrained": the box QP of docs/loop.md), the per-DOF priority
+    weights W_tau (6, SNAME order, 1 where not given) and the relative effort weight epsilon."""
+    method, priority, epsilon = ALLOCATION_METHODS[0], np.ones(6), DEFAULT_EPSILON
+    if t is None:
+        return method, priority, epsilon
+    if "method" in t:
+        v = t["method"]
+        if v not in ALLOCATION_METHODS:
+            p.add("allocation.method", f"must be one of {', '.join(map(repr, ALLOCATION_METHODS))}"
+                                       f" (got {_fmt(v)}){_hint(str(v), ALLOCATION_METHODS)}")
+            method = None
+        else:
+            method = v
+    if method == "constrained" and n_thrusters > MAX_CONSTRAINED_THRUSTERS:
+        p.add("allocation.method", f'"constrained" solves a box QP of at most '
+                                   f"{MAX_CONSTRAINED_THRUSTERS} thrusters (got {n_thrusters}); "
+                                   'use "scale"')
+    if "priority" in t:
+        v, w = t["priority"], "allocation.priority"
+        if not isinstance(v, dict):
+            p.add(w, "must be a table of DOF names to weights > 0, e.g. "
+                     f"{{heave = 100.0, roll = 100.0}} (got {_fmt(v)})")
+            priority = None
+        else:
+            for key, x in v.items():
+                if key not in DOF_NAMES:
+                    p.add(f"{w}.{key}", f"unknown DOF{_hint(key, DOF_NAMES)}; valid: "
+                                        f"{', '.join(DOF_NAMES)}")
+                    priority = None
+                    continue
+                if dofs is not None and DOF_NAMES.index(key) not in dofs:
+                    p.add(f"{w}.{key}", "must name a controlled DOF (allocation.controlled_dofs): "
+                                        "the allocation ignores the others")
+                    priority = None
+                    continue
+                val = _number(p, x, f"{w}.{key}", positive=True)
+                if val is None:
+                    priority = None
+                elif priority is not None:
+                    priority[DOF_NAMES.index(key)] = val
+    if "epsilon" in t:
+        val = _number(p, t["epsilon"], "allocation.epsilon", positive=True)
+        if val is not None and val > 1:
+            p.add("allocation.epsilon", f"must be in (0, 1] (relative to the largest eigenvalue "
+                                        f"of B_S^T W_tau B_S; got {val:g}): above 1 the effort "
+                                        "outweighs the wrench")
+            val = None
+        epsilon = val
+    return method, priority, epsilon

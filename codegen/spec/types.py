@@ -137,6 +137,9 @@ class VehicleSpec:
     data: dict
     control: ControlSpec | None = None
     source: str | None = None   # the file's text, copied verbatim into generated/<vehicle>/spec.toml
+    allocation_method: str = "scale"        # "scale" (pseudo-inverse + scaling) | "constrained"
+    allocation_priority: np.ndarray = None  # W_tau per DOF, SNAME order (6; 1 where not given)
+    allocation_epsilon: float = 1e-3        # effort weight, relative to lambda_max(B_S^T W_tau B_S)
 
     @property
     def W(self) -> float:

@@ -49,6 +49,13 @@ EULER_SEGMENTS = (
     # on the order of its sums, which is not the law's meaning
     ("internal fault, limits opened, hold", 20, True, dict(OPEN, safe_output="hold"),
      [0.3, -0.2, 1.5, 0.05, -0.04, 0.6], {0: [0.5, -0.5, 2.0, 0.0, 0.0, 0.8]}, {10: HUGE}),
+    # measurement.failed = thruster 0 at every tick (config key "failed", the measurement's): the
+    # box QP allocates around it, its command is zero, FLAG_THRUSTER_FAILED at every tick; a
+    # fault on the way (hold keeps the failed thruster at zero)
+    FAILED_SEGMENT := ("thruster 0 failed, hold", 40, False,
+                       {"failed": 1, "start_at_setpoint": True, "safe_output": "hold"},
+                       [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], {0: [1.0, -0.8, 1.6, 0.0, 0.0, 0.7]},
+                       {20: [("nu", 3, NAN)]}),
 )
 
 
@@ -109,6 +116,9 @@ QUATERNION_SEGMENTS = (
     # as the Euler segment: one tick beyond float's range with the range limits opened
     ("internal fault, limits opened, hold", 20, True, dict(OPEN, safe_output="hold"),
      pose([0.3, -0.2, 1.5], [3, -2, 34]), {0: pose([0.5, -0.5, 2.0], [0, 0, 46])}, {10: HUGE}),
+    # as the Euler segment: thruster 0 failed at every tick
+    (FAILED_SEGMENT[0], FAILED_SEGMENT[1], False, FAILED_SEGMENT[3], pose([0.0, 0.0, 1.0], [0, 0, 0]),
+     {0: pose([1.0, -0.8, 1.6], [0, 0, 40.1])}, FAILED_SEGMENT[6]),
 )
 
 

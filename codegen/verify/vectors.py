@@ -155,8 +155,9 @@ def _corrupt(row, pose: int, faults) -> None:
             row[offsets[what] + i] = value
 
 
-def _segment(setup, step_plant, ticks, config, eta0, setpoints, faults):
-    """Closed loop of the oracle's tick and plant: (inputs, outputs, flags) per tick."""
+def _segment(setup, step_plant, ticks, config, eta0, setpoints, faults, failed=0):
+    """Closed loop of the oracle's tick and plant: (inputs, outputs, flags) per tick; ``failed``
+    the measurement's mask of failed thrusters at every tick."""
     loop = oracle.OracleLoop(setup, config)
     B = oracle.allocation_matrix(setup.thrusters)
     x = np.r_[np.asarray(eta0, dtype=float), np.zeros(6)]
@@ -167,7 +168,8 @@ def _segment(setup, step_plant, ticks, config, eta0, setpoints, faults):
         row = np.r_[f32(x), f32(x_d)]              # what a float sensor and planner deliver
         _corrupt(row, loop.POSE, faults.get(k, ()))
         with np.errstate(all="ignore"):
-            out = loop.step(row[:loop.POSE], row[loop.POSE:loop.POSE + 6], row[loop.POSE + 6:])
+            out = loop.step(row[:loop.POSE], row[loop.POSE:loop.POSE + 6], row[loop.POSE + 6:],
+                            failed)
         inputs.append(row)
         outputs.append(np.r_[out["tau"], out["n"], out["scale"]])
         flags.append(out["flags"])
@@ -185,9 +187,11 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
     notes = [scripts.NOTE] if _quaternion(manifest) else []
     for name, ticks, double_only, config, eta0, setpoints, faults in scripts.SEGMENTS[setup.attitude]:
         cfg = dict(config, theta_hat0=theta_hat0)
-        ins, outs, fl = _segment(setup, step_plant, ticks, cfg, eta0, setpoints, faults)
+        failed = int(cfg.pop("failed", 0))     # the measurement's, not the loop config's
+        ins, outs, fl = _segment(setup, step_plant, ticks, cfg, eta0, setpoints, faults, failed)
         full = oracle.OracleLoop(setup, cfg).config
         seg = {"first": len(inputs), "ticks": ticks, "double_only": int(double_only),
+               "failed": failed,
                "theta_hat0": theta_hat0,
                **{k: full[k] for k in SEGMENT_REALS},
                **{k: int(manifest["loop"]["safe_outputs"][full[k]]) if k == "safe_output"
