@@ -89,7 +89,7 @@ static uvac_real qp_objective(const uvac_real *g, const uvac_real *x) {
 int UVAC_PREFIX(allocate_qp)(const uvac_real *tau, const uvac_real *lo, const uvac_real *hi,
                              int max_iterations, int *active, uvac_real *f, int *iterations) {
   uvac_real g[N_F], x[N_F], sub[N_F], scale_g = 0, scale_h = 0, tol;
-  int idx[N_F], i, j, nf, it = 0, optimal = 0;
+  int idx[N_F], i, j, nf, it = 0, optimal = 0, released = -1;
   for (i = 0; i < N_F; ++i) {
     g[i] = 0;
     for (j = 0; j < N_K; ++j) g[i] += UVAC_PREFIX(alloc_G)[i * N_K + j] * tau[UVAC_PREFIX(controlled_dofs)[j]];
@@ -140,6 +140,12 @@ int UVAC_PREFIX(allocate_qp)(const uvac_real *tau, const uvac_real *lo, const uv
         i = idx[block];
         active[i] = sub[block] < x[i] ? -1 : 1;
         x[i] = active[i] < 0 ? lo[i] : hi[i];
+        /* the thruster just released, back at once without a step: its multiplier's sign was
+         * rounding (the bound is where the optimum is, to the precision): stop, not cycle */
+        if (i == released && alpha == 0) {
+          optimal = 1;
+          break;
+        }
         continue;
       }
       optimal = 1;
@@ -160,6 +166,7 @@ int UVAC_PREFIX(allocate_qp)(const uvac_real *tau, const uvac_real *lo, const uv
       }
       if (release < 0) break;
       active[release] = 0;
+      released = release;
       optimal = 0;
     }
   }

@@ -20,7 +20,8 @@ from codegen.errors import CLibError
 from codegen.export.loop_interface import interface_sizes
 from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,  # noqa: F401
                            FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT,
-                           FLAG_SATURATED, LOG_ROW, LOOP_STRUCTS, RUNTIME_DIR, SAFE_OUTPUTS,
+                           FLAG_SATURATED, LOG_ROW, LOOP_STRUCTS, QP_ITERATIONS_PER_THRUSTER,
+                           RUNTIME_DIR, SAFE_OUTPUTS,
                            SIL_MAX_DELAY, count_dims)
 
 # the table's scalar C types ("real" is the precision's); on LP64, ctypes' c_ulonglong is c_ulong
@@ -122,6 +123,9 @@ class LoopLibrary:
         self._wrench = self._fn(f"{p}_wrench", None, [PR, PR])
         self._to_command = self._fn(f"{p}_thrust_to_command", None, [PR, PR])
         self._to_thrust = self._fn(f"{p}_command_to_thrust", None, [PR, PR])
+        PI = P(ctypes.c_int)
+        self._allocate_qp = self._fn(f"{p}_allocate_qp", ctypes.c_int,
+                                     [PR, PR, PR, ctypes.c_int, PI, PR, PI])
 
     def _fn(self, name, restype, argtypes):
         try:
@@ -168,14 +172,29 @@ class LoopLibrary:
             raise CLibError(f"{self.prefix}_init: {self._config_error(rc).decode()}")
         return state
 
-    def step(self, state, eta, nu, x_d) -> dict:
+    def step(self, state, eta, nu, x_d, failed: int = 0) -> dict:
+        """One tick; ``failed`` the measurement's mask of failed thrusters (bit i: thruster i)."""
         m, sp, out = self.Measurement(), self.Setpoint(), self.Output()
         m.eta[:], m.nu[:], sp.x_d[:] = list(map(float, eta)), list(map(float, nu)), list(map(float, x_d))
+        m.failed = int(failed)
         self._step(ctypes.byref(state), ctypes.byref(m), ctypes.byref(sp), ctypes.byref(out))
         res = {k: np.array(getattr(out, k)[:]) for k in ("tau", "tau_achieved", "f", "n")}
         res.update({k: float(getattr(out, k)) for k in ("V", "L", "sigma_norm", "wrench_error", "scale")})
-        res["flags"] = int(out.flags)
+        res.update(flags=int(out.flags), iterations=int(out.iterations), lost_dofs=int(out.lost_dofs))
         return res
+
+    def allocate_qp(self, tau, lo, hi, active=None, max_iterations: int | None = None) -> dict:
+        """The loop's box QP (uvac_loop.h allocate_qp): ``f`` (m), ``rc`` (0 optimum, 1 cap, -1
+        refused), ``iterations``, ``active`` (the final working set); ``active`` in: the warm
+        start (default all free), ``max_iterations`` (default the loop's, 3 N)."""
+        (_, pt), (_, plo), (_, phi) = self._vec(tau, 6), self._vec(lo, self.m), self._vec(hi, self.m)
+        (f, pf) = self._out(self.m)
+        act = (ctypes.c_int * self.m)(*([0] * self.m if active is None else [int(a) for a in active]))
+        it = ctypes.c_int()
+        cap = QP_ITERATIONS_PER_THRUSTER * self.m if max_iterations is None else int(max_iterations)
+        rc = self._allocate_qp(pt, plo, phi, cap, act, pf, ctypes.byref(it))
+        return {"f": f.astype(float), "rc": int(rc), "iterations": int(it.value),
+                "active": list(act)}
 
     # -- allocation (generated) ---------------------------------------------------------------
     def _vec(self, x, n):

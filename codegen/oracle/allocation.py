@@ -103,7 +103,7 @@ def _stacked(B, dofs, weights, priority, epsilon):
 
 
 def box_qp_allocation(B, dofs, weights, priority, epsilon, tau, lo, hi) -> np.ndarray:
-    """The thrusts of the constrained allocation:
+    r"""The thrusts of the constrained allocation:
 
     .. math:: \min_f \tfrac12 \|W_\tau^{1/2}(B_S f - \tau_S)\|^2 + \tfrac12 \epsilon f^T W f
               \quad \text{s.t.} \quad lo \le f \le hi

@@ -85,7 +85,7 @@ MUTANTS = (
            "t = t < UVAC_PREFIX(theta_b_lower)[i] ? UVAC_PREFIX(theta_b_lower)[i] : t;",
            "", ("tests/test_variety.py", "-k", "tick_by_tick")),
     Mutant("safe-hold-gives-zero", "loop", "SAFE_HOLD outputs zero thrust instead of the last",
-           "c_runtime/src/uvac_loop.c", "out->f[i] = hold ? st->f_last[i] : 0;",
+           "c_runtime/src/uvac_loop.c", "out->f[i] = on ? st->f_last[i] : 0;",
            "out->f[i] = 0;", (LOOP, "-k", "fault_injection")),
     Mutant("euler-step-doubled", "loop", "adaptation Euler step of two periods",
            "c_runtime/src/uvac_loop.c", "uvac_real t = theta + UVAC_PERIOD * rate;",
