@@ -25,6 +25,208 @@ static void copy(uvac_real *dst, const uvac_real *src, int n) {
   memcpy(dst, src, (size_t)n * sizeof *dst);
 }
 
+/* ---- the box QP of the constrained allocation (docs/loop.md, "Constrained allocation") ------
+ * min 1/2 f^T H f - g^T f subject to lo <= f <= hi, g = G tau_S, H positive definite (generated
+ * constants UVAC_PREFIX(alloc_H), alloc_G). A primal active-set method over bounded variables:
+ * every iterate is feasible and the objective never rises, so the iterate at the cap is the best
+ * one found. An iteration is one solve of the free block by Cholesky (stack arrays of N_F^2). */
+#define N_K UVAC_N_CONTROLLED
+#define H_(i, j) UVAC_PREFIX(alloc_H)[(i) * N_F + (j)]
+
+/* H_FF x = b over the free thrusters idx[0..nf-1], b overwritten by x; -1 for a pivot that is
+ * not > 0 (H is positive definite: only rounding or a NaN gets there) */
+static int solve_free(const int *idx, int nf, uvac_real *b) {
+  uvac_real L[N_F * N_F];
+  int i, j, k;
+  for (j = 0; j < nf; ++j) {
+    uvac_real d = H_(idx[j], idx[j]);
+    for (k = 0; k < j; ++k) d -= L[j * N_F + k] * L[j * N_F + k];
+    if (!(d > 0)) return -1;
+    L[j * N_F + j] = d = UVAC_SQRT(d);
+    for (i = j + 1; i < nf; ++i) {
+      uvac_real s = H_(idx[i], idx[j]);
+      for (k = 0; k < j; ++k) s -= L[i * N_F + k] * L[j * N_F + k];
+      L[i * N_F + j] = s / d;
+    }
+  }
+  for (i = 0; i < nf; ++i) {           /* L y = b */
+    for (k = 0; k < i; ++k) b[i] -= L[i * N_F + k] * b[k];
+    b[i] /= L[i * N_F + i];
+  }
+  for (i = nf - 1; i >= 0; --i) {      /* L^T x = y */
+    for (k = i + 1; k < nf; ++k) b[i] -= L[k * N_F + i] * b[k];
+    b[i] /= L[i * N_F + i];
+  }
+  return 0;
+}
+
+/* the minimiser over the free thrusters (active[i] == 0) with the others at their bounds x:
+ * H_FF x_F = g_F - H_FA x_A; x_F into sub[0..nf-1], their indices into idx */
+static int subproblem(const uvac_real *g, const uvac_real *x, const int *active, int *idx,
+                      uvac_real *sub, int *nf) {
+  int i, j, n = 0;
+  for (i = 0; i < N_F; ++i) {
+    if (active[i]) continue;
+    sub[n] = g[i];
+    for (j = 0; j < N_F; ++j)
+      if (active[j]) sub[n] -= H_(i, j) * x[j];
+    idx[n++] = i;
+  }
+  *nf = n;
+  return solve_free(idx, n, sub);
+}
+
+static uvac_real qp_objective(const uvac_real *g, const uvac_real *x) {
+  uvac_real J = 0;
+  int i, j;
+  for (i = 0; i < N_F; ++i) {
+    uvac_real Hx = 0;
+    for (j = 0; j < N_F; ++j) Hx += H_(i, j) * x[j];
+    J += x[i] * (UVAC_R(0.5) * Hx - g[i]);
+  }
+  return J;
+}
+
+int UVAC_PREFIX(allocate_qp)(const uvac_real *tau, const uvac_real *lo, const uvac_real *hi,
+                             int max_iterations, int *active, uvac_real *f, int *iterations) {
+  uvac_real g[N_F], x[N_F], sub[N_F], scale_g = 0, scale_h = 0, tol;
+  int idx[N_F], i, j, nf, it = 0, optimal = 0, released = -1;
+  for (i = 0; i < N_F; ++i) {
+    g[i] = 0;
+    for (j = 0; j < N_K; ++j) g[i] += UVAC_PREFIX(alloc_G)[i * N_K + j] * tau[UVAC_PREFIX(controlled_dofs)[j]];
+    if (!(lo[i] <= hi[i])) { /* an empty box (or a NaN bound): no feasible thrust */
+      *iterations = 0;
+      return -1;
+    }
+    /* the warm start's bounds; a box of one point ([0, 0]: a failed thruster) stays fixed */
+    if (lo[i] == hi[i]) active[i] = 1;
+    active[i] = active[i] < 0 ? -1 : active[i] > 0 ? 1 : 0;
+    x[i] = active[i] < 0 ? lo[i] : hi[i];
+    scale_g = UVAC_FABS(g[i]) > scale_g ? UVAC_FABS(g[i]) : scale_g;
+    scale_h = H_(i, i) > scale_h ? H_(i, i) : scale_h;
+  }
+  /* the first iterate: the warm start's subproblem, clamped into the box (the clamped thrusters
+   * join the working set at their bounds): feasible, whatever the last tick left */
+  if (max_iterations < 1 || subproblem(g, x, active, idx, sub, &nf)) {
+    *iterations = 0;
+    return -1;
+  }
+  it = 1;
+  optimal = 1;
+  for (j = 0; j < nf; ++j) {
+    i = idx[j];
+    if (sub[j] < lo[i]) x[i] = lo[i], active[i] = -1, optimal = 0;
+    else if (sub[j] > hi[i]) x[i] = hi[i], active[i] = 1, optimal = 0;
+    else x[i] = sub[j];
+  }
+  for (;;) {
+    if (!optimal) {
+      uvac_real alpha = 1;
+      int block = -1;
+      if (it >= max_iterations) break;
+      if (subproblem(g, x, active, idx, sub, &nf)) {
+        *iterations = it;
+        return -1;
+      }
+      ++it;
+      /* the longest step towards the subproblem's minimiser that stays in the box */
+      for (j = 0; j < nf; ++j) {
+        uvac_real p = sub[j] - x[idx[j]];
+        i = idx[j];
+        if (p < 0 && x[i] + p < lo[i] && (lo[i] - x[i]) / p < alpha) alpha = (lo[i] - x[i]) / p, block = j;
+        if (p > 0 && x[i] + p > hi[i] && (hi[i] - x[i]) / p < alpha) alpha = (hi[i] - x[i]) / p, block = j;
+      }
+      for (j = 0; j < nf; ++j) x[idx[j]] = block < 0 ? sub[j] : x[idx[j]] + alpha * (sub[j] - x[idx[j]]);
+      if (block >= 0) { /* a bound stops the step: it joins the working set */
+        i = idx[block];
+        active[i] = sub[block] < x[i] ? -1 : 1;
+        x[i] = active[i] < 0 ? lo[i] : hi[i];
+        /* the thruster just released, back at once without a step: its multiplier's sign was
+         * rounding (the bound is where the optimum is, to the precision): stop, not cycle */
+        if (i == released && alpha == 0) {
+          optimal = 1;
+          break;
+        }
+        continue;
+      }
+      optimal = 1;
+    }
+    {
+      /* optimal over the working set: the multipliers of its bounds, the gradient's sign at a
+       * bound (>= 0 at lo, <= 0 at hi); free the most negative one, or stop */
+      uvac_real worst = 0, scale_x = 0;
+      int release = -1;
+      for (i = 0; i < N_F; ++i) scale_x = UVAC_FABS(x[i]) > scale_x ? UVAC_FABS(x[i]) : scale_x;
+      tol = UVAC_QP_TOLERANCE * (scale_g + scale_h * scale_x); /* relative to g and H x */
+      for (i = 0; i < N_F; ++i) {
+        uvac_real grad = -g[i], lambda;
+        if (!active[i] || lo[i] == hi[i]) continue;
+        for (j = 0; j < N_F; ++j) grad += H_(i, j) * x[j];
+        lambda = active[i] < 0 ? grad : -grad;
+        if (lambda < -tol && lambda < worst) worst = lambda, release = i;
+      }
+      if (release < 0) break;
+      active[release] = 0;
+      released = release;
+      optimal = 0;
+    }
+  }
+  copy(f, x, N_F);
+  *iterations = it;
+  if (optimal) return 0;
+  /* the cap: the best iterate, or the scaled pseudo-inverse where it is feasible and better */
+  {
+    uvac_real f0[N_F], fs[N_F], s;
+    int feasible = 1;
+    UVAC_PREFIX(allocate)(tau, f0);
+    UVAC_PREFIX(saturate)(f0, fs, &s);
+    for (i = 0; i < N_F; ++i) feasible &= fs[i] >= lo[i] && fs[i] <= hi[i];
+    if (feasible && qp_objective(g, fs) < qp_objective(g, x)) copy(f, fs, N_F);
+  }
+  return 1;
+}
+
+/* the controlled DOFs the healthy thrusters (bit i of failed clear) cannot produce: DOF k is lost
+ * when e_k keeps a residual above UVAC_RANK_TOLERANCE after its projection onto the healthy
+ * columns of B_S (Gram-Schmidt, twice per column for float; a column kept when its residual is
+ * above UVAC_RANK_TOLERANCE of its norm); a mask of DOFs, bit k for DOF k (surge 0 ... yaw 5) */
+static unsigned lost_dofs(unsigned failed) {
+  uvac_real q[N_K][N_K];
+  unsigned lost = 0;
+  int r = 0, i, j, k, pass;
+  for (j = 0; j < N_F && r < N_K; ++j) {
+    uvac_real v[N_K], n0 = 0, n1 = 0;
+    if (failed >> j & 1u) continue;
+    for (i = 0; i < N_K; ++i) {
+      v[i] = UVAC_PREFIX(B_alloc)[UVAC_PREFIX(controlled_dofs)[i] * N_F + j];
+      n0 += v[i] * v[i];
+    }
+    for (pass = 0; pass < 2; ++pass) {
+      for (k = 0; k < r; ++k) {
+        uvac_real d = 0;
+        for (i = 0; i < N_K; ++i) d += q[k][i] * v[i];
+        for (i = 0; i < N_K; ++i) v[i] -= d * q[k][i];
+      }
+    }
+    for (i = 0; i < N_K; ++i) n1 += v[i] * v[i];
+    if (!(n1 > UVAC_RANK_TOLERANCE * UVAC_RANK_TOLERANCE * n0)) continue;
+    n1 = UVAC_SQRT(n1);
+    for (i = 0; i < N_K; ++i) q[r][i] = v[i] / n1;
+    ++r;
+  }
+  for (i = 0; i < N_K; ++i) {
+    uvac_real e[N_K], n2 = 0;
+    for (k = 0; k < N_K; ++k) e[k] = k == i;
+    for (k = 0; k < r; ++k) {
+      uvac_real d = q[k][i];
+      for (j = 0; j < N_K; ++j) e[j] -= d * q[k][j];
+    }
+    for (k = 0; k < N_K; ++k) n2 += e[k] * e[k];
+    if (n2 > UVAC_RANK_TOLERANCE * UVAC_RANK_TOLERANCE) lost |= 1u << UVAC_PREFIX(controlled_dofs)[i];
+  }
+  return lost;
+}
+
 uvac_real UVAC_PREFIX(ssa)(uvac_real a) {
   return a + UVAC_R(2.0) * UVAC_PI * UVAC_FLOOR((UVAC_PI - a) / (UVAC_R(2.0) * UVAC_PI));
 }
@@ -85,6 +287,9 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
   copy(state->theta_hat, c->theta_hat0, N_B);
   for (i = 0; i < N_F; ++i) state->f_last[i] = state->n_last[i] = 0;
+  for (i = 0; i < N_F; ++i) state->active[i] = 0;
+  state->failed = 0;
+  state->lost_dofs = 0;
   state->started = 0;
   state->faulted = 0;
   state->ticks = 0;
@@ -93,16 +298,19 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
 
 static unsigned safe_output(UVAC_PREFIX(state) *st, UVAC_PREFIX(output) *out, unsigned flags) {
   int i, hold = st->config.safe_output == UVAC_SAFE_HOLD;
-  for (i = 0; i < N_F; ++i) {
-    out->f[i] = hold ? st->f_last[i] : 0;
-    out->n[i] = hold ? st->n_last[i] : 0;
+  for (i = 0; i < N_F; ++i) { /* a failed thruster gets zero thrust, held or not */
+    int on = hold && !(st->failed >> i & 1u);
+    out->f[i] = on ? st->f_last[i] : 0;
+    out->n[i] = on ? st->n_last[i] : 0;
   }
   for (i = 0; i < 6; ++i) out->tau[i] = 0;
   UVAC_PREFIX(wrench)(out->f, out->tau_achieved);
   out->V = out->L = out->sigma_norm = out->wrench_error = 0;
   out->scale = 1;
+  out->iterations = 0;
+  out->lost_dofs = st->lost_dofs;
   st->faulted = 1;
-  out->flags = flags | UVAC_FLAG_SAFE_OUTPUT;
+  out->flags = flags | UVAC_FLAG_SAFE_OUTPUT | (st->failed ? UVAC_FLAG_THRUSTER_FAILED : 0u);
   return out->flags;
 }
 
@@ -156,10 +364,17 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
 #else
   const uvac_real *eta, *x_d;
 #endif
-  unsigned flags;
-  int i, saturated, diagnose, rc = 0;
+  uvac_real lo[N_F], hi[N_F];
+  unsigned flags, failed = m->failed & (N_F < 32 ? (1u << N_F) - 1u : ~0u); /* bits >= N ignored */
+  int i, saturated = 0, diagnose, rc = 0, iterations = 0, active[N_F];
 
   st->ticks++;
+  /* 0. the failure mask: its lost DOFs when it changes (a function of the mask alone, so
+   * computed on faulted ticks too); a failed thruster's box is [0, 0] */
+  if (failed != st->failed) {
+    st->failed = failed;
+    st->lost_dofs = lost_dofs(failed);
+  }
   /* 1. input checks */
   flags = check_inputs(st, m, sp);
   if (flags) return safe_output(st, out, flags);
@@ -198,13 +413,32 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     copy(theta, st->theta_hat, N_B);
   }
 
-  /* 5. allocation (22); 6. direction-preserving saturation; 7. command inversion, clamped */
-  rc |= UVAC_PREFIX(allocate)(tau, f);
-  saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
+  /* 5.-6. allocation: the box QP (constrained, or around a failed thruster), warm-started
+   * from the last valid tick's working set; else (22) and the direction-preserving saturation */
+  if (UVAC_ALLOCATION_CONSTRAINED || failed) {
+    int capped;
+    for (i = 0; i < N_F; ++i) {
+      int off = failed >> i & 1u;
+      lo[i] = off ? 0 : UVAC_PREFIX(thrust_min)[i];
+      hi[i] = off ? 0 : UVAC_PREFIX(thrust_max)[i];
+      active[i] = st->active[i];
+    }
+    capped = UVAC_PREFIX(allocate_qp)(tau, lo, hi, UVAC_QP_MAX_ITERATIONS, active, f_sat, &iterations);
+    if (capped < 0) rc = -1;
+    if (capped > 0) flags |= UVAC_FLAG_ALLOCATION_CAPPED;
+    for (i = 0; i < N_F; ++i) saturated |= active[i] != 0 && !(failed >> i & 1u);
+    scale = 1;
+  } else {
+    rc |= UVAC_PREFIX(allocate)(tau, f);
+    saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
+    for (i = 0; i < N_F; ++i) active[i] = 0;
+  }
+  /* 7. command inversion, clamped; a failed thruster's command is the zero-thrust command 0 */
   UVAC_PREFIX(thrust_to_command)(f_sat, n);
   for (i = 0; i < N_F; ++i) {
     uvac_real above = n[i] < UVAC_PREFIX(command_min)[i] ? UVAC_PREFIX(command_min)[i] : n[i];
     n[i] = above > UVAC_PREFIX(command_max)[i] ? UVAC_PREFIX(command_max)[i] : above; /* NaN stays */
+    if (failed >> i & 1u) n[i] = 0;
   }
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
@@ -233,6 +467,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   copy(st->theta_hat, theta, N_B);
   copy(st->f_last, f_sat, N_F);
   copy(st->n_last, n, N_F);
+  for (i = 0; i < N_F; ++i) st->active[i] = active[i];
   st->started = 1;
   st->faulted = 0;
 
@@ -241,7 +476,9 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   out->sigma_norm = UVAC_SQRT(s2);
   out->wrench_error = UVAC_SQRT(e2);
   out->scale = scale;
-  out->flags = flags | (saturated ? UVAC_FLAG_SATURATED : 0u);
+  out->iterations = iterations;
+  out->lost_dofs = st->lost_dofs;
+  out->flags = flags | (saturated ? UVAC_FLAG_SATURATED : 0u) | (failed ? UVAC_FLAG_THRUSTER_FAILED : 0u);
   return out->flags;
 }
 

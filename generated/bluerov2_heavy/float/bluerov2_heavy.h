@@ -139,6 +139,10 @@ extern const bluerov2_heavy_real bluerov2_heavy_command_max[BLUEROV2_HEAVY_N_THR
 int bluerov2_heavy_allocate(const bluerov2_heavy_real *tau, bluerov2_heavy_real *f);
 /* f_sat = s f with the largest s <= 1 keeping every thrust within its limits; returns 1 if s < 1 */
 int bluerov2_heavy_saturate(const bluerov2_heavy_real *f, bluerov2_heavy_real *f_sat, bluerov2_heavy_real *scale);
+/* the box QP min 1/2 f^T H f - (G tau_S)^T f, f_min <= f <= f_max (docs/loop.md): H = B_S^T W_tau B_S
+ * + eps W (row-major N x N), G = B_S^T W_tau (row-major N x N_CONTROLLED) */
+extern const bluerov2_heavy_real bluerov2_heavy_alloc_H[BLUEROV2_HEAVY_N_THRUSTERS * BLUEROV2_HEAVY_N_THRUSTERS];
+extern const bluerov2_heavy_real bluerov2_heavy_alloc_G[BLUEROV2_HEAVY_N_THRUSTERS * BLUEROV2_HEAVY_N_CONTROLLED];
 /* tau = B f: the wrench of the thrusts (all six DOFs) */
 void bluerov2_heavy_wrench(const bluerov2_heavy_real *f, bluerov2_heavy_real *tau);
 /* n = F^-1(f) per thruster (exact inverse of the thrust curve), and f = F(n) */

@@ -38,6 +38,16 @@ const char *UVAC_PREFIX(config_error)(int code);
 unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(measurement) *measurement,
                            const UVAC_PREFIX(setpoint) *setpoint, UVAC_PREFIX(output) *out);
 
+/* The constrained allocation's box QP (docs/loop.md): the thrusts f in [lo, hi] that minimise
+ * 1/2 |W_tau^1/2 (B_S f - tau_S)|^2 + 1/2 eps f^T W f for the controlled DOFs of tau (6), by a
+ * primal active-set method warm-started from active[] (-1 at lo, 1 at hi, 0 free; updated to the
+ * final working set) in at most max_iterations Cholesky solves (the loop: UVAC_QP_MAX_ITERATIONS);
+ * iterations: how many it took. Returns 0 (the optimum), 1 (the cap: f is the best feasible
+ * iterate, or the scaled pseudo-inverse when that is feasible and better), -1 (an empty or NaN
+ * box, max_iterations < 1, or a pivot <= 0: f not written). */
+int UVAC_PREFIX(allocate_qp)(const uvac_real *tau, const uvac_real *lo, const uvac_real *hi,
+                             int max_iterations, int *active, uvac_real *f, int *iterations);
+
 /* Smallest signed angle: a wrapped to (-pi, pi] (yaw errors and the yaw set-point). */
 uvac_real UVAC_PREFIX(ssa)(uvac_real a);
 

@@ -736,6 +736,7 @@ static void check_loop(tally *t) {
         me.nu[i] = (real)vec_loop_in[k][6 + i];
         sp.x_d[i] = (real)vec_loop_in[k][12 + i];
       }
+      me.failed = seg->failed;
       diff = UVAC_PREFIX(step)(&st, &me, &sp, &out) ^ vec_loop_flags[k];
       ++replayed;
       e = rel_error(out.tau, want, 6, 1);

@@ -26,6 +26,15 @@ typedef bluerov2_heavy_wu2018_real uvac_real;
 #define UVAC_PERIOD BLUEROV2_HEAVY_WU2018_PERIOD
 #define UVAC_PROJECTION BLUEROV2_HEAVY_WU2018_PROJECTION
 
+/* allocation: 0 the pseudo-inverse (22) and uniform scaling (the box QP only around a failed
+ * thruster), 1 the box QP of docs/loop.md at every tick; its iteration cap per tick (an iteration:
+ * one Cholesky of the free block), its stopping tolerance on the multipliers (relative) and the
+ * rank tolerance of the lost-DOF test */
+#define UVAC_ALLOCATION_CONSTRAINED 0
+#define UVAC_QP_MAX_ITERATIONS (3 * UVAC_N_THRUSTERS)
+#define UVAC_QP_TOLERANCE UVAC_R(2e-7)
+#define UVAC_RANK_TOLERANCE UVAC_R(0.0001)
+
 /* attitude of the measurement and the law: 0 Euler angles (poses of 6 numbers), 1 unit
  * quaternion (poses of 7); a quaternion with ||q|^2 - 1| beyond the tolerance is an input fault */
 #define UVAC_QUATERNION 0
@@ -52,6 +61,8 @@ typedef bluerov2_heavy_wu2018_real uvac_real;
 #define UVAC_FLAG_SAFE_OUTPUT 0x200u /* the output is the safe output (some fault bit is set) */
 #define UVAC_FLAG_RECOVERED 0x400u /* the reference was (re)started at this tick (first tick, or after a fault) */
 #define UVAC_FLAG_DIAGNOSTICS_SKIPPED 0x800u /* V, L, sigma_norm and wrench_error were not computed at this tick (config.diagnostics_every); they read 0 */
+#define UVAC_FLAG_ALLOCATION_CAPPED 0x1000u /* the constrained allocation hit its iteration cap: the thrusts are its best feasible iterate (not a fault) */
+#define UVAC_FLAG_THRUSTER_FAILED 0x2000u /* measurement.failed reports a failed thruster: allocated around it (out.lost_dofs: the DOFs lost) */
 #define UVAC_FAULT_MASK 0xFFu
 
 /* config.safe_output: the commands on a fault */
@@ -117,6 +128,7 @@ typedef struct {
 typedef struct {
   uvac_real eta[UVAC_N_POSE]; /* NED position [m], then Euler angles [rad] (6) or the unit quaternion body -> NED, scalar first (7, attitude = quaternion) */
   uvac_real nu[6]; /* body velocity [m/s, rad/s] */
+  unsigned failed; /* thrusters reported failed (bit i: thruster i in the spec's order; 0: none): allocated around, commanded to zero thrust */
 } UVAC_PREFIX(measurement);
 
 typedef struct {
@@ -132,8 +144,10 @@ typedef struct {
   uvac_real L; /* dissipation (11), estimates as truth (see config.diagnostics_every) */
   uvac_real sigma_norm; /* |sigma| of the sliding vector */
   uvac_real wrench_error; /* |tau_S - (B f)_S| over the controlled DOFs [N, N m] */
-  uvac_real scale; /* saturation scale s in (0, 1] */
+  uvac_real scale; /* saturation scale s in (0, 1] (1 when the box QP allocated) */
   unsigned flags; /* UVAC_FAULT_* and UVAC_FLAG_* bits */
+  int iterations; /* iterations of the box QP at this tick (0: the scaled pseudo-inverse allocated) */
+  unsigned lost_dofs; /* controlled DOFs the healthy thrusters cannot produce (bit k: DOF k, surge 0 ... yaw 5) */
 } UVAC_PREFIX(output);
 
 typedef struct {
@@ -146,6 +160,9 @@ typedef struct {
   uvac_real theta_hat[UVAC_N_THETA_B]; /* parameter estimates */
   uvac_real f_last[UVAC_N_THRUSTERS]; /* thrusts of the last valid tick [N] (UVAC_SAFE_HOLD) */
   uvac_real n_last[UVAC_N_THRUSTERS]; /* commands of the last valid tick (UVAC_SAFE_HOLD) */
+  int active[UVAC_N_THRUSTERS]; /* the box QP's working set of the last valid tick (warm start): -1 at thrust_min, 1 at thrust_max, 0 free */
+  unsigned failed; /* the failure mask lost_dofs was computed for */
+  unsigned lost_dofs; /* the lost DOFs of that mask */
   int started; /* the reference has been started */
   int faulted; /* the previous tick was a fault */
   unsigned long ticks; /* calls of step() */
