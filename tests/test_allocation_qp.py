@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -218,3 +220,39 @@ def test_priorities_decide_what_is_given_up():
     by_heave, by_pitch = shares(heave), shares(pitch)
     # measured: heave's error 0.1 % of it first, 36 % second; pitch's 25 % first, 87 % second
     assert by_heave[heave] < by_pitch[heave] / 3 and by_pitch[pitch] < by_heave[pitch] / 3
+
+
+@pytest.mark.parametrize("name", specmod.shipped_vehicles())
+def test_check_prints_each_single_failure(name):
+    """`uvac check`'s failure table: per thruster the lost DOFs equal the oracle's (SVD, the
+    loop's tolerance), and each pure wrench left is delivered by thrusts within the limits with
+    the failed thruster at zero and nothing in the other controlled DOFs."""
+    from codegen.control.allocation import allocation
+    from codegen.control.authority import single_failures
+    from codegen.oracle.allocation import min_norm_allocation
+
+    spec = specmod.load_spec(name)
+    B, dofs = spec.B_alloc, list(spec.controlled_dofs)
+    lo = np.array([t.thrust_min for t in spec.thrusters])
+    hi = np.array([t.thrust_max for t in spec.thrusters])
+    failures = single_failures(spec, allocation(spec))
+    assert [f.thruster for f in failures] == [t.name for t in spec.thrusters]
+    for i, fl in enumerate(failures):
+        mask = lost_dofs(B, dofs, 1 << i, RANK_TOLERANCE)
+        assert sorted(fl.lost) == sorted(DOF_NAMES[k] for k in range(6) if mask >> k & 1)
+        keep = np.arange(len(lo)) != i
+        for k in dofs:
+            if DOF_NAMES[k] in fl.lost:
+                assert fl.positive[k] is None
+                continue
+            for a in (fl.positive[k], -fl.negative[k]):
+                tau = np.zeros(6)
+                tau[k] = a
+                f = np.zeros(len(lo))
+                f[keep] = min_norm_allocation(B[:, keep], dofs, spec.allocation_weights[keep], tau)
+                assert np.all(f >= lo - 1e-9) and np.all(f <= hi + 1e-9)
+                assert np.max(np.abs((B @ f - tau)[dofs])) <= 1e-9 * max(1.0, abs(a))
+    out = subprocess.run([str(Path(sys.executable).with_name("uvac")), "check", name],
+                         capture_output=True, text=True)
+    assert "failure    one thruster failed" in out.stdout
+    assert all(f"  {t.name} " in out.stdout for t in spec.thrusters)

@@ -415,6 +415,18 @@ BAD_SPECS = [
                  "one weight per thruster, 8 numbers (got 7 values)", id="weights-wrong-count"),
     pytest.param(_set("allocation", "weights", [1.0] * 7 + [0.0]), "allocation.weights[7]",
                  "must be > 0", id="weight-zero"),
+    pytest.param(_set("allocation", "method", "constrianed"), "allocation.method",
+                 "did you mean 'constrained'?", id="allocation-method-misspelt"),
+    pytest.param(_set("allocation", "priority", {"heave": 0.0}), "allocation.priority.heave",
+                 "must be > 0", id="priority-zero"),
+    pytest.param(_set("allocation", "priority", {"heaev": 10.0}), "allocation.priority.heaev",
+                 "unknown DOF (did you mean 'heave'?)", id="priority-dof-misspelt"),
+    pytest.param(_set("allocation", "priority", [100.0]), "allocation.priority",
+                 "must be a table of DOF names", id="priority-not-a-table"),
+    pytest.param(_set("allocation", "epsilon", 0.0), "allocation.epsilon", "must be > 0",
+                 id="epsilon-zero"),
+    pytest.param(_set("allocation", "epsilon", 2.0), "allocation.epsilon", "must be in (0, 1]",
+                 id="epsilon-above-one"),
     pytest.param(_drop_vertical_thrusters, "allocation.controlled_dofs",
                  "is 3 < 6; not independently reachable: heave, roll, pitch",
                  id="allocation-rank-deficient"),
@@ -484,6 +496,29 @@ def test_allocation_table_optional(default_data):
     spec = parse_spec(default_data)
     assert spec.controlled_dofs == (0, 5)
     np.testing.assert_array_equal(spec.allocation_weights, [2.0] * 8)
+
+
+def test_allocation_method_and_priorities(default_data):
+    spec = parse_spec(default_data)
+    assert spec.allocation_method == "scale" and spec.allocation_epsilon == 1e-3
+    np.testing.assert_array_equal(spec.allocation_priority, np.ones(6))
+    default_data["allocation"].update(method="constrained", epsilon=0.01,
+                                      priority={"heave": 100.0, "pitch": 50})
+    spec = parse_spec(default_data)
+    assert spec.allocation_method == "constrained" and spec.allocation_epsilon == 0.01
+    np.testing.assert_array_equal(spec.allocation_priority, [1, 1, 100, 1, 50, 1])
+    default_data["allocation"]["controlled_dofs"] = ["surge", "sway", "heave", "roll", "yaw"]
+    with pytest.raises(SpecError, match=r"allocation.priority.pitch: must name a controlled DOF"):
+        parse_spec(default_data)
+
+
+def test_constrained_allows_at_most_twelve_thrusters(default_data):
+    default_data["allocation"]["method"] = "constrained"
+    extra = [dict(t, name=f"{t['name']}_b") for t in default_data["thrusters"][:5]]
+    default_data["thrusters"] += extra
+    with pytest.raises(SpecError, match=r'allocation.method: "constrained" solves a box QP of at '
+                                        r"most 12 thrusters \(got 13\)"):
+        parse_spec(default_data)
 
 
 def test_thrust_limits_default_to_model_range(default_data):

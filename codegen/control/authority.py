@@ -14,6 +14,10 @@ what the reference model asks of them, before the first dive (``uvac check``, th
   that would fit is found by bisection.
 * **Hover margin**: |W - B| against the vertical authority it needs, and the largest static tilt
   the roll and pitch authority can hold against the restoring moment.
+* **One thruster failed**, each in turn: the controlled DOFs lost (e_k outside the range of the
+  healthy columns of B_S, the loop's rank test, facts.RANK_TOLERANCE) and the pure wrench per
+  DOF and sign left through the minimum W-norm allocation over the healthy thrusters (a lower
+  bound of what the loop's box QP reaches, which may also use the null space).
 * **Static load**: the wrench that holds the vehicle at rest, level, g(0) = (0, 0, -(W - B),
   -(y_g W - y_b B), x_g W - x_b B, 0), through the allocation of the controlled DOFs.
 
@@ -34,7 +38,7 @@ import numpy as np
 from codegen.control.allocation import allocation
 from codegen.control.reference import reference_run
 from codegen.errors import SpecError
-from codegen.facts import DOF_NAMES
+from codegen.facts import DOF_NAMES, RANK_TOLERANCE
 
 HOVER_SHARE = 0.5            # W - B may take at most half of the vertical authority
 MIN_TILT = math.radians(30)  # the loop should hold at least this roll / pitch
@@ -56,6 +60,7 @@ class Authority:
     max_tilt: list              # [roll, pitch] rad the thrusters can hold (pi/2: any)
     static_load: float          # largest thruster share of its limit holding g(0) (> 1: cannot)
     demands: dict = field(default_factory=dict)     # case -> [Demand per DOF]
+    failures: list = field(default_factory=list)    # per thruster failed alone: Failure
     warnings: list = field(default_factory=list)
     errors: list = field(default_factory=list)
 
@@ -89,20 +94,68 @@ class Demand:
                 for k, v in self.__dict__.items()}
 
 
-def pure_wrench(spec, alloc=None) -> tuple[list, list]:
-    """(positive, negative) largest pure wrench per DOF through the loop's allocation."""
-    alloc = alloc or allocation(spec)
-    lo = np.array([t.thrust_min for t in spec.thrusters])
-    hi = np.array([t.thrust_max for t in spec.thrusters])
+def _pure(T, dofs, lo, hi) -> tuple[list, list]:
+    """(positive, negative) largest a per DOF with a T e_j inside [lo, hi] (None: T None there)."""
     pos, neg = [None] * 6, [None] * 6
-    for j, dof in enumerate(alloc.dofs):
-        col = alloc.T[:, j]
+    for j, dof in enumerate(dofs):
+        if T[j] is None:
+            continue
         for sign, out in ((1.0, pos), (-1.0, neg)):
-            d = sign * col
+            d = sign * T[j]
             with np.errstate(divide="ignore", invalid="ignore"):   # where() drops those
                 a = np.where(d > 1e-15, hi / d, np.where(d < -1e-15, lo / d, np.inf))
             out[dof] = float(a.min())
     return pos, neg
+
+
+def _limits(spec) -> tuple[np.ndarray, np.ndarray]:
+    return (np.array([t.thrust_min for t in spec.thrusters]),
+            np.array([t.thrust_max for t in spec.thrusters]))
+
+
+def pure_wrench(spec, alloc=None) -> tuple[list, list]:
+    """(positive, negative) largest pure wrench per DOF through the loop's allocation."""
+    alloc = alloc or allocation(spec)
+    return _pure(list(alloc.T.T), alloc.dofs, *_limits(spec))
+
+
+@dataclass
+class Failure:
+    """What is left with one thruster failed: the controlled DOFs lost and the pure wrench per
+    DOF and sign (None where lost or not controlled)."""
+
+    thruster: str
+    lost: list
+    positive: list
+    negative: list
+
+
+def single_failures(spec, alloc=None) -> list:
+    """A :class:`Failure` per thruster, each failed alone (its column of B_S removed)."""
+    alloc = alloc or allocation(spec)
+    lo, hi = _limits(spec)
+    B_S = alloc.B[list(alloc.dofs)]
+    out = []
+    for i, t in enumerate(spec.thrusters):
+        keep = np.arange(B_S.shape[1]) != i
+        Bh, w_inv = B_S[:, keep], 1.0 / alloc.weights[keep]
+        U, sv, _ = np.linalg.svd(Bh)
+        Ur = U[:, :int(np.sum(sv > RANK_TOLERANCE * sv[0]))]
+        T = (w_inv[:, None] * Bh.T) @ np.linalg.pinv(Bh @ (w_inv[:, None] * Bh.T),
+                                                     rcond=RANK_TOLERANCE ** 2)
+        cols, lost = [], []
+        for j, dof in enumerate(alloc.dofs):
+            e = np.eye(len(alloc.dofs))[j]
+            if np.linalg.norm(e - Ur @ (Ur.T @ e)) > RANK_TOLERANCE:
+                lost.append(DOF_NAMES[dof])
+                cols.append(None)
+            else:
+                col = np.zeros(len(lo))
+                col[keep] = T[:, j]
+                cols.append(col)
+        pos, neg = _pure(cols, alloc.dofs, np.where(keep, lo, 0.0), np.where(keep, hi, 0.0))
+        out.append(Failure(t.name, lost, pos, neg))
+    return out
 
 
 def static_wrench(spec) -> np.ndarray:
@@ -243,7 +296,8 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
             (math.pi / 2 if Z == 0 else math.asin(min(1.0, min(pos[i], neg[i]) / Z)))
             for i in (3, 4)]
     share = thruster_share(spec, alloc, static_wrench(spec))
-    out = Authority(pos, neg, tops[0], tops[1], hover, tilt, float(np.max(share)))
+    out = Authority(pos, neg, tops[0], tops[1], hover, tilt, float(np.max(share)),
+                    failures=single_failures(spec, alloc))
     _static_checks(spec, alloc, out)
     cases = {} if spec.control is None else {"unit step": unit_steps(spec), **(scenarios or {})}
     for name, prog in cases.items():
@@ -294,6 +348,17 @@ def table(spec, a: Authority) -> list[str]:
              f"|W - B| is {a.hover_share:.0%} of the vertical authority it needs")
     lines.append(f"  hover: {hover}; at rest the busiest thruster takes {a.static_load:.0%} of its limit; "
                  f"max static tilt roll {_tilt(a.max_tilt[0])}, pitch {_tilt(a.max_tilt[1])}")
+    if a.failures:
+        controlled = [i for i in range(6) if a.positive[i] is not None]
+        lines.append("failure    one thruster failed (measurement.failed): the controlled DOFs lost "
+                     "and the pure wrench left per DOF (+ / -, the healthy thrusters' minimum-norm "
+                     "allocation)")
+        lines.append(f"  {'':<10} {'lost':<18} " + " ".join(f"{DOF_NAMES[i]:>15}" for i in controlled))
+        for fl in a.failures:
+            cells = " ".join(f"{'lost':>15}" if fl.positive[i] is None else
+                             f"{f'+{fl.positive[i]:.3g}/-{fl.negative[i]:.3g}':>15}"
+                             for i in controlled)
+            lines.append(f"  {fl.thruster:<10} {', '.join(fl.lost) or 'none':<18} {cells}")
     if not a.demands:
         return lines
     names = list(a.demands)
