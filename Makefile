@@ -12,7 +12,7 @@ VEHICLE ?= bluerov2_heavy
 # are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang
 
-.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps
+.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness
 
 venv: $(STAMP)
 
@@ -86,6 +86,11 @@ fuzz: $(STAMP) system-deps
 	UVAC_FUZZ_CASES=50000 $(BIN)/python -m pytest -q -p no:warnings tests/test_fuzz.py
 	UVAC_FUZZ_CASES=20000 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_fuzz.py
 	UVAC_SPEC_SPACE_CASES=500 $(BIN)/python -m pytest -q -p no:warnings tests/test_spec_space.py -k drawn_specs_fly
+
+## qp-witness: the constrained allocation's box QP in C against the oracle's BVLS, 12,000 random
+## cases per precision (wrenches beyond the authority, random limits, every single failure)
+qp-witness: $(STAMP)
+	UVAC_QP_CASES=12000 $(BIN)/python -m pytest -q -s -p no:warnings tests/test_allocation_qp.py -k witness
 
 ## longrun: 1 h noisy runs, pure adaptive law vs projection -> out/<vehicle>/longrun/report.md
 longrun: $(STAMP)

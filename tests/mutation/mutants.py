@@ -178,4 +178,13 @@ MUTANTS = (
            "old reference vectors first", "codegen/verify/generation.py",
            "(Path(gen_dir) / VECTORS_FILE).unlink(missing_ok=True)", "None",
            ("tests/test_cli.py", "-k", "stale_vectors")),
+    Mutant("qp-multiplier-sign", "loop", "the box QP reads the multiplier of a bound with the "
+           "wrong sign (frees the thrusters that should stay at their limit)",
+           "c_runtime/src/uvac_loop.c", "lambda = active[i] < 0 ? grad : -grad;",
+           "lambda = active[i] < 0 ? -grad : grad;",
+           ("tests/test_allocation_qp.py", "-k", "witness and double")),
+    Mutant("failed-box-ignored", "loop", "a failed thruster keeps its limits (the failure mask "
+           "reaches the flags but not the allocation)", "c_runtime/src/uvac_loop.c",
+           "lo[i] = off ? 0 : UVAC_PREFIX(thrust_min)[i];", "lo[i] = UVAC_PREFIX(thrust_min)[i];",
+           ("tests/test_allocation_qp.py", "-k", "single_failure")),
 )
