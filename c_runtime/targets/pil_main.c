@@ -79,6 +79,7 @@ int main(void) {
   UVAC_PREFIX(output) out;
   long k;
   int i, rc;
+  m.failed = 0; /* no failed thrusters */
   UVAC_PREFIX(default_config)(&cfg);
   cfg.start_at_setpoint = 1;
   for (i = 0; i < UVAC_N_THETA_B; ++i) cfg.theta_hat0[i] = from_bits(pil_theta_hat0[i]);

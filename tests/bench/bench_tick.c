@@ -46,6 +46,7 @@ int main(int argc, char **argv) {
   int repeats = argc > 2 ? atoi(argv[2]) : 9, r, i;
   double sink = 0;
   uvac_real tau[6];
+  m.failed = 0; /* no failed thrusters */
   UVAC_PREFIX(default_config)(&cfg);
   cfg.start_at_setpoint = 1;
   if (UVAC_PREFIX(init)(&st, &cfg) != 0) return 2;
