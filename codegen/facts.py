@@ -69,6 +69,11 @@ RANK_TOLERANCE = 1e-4
 QUATERNION_TOLERANCE = 1e-3
 
 SAFE_OUTPUTS = {"zero": 0, "hold": 1}   # config.safe_output: UVAC_SAFE_ZERO, UVAC_SAFE_HOLD
+# config.anti_windup (docs/controller.md, "Adaptation and saturation"): on a tick where the
+# allocation did not deliver tau (a thruster at a limit, or a failed one) the adaptation rate is
+# scaled by k: "off" k = 1 (the paper's law, every tick), "scale" k = the delivered fraction
+# clamp(<tau_a, tau>_S / |tau_S|^2, 0, 1), "freeze" k = 0. UVAC_WINDUP_OFF, _SCALE, _FREEZE
+ANTI_WINDUPS = {"off": 0, "scale": 1, "freeze": 2}
 
 # the loop's config fields and defaults (uvac_loop.c default_config(); c_runtime/README.md)
 LOOP_CONFIG_DEFAULTS = {
@@ -80,6 +85,7 @@ LOOP_CONFIG_DEFAULTS = {
     "adaptive": True,
     "start_at_setpoint": False,
     "diagnostics_every": 1,                 # V, L, |sigma|, wrench error every k-th tick; 0 never
+    "anti_windup": "freeze",                # "off" | "scale" | "freeze" (ANTI_WINDUPS)
     "theta_hat0": None,                     # None: the nominal theta_b
 }
 
@@ -112,6 +118,10 @@ LOOP_STRUCTS = {
         ("diagnostics_every", "int", 1, "V, L, |sigma|, wrench error at every k-th tick (default "
                                         "1); 0: never (they read 0 and "
                                         "UVAC_FLAG_DIAGNOSTICS_SKIPPED is set)"),
+        ("anti_windup", "int", 1, "adaptation on a tick the thrusters did not deliver tau: "
+                                  "UVAC_WINDUP_FREEZE (default: no update), UVAC_WINDUP_SCALE "
+                                  "(rate times the delivered fraction), UVAC_WINDUP_OFF (the "
+                                  "paper's law)"),
         ("theta_hat0", "real", "N_THETA_B", "initial estimates (default: nominal theta_b)")),
     "measurement": (
         ("eta", "real", "N_POSE", "NED position [m], then Euler angles [rad] (6) or the unit "
@@ -218,6 +228,7 @@ INIT_ERRORS = {
     "start_at_setpoint": "must be 0 or 1",
     "theta_hat0": "must be finite",
     "diagnostics_every": "must be >= 0",
+    "anti_windup": "must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE",
 }
 
 
@@ -255,7 +266,8 @@ def manifest_section() -> dict:
     """The manifest's ``loop`` section: what the witnesses need to agree with the C loop."""
     return {"dof_names": list(DOF_NAMES),
             "flags": {k: v[0] for k, v in FLAGS.items()}, "fault_mask": FAULT_MASK,
-            "safe_outputs": dict(SAFE_OUTPUTS), "config_defaults": dict(LOOP_CONFIG_DEFAULTS),
+            "safe_outputs": dict(SAFE_OUTPUTS), "anti_windups": dict(ANTI_WINDUPS),
+            "config_defaults": dict(LOOP_CONFIG_DEFAULTS),
             "quaternion_tolerance": QUATERNION_TOLERANCE,
             "qp_iterations_per_thruster": QP_ITERATIONS_PER_THRUSTER,
             "rank_tolerance": RANK_TOLERANCE}

@@ -205,3 +205,62 @@ def test_known_groups_and_per_parameter_bounds():
                 assert dVe + L_val <= 1e-9 * L_val
             else:
                 assert abs(dVe + L_val) <= 1e-9 * L_val
+
+
+def closed_loop_undelivered(cm: ControlModel, theta_hat_sym, delta_sym, k: float):
+    """The closed loop of :func:`closed_loop` where the plant receives tau + delta (delta: the
+    wrench the thrusters did not deliver) and the adaptation runs at k times the rate (27): the
+    windup factor of the loop (k = 0: freeze)."""
+    sx = cm.sym
+    p = unpack(cm.layout, ca.DM(cm.layout.nominal))
+    tau = cm.tau(theta_hat_sym) + delta_sym
+    eta_dot, nu_dot = plant_rate(p, sx["eta"], sx["nu"], tau, ca.SX.zeros(3), cm.attitude.name)
+    x_r_dot = sx["xr_dot"] if cm.attitude.pose == 6 else \
+        ca.vertcat(sx["xr_dot"][0:3], 0.5 * ca.mtimes(kinematics.Tquat(sx["x_r"][3:7]), sx["xr_dot"][3:6]))
+    state = ca.vertcat(sx["eta"], sx["nu"], sx["x_r"], sx["xr_dot"], sx["xr_ddot"], theta_hat_sym)
+    rhs = ca.vertcat(eta_dot, nu_dot, x_r_dot, sx["xr_ddot"], ca.SX.zeros(6),
+                     k * cm.theta_hat_dot(theta_hat_sym, False))
+    return state, rhs
+
+
+@pytest.mark.parametrize("k", [1.0, 0.37, 0.0], ids=["k=1", "k=0.37", "freeze"])
+def test_undelivered_wrench_identity(cm, k):
+    """docs/controller.md, "Adaptation and saturation": with the achieved wrench tau + Delta and
+    the rate (27) times k,
+
+        dV_e/dt = -L + t11 sigma_q^T Delta + (1 - k) t11 sigma_q^T psi_q (theta_hat - theta)
+
+    exactly; Delta = 0 and k = 1 (a delivered tick) is the paper's dV_e/dt = -L. The identity
+    is checked at random states, wrenches and estimates (psi_q theta_tilde = tau(theta_hat) -
+    tau(theta), the law being linear in theta)."""
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
+    delta = ca.SX.sym("delta", 6)
+    state, rhs = closed_loop_undelivered(cm, theta_hat, delta, k)
+    truth = ca.DM(cm.theta_b_nominal)
+    _, L, V_e = cm.lyapunov(truth, theta_hat)
+    t11 = cm.gains.t11
+    sq = cm.err.sigma_q
+    predicted = -L + t11 * ca.dot(sq, delta) + (1 - k) * t11 * ca.dot(sq, cm.tau(theta_hat) - cm.tau(truth))
+    f = ca.Function("f", [state, delta], [ca.jtimes(V_e, state, rhs), predicted, L])
+    rng = np.random.default_rng(31)
+    worst = 0.0
+    for x in _random_states(rng, 200, cm, theta_hat_spread=0.8):
+        d = rng.normal(0, 20, 6)
+        dVe, pred, L_val = (float(v) for v in f(x, d))
+        worst = max(worst, abs(dVe - pred) / (abs(pred) + L_val))
+    print(f"k = {k}: max |dV_e/dt - predicted| / (|predicted| + L) = {worst:.2e}")
+    assert worst <= 1e-9
+
+
+def test_undelivered_wrench_identity_can_fail(cm):
+    """The check can tell: the same identity without the (1 - k) term fails at k = 0."""
+    theta_hat = ca.SX.sym("theta_hat", len(cm.base.names))
+    delta = ca.SX.sym("delta", 6)
+    state, rhs = closed_loop_undelivered(cm, theta_hat, delta, 0.0)
+    _, L, V_e = cm.lyapunov(ca.DM(cm.theta_b_nominal), theta_hat)
+    wrong = -L + cm.gains.t11 * ca.dot(cm.err.sigma_q, delta)
+    f = ca.Function("f", [state, delta], [ca.jtimes(V_e, state, rhs), wrong, L])
+    rng = np.random.default_rng(32)
+    res = [abs(float(a) - float(b)) / (abs(float(b)) + float(c))
+           for a, b, c in (f(x, rng.normal(0, 20, 6)) for x in _random_states(rng, 50, cm, 0.8))]
+    assert np.median(res) > 1e-3

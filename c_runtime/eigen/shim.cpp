@@ -21,7 +21,7 @@
 //   void     uvac_eigen_destroy_<s>(void* h)
 //   int      uvac_eigen_configure_<s>(h, pitch_margin, max_position, max_linear_speed,
 //                max_angular_speed, safe_output, adaptive, start_at_setpoint, diagnostics_every,
-//                const double* theta_hat0 /* NULL: nominal */)  0 or the C loop's init() code
+//                anti_windup, const double* theta_hat0 /* NULL: nominal */)  0 or the C loop's init() code
 //   unsigned uvac_eigen_step_<s>(h, eta[P], nu[6], x_d[P], tau[6], f[m], n[m], V*, L*)
 //                -> flags (output pointers may be NULL)
 //   void     uvac_eigen_last_output_<s>(h, tau_achieved[6], sigma_norm*, wrench_error*, scale*)
@@ -120,7 +120,7 @@ void* create() {
 template <class S>
 int configure(void* h, double pitch_margin, double max_position, double max_linear_speed,
               double max_angular_speed, int safe_output, int adaptive, int start_at_setpoint,
-              int diagnostics_every, const double* theta_hat0) {
+              int diagnostics_every, int anti_windup, const double* theta_hat0) {
   uvac::eigen::LoopConfig c;
   c.pitch_margin = pitch_margin;
   c.max_position = max_position;
@@ -130,6 +130,7 @@ int configure(void* h, double pitch_margin, double max_position, double max_line
   c.adaptive = adaptive;
   c.start_at_setpoint = start_at_setpoint;
   c.diagnostics_every = diagnostics_every;
+  c.anti_windup = anti_windup;
   if (theta_hat0) c.theta_hat0.assign(theta_hat0, theta_hat0 + NB);
   return static_cast<Handle<S>*>(h)->tick.configure(c);
 }
@@ -234,10 +235,11 @@ int range(void* hv, int i, double* mn, double* mx, long long* count, long long* 
   int uvac_eigen_configure_##s(void* h, double pitch_margin, double max_position,              \
                                double max_linear_speed, double max_angular_speed,              \
                                int safe_output, int adaptive, int start_at_setpoint,           \
-                               int diagnostics_every, const double* theta_hat0) {              \
+                               int diagnostics_every, int anti_windup,                         \
+                               const double* theta_hat0) {                                     \
     return configure<S>(h, pitch_margin, max_position, max_linear_speed, max_angular_speed,    \
                         safe_output, adaptive, start_at_setpoint, diagnostics_every,           \
-                        theta_hat0);                                                           \
+                        anti_windup, theta_hat0);                                              \
   }                                                                                            \
   unsigned uvac_eigen_step_##s(void* h, const double* eta, const double* nu,                   \
                                const double* x_d, double* tau, double* f, double* n,           \

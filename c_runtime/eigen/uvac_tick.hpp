@@ -144,6 +144,7 @@ struct LoopConfig {
   int adaptive = 1;
   int start_at_setpoint = 0;
   int diagnostics_every = 1;       // V, L, |sigma|, wrench error every k-th tick; 0: never
+  int anti_windup = 2;             // 0 off, 1 scale, 2 freeze (the C loop's UVAC_WINDUP_*)
   std::vector<double> theta_hat0;  // empty: the nominal theta_b
 };
 
@@ -160,6 +161,7 @@ inline const char* config_error(int code) {
       "start_at_setpoint: must be 0 or 1",
       "theta_hat0: must be finite (and have one entry per base parameter)",
       "diagnostics_every: must be >= 0",
+      "anti_windup: must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE",
   };
   int k = -code;
   return k >= 0 && k < static_cast<int>(sizeof text / sizeof text[0]) ? text[k]
@@ -452,6 +454,7 @@ class Tick {
         if (!std::isfinite(c.theta_hat0[k])) return -8;
     }
     if (c.diagnostics_every < 0) return -9;
+    if (c.anti_windup < 0 || c.anti_windup > 2) return -10;
     config_ = c;
     using std::sin;
     config_constants_.clear();
@@ -533,19 +536,6 @@ class Tick {
   // safe output.
   bool finish(const Law& law, const Params& P, const VB& rate, unsigned flags, Output& out) {
     using std::sqrt;
-    // 4. adaptation (27): explicit Euler over the period, then the projection clamp
-    VB theta_next = theta_hat_;
-    if (config_.adaptive) {
-      for (int k = 0; k < NB; ++k) {
-        theta_next[k] += period_ * rate[k];
-        if (vehicle_.projection) {
-          if (theta_next[k] < lower_[k]) theta_next[k] = lower_[k];
-          if (theta_next[k] > upper_[k]) theta_next[k] = upper_[k];
-        }
-      }
-      rec_.record(SIG_theta_hat_next, theta_next);
-    }
-
     // 5. allocation (22) over the controlled DOFs
     VT f = T_alloc_ * law.tau;
     rec_.record(SIG_f, f);
@@ -557,6 +547,32 @@ class Tick {
     rec_.record(SIG_f_sat, f_sat);
     V6 achieved = B_ * f_sat;
     rec_.record(SIG_tau_achieved, achieved);
+
+    // 6. adaptation (27) after the allocation: on a tick the thrusters did not deliver tau the
+    // rate is scaled by k (anti_windup: 0 freeze, the delivered fraction <tau_a, tau>_S / |tau_S|^2
+    // in [0, 1] scale, 1 off), then explicit Euler over the period and the projection clamp
+    VB theta_next = theta_hat_;
+    if (config_.adaptive) {
+      S k = one_;
+      if (saturated && config_.anti_windup != 0) {
+        S num = zero_, den = zero_;
+        for (int d : vehicle_.controlled_dofs) {
+          num += achieved[d] * law.tau[d];
+          den += law.tau[d] * law.tau[d];
+        }
+        k = config_.anti_windup == 2 ? zero_ : den > zero_ ? S(num / den) : one_;
+        if (k < zero_) k = zero_;
+        if (k > one_) k = one_;
+      }
+      for (int j = 0; j < NB; ++j) {
+        theta_next[j] += period_ * (k * rate[j]);
+        if (vehicle_.projection) {
+          if (theta_next[j] < lower_[j]) theta_next[j] = lower_[j];
+          if (theta_next[j] > upper_[j]) theta_next[j] = upper_[j];
+        }
+      }
+      rec_.record(SIG_theta_hat_next, theta_next);
+    }
 
     // 7. command inversion, clamp to the command range
     VT n;

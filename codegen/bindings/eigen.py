@@ -24,7 +24,7 @@ import numpy as np
 from codegen.bindings.clib import read_manifest
 from codegen.bindings.eigen_build import available, build, has_fixed_point  # noqa: F401
 from codegen.errors import CLibError, EigenUnavailable
-from codegen.facts import LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG, SAFE_OUTPUTS
+from codegen.facts import ANTI_WINDUPS, LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG, SAFE_OUTPUTS
 
 SCALARS = ("double", "float", "q64", "q32")
 
@@ -47,7 +47,7 @@ _COMMON = [
 _PER_SCALAR = [
     ("create", _V, []),
     ("destroy", None, [_V]),
-    ("configure", _I, [_V, _D, _D, _D, _D, _I, _I, _I, _I, _PD]),
+    ("configure", _I, [_V, _D, _D, _D, _D, _I, _I, _I, _I, _I, _PD]),
     ("step", ctypes.c_uint, [_V, _PD, _PD, _PD, _PD, _PD, _PD, _PD, _PD]),
     ("last_output", None, [_V, _PD, _PD, _PD, _PD]),
     ("state", None, [_V, _PD, _PD, _PD, _PD, _PI, _PI]),
@@ -145,6 +145,7 @@ class EigenTick:
             self._h, float(cfg["pitch_margin"]), float(cfg["max_position"]),
             float(cfg["max_linear_speed"]), float(cfg["max_angular_speed"]), int(safe),
             int(cfg["adaptive"]), int(cfg["start_at_setpoint"]), int(cfg["diagnostics_every"]),
+            int(ANTI_WINDUPS.get(cfg["anti_windup"], cfg["anti_windup"])),
             _ptr(self._theta0) if self._theta0 is not None else None)
         if rc != 0:
             raise ValueError(f"Eigen harness config: {self._lib.uvac_eigen_config_error(rc).decode()}")

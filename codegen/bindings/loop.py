@@ -21,7 +21,7 @@ from codegen.export.loop_interface import interface_sizes
 from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,  # noqa: F401
                            FAULT_RANGE, FAULT_SETPOINT, FLAG_RECOVERED, FLAG_SAFE_OUTPUT,
                            FLAG_SATURATED, LOG_ROW, LOOP_STRUCTS, QP_ITERATIONS_PER_THRUSTER,
-                           RUNTIME_DIR, SAFE_OUTPUTS,
+                           RUNTIME_DIR, SAFE_OUTPUTS, ANTI_WINDUPS,
                            SIL_MAX_DELAY, count_dims)
 
 # the table's scalar C types ("real" is the precision's); on LP64, ctypes' c_ulonglong is c_ulong
@@ -161,6 +161,8 @@ class LoopLibrary:
                 cfg.theta_hat0[:] = [float(v) for v in value]
             elif key == "safe_output":
                 cfg.safe_output = SAFE_OUTPUTS.get(value, value)
+            elif key == "anti_windup":
+                cfg.anti_windup = ANTI_WINDUPS.get(value, value)
             else:
                 setattr(cfg, key, type(getattr(cfg, key))(value) if isinstance(getattr(cfg, key), int) else value)
         return cfg

@@ -18,7 +18,8 @@ import casadi as ca
 from codegen import __version__
 from codegen import spec as specmod
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QP_ITERATIONS_PER_THRUSTER,
-                           QUATERNION_TOLERANCE, RANK_TOLERANCE, SAFE_OUTPUTS, manifest_section)
+                           QUATERNION_TOLERANCE, RANK_TOLERANCE, SAFE_OUTPUTS, ANTI_WINDUPS,
+                           manifest_section)
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4
 from codegen.control.allocation import TABLE_POINTS, allocation, bisect_command
 from codegen.control.authority import authority
@@ -284,7 +285,9 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
                           for k, v in FLAGS.items()],
                 "qp_iterations_per_thruster": QP_ITERATIONS_PER_THRUSTER,
                 "rank_tolerance": _c_literal(RANK_TOLERANCE, "double"),
-                "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
+                "safe_outputs": SAFE_OUTPUTS, "anti_windups": ANTI_WINDUPS,
+                "anti_windup_default": ANTI_WINDUPS[LOOP_CONFIG_DEFAULTS["anti_windup"]],
+                "interface": loop_interface(man),
                 "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
                              for k, v in LOOP_CONFIG_DEFAULTS.items()
                              if isinstance(v, float)}}

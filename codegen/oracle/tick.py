@@ -56,6 +56,10 @@ def _config(config: Optional[Mapping], defaults: Mapping) -> dict:
     if isinstance(every, bool) or not isinstance(every, int) or every < 0:
         raise ValueError(f"diagnostics_every must be an integer >= 0, got {every!r}")
     cfg["diagnostics_every"] = every
+    windup = cfg.get("anti_windup", "off")
+    if windup not in ("off", "scale", "freeze"):
+        raise ValueError(f'anti_windup must be "off", "scale" or "freeze", got {windup!r}')
+    cfg["anti_windup"] = windup
     return cfg
 
 
@@ -208,6 +212,20 @@ class OracleLoop:
                             self.f_min, self.f_max)
         return f_sat, s, s < 1.0
 
+    def windup_factor(self, tau, tau_achieved, saturated: bool) -> float:
+        """The factor k of the adaptation rate (docs/controller.md, "Adaptation and saturation"):
+        1 on a tick whose wrench was delivered (no healthy thruster at a limit, none failed) or
+        with anti_windup "off"; else 0 ("freeze") or the delivered fraction of tau along itself
+        over the controlled DOFs, <tau_a, tau>_S / |tau_S|^2 in [0, 1] ("scale")."""
+        mode = self.config["anti_windup"]
+        if mode == "off" or not (saturated or self.failed):
+            return 1.0
+        if mode == "freeze":
+            return 0.0
+        t, a = tau[self.dofs], tau_achieved[self.dofs]
+        den = float(t @ t)
+        return float(np.clip(a @ t / den, 0.0, 1.0)) if den > 0 else 1.0
+
     def step(self, eta, nu, x_d, failed: int = 0) -> dict:
         """One control tick. ``failed``: the measurement's mask of failed thrusters (bit i:
         thruster i). Returns ``tau`` (6), ``tau_achieved`` (6, B f), ``f`` (m, after
@@ -246,19 +264,21 @@ class OracleLoop:
             # 3. control law (19)-(21) with the estimate before the update
             law = self.law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
             tau = law["tau"]
-            # 4. adaptation (27), explicit Euler, optional projection + clamp
+            # 4.-5. allocation (22) over the controlled DOFs and the saturation (or the box QP)
+            f_sat, s, saturated = self.allocate(tau)
+            f_alloc = f_sat
+            if saturated:
+                flags |= self.bits["FLAG_SATURATED"]
+            # 6. adaptation (27), explicit Euler, optional projection + clamp, the rate scaled
+            # by the windup factor on a tick the thrusters did not deliver tau
             if self.config["adaptive"]:
                 rate = self.rate(law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
+                rate = self.windup_factor(tau, self.B @ f_sat, saturated) * rate
                 theta_new = theta_hat + self.period * rate
                 if self.projection:
                     theta_new = np.minimum(np.maximum(theta_new, self.lower), self.upper)
             else:
                 theta_new = theta_hat.copy()
-            # 5. allocation (22) over the controlled DOFs; 6. saturation (or the box QP)
-            f_sat, s, saturated = self.allocate(tau)
-            f_alloc = f_sat
-            if saturated:
-                flags |= self.bits["FLAG_SATURATED"]
             tau_achieved = self.B @ f_sat
             # 7. command inversion
             n = np.empty(self.m)

@@ -195,6 +195,7 @@ def loop_vectors(manifest: dict, spec_path: Path, setup):
                "theta_hat0": theta_hat0,
                **{k: full[k] for k in SEGMENT_REALS},
                **{k: int(manifest["loop"]["safe_outputs"][full[k]]) if k == "safe_output"
+                  else int(manifest["loop"]["anti_windups"][full[k]]) if k == "anti_windup"
                   else int(full[k]) for k in SEGMENT_INTS}}
         segments.append(seg)
         inputs += ins
