@@ -699,6 +699,7 @@ static int start_segment(UVAC_PREFIX(state) *st, const vec_segment *g) {
   cfg.adaptive = g->adaptive;
   cfg.start_at_setpoint = g->start_at_setpoint;
   cfg.diagnostics_every = g->diagnostics_every;
+  cfg.anti_windup = g->anti_windup;
   cfg.pitch_margin = (real)g->pitch_margin;
   cfg.max_position = (real)g->max_position;
   cfg.max_linear_speed = (real)g->max_linear_speed;

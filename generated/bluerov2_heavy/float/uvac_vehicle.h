@@ -69,6 +69,13 @@ typedef bluerov2_heavy_real uvac_real;
 #define UVAC_SAFE_ZERO 0 /* all thrusts and commands zero */
 #define UVAC_SAFE_HOLD 1 /* the last valid thrusts and commands */
 
+/* config.anti_windup: the adaptation on a tick the thrusters did not deliver tau (a thruster at
+ * a limit, or a failed one; docs/controller.md, "Adaptation and saturation") */
+#define UVAC_WINDUP_OFF 0 /* the paper's law on every tick */
+#define UVAC_WINDUP_SCALE 1 /* the rate times the delivered fraction */
+#define UVAC_WINDUP_FREEZE 2 /* no update on such a tick */
+#define UVAC_DEFAULT_ANTI_WINDUP 2
+
 /* default_config() values */
 #define UVAC_DEFAULT_PITCH_MARGIN UVAC_R(0.17453292519943295)
 #define UVAC_DEFAULT_MAX_POSITION UVAC_R(1000.0)
@@ -91,7 +98,8 @@ enum {
   UVAC_INIT_ADAPTIVE = -6, /* must be 0 or 1 */
   UVAC_INIT_START_AT_SETPOINT = -7, /* must be 0 or 1 */
   UVAC_INIT_THETA_HAT0 = -8, /* must be finite */
-  UVAC_INIT_DIAGNOSTICS_EVERY = -9 /* must be >= 0 */
+  UVAC_INIT_DIAGNOSTICS_EVERY = -9, /* must be >= 0 */
+  UVAC_INIT_ANTI_WINDUP = -10 /* must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE */
 };
 /* the config_error() texts, entry -code for each code above (a macro: uvac_loop.c holds the
  * one array) */
@@ -105,7 +113,8 @@ enum {
   "adaptive: must be 0 or 1", \
   "start_at_setpoint: must be 0 or 1", \
   "theta_hat0: must be finite", \
-  "diagnostics_every: must be >= 0"
+  "diagnostics_every: must be >= 0", \
+  "anti_windup: must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE"
 
 /* the loop's structs, all owned by the caller; the last, the SIL plant of uvac_sil.h (host
  * simulation and tests, not firmware), holds up to UVAC_SIL_MAX_DELAY ticks of measurement delay */
@@ -122,6 +131,7 @@ typedef struct {
   int adaptive; /* 1: adapt theta_hat (27) (default), 0: fixed estimates */
   int start_at_setpoint; /* 1: reference starts at x_d, 0: at the measured pose (default) */
   int diagnostics_every; /* V, L, |sigma|, wrench error at every k-th tick (default 1); 0: never (they read 0 and UVAC_FLAG_DIAGNOSTICS_SKIPPED is set) */
+  int anti_windup; /* adaptation on a tick the thrusters did not deliver tau: UVAC_WINDUP_FREEZE (default: no update), UVAC_WINDUP_SCALE (rate times the delivered fraction), UVAC_WINDUP_OFF (the paper's law) */
   uvac_real theta_hat0[UVAC_N_THETA_B]; /* initial estimates (default: nominal theta_b) */
 } UVAC_PREFIX(config);
 

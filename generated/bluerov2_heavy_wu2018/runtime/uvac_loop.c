@@ -255,6 +255,7 @@ void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
   config->adaptive = 1;
   config->start_at_setpoint = 0;
   config->diagnostics_every = 1;
+  config->anti_windup = UVAC_DEFAULT_ANTI_WINDUP;
   copy(config->theta_hat0, UVAC_PREFIX(theta_b_nominal), N_B);
 }
 
@@ -280,6 +281,9 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   if (c->start_at_setpoint != 0 && c->start_at_setpoint != 1) return UVAC_INIT_START_AT_SETPOINT;
   if (!all_finite(c->theta_hat0, N_B)) return UVAC_INIT_THETA_HAT0;
   if (c->diagnostics_every < 0) return UVAC_INIT_DIAGNOSTICS_EVERY;
+  if (c->anti_windup != UVAC_WINDUP_OFF && c->anti_windup != UVAC_WINDUP_SCALE &&
+      c->anti_windup != UVAC_WINDUP_FREEZE)
+    return UVAC_INIT_ANTI_WINDUP;
   state->config = *c;
   state->sin_pitch_margin = UVAC_SIN(c->pitch_margin);  /* once, not every tick */
   /* |cos(pitch)| >= sin(margin + 0.01) at or below it, above sin(margin) by >= 0.01^2 / 2 */
@@ -401,19 +405,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   rc |= UVAC_PREFIX(control_step)(eta, m->nu, x_r, xr_dot, xr_ddot, st->theta_hat, tau, sigma,
                                   sigma_q, e, rate);
 
-  /* 4. adaptation: explicit Euler over the period, then the projection bounds (the clamp after
-   * the step is the projected step: a rate pushing out of the box ends on its face); a NaN
-   * passes the clamp and fails the finiteness check after it */
-  if (c->adaptive) {
-    /* an even count first: gcc -O2 vectorises a loop only without a remainder */
-    for (i = 0; i < N_B - N_B % 2; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
-    for (; i < N_B; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
-    if (!all_finite(theta, N_B)) rc = -1;
-  } else {
-    copy(theta, st->theta_hat, N_B);
-  }
-
-  /* 5.-6. allocation: the box QP (constrained, or around a failed thruster), warm-started
+  /* 4.-5. allocation: the box QP (constrained, or around a failed thruster), warm-started
    * from the last valid tick's working set; else (22) and the direction-preserving saturation */
   if (UVAC_ALLOCATION_CONSTRAINED || failed) {
     int capped;
@@ -433,6 +425,36 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     saturated = UVAC_PREFIX(saturate)(f, f_sat, &scale);
     for (i = 0; i < N_F; ++i) active[i] = 0;
   }
+  UVAC_PREFIX(wrench)(f_sat, achieved);
+
+  /* 6. adaptation after the allocation (docs/controller.md, "Adaptation and saturation"): on a
+   * tick the thrusters did not deliver tau (a healthy thruster at a limit, or a failed one) the
+   * rate (27) is scaled by k (anti_windup): 0 (freeze), or the delivered fraction
+   * <tau_a, tau>_S / |tau_S|^2 clamped to [0, 1] (scale), 1 (off: the paper's law). Then explicit
+   * Euler over the period and the projection bounds (the clamp after the step is the projected
+   * step: a rate pushing out of the box ends on its face); a NaN passes the clamp and fails the
+   * finiteness check after it */
+  if (c->adaptive) {
+    uvac_real k = 1;
+    if ((saturated || failed) && c->anti_windup != UVAC_WINDUP_OFF) {
+      uvac_real num = 0, den = 0;
+      for (i = 0; i < N_K; ++i) {
+        int d = UVAC_PREFIX(controlled_dofs)[i];
+        num += achieved[d] * tau[d];
+        den += tau[d] * tau[d];
+      }
+      k = c->anti_windup == UVAC_WINDUP_FREEZE ? 0 : den > 0 ? num / den : 1;
+      k = k < 0 ? 0 : k > 1 ? 1 : k;
+    }
+    for (i = 0; i < N_B; ++i) rate[i] *= k;
+    /* an even count first: gcc -O2 vectorises a loop only without a remainder */
+    for (i = 0; i < N_B - N_B % 2; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
+    for (; i < N_B; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
+    if (!all_finite(theta, N_B)) rc = -1;
+  } else {
+    copy(theta, st->theta_hat, N_B);
+  }
+
   /* 7. command inversion, clamped; a failed thruster's command is the zero-thrust command 0 */
   UVAC_PREFIX(thrust_to_command)(f_sat, n);
   for (i = 0; i < N_F; ++i) {
@@ -440,7 +462,6 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     n[i] = above > UVAC_PREFIX(command_max)[i] ? UVAC_PREFIX(command_max)[i] : above; /* NaN stays */
     if (failed >> i & 1u) n[i] = 0;
   }
-  UVAC_PREFIX(wrench)(f_sat, achieved);
 
   /* 8. diagnostics at every diagnostics_every-th tick, off the hot path otherwise: V (12) and
    * L (11) with the estimates of this tick as truth, |sigma|, the wrench error */
