@@ -187,4 +187,8 @@ MUTANTS = (
            "reaches the flags but not the allocation)", "c_runtime/src/uvac_loop.c",
            "lo[i] = off ? 0 : UVAC_PREFIX(thrust_min)[i];", "lo[i] = UVAC_PREFIX(thrust_min)[i];",
            ("tests/test_allocation_qp.py", "-k", "single_failure")),
+    Mutant("windup-factor-ignored", "loop", "the adaptation integrates the full rate (27) on a "
+           "tick the thrusters did not deliver (the anti_windup factor computed, never applied)",
+           "c_runtime/src/uvac_loop.c", "for (i = 0; i < N_B; ++i) rate[i] *= k;",
+           "for (i = 0; i < N_B; ++i) rate[i] *= 1;", ("tests/test_windup.py",)),
 )
