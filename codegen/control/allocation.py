@@ -86,17 +86,27 @@ class Allocation:
     method: str = "scale"       # "scale" | "constrained" (the spec's allocation.method)
     priority: np.ndarray = None  # k: W_tau over the controlled DOFs
     epsilon: float = 0.0        # absolute effort weight eps (the spec's epsilon times lambda_max)
-    H: np.ndarray = None        # m x m: B_S^T W_tau B_S + eps W
+    H: np.ndarray = None        # m x m: B_S^T W_tau B_S + eps P^T W P (P: onto null(B_S))
     G: np.ndarray = None        # m x k: B_S^T W_tau (the QP's linear term is G tau_S)
 
 
 def qp_tables(B_S: np.ndarray, priority: np.ndarray, weights: np.ndarray, epsilon: float):
-    """(H, G, eps) of the box QP: H = B_S^T W_tau B_S + eps W, G = B_S^T W_tau with
-    eps = epsilon lambda_max(B_S^T W_tau B_S) (W = diag(weights), W_tau = diag(priority))."""
+    """(H, G, eps) of the box QP: H = B_S^T W_tau B_S + eps P^T W P, G = B_S^T W_tau with
+    eps = epsilon lambda_max(B_S^T W_tau B_S) (W = diag(weights), W_tau = diag(priority)) and
+    P = I - W^-1 B_S^T (B_S W^-1 B_S^T)^-1 B_S the W-oblique projector onto the null space of B_S:
+    the effort term weighs only the thrusts that make no wrench, so a reachable wrench is met
+    exactly by the minimum W-norm thrusts (22) (P = 0 for a square B_S)."""
     G = B_S.T * priority
     BtWB = G @ B_S
     eps = float(epsilon * np.linalg.eigvalsh(BtWB)[-1])
-    H = BtWB + eps * np.diag(weights)
+    w = np.asarray(weights, float)
+    k, m = B_S.shape
+    if k == m:
+        P = np.zeros((m, m))
+    else:
+        W_inv_Bt = B_S.T / w[:, None]
+        P = np.eye(m) - W_inv_Bt @ np.linalg.solve(B_S @ W_inv_Bt, B_S)
+    H = BtWB + eps * (P.T * w) @ P
     return 0.5 * (H + H.T), G, eps
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
 from codegen import __version__
 from codegen import spec as specmod
@@ -145,6 +146,7 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             "priority": [f"{w:g}" for w in alloc.priority],
             "H": [[lit(v) for v in row] for row in alloc.H],
             "G": [[lit(v) for v in row] for row in alloc.G],
+            "K": [[lit(v) for v in row] for row in np.linalg.solve(alloc.H, alloc.G)],
             "thrust_min": [lit(t.thrust_min) for t in spec.thrusters],
             "thrust_max": [lit(t.thrust_max) for t in spec.thrusters],
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],

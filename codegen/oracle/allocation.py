@@ -89,28 +89,44 @@ def min_norm_allocation(B, dofs, weights, tau) -> np.ndarray:
     return x[:m].copy()
 
 
+def _null_projector(B_S, w) -> np.ndarray:
+    """P with P f the part of f that makes no wrench, measured in the W-norm: f - f_0 where f_0
+    is the minimum W-norm thrust of the same wrench B_S f (the KKT solve of
+    :func:`min_norm_allocation`, column by column); zero for a square B_S."""
+    k, m = B_S.shape
+    if k == m:
+        return np.zeros((m, m))
+    K = np.block([[np.diag(w), B_S.T], [B_S, np.zeros((k, k))]])
+    rhs = np.vstack([np.zeros((m, m)), B_S])        # for each unit thrust e_j: B_S e_j
+    f0 = np.linalg.solve(K, rhs)[:m]                  # min-norm thrusts of each column's wrench
+    return np.eye(m) - f0
+
+
 def _stacked(B, dofs, weights, priority, epsilon):
     """(A, row weights sqrt(W_tau) over S, index) of the stacked least-squares form of the
-    allocation QP: A = [W_tau^1/2 B_S; sqrt(eps) W^1/2], eps = epsilon lambda_max(B_S^T W_tau B_S)."""
+    allocation QP: A = [W_tau^1/2 B_S; sqrt(eps) W^1/2 P], eps = epsilon lambda_max(B_S^T W_tau B_S),
+    P the W-oblique projector onto the null space of B_S (:func:`_null_projector`)."""
     idx = _dof_indices(dofs)
     B_S = np.asarray(B, dtype=float)[idx, :]
     wt = np.asarray(priority, dtype=float).reshape(-1)
     wt = wt[idx] if wt.shape == (6,) else wt
     w = np.asarray(weights, dtype=float).reshape(-1)
     eps = float(epsilon) * float(np.linalg.eigvalsh(B_S.T @ (wt[:, None] * B_S))[-1])
-    A = np.vstack([np.sqrt(wt)[:, None] * B_S, np.diag(np.sqrt(eps * w))])
+    P = _null_projector(B_S, w)
+    A = np.vstack([np.sqrt(wt)[:, None] * B_S, np.sqrt(eps * w)[:, None] * P])
     return A, np.sqrt(wt), idx
 
 
 def box_qp_allocation(B, dofs, weights, priority, epsilon, tau, lo, hi) -> np.ndarray:
     r"""The thrusts of the constrained allocation:
 
-    .. math:: \min_f \tfrac12 \|W_\tau^{1/2}(B_S f - \tau_S)\|^2 + \tfrac12 \epsilon f^T W f
+    .. math:: \min_f \tfrac12 \|W_\tau^{1/2}(B_S f - \tau_S)\|^2 + \tfrac12 \epsilon (P f)^T W P f
               \quad \text{s.t.} \quad lo \le f \le hi
 
     with :math:`\epsilon` = ``epsilon`` times the largest eigenvalue of
-    :math:`B_S^T W_\tau B_S`, solved as the bounded least-squares problem
-    min ||A f - b|| (A = [W_tau^1/2 B_S; sqrt(eps) W^1/2], b = [W_tau^1/2 tau_S; 0]) by
+    :math:`B_S^T W_\tau B_S` and P the W-oblique projector onto the null space of B_S (the
+    effort of the thrusts that make no wrench), solved as the bounded least-squares problem
+    min ||A f - b|| (A = [W_tau^1/2 B_S; sqrt(eps) W^1/2 P], b = [W_tau^1/2 tau_S; 0]) by
     scipy's BVLS (Stark and Parker), a different algorithm from the C's primal active set on the
     normal equations; then its active set is re-solved by a QR least-squares step and accepted
     when the result keeps the bounds and the KKT signs. ``lo == hi`` pins a thruster (a failed
