@@ -70,7 +70,8 @@ QUATERNION_TOLERANCE = 1e-3
 
 SAFE_OUTPUTS = {"zero": 0, "hold": 1}   # config.safe_output: UVAC_SAFE_ZERO, UVAC_SAFE_HOLD
 # config.anti_windup (docs/controller.md, "Adaptation and saturation"): on a tick where the
-# allocation did not deliver tau (a thruster at a limit, or a failed one) the adaptation rate is
+# allocation did not deliver tau (a healthy thruster at a limit, or a failure that loses a
+# controlled DOF) the adaptation rate is
 # scaled by k: "off" k = 1 (the paper's law, every tick), "scale" k = the delivered fraction
 # clamp(<tau_a, tau>_S / |tau_S|^2, 0, 1), "freeze" k = 0. UVAC_WINDUP_OFF, _SCALE, _FREEZE
 ANTI_WINDUPS = {"off": 0, "scale": 1, "freeze": 2}
@@ -185,6 +186,13 @@ LOOP_STRUCTS = {
                               "(Euler angles, or a small body rotation for a quaternion pose), "
                               "nu (6)"),
         ("delay", "int", 1, "measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY"),
+        ("fail_mask", "unsigned", 1, "thrusters that fail (bit i: thruster i; 0: none): no thrust "
+                                     "from fail_start, reported in measurement.failed"),
+        ("fail_start", "long", 1, "tick at which they fail"),
+        ("fail_end", "long", 1, "tick at which they recover (< 0: never)"),
+        ("fail_silent", "int", 1, "1: the failure is not reported (measurement.failed stays 0: a "
+                                  "fouled propeller the ESC does not see); 0: reported (default)"),
+        ("failed", "unsigned", 1, "state: the thrusters failed at the current tick"),
         ("ticks", "long", 1, "ticks run so far (the position in past[])"),
         ("stopped", "int", 1, "0: the plant runs; else why it stopped (UVAC_PLANT_NONFINITE, "
                               "UVAC_PLANT_SURFACED): sil_run runs no tick after"),
@@ -214,6 +222,8 @@ LOG_ROW = (
     ("eta_meas", "N_POSE", "the pose the loop saw (delayed, noisy)"),
     ("nu_meas", 6, "the body velocity the loop saw (delayed, noisy)"),
     ("f_actual", "N_THRUSTERS", "delivered thrust [N]"),
+    ("failed", 1, "measurement.failed: the thrusters reported failed at the tick"),
+    ("lost_dofs", 1, "out.lost_dofs: the controlled DOFs lost (bit k: DOF k)"),
 )
 
 # init(): the config field of each UVAC_INIT_<FIELD> code -1, -2, ... (checked in this order)

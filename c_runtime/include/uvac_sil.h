@@ -4,7 +4,8 @@
  * optional ocean current constant in NED and an optional constant external wrench. Each thruster has its own dynamics: the thrust f_i is
  * a state that follows the target F_i(n_i) (zero inside the command deadband) with a first-order
  * lag and an optional rate limit. The controller sees the plant state of `delay` ticks ago, with
- * optional Gaussian noise. sil_run() runs whole missions inside C, so a caller pays one call
+ * optional Gaussian noise. Thrusters may fail (fail_mask from tick fail_start until fail_end): they
+ * give no thrust, and measurement.failed reports them to the loop. sil_run() runs whole missions inside C, so a caller pays one call
  * instead of one per tick. Host only (it calls exp()/log()); not part of the firmware.
  *
  * The pose is the loop's (UVAC_N_POSE): NED position and Euler angles (6), or with

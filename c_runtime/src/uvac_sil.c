@@ -24,6 +24,11 @@ void UVAC_PREFIX(plant_init)(UVAC_PREFIX(plant) *p, const uvac_real *eta0) {
   for (k = 0; k < RING; ++k)
     for (i = 0; i < N_X; ++i) p->past[k][i] = 0;
   p->delay = 0;
+  p->fail_mask = 0;
+  p->fail_start = 0;
+  p->fail_end = -1;
+  p->fail_silent = 0;
+  p->failed = 0;
   p->ticks = 0;
   p->stopped = 0;
   p->rng = 0x9E3779B97F4A7C15ull;
@@ -55,6 +60,7 @@ static void thrusters_step(UVAC_PREFIX(plant) *p, const uvac_real *n, uvac_real 
   for (i = 0; i < N_F; ++i) {
     uvac_real f = p->f[i], T = p->time_constant[i], r = p->rate_limit[i], f_new, mean;
     if (UVAC_FABS(n[i]) < p->deadband[i]) target[i] = 0;
+    if (p->failed >> i & 1u) target[i] = 0; /* a failed thruster gives no thrust (its lag decays) */
     if (T > 0) {
       uvac_real x = h / T, decay = -UVAC_EXPM1(-x); /* 1 - e^{-h/T} */
       f_new = target[i] + (f - target[i]) * (1 - decay);
@@ -113,7 +119,10 @@ static void measure(UVAC_PREFIX(plant) *p, UVAC_PREFIX(measurement) *m) {
   const uvac_real *seen = p->past[(p->ticks - back) % RING];
   uvac_real d[6];
   int i;
-  m->failed = 0; /* no failed thrusters in the SIL plant (yet) */
+  /* the thrusters failed at this tick: from fail_start until fail_end (never when < 0),
+   * reported to the loop at once (ESC telemetry, not the delayed navigation), unless silent */
+  p->failed = p->ticks >= p->fail_start && (p->fail_end < 0 || p->ticks < p->fail_end) ? p->fail_mask : 0u;
+  m->failed = p->fail_silent ? 0u : p->failed;
   for (i = 0; i < N_P; ++i) p->past[p->ticks % RING][i] = p->eta[i];
   for (i = 0; i < 6; ++i) p->past[p->ticks % RING][N_P + i] = p->nu[i];
   for (i = 0; i < 6; ++i) {
@@ -200,6 +209,8 @@ long UVAC_PREFIX(sil_run)(UVAC_PREFIX(state) *st, UVAC_PREFIX(plant) *p, const u
       put(row + UVAC_SIL_LOG_ETA_MEAS, m.eta, N_P);
       put(row + UVAC_SIL_LOG_NU_MEAS, m.nu, 6);
       put(row + UVAC_SIL_LOG_F_ACTUAL, f_actual, N_F);
+      row[UVAC_SIL_LOG_FAILED] = (uvac_real)m.failed;
+      row[UVAC_SIL_LOG_LOST_DOFS] = (uvac_real)out.lost_dofs;
     }
     p->ticks++;
     for (s = 0; s < substeps; ++s) {

@@ -214,11 +214,12 @@ class OracleLoop:
 
     def windup_factor(self, tau, tau_achieved, saturated: bool) -> float:
         """The factor k of the adaptation rate (docs/controller.md, "Adaptation and saturation"):
-        1 on a tick whose wrench was delivered (no healthy thruster at a limit, none failed) or
+        1 on a tick whose wrench was delivered (no healthy thruster at a limit, no controlled DOF
+        lost to a failure: the healthy thrusters make up for a failed one) or
         with anti_windup "off"; else 0 ("freeze") or the delivered fraction of tau along itself
         over the controlled DOFs, <tau_a, tau>_S / |tau_S|^2 in [0, 1] ("scale")."""
         mode = self.config["anti_windup"]
-        if mode == "off" or not (saturated or self.failed):
+        if mode == "off" or not (saturated or self.lost):
             return 1.0
         if mode == "freeze":
             return 0.0
