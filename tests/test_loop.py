@@ -182,6 +182,9 @@ REALISM = {
                             noise=(0.02, 0.005, 0.02, 0.005), seed=3),
     # a tether-like constant wrench: force along north, east, down [N], moment body [N m]
     "external-wrench": dict(external=np.array([3.0, -2.0, 4.0, 0.2, -0.1, 0.3])),
+    # thruster 2 (T3) fails at 3 s and recovers at 7 s: no thrust in the plant, the mask in the
+    # measurement, the QP around it
+    "failure": dict(failure=(1 << 2, 3.0, 7.0), thrust_lag=0.05),
 }
 
 
@@ -199,10 +202,16 @@ def test_engines_agree(generated_dirs, realism):
         a, b = c[key], p[key]
         scale = max(np.abs(b).max(), 1.0)
         assert np.abs(a - b).max() <= 1e-9 * scale, key
+    if realism == "failure":   # the failure is really there, in both halves of the loop
+        span = (c.t >= 3.0) & (c.t < 7.0)
+        assert np.array_equal(c["failed"] != 0, span) and np.all(c["failed"][span] == 4)
+        assert np.abs(c["thrust_T3"][(c.t > 3.5) & (c.t < 7.0)]).max() < 1e-3   # no thrust
+        assert np.all(c["f_T3"][span] == 0)                                        # none asked
+        assert np.abs(c["f_T3"][c.t > 7.5]).max() > 0.1                            # recovered
     if realism == "external-wrench":   # the wrench is really there
         free = sim.run(SCENARIOS["mission"], replace(cfg, external=np.zeros(6)), engine="c")
         assert np.abs(free.stacked("eta") - c.stacked("eta")).max() > 1e-3
-    elif realism != "ideal":   # the realism is really there
+    elif realism not in ("ideal", "failure"):   # the realism is really there
         lag = np.abs(c.stacked("eta_meas") - c.stacked("eta")).max()
         thrust_gap = max(np.abs(c[f"thrust_{n}"] - c[f"f_{n}"]).max() for n in c.thrusters)
         assert lag > 0.01 and thrust_gap > 1.0

@@ -133,7 +133,7 @@ def test_simulate_cli_writes_csv_and_plot(default_dir, tmp_path, capsys):
                 + [f"f_{n}" for n in thrusters] + [f"n_{n}" for n in thrusters]
                 + ["flags", "wrench_error", "saturation_scale"]
                 + [f"{p}_meas_{i}" for p in ("eta", "nu") for i in range(6)]
-                + [f"thrust_{n}" for n in thrusters])
+                + [f"thrust_{n}" for n in thrusters] + ["failed", "lost_dofs"])
     assert header == expected
     assert len(rows) == 1 + 801  # 8 s at the 0.01 s period, both ends
     first = dict(zip(header, map(float, rows[1])))

@@ -241,14 +241,16 @@ class LoopLibrary:
         return int(self._plant_step(ctypes.byref(plant), pn, h))
 
     def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None,
-              thrusters=None, delay: int = 0, external=None):
+              thrusters=None, delay: int = 0, external=None, failure=None):
         """SIL plant at rest at eta0 (the loop's pose: 6 with Euler angles, 7 [p; q]).
 
         noise: std devs of the measurement noise (12: position, attitude, nu; with a quaternion
         pose the attitude noise is a small body rotation [rad]); thrusters: the thrusters'
         dynamics, a dict of per-thruster sequences ``time_constant`` [s], ``rate_limit`` [N/s],
         ``deadband`` (default: the manifest's thrust models); delay: measurement delay [ticks];
-        external: a constant wrench, force along north, east, down [N], moment body [N m]."""
+        external: a constant wrench, force along north, east, down [N], moment body [N m];
+        failure: (mask, start tick, end tick or None[, silent]) of thrusters that fail (no
+        thrust, reported in measurement.failed unless silent), recovering at the end tick."""
         p = self.Plant()
         eta0 = [float(v) for v in eta0]
         if len(eta0) != self.pose:
@@ -261,6 +263,11 @@ class LoopLibrary:
         p.delay = int(delay)
         if seed is not None:
             p.rng = (int(seed) * 0x9E3779B97F4A7C15 + 1) % 2**64 or 1
+        if failure is not None:
+            mask, start, end, *silent = failure
+            p.fail_mask, p.fail_start = int(mask), int(start)
+            p.fail_end = -1 if end is None else int(end)
+            p.fail_silent = int(bool(silent and silent[0]))
         fields.update(current=current, external=external, noise=noise, theta=theta, theta_b=theta_b)
         for key, values in fields.items():
             if values is not None:

@@ -204,7 +204,42 @@ def realism_options(args) -> dict:
     return out
 
 
-def add_realism_options(s, noise: bool = True) -> None:
+FAIL_FORM = "THRUSTERS@START[-END]"
+
+
+def failure_option(text: str | None, thrusters: list[str], silent: bool = False):
+    """SimConfig.failure of ``--fail``: "T3@40" (thruster T3 fails at t = 40 s for good),
+    "T3@40-80" (and recovers at 80 s), "T3,T5@40" (two at once); a thruster by its spec name or
+    its index 0..N-1 (the bit of measurement.failed); ``silent``: the loop is not told
+    (``--fail-silent``). None without the option."""
+    if text is None:
+        return None
+    which, at, span = text.partition("@")
+    if not at or not which.strip() or not span.strip():
+        raise UsageError(f"--fail: expected {FAIL_FORM}, e.g. T3@40 or T3@40-80 (got {text!r})")
+    mask = 0
+    for name in (w.strip() for w in which.split(",")):
+        if name in thrusters:
+            mask |= 1 << thrusters.index(name)
+        elif name.isdigit() and int(name) < len(thrusters):
+            mask |= 1 << int(name)
+        else:
+            raise UsageError(f"--fail: {name!r} is not a thruster: one of {', '.join(thrusters)} "
+                             f"or an index 0..{len(thrusters) - 1}")
+    start_text, dash, end_text = span.partition("-")
+    try:
+        start = float(start_text)
+        end = float(end_text) if dash else None
+    except ValueError:
+        raise UsageError(f"--fail: the times must be seconds, {FAIL_FORM} (got {span!r})") from None
+    require(np.isfinite(start) and start >= 0, "--fail", "the start must be >= 0 s", start)
+    if end is not None:
+        require(np.isfinite(end) and end > start, "--fail", "the end must come after the start",
+                f"{start:g}-{end:g}")
+    return mask, start, end, bool(silent)
+
+
+def add_realism_options(s, noise: bool = True, fail: bool = True) -> None:
     """The SIL plant's realism options of simulate, mission and campaign."""
     s.add_argument("--thrust-lag", type=float, metavar="SECONDS",
                    help="first-order lag of every thruster (default: the spec's time_constant)")
@@ -213,6 +248,14 @@ def add_realism_options(s, noise: bool = True) -> None:
     if noise:
         s.add_argument("--noise", metavar="POS,ANG,VEL,RATE",
                        help="measurement noise std [m, rad, m/s, rad/s] (default none)")
+    if fail:
+        s.add_argument("--fail", metavar=FAIL_FORM,
+                       help="thrusters that fail in the plant (no thrust, reported to the loop "
+                            "in measurement.failed): T3@40 fails T3 at t = 40 s, T3@40-80 "
+                            "recovers at 80 s, T3,T5@40 fails two; a name or an index 0..N-1")
+        s.add_argument("--fail-silent", action="store_true",
+                       help="with --fail: the loop is not told (measurement.failed stays 0: a "
+                            "fouled propeller the ESC does not see)")
 
 
 def warn(lines) -> int:

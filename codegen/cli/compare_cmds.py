@@ -106,7 +106,7 @@ def register(sub) -> None:
     add_gen(s)
     s.add_argument("--duration-scale", type=float, default=1.0, metavar="F",
                    help="shorten every run to F times its length (0 < F <= 1; default 1)")
-    add_realism_options(s)
+    add_realism_options(s, fail=False)
     s.add_argument("--campaign", type=int, metavar="N", help="also N sampled plants per law (percentiles)")
     s.add_argument("--param-spread", type=float, default=0.3, metavar="X",
                    help="campaign: true parameters within +-X of nominal (default 0.3)")

@@ -11,13 +11,18 @@ from pathlib import Path
 import numpy as np
 
 from codegen.cli.common import (add_gen, add_out, add_output_file, add_realism_options, add_strict,
-                                command, control_spec, finish, floats, generated, out_dir_of,
-                                realism_options, require, say, status, warn, write_report)
+                                command, control_spec, failure_option, finish, floats, generated,
+                                out_dir_of, realism_options, require, say, status, warn,
+                                write_report)
 from codegen.errors import UsageError
 from codegen.facts import DOF_NAMES
 
 
-def _simulate_config(args):
+def _thruster_names(spec) -> list[str]:
+    return [t.name for t in spec.thrusters]
+
+
+def _simulate_config(args, spec):
     from codegen.sim.scenarios import SIM_SCENARIOS
     from codegen.sim.simulator import SimConfig
 
@@ -35,7 +40,8 @@ def _simulate_config(args):
                      param_error=args.param_error,
                      initial_error=floats(args.initial_error, 6, "--initial-error"),
                      current=floats(args.current, 3, "--current"),
-                     external=floats(args.external, 6, "--external"), **realism_options(args))
+                     external=floats(args.external, 6, "--external"),
+                     failure=failure_option(args.fail, _thruster_names(spec), args.fail_silent), **realism_options(args))
 
 
 def cmd_simulate(args) -> int:
@@ -45,7 +51,7 @@ def cmd_simulate(args) -> int:
     from codegen.sim.simulator import Simulator
 
     spec = control_spec(args.vehicle, "simulate")
-    cfg = _simulate_config(args)
+    cfg = _simulate_config(args, spec)
     csv_path, png_path = args.csv, args.plot   # checked as they were parsed
     sim = Simulator(generated(args, spec))
 
@@ -69,7 +75,10 @@ def cmd_simulate(args) -> int:
         f"{d} {v:.3g}" for d, v in zip(ERROR_NAMES, per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
           f"{np.abs(result.stacked('tau')).max():.4g} (N or N m)")
-    warnings = warn(run_health(result, sim.control).warnings
+    health = run_health(result, sim.control)
+    for line in health.failure_lines():
+        print(f"failed thrusters: {line}")
+    warnings = warn(health.warnings
                     + _uncontrolled_warnings(spec, SCENARIOS[args.scenario], args.duration))
     if csv_path:
         result.write_csv(csv_path)
@@ -133,13 +142,28 @@ def cmd_mission(args) -> int:
     spec = control_spec(args.vehicle, "mission")
     out_dir = out_dir_of(args, spec)
     realism = realism_options(args)
+    failure = failure_option(args.fail, _thruster_names(spec), args.fail_silent)
+    if failure:
+        realism["failure"] = failure
     gen_dir = generated(args, spec)
-    say(f"running the {spec.name} mission in C (adaptive, then non-adaptive) ...")
-    table, _, health = run_mission(gen_dir, out_dir, _progress_printer(), realism=realism)
+    allocations = None
+    if args.allocation == "both":
+        from codegen.export.pipeline import generate_allocation_variant
+
+        other = "constrained" if spec.allocation_method == "scale" else "scale"
+        say(f"generating the {other} twin of {spec.name} under {out_dir / 'variants'} ...")
+        twin = generate_allocation_variant(spec.path, other, out_dir / "variants")
+        allocations = {spec.allocation_method: gen_dir, other: twin}
+        allocations = {m: allocations[m] for m in ("scale", "constrained")}
+    say(f"running the {spec.name} mission in C (adaptive, then non-adaptive"
+        + (", scale and constrained" if allocations else "") + ") ...")
+    table, results, health = run_mission(gen_dir, out_dir, _progress_printer(), realism=realism,
+                                         allocations=allocations)
     if sys.stderr.isatty():
         print(file=sys.stderr)
     print(table)
-    print(f"wrote {out_dir}/mission_adaptive.csv, mission_non-adaptive.csv, mission.png, summary.md")
+    csvs = ", ".join(f"mission_{label.replace(', ', '_')}.csv" for label in results)
+    print(f"wrote {out_dir}/{csvs}, mission.png, summary.md")
     return finish(warn(health), args.strict)
 
 
@@ -155,11 +179,13 @@ def cmd_campaign(args) -> int:
     if args.dask and args.workers:
         raise UsageError("--workers: the local process count has no effect with --dask")
     require(args.workers is None or args.workers >= 1, "--workers", "must be >= 1", args.workers)
+    require(0 <= args.fail_rate <= 1, "--fail-rate", "must be in [0, 1]", args.fail_rate)
     realism = realism_options(args)
     cfg = CampaignConfig(runs=args.runs, param_spread=args.param_spread,
                          noise=tuple(floats(args.noise, 4, "--noise")), current=args.current,
                          ballast=args.ballast, duration=args.duration, seed=args.seed,
-                         thrust_lag=realism.get("thrust_lag"), delay=realism["delay"])
+                         thrust_lag=realism.get("thrust_lag"), delay=realism["delay"],
+                         fail_rate=args.fail_rate)
     out_dir = out_dir_of(args, spec, "campaign")
     gen_dir = generated(args, spec)
     t0 = time.perf_counter()
@@ -256,6 +282,10 @@ def register(sub) -> None:
     add_out(s, "out/<vehicle>")
     add_gen(s)
     add_realism_options(s)
+    s.add_argument("--allocation", choices=("spec", "both"), default="spec",
+                   help="spec: the spec's [allocation] method (default); both: scale and "
+                        "constrained side by side (the other method's twin is generated under "
+                        "<out>/variants)")
     add_strict(s)
 
     s = command(sub, "campaign", cmd_campaign,
@@ -274,7 +304,10 @@ def register(sub) -> None:
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     s.add_argument("--dask", metavar="ADDRESS", help="submit to a Dask distributed scheduler instead")
-    add_realism_options(s, noise=False)
+    s.add_argument("--fail-rate", type=float, default=0.0, metavar="P",
+                   help="probability that a run loses one thruster, drawn at random, at a random "
+                        "time in the middle half of the mission, for good (default 0)")
+    add_realism_options(s, noise=False, fail=False)
     add_out(s, "out/<vehicle>/campaign")
     add_gen(s)
     add_strict(s)

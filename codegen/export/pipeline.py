@@ -68,6 +68,23 @@ def golden_differences(spec, gen_dir: Path, context: int = 2,
     return out
 
 
+def generate_allocation_variant(spec, method: str, root: Path) -> Path:
+    """The spec (name or path) generated in double with ``[allocation] method`` set (its priority
+    and epsilon kept), under root as ``<name>_<method>``: the twin that `uvac mission
+    --allocation both` flies beside the spec's own folder."""
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+
+    data = tomllib.loads(specmod.resolve(spec).read_text())
+    data.setdefault("allocation", {})["method"] = method
+    variant = specmod.parse_spec(data)
+    out = Path(root) / f"{variant.name}_{method}"
+    write_files(render(variant, ("double",)), out)
+    return out
+
+
 def generate_variant(spec, projection: bool, root: Path) -> Path:
     """The spec (name or path) generated in double with projection on or off, under root
     (``<name>_projection`` or ``<name>_pure``): the loops that margins and long runs compare."""

@@ -31,6 +31,7 @@ class CampaignConfig:
     seed: int = 0
     thrust_lag: float | None = None      # s, every thruster's lag (None: the spec's)
     delay: int = 0                       # measurement delay [ticks]
+    fail_rate: float = 0.0               # probability that a run loses one thruster for good
 
 
 @dataclass
@@ -40,6 +41,7 @@ class Run:
     current: list        # NED m/s
     seed: int
     external: list = field(default_factory=lambda: [0.0] * 6)   # N, N m: the ballast error
+    failure: list | None = None   # [mask, start s, None]: a thruster lost for good (fail_rate)
     metrics: dict = field(default_factory=dict)
 
 
@@ -67,6 +69,13 @@ def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
         ballast = cfg.ballast * rng.uniform(-1, 1)
         runs.append(Run(len(runs), theta.tolist(), [speed * np.cos(angle), speed * np.sin(angle), 0.0],
                         seed, [0.0, 0.0, ballast, 0.0, 0.0, 0.0]))
+    # failures from a stream of their own: a campaign without them draws what it always drew
+    fail = np.random.default_rng([cfg.seed, 31])
+    m = len(manifest["allocation"]["thrusters"])
+    for run in runs:
+        lost, which, when = fail.uniform() < cfg.fail_rate, int(fail.integers(m)), fail.uniform(0.25, 0.75)
+        if lost:
+            run.failure = [1 << which, round(float(when * cfg.duration), 2), None]
     return runs
 
 
@@ -94,7 +103,8 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
     r = sim.run(SCENARIOS["mission"], SimConfig(
         duration=cfg.duration, current=np.array(run.current), external=np.array(run.external),
         plant_theta=np.array(run.theta), seed=run.seed, noise=cfg.noise,
-        thrust_lag=cfg.thrust_lag, delay=cfg.delay), engine="c")
+        thrust_lag=cfg.thrust_lag, delay=cfg.delay,
+        failure=tuple(run.failure) if run.failure else None), engine="c")
     n = np.column_stack([r[f"n_{t}"] for t in r.thrusters])
     health = run_health(r, sim.control, truth=sim.P @ np.array(run.theta))
     rms_dof = r.rms_error(cfg.duration - 30.0)[1]
@@ -108,6 +118,8 @@ def run_one(gen_dir: str, run: Run, cfg: CampaignConfig) -> Run:
         "outside": len(health.outside),
         "growth": health.growth,
         "warnings": health.warnings,
+        "failure": "; ".join(health.failure_lines()) if health.failures else "",
+        "lost_dofs": health.lost_dofs_names,
     }
     return run
 
@@ -181,6 +193,9 @@ def write_outputs(runs: list[Run], cfg: CampaignConfig, out_dir: Path,
              f"down force) up to ±{cfg.ballast:g} N. Settings: "
              f"{json.dumps(asdict(cfg))}.", "", *table, "",
              f"Runs with non-finite commands: {sum(not r.metrics['finite'] for r in runs)}.", "",
+             *([f"Runs that lost a thruster (fail_rate {cfg.fail_rate:g}): "
+                f"{sum(bool(r.failure) for r in runs)}; the failure and the DOFs lost are in "
+                "runs.csv.", ""] if cfg.fail_rate else []),
              "Worst runs by RMS tracking error over the last 30 s:", "",
              "| run | rms_last30 | saturated [s] | current [m/s] |", "| --- | --- | --- | --- |"]
     lines += [f"| {r.index} | {r.metrics['rms_last30']:.4g} | {r.metrics['saturated_s']:.2f} | "

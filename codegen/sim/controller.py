@@ -150,8 +150,9 @@ class LawTick:
     xr_dot = property(lambda self: self.ref[1])
     xr_ddot = property(lambda self: self.ref[2])
 
-    def step(self, eta, nu, x_d) -> dict | None:
-        """The tick's output (None: the law's wrench is not finite, which ends the run)."""
+    def step(self, eta, nu, x_d, failed: int = 0) -> dict | None:
+        """The tick's output (None: the law's wrench is not finite, which ends the run). The
+        compared laws know nothing of failed thrusters: ``failed`` is ignored."""
         r, lp = self.runner, self.runner.loop
         if self.ref is None:   # started at the set-point (x_r' = x_r'' = 0), as the C loop
             self.ref, flags = (x_d.copy(), np.zeros(6), np.zeros(6)), FLAG_RECOVERED

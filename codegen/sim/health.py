@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from codegen.facts import FAULT_MASK, FLAG_SATURATED, FLAGS, PLANT_STOPS
+from codegen.facts import DOF_NAMES, FAULT_MASK, FLAG_SATURATED, FLAGS, PLANT_STOPS
 
 # the fault bits a run counts: name -> (bit, meaning), as out.flags spells them
 FAULTS = {name.removeprefix("FAULT_"): v for name, v in FLAGS.items() if name.startswith("FAULT_")}
@@ -63,6 +63,22 @@ class Health:
     faults: dict = field(default_factory=dict)   # fault kind (INPUT, RANGE, ...) -> its ticks
     stopped: str | None = None       # why the plant stopped before the end (PLANT_STOPS)
     stopped_at: float = 0.0          # s, the last tick logged
+    # failure spans: (start [s], end [s] or None: to the end, names of the failed thrusters,
+    # names of the controlled DOFs lost over the span)
+    failures: list = field(default_factory=list)
+
+    @property
+    def lost_dofs_names(self) -> str:
+        """The DOFs lost over any failure span, comma separated ("" for none)."""
+        lost = [d for d in DOF_NAMES if any(d in span[3] for span in self.failures)]
+        return ", ".join(lost)
+
+    def failure_lines(self) -> list[str]:
+        return [f"{', '.join(names)} failed from {start:.2f} s "
+                + (f"to {end:.2f} s (recovered)" if end is not None else "to the end")
+                + (f", DOFs lost: {', '.join(lost)}" if lost else
+                   ", no DOF lost (the healthy thrusters make up for it)")
+                for start, end, names, lost in self.failures]
 
     @property
     def warnings(self) -> list[str]:
@@ -87,6 +103,10 @@ class Health:
             out.append("estimates outside their physical range: "
                        + "; ".join(e.describe() for e in self.outside[:3])
                        + (f"; and {len(self.outside) - 3} more" if len(self.outside) > 3 else ""))
+        for start, end, names, lost in self.failures:
+            if lost:
+                out.append(f"{', '.join(names)} failed from t = {start:.2f} s: the vehicle lost "
+                           f"control of {', '.join(lost)}")
         if self.growth > GROWTH:
             out.append(f"tracking error grows: the last quarter's RMS is {self.growth:.3g}x that "
                        f"of the three quarters before (above {GROWTH:g}x)")
@@ -109,6 +129,8 @@ class Health:
                  f"- estimates fixed (non-adaptive run); the largest error: {self.drift_name} "
                  f"{self.drift:.3g}x its size"),
                 f"- estimates outside their physical range: {len(self.outside)}",
+                "- failed thrusters: " + ("; ".join(self.failure_lines()) if self.failures
+                                          else "none"),
                 f"- error growth, RMS last quarter / the three before: {self.growth:.3g} "
                 f"(warning above {GROWTH:g})",
                 "- verdict: " + ("unhealthy: " + "; ".join(self.warnings) if self.warnings
@@ -138,4 +160,29 @@ def run_health(result, control: dict, truth=None) -> Health:
     kinds = {kind: int(np.count_nonzero(flags & bit)) for kind, (bit, _) in FAULTS.items()}
     return Health(faults, saturated, drift, drift_name, growth, estimates_outside(result, control),
                   adapting, {kind: n for kind, n in kinds.items() if n}, result.stopped,
-                  float(result.t[-1]) if len(result.t) else 0.0)
+                  float(result.t[-1]) if len(result.t) else 0.0, failure_spans(result))
+
+
+def failure_spans(result) -> list:
+    """The spans of a run (SimResult) over which thrusters were reported failed, from its log's
+    ``failed`` and ``lost_dofs`` columns: (start [s], end [s] or None, thruster names, lost DOF
+    names), one per change of the mask."""
+    if "failed" not in result.columns or not len(result.t):
+        return []
+    failed = np.asarray(result["failed"], dtype=np.int64)
+    lost = np.asarray(result["lost_dofs"], dtype=np.int64)
+    names = list(result.thrusters) or [str(i) for i in range(32)]
+    spans, k = [], 0
+    while k < len(failed):
+        if failed[k] == 0:
+            k += 1
+            continue
+        j = k
+        while j < len(failed) and failed[j] == failed[k]:
+            j += 1
+        mask, dofs = int(failed[k]), int(np.bitwise_or.reduce(lost[k:j]))
+        spans.append((float(result.t[k]), float(result.t[j]) if j < len(failed) else None,
+                      [n for i, n in enumerate(names) if mask >> i & 1],
+                      [d for i, d in enumerate(DOF_NAMES) if dofs >> i & 1]))
+        k = j
+    return spans

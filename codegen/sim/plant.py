@@ -5,7 +5,8 @@ checks uvac_sil.c tick for tick), and the mirror of its sensors (:class:`Measure
 The mirror's arithmetic and the order of its operations are those of uvac_sil.c (double
 precision); see uvac_sil.h for the model:
 
-* thrust target F_i(n_i), zero where |n_i| < deadband_i;
+* thrust target F_i(n_i), zero where |n_i| < deadband_i or where thruster i has failed (a failure
+  span: no thrust, reported to the loop in measurement.failed at once);
 * first-order lag over a plant step h (exact with the target held):
   f+ = target + (f - target) e^{-h/T}, mean over the step target + (f - target)(1 - e^{-h/T}) T/h;
 * then the rate limit: where |f+ - f| > r h, a ramp f+ = f +- r h with mean f +- r h / 2;
@@ -156,7 +157,7 @@ class PythonPlant:
     keyword arguments of :class:`Thrusters` (None: no thrusters, the rigid body alone)."""
 
     def __init__(self, lib, setup, theta, eta0, current=(0.0, 0.0, 0.0), external=None,
-                 thrusters=None):
+                 thrusters=None, failure=None):
         self._rate = lib.bind("plant_dynamics")
         self.theta = np.asarray(theta, dtype=float)
         self.v_c = np.asarray(current, dtype=float)
@@ -167,6 +168,20 @@ class PythonPlant:
         self.actuators = Thrusters(**(thrusters or dict.fromkeys(Thrusters.DYNAMICS, ())))
         self.eta, self.nu = np.array(eta0, dtype=float), np.zeros(6)
         self.stopped = None
+        # (mask, start tick, end tick or None[, silent]), as uvac_sil.c's plant
+        self.failure = failure
+        self.failed = 0             # the thrusters failed at the current tick
+
+    def failed_at(self, tick: int) -> int:
+        """The mask the loop is told at a tick (uvac_sil.c measure(): 0 for a silent failure);
+        sets ``failed``, the thrusters that have failed in the plant."""
+        self.failed, silent = 0, False
+        if self.failure is not None:
+            mask, start, end, *rest = self.failure
+            silent = bool(rest and rest[0])
+            if tick >= start and (end is None or tick < end):
+                self.failed = int(mask)
+        return 0 if silent else self.failed
 
     @property
     def f(self):
@@ -186,7 +201,8 @@ class PythonPlant:
 
     def advance(self, n, h: float, steps: int) -> bool:
         """steps plant steps under the commands n; False when the plant stopped (``stopped``)."""
-        target = np.array([oracle.thrust(m, x) for m, x in zip(self.models, n)])
+        target = np.array([0.0 if self.failed >> i & 1 else oracle.thrust(m, x)
+                           for i, (m, x) in enumerate(zip(self.models, n))])
         for _ in range(steps):
             tau = self.B @ self.actuators.step(n, target, h)
             self.eta, self.nu = self.body_step(self.eta, self.nu, tau, h)

@@ -34,6 +34,10 @@ class SimConfig:
     rate_limit: float | None = None        # N/s, largest |df/dt| of every thruster (0: none)
     deadband: float | None = None          # |n| below it gives no thrust
     delay: int = 0                         # measurement delay [control ticks]
+    # thrusters that fail in the plant: (mask, start [s], end [s] or None: no recovery[, silent]);
+    # they give no thrust over the span and measurement.failed reports them to the loop (not
+    # when silent: a fouled propeller the ESC does not see)
+    failure: tuple | None = None
     # std: position [m], angle [rad] (quaternion folders: a small body rotation), velocity [m/s],
     # rate [rad/s]
     noise: tuple = (0.0, 0.0, 0.0, 0.0)
@@ -158,8 +162,8 @@ def continuous_result(rows: list, quaternion: bool, base_names, adapted_mask) ->
 def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:
     """The columns of a tick log (the row layout of uvac_sil.h, codegen.bindings.loop.LOG_FIELDS):
     both engines write their rows in that layout. Those of :func:`_columns`, then the thrusts,
-    commands, flags, wrench error, saturation scale, measurements and the thrusters' actual
-    thrusts."""
+    commands, flags, wrench error, saturation scale, measurements, the thrusters' actual
+    thrusts, the failure mask reported at the tick and the DOFs it lost."""
     from codegen.bindings.loop import log_layout
 
     names = [t["name"] for t in manifest["allocation"]["thrusters"]]
@@ -167,7 +171,8 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     lay = log_layout(len(base_names), len(names), 7 if quaternion else 6)
     block = {k: rows[:, sl] for k, sl in lay.items()}
     block.update({k: rows[:, lay[k].start]
-                  for k in ("t", "V", "L", "V_e", "flags", "wrench_error", "scale")})
+                  for k in ("t", "V", "L", "V_e", "flags", "wrench_error", "scale", "failed",
+                            "lost_dofs")})
     cols, adapted = _columns(block, quaternion, base_names, adapted_mask)
     cols.update({f"{key}_{n}": block[key][:, j] for key in ("f", "n") for j, n in enumerate(names)})
     cols.update(flags=block["flags"], wrench_error=block["wrench_error"],
@@ -175,4 +180,5 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     cols.update({f"{key}_{i}": block[key][:, i] for key in ("eta_meas", "nu_meas")
                  for i in range(6)})
     cols.update({f"thrust_{n}": block["f_actual"][:, j] for j, n in enumerate(names)})
+    cols.update(failed=block["failed"], lost_dofs=block["lost_dofs"])
     return SimResult(cols, adapted, names)

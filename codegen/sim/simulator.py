@@ -97,6 +97,7 @@ class Simulator:
         n_sub = int(round(n_sub))
         setpoints = self.setpoints(scenario, cfg.duration)
         realism = self.realism(cfg)
+        failure = self.failure_ticks(cfg.failure, period)
         env = dict(current=np.asarray(cfg.current, float), external=external)
         config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
         lp = self.loop()
@@ -104,7 +105,7 @@ class Simulator:
             state = lp.new_state(lp.config(**config))
             plant = lp.plant(eta0, env["current"], theta, self.P @ theta, noise=realism["noise"],
                              seed=realism["seed"], thrusters=realism["thrusters"],
-                             delay=realism["delay"], external=external)
+                             delay=realism["delay"], external=external, failure=failure)
             logs = []
             for chunk in np.array_split(np.arange(len(setpoints)), 50):
                 if len(chunk):
@@ -118,12 +119,27 @@ class Simulator:
         from codegen.sim.plant import Measurements, PythonPlant, seed_state
 
         setup = oracle.folder_setup(self.lib.gen_dir)   # the oracle reads the folder's spec.toml
-        plant = PythonPlant(self.lib, setup, theta, eta0, thrusters=realism["thrusters"], **env)
+        plant = PythonPlant(self.lib, setup, theta, eta0, thrusters=realism["thrusters"],
+                            failure=failure, **env)
         sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]),
                                pose=eta0.size)
         rows = fly(oracle.OracleLoop(setup, config), plant, sensors, setpoints, n_sub, period,
                    self.row(self.P @ theta), progress)
         return self.result(np.array(rows), plant.stopped)
+
+    def failure_ticks(self, failure, period: float):
+        """(mask, start tick, end tick or None, silent) of a SimConfig failure (mask, start [s],
+        end [s] or None[, silent]): the first tick at or after each time."""
+        if failure is None:
+            return None
+        mask, start, end, *silent = failure
+        m = len(self.lib.manifest["allocation"]["thrusters"])
+        if not (0 < int(mask) < (1 << m)):
+            raise InputError(f"failure: the mask must name thrusters 0..{m - 1} (got {mask})")
+        if not (np.isfinite(start) and start >= 0) or (end is not None and not end > start):
+            raise InputError(f"failure: must start at >= 0 s and end after it (got {start} .. {end})")
+        tick = lambda t: int(np.ceil(t / period - 1e-9))   # noqa: E731
+        return int(mask), tick(start), None if end is None else tick(end), bool(silent and silent[0])
 
     def setpoints(self, scenario: Scenario, duration: float) -> np.ndarray:
         """The loop's set-point of every tick of a run."""
@@ -154,13 +170,13 @@ class Simulator:
         fields = LOG_FIELDS(self.theta_b.size, len(self.lib.manifest["allocation"]["thrusters"]),
                             7 if self.quaternion else 6)
 
-        def row(t, eta, nu, tick, out, theta_used, m_eta, m_nu, f_actual):
+        def row(t, eta, nu, tick, out, theta_used, m_eta, m_nu, f_actual, failed=0):
             V, L, V_e = (float(v[0]) for v in self.lyapunov(
                 eta=eta, nu=nu, x_r=tick.x_r, xr_dot=tick.xr_dot, xr_ddot=tick.xr_ddot,
                 theta_b=theta_b, theta_hat=theta_used))
             values = dict(out, t=t, eta=eta, nu=nu, x_r=tick.x_r, e=self.tracking_error(eta, tick.x_r),
                           V=V, L=L, V_e=V_e, theta_hat=theta_used, eta_meas=m_eta, nu_meas=m_nu,
-                          f_actual=f_actual)
+                          f_actual=f_actual, failed=failed, lost_dofs=out.get("lost_dofs", 0))
             return np.concatenate([np.ravel(values[name]).astype(float) for name, _ in fields])
         return row
 
@@ -240,10 +256,11 @@ def fly(tick, plant, sensors, setpoints, n_sub: int, period: float, row, progres
         eta, nu = plant.eta, plant.nu
         m_eta, m_nu = sensors.measure(eta, nu)
         theta_used, f_actual = np.array(tick.theta_hat, dtype=float), plant.f
-        out = tick.step(m_eta, m_nu, x_d)
+        failed = plant.failed_at(k) if hasattr(plant, "failed_at") else 0
+        out = tick.step(m_eta, m_nu, x_d, failed)
         if out is None:
             break
-        rows.append(row(k * period, eta, nu, tick, out, theta_used, m_eta, m_nu, f_actual))
+        rows.append(row(k * period, eta, nu, tick, out, theta_used, m_eta, m_nu, f_actual, failed))
         if not plant.advance(out["n"], h, n_sub):
             break
         if progress and k % max(1, len(setpoints) // 50) == 0:

@@ -191,4 +191,9 @@ MUTANTS = (
            "tick the thrusters did not deliver (the anti_windup factor computed, never applied)",
            "c_runtime/src/uvac_loop.c", "for (i = 0; i < N_B; ++i) rate[i] *= k;",
            "for (i = 0; i < N_B; ++i) rate[i] *= 1;", ("tests/test_windup.py",)),
+    Mutant("sil-failure-keeps-thrust", "sil", "the SIL plant reports a failed thruster but "
+           "keeps giving its thrust (the plant's half of a failure missing)",
+           "c_runtime/src/uvac_sil.c",
+           "    if (p->failed >> i & 1u) target[i] = 0; /* a failed thruster gives no thrust (its lag decays) */",
+           "", ("tests/test_failure.py", "-k", "silent")),
 )

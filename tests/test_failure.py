@@ -1,0 +1,139 @@
+"""A thruster that fails in flight (issue 31 item 5): the loop's recovery when the mask clears,
+no flag storm, the SIL plant's failure span, run health's failure spans and lost DOFs, the
+``--fail`` option and the campaign's random failures. (The C and Python engines agree on a
+failure run tick for tick: tests/test_loop.py::test_engines_agree[failure].)"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from codegen import spec as specmod
+from codegen.bindings.loop import LoopLibrary
+from codegen.cli.common import failure_option
+from codegen.errors import UsageError
+from codegen.facts import FAULT_MASK, FLAG_THRUSTER_FAILED
+from codegen.oracle import OracleLoop, folder_setup
+from codegen.sim.campaign import CampaignConfig, Run, run_one, sample_runs
+from codegen.sim.health import run_health
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+
+NAMES = [f"T{i}" for i in range(1, 9)]
+
+
+@pytest.fixture(scope="module")
+def lp(generated_dirs):
+    return LoopLibrary(generated_dirs[specmod.DEFAULT_VEHICLE], "double")
+
+
+def test_recovery_when_the_mask_clears(lp, default_dir):
+    """Thruster 4 (T5) reported failed over ticks 50..149 of a station hold: the flag exactly
+    there (no storm: one rise, one fall), zero command for it, the box QP around it; from the
+    first clear tick on the scale path again (no QP iterations, no flag, lost DOFs 0), the same
+    state as the oracle's throughout."""
+    th0 = np.array([p["nominal"] for p in lp.manifest["control"]["theta_b"]])
+    state = lp.new_state(lp.config(start_at_setpoint=1, theta_hat0=th0))
+    oracle = OracleLoop(folder_setup(default_dir), {"start_at_setpoint": True, "theta_hat0": th0})
+    x_d = np.array([0.5, -0.3, 2.0, 0.0, 0.0, 0.4])
+    flags, iterations = [], []
+    for k in range(250):
+        eta = np.array([0.02 * np.sin(k / 20), 0.0, 2.0 + 0.01 * np.cos(k / 30), 0.0, 0.0, 0.05])
+        nu = np.array([0.05, 0.0, 0.01, 0.0, 0.0, 0.02])
+        failed = 1 << 4 if 50 <= k < 150 else 0
+        out = lp.step(state, eta, nu, x_d, failed)
+        ref = oracle.step(eta, nu, x_d, failed)
+        assert out["flags"] == ref["flags"] and out["lost_dofs"] == ref["lost_dofs"] == 0, k
+        assert np.abs(out["f"] - ref["f"]).max() <= 1e-8 * max(1.0, np.abs(ref["f"]).max()), k
+        flags.append(out["flags"])
+        iterations.append(out["iterations"])
+        if failed:
+            assert out["n"][4] == 0.0 and out["f"][4] == 0.0
+    flags = np.array(flags)
+    on = (flags & FLAG_THRUSTER_FAILED) != 0
+    assert np.array_equal(on, (np.arange(250) >= 50) & (np.arange(250) < 150))
+    assert np.count_nonzero(np.diff(on)) == 2                 # one rise, one fall
+    assert not np.any(flags & FAULT_MASK)                     # no fault on the way
+    assert all(i >= 1 for i in iterations[50:150]) and all(i == 0 for i in iterations[150:])
+    assert state.failed == 0 and state.lost_dofs == 0
+
+
+def test_a_lost_dof_freezes_the_adaptation(lp):
+    """T5 and T6 together leave two vertical thrusters for heave, roll and pitch: a DOF is lost,
+    the tick is undelivered, and with the default anti_windup the estimates hold; the paper's
+    law (off) moves them."""
+    th0 = np.array([p["nominal"] for p in lp.manifest["control"]["theta_b"]]) * 1.2
+    eta, nu = np.array([0, 0, 2.0, 0, 0, 0]), np.array([0.1, 0.05, 0.05, 0.02, 0.02, 0.05])
+    moved = {}
+    for mode in ("freeze", "off"):
+        state = lp.new_state(lp.config(anti_windup=mode, start_at_setpoint=1, theta_hat0=th0))
+        for _ in range(5):
+            out = lp.step(state, eta, nu, eta + 0.1, 0b110000)
+        assert out["lost_dofs"] != 0 and out["flags"] & FLAG_THRUSTER_FAILED
+        moved[mode] = float(np.abs(np.array(state.theta_hat[:]) - th0).max())
+    assert moved["freeze"] == 0.0 and moved["off"] > 0.0
+
+
+@pytest.mark.parametrize("engine", ["c", "python"])
+def test_a_silent_failure_loses_the_thrust(default_dir, engine):
+    """--fail-silent: the plant loses T3's thrust and the loop is not told: it keeps commanding
+    T3, which gives nothing (the plant's half of a failure, seen alone)."""
+    sim = Simulator(default_dir)
+    cfg = SimConfig(duration=6.0, param_error=0.3, failure=(1 << 2, 2.0, None, True))
+    r = sim.run(SCENARIOS["mission"], cfg, engine=engine)
+    late = r.t > 2.5
+    assert not np.any(r["failed"]) and not np.any(r["flags"].astype(int) & FLAG_THRUSTER_FAILED)
+    assert np.abs(r["f_T3"][late]).max() > 0.5            # asked for
+    assert np.abs(r["thrust_T3"][late]).max() < 1e-3      # not given
+    assert np.abs(r["thrust_T2"][late]).max() > 0.1
+
+
+def test_health_names_the_span_and_the_lost_dofs(default_dir):
+    sim = Simulator(default_dir)
+    cfg = SimConfig(duration=12.0, param_error=0.3, failure=(0b110000, 4.0, 8.0))
+    r = sim.run(SCENARIOS["mission"], cfg, engine="c")
+    h = run_health(r, sim.control)
+    assert len(h.failures) == 1
+    start, end, names, lost = h.failures[0]
+    assert (start, end, names) == (4.0, 8.0, ["T5", "T6"]) and lost
+    assert h.lost_dofs_names and any("T5, T6 failed from t = 4.00 s" in w for w in h.warnings)
+    assert any("failed thrusters: T5, T6 failed from 4.00 s to 8.00 s (recovered)" in line
+               for line in h.lines())
+    single = run_health(sim.run(SCENARIOS["mission"], SimConfig(duration=6.0, failure=(1 << 4, 2.0, None)),
+                                engine="c"), sim.control)
+    assert single.failure_lines() == ["T5 failed from 2.00 s to the end, no DOF lost (the healthy "
+                                      "thrusters make up for it)"]
+    assert not any("lost control" in w for w in single.warnings)
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("T3@40", (1 << 2, 40.0, None, False)), ("T3@40-80", (1 << 2, 40.0, 80.0, False)),
+    ("2@40", (1 << 2, 40.0, None, False)), ("T3,T5@0.5", (0b10100, 0.5, None, False)),
+], ids=["name", "span", "index", "two"])
+def test_fail_option(text, expected):
+    assert failure_option(text, NAMES) == expected
+
+
+@pytest.mark.parametrize("text, message", [
+    ("T9@40", "'T9' is not a thruster"), ("8@40", "'8' is not a thruster"),
+    ("T3", "expected THRUSTERS@START"), ("T3@soon", "must be seconds"),
+    ("T3@40-30", "the end must come after the start"), ("T3@-1", "must be seconds|>= 0"),
+], ids=["name", "index", "no-time", "not-a-number", "end-before-start", "negative"])
+def test_fail_option_errors(text, message):
+    with pytest.raises(UsageError, match="--fail: .*(" + message + ")"):
+        failure_option(text, NAMES)
+
+
+def test_campaign_draws_failures(default_dir):
+    import json
+    manifest = json.loads((default_dir / "manifest.json").read_text())
+    base = sample_runs(manifest, CampaignConfig(runs=6, seed=3))
+    failing = sample_runs(manifest, CampaignConfig(runs=6, seed=3, fail_rate=1.0))
+    assert all(r.failure is None for r in base)
+    for a, b in zip(base, failing):            # the other draws unchanged
+        assert a.theta == b.theta and a.seed == b.seed and a.current == b.current
+        mask, start, end = b.failure
+        assert bin(mask).count("1") == 1 and 30.0 <= start <= 90.0 and end is None
+    run = run_one(str(default_dir), Run(0, failing[0].theta, [0.0, 0.0, 0.0], 1,
+                                        failure=[1 << 4, 2.0, None]),
+                  CampaignConfig(duration=5.0, noise=(0.0, 0.0, 0.0, 0.0)))
+    assert run.metrics["failure"].startswith("T5 failed from 2.00 s") and run.metrics["fault_ticks"] == 0
