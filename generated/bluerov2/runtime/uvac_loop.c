@@ -106,8 +106,21 @@ int UVAC_PREFIX(allocate_qp)(const uvac_real *tau, const uvac_real *lo, const uv
     scale_h = H_(i, i) > scale_h ? H_(i, i) : scale_h;
   }
   /* the first iterate: the warm start's subproblem, clamped into the box (the clamped thrusters
-   * join the working set at their bounds): feasible, whatever the last tick left */
-  if (max_iterations < 1 || subproblem(g, x, active, idx, sub, &nf)) {
+   * join the working set at their bounds): feasible, whatever the last tick left. With every
+   * thruster free (the usual tick) the subproblem's minimiser is the generated K tau_S,
+   * K = H^-1 G: no factorisation */
+  for (i = 0, nf = 0; i < N_F; ++i) nf += active[i] == 0;
+  if (max_iterations < 1) {
+    *iterations = 0;
+    return -1;
+  }
+  if (nf == N_F) {
+    for (i = 0; i < N_F; ++i) {
+      sub[i] = 0;
+      for (j = 0; j < N_K; ++j) sub[i] += UVAC_PREFIX(alloc_K)[i * N_K + j] * tau[UVAC_PREFIX(controlled_dofs)[j]];
+      idx[i] = i;
+    }
+  } else if (subproblem(g, x, active, idx, sub, &nf)) {
     *iterations = 0;
     return -1;
   }
@@ -428,7 +441,8 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   UVAC_PREFIX(wrench)(f_sat, achieved);
 
   /* 6. adaptation after the allocation (docs/controller.md, "Adaptation and saturation"): on a
-   * tick the thrusters did not deliver tau (a healthy thruster at a limit, or a failed one) the
+   * tick the thrusters did not deliver tau (a healthy thruster at a limit, or a failure mask
+   * that loses a controlled DOF; a failure the healthy thrusters make up for is delivered) the
    * rate (27) is scaled by k (anti_windup): 0 (freeze), or the delivered fraction
    * <tau_a, tau>_S / |tau_S|^2 clamped to [0, 1] (scale), 1 (off: the paper's law). Then explicit
    * Euler over the period and the projection bounds (the clamp after the step is the projected
@@ -436,7 +450,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
    * finiteness check after it */
   if (c->adaptive) {
     uvac_real k = 1;
-    if ((saturated || failed) && c->anti_windup != UVAC_WINDUP_OFF) {
+    if ((saturated || st->lost_dofs) && c->anti_windup != UVAC_WINDUP_OFF) {
       uvac_real num = 0, den = 0;
       for (i = 0; i < N_K; ++i) {
         int d = UVAC_PREFIX(controlled_dofs)[i];
@@ -446,7 +460,8 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
       k = c->anti_windup == UVAC_WINDUP_FREEZE ? 0 : den > 0 ? num / den : 1;
       k = k < 0 ? 0 : k > 1 ? 1 : k;
     }
-    for (i = 0; i < N_B; ++i) rate[i] *= k;
+    if (k != 1) /* a delivered tick (the usual one) pays nothing */
+      for (i = 0; i < N_B; ++i) rate[i] *= k;
     /* an even count first: gcc -O2 vectorises a loop only without a remainder */
     for (i = 0; i < N_B - N_B % 2; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);
     for (; i < N_B; ++i) theta[i] = euler_projected(st->theta_hat[i], rate[i], i);

@@ -143,6 +143,8 @@ int bluerov2_heavy_saturate(const bluerov2_heavy_real *f, bluerov2_heavy_real *f
  * + eps W (row-major N x N), G = B_S^T W_tau (row-major N x N_CONTROLLED) */
 extern const bluerov2_heavy_real bluerov2_heavy_alloc_H[BLUEROV2_HEAVY_N_THRUSTERS * BLUEROV2_HEAVY_N_THRUSTERS];
 extern const bluerov2_heavy_real bluerov2_heavy_alloc_G[BLUEROV2_HEAVY_N_THRUSTERS * BLUEROV2_HEAVY_N_CONTROLLED];
+/* K = H^-1 G (row-major N x N_CONTROLLED): the minimiser with every thruster free */
+extern const bluerov2_heavy_real bluerov2_heavy_alloc_K[BLUEROV2_HEAVY_N_THRUSTERS * BLUEROV2_HEAVY_N_CONTROLLED];
 /* tau = B f: the wrench of the thrusts (all six DOFs) */
 void bluerov2_heavy_wrench(const bluerov2_heavy_real *f, bluerov2_heavy_real *tau);
 /* n = F^-1(f) per thruster (exact inverse of the thrust curve), and f = F(n) */

@@ -191,6 +191,11 @@ typedef struct {
   uvac_real deadband[UVAC_N_THRUSTERS]; /* |n| below this gives no thrust */
   uvac_real noise[12]; /* std dev of the measurement noise: position [m], attitude [rad] (Euler angles, or a small body rotation for a quaternion pose), nu (6) */
   int delay; /* measurement delay [ticks], 0 .. UVAC_SIL_MAX_DELAY */
+  unsigned fail_mask; /* thrusters that fail (bit i: thruster i; 0: none): no thrust from fail_start, reported in measurement.failed */
+  long fail_start; /* tick at which they fail */
+  long fail_end; /* tick at which they recover (< 0: never) */
+  int fail_silent; /* 1: the failure is not reported (measurement.failed stays 0: a fouled propeller the ESC does not see); 0: reported (default) */
+  unsigned failed; /* state: the thrusters failed at the current tick */
   long ticks; /* ticks run so far (the position in past[]) */
   int stopped; /* 0: the plant runs; else why it stopped (UVAC_PLANT_NONFINITE, UVAC_PLANT_SURFACED): sil_run runs no tick after */
   uvac_real past[UVAC_SIL_MAX_DELAY + 1][UVAC_N_POSE + 6]; /* plant [eta, nu] at the last ticks (ring) */
@@ -217,6 +222,8 @@ typedef struct {
 #define UVAC_SIL_LOG_ETA_MEAS 90 /* eta_meas[UVAC_N_POSE]: the pose the loop saw (delayed, noisy) */
 #define UVAC_SIL_LOG_NU_MEAS 96 /* nu_meas[6]: the body velocity the loop saw (delayed, noisy) */
 #define UVAC_SIL_LOG_F_ACTUAL 102 /* f_actual[UVAC_N_THRUSTERS]: delivered thrust [N] */
-#define UVAC_SIL_LOG_COLS 110
+#define UVAC_SIL_LOG_FAILED 110 /* failed: measurement.failed: the thrusters reported failed at the tick */
+#define UVAC_SIL_LOG_LOST_DOFS 111 /* lost_dofs: out.lost_dofs: the controlled DOFs lost (bit k: DOF k) */
+#define UVAC_SIL_LOG_COLS 112
 
 #endif /* UVAC_VEHICLE_H */
