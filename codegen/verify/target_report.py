@@ -61,13 +61,15 @@ def measure(gen_dir: Path, target, build_dir: Path, rows, theta0) -> dict:
             "ram": size["data"] + size["bss"], "stack": stack, "path": path}
 
 
-def _row(label: str, target, r: dict) -> str:
+def _row(label: str, target, r: dict, method: str = "scale") -> str:
     checks = [f"flash {'ok' if r['flash'] <= target.flash_budget else 'MISSED'} (<= {target.flash_budget // 1024} KB)",
               f"stack {'ok' if r['stack'] <= target.stack_budget else 'MISSED'} (<= {target.stack_budget} B)"]
-    if target.instruction_budget:
-        over = r["worst"] / target.instruction_budget
-        checks.append(f"instructions {'ok' if r['worst'] <= target.instruction_budget else f'MISSED by {over - 1:.0%}'} "
-                      f"(max of the hot path <= {target.instruction_budget})")
+    budget = (target.constrained_instruction_budget if method == "constrained"
+              else target.instruction_budget)
+    if budget:
+        over = r["worst"] / budget
+        checks.append(f"instructions {'ok' if r['worst'] <= budget else f'MISSED by {over - 1:.0%}'} "
+                      f"(max of the hot path <= {budget}, allocation {method})")
     return (f"| {label} | {target.precision} | {r['flash']} B ({r['flash'] / 1024:.1f} KB) | {r['ram']} B | "
             f"{r['stack']} B | {r['mean']:.0f}, {r['worst']:.0f} | {r['mean_all']:.0f}, {r['worst_all']:.0f} | "
             f"{r['mean'] / target.clock_hz * 1e6:.1f} µs at {target.part} | {'; '.join(checks)} |")
@@ -93,7 +95,8 @@ def report(gen_dir: Path, build_root: Path) -> str:
     for name, target in TARGETS.items():
         for suffix, folder, inputs in variants:
             r = measure(folder, target, Path(build_root) / (name + suffix.replace(", ", "-")), inputs, theta0)
-            lines.append(_row(f"{name} ({target.board}){suffix}", target, r))
+            lines.append(_row(f"{name} ({target.board}){suffix}", target, r,
+                              man["allocation"].get("method", "scale")))
             paths.append(f"- {name}{suffix}: deepest stack path "
                          f"{' -> '.join(p.split(':')[-1] for p in r['path'])} ({r['stack']} B)")
             if suffix:

@@ -37,12 +37,15 @@ class Target:
     flash_budget: int    # bytes, generated code + loop
     stack_budget: int    # bytes, worst case of step()
     instruction_budget: int | None
+    # the constrained allocation's (issue 31): the box QP solved every tick
+    constrained_instruction_budget: int | None = None
 
 
 TARGETS = {
     "cortex-m4f": Target("cortex-m4f", "mps2-an386", "float",
                          ("-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"),
-                         168e6, "STM32F4 at 168 MHz", 16 * 1024, 1024, 5000),
+                         # every build carries the box QP (a failed thruster): 24 KB, 1.5 KB
+                         168e6, "STM32F4 at 168 MHz", 24 * 1024, 1536, 5000, 8000),
     "cortex-m7": Target("cortex-m7", "mps2-an500", "double",
                         ("-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"),
                         216e6, "STM32F7 at 216 MHz", 24 * 1024, 2048, None),
