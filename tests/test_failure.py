@@ -137,3 +137,23 @@ def test_campaign_draws_failures(default_dir):
                                         failure=[1 << 4, 2.0, None]),
                   CampaignConfig(duration=5.0, noise=(0.0, 0.0, 0.0, 0.0)))
     assert run.metrics["failure"].startswith("T5 failed from 2.00 s") and run.metrics["fault_ticks"] == 0
+
+
+def test_mission_side_by_side_with_a_failure(default_dir, tmp_path):
+    """`uvac mission --allocation both --fail T5@40`: four runs, the RMS from the failure on and
+    the wrench-error integral in the table, the comparison sentence, the failure in the health
+    sections and in the description."""
+    from codegen.export.pipeline import generate_allocation_variant
+    from codegen.sim.mission import run_mission
+
+    twin = generate_allocation_variant(specmod.DEFAULT_VEHICLE, "constrained", tmp_path / "variants")
+    table, results, _ = run_mission(default_dir, tmp_path / "out", realism={
+        "failure": (1 << 4, 40.0, None, False)}, allocations={"scale": default_dir, "constrained": twin})
+    assert list(results) == ["adaptive, scale", "adaptive, constrained", "non-adaptive, scale",
+                             "non-adaptive, constrained"]
+    assert "RMS ‖e‖ from 40 s" in table and "∫‖τ − Bf‖ dt" in table
+    assert "T5 failed from t = 40 s (for good)" in table
+    assert table.count("- failed thrusters: T5 failed from 40.00 s to the end") == 4
+    assert "Adaptive: the constrained allocation's ∫‖τ − Bf‖ dt is" in table
+    for label in results:
+        assert (tmp_path / "out" / f"mission_{label.replace(', ', '_')}.csv").exists()

@@ -41,7 +41,8 @@ def _simulate_config(args, spec):
                      initial_error=floats(args.initial_error, 6, "--initial-error"),
                      current=floats(args.current, 3, "--current"),
                      external=floats(args.external, 6, "--external"),
-                     failure=failure_option(args.fail, _thruster_names(spec), args.fail_silent), **realism_options(args))
+                     failure=failure_option(args.fail, _thruster_names(spec), args.fail_silent),
+                     **realism_options(args))
 
 
 def cmd_simulate(args) -> int:

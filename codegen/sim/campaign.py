@@ -73,7 +73,8 @@ def sample_runs(manifest: dict, cfg: CampaignConfig) -> list[Run]:
     fail = np.random.default_rng([cfg.seed, 31])
     m = len(manifest["allocation"]["thrusters"])
     for run in runs:
-        lost, which, when = fail.uniform() < cfg.fail_rate, int(fail.integers(m)), fail.uniform(0.25, 0.75)
+        lost = fail.uniform() < cfg.fail_rate
+        which, when = int(fail.integers(m)), fail.uniform(0.25, 0.75)
         if lost:
             run.failure = [1 << which, round(float(when * cfg.duration), 2), None]
     return runs

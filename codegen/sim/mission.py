@@ -64,16 +64,17 @@ def describe_realism(realism: dict) -> str:
 
 def describe_failure(failure, names=None) -> str:
     """"T3 failed from t = 40 s (recovering at 80 s)" of a SimConfig failure."""
-    mask, start, end = failure
+    mask, start, end, *silent = failure
     which = [names[i] if names else str(i) for i in range(32) if mask >> i & 1]
     return (f"{', '.join(which)} failed from t = {start:g} s"
-            + (f" (recovering at {end:g} s)" if end is not None else " (for good)"))
+            + (f" (recovering at {end:g} s)" if end is not None else " (for good)")
+            + (", not reported to the loop" if silent and silent[0] else ""))
 
 
 def summary_table(vehicle: str, runs: list[RunSummary], realism: dict | None = None) -> str:
     after = next((s for s in runs if s.rms_after is not None), None)
-    head = ["run", "RMS ‖e‖"] + ([f"RMS ‖e‖ from {realism['failure'][1]:g} s"] if after else []) + \
-        [f"RMS {d}" for d in ERROR_LABELS] + \
+    since = [f"RMS ‖e‖ from {realism['failure'][1]:g} s"] if after else []
+    head = ["run", "RMS ‖e‖"] + since + [f"RMS {d}" for d in ERROR_LABELS] + \
         ["∫‖τ − Bf‖ dt", "energy [N s]", "max thrust [N]", "saturated [s]", "fault ticks"]
     lines = [f"# Mission of {vehicle}", "",
              f"{MISSION['duration']:g} s, scenario `mission` ({SCENARIOS['mission'].description}), "
@@ -115,7 +116,8 @@ def comparison(adaptive: float, fixed: float) -> str:
 
 
 def run_mission(gen_dir: Path, out_dir: Path, progress=None, realism: dict | None = None,
-                allocations: dict[str, Path] | None = None) -> tuple[str, dict[str, SimResult], list[str]]:
+                allocations: dict[str, Path] | None = None
+                ) -> tuple[str, dict[str, SimResult], list[str]]:
     """Run the mission with adaptation on and off; write CSVs, plot and summary into out_dir.
 
     ``realism``: SimConfig fields of the SIL plant (thrust_lag, delay, noise, failure, ...).
