@@ -15,7 +15,9 @@ from pathlib import Path
 from codegen.errors import TargetError
 from codegen.verify.targets import TARGET_DIR, Target, cross_build, run_qemu
 
-_LINE = re.compile(r"^(\S+)\s+(\S+)\s+(\S+)\s+(ok|FAIL)\b\s*(.*)$")
+# a check's name may hold spaces ("loop.F(n) [N]"): it ends where the first number begins
+_LINE = re.compile(r"^(.*?\S)\s+([-+]?(?:\d[\d.]*(?:e[-+]?\d+)?|nan|inf))\s+(\S+)\s+(ok|FAIL)\b\s*(.*)$",
+                   re.IGNORECASE)
 _SUMMARY = re.compile(r"^(\d+) passed, (\d+) failed$", re.M)
 
 
