@@ -90,6 +90,9 @@ LOOP_CONFIG_DEFAULTS = {
     "theta_hat0": None,                     # None: the nominal theta_b
 }
 
+# the template's table of the modes, with the default's code (UVAC_DEFAULT_ANTI_WINDUP)
+ANTI_WINDUP_CODES = dict(ANTI_WINDUPS, default=ANTI_WINDUPS[LOOP_CONFIG_DEFAULTS["anti_windup"]])
+
 # -- the loop's C/Python interface -----------------------------------------------------------
 # A field is (name, C type, count, comment). C type: "real" (uvac_real, the build's precision),
 # "int", "unsigned", "long", "unsigned long", "unsigned long long", or the name of a struct

@@ -18,6 +18,13 @@ from codegen.errors import UsageError
 from codegen.facts import DOF_NAMES
 
 
+def _add_allocation_option(s) -> None:
+    s.add_argument("--allocation", choices=("spec", "both"), default="spec",
+                   help="spec: the spec's [allocation] method (default); both: scale and "
+                        "constrained side by side (the other method's twin is generated under "
+                        "<out>/variants)")
+
+
 def _thruster_names(spec) -> list[str]:
     return [t.name for t in spec.thrusters]
 
@@ -283,10 +290,7 @@ def register(sub) -> None:
     add_out(s, "out/<vehicle>")
     add_gen(s)
     add_realism_options(s)
-    s.add_argument("--allocation", choices=("spec", "both"), default="spec",
-                   help="spec: the spec's [allocation] method (default); both: scale and "
-                        "constrained side by side (the other method's twin is generated under "
-                        "<out>/variants)")
+    _add_allocation_option(s)
     add_strict(s)
 
     s = command(sub, "campaign", cmd_campaign,

@@ -88,6 +88,7 @@ class Allocation:
     epsilon: float = 0.0        # absolute effort weight eps (the spec's epsilon times lambda_max)
     H: np.ndarray = None        # m x m: B_S^T W_tau B_S + eps P^T W P (P: onto null(B_S))
     G: np.ndarray = None        # m x k: B_S^T W_tau (the QP's linear term is G tau_S)
+    K: np.ndarray = None        # m x k: H^-1 G, the QP's minimiser with every thruster free
 
 
 def qp_tables(B_S: np.ndarray, priority: np.ndarray, weights: np.ndarray, epsilon: float):
@@ -138,7 +139,7 @@ def allocation(spec) -> Allocation:
                 else np.asarray(spec.allocation_priority, float))[list(dofs)]
     H, G, eps = qp_tables(B_S, priority, weights, spec.allocation_epsilon)
     return Allocation(B, dofs, weights, T, k == m, tables, float(sv[0] / sv[-1]),
-                      spec.allocation_method, priority, eps, H, G)
+                      spec.allocation_method, priority, eps, H, G, np.linalg.solve(H, G))
 
 
 def _inverse_table(model, f_lo: float, f_hi: float) -> InverseTable:

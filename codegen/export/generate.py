@@ -14,12 +14,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
-import numpy as np
 
 from codegen import __version__
 from codegen import spec as specmod
 from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QP_ITERATIONS_PER_THRUSTER,
-                           QUATERNION_TOLERANCE, RANK_TOLERANCE, SAFE_OUTPUTS, ANTI_WINDUPS,
+                           QUATERNION_TOLERANCE, RANK_TOLERANCE, SAFE_OUTPUTS, ANTI_WINDUP_CODES,
                            manifest_section)
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4
 from codegen.control.allocation import TABLE_POINTS, allocation, bisect_command
@@ -144,9 +143,8 @@ def allocation_context(spec, alloc, precision: str) -> dict:
                         for row in alloc.B],
             "method": alloc.method, "epsilon": alloc.epsilon,
             "priority": [f"{w:g}" for w in alloc.priority],
-            "H": [[lit(v) for v in row] for row in alloc.H],
-            "G": [[lit(v) for v in row] for row in alloc.G],
-            "K": [[lit(v) for v in row] for row in np.linalg.solve(alloc.H, alloc.G)],
+            # the box QP's H and G, and K = H^-1 G (the minimiser with every thruster free)
+            **{name: [[lit(v) for v in row] for row in getattr(alloc, name)] for name in "HGK"},
             "thrust_min": [lit(t.thrust_min) for t in spec.thrusters],
             "thrust_max": [lit(t.thrust_max) for t in spec.thrusters],
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],
@@ -287,9 +285,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
                           for k, v in FLAGS.items()],
                 "qp_iterations_per_thruster": QP_ITERATIONS_PER_THRUSTER,
                 "rank_tolerance": _c_literal(RANK_TOLERANCE, "double"),
-                "safe_outputs": SAFE_OUTPUTS, "anti_windups": ANTI_WINDUPS,
-                "anti_windup_default": ANTI_WINDUPS[LOOP_CONFIG_DEFAULTS["anti_windup"]],
-                "interface": loop_interface(man),
+                "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
+                "anti_windups": ANTI_WINDUP_CODES,
                 "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
                              for k, v in LOOP_CONFIG_DEFAULTS.items()
                              if isinstance(v, float)}}

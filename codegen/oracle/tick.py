@@ -212,6 +212,17 @@ class OracleLoop:
                             self.f_min, self.f_max)
         return f_sat, s, s < 1.0
 
+    def adapt(self, law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat, k: float):
+        """Step 6: theta_hat after the adaptation (27) with its rate times k, explicit Euler over
+        the period, then the projection clamp (the estimates unchanged when not adaptive)."""
+        if not self.config["adaptive"]:
+            return theta_hat.copy()
+        rate = k * self.rate(law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
+        theta_new = theta_hat + self.period * rate
+        if self.projection:
+            theta_new = np.minimum(np.maximum(theta_new, self.lower), self.upper)
+        return theta_new
+
     def windup_factor(self, tau, tau_achieved, saturated: bool) -> float:
         """The factor k of the adaptation rate (docs/controller.md, "Adaptation and saturation"):
         1 on a tick whose wrench was delivered (no healthy thruster at a limit, no controlled DOF
@@ -270,16 +281,9 @@ class OracleLoop:
             f_alloc = f_sat
             if saturated:
                 flags |= self.bits["FLAG_SATURATED"]
-            # 6. adaptation (27), explicit Euler, optional projection + clamp, the rate scaled
-            # by the windup factor on a tick the thrusters did not deliver tau
-            if self.config["adaptive"]:
-                rate = self.rate(law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
-                rate = self.windup_factor(tau, self.B @ f_sat, saturated) * rate
-                theta_new = theta_hat + self.period * rate
-                if self.projection:
-                    theta_new = np.minimum(np.maximum(theta_new, self.lower), self.upper)
-            else:
-                theta_new = theta_hat.copy()
+            # 6. adaptation (27), the rate times the windup factor
+            theta_new = self.adapt(law, eta, nu, x_r, xr_dot, xr_ddot, theta_hat,
+                                   self.windup_factor(tau, self.B @ f_sat, saturated))
             tau_achieved = self.B @ f_sat
             # 7. command inversion
             n = np.empty(self.m)
