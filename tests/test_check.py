@@ -24,7 +24,7 @@ from codegen.verify.vectors import coverage, reference_vectors
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = specmod.DEFAULT_VEHICLE
-LOOP_CHECKS = ["loop.tau", "loop.n", "loop.flags"]
+LOOP_CHECKS = ["loop.tau", "loop.F(n)", "loop.flags"]
 
 
 def _copy(src: Path, dst: Path) -> Path:

@@ -230,6 +230,17 @@ def regenerate_command(spec) -> str:
     return "uvac generate <this folder>/spec.toml -o <this folder>"
 
 
+def _thruster_rows(spec) -> list[dict]:
+    """The README's table of out.n[i], in the spec's [[thrusters]] order."""
+    return [{"index": i, "name": t.name, "n_min": f"{t.model.n_min:g}",
+             "n_max": f"{t.model.n_max:g}", "f_min": f"{t.thrust_min:g}",
+             "f_max": f"{t.thrust_max:g}", "model": t.model.name,
+             "command_min": f"{float(bisect_command(t.model, t.thrust_min)):.4g}",
+             "command_max": f"{float(bisect_command(t.model, t.thrust_max)):.4g}",
+             "direction": ", ".join(f"{d:.4g}" for d in t.direction)}
+            for i, t in enumerate(spec.thrusters)]
+
+
 def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     """All files of generated/<vehicle>/ as {relative path: text}; writes nothing."""
     cm = control_model(spec)
@@ -249,14 +260,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "quaternion_tolerance": _c_literal(QUATERNION_TOLERANCE, "double"),
             "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"]),
             "period": cm.spec.control.period if cm is not None else None,
-            # the README's table of out.n[i]: the spec's [[thrusters]] order
-            "thruster_rows": [{"index": i, "name": t.name, "n_min": f"{t.model.n_min:g}",
-                               "n_max": f"{t.model.n_max:g}", "f_min": f"{t.thrust_min:g}",
-                               "f_max": f"{t.thrust_max:g}", "model": t.model.name,
-                               "command_min": f"{float(bisect_command(t.model, t.thrust_min)):.4g}",
-                               "command_max": f"{float(bisect_command(t.model, t.thrust_max)):.4g}",
-                               "direction": ", ".join(f"{d:.4g}" for d in t.direction)}
-                              for i, t in enumerate(spec.thrusters)],
+            "thruster_rows": _thruster_rows(spec),
             "controlled": [DOF_NAMES[i] for i in spec.controlled_dofs],
             "uncontrolled": [d for i, d in enumerate(DOF_NAMES) if i not in spec.controlled_dofs]}
 

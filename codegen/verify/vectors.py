@@ -42,7 +42,7 @@ LOOP_DOUBLE_BOUND = 1e-9
 # just inside / outside a bound is 0.5 % of it away (a literal 1 % off lands beyond); states
 # drawn to find both signs of every adapted estimate's rate
 WRAP_ERRORS = (np.pi - 0.01, -np.pi + 0.01, np.pi + 0.01, -np.pi - 0.01, 5.0, -5.0)
-EDGE_STEP, EDGE_POOL = 0.005, 64
+EDGE_STEP, EDGE_POOL, EDGE_RATE_FLOOR = 0.005, 64, 1e-9
 PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
 CURRENT = np.array([0.15, -0.1, 0.0])   # NED current [m/s]
 
@@ -113,12 +113,22 @@ def edge_inputs(manifest: dict, spec_path: Path, setup, adaptation) -> list[dict
     wanted = {(k, s) for k, p in enumerate(params) if p["gamma"] > 0 for s in (1, -1)}
     rates = [adaptation({**{k: xc[k] for k in ("eta", "nu", "x_r", "xr_dot", "xr_ddot")},
                          "theta_hat": nominal})["theta_hat_dot"] for xc in pool]
+    # a rate at the rounding level has no sign the C and the oracle agree on: taken as 0
+    rates = [np.where(np.abs(r) > EDGE_RATE_FLOOR * np.abs(r).max(), r, 0.0) for r in rates]
     while wanted:   # the state that probes the most bounds not yet probed, until all are
         j = max(range(len(pool)), key=lambda i: len(wanted & set(enumerate(np.sign(rates[i])))))
         sign, rate = np.sign(rates[j]), rates[j]
-        if not wanted & set(enumerate(sign)):
+        probe = wanted & set(enumerate(sign))
+        # a witness stays at its nominal value: its rate keeps the output off zero (were every
+        # estimate held on its bound, the output would be 0 and its rounding the whole error);
+        # an estimate already probed if there is one
+        free = [k for k in range(len(rate)) if sign[k] and (k, sign[k]) not in wanted]
+        witness = max(free or [k for k, _ in probe], key=lambda k: abs(rate[k]))
+        probe.discard((witness, sign[witness]))
+        if not probe:
             break   # no state of the pool pushes the rest outwards (a rate always of one sign)
-        wanted -= set(enumerate(sign))
+        wanted -= probe
+        sign = np.where(np.arange(len(sign)) == witness, 0.0, sign)
         bound = np.where(rate > 0, upper, lower)          # the bound it pushes towards
         outward = np.where(rate > 0, 1.0, -1.0)
         step = EDGE_STEP * np.where(bound != 0, np.abs(bound), scale)

@@ -750,7 +750,7 @@ static void check_loop(tally *t) {
   }
   sprintf(detail, "(%ld ticks)", replayed);
   report(t, "loop.tau", err_tau, BOUND(LOOP_TAU), detail);
-  report(t, "loop.F(n) [N]", err_n, BOUND(LOOP_N), detail);
+  report(t, "loop.F(n)", err_n, BOUND(LOOP_N), detail);
   report(t, "loop.flags", (real)mismatches, 0, "(ticks whose flags differ)");
 }
 
