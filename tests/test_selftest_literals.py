@@ -38,15 +38,15 @@ def function_of(text: str, at: int) -> str:
     return text[i + len("static int "):text.find("(", i)] if i >= 0 else "-"
 
 
-def survivors(folder, sites, workers: int = 2) -> list[str]:
+def survivors(folder, sites, root, workers: int = 2) -> list[str]:
     """The literals whose 1 % corruption `make check` (double) does not notice, each in a copy
-    of the folder (one per worker)."""
+    of the folder under root (one per worker)."""
     prefix = folder.name
     model = f"double/{prefix}_model.c"
     text = (folder / model).read_text()
     copies = []
     for w in range(workers):
-        copy = folder.parent / f"{prefix}-literal-{w}" / prefix
+        copy = root / f"literal-{w}" / prefix
         shutil.copytree(folder, copy, ignore=shutil.ignore_patterns("build"))
         copies.append(copy)
 
@@ -77,18 +77,18 @@ def _adaptation(text: str, prefix: str) -> str:
     return text[text.index("return casadi_f", at) + len("return "):text.index("(arg", at)]
 
 
-def test_a_sample_of_corrupted_literals_fails_make_check(model):
+def test_a_sample_of_corrupted_literals_fails_make_check(model, tmp_path):
     folder, text, sites = model
     adaptation = _adaptation(text, folder.name)
     bounds = [s for s in sites if function_of(text, s[0]) == adaptation]
     wrap = [s for s in sites if s[2].startswith(("6.2831853071795862", "3.1415926535897931"))]
     sample = sorted(set(bounds[::4] + wrap[:2] + sites[::SAMPLE_STRIDE]))
     assert len(bounds) > 40 and len(wrap) >= 2 and len(sample) >= 20
-    missed = survivors(folder, sample)
+    missed = survivors(folder, sample, tmp_path)
     assert not missed, f"{len(missed)} of {len(sample)} corrupted literals pass make check: {missed}"
 
 
-def test_every_corrupted_literal_fails_make_check(model):
+def test_every_corrupted_literal_fails_make_check(model, tmp_path):
     folder, _, sites = model
-    missed = survivors(folder, sites)
+    missed = survivors(folder, sites, tmp_path)
     assert not missed, f"{len(missed)} of {len(sites)} corrupted literals pass make check: {missed}"
