@@ -5,10 +5,8 @@
   gets the flags through the generated uvac_vehicle.h, the Eigen harness and the oracle through
   the manifest's ``loop`` section, so every witness agrees on names and bits without importing
   this module);
-* the C/Python interface of the loop: its structs, the SIL plant, the sil_run() log row and the
-  init() error codes (``LOOP_STRUCTS``, ``LOG_ROW``, ``INIT_ERRORS``: the generated
-  uvac_vehicle.h declares them, codegen.bindings.loop builds its ctypes classes from them, and
-  tests/test_struct_layout.py compares both against the compiled C);
+* the C/Python interface of the loop (``LOOP_STRUCTS``, ``LOG_ROW``, ``INIT_ERRORS``;
+  docs/design.md, "The C/Python interface table");
 * the smallest signed angle ``ssa``, for numpy and CasADi alike;
 * where the hand-written C lives.
 """

@@ -1,10 +1,6 @@
-"""ctypes access to the embedded loop (c_runtime/) built with one vehicle's generated code.
-
-The ctypes structures are built from the table the C header is generated from
-(codegen/facts.py ``LOOP_STRUCTS``, ``LOG_ROW``), with the vehicle's sizes from the manifest, and
-checked against the C sizeof of each struct (loop_sizes(), sil_plant_size()) and the log row's
-width (sil_log_cols()) before anything is called; tests/test_struct_layout.py compares every
-field's offset and type.
+"""ctypes access to the embedded loop (c_runtime/) built with one vehicle's generated code; the
+structures come from codegen/facts.py (docs/design.md, "The C/Python interface table") and are
+checked against the C sizeof of each struct and the log row's width before anything is called.
 """
 
 from __future__ import annotations

@@ -2,9 +2,8 @@
 description of a vehicle; the format key by key in docs/spec.md, the conventions (SI, SNAME body
 axes, NED, added mass and damping in *matrix* sign) in docs/design.md.
 
-Validation collects every problem before raising one :class:`SpecError`; each problem names the
-field and the rule, says what was expected and what was found, and suggests a fix where one is
-obvious. Validation is pure: it reads, it never writes.
+Validation collects every problem before raising one :class:`SpecError` (docs/spec.md, "uvac
+check", says what a problem names). Validation is pure: it reads, it never writes.
 
 Modules: schema (tables, keys, tolerances), readers (values and their problems), tables,
 thrusters, control_table (the parsers), physics (M_RB, B), types (VehicleSpec), files (parse,

@@ -14,13 +14,8 @@ from codegen.spec.physics import _b_alloc, _m_rb
 
 @dataclass(frozen=True)
 class ThrustModel:
-    """Static thrust curve F(n) [N] of a normalised command n in [n_min, n_max] within [-1, 1].
-
-    ``kind = "polynomial"``: :math:`F(n) = \\sum_k c_k n^{p_k}`; ``kind = "quadratic"``:
-    :math:`F(n) = K |n| n`. Validated strictly increasing on [n_min, n_max] with F(0) = 0.
-    ``time_constant``, ``rate_limit`` and ``deadband`` describe the thruster's dynamics for the
-    SIL plant (the controller does not model them).
-    """
+    """Static thrust curve F(n) [N] of a normalised command n in [n_min, n_max] within [-1, 1],
+    and the thruster's dynamics for the SIL plant (docs/spec.md, "[thrust_models.NAME]")."""
 
     name: str
     kind: str
@@ -72,14 +67,8 @@ class Thruster:
 
 @dataclass(frozen=True, eq=False)
 class ControlSpec:
-    """Controller settings of the paper's optimal/adaptive law (the ``[control]`` table).
-
-    ``r`` is the diagonal of R (weight on the control u), ``q1`` the scalar of Q1 = q1 I (weight
-    on the velocity error), ``q2`` the diagonal of Q2 (weight on the position error), ``omega``
-    [rad/s] and ``zeta`` the per-DOF reference model (9), ``period`` [s] the controller period.
-    ``K_theta`` maps each adapted group to its adaptation gain (26)-(27); ``projection`` keeps
-    the estimates within +-``bounds_percent`` % of nominal.
-    """
+    """Controller settings of the paper's optimal/adaptive law, the ``[control]`` table
+    (docs/controller.md, "The [control] table"); ``r`` is the diagonal of R."""
 
     period: float
     r: np.ndarray

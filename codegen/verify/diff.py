@@ -1,12 +1,6 @@
 """`uvac diff OLD NEW`: what a regeneration changes, numerically, with a verdict for CI
-(docs/selftest.md, "uvac diff": the inputs, the rounding bound and the verdicts).
-
-Inputs: rung 1's samples (:func:`codegen.verify.samples.sample_inputs`) around OLD's nominal
-parameters; even samples leave the parameter inputs (theta, theta_hat, theta_b) to each
-folder's own nominal values (a changed coefficient shows), odd samples pass the same perturbed
-ones to both (a changed formula shows where the nominal values agree). A difference is
-*rounding* within the rung-1 bound of the function and precision, the bound each side is
-verified to. The manifests: :mod:`codegen.verify.manifest_diff`.
+(docs/selftest.md, "uvac diff": the inputs, even and odd samples, the rounding bound and the
+verdicts). The manifests: :mod:`codegen.verify.manifest_diff`.
 """
 
 from __future__ import annotations

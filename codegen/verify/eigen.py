@@ -1,12 +1,7 @@
 """`uvac verify --eigen` / `make verify-eigen`: the missions through the C loop, the oracle and
-the Eigen harness in double, float and fixed point (Q64 = Q31.32 replayed and in its own closed
-loop against double, with its headroom per signal; Q32 = Q15.16, the deliberately narrow format
-whose overflows must be detected); a markdown report; a verdict (docs/verification.md, "The
-Eigen harness").
-
-Both attitudes fly the same missions; a folder with ``attitude = "quaternion"`` has its Eigen
-tick checked against the oracle's tick over the scripted ticks through pitch +-90 deg too
-(:func:`codegen.verify.scripts.scripted_ticks`), where the Euler law is undefined.
+the Eigen harness in double, float and fixed point; a markdown report; a verdict
+(docs/verification.md, "The Eigen harness", also for a quaternion folder's scripted ticks
+through pitch +-90 deg, :func:`codegen.verify.scripts.scripted_ticks`).
 """
 
 from __future__ import annotations

@@ -1,8 +1,6 @@
 """Rung 1 of the verification ladder: generated C (double and float) against the oracle, over
-the random and adversarial inputs of :mod:`codegen.verify.samples` (docs/verification.md).
-
-The float build is judged against the oracle evaluated at the float-rounded inputs, so the bound
-measures the arithmetic of the float code, not the rounding of its inputs.
+the random and adversarial inputs of :mod:`codegen.verify.samples` (docs/verification.md,
+"uvac verify": the float build is judged at the float-rounded inputs).
 """
 
 from __future__ import annotations

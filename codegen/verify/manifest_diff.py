@@ -1,13 +1,7 @@
 """What changed between the manifests of two generated folders, sorted by consequence:
-
-* **incompatible**: the API or the parameter layout of the firmware changes: another prefix,
-  the order or names of theta or theta_b, the thrusters (sizes of the loop's structs and of the
-  allocation's arrays), real or int sizes, a precision or a function removed, a function's
-  signature, the loop's flag bits;
-* **changed**: a number or a setting beyond rounding (relative 1e-12): theta's nominal values,
-  gains, bounds, allocation matrices, limits, the reference model, ...;
-* **notes**: what does not change what the code computes: versions, the spec hash, sources,
-  descriptions and units, operation counts and work sizes, the regeneration command.
+incompatible (the firmware's API or layout), changed (a number or setting beyond rounding,
+relative NUMBER_RTOL) and notes (nothing the code computes); the verdicts they give are in
+docs/selftest.md, "uvac diff".
 """
 
 from __future__ import annotations

@@ -1,8 +1,6 @@
 """The adversarial inputs of rung 1 (codegen/verify/functions.py), the folder's reference vectors
-and `uvac diff`: model samples (attitudes anywhere, also far outside (-pi, pi], pitch within 1e-3
-rad of +-90 deg, zero states, large velocities and currents, parameter vectors perturbed around
-the nominal one with non-zero couplings, kept physical) and, per model sample, the controller's
-(poses of the folder's attitude, the reference near the pose, estimates +-50 %).
+and `uvac diff`: model samples and, per model sample, the controller's (docs/verification.md,
+"uvac verify", lists what they cover).
 """
 
 from __future__ import annotations

@@ -1,14 +1,6 @@
-"""Spec-level checks: the numbers the generator derived from the spec, against the oracle's.
-
-The oracle reads the spec file itself (:mod:`codegen.oracle.vehicle`, :mod:`codegen.oracle.setup`) and computes theta, the
-base map P and theta_b, the gains of (13), the adaptation scales and bounds, the reference model,
-the allocation matrices and the accuracy of the thrust inversion. Each is compared with what
-``manifest.json`` says and with the constants compiled into the generated C (double and float),
-and the manifest's own residuals are held to a bound. Manifest numbers the C uses that are not
-constants (t11, T12, K, Gamma, the period, the discretised reference model) are inlined in the
-generated functions and checked there, against the oracle evaluated with these spec-derived
-numbers (``codegen.verify``).
-"""
+"""Spec-level checks: the numbers the generator derived from the spec against the oracle's own
+reading of the spec file, in the manifest and in the C constants (docs/verification.md, "The
+witness starts from the spec" and "Where each number is checked")."""
 
 from __future__ import annotations
 

@@ -1,9 +1,6 @@
-"""`make check` of a generated folder, on the host or on the emulated Cortex-M cores.
-
-The same test program (test/check.c, with the folder's own copy of the loop in runtime/) is
-cross-compiled for Cortex-M4F (float) and Cortex-M7 (double) with the PIL start-up code
-(c_runtime/targets/startup.c: FPU on, .data/.bss, semihosting) and run under qemu; its printf
-lines come back over semihosting and its exit status is qemu's.
+"""`make check` of a generated folder, on the host or on the emulated Cortex-M cores: test/check.c
+cross-compiled with the PIL start-up code and run under qemu (docs/selftest.md, "On the
+targets").
 """
 
 from __future__ import annotations

@@ -1,10 +1,6 @@
 """Embedded targets: cross-build the loop for emulated Cortex-M cores, run it there
-(processor-in-the-loop on qemu), and measure its footprint and cost.
-
-Floating-point contraction policy: every build (host and target) uses -ffp-contract=off, so no
-fused multiply-add changes a result; with it the PIL outputs can match the host bit for bit, and
-what differs comes from the maths libraries (newlib vs glibc sinf/cosf/sqrtf, last-bit
-differences), bounded in ULP by the PIL test.
+(processor-in-the-loop on qemu), and measure its footprint and cost (docs/targets.md; "Builds"
+gives the contraction policy, -ffp-contract=off everywhere, that lets PIL match bit for bit).
 """
 
 from __future__ import annotations

@@ -1,16 +1,8 @@
 """The reference vectors of a generated folder (test/vectors.h, replayed by `make check`),
-computed by the independent oracle from the folder's manifest (names) and spec.toml (numbers).
-
-* **Functions:** every generated function at :data:`SAMPLES` inputs drawn like rung 1's
-  (:mod:`codegen.verify.samples`), rounded to float so that both builds see the same inputs,
-  with rung 1's bounds (:func:`codegen.verify.functions.bound`).
-* **Loop:** a short closed loop of the oracle's tick (:class:`codegen.oracle.OracleLoop`) and the
-  oracle's plant (plant_rk4's oracle, 30 % parameter error, a current), measured in float, over
-  the segments of the folder's attitude (:mod:`codegen.verify.scripts`). The FAULT_INTERNAL
-  ticks need inputs beyond float's range: only the double build replays them.
-
-docs/selftest.md, "The reference vectors", says what they cover. Deterministic: fixed seed
-and schedule, no clock, no C.
+computed by the independent oracle from the folder's manifest (names) and spec.toml (numbers):
+the functions at rung 1's samples, the loop over the segments of :mod:`codegen.verify.scripts`
+(docs/selftest.md, "The reference vectors"). Deterministic: fixed seed and schedule, no clock,
+no C.
 """
 
 from __future__ import annotations
