@@ -27,32 +27,24 @@ def read_manifest(gen_dir: Path) -> dict:
     return json.loads(path.read_text())
 
 
-def _make_command(gen_dir: Path, precision: str, cflags: str) -> tuple[list[str], Path]:
-    """(the make command of one precision's shared library, the library's path)."""
-    manifest = read_manifest(gen_dir)
-    if precision not in manifest["precisions"]:
-        raise CLibError(f"precision: {precision!r} was not generated in {gen_dir} "
-                        f"(have {sorted(manifest['precisions'])})")
-    cmd = ["make", "-s", "-C", str(gen_dir), f"PRECISION={precision}", f"CFLAGS={cflags}", "shared"]
-    return cmd, gen_dir / manifest["precisions"][precision]["library"]
-
-
-def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
-    """Compile the shared library of one precision with the generated Makefile; returns its path."""
-    return PendingBuild(gen_dir, (precision,), cflags).result()[0]
-
-
 class PendingBuild:
-    """The shared libraries of several precisions compiling side by side: one make process per
-    precision, started here, with no Python thread waiting on them (the caller may fork while
-    they run). result() waits for all of them and returns the library paths."""
+    """The shared libraries of several precisions compiling side by side (-O2, the generated
+    Makefile): one make process per precision, started here, with no Python thread waiting on
+    them (the caller may fork while they run). result() waits for all of them and returns the
+    library paths."""
 
-    def __init__(self, gen_dir: Path, precisions, cflags: str = "-O2"):
+    def __init__(self, gen_dir: Path, precisions):
         self.gen_dir = Path(gen_dir)
+        manifest = read_manifest(self.gen_dir)
         self._jobs = []
         for precision in precisions:
-            cmd, library = _make_command(self.gen_dir, precision, cflags)
+            if precision not in manifest["precisions"]:
+                raise CLibError(f"precision: {precision!r} was not generated in {gen_dir} "
+                                f"(have {sorted(manifest['precisions'])})")
+            cmd = ["make", "-s", "-C", str(self.gen_dir), f"PRECISION={precision}", "CFLAGS=-O2",
+                   "shared"]
             proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            library = self.gen_dir / manifest["precisions"][precision]["library"]
             self._jobs.append((precision, proc, library))
 
     def result(self) -> list[Path]:
@@ -64,7 +56,8 @@ class PendingBuild:
 
 
 def build_all(gen_dir: Path, precisions) -> list[Path]:
-    """build() of several precisions side by side (their build folders are separate)."""
+    """Build the shared libraries of several precisions side by side (their build folders are
+    separate); their paths."""
     return PendingBuild(gen_dir, precisions).result()
 
 
@@ -80,8 +73,9 @@ class Library:
         self.precision = precision
         self.manifest = read_manifest(self.gen_dir)
         self.prefix = self.manifest["prefix"]
-        path = build(self.gen_dir, precision) if build_first else \
-            self.gen_dir / self.manifest["precisions"][precision]["library"]
+        if build_first:
+            PendingBuild(self.gen_dir, (precision,)).result()
+        path = self.gen_dir / self.manifest["precisions"][precision]["library"]
         try:
             self._lib = ctypes.CDLL(str(path.resolve()))
         except OSError as exc:
@@ -149,8 +143,7 @@ class Library:
         return BoundFunction(self, name)
 
     def call(self, name: str, **inputs) -> dict[str, np.ndarray]:
-        if name not in self.functions:
-            raise CLibError(f"function: {name!r} is not in the manifest (have {sorted(self.functions)})")
+        bound = self.bind(name)
         f = self.functions[name]
         known = {p["name"] for p in f["inputs"]}
         unknown = set(inputs) - known
@@ -168,7 +161,7 @@ class Library:
             if arr.size != want:
                 raise CLibError(f"{name}: input {p['name']!r} must have {want} elements (got {arr.size})")
             given[p["name"]] = arr
-        outs = BoundFunction(self, name)(**given)
+        outs = bound(**given)
         return {p["name"]: a.astype(np.float64) for p, a in zip(f["outputs"], outs)}
 
 
