@@ -74,16 +74,10 @@ def _ptr(arr: np.ndarray):
 
 
 class EigenTick:
-    """One instance of the Eigen tick of a generated vehicle, in one scalar.
-
-    Parameters
-    ----------
-    gen_dir : folder written by ``uvac generate`` (with a [control] table)
-    scalar : "double", "float", "q64" or "q32" (the last two need fixed_point.hpp)
-    config : loop config, keys of :data:`DEFAULT_CONFIG`
-
-    All values cross the interface as float64; the harness converts them to its scalar.
-    """
+    """One instance of the Eigen tick of a folder written by ``uvac generate`` (with a [control]
+    table), in one scalar: "double", "float", "q64" or "q32" (the last two need fixed_point.hpp);
+    ``config``: loop config, keys of :data:`DEFAULT_CONFIG`. All values cross the interface as
+    float64; the harness converts them to its scalar."""
 
     def __init__(self, gen_dir: Path, scalar: str = "double",
                  config: Optional[Mapping] = None):

@@ -41,26 +41,10 @@ def _canonical(obj, key=None):
 
 def parse_spec(data: dict, path: str | pathlib.Path | None = None,
                source: str | None = None) -> VehicleSpec:
-    """Validate already-parsed spec data and build a :class:`VehicleSpec`.
-
-    Parameters
-    ----------
-    data : dict
-        The parsed TOML document (not modified).
-    path : str or pathlib.Path, optional
-        The file it came from, kept as ``VehicleSpec.path``.
-    source : str, optional
-        The file's text, kept as ``VehicleSpec.source`` (default: written from ``data``).
-
-    Returns
-    -------
-    VehicleSpec
-
-    Raises
-    ------
-    SpecError
-        Listing every problem found, one ``"field.path: rule (got ...)"`` each.
-    """
+    """Validate already-parsed spec data (the TOML document, not modified) and build a
+    :class:`VehicleSpec`, which keeps ``path`` (the file it came from) and ``source`` (the file's
+    text; default: written from ``data``). Raises SpecError listing every problem found, one
+    ``"field.path: rule (got ...)"`` each."""
     path = pathlib.Path(path) if path is not None else None
     if not isinstance(data, dict):
         raise SpecError(f"{path or 'spec'}: must be a TOML document (a table) "
@@ -121,13 +105,8 @@ def shipped_vehicles() -> list[str]:
 
 
 def resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
-    """The file of a shipped vehicle name, or an existing ``.toml`` path.
-
-    Raises
-    ------
-    SpecError
-        If it is neither (with the closest shipped name, if any).
-    """
+    """The file of a shipped vehicle name, or an existing ``.toml`` path; SpecError if it is
+    neither (with the closest shipped name, if any)."""
     s = str(name_or_path)
     shipped = shipped_vehicles()
     if s in shipped:
@@ -145,13 +124,8 @@ def resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
 
 
 def load_spec(name_or_path: str | pathlib.Path = DEFAULT_VEHICLE) -> VehicleSpec:
-    """Read, parse and validate a spec given by shipped name or path (see :func:`resolve`).
-
-    Raises
-    ------
-    SpecError
-        For an unreadable file, a TOML syntax error (with its line) or an invalid spec.
-    """
+    """Read, parse and validate a spec given by shipped name or path (see :func:`resolve`);
+    SpecError for an unreadable file, a TOML syntax error (with its line) or an invalid spec."""
     path = resolve(name_or_path)
     try:
         text = path.read_bytes().decode("utf-8")

@@ -46,14 +46,8 @@ def _rel(got, want) -> float:
 
 
 def spec_checks(manifest: dict, spec_path, libs: dict) -> list[SpecCheck]:
-    """Every spec-level check of one generated folder.
-
-    Parameters
-    ----------
-    manifest : the folder's ``manifest.json``
-    spec_path : the spec file the oracle reads
-    libs : {precision: codegen.clib.Library} of the compiled folder
-    """
+    """Every spec-level check of one generated folder: its ``manifest.json``, the spec file the
+    oracle reads and {precision: codegen.bindings.clib.Library} of the compiled folder."""
     v = oracle.read_vehicle(spec_path)
     names = [p["name"] for p in manifest["theta"]]
     theta = oracle.theta_nominal(v, names)
