@@ -13,6 +13,7 @@ import numpy as np
 from codegen import oracle
 from codegen.bindings.clib import Library, PendingBuild, read_manifest
 from codegen.verify.samples import controller_samples, sample_pairs
+from codegen.verify.spec_checks import spec_checks, table as spec_table
 
 DOUBLE_BOUND = 1e-12
 # Float bounds, measured over 10,000 samples of each shipped vehicle (docs/verification.md):
@@ -69,8 +70,6 @@ class Report:
 
     def table(self) -> str:
         """The spec-level checks, then one line per function output."""
-        from codegen.verify.spec_checks import table as spec_table
-
         head = (f"{'function':<18} {'output':<10} {'double abs':>11} {'double rel':>11} "
                 f"{'float abs':>11} {'float rel':>11} {'float bound':>11}  status")
         lines = [f"generated C vs oracle, {self.samples} samples; max norm-wise relative error "
@@ -90,20 +89,22 @@ def control_oracle(setup):
     """{function: callable(inputs) -> outputs} of the oracle, configured from the oracle's own
     reading of the spec (:func:`codegen.oracle.controller_setup`): gains, adaptation
     gains, bounds and the reference model never come from the manifest."""
-    oc = oracle
-
-    names, t11, T12, r, att = setup.names, setup.t11, setup.T12, setup.r, oracle.ATTITUDES[setup.attitude]
-    gamma = setup.gamma
+    names, t11, T12, r, gamma = setup.names, setup.t11, setup.T12, setup.r, setup.gamma
+    att = oracle.ATTITUDES[setup.attitude]
     bounds = {"lower": setup.lower, "upper": setup.upper} if setup.projection else {}
     state = ("eta", "nu", "x_r", "xr_dot", "xr_ddot")
 
     def law(x, keys=("tau", "sigma", "s_q")):
-        out = oc.control_law(*(x[k] for k in state), x["theta_hat"], names, t11, T12, r, att)
+        out = oracle.control_law(*(x[k] for k in state), x["theta_hat"], names, t11, T12, r, att)
         return {k: out[k] for k in keys}
 
+    def rate(x, **box):
+        return oracle.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma,
+                                 **box, attitude=att)
+
     def lyap(x):
-        out = oc.lyapunov(*(x[k] for k in state[:4]), x["theta_b"], x["theta_hat"], names, t11, T12,
-                          setup.K, r, setup.q1, setup.q2, gamma, att)
+        out = oracle.lyapunov(*(x[k] for k in state[:4]), x["theta_b"], x["theta_hat"], names,
+                              t11, T12, setup.K, r, setup.q1, setup.q2, gamma, att)
         return {k: np.atleast_1d(out[k]) for k in ("V", "L", "V_e")}
 
     def ref(x):
@@ -111,24 +112,19 @@ def control_oracle(setup):
                                         x["xr_dot"], x["x_d"])
         return {"x_r_next": xn, "xr_dot_next": vn, "xr_ddot_next": an}
 
-    def step(x):
-        rate = oc.adaptation(*(x[k] for k in state), x["theta_hat"], names, t11, T12, gamma,
-                             attitude=att)
-        return dict(law(x, ("tau", "sigma", "sigma_q", "e")), theta_hat_dot=rate)
-
     def diag(x):
-        out = oc.diagnostics(x["nu"], x["e"], x["sigma"], x["sigma_q"], x["theta_hat"], names, t11,
-                             T12, setup.K, r, setup.q1, setup.q2)
+        out = oracle.diagnostics(x["nu"], x["e"], x["sigma"], x["sigma_q"], x["theta_hat"], names,
+                                 t11, T12, setup.K, r, setup.q1, setup.q2)
         return {k: np.atleast_1d(v) for k, v in out.items()}
 
     return {
-        "control_step": step,
+        "control_step": lambda x: dict(law(x, ("tau", "sigma", "sigma_q", "e")),
+                                       theta_hat_dot=rate(x)),
         "diagnostics": diag,
         "control_law": law,
-        "regressor": lambda x: {"psi": oc.regressor(*(x[k] for k in state), names, t11, T12, att)},
-        "adaptation": lambda x: {"theta_hat_dot": oc.adaptation(*(x[k] for k in state), x["theta_hat"],
-                                                                names, t11, T12, gamma, **bounds,
-                                                                attitude=att)},
+        "regressor": lambda x: {"psi": oracle.regressor(*(x[k] for k in state), names, t11, T12,
+                                                        att)},
+        "adaptation": lambda x: {"theta_hat_dot": rate(x, **bounds)},
         "lyapunov": lyap,
         "reference_model": ref,
         "reference_accel": lambda x: {"xr_ddot": att.reference_accel(
@@ -203,8 +199,6 @@ def verify(gen_dir, samples: int = 1000, seed: int = 0, precisions=("double", "f
     ``spec.toml``) and only the names of theta and theta_b from the manifest. ``building``: a
     PendingBuild the caller already started (default: started here).
     """
-    from codegen.verify.spec_checks import spec_checks
-
     gen_dir = Path(gen_dir)
     spec_path = Path(spec_path) if spec_path else gen_dir / "spec.toml"
     manifest = read_manifest(gen_dir)
