@@ -12,6 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen import oracle
+from codegen.bindings import eigen
+from codegen.bindings.loop import LoopLibrary
+from codegen.facts import FLAG_SATURATED
+from codegen.sim.mission import MISSION
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+from codegen.verify.scripts import scripted_ticks
+
 # An open-loop replay integrates the estimates from the C loop's measurements: the bias (an
 # integral action) sums each implementation's own rounding of x_r without the closed loop to pull
 # it back, so the float replay is compared over its first FLOAT_REPLAY seconds tick by tick and
@@ -52,8 +60,6 @@ def mission(sim, duration, loop=None):
     """A mission of the C loop with the main job's parameter error and current
     (:data:`codegen.sim.mission.MISSION`): (result, its measurements, set-points, loop config),
     the poses the loop's (quaternion folders: [p; q], from the log's q columns)."""
-    from codegen.sim.mission import MISSION
-    from codegen.sim.simulator import SCENARIOS, SimConfig
     cfg = SimConfig(duration=duration, adaptive=True, param_error=MISSION["param_error"],
                     current=np.array(MISSION["current"]))
     if loop is not None:
@@ -72,11 +78,8 @@ def mission(sim, duration, loop=None):
 
 def _closed_loop(sim, scalar, config, sps):
     """The Eigen controller in `scalar` flying the C SIL plant (double), tick by tick."""
-    from codegen.bindings.eigen import EigenTick
-    from codegen.sim.mission import MISSION
-
     lp = sim.loop()
-    tick = EigenTick(sim.lib.gen_dir, scalar, config)
+    tick = eigen.EigenTick(sim.lib.gen_dir, scalar, config)
     tick.reset_overflows()
     plant = lp.plant(sps[0], MISSION["current"], sim.theta, sim.theta_b)
     T = lp.period
@@ -92,11 +95,6 @@ def _closed_loop(sim, scalar, config, sps):
 
 
 def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float = 30.0) -> VehicleResult:
-    from codegen.bindings import eigen
-    from codegen.bindings.loop import LoopLibrary
-    from codegen import oracle
-    from codegen.sim.simulator import Simulator
-
     sim = Simulator(gen_dir)
     res = VehicleResult(sim.lib.manifest["vehicle"] + (" (quaternion attitude)" if sim.quaternion else ""))
     r, meas, sps, config = mission(sim, duration)
@@ -203,8 +201,6 @@ def compare_ticks(gen_dir: Path, scalar: str, config: dict, meas, sps, reference
     """Eigen<scalar> vs ``reference`` (the oracle's :func:`codegen.oracle.replay`) over scripted
     ticks: the largest relative differences of tau, f, V, L (floor 1), |n|, x_r, and the ticks
     whose flags differ."""
-    from codegen.bindings import eigen
-
     e, ref = eigen.replay(gen_dir, scalar, meas, sps, config), reference
     return {"ticks": len(meas), "tau": _rel(e["tau"], ref["tau"]), "f": _rel(e["f"], ref["f"]),
             "n": float(np.abs(e["n"] - ref["n"]).max()), "V": _rel(e["V"], ref["V"]),
@@ -219,11 +215,6 @@ def _through_the_poles(gen_dir: Path, res: VehicleResult) -> None:
     """A quaternion folder: the scripted ticks through Eigen<double> and Eigen<float> against
     the oracle's tick; Eigen<Q64> (when fixed_point.hpp is there) over the fault-free script,
     since fixed point has no NaN to fault on."""
-    from codegen import oracle
-    from codegen.bindings import eigen
-    from codegen.facts import FLAG_SATURATED
-    from codegen.verify.scripts import scripted_ticks
-
     setup = oracle.folder_setup(gen_dir)
     runs = [("double", True), ("float", True)] + ([("q64", False)] if eigen.has_fixed_point() else [])
     for label, config in pole_configs(setup).items():

@@ -8,6 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.sim.results import loop_pose
+from codegen.spec import load_spec
+from codegen.verify.generation import generate
 from codegen.verify.targets import (TARGETS, TargetError, _sources, build_target, footprint,
                                     instructions_per_tick, record_inputs, run_qemu,
                                     stage_instructions, vectors_header, worst_stack)
@@ -20,9 +23,6 @@ HEADER = ["| target | precision | flash (text+rodata) | RAM (data+bss) | stack o
 def quaternion_variant(gen_dir: Path, build_root: Path) -> Path | None:
     """The folder's spec with ``[control] attitude = "quaternion"``, generated under build_root
     (None when the spec already is, or has no control table)."""
-    from codegen import spec as specmod
-    from codegen.verify.generation import generate
-
     text = (Path(gen_dir) / "spec.toml").read_text()
     if "\n[control]\n" not in text or "attitude" in text.split("\n[control]\n", 1)[1].split("\n[", 1)[0]:
         return None
@@ -30,7 +30,7 @@ def quaternion_variant(gen_dir: Path, build_root: Path) -> Path | None:
     root.mkdir(parents=True, exist_ok=True)
     path = root / "spec.toml"
     path.write_text(text.replace("\n[control]\n", '\n[control]\nattitude = "quaternion"\n', 1))
-    spec = specmod.load_spec(path)
+    spec = load_spec(path)
     generate(spec, root / spec.name)
     return root / spec.name
 
@@ -38,8 +38,6 @@ def quaternion_variant(gen_dir: Path, build_root: Path) -> Path | None:
 def quaternion_rows(rows: np.ndarray) -> np.ndarray:
     """PIL inputs of the Euler loop ([eta 6, nu 6, x_d 6] per tick) for the quaternion loop:
     [p, q, nu, p_d, q_d], each attitude converted (a NaN angle gives a NaN quaternion)."""
-    from codegen.sim.results import loop_pose
-
     return np.array([np.r_[loop_pose(r[0:6], True), r[6:12], loop_pose(r[12:18], True)]
                      for r in rows])
 
