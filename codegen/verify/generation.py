@@ -2,14 +2,15 @@
 vectors that the oracle computes for it (test/vectors.h, replayed by `make check`).
 
 The generator's layers may not call the oracle (docs/design.md, "Layers"), so the composition
-lives here, one layer above both: :func:`render_folder` is ``export.render`` plus the vectors,
-and the freshness policy and golden check of ``export.pipeline`` run on it. Every command that
-generates a folder for the user (``uvac generate``, ``uvac golden``, and the commands that
-regenerate a missing or stale folder) goes through this module.
+lives here: ``export.render`` plus the vectors, with ``export.pipeline``'s freshness policy and
+golden check. Every command that generates a folder for the user goes through this module.
 """
 
 from __future__ import annotations
 
+import json
+import multiprocessing
+import sys
 from pathlib import Path
 
 from codegen.errors import UvacError
@@ -31,8 +32,6 @@ def render_folder(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, s
 
 def _vectors_text(files: dict) -> str:
     """test/vectors.h of the rendered folder: the oracle's reference vectors."""
-    import json
-
     return render_vectors(json.loads(files["manifest.json"]), vectors_of_files(files))
 
 
@@ -74,13 +73,9 @@ def _write_vectors(files: dict, gen_dir: Path) -> None:
 def _vectors_meanwhile(files: dict, gen_dir: Path):
     """_write_vectors in a forked child (no start-up: the oracle is already imported), or right
     here where fork is not available. Returns wait(), which raises if the child failed."""
-    import multiprocessing
-
     if "fork" not in multiprocessing.get_all_start_methods():
         _write_vectors(files, gen_dir)
         return lambda: None
-    import sys
-
     for stream in (sys.stdout, sys.stderr):   # else the child flushes their copies again
         stream.flush()
     child = multiprocessing.get_context("fork").Process(target=_write_vectors,
