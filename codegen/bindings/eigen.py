@@ -1,16 +1,11 @@
 """The Eigen harness (c_runtime/eigen/): an independent C++ re-implementation of the tick,
 templated on the scalar (double, float, and the fixed-point Q64 / Q32 of fixed_point.hpp).
 
-eigen_build.py builds it per generated folder; this module wraps it with ctypes:
-
-* :class:`EigenTick` -- one loop instance of one scalar: ``step(eta, nu, x_d) -> dict``,
-  ``state()``, ``ranges()`` (min / max per signal), ``overflows()``;
-* :func:`replay` -- a recorded sequence of measurements and set points through a fresh instance
-  (the batch runs inside C), the same keys as :func:`codegen.oracle.replay`.
-
-The loop config takes the keys of :data:`codegen.facts.LOOP_CONFIG_DEFAULTS`. A pose (eta,
-x_d, x_r) has ``EigenTick.pose`` numbers: 6 [p; phi theta psi], or 7 [p; q] for a folder
-generated with ``attitude = "quaternion"`` (c_runtime/eigen/uvac_tick_quaternion.hpp).
+eigen_build.py builds it per generated folder; this module wraps it with ctypes
+(:class:`EigenTick`, :func:`replay`). The loop config takes the keys of
+:data:`codegen.facts.LOOP_CONFIG_DEFAULTS`. A pose (eta, x_d, x_r) has ``EigenTick.pose``
+numbers: 6 [p; phi theta psi], or 7 [p; q] for a folder generated with ``attitude =
+"quaternion"`` (c_runtime/eigen/uvac_tick_quaternion.hpp).
 """
 
 from __future__ import annotations

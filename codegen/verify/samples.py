@@ -116,10 +116,8 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
     if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
         eta[4] = rng.uniform(-np.radians(80), np.radians(80))
     x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
-    # plant_rk4's step: the attitude may turn by at most ~0.05 rad in it (h |omega| / cos(pitch)).
-    # A SIL step is a few ms at the rates a vehicle turns; 18 ms at 17 rad/s and 75 deg of pitch
-    # crosses +-90 deg at its stages (a roll of 4,659 rad after one step), which no arithmetic
-    # computes to 1e-12. No random draw: the other samples stay as they were
+    # plant_rk4's step: _short_step (why: docs/verification.md, "Function comparison"). No random
+    # draw: the other samples stay as they were
     return {"eta": eta, "nu": x["nu"], "h": _short_step(x, max(abs(np.cos(eta[4])), 1e-3)), "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
             "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
             "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),

@@ -1,12 +1,8 @@
 """The scripted inputs of the loop's checks, for both attitudes: the segments of the folder's
-reference vectors (:mod:`codegen.verify.vectors`: a short closed loop of the oracle's tick with
-set-point steps that saturate and every fault kind injected into the measurements) and the
-scripted ticks through pitch +-90 deg of the Eigen report (:mod:`codegen.verify.eigen`).
-
-Each segment of the two tables (one per attitude) names what it covers and maps ticks to the
-corruptions injected; docs/selftest.md, "The reference vectors", says what each run shows.
-
-Deterministic: no clock, no random numbers, no C.
+reference vectors (:mod:`codegen.verify.vectors`; one table per attitude, each segment naming
+what it covers and mapping ticks to the corruptions injected: docs/selftest.md, "The reference
+vectors") and the scripted ticks through pitch +-90 deg of the Eigen report
+(:mod:`codegen.verify.eigen`). Deterministic: no clock, no random numbers, no C.
 """
 
 from __future__ import annotations

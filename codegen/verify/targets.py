@@ -257,9 +257,8 @@ def stage_instructions(output: str, factor: float) -> list[tuple[str, float, flo
 PIL_WINDOW = (2500, 3100)       # ticks of the mission replayed (25-31 s: a corner, saturation)
 PIL_FAULTS = {100: ("eta", 1, float("nan")), 200: ("eta", 4, np.radians(85.0)),
               300: ("x_d", 5, float("nan"))}  # tick in the window -> (input, index, value)
-# scaled-ULP bounds: |host - target| in ULPs of the largest output of the same group that tick.
-# Measured on all shipped vehicles: <= 1 (99.9-100 % of the values bit-identical; the rest are
-# last-bit differences of newlib's maths against glibc's, and their effect on the next ticks)
+# scaled-ULP bounds: |host - target| in ULPs of the largest output of the same group that tick
+# (measured: docs/targets.md, "PIL test")
 PIL_ULP_BOUND = {"double": 8, "float": 8}
 
 

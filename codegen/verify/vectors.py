@@ -21,12 +21,8 @@ from codegen.verify.functions import bound, function_oracles, plant_rk4_oracle
 from codegen.verify.samples import controller_samples, sample_pairs
 
 SAMPLES, SEED = 6, 14
-# The loop's bounds (tests/test_loop.py measures them over whole missions): double = the
-# oracle to 1e-9, the commands n to 1e-7 absolute (quadratic thrusters: n = sqrt(f/K) has an
-# infinite slope at f = 0; polynomial ones: the inverse's one Newton step leaves
-# |F(n) - f| <= 1e-6 N, i.e. |dn| <= 1e-6 / min F' ~ 1e-7 for the T200 (3.6e-8 measured) where
-# the oracle bisects to the last bit); float against the double oracle: 1e-2 (measured max
-# 5.2e-3 over 60 s, the estimates drifting by accumulated rounding).
+# The loop's bounds, those tests/test_loop.py holds over whole missions (docs/verification.md,
+# "The loop"); n absolute: |dn| <= 1e-6 N / min F' ~ 1e-7 for the T200 (3.6e-8 measured)
 LOOP_FLOAT_BOUND = 1e-2
 LOOP_DOUBLE_BOUND, LOOP_DOUBLE_N = 1e-9, 1e-7
 PARAM_ERROR = 0.3                       # theta_hat0 = (1 - 0.3) theta_b
