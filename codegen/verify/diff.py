@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen.bindings.clib import Library, read_manifest
+from codegen.export.generate import render, write_files
 from codegen.verify.functions import NORM_FLOOR, bound
 from codegen.verify.samples import controller_samples, sample_control_inputs, sample_inputs
 from codegen.verify.manifest_diff import manifest_changes, signature
@@ -186,8 +187,6 @@ def compare(old_dir: Path, new_dir: Path, samples: int = 64, seed: int = 0,
 
 def golden_verdict(spec, gen_dir: Path, samples: int = 32) -> str:
     """`uvac diff`'s verdict between a committed folder and a fresh regeneration of its spec."""
-    from codegen.export.generate import render, write_files
-
     with tempfile.TemporaryDirectory(prefix="uvac-golden-") as tmp:
         fresh = Path(tmp) / spec.name
         write_files(render(spec), fresh)

@@ -15,6 +15,8 @@ import numpy as np
 
 from codegen.errors import TargetError
 from codegen.facts import RUNTIME_DIR
+from codegen.sim.simulator import Simulator
+from codegen.verify.eigen import mission
 
 TARGET_DIR = RUNTIME_DIR / "targets"
 COMMON_FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion",
@@ -266,9 +268,6 @@ def record_inputs(gen_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     """Inputs (ticks x (2 poses + 6): eta, nu, x_d) of a window of the host mission
     (:func:`codegen.verify.eigen.mission`), with faults injected, and the initial estimates;
     the same inputs are replayed on host and target."""
-    from codegen.sim.simulator import Simulator
-    from codegen.verify.eigen import mission
-
     sim = Simulator(gen_dir)
     _, meas, sps, config = mission(sim, PIL_WINDOW[1] * sim.control["period"])
     rows = np.column_stack([meas, sps])[PIL_WINDOW[0]:PIL_WINDOW[1]]
