@@ -1,7 +1,6 @@
-"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents
-(docs/robustness.md). The controller starts from the nominal estimates and adapts. Runs go to the
-local cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
-function either way.
+"""Monte-Carlo campaign of the mission (docs/robustness.md, "Monte-Carlo campaign"). Runs go to
+the local cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same
+work function either way.
 """
 
 from __future__ import annotations

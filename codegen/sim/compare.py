@@ -1,11 +1,7 @@
 """`uvac compare`: the paper's law against the laws people fly today, on the same missions
-(the runs, conditions and laws: docs/compare.md).
-
-Every law flies the controller interface of codegen/sim/controller.py with the gains frozen by
-codegen/sim/tuning.py; the paper's law is its generated C loop (tuned weights, generated into the
-output folder), adaptive and with adaptation off. Every law gets the same wrong model (the
-simulator's sign pattern, seed 0). Campaign mode: N sampled plants per law
-(codegen/sim/campaign.py's sampling and local / Dask back end), percentiles.
+(the runs, conditions, laws and campaign mode: docs/compare.md). Every law flies the controller
+interface of codegen/sim/controller.py with the gains frozen by codegen/sim/tuning.py and the
+same wrong model (the simulator's sign pattern, seed 0); the paper's law is its generated C loop.
 """
 
 from __future__ import annotations

@@ -1,18 +1,10 @@
-"""The controller interface of `uvac compare`: every law flies the same tick around the same plant.
-
-Only the law differs. The tick, in the embedded loop's order (c_runtime/src/uvac_loop.c; step by
-step in docs/compare.md, "What is shared"): the measurement (the SIL plant's sensors,
-codegen/sim/plant.py), the reference model (9) started at the set-point, the **law** (a body
-wrench tau [N, N m] from the measurement and x_r, x_r', x_r'', told whether the previous tick
-saturated, for anti-windup), allocation (22), saturation and the clamped command inversion of the
-loop library, then the SIL plant of c_runtime/src/uvac_sil.c (``plant_step`` per sub-step).
+"""The controller interface of `uvac compare`: every law flies the same tick around the same
+plant, only the law differs (the tick step by step: docs/compare.md, "What is shared").
 
 The closed loop is the simulator's one Python loop (codegen/sim/simulator.py ``fly``) and its log
 row (``Simulator.row``: the layout of the C loop's ``sil_run``), so the results, metrics and plots
-of the C loop apply unchanged. :class:`PaperLaw`, the paper's law on this interface, reproduces
-the C loop's run: the interface shares everything but the law. Not part of it: the C loop's input
-checks and safe output (a law whose wrench is not finite ends the run, as a diverging plant ends
-``sil_run``).
+of the C loop apply unchanged. Not part of the interface: the C loop's input checks and safe
+output (a law whose wrench is not finite ends the run, as a diverging plant ends ``sil_run``).
 """
 
 from __future__ import annotations

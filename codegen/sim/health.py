@@ -1,10 +1,6 @@
 """Run health: what a closed-loop run did that an operator must know about (the rules:
-docs/simulation.md, "Run health"). A run is unhealthy when a tick faulted (the safe output), the
-thrusters were saturated more than ``SATURATED`` of the run, an estimate drifted more than
-``DRIFT`` times its size from the plant's value or left its physical range (the projection box,
-projection on or not), or the RMS error of the last quarter is above ``GROWTH`` times that of the
-three quarters before (a loop that settles, or follows a scenario's set-point changes, stays well
-below; one that diverges does not).
+docs/simulation.md, "Run health"; their thresholds are the constants below). A loop that settles,
+or follows a scenario's set-point changes, stays well below ``GROWTH``; one that diverges does not.
 """
 
 from __future__ import annotations

@@ -1,5 +1,4 @@
-"""Long noisy runs (`make longrun`; docs/robustness.md): an hour of the square path in the C loop
-with measurement noise, a slowly rotating current and the thruster limits, the paper's pure
+"""Long noisy runs (`make longrun`; docs/robustness.md, "Long noisy runs"): the paper's pure
 adaptive law against projection. The plant has the nominal parameters and the controller starts
 from them: every change of the estimates is drift (noise, current, saturation), not learning.
 """

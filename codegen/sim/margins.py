@@ -1,12 +1,9 @@
 """Stability margins of the C loop against thruster lag and measurement delay (`uvac margins`;
-docs/simulation.md, "Stability margins").
+the test run, the criterion and the bisection: docs/simulation.md, "Stability margins").
 
-For each loop of ``LOOPS``, the largest thrust lag and the largest measurement delay at which the
-closed loop still settles (:func:`settling` below ``SETTLE``): the lag without delay, the delay
-with the spec's own thruster lag, and both combined (the lag at ``COMBINED_DELAY`` ticks, the
-delay at a ``COMBINED_LAG`` lag). The margin is assumed monotone (stable below it, not above) and
-bisected: the lag over [0, LAG_MAX] to ``LAG_TOL``, the delay over whole ticks; the limit is the
-largest value shown stable, "at least" when it is the top of its range.
+Per loop of ``LOOPS`` four sweeps: the lag without delay, the delay with the spec's own lag, the
+lag at ``COMBINED_DELAY`` ticks and the delay at a ``COMBINED_LAG`` lag. The limit is the largest
+value shown stable, "at least" when it is the top of its range.
 """
 
 from __future__ import annotations

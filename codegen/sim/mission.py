@@ -1,8 +1,5 @@
-"""The main job (`make run`): a 120 s mission of the embedded C loop, adaptive and non-adaptive,
-with CSV logs, a plot and a summary table.
-
-Mission: 1 m depth, then down to 3 m and round a 5 m square with yaw turns; 30 % error in the
-adapted parameters; a 0.15 / -0.10 m/s current (north / east); thrusters with their limits.
+"""The main job (`make run`, `uvac mission`; docs/simulation.md, "The main job"): the mission of
+the embedded C loop, adaptive and non-adaptive, with CSV logs, a plot and a summary table.
 """
 
 from __future__ import annotations

@@ -3,19 +3,11 @@
 checks uvac_sil.c tick for tick), and the mirror of its sensors (:class:`Measurements`).
 
 The mirror's arithmetic and the order of its operations are those of uvac_sil.c (double
-precision); see uvac_sil.h for the model:
-
-* thrust target F_i(n_i), zero where |n_i| < deadband_i;
-* first-order lag over a plant step h (exact with the target held):
-  f+ = target + (f - target) e^{-h/T}, mean over the step target + (f - target)(1 - e^{-h/T}) T/h;
-* then the rate limit: where |f+ - f| > r h, a ramp f+ = f +- r h with mean f +- r h / 2;
-* the rigid body sees the mean thrust of the step: the generated plant_dynamics with the true
-  parameters, a current and an external wrench (force NED, moment body), by the one RK4 of
-  codegen/model/integrate.py, a quaternion normalised after every step;
-* the loop sees the plant state ``delay`` ticks ago, plus Gaussian noise (xorshift64* and
-  Box-Muller, drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero); with a
-  quaternion pose [p; q] the attitude draws d make a small body rotation, q (x) [1; d/2],
-  normalised.
+precision; the model: docs/simulation.md, "A plant that bites back", and uvac_sil.h). Over a
+plant step h the lag's mean thrust is target + (f - target)(1 - e^{-h/T}) T/h, a ramp's
+f +- r h / 2. The noise is drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero; with
+a quaternion pose [p; q] the attitude draws d make a small body rotation, q (x) [1; d/2],
+normalised.
 """
 
 from __future__ import annotations

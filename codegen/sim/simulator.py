@@ -1,16 +1,9 @@
 """Closed-loop missions: the embedded loop against a plant, in C or in Python; one loop for both
-(docs/simulation.md, "Engines"). The plant: the generated plant dynamics with the true (spec)
-parameters, RK4 with a fixed step, thrust f = F(n) of the commands, tau = B f held over the tick.
-
-- engine "c": the embedded loop (c_runtime/src/uvac_loop.c) and the SIL plant, batch inside C;
-- engine "python": the oracle's tick (codegen/oracle/) around the plant's mirror
-  (codegen/sim/plant.py), flown by :func:`fly`, the one Python closed loop (the laws of
-  `uvac compare` fly it too, codegen/sim/controller.py);
-- control period 0 (python only): the law, reference model and adaptation run continuously
-  inside the integrator with ideal actuators, where the paper's dV/dt = -L holds exactly.
-
-The same mission, integrator, step and period in each, so their logs agree. Both attitudes fly
-in every engine (a quaternion folder's log: :func:`codegen.sim.results.result_from_log`).
+(the engines: docs/simulation.md, "Engines"; the continuous law of control period 0: "uvac
+simulate"). The python engine flies the oracle's tick around the plant's mirror
+(codegen/sim/plant.py) by :func:`fly`, the one Python closed loop (the laws of `uvac compare` fly
+it too, codegen/sim/controller.py). The same mission, integrator, step and period in each, so
+their logs agree; both attitudes fly in every engine.
 """
 
 from __future__ import annotations

@@ -1,22 +1,10 @@
-"""One tuning procedure for every compared law (`uvac compare --tune`, `make tune`); the
-procedure and its reasons: docs/compare.md, "Fair tuning".
-
-A candidate's bandwidths first: per DOF the gain crossover of the loop opened at the plant input
-(law after rigid body, linearised about ``HOVER``, ideal thrusters, exact model: what thruster lag
-and delay see) must stay within ``BANDWIDTH_LIMIT``; over a limit it is not flown and costs
-``FAIL`` times (1 + the relative excess). Then the main mission twice, the controller's model
-exact and ``TUNE_ERROR`` wrong (the simulator's sign pattern of seed ``TUNE_SEED``): the cost is
-the mean of RMS|e| / ``E_SCALE`` + energy / ``ENERGY_SCALE``, ``FAIL`` for a run that ends early.
-Nelder-Mead searches the logarithms of the law's gains, ``MAX_EVALS`` cost evaluations. The
-paper's law tunes its weights r1, q2 (translation, rotation) and a factor on K_theta, each
-candidate generated and compiled as its own C; q1 stays 1 (the law depends on it only through
-q2/q1 and q1/K_theta). The result is frozen in ``TUNED_FILE`` (committed), which `uvac compare`
-reads.
+"""One tuning procedure for every compared law (`uvac compare --tune`, `make tune`). The
+procedure and its reasons: docs/compare.md, "Fair tuning"; the constants below are its settings.
+The result is frozen in ``TUNED_FILE`` (committed), which `uvac compare` reads.
 """
 
 from __future__ import annotations
 
-import copy
 import json
 import shutil
 import sys
@@ -31,14 +19,14 @@ from codegen.sim.results import SimConfig
 from codegen.sim.scenarios import SCENARIOS
 
 TUNED_FILE = Path(__file__).with_name("tuned_gains.json")
-TUNE_SEED = 1
-TUNE_ERROR = 0.3
+TUNE_SEED = 1        # the sign pattern of the wrong model (the comparison uses seed 0)
+TUNE_ERROR = 0.3     # the second run's model error (the first: exact)
 E_SCALE, ENERGY_SCALE = 0.01, 1000.0          # m (rad), N s: about a third of the mission's
-FAIL = 1e3
+FAIL = 1e3           # a run that ends early; a candidate over a limit: FAIL (1 + excess)
 # rad/s per DOF: a position loop fed by DVL / USBL-rate position fixes; a rotation crossover
 # that loses ~17 degrees of phase to the 0.02 s thruster lag plus one tick of delay
 BANDWIDTH_LIMIT = np.array([2.0, 2.0, 2.0, 10.0, 10.0, 10.0])
-MAX_EVALS = 40
+MAX_EVALS = 40       # Nelder-Mead cost evaluations per law
 HOVER = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])            # the station-keeping set-point
 # the shipped weights but for yaw (q2 = 4, not 1: one q2 per class); outside the rotation limit
 PAPER_WEIGHTS = {"r1": 0.1, "q2_lin": 1.0, "q2_rot": 4.0, "K_theta_factor": 1.0}
@@ -143,7 +131,7 @@ def paper_spec(spec_path, weights: dict):
     else:  # pragma: no cover
         import tomli as tomllib
 
-    data = copy.deepcopy(tomllib.loads(specmod.resolve(spec_path).read_text()))
+    data = tomllib.loads(specmod.resolve(spec_path).read_text())
     c = data["control"]
     c["R"], c["q1"] = float(weights["r1"]), 1.0
     c["q2"] = [float(weights["q2_lin"])] * 3 + [float(weights["q2_rot"])] * 3
