@@ -158,9 +158,8 @@ def _campaign_chunk(gen_dir: str, paper_dir: str, law: str, gains: dict, cfg, ru
     for run in runs:
         sim_cfg = SimConfig(duration=cfg.duration, current=np.array(run.current), seed=run.seed,
                             noise=tuple(cfg.noise), thrust_lag=cfg.thrust_lag, delay=cfg.delay,
-                            adaptive=law != "paper, no adaptation")
-        r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg, theta_true=run.theta,
-                       theta_b_hat=runner.sim.theta_b)
+                            adaptive=law != "paper, no adaptation", plant_theta=run.theta)
+        r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg)   # model: nominal
         metrics = run_metrics(r, runner.period, cfg.duration)
         metrics["complete"] = len(r.t) == int(round(cfg.duration / runner.period)) + 1
         out.append((run.index, metrics))

@@ -16,7 +16,7 @@ import numpy as np
 from codegen.errors import InputError
 from codegen.facts import DOF_NAMES, FLAG_RECOVERED, FLAG_SATURATED
 from codegen.sim.plant import CPlant, Measurements, seed_state
-from codegen.sim.results import SimConfig, SimResult, tracking_error
+from codegen.sim.results import SimConfig, SimResult, result_from_log, tracking_error
 from codegen.sim.scenarios import Scenario
 from codegen.sim.simulator import Simulator, fly
 
@@ -175,28 +175,23 @@ class LawRunner:
         self.n_max = np.array([t["model"]["n_max"] for t in thrusters], float)
         self.controlled = [DOF_NAMES.index(d) for d in man["allocation"]["controlled_dofs"]]
 
-    def run(self, law: Law, scenario: Scenario, cfg: SimConfig, theta_true=None,
-            theta_b_hat=None, progress=None) -> SimResult:
-        """Fly ``law`` on the scenario. The law's model is ``theta_b_hat`` (default: the
-        simulator's estimate at cfg.param_error, the same for every law); the plant has the spec's
-        parameters or ``theta_true``. cfg.current, thruster dynamics, delay, noise, seed as in the
-        simulator; cfg.control_period must be the generated one."""
+    def run(self, law: Law, scenario: Scenario, cfg: SimConfig, progress=None) -> SimResult:
+        """Fly ``law`` on the scenario. The law's model is the simulator's estimate at
+        cfg.param_error (the same for every law); the plant, cfg.current, thruster dynamics, delay,
+        noise, seed as in the simulator; cfg.control_period must be the generated one."""
         T = self.period
         if cfg.control_period not in (None, T):
             raise InputError(f"control period: the laws run at the generated {T} s")
-        n_sub = int(round(T / cfg.plant_step))
-        if n_sub < 1 or abs(n_sub * cfg.plant_step - T) > 1e-12:
-            raise InputError(f"control period {T} s must be a multiple of the plant step {cfg.plant_step} s")
+        n_sub = self.sim.substeps(cfg.plant_step)
         setpoints = self.sim.setpoints(scenario, cfg.duration)
         realism = self.sim.realism(cfg)
-        theta = self.sim.theta if theta_true is None else np.asarray(theta_true, float)
+        theta = self.sim.theta if cfg.plant_theta is None else np.asarray(cfg.plant_theta, float)
         theta_b = self.sim.P @ theta
-        hat = self.sim.initial_estimate(cfg) if theta_b_hat is None else np.asarray(theta_b_hat, float)
-        law.reset(VehicleModel(self.lib, hat), cfg.adaptive)
+        law.reset(VehicleModel(self.lib, self.sim.initial_estimate(cfg)), cfg.adaptive)
         eta0 = setpoints[0] + np.asarray(cfg.initial_error, float)
         plant = CPlant(self.loop, self.loop.plant(eta0, np.asarray(cfg.current, float), theta,
                                                   theta_b, thrusters=realism["thrusters"]))
         sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]))
         rows = fly(LawTick(self, law), plant, sensors, setpoints, n_sub, T, self.sim.row(theta_b),
                    progress)
-        return self.sim.result(np.array(rows))
+        return result_from_log(np.array(rows), self.lib.manifest)

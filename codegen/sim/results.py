@@ -26,7 +26,6 @@ class SimConfig:
     # a constant external wrench on the plant (a tether, a ballast error): force along north,
     # east, down [N], moment about the body axes [N m]
     external: np.ndarray = field(default_factory=lambda: np.zeros(6))
-    log_every: int = 1                     # log every n-th tick (plant step when continuous)
     seed: int = 0                          # sign pattern of the parameter error, noise seed
     plant_theta: np.ndarray | None = None  # the plant's true theta (None: the spec's nominal)
     # the SIL plant's realism (None: the spec's thrust models; not for the continuous law)
@@ -127,11 +126,13 @@ def euler_columns(poses: np.ndarray) -> np.ndarray:
     return np.column_stack([poses[:, :3], np.unwrap(quat_to_euler(poses[:, 3:]), axis=0)])
 
 
-def _columns(block: dict, quaternion: bool, base_names, adapted_mask) -> tuple[dict, list]:
+def _columns(block: dict, control: dict) -> tuple[dict, list]:
     """(columns, adapted names) of the blocks of a log (a row a logged tick; t, V, L, V_e as
-    vectors) that both logs have: t, eta, nu, xr, e, tau, V, L, V_e and the adapted estimates.
-    A quaternion pose [p; q] (eta, x_r, eta_meas) gives q in q_i, qr_i, q_meas_i, and its Euler
-    angles take its place in ``block`` (what plots and checks read)."""
+    vectors) that both logs have: t, eta, nu, xr, e, tau, V, L, V_e and the adapted estimates
+    (``control``: the manifest's section). A quaternion pose [p; q] (eta, x_r, eta_meas) gives q
+    in q_i, qr_i, q_meas_i, and its Euler angles take its place in ``block`` (what plots and
+    checks read)."""
+    quaternion = control.get("attitude", "euler") == "quaternion"
     cols = {"t": block["t"]}
     if quaternion:
         for key, prefix in (("eta", "q"), ("x_r", "qr"), ("eta_meas", "q_meas")):
@@ -141,20 +142,20 @@ def _columns(block: dict, quaternion: bool, base_names, adapted_mask) -> tuple[d
     for key, prefix in (("eta", "eta"), ("nu", "nu"), ("x_r", "xr"), ("e", "e"), ("tau", "tau")):
         cols.update({f"{prefix}_{i}": block[key][:, i] for i in range(6)})
     cols.update({k: block[k] for k in ("V", "L", "V_e")})
-    adapted = [(j, n) for j, (n, a) in enumerate(zip(base_names, adapted_mask)) if a]
+    adapted = [(j, p["name"]) for j, p in enumerate(control["theta_b"]) if p["gamma"] > 0]
     cols.update({f"theta_hat_{n}": block["theta_hat"][:, j] for j, n in adapted})
     return cols, [n for _, n in adapted]
 
 
-def continuous_result(rows: list, quaternion: bool, base_names, adapted_mask) -> SimResult:
+def continuous_result(rows: list, control: dict) -> SimResult:
     """The columns of the continuous law's log: a row (t, eta, nu, x_r, e, tau, V, L, V_e,
     theta_hat) per logged plant step."""
     keys = ("t", "eta", "nu", "x_r", "e", "tau", "V", "L", "V_e", "theta_hat")
     block = {k: np.array(v, dtype=float) for k, v in zip(keys, zip(*rows))}
-    return SimResult(*_columns(block, quaternion, base_names, adapted_mask))
+    return SimResult(*_columns(block, control))
 
 
-def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) -> SimResult:
+def result_from_log(rows: np.ndarray, manifest: dict) -> SimResult:
     """The columns of a tick log (the row layout of uvac_sil.h, codegen.bindings.loop.LOG_FIELDS):
     both engines write their rows in that layout. Those of :func:`_columns`, then the thrusts,
     commands, flags, wrench error, saturation scale, measurements and the thrusters' actual
@@ -162,12 +163,13 @@ def result_from_log(rows: np.ndarray, manifest: dict, base_names, adapted_mask) 
     from codegen.bindings.loop import log_layout
 
     names = [t["name"] for t in manifest["allocation"]["thrusters"]]
-    quaternion = manifest["control"].get("attitude", "euler") == "quaternion"
-    lay = log_layout(len(base_names), len(names), 7 if quaternion else 6)
+    control = manifest["control"]
+    pose = 7 if control.get("attitude") == "quaternion" else 6
+    lay = log_layout(len(control["theta_b"]), len(names), pose)
     block = {k: rows[:, sl] for k, sl in lay.items()}
     block.update({k: rows[:, lay[k].start]
                   for k in ("t", "V", "L", "V_e", "flags", "wrench_error", "scale")})
-    cols, adapted = _columns(block, quaternion, base_names, adapted_mask)
+    cols, adapted = _columns(block, control)
     cols.update({f"{key}_{n}": block[key][:, j] for key in ("f", "n") for j, n in enumerate(names)})
     cols.update(flags=block["flags"], wrench_error=block["wrench_error"],
                 saturation_scale=block["scale"])

@@ -35,7 +35,6 @@ class Simulator:
         self.theta = np.array([p["nominal"] for p in man["theta"]])
         self.theta_b = np.array([p["nominal"] for p in self.control["theta_b"]])
         self.P = np.array(self.control["P"], float)
-        self.base_names = [p["name"] for p in self.control["theta_b"]]
         self.adapted_mask = np.array([p["gamma"] > 0 for p in self.control["theta_b"]])
         self.quaternion = self.control.get("attitude", "euler") == "quaternion"
         self.lyapunov = self.lib.bind("lyapunov")
@@ -60,14 +59,13 @@ class Simulator:
 
     def run(self, scenario: Scenario, cfg: SimConfig, engine: str | None = None,
             progress=None) -> SimResult:
-        """Run a mission in an engine of the module docstring: "c" by default, "python" for the
-        continuous law (control period 0)."""
+        """Run a mission in an engine (docs/simulation.md, "Engines"): "c" by default, "python"
+        for the continuous law (control period 0)."""
         period = self.control["period"] if cfg.control_period is None else cfg.control_period
         engine = engine or ("python" if period == 0 else "c")
         if engine not in ENGINES:
             raise InputError(f"engine: must be one of {ENGINES} (got {engine!r})")
-        h = cfg.plant_step
-        if not (h > 0 and cfg.duration > 0):
+        if not (cfg.plant_step > 0 and cfg.duration > 0):
             raise InputError("plant step and duration must be > 0")
         external = np.asarray(cfg.external, float)
         if external.shape != (6,) or not np.all(np.isfinite(external)):
@@ -82,10 +80,7 @@ class Simulator:
             raise InputError(f"control period {period} s: the generated code runs at "
                              f"{self.control['period']} s (change [control] period and regenerate, "
                              "or use 0 for the continuous law)")
-        n_sub = period / h
-        if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
-            raise InputError(f"control period {period} s must be a multiple of the plant step {h} s")
-        n_sub = int(round(n_sub))
+        n_sub = self.substeps(cfg.plant_step)
         setpoints = self.setpoints(scenario, cfg.duration)
         realism = self.realism(cfg)
         env = dict(current=np.asarray(cfg.current, float), external=external)
@@ -102,7 +97,7 @@ class Simulator:
                     logs.append(lp.sil_run(state, plant, setpoints[chunk], n_sub))
                     if progress:
                         progress(chunk[-1] * period, (len(setpoints) - 1) * period)
-            return self.result(np.vstack(logs))
+            return result_from_log(np.vstack(logs), self.lib.manifest)
         from codegen import oracle
         from codegen.sim.plant import Measurements, PythonPlant, seed_state
 
@@ -112,7 +107,15 @@ class Simulator:
                                pose=eta0.size)
         rows = fly(oracle.OracleLoop(setup, config), plant, sensors, setpoints, n_sub, period,
                    self.row(self.P @ theta), progress)
-        return self.result(np.array(rows))
+        return result_from_log(np.array(rows), self.lib.manifest)
+
+    def substeps(self, h: float) -> int:
+        """Plant steps of h per tick of the generated control period."""
+        T = self.control["period"]
+        n_sub = T / h
+        if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
+            raise InputError(f"control period {T} s must be a multiple of the plant step {h} s")
+        return int(round(n_sub))
 
     def setpoints(self, scenario: Scenario, duration: float) -> np.ndarray:
         """The loop's set-point of every tick of a run."""
@@ -152,9 +155,6 @@ class Simulator:
                           f_actual=f_actual)
             return np.concatenate([np.ravel(values[name]).astype(float) for name, _ in fields])
         return row
-
-    def result(self, rows: np.ndarray) -> SimResult:
-        return result_from_log(rows, self.lib.manifest, self.base_names, self.adapted_mask)
 
     def _run_continuous(self, scenario, cfg, eta, theta, theta_hat, engine, progress) -> SimResult:
         """The law, reference model (9) and adaptation inside the integrator, ideal actuators."""
@@ -197,18 +197,17 @@ class Simulator:
             y = (k * h, *y[1:])   # time is a state: the stages see t + h/2 and t + h
             first["k1"], tau, state = rates(*y)
             first["y"] = y[1]
-            if k % cfg.log_every == 0:
-                V, L, V_e = (float(v[0]) for v in self.lyapunov(**state, theta_b=theta_b,
-                                                               theta_hat=y[5]))
-                e = self.tracking_error(y[1], y[3])
-                log.append((y[0], y[1], y[2], y[3], e, tau, V, L, V_e, y[5]))
+            V, L, V_e = (float(v[0]) for v in self.lyapunov(**state, theta_b=theta_b,
+                                                           theta_hat=y[5]))
+            e = self.tracking_error(y[1], y[3])
+            log.append((y[0], y[1], y[2], y[3], e, tau, V, L, V_e, y[5]))
             if k == steps:
                 break
             y = rk4(stage, y, h)
             y = (y[0], att.normalise(y[1]), y[2], att.normalise(y[3]), y[4], y[5])
             if progress and k % max(1, steps // 50) == 0:
                 progress(k * h, cfg.duration)
-        return continuous_result(log, self.quaternion, self.base_names, self.adapted_mask)
+        return continuous_result(log, self.control)
 
 
 def fly(tick, plant, sensors, setpoints, n_sub: int, period: float, row, progress=None) -> list:
