@@ -1,10 +1,7 @@
-"""The laws people fly today, on the controller interface of codegen/sim/controller.py.
-
-Each is written from its published description; docs/compare.md ("The laws") cites them and lists
-what was simplified. Notation: e = eta - x_r (NED, yaw wrapped), e' = J nu - x_r',
-nu_d = J^-1 x_r'; M_d = diag(M_hat), tau_max the largest |tau_i| of the thrusters, hats the
-controller's model (codegen.sim.controller.VehicleModel: the same estimate for every law). Gains
-are normalised by M_d (rad/s, 1/s), so that one set means the same bandwidth in every DOF.
+"""The laws people fly today, on the controller interface of codegen/sim/controller.py, each
+written from its published description. Their equations, sources, simplifications and the
+notation (e, e', nu_d, M_d, tau_max; hats: codegen.sim.controller.VehicleModel):
+docs/compare.md, "The laws".
 """
 
 from __future__ import annotations
@@ -65,10 +62,7 @@ class PID:
 
 class ArduSub(Law):
     """ArduPilot's cascade (AC_PosControl, AC_AttitudeControl, AC_PID): position P -> velocity
-    PID (NED) + reference acceleration, times M_d, plus a fixed hover throttle (the model's
-    buoyancy offset at level attitude); angle P -> body-rate PID, times M_d. AC_PID: P and I on
-    the error low-passed at ``FILT_E``, D on its derivative low-passed at ``FILT_D``; integrator
-    clamped to +-IMAX and only allowed to shrink while the thrusters saturate."""
+    PID (NED), angle P -> body-rate PID, times M_d, plus a fixed hover throttle."""
 
     name = "ardusub"
     # tuned: position / angle P [1/s], velocity / rate P [1/s] (start: ArduSub's stock gains,
@@ -112,9 +106,7 @@ class ArduSub(Law):
 
 class FossenPID(Law):
     """Fossen's nonlinear MIMO PID for dynamic positioning with restoring compensation,
-    tau = g_hat(eta) - J^T (K_p e + K_i z) - K_d (nu - nu_d), z' = e, with the pole-placement
-    gains K_p = M_d w^2, K_d = 2 zeta w M_d, K_i = K_p w / 10. No anti-windup (the published
-    algorithm has none)."""
+    tau = g_hat(eta) - J^T (K_p e + K_i z) - K_d (nu - nu_d), z' = e (no anti-windup)."""
 
     name = "fossen"
     GAINS = {"wn_lin": 0.8, "wn_rot": 4.0, "zeta": 1.0}    # rad/s, rad/s, - (a start inside the limits)
@@ -144,8 +136,7 @@ class FossenPID(Law):
 class SlidingMode(Law):
     """uuv_simulator's model-based sliding-mode controller: s = nu - nu_r, nu_r = J^-1 (x_r' -
     lambda e), tau = M_hat nu_r' + C_hat(nu) nu + D_hat(nu) nu + g_hat(eta) - k s
-    - rho (2/pi) atan(c s): equivalent control on the nominal model, a linear term and a robust
-    term with the arctan boundary layer. Constant bound rho, no integral term (uuv's default)."""
+    - rho (2/pi) atan(c s)."""
 
     name = "smc"
     # lambda [rad/s]; k = kappa M_d [1/s]; rho = rho_frac tau_max; c: uuv's default slopes

@@ -13,7 +13,6 @@ normalised.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,22 +47,14 @@ class Noise:
         return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
-@dataclass
 class Thrusters:
     """Dynamics of m thrusters: per-thruster time constant [s], rate limit [N/s] (0: none) and
-    command deadband; ``f`` is the thrust state [N]."""
+    command deadband; ``f`` is the thrust state [N], from rest."""
 
-    time_constant: np.ndarray
-    rate_limit: np.ndarray
-    deadband: np.ndarray
-    f: np.ndarray = field(default=None)
-    DYNAMICS = ("time_constant", "rate_limit", "deadband")
-
-    def __post_init__(self):
-        for key in self.DYNAMICS:
-            setattr(self, key, np.asarray(getattr(self, key), dtype=float))
-        if self.f is None:
-            self.f = np.zeros(self.time_constant.size)
+    def __init__(self, time_constant=(), rate_limit=(), deadband=()):
+        self.time_constant, self.rate_limit, self.deadband = (
+            np.asarray(v, dtype=float) for v in (time_constant, rate_limit, deadband))
+        self.f = np.zeros(self.time_constant.size)
 
     def step(self, n: np.ndarray, target: np.ndarray, h: float) -> np.ndarray:
         """Advance the thrust state over h toward ``target`` = F(n); returns the mean thrust."""
@@ -143,7 +134,7 @@ class PythonPlant:
         self.att = oracle.ATTITUDES[setup.attitude]
         self.models = [t["model"] for t in setup.thrusters]
         self.B = oracle.allocation_matrix(setup.thrusters)
-        self.actuators = Thrusters(**(thrusters or dict.fromkeys(Thrusters.DYNAMICS, ())))
+        self.actuators = Thrusters(**(thrusters or {}))
         self.eta, self.nu = np.array(eta0, dtype=float), np.zeros(6)
 
     @property

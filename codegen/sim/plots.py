@@ -1,10 +1,6 @@
 """The picture of a closed-loop run (PNG, matplotlib's Agg backend), laid out in the order an
-engineer looks: where the vehicle went (top view), depth and heading against the reference, the
-error per DOF with its unit, the Lyapunov functions, the estimates, the thrusters.
-
-One picture serves `uvac simulate --plot` (one run) and the mission (adaptive and non-adaptive:
-solid and dashed lines). Axes follow NED: the top view has north up and east to the right,
-depth grows downwards.
+engineer looks (the panels: docs/simulation.md, "Plots"). One picture serves `uvac simulate
+--plot` (one run) and the mission (adaptive and non-adaptive: solid and dashed lines).
 """
 
 from __future__ import annotations
