@@ -86,20 +86,16 @@ def cmd_simulate(args) -> int:
 
 def _plant_settings(args) -> str:
     """The options that change the plant or the start, for the plot's title (runs that differ
-    in them must not look alike)."""
-    def given(value) -> bool:   # numbers, or comma lists whose defaults are all zero
-        return value is not None and any(float(x) != 0 for x in str(value).split(","))
+    in them must not look alike): the realism options as the mission's title words them, then
+    the comma lists whose defaults are all zero."""
+    from codegen.sim.mission import describe_realism
 
     parts = [label.format(getattr(args, key)) for key, label in
-             (("thrust_lag", "thrust lag {} s"), ("rate_limit", "rate limit {} N/s"),
-              ("deadband", "deadband {}"), ("noise", "noise {}"),
-              ("current", "current {} m/s (NED)"),
+             (("current", "current {} m/s (NED)"),
               ("external", "external wrench {} (N in NED, N m in body axes)"),
               ("initial_error", "initial error {} (m, rad)"))
-             if given(getattr(args, key, None))]
-    if getattr(args, "delay", 0):
-        parts.append(f"delay {args.delay} ticks")
-    return "".join(f", {p}" for p in parts)
+             if any(float(x) != 0 for x in getattr(args, key).split(","))]
+    return describe_realism(realism_options(args)) + "".join(f", {p}" for p in parts)
 
 
 def _uncontrolled_warnings(spec, scenario, duration: float) -> list[str]:
