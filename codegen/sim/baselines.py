@@ -76,7 +76,7 @@ class ArduSub(Law):
     FILT_D = np.array([5.0, 5.0, 5.0, 30.0, 30.0, 0.0])  # Hz, VEL*_FLTD; RAT_RLL/PIT_FLTD
 
     def reset(self, model, adaptive=True):
-        super().reset(model)
+        super().reset(model, adaptive)
         g = self.gains
         self.p = _per_dof(g["pos_p"], g["ang_p"])
         kp = _per_dof(g["vel_p"], g["rate_p"])
@@ -112,7 +112,7 @@ class FossenPID(Law):
     GAINS = {"wn_lin": 0.8, "wn_rot": 4.0, "zeta": 1.0}    # rad/s, rad/s, - (a start inside the limits)
 
     def reset(self, model, adaptive=True):
-        super().reset(model)
+        super().reset(model, adaptive)
         wn = _per_dof(self.gains["wn_lin"], self.gains["wn_rot"])
         self.Kp = model.M_diag * wn ** 2
         self.Kd = model.M_diag * 2 * self.gains["zeta"] * wn
@@ -144,7 +144,7 @@ class SlidingMode(Law):
     C = np.array([50.0, 50.0, 50.0, 1.0, 1.0, 1.0])      # s/m, s/rad: boundary layer 1/c
 
     def reset(self, model, adaptive=True):
-        super().reset(model)
+        super().reset(model, adaptive)
         g = self.gains
         self.lam = _per_dof(g["lambda_lin"], g["lambda_rot"])
         self.k = g["kappa"] * model.M_diag

@@ -68,17 +68,9 @@ def contenders(spec, gen_dir: Path, out_dir: Path, tuned: dict | None = None) ->
     return Contenders(Path(gen_dir), paper_dir, gains, source)
 
 
-def config(condition: str, run: str, duration_scale: float = 1.0, **realism) -> SimConfig:
-    error, current = CONDITIONS[condition]
-    _, duration, offset = RUNS[run]
-    return SimConfig(duration=duration * duration_scale, param_error=error,
-                     current=np.array(current, float), initial_error=offset, **realism)
-
-
-def fly(c: Contenders, law: str, run: str, cfg: SimConfig):
+def fly(c: Contenders, law: str, scenario, cfg: SimConfig):
     """One run of one law (the paper's in its C loop)."""
     runner = c.runner(law)
-    scenario = SCENARIOS[RUNS[run][0]]
     if law.startswith("paper"):
         cfg.adaptive = law == "paper"
         return runner.sim.run(scenario, cfg, engine="c")
@@ -89,12 +81,15 @@ def run_matrix(c: Contenders, duration_scale: float = 1.0, realism: dict | None 
                progress=None) -> dict:
     """{(run, condition, law): (RunSummary, SimResult)} over RUNS x CONDITIONS x LAWS."""
     out = {}
-    for run in RUNS:
-        for condition in CONDITIONS:
+    for run, (scenario, duration, offset) in RUNS.items():
+        for condition, (error, current) in CONDITIONS.items():
             for law in LAWS:
                 if progress:
                     progress(run, condition, law)
-                r = fly(c, law, run, config(condition, run, duration_scale, **(realism or {})))
+                cfg = SimConfig(duration=duration * duration_scale, param_error=error,
+                                current=np.array(current, float), initial_error=offset,
+                                **(realism or {}))
+                r = fly(c, law, SCENARIOS[scenario], cfg)
                 summary = RunSummary.of(LABELS[law], r, c.runner("ardusub").period)
                 out[(run, condition, law)] = (summary, r)
     return out

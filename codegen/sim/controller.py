@@ -80,7 +80,7 @@ class Law:
         self.gains = {**self.GAINS, **gains}
 
     def reset(self, model: VehicleModel, adaptive: bool = True) -> None:
-        self.model = model
+        self.model, self.adaptive = model, adaptive
         self.theta_hat = model.theta_b_hat.copy()
 
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited: bool) -> np.ndarray:
@@ -108,10 +108,6 @@ class PaperLaw(Law):
         self.lower = np.array([p["lower"] for p in control["theta_b"]])
         self.upper = np.array([p["upper"] for p in control["theta_b"]])
         self.gains = {k: control[k] for k in ("r", "q1", "q2", "K_theta")}
-
-    def reset(self, model, adaptive=True):
-        super().reset(model)
-        self.adaptive = adaptive
 
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited):
         tau, _sigma, _sigma_q, _e, rate = self._step(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot,

@@ -37,16 +37,6 @@ class SimConfig:
     # rate [rad/s]
     noise: tuple = (0.0, 0.0, 0.0, 0.0)
 
-    def noise_std(self) -> np.ndarray:
-        """The 12 std devs of the measurement noise on eta and nu."""
-        pos, ang, vel, rate = (float(x) for x in self.noise)
-        return np.array([pos] * 3 + [ang] * 3 + [vel] * 3 + [rate] * 3)
-
-    @property
-    def ideal_sensors_and_thrusters(self) -> bool:
-        return (self.thrust_lag in (None, 0) and not self.rate_limit and not self.deadband
-                and self.delay == 0 and not any(self.noise))
-
 
 @dataclass
 class SimResult:

@@ -134,7 +134,7 @@ class Simulator:
                 dyn[key] = [float(value)] * len(dyn[key])
         if not 0 <= int(cfg.delay) <= MAX_DELAY or int(cfg.delay) != cfg.delay:
             raise InputError(f"delay: must be a whole number of ticks in 0..{MAX_DELAY} (got {cfg.delay})")
-        noise = cfg.noise_std()
+        noise = np.repeat(np.asarray(cfg.noise, dtype=float), 3)   # the 12 of eta and nu
         if not (np.all(np.isfinite(noise)) and np.all(noise >= 0)):
             raise InputError(f"noise: std devs must be >= 0 (got {cfg.noise})")
         return {"thrusters": dyn, "delay": int(cfg.delay), "noise": noise, "seed": cfg.seed}
@@ -160,7 +160,8 @@ class Simulator:
         """The law, reference model (9) and adaptation inside the integrator, ideal actuators."""
         if engine == "c":
             raise InputError("the continuous law (control period 0) runs in the python engine only")
-        if not cfg.ideal_sensors_and_thrusters:
+        if not (cfg.thrust_lag in (None, 0) and not cfg.rate_limit and not cfg.deadband
+                and cfg.delay == 0 and not any(cfg.noise)):
             raise InputError("the continuous law (control period 0) has ideal actuators and "
                              "sensors: thrust lag, rate limit, deadband, delay and noise need a "
                              "control period")
