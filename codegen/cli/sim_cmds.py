@@ -49,10 +49,7 @@ def cmd_simulate(args) -> int:
     csv_path = output_file(args.csv, "--csv", ".csv") if args.csv else None
     png_path = output_file(args.plot, "--plot", ".png") if args.plot else None
     sim = Simulator(generated(args, spec))
-
-    def progress(t, total):
-        status(f"  simulating {t:6.1f} / {total:.1f} s")
-
+    progress = lambda t, total: status(f"  simulating {t:6.1f} / {total:.1f} s")  # noqa: E731
     result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
                      progress if sys.stderr.isatty() else None)
     if sys.stderr.isatty():
@@ -199,11 +196,8 @@ def cmd_longrun(args) -> int:
     for projection in (False, True):
         gen = generate_variant(spec.path, projection, out / "generated")
         label = "projection" if projection else "pure law"
-
-        def progress(t, total, label=label):
-            status(f"  {label}: {t:7.0f} / {total:.0f} s")
-
-        results.append(long_run(gen, 3600.0 * args.hours, progress=progress))
+        results.append(long_run(gen, 3600.0 * args.hours, progress=lambda t, total: status(
+            f"  {label}: {t:7.0f} / {total:.0f} s")))
         print(file=sys.stderr)
     write_report(out, "report.md", report(spec.name, results))
     bad = [r for r in results if not r.commands_ok or (r.projection and r.min_margin < 0)]

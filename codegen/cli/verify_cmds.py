@@ -29,10 +29,7 @@ def cmd_verify(args) -> int:
                          "nothing proves nothing")
     spec = specmod.load_spec(args.vehicle)
     gen_dir = gen_dir_of(args, spec)
-
-    def progress(done, total):
-        status(f"  {done}/{total} samples")
-
+    progress = lambda done, total: status(f"  {done}/{total} samples")  # noqa: E731
     # the compilers start as soon as the code is on disk and run while the oracle computes
     # the reference vectors (in a forked process) and its cases: neither needs the C
     building = []   # started by a generation; else verify() starts the build itself

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.bindings.clib import read_manifest
 from codegen.facts import DOF_NAMES
 from codegen.sim.plots import pyplot, save
 
@@ -119,8 +120,7 @@ def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = 
                  workers: int | None = None, progress=None) -> list[Run]:
     """Run every sampled mission, locally in parallel or on a Dask cluster."""
     gen_dir = str(Path(gen_dir).resolve())
-    manifest = json.loads((Path(gen_dir) / "manifest.json").read_text())
-    runs = sample_runs(manifest, cfg)
+    runs = sample_runs(read_manifest(Path(gen_dir)), cfg)
     done = map_chunks(partial(_run_many, gen_dir, cfg), runs, dask_address, workers, progress)
     return sorted(done, key=lambda r: r.index)
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.bindings.clib import read_manifest
 from codegen.sim.baselines import BASELINES
 from codegen.sim.campaign import map_chunks, run_metrics, sample_runs
 from codegen.sim.controller import LawRunner, PaperLaw
@@ -101,8 +102,7 @@ def table(results: dict, vehicle: str) -> str:
     head = (["condition", "law", "RMS ‖e‖"] + [f"RMS {d}" for d in dofs]
             + ["energy [N s]", "max thrust [N]", "saturated [s]"])
     lines = [f"# `uvac compare {vehicle}`", ""]
-    for run in RUNS:
-        name, duration, offset = RUNS[run]
+    for run, (_, duration, offset) in RUNS.items():
         what = (f"the {duration:g} s main mission" if run == "mission" else
                 f"{duration:g} s of station keeping from an offset of {offset.tolist()} m, rad")
         lines += [f"## {run}: {what}", "", "| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
@@ -164,8 +164,6 @@ def _campaign_chunk(gen_dir: str, paper_dir: str, law: str, gains: dict, cfg, ru
 def run_campaign(c: Contenders, cfg, dask_address=None, workers=None, progress=None) -> dict:
     """{law: [metrics per sampled run]}: every law on the same sampled plants, currents and
     noise seeds (codegen/sim/campaign.py's sampling), controllers starting from the nominal model."""
-    from codegen.bindings.clib import read_manifest
-
     runs = sample_runs(read_manifest(c.gen_dir), cfg)
     out = {}
     for law in LAWS:
