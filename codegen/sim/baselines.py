@@ -10,8 +10,6 @@ import numpy as np
 
 from codegen.sim.controller import Law, errors
 
-__all__ = ["ArduSub", "FossenPID", "SlidingMode", "BASELINES", "PID"]
-
 LIN, ROT = slice(0, 3), slice(3, 6)
 
 

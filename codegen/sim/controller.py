@@ -20,8 +20,6 @@ from codegen.sim.results import SimConfig, SimResult, result_from_log, tracking_
 from codegen.sim.scenarios import Scenario
 from codegen.sim.simulator import Simulator, fly
 
-__all__ = ["Law", "VehicleModel", "PaperLaw", "LawRunner", "LawTick"]
-
 
 class VehicleModel:
     """What a model-based law knows of the vehicle: the generated model functions evaluated at the

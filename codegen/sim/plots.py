@@ -13,8 +13,6 @@ import numpy as np
 from codegen.facts import ssa
 from codegen.sim.results import SimResult
 
-__all__ = ["plot_runs", "pyplot", "save"]
-
 STYLES = ("-", "--", ":", "-.")
 # e = eta - x_r: its position part is in NED (north, east, down), not along the body axes
 ERROR_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")

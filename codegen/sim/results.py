@@ -10,9 +10,6 @@ import numpy as np
 
 from codegen.facts import FAULT_MASK, ssa
 
-__all__ = ["SimConfig", "SimResult", "result_from_log", "continuous_result", "loop_pose",
-           "euler_columns", "tracking_error"]
-
 
 @dataclass
 class SimConfig:

@@ -8,8 +8,6 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Scenario", "SCENARIOS", "ATTITUDE_SCENARIOS", "SIM_SCENARIOS", "moved_uncontrolled"]
-
 
 @dataclass(frozen=True)
 class Scenario:
