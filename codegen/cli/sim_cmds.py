@@ -49,10 +49,7 @@ def cmd_simulate(args) -> int:
     csv_path = output_file(args.csv, "--csv", ".csv") if args.csv else None
     png_path = output_file(args.plot, "--plot", ".png") if args.plot else None
     sim = Simulator(generated(args, spec))
-
-    def progress(t, total):
-        status(f"  simulating {t:6.1f} / {total:.1f} s")
-
+    progress = lambda t, total: status(f"  simulating {t:6.1f} / {total:.1f} s")  # noqa: E731
     result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
                      progress if sys.stderr.isatty() else None)
     if sys.stderr.isatty():
@@ -86,20 +83,16 @@ def cmd_simulate(args) -> int:
 
 def _plant_settings(args) -> str:
     """The options that change the plant or the start, for the plot's title (runs that differ
-    in them must not look alike)."""
-    def given(value) -> bool:   # numbers, or comma lists whose defaults are all zero
-        return value is not None and any(float(x) != 0 for x in str(value).split(","))
+    in them must not look alike): the realism options as the mission's title words them, then
+    the comma lists whose defaults are all zero."""
+    from codegen.sim.mission import describe_realism
 
     parts = [label.format(getattr(args, key)) for key, label in
-             (("thrust_lag", "thrust lag {} s"), ("rate_limit", "rate limit {} N/s"),
-              ("deadband", "deadband {}"), ("noise", "noise {}"),
-              ("current", "current {} m/s (NED)"),
+             (("current", "current {} m/s (NED)"),
               ("external", "external wrench {} (N in NED, N m in body axes)"),
               ("initial_error", "initial error {} (m, rad)"))
-             if given(getattr(args, key, None))]
-    if getattr(args, "delay", 0):
-        parts.append(f"delay {args.delay} ticks")
-    return "".join(f", {p}" for p in parts)
+             if any(float(x) != 0 for x in getattr(args, key).split(","))]
+    return describe_realism(realism_options(args)) + "".join(f", {p}" for p in parts)
 
 
 def _uncontrolled_warnings(spec, scenario, duration: float) -> list[str]:
@@ -203,11 +196,8 @@ def cmd_longrun(args) -> int:
     for projection in (False, True):
         gen = generate_variant(spec.path, projection, out / "generated")
         label = "projection" if projection else "pure law"
-
-        def progress(t, total, label=label):
-            status(f"  {label}: {t:7.0f} / {total:.0f} s")
-
-        results.append(long_run(gen, 3600.0 * args.hours, progress=progress))
+        results.append(long_run(gen, 3600.0 * args.hours, progress=lambda t, total: status(
+            f"  {label}: {t:7.0f} / {total:.0f} s")))
         print(file=sys.stderr)
     write_report(out, "report.md", report(spec.name, results))
     bad = [r for r in results if not r.commands_ok or (r.projection and r.min_margin < 0)]

@@ -3,25 +3,16 @@
 checks uvac_sil.c tick for tick), and the mirror of its sensors (:class:`Measurements`).
 
 The mirror's arithmetic and the order of its operations are those of uvac_sil.c (double
-precision); see uvac_sil.h for the model:
-
-* thrust target F_i(n_i), zero where |n_i| < deadband_i;
-* first-order lag over a plant step h (exact with the target held):
-  f+ = target + (f - target) e^{-h/T}, mean over the step target + (f - target)(1 - e^{-h/T}) T/h;
-* then the rate limit: where |f+ - f| > r h, a ramp f+ = f +- r h with mean f +- r h / 2;
-* the rigid body sees the mean thrust of the step: the generated plant_dynamics with the true
-  parameters, a current and an external wrench (force NED, moment body), by the one RK4 of
-  codegen/model/integrate.py, a quaternion normalised after every step;
-* the loop sees the plant state ``delay`` ticks ago, plus Gaussian noise (xorshift64* and
-  Box-Muller, drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero); with a
-  quaternion pose [p; q] the attitude draws d make a small body rotation, q (x) [1; d/2],
-  normalised.
+precision; the model: docs/simulation.md, "A plant that bites back", and uvac_sil.h). Over a
+plant step h the lag's mean thrust is target + (f - target)(1 - e^{-h/T}) T/h, a ramp's
+f +- r h / 2. The noise is drawn eta[i] then nu[i] for i = 0..5 where the std is non-zero; with
+a quaternion pose [p; q] the attitude draws d make a small body rotation, q (x) [1; d/2],
+normalised.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -56,22 +47,14 @@ class Noise:
         return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
-@dataclass
 class Thrusters:
     """Dynamics of m thrusters: per-thruster time constant [s], rate limit [N/s] (0: none) and
-    command deadband; ``f`` is the thrust state [N]."""
+    command deadband; ``f`` is the thrust state [N], from rest."""
 
-    time_constant: np.ndarray
-    rate_limit: np.ndarray
-    deadband: np.ndarray
-    f: np.ndarray = field(default=None)
-    DYNAMICS = ("time_constant", "rate_limit", "deadband")
-
-    def __post_init__(self):
-        for key in self.DYNAMICS:
-            setattr(self, key, np.asarray(getattr(self, key), dtype=float))
-        if self.f is None:
-            self.f = np.zeros(self.time_constant.size)
+    def __init__(self, time_constant=(), rate_limit=(), deadband=()):
+        self.time_constant, self.rate_limit, self.deadband = (
+            np.asarray(v, dtype=float) for v in (time_constant, rate_limit, deadband))
+        self.f = np.zeros(self.time_constant.size)
 
     def step(self, n: np.ndarray, target: np.ndarray, h: float) -> np.ndarray:
         """Advance the thrust state over h toward ``target`` = F(n); returns the mean thrust."""
@@ -151,7 +134,7 @@ class PythonPlant:
         self.att = oracle.ATTITUDES[setup.attitude]
         self.models = [t["model"] for t in setup.thrusters]
         self.B = oracle.allocation_matrix(setup.thrusters)
-        self.actuators = Thrusters(**(thrusters or dict.fromkeys(Thrusters.DYNAMICS, ())))
+        self.actuators = Thrusters(**(thrusters or {}))
         self.eta, self.nu = np.array(eta0, dtype=float), np.zeros(6)
 
     @property
