@@ -15,7 +15,7 @@ import numpy as np
 from codegen.bindings.clib import Library, read_manifest
 from codegen.export.generate import render, write_files
 from codegen.verify.functions import NORM_FLOOR, bound
-from codegen.verify.samples import controller_samples, sample_control_inputs, sample_inputs
+from codegen.verify.samples import controller_samples, sample_pairs
 from codegen.verify.manifest_diff import manifest_changes, signature
 
 PARAMETER_INPUTS = ("theta", "theta_hat", "theta_b")
@@ -112,19 +112,6 @@ class DiffReport:
         return "\n".join(lines)
 
 
-def _inputs(rng, samples: int, man: dict) -> list[tuple[dict, dict]]:
-    """(model inputs, controller inputs) per sample, from OLD's nominal parameters."""
-    names = [p["name"] for p in man["theta"]]
-    nominal = np.array([p["nominal"] for p in man["theta"]])
-    theta_b = np.array([p["nominal"] for p in (man.get("control") or {}).get("theta_b", [])])
-    out = []
-    for x in sample_inputs(rng, samples, nominal, names):
-        xc = {**x, **sample_control_inputs(rng, x, theta_b, man["control"].get("attitude", "euler"))} \
-            if man.get("control") else x
-        out.append((x, xc))
-    return out
-
-
 def _call(lib, f: dict, xin: dict, nominal: bool) -> dict:
     return lib.call(f["name"], **{p["name"]: xin[p["name"]] for p in f["inputs"]
                                   if not (nominal and p["name"] in PARAMETER_INPUTS)})
@@ -178,7 +165,7 @@ def compare(old_dir: Path, new_dir: Path, samples: int = 64, seed: int = 0,
     common = [fo[n] for n in fo if n in fnew and n not in report.signature_changed]
     libs = {p: (Library(old_dir, p), Library(new_dir, p)) for p in common_p}
     rng = np.random.default_rng(seed)
-    _compare_functions(report, libs, common, _inputs(rng, samples, mo), mo)
+    _compare_functions(report, libs, common, list(sample_pairs(rng, samples, mo)), mo)
     if [t["name"] for t in mo["allocation"]["thrusters"]] == \
             [t["name"] for t in mn["allocation"]["thrusters"]]:
         _compare_allocation(report, libs, mo, rng)

@@ -18,14 +18,21 @@ def controller_samples(fn: str, manifest: dict) -> bool:
     return fn not in oracle.FUNCTIONS and not (fn == "plant_dynamics" and attitude == "euler")
 
 
-def sample_pairs(rng, n: int, manifest: dict, spec_path, setup=None):
+def sample_pairs(rng, n: int, manifest: dict, spec_path=None, setup=None):
     """(model inputs, controller inputs) per sample, around the spec file's nominal parameters
-    (the controller's only with a [control] table, ``setup`` the oracle's)."""
+    (the controller's only with a [control] table, ``setup`` the oracle's), or without a spec
+    file around the manifest's own nominal values (`uvac diff`)."""
     names = [p["name"] for p in manifest["theta"]]
-    nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
+    if spec_path is not None:
+        nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
+        control = (setup.theta_b_nominal, setup.attitude) if setup else None
+    else:
+        nominal = np.array([p["nominal"] for p in manifest["theta"]])
+        c = manifest.get("control")
+        control = c and (np.array([p["nominal"] for p in c.get("theta_b", [])]),
+                         c.get("attitude", "euler"))
     for x in sample_inputs(rng, n, nominal, names):
-        yield x, ({**x, **sample_control_inputs(rng, x, setup.theta_b_nominal, setup.attitude)}
-                  if setup is not None else x)
+        yield x, {**x, **sample_control_inputs(rng, x, *control)} if control else x
 
 
 def _coupling_scale(names: list[str], nominal: np.ndarray) -> np.ndarray:
@@ -101,7 +108,8 @@ def sample_inputs(rng: np.random.Generator, n: int, nominal: np.ndarray, names: 
                "v_c": v_c, "external": external, "h": h}
 
 
-def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: str = "euler") -> dict:
+def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray,
+                          attitude: str = "euler") -> dict:
     """Controller inputs around a model sample: reference near the pose, estimates +-50 %.
 
     Euler angles: pitch is kept within +-80 deg: near +-90 deg the law's sums cancel at the
@@ -110,21 +118,36 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
     Quaternion: any attitude (a quarter of the samples at pitch exactly +-90 deg), the reference
     within ~60 deg of it, either quaternion sign.
     """
-    if attitude == "quaternion":
-        return _quaternion_inputs(rng, x, theta_b_nominal)
-    eta = x["eta"].copy()
-    if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
-        eta[4] = rng.uniform(-np.radians(80), np.radians(80))
-    x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
+    quaternion = attitude == "quaternion"
+    if quaternion:
+        q = _unit(rng)
+        if rng.uniform() < 0.25:
+            q = oracle.euler_to_quat(rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * np.pi / 2,
+                                     rng.uniform(-np.pi, np.pi))
+        small = rng.normal(0, 0.3, 3)
+        half = np.linalg.norm(small) / 2
+        q_r = oracle.quat_mult(q, np.r_[np.cos(half), np.sin(half) * small / np.linalg.norm(small)])
+        q_r = q_r if rng.uniform() < 0.5 else -q_r
+        p = x["eta"][:3]
+        eta, x_r, cos_pitch = np.r_[p, q], np.r_[p + rng.normal(0, 1, 3), q_r], 1.0
+    else:
+        eta = x["eta"].copy()
+        if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
+            eta[4] = rng.uniform(-np.radians(80), np.radians(80))
+        x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
+        cos_pitch = max(abs(np.cos(eta[4])), 1e-3)
     # plant_rk4's step: _short_step (why: docs/verification.md, "Function comparison"). No random
     # draw: the other samples stay as they were
-    return {"eta": eta, "nu": x["nu"], "h": _short_step(x, max(abs(np.cos(eta[4])), 1e-3)), "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
-            "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
+    return {"eta": eta, "nu": x["nu"], "h": _short_step(x, cos_pitch), "x_r": x_r,
+            "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
+            "x_d": np.r_[x_r[:3] + rng.normal(0, 3, 3), _unit(rng)] if quaternion
+            else x_r + rng.normal(0, 3, 6),
             "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
             "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
             # the diagnostics' inputs, as control_step gives them (any values: V, L are plain
             # functions of them)
-            "e": np.r_[rng.normal(0, 1, 3), rng.uniform(-np.pi, np.pi, 3)],
+            "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3) if quaternion
+                       else rng.uniform(-np.pi, np.pi, 3)],
             "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
 
 
@@ -138,25 +161,3 @@ def _short_step(x: dict, cos_pitch: float) -> np.ndarray:
 def _unit(rng) -> np.ndarray:
     q = rng.normal(size=4)
     return q / np.linalg.norm(q)
-
-
-def _quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray) -> dict:
-    q = _unit(rng)
-    if rng.uniform() < 0.25:
-        q = oracle.euler_to_quat(rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * np.pi / 2,
-                                 rng.uniform(-np.pi, np.pi))
-    small = rng.normal(0, 0.3, 3)
-    q_r = oracle.quat_mult(q, np.r_[np.cos(np.linalg.norm(small) / 2),
-                                    np.sin(np.linalg.norm(small) / 2) * small / np.linalg.norm(small)])
-    q_r = q_r if rng.uniform() < 0.5 else -q_r
-    p = x["eta"][:3]
-    p_r = p + rng.normal(0, 1, 3)
-    return {"eta": np.r_[p, q], "nu": x["nu"], "h": _short_step(x, 1.0), "x_r": np.r_[p_r, q_r],
-            "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
-            "x_d": np.r_[p_r + rng.normal(0, 3, 3), _unit(rng)],
-            "theta_hat": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
-            "theta_b": theta_b_nominal * rng.uniform(0.5, 1.5, theta_b_nominal.size),
-            "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3)],
-            "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
-
-
