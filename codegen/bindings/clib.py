@@ -20,6 +20,32 @@ CTYPES = {"double": ctypes.c_double, "float": ctypes.c_float}   # the real of ea
 DTYPES = {"double": np.float64, "float": np.float32}
 
 
+def declare(lib, name: str, restype, argtypes, where: str):
+    """The C function ``name`` of a loaded library, typed; CLibError when ``where`` (the
+    library, in words) lacks it."""
+    try:
+        fn = getattr(lib, name)
+    except AttributeError:
+        raise CLibError(f"{name}: symbol missing from {where}") from None
+    fn.restype, fn.argtypes = restype, argtypes
+    return fn
+
+
+def c_vector(precision: str, x=None, n: int = -1):
+    """(array, C pointer) of x as n contiguous reals of the precision (n -1: as many as x has;
+    x None: n zeros)."""
+    arr = (np.zeros(n, DTYPES[precision]) if x is None else np.ascontiguousarray(
+        np.asarray(x, dtype=np.float64).reshape(n), dtype=DTYPES[precision]))
+    return arr, arr.ctypes.data_as(ctypes.POINTER(CTYPES[precision]))
+
+
+def call_map(fn, precision: str, x, n_out: int, n_in: int = -1) -> np.ndarray:
+    """y of a generated map ``fn(const real *x, real *y)`` (allocation, thrust maps), float64."""
+    (_, px), (y, py) = c_vector(precision, x, n_in), c_vector(precision, n=n_out)
+    fn(px, py)
+    return y.astype(np.float64)
+
+
 def read_manifest(gen_dir: Path) -> dict:
     path = Path(gen_dir) / "manifest.json"
     if not path.is_file():
@@ -55,12 +81,6 @@ class PendingBuild:
         return [library for _, _, library in self._jobs]
 
 
-def build_all(gen_dir: Path, precisions) -> list[Path]:
-    """Build the shared libraries of several precisions side by side (their build folders are
-    separate); their paths."""
-    return PendingBuild(gen_dir, precisions).result()
-
-
 class Library:
     """A compiled generated library of one vehicle and one precision.
 
@@ -82,16 +102,11 @@ class Library:
             raise CLibError(f"loading {path}: {exc}") from exc
         self._real = CTYPES[precision]
         self._dtype = DTYPES[precision]
+        self._where = (f"the {precision} library of {self.prefix} (stale build or wrong "
+                       "prefix?)")
         self._check_sizes()
         self.functions = {f["name"]: f for f in self.manifest["functions"]}
         self._entry = {name: self._declare(f) for name, f in self.functions.items()}
-
-    def _symbol(self, name: str):
-        try:
-            return getattr(self._lib, name)
-        except AttributeError:
-            raise CLibError(f"{name}: symbol missing from the {self.precision} library of "
-                            f"{self.prefix} (stale build or wrong prefix?)") from None
 
     def _check_sizes(self) -> None:
         expected = self.manifest["precisions"][self.precision]["real_size"]
@@ -100,18 +115,14 @@ class Library:
                   (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"]),
                   (f"{self.prefix}_n_theta", len(self.manifest["theta"]))]
         for symbol, want in checks:
-            fn = self._symbol(symbol)
-            fn.restype, fn.argtypes = ctypes.c_int, []
-            got = fn()
+            got = declare(self._lib, symbol, ctypes.c_int, [], self._where)()
             if got != want:
                 raise CLibError(f"{symbol}() = {got}, manifest says {want}: library and manifest disagree")
 
     def _declare(self, f: dict):
-        fn = self._symbol(f["c_symbol"])
-        ptr = ctypes.POINTER(self._real)
-        fn.argtypes = [ptr] * (len(f["inputs"]) + len(f["outputs"]))
-        fn.restype = ctypes.c_int
-        return fn
+        return declare(self._lib, f["c_symbol"], ctypes.c_int,
+                       [ctypes.POINTER(self._real)] * (len(f["inputs"]) + len(f["outputs"])),
+                       self._where)
 
     @property
     def theta_nominal(self) -> np.ndarray:
@@ -129,12 +140,9 @@ class Library:
 
     def map_vector(self, function: str, x, n_out: int) -> np.ndarray:
         """Call ``<prefix>_<function>(const real *x, real *y)`` (allocation, thrust maps): y."""
-        fn = self._symbol(f"{self.prefix}_{function}")
-        fn.argtypes = [ctypes.POINTER(self._real)] * 2
-        arr = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1), dtype=self._dtype)
-        out = np.zeros(n_out, dtype=self._dtype)
-        fn(arr.ctypes.data_as(ctypes.POINTER(self._real)), out.ctypes.data_as(ctypes.POINTER(self._real)))
-        return out.astype(np.float64)
+        fn = declare(self._lib, f"{self.prefix}_{function}", ctypes.c_int,
+                     [ctypes.POINTER(self._real)] * 2, self._where)
+        return call_map(fn, self.precision, x, n_out)
 
     def bind(self, name: str) -> "BoundFunction":
         """A low-overhead callable of one function (see BoundFunction)."""

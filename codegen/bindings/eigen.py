@@ -16,7 +16,7 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from codegen.bindings.clib import read_manifest
+from codegen.bindings.clib import declare, read_manifest
 from codegen.bindings.eigen_build import available, build, has_fixed_point  # noqa: F401
 from codegen.errors import CLibError, EigenUnavailable
 from codegen.facts import LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG, SAFE_OUTPUTS
@@ -58,12 +58,6 @@ _PER_SCALAR = [
 ]
 
 
-def _declare(lib, symbol: str, restype, argtypes):
-    fn = getattr(lib, symbol)
-    fn.restype, fn.argtypes = restype, argtypes
-    return fn
-
-
 def _ptr(arr: np.ndarray):
     return arr.ctypes.data_as(_PD)
 
@@ -83,7 +77,7 @@ class EigenTick:
         self.manifest = read_manifest(self.gen_dir)
         self._lib = lib = ctypes.CDLL(str(build(self.gen_dir, require=(scalar,))))
         for symbol, res, args in _COMMON:
-            _declare(lib, symbol, res, args)
+            declare(lib, symbol, res, args, "the Eigen harness")
         if not lib.uvac_eigen_has_scalar(scalar.encode()):
             raise EigenUnavailable(f"scalar {scalar!r} is not compiled into the harness "
                                    "(fixed_point.hpp missing from c_runtime/eigen/)")
@@ -96,7 +90,8 @@ class EigenTick:
         if self.n_b != len(self.manifest["control"]["theta_b"]) or \
                 self.m != len(self.manifest["allocation"]["thrusters"]):
             raise CLibError("Eigen harness sizes disagree with the manifest (stale build?)")
-        self._fn = {name: _declare(lib, f"uvac_eigen_{name}_{scalar}", res, args)
+        self._fn = {name: declare(lib, f"uvac_eigen_{name}_{scalar}", res, args,
+                                  "the Eigen harness")
                     for name, res, args in _PER_SCALAR}
         self._h = self._fn["create"]()
         if not self._h:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from codegen.bindings.clib import CTYPES, DTYPES, read_manifest
+from codegen.bindings.clib import CTYPES, DTYPES, c_vector, call_map, declare, read_manifest
 from codegen.errors import CLibError
 from codegen.export.loop_interface import interface_sizes
 from codegen.facts import (FAULT_INPUT, FAULT_INTERNAL, FAULT_MASK, FAULT_PITCH,  # noqa: F401
@@ -120,12 +120,7 @@ class LoopLibrary:
         self._to_thrust = self._fn(f"{p}_command_to_thrust", None, [PR, PR])
 
     def _fn(self, name, restype, argtypes):
-        try:
-            fn = getattr(self._lib, name)
-        except AttributeError:
-            raise CLibError(f"{name}: missing from the loop library of {self.prefix}") from None
-        fn.restype, fn.argtypes = restype, argtypes
-        return fn
+        return declare(self._lib, name, restype, argtypes, f"the loop library of {self.prefix}")
 
     def _check_sizes(self) -> None:
         cols = self._fn(f"{self.prefix}_sil_log_cols", ctypes.c_int, [])()
@@ -174,36 +169,23 @@ class LoopLibrary:
         return res
 
     # -- allocation (generated) ---------------------------------------------------------------
-    def _vec(self, x, n):
-        arr = np.ascontiguousarray(np.asarray(x, float).reshape(n), dtype=self.dtype)
-        return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
-
-    def _out(self, n):
-        arr = np.zeros(n, dtype=self.dtype)
-        return arr, arr.ctypes.data_as(ctypes.POINTER(self._R))
-
-    def _map(self, fn, x, n_in: int, n_out: int) -> np.ndarray:
-        (_, px), (y, py) = self._vec(x, n_in), self._out(n_out)
-        fn(px, py)
-        return y.astype(float)
-
     def allocate(self, tau) -> np.ndarray:
-        return self._map(self._allocate, tau, 6, self.m)
+        return call_map(self._allocate, self.precision, tau, self.m, 6)
 
     def saturate(self, f) -> tuple[np.ndarray, float, bool]:
-        (_, pf), (fs, pfs) = self._vec(f, self.m), self._out(self.m)
+        (_, pf), (fs, pfs) = c_vector(self.precision, f, self.m), c_vector(self.precision, n=self.m)
         scale = self._R()
         saturated = self._saturate(pf, pfs, ctypes.byref(scale))
         return fs.astype(float), float(scale.value), bool(saturated)
 
     def wrench(self, f) -> np.ndarray:
-        return self._map(self._wrench, f, self.m, 6)
+        return call_map(self._wrench, self.precision, f, 6, self.m)
 
     def thrust_to_command(self, f) -> np.ndarray:
-        return self._map(self._to_command, f, self.m, self.m)
+        return call_map(self._to_command, self.precision, f, self.m, self.m)
 
     def command_to_thrust(self, n) -> np.ndarray:
-        return self._map(self._to_thrust, n, self.m, self.m)
+        return call_map(self._to_thrust, self.precision, n, self.m, self.m)
 
     def columns(self, log: np.ndarray) -> dict[str, np.ndarray]:
         """A sil_run() log split by field (see :func:`log_layout`); 1-wide fields as vectors."""
@@ -212,7 +194,7 @@ class LoopLibrary:
 
     # -- SIL ---------------------------------------------------------------------------------
     def plant_step(self, plant, n, h: float) -> int:
-        _, pn = self._vec(n, self.m)
+        _, pn = c_vector(self.precision, n, self.m)
         return int(self._plant_step(ctypes.byref(plant), pn, h))
 
     def plant(self, eta0, current=(0.0, 0.0, 0.0), theta=None, theta_b=None, noise=None, seed=None,

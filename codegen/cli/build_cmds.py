@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen import spec as specmod
-from codegen.bindings.clib import Library, build_all, read_manifest
+from codegen.bindings.clib import Library, PendingBuild, read_manifest
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, command, finish,
                                 generated, output_dir, say, warn)
 from codegen.errors import CLibError, UsageError
@@ -76,7 +76,7 @@ def cmd_build(args) -> int:
     precisions = read_manifest(gen_dir)["precisions"]
     for precision in precisions:
         say(f"compiling {gen_dir}/{precision}/*.c (make -C {gen_dir} PRECISION={precision}) ...")
-    for lib in build_all(gen_dir, precisions):
+    for lib in PendingBuild(gen_dir, precisions).result():
         print(f"built {lib}")
     return 0
 
