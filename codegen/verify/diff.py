@@ -14,7 +14,7 @@ import numpy as np
 
 from codegen.bindings.clib import Library, read_manifest
 from codegen.export.generate import render, write_files
-from codegen.verify.functions import NORM_FLOOR, bound
+from codegen.verify.functions import ErrorStat, bound
 from codegen.verify.samples import controller_samples, sample_pairs
 from codegen.verify.manifest_diff import manifest_changes, signature
 
@@ -23,12 +23,12 @@ EQUIVALENT, CHANGED, INCOMPATIBLE = "equivalent", "changed", "incompatible"
 
 
 @dataclass
-class OutputDiff:
-    function: str
-    output: str
-    precision: str
-    max_abs: float = 0.0
-    max_rel: float = 0.0
+class OutputDiff(ErrorStat):
+    """The worst difference of NEW's output from OLD's, as rung 1 measures the C's from the
+    oracle's (add(new, old); a NaN is the worst difference)."""
+    function: str = ""
+    output: str = ""
+    precision: str = ""
 
     @property
     def bound(self) -> float:
@@ -36,13 +36,7 @@ class OutputDiff:
 
     @property
     def changed(self) -> bool:
-        return not self.max_rel <= self.bound       # NaN counts as a change
-
-    def add(self, new: np.ndarray, old: np.ndarray) -> None:
-        d = float(np.linalg.norm(np.ravel(new) - np.ravel(old)))
-        self.max_abs = max(self.max_abs, d)
-        rel = d / max(float(np.linalg.norm(np.ravel(old))), NORM_FLOOR)
-        self.max_rel = rel if not rel <= self.max_rel else self.max_rel
+        return not self.max_rel <= self.bound
 
 
 @dataclass
@@ -121,7 +115,8 @@ def _compare_functions(report: DiffReport, libs: dict, common: list[dict], sampl
                        manifest: dict) -> None:
     for precision, (old, new) in libs.items():
         for f in common:
-            stats = {p["name"]: OutputDiff(f["name"], p["name"], precision) for p in f["outputs"]}
+            stats = {p["name"]: OutputDiff(function=f["name"], output=p["name"],
+                                           precision=precision) for p in f["outputs"]}
             for k, (x, xc) in enumerate(samples):
                 xin = xc if controller_samples(f["name"], manifest) else x
                 a, b = _call(old, f, xin, k % 2 == 0), _call(new, f, xin, k % 2 == 0)
@@ -141,7 +136,7 @@ def _compare_allocation(report: DiffReport, libs: dict, man: dict, rng) -> None:
              "command_to_thrust": ("f", [rng.uniform(-1, 1, m) * n_max for _ in range(50)])}
     for precision, (old, new) in libs.items():
         for fn, (out, xs) in cases.items():
-            st = OutputDiff(fn, out, precision)
+            st = OutputDiff(function=fn, output=out, precision=precision)
             for x in xs:
                 st.add(new.map_vector(fn, x, m), old.map_vector(fn, x, m))
             report.outputs.append(st)
