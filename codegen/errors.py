@@ -26,10 +26,6 @@ class SpecError(UvacError, ValueError):
         super().__init__("\n".join(self.problems))
 
 
-class GainError(SpecError):
-    """Weights for which (13) has no solution with T11 = t11 I, or K not symmetric PD."""
-
-
 class UsageError(UvacError):
     """Bad command-line input; printed without a traceback, exit status 2."""
 

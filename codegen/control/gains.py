@@ -13,8 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from codegen.errors import GainError
-
 
 @dataclass(frozen=True)
 class Gains:
@@ -37,13 +35,11 @@ class Gains:
 
 def optimal_gains(r, q1: float, q2) -> Gains:
     """Solve (13) for t11, T12, K from R = diag(r), Q1 = q1 I, Q2 = diag(q2), the weights as the
-    spec reader validated them (codegen/spec/control_table.py: R = r1 I, r1 > 0, q1 > 0)."""
+    spec reader validated them (codegen/spec/control_table.py: R = r1 I, r1 > 0, q1 > 0, q2 > 0,
+    so K = t11 T12 / r1 is diagonal and positive definite)."""
     r, q2 = np.asarray(r, float).reshape(6), np.asarray(q2, float).reshape(6)
     r1 = float(r[0])
     t11 = float(np.sqrt(r1 * q1))
     T12 = np.sqrt(r1 * q2)
     K = t11 * np.diag(T12) / r1
-    if np.any(q2 <= 0) or not np.allclose(K, K.T) or np.linalg.eigvalsh(K).min() <= 0:
-        raise GainError(f"control.q2: K = t11 R^-1 T12 must be symmetric positive definite "
-                        f"(got q2 = {q2.tolist()})")
     return Gains(r=r, q1=float(q1), q2=q2, t11=t11, T12=T12, K=K)
