@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import casadi as ca
@@ -22,6 +22,8 @@ from codegen.facts import (DOF_NAMES, FLAGS, LOOP_CONFIG_DEFAULTS, QUATERNION_TO
 from codegen.model.functions import ModelFunction, model_functions, plant_rk4
 from codegen.control.allocation import NEWTON_STEPS, TABLE_POINTS, allocation
 from codegen.control.authority import authority
+from codegen.control.functions import control_functions
+from codegen.control.law import ControlModel
 from codegen.model.parameters import theta_layout
 from codegen.export.check_program import check_files
 from codegen.export.jinja_env import environment
@@ -56,20 +58,12 @@ class ExportedFunction:
                 "ops": op_count(self.exported), "work": work_sizes(self.exported)}
 
 
-def has_loop(cm) -> bool:
-    """Whether the folder gets the embedded loop: any controller."""
-    return cm is not None
-
-
 def control_model(spec):
     """The symbolic controller of a spec with a [control] table, else None."""
-    from codegen.control.law import ControlModel
     return ControlModel(spec) if spec.control is not None else None
 
 
 def exported_functions(spec, cm=None) -> list[ExportedFunction]:
-    from codegen.control.functions import control_functions
-
     attitude = spec.control.attitude if spec.control is not None else "euler"
     functions = model_functions(theta_layout(spec), spec.name, attitude)
     if cm is not None:   # the controller and the SIL's RK4 step of its plant, one call per step
@@ -93,16 +87,15 @@ def _c_literal(value: float, precision: str) -> str:
     return text + ("F" if precision == "float" else "")
 
 
-def _horner(powers, coefficients):
-    """Horner coefficients (descending) of sum c_p n^p; in n^2 when all powers share parity."""
+def _horner(powers, coefficients, lit) -> dict:
+    """The Horner form of sum c_p n^p for allocation.c.j2's macro: the coefficients (descending,
+    as literals), in n^2 (``step2``) when all powers share parity, then times n when odd."""
     terms = {p: c for p, c in zip(powers, coefficients) if c != 0}
-    if all(p % 2 == 1 for p in terms):
-        q = {(p - 1) // 2: c for p, c in terms.items()}
-        return [q.get(k, 0.0) for k in range(max(q), -1, -1)], True, True
-    if all(p % 2 == 0 for p in terms):
-        q = {p // 2: c for p, c in terms.items()}
-        return [q.get(k, 0.0) for k in range(max(q), -1, -1)], True, False
-    return [terms.get(k, 0.0) for k in range(max(terms), -1, -1)], False, False
+    odd = all(p % 2 == 1 for p in terms)
+    step2 = odd or all(p % 2 == 0 for p in terms)
+    q = {p // 2: c for p, c in terms.items()} if step2 else terms
+    return {"coefficients": [lit(q.get(k, 0.0)) for k in range(max(q), -1, -1)], "step2": step2,
+            "odd": odd}
 
 
 def _dot_terms(row, names, lit) -> str:
@@ -119,35 +112,28 @@ def _dot_terms(row, names, lit) -> str:
 
 def allocation_context(spec, alloc, precision: str) -> dict:
     lit = lambda v: _c_literal(v, precision)  # noqa: E731
-    models, seen = [], set()
-    for t in spec.thrusters:
-        mo = t.model
-        if mo.name in seen:
-            continue
-        seen.add(mo.name)
-        entry = {"name": mo.name, "cname": "".join(ch if ch.isalnum() else "_" for ch in mo.name),
-                 "kind": mo.kind, "n_min": lit(mo.n_min), "n_max": lit(mo.n_max)}
+    cname = lambda name: "".join(ch if ch.isalnum() else "_" for ch in name)  # noqa: E731
+    models = []
+    for mo in {t.model.name: t.model for t in spec.thrusters}.values():   # in order of first use
+        entry = {"name": mo.name, "cname": cname(mo.name), "kind": mo.kind, "n_min": lit(mo.n_min),
+                 "n_max": lit(mo.n_max)}
         if mo.kind == "quadratic":
             entry.update(K=lit(mo.K), formula=f"F = {mo.K:g} |n| n")
         else:
-            horner, step2, odd = _horner(mo.powers, mo.coefficients)
             dp = [(p - 1, c * p) for p, c in zip(mo.powers, mo.coefficients) if p > 0]
-            dhorner, dstep2, dodd = _horner([p for p, _ in dp], [c for _, c in dp])
             table = alloc.tables[mo.name]
-            entry.update(horner=[lit(c) for c in horner], step2=step2, odd=odd,
-                         dhorner=[lit(c) for c in dhorner], dstep2=dstep2, dodd=dodd,
+            entry.update(horner=_horner(mo.powers, mo.coefficients, lit),
+                         dhorner=_horner(*zip(*dp), lit),
                          table=[lit(v) for v in table.n], f_lo=lit(table.f_lo), f_hi=lit(table.f_hi),
                          inv_spacing=lit((len(table.n) - 1) / (table.f_hi - table.f_lo)),
                          slopes=[lit(v * (table.f_hi - table.f_lo) / (len(table.n) - 1))
                                  for v in table.slope],
                          formula="F = " + " + ".join(f"{c:g} n^{p}" for p, c in zip(mo.powers, mo.coefficients)))
         models.append(entry)
-    cname = {m["name"]: m["cname"] for m in models}
     return {"m": alloc.B.shape[1], "k": len(alloc.dofs), "square": alloc.square,
             "condition": alloc.condition, "dofs": list(alloc.dofs),
             "dof_names": [DOF_NAMES[i] for i in alloc.dofs],
             "B": [[lit(v) for v in row] for row in alloc.B],
-            "T": [[lit(v) for v in row] for row in alloc.T],
             # the products unrolled over the nonzero entries, in the loops' order of summation
             "T_terms": [_dot_terms(row, [f"tau[{d}]" for d in alloc.dofs], lit) for row in alloc.T],
             "B_terms": [_dot_terms(row, [f"f[{j}]" for j in range(alloc.B.shape[1])], lit)
@@ -157,7 +143,7 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],
             "n_max": [lit(t.model.n_max) for t in spec.thrusters],
             "models": models,
-            "thrusters": [{"name": t.name, "cname": cname[t.model.name], "index": i,
+            "thrusters": [{"name": t.name, "cname": cname(t.model.name), "index": i,
                            "tabled": t.model.kind != "quadratic"}
                           for i, t in enumerate(spec.thrusters)]}
 
@@ -170,14 +156,7 @@ def allocation_manifest(spec, alloc) -> dict:
         "inverse": {"table_points": TABLE_POINTS, "newton_steps": NEWTON_STEPS},
         "thrusters": [{"name": t.name, "position": t.position.tolist(),
                        "direction": t.direction.tolist(), "thrust_min": t.thrust_min,
-                       "thrust_max": t.thrust_max,
-                       "model": {"name": t.model.name, "kind": t.model.kind,
-                                 "powers": list(t.model.powers),
-                                 "coefficients": list(t.model.coefficients), "K": t.model.K,
-                                 "n_min": t.model.n_min, "n_max": t.model.n_max,
-                                 "time_constant": t.model.time_constant,
-                                 "rate_limit": t.model.rate_limit,
-                                 "deadband": t.model.deadband}}
+                       "thrust_max": t.thrust_max, "model": asdict(t.model)}
                       for t in spec.thrusters],
     }
 
@@ -247,63 +226,53 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     man = manifest(spec, contexts, cm)
     man["precisions"] = {p: man["precisions"][p] for p in precisions}
     env = environment()
-    prefix = spec.name
+    prefix, c = spec.name, spec.control
     base = {"prefix": prefix, "PREFIX": prefix.upper(), "vehicle": spec.name,
             "regenerate": man["regenerate"],
             "tool_version": __version__, "casadi_version": ca.__version__,
             "spec_hash": man["spec_hash"], "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),
-            "functions": contexts, "has_loop": has_loop(cm),
-            "quaternion": cm is not None and cm.spec.control.attitude == "quaternion",
+            "functions": contexts, "has_loop": cm is not None,
+            "quaternion": c is not None and c.attitude == "quaternion",
             "quaternion_tolerance": _c_literal(QUATERNION_TOLERANCE, "double"),
-            "zeros_size": max(p["rows"] * p["cols"] for c in contexts for p in c["inputs"]),
-            "period": cm.spec.control.period if cm is not None else None,
+            "zeros_size": max(p["rows"] * p["cols"] for f in contexts for p in f["inputs"]),
+            "period": c.period if c is not None else None,
             # the README's table of out.n[i]: the spec's [[thrusters]] order
             "thruster_rows": [{"index": i, "name": t.name, "n_min": f"{t.model.n_min:g}",
                                "n_max": f"{t.model.n_max:g}", "f_min": f"{t.thrust_min:g}",
                                "f_max": f"{t.thrust_max:g}", "model": t.model.name}
-                              for i, t in enumerate(spec.thrusters)]}
-
+                              for i, t in enumerate(spec.thrusters)],
+            "loop": {"flags": [{"name": k, "value": f"0x{v[0]:02X}u", "meaning": v[1]}
+                               for k, v in FLAGS.items()],
+                     "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
+                     "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
+                                  for k, v in LOOP_CONFIG_DEFAULTS.items()
+                                  if isinstance(v, float)}}}
     alloc = allocation(spec)
 
-    def control_context(lp: str):
-        if cm is None:
-            return None
-        c = cm.spec.control
-        return {"projection": c.projection, "period_literal": _c_literal(c.period, lp),
-                "lower": [_c_literal(v, lp) for v in cm.lower],
-                "upper": [_c_literal(v, lp) for v in cm.upper],
-                "omega": [_c_literal(v, lp) for v in c.omega],
-                "zeta": [_c_literal(v, lp) for v in c.zeta]}
-
     def context(precision: str) -> dict:
-        literal_precision = precision if precision in PRECISIONS else "double"
-        loop = {"flags": [{"name": k, "value": f"0x{v[0]:02X}u", "meaning": v[1]}
-                          for k, v in FLAGS.items()],
-                "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
-                "defaults": {k: _c_literal(v, "double")     # UVAC_R() adds the float suffix
-                             for k, v in LOOP_CONFIG_DEFAULTS.items()
-                             if isinstance(v, float)}}
-        return dict(base, precision=precision, real=literal_precision, loop=loop,
-                    alloc=allocation_context(spec, alloc, literal_precision),
-                    control=control_context(literal_precision),
-                    math=MATH[literal_precision], zero=_c_literal(0.0, literal_precision),
-                    one=_c_literal(1.0, literal_precision), newton_steps=NEWTON_STEPS,
-                    real_size=REAL_SIZE.get(precision, 0),
-                    theta=[dict(p, literal=_c_literal(p["nominal"], literal_precision),
-                                nominal_text=f"{p['nominal']:.6g}") for p in man["theta"]],
-                    theta_b=[dict(p, literal=_c_literal(p["nominal"], literal_precision),
-                                  nominal_text=f"{p['nominal']:.6g}")
-                             for p in (man["control"] or {}).get("theta_b", [])])
+        lp = precision if precision in PRECISIONS else "double"    # the literals' precision
+        lit = lambda v: _c_literal(v, lp)  # noqa: E731
+        control = None if cm is None else {
+            "projection": c.projection, "period_literal": lit(c.period),
+            **{k: [lit(v) for v in values] for k, values in (
+                ("lower", cm.lower), ("upper", cm.upper), ("omega", c.omega), ("zeta", c.zeta))}}
+        nominals = lambda rows: [dict(p, literal=lit(p["nominal"]),  # noqa: E731
+                                      nominal_text=f"{p['nominal']:.6g}") for p in rows]
+        return dict(base, precision=precision, real=lp, control=control,
+                    alloc=allocation_context(spec, alloc, lp), math=MATH[lp], zero=lit(0.0),
+                    one=lit(1.0), newton_steps=NEWTON_STEPS, real_size=REAL_SIZE.get(precision, 0),
+                    theta=nominals(man["theta"]),
+                    theta_b=nominals((man["control"] or {}).get("theta_b", [])))
 
     files: dict[str, str] = {}
+    templates = dict(PER_PRECISION_TEMPLATES, **(CONTROL_TEMPLATES if cm is not None else {}))
     for precision in precisions:
         c_text, h_text = generate_c([f.exported for f in functions], f"{prefix}_model", precision)
         ctx = context(precision)
         if not uses_work_vector(c_text):
             # SX code keeps its temporaries in locals: do not put an unused w[] on the stack
             ctx["functions"] = [dict(f, work=dict(f["work"], w=0)) for f in ctx["functions"]]
-        templates = dict(PER_PRECISION_TEMPLATES, **(CONTROL_TEMPLATES if has_loop(cm) else {}))
         for template, target in templates.items():
             files[target.format(p=precision, prefix=prefix)] = env.get_template(template).render(ctx)
         banner = env.get_template("_macros.j2").make_module(ctx).banner("CasADi CodeGenerator")
