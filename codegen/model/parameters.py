@@ -75,15 +75,11 @@ def theta_layout(spec) -> ThetaLayout:
             add(f"MA_{i + 1}{j + 1}", _MASS_BLOCK_UNITS[i // 3][j // 3],
                 f"added mass M_A({i + 1},{j + 1})" + (f" = M_A({j + 1},{i + 1})" if i != j else ""),
                 "added_mass", spec.M_A[i, j])
-    if spec.D_L_diagonal:
-        for i in range(6):
-            add(f"DL_{i + 1}", _DL_BLOCK_UNITS[i // 3][i // 3],
-                f"linear damping D_L({i + 1},{i + 1})", "damping", spec.D_L[i, i])
-    else:
-        for i in range(6):
-            for j in range(6):
-                add(f"DL_{i + 1}{j + 1}", _DL_BLOCK_UNITS[i // 3][j // 3],
-                    f"linear damping D_L({i + 1},{j + 1})", "damping", spec.D_L[i, j])
+    for i in range(6):
+        for j in [i] if spec.D_L_diagonal else range(6):    # DL_i of a diagonal, else DL_ij
+            add(f"DL_{i + 1}" + ("" if spec.D_L_diagonal else f"{j + 1}"),
+                _DL_BLOCK_UNITS[i // 3][j // 3], f"linear damping D_L({i + 1},{j + 1})", "damping",
+                spec.D_L[i, j])
     for i in range(6):
         add(f"DQ_{i + 1}", _DQ_UNITS[i], f"quadratic damping d_Q({i + 1})", "damping", spec.d_Q[i])
     W, B = spec.W, spec.B
