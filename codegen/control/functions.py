@@ -23,8 +23,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
         "sigma": Port("sigma", (6, 1), "", "inertial sliding vector (control_step)"),
         "sigma_q": Port("sigma_q", (6, 1), "", "body sliding vector J^-1 sigma (control_step)"),
     }
-    sym = dict(cm.sym, theta_hat=ca.SX.sym("theta_hat", n_b), theta_b=ca.SX.sym("theta_b", n_b),
-               x_d=ca.SX.sym("x_d", att.pose), **{k: ca.SX.sym(k, 6) for k in ("e", "sigma", "sigma_q")})
+    sym = {**{k: ca.SX.sym(k, *p.shape) for k, p in ports.items()}, **cm.sym}  # cm's states
     theta_hat, theta_b = sym["theta_hat"], sym["theta_b"]
     vec = lambda name, desc, unit="", n=6: Port(name, (n, 1), unit, desc)  # noqa: E731
     scalar = lambda name, desc: Port(name, (1, 1), "", desc)  # noqa: E731
@@ -33,11 +32,11 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
     reference = (sym["x_r"], sym["xr_dot"], sym["x_d"])
     x_n, v_n, a_n = att.reference_step(c.omega, c.zeta, c.period, *reference)
     sigma = vec("sigma", "inertial sliding vector t11 e_dot + T12 e")
+    tau = (vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat))
     table = [
         ("control_law", "(19)-(21): tau = psi_q theta_hat + u_q*, and the sliding vector sigma",
          STATE + ("theta_hat",),
-         [(vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat)),
-          (sigma, err.sigma), (vec("s_q", "(21) J^-1 (t11 xr_dot - T12 e)"), err.s_q)]),
+         [tau, (sigma, err.sigma), (vec("s_q", "(21) J^-1 (t11 xr_dot - T12 e)"), err.s_q)]),
         ("regressor", "(18): psi_q with psi_q theta_b = (1/t11)(M s_q_dot + C s_q + D s_q) + g",
          STATE, [(Port("psi", (6, n_b), "", "regressor over the base parameters"), cm.psi)]),
         ("adaptation", "(27): theta_hat_dot = -t11 Gamma psi_q^T J^-1 sigma"
@@ -53,8 +52,7 @@ def control_functions(cm: ControlModel, prefix: str) -> list[ModelFunction]:
          "once): tau (19), sigma, sigma_q, e (for the diagnostics) and theta_hat_dot (27) before "
          "projection (the loop clamps after the Euler step, which gives the projected step exactly)",
          STATE + ("theta_hat",),
-         [(vec("tau", "commanded generalised force", "N, N m"), cm.tau(theta_hat)),
-          (sigma, err.sigma), (vec("sigma_q", "body sliding vector J^-1 sigma"), err.sigma_q),
+         [tau, (sigma, err.sigma), (vec("sigma_q", "body sliding vector J^-1 sigma"), err.sigma_q),
           (vec("e", att.error_text, "m, rad"), err.e),
           (vec("theta_hat_dot", "rate of the estimates before projection", "per s", n_b),
            cm.theta_hat_dot(theta_hat, False))]),

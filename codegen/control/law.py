@@ -37,12 +37,10 @@ class ControlModel:
         self.gains = optimal_gains(c.r, c.q1, c.q2)
         self.layout = theta_layout(spec)
         self.attitude = ATTITUDES[c.attitude]
-        sx = {k: ca.SX.sym(k, self.attitude.ports[k].shape[0])
-              for k in ("eta", "x_r", "xr_dot", "xr_ddot")}
-        sx["nu"] = ca.SX.sym("nu", 6)
-        self.sym = sx
+        self.sym = {k: ca.SX.sym(k, 6 if k == "nu" else self.attitude.ports[k].shape[0])
+                    for k in STATE}
         self.theta_sym = ca.SX.sym("theta", self.layout.size)
-        states = [sx[k] for k in STATE]
+        states = [self.sym[k] for k in STATE]
         self.err = self.attitude.errors(self.gains.t11, self.gains.T12, *states)
         self.psi_full = ca.jacobian(self._h(self.theta_sym), self.theta_sym)
         self.base = base_parameters(ca.Function("psi_full", states, [self.psi_full]),
