@@ -95,8 +95,9 @@ def _rows(rows) -> str:
     return ",\n".join("  {" + ", ".join(c_double(v) for v in row) + "}" for row in rows)
 
 
-def _context(manifest: dict) -> dict:
-    """What check.c.j2 and vectors.h.j2 share: the banner's fields, the loop, the segment fields."""
+def banner_context(manifest: dict) -> dict:
+    """What check.c.j2 and vectors.h.j2 share: the banner's fields, the loop, the segment fields
+    (render() starts every template's context from it, and replaces functions and loop)."""
     return {"prefix": manifest["prefix"], "PREFIX": manifest["prefix"].upper(),
             "vehicle": manifest["vehicle"], "regenerate": manifest["regenerate"],
             "tool_version": __version__, "casadi_version": manifest["casadi_version"],
@@ -108,7 +109,7 @@ def _context(manifest: dict) -> dict:
 
 def check_files(env, manifest: dict) -> dict[str, str]:
     """test/check.c and (with a loop) the runtime/ copies, as {relative path: text}."""
-    ctx = dict(_context(manifest), layout=function_layout(manifest), vectors_file=VECTORS_FILE)
+    ctx = dict(banner_context(manifest), layout=function_layout(manifest), vectors_file=VECTORS_FILE)
     files = {CHECK_FILE: env.get_template("check.c.j2").render(ctx)}
     if ctx["loop"]:
         for rel, source in RUNTIME_FILES.items():
@@ -134,7 +135,7 @@ def render_vectors(manifest: dict, vectors: ReferenceVectors) -> str:
                                    + [c_double(s[k]) for k in SEGMENT_REALS]),
                  "theta": ", ".join(c_double(v) for v in s["theta_hat0"])}
                 for s in vectors.segments]
-    ctx = dict(_context(manifest), functions_layout=functions, samples=samples.pop(),
+    ctx = dict(banner_context(manifest), functions_layout=functions, samples=samples.pop(),
                bounds=vectors.bounds, segments=segments,
                loop_in=_rows(vectors.loop_inputs), loop_out=_rows(vectors.loop_outputs),
                loop_flags=[f"0x{int(v):04X}u" for v in vectors.loop_flags],

@@ -25,7 +25,7 @@ from codegen.control.authority import authority
 from codegen.control.functions import control_functions
 from codegen.control.law import ControlModel
 from codegen.model.parameters import theta_layout
-from codegen.export.check_program import check_files
+from codegen.export.check_program import banner_context, check_files
 from codegen.export.jinja_env import environment
 from codegen.export.loop_interface import loop_interface
 from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, generate_c, op_count, row_major,
@@ -227,10 +227,7 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     man["precisions"] = {p: man["precisions"][p] for p in precisions}
     env = environment()
     prefix, c = spec.name, spec.control
-    base = {"prefix": prefix, "PREFIX": prefix.upper(), "vehicle": spec.name,
-            "regenerate": man["regenerate"],
-            "tool_version": __version__, "casadi_version": ca.__version__,
-            "spec_hash": man["spec_hash"], "description": spec.description,
+    base = {**banner_context(man), "description": spec.description,
             "sources": list(spec.sources), "precisions": list(precisions),
             "functions": contexts, "has_loop": cm is not None,
             "quaternion": c is not None and c.attitude == "quaternion",
