@@ -54,9 +54,8 @@ def allocation(spec) -> Allocation:
     T[np.abs(T) < 1e-12 * np.abs(T).max()] = 0.0
     sv = np.linalg.svd(B_S, compute_uv=False)
     tables = {}
-    for t in spec.thrusters:
-        model = t.model
-        if model.kind == "polynomial" and model.name not in tables:
+    for model in {t.model.name: t.model for t in spec.thrusters}.values():
+        if model.kind == "polynomial":
             # over the thrust limits only: near the ends of n_range the curve flattens and its
             # inverse steepens, which a linear table would guess badly
             users = [u for u in spec.thrusters if u.model.name == model.name]

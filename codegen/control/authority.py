@@ -201,7 +201,7 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
             continue
         k = fitting_scale(spec, prog, pos, neg)
         for _, d in over:
-            d.fit_omega = None if k is None else k
+            d.fit_omega = k
         parts = ", ".join(
             f"{d.dof} x{d.ratio:.2f} ({max(d.force_max, -d.force_min):.3g} of "
             f"{(pos[i] if d.force_max >= -d.force_min else neg[i]):.3g} {UNITS[i]})"
