@@ -143,8 +143,11 @@ def allocation_context(spec, alloc, precision: str) -> dict:
             "n_min": [lit(t.model.n_min) for t in spec.thrusters],
             "n_max": [lit(t.model.n_max) for t in spec.thrusters],
             "models": models,
+            # per thruster, in the spec's [[thrusters]] order; the ranges for the README's table
             "thrusters": [{"name": t.name, "cname": cname(t.model.name), "index": i,
-                           "tabled": t.model.kind != "quadratic"}
+                           "tabled": t.model.kind != "quadratic", "model": t.model.name,
+                           "n_range": f"[{t.model.n_min:g}, {t.model.n_max:g}]",
+                           "f_range": f"[{t.thrust_min:g}, {t.thrust_max:g}]"}
                           for i, t in enumerate(spec.thrusters)]}
 
 
@@ -234,11 +237,6 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
             "quaternion_tolerance": _c_literal(QUATERNION_TOLERANCE, "double"),
             "zeros_size": max(p["rows"] * p["cols"] for f in contexts for p in f["inputs"]),
             "period": c.period if c is not None else None,
-            # the README's table of out.n[i]: the spec's [[thrusters]] order
-            "thruster_rows": [{"index": i, "name": t.name, "n_min": f"{t.model.n_min:g}",
-                               "n_max": f"{t.model.n_max:g}", "f_min": f"{t.thrust_min:g}",
-                               "f_max": f"{t.thrust_max:g}", "model": t.model.name}
-                              for i, t in enumerate(spec.thrusters)],
             "loop": {"flags": [{"name": k, "value": f"0x{v[0]:02X}u", "meaning": v[1]}
                                for k, v in FLAGS.items()],
                      "safe_outputs": SAFE_OUTPUTS, "interface": loop_interface(man),
