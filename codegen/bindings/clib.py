@@ -44,6 +44,32 @@ def load_library(path: Path) -> ctypes.CDLL:
         raise CLibError(f"loading {path}: {exc}") from exc
 
 
+def declare(lib, name: str, restype, argtypes, where: str):
+    """The C function ``name`` of a loaded library, typed; CLibError when ``where`` (the
+    library, in words) lacks it."""
+    try:
+        fn = getattr(lib, name)
+    except AttributeError:
+        raise CLibError(f"{name}: symbol missing from {where}") from None
+    fn.restype, fn.argtypes = restype, argtypes
+    return fn
+
+
+def c_vector(precision: str, x=None, n: int = -1):
+    """(array, C pointer) of x as n contiguous reals of the precision (n -1: as many as x has;
+    x None: n zeros)."""
+    arr = (np.zeros(n, DTYPES[precision]) if x is None else np.ascontiguousarray(
+        np.asarray(x, dtype=np.float64).reshape(n), dtype=DTYPES[precision]))
+    return arr, arr.ctypes.data_as(ctypes.POINTER(CTYPES[precision]))
+
+
+def call_map(fn, precision: str, x, n_out: int, n_in: int = -1) -> np.ndarray:
+    """y of a generated map ``fn(const real *x, real *y)`` (allocation, thrust maps), float64."""
+    (_, px), (y, py) = c_vector(precision, x, n_in), c_vector(precision, n=n_out)
+    fn(px, py)
+    return y.astype(np.float64)
+
+
 def read_manifest(gen_dir: Path) -> dict:
     path = Path(gen_dir) / "manifest.json"
     if not path.is_file():
@@ -51,32 +77,24 @@ def read_manifest(gen_dir: Path) -> dict:
     return json.loads(path.read_text())
 
 
-def _make_command(gen_dir: Path, precision: str, cflags: str) -> tuple[list[str], Path]:
-    """(the make command of one precision's shared library, the library's path)."""
-    manifest = read_manifest(gen_dir)
-    if precision not in manifest["precisions"]:
-        raise CLibError(f"precision: {precision!r} was not generated in {gen_dir} "
-                        f"(have {sorted(manifest['precisions'])})")
-    cmd = ["make", "-s", "-C", str(gen_dir), f"PRECISION={precision}", f"CFLAGS={cflags}", "shared"]
-    return cmd, gen_dir / manifest["precisions"][precision]["library"]
-
-
-def build(gen_dir: Path, precision: str, cflags: str = "-O2") -> Path:
-    """Compile the shared library of one precision with the generated Makefile; returns its path."""
-    return PendingBuild(gen_dir, (precision,), cflags).result()[0]
-
-
 class PendingBuild:
-    """The shared libraries of several precisions compiling side by side: one make process per
-    precision, started here, with no Python thread waiting on them (the caller may fork while
-    they run). result() waits for all of them and returns the library paths."""
+    """The shared libraries of several precisions compiling side by side (the generated
+    Makefile, with cflags): one make process per precision, started here, with no Python thread waiting on
+    them (the caller may fork while they run). result() waits for all of them and returns the
+    library paths."""
 
     def __init__(self, gen_dir: Path, precisions, cflags: str = "-O2"):
         self.gen_dir = Path(gen_dir)
+        manifest = read_manifest(self.gen_dir)
         self._jobs = []
         for precision in precisions:
-            cmd, library = _make_command(self.gen_dir, precision, cflags)
+            if precision not in manifest["precisions"]:
+                raise CLibError(f"precision: {precision!r} was not generated in {gen_dir} "
+                                f"(have {sorted(manifest['precisions'])})")
+            cmd = ["make", "-s", "-C", str(self.gen_dir), f"PRECISION={precision}",
+                   f"CFLAGS={cflags}", "shared"]
             proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            library = self.gen_dir / manifest["precisions"][precision]["library"]
             self._jobs.append((precision, proc, library))
 
     def result(self) -> list[Path]:
@@ -85,11 +103,6 @@ class PendingBuild:
             if proc.returncode != 0:
                 raise CLibError(f"building {self.gen_dir} ({precision}) failed:\n{stdout}{stderr}")
         return [library for _, _, library in self._jobs]
-
-
-def build_all(gen_dir: Path, precisions) -> list[Path]:
-    """build() of several precisions side by side (their build folders are separate)."""
-    return PendingBuild(gen_dir, precisions).result()
 
 
 class Library:
@@ -105,21 +118,16 @@ class Library:
         self.precision = precision
         self.manifest = read_manifest(self.gen_dir)
         self.prefix = self.manifest["prefix"]
-        path = build(self.gen_dir, precision, cflags) if build_first else \
-            self.gen_dir / self.manifest["precisions"][precision]["library"]
-        self._lib = load_library(path)
+        if build_first:
+            PendingBuild(self.gen_dir, (precision,), cflags).result()
+        self._lib = load_library(self.gen_dir / self.manifest["precisions"][precision]["library"])
         self._real = CTYPES[precision]
         self._dtype = DTYPES[precision]
+        self._where = (f"the {precision} library of {self.prefix} (stale build or wrong "
+                       "prefix?)")
         self._check_sizes()
         self.functions = {f["name"]: f for f in self.manifest["functions"]}
         self._entry = {name: self._declare(f) for name, f in self.functions.items()}
-
-    def _symbol(self, name: str):
-        try:
-            return getattr(self._lib, name)
-        except AttributeError:
-            raise CLibError(f"{name}: symbol missing from the {self.precision} library of "
-                            f"{self.prefix} (stale build or wrong prefix?)") from None
 
     def _check_sizes(self) -> None:
         expected = self.manifest["precisions"][self.precision]["real_size"]
@@ -128,18 +136,14 @@ class Library:
                   (f"{self.prefix}_model_casadi_int_size", self.manifest["casadi_int"]["size"]),
                   (f"{self.prefix}_n_theta", len(self.manifest["theta"]))]
         for symbol, want in checks:
-            fn = self._symbol(symbol)
-            fn.restype, fn.argtypes = ctypes.c_int, []
-            got = fn()
+            got = declare(self._lib, symbol, ctypes.c_int, [], self._where)()
             if got != want:
                 raise CLibError(f"{symbol}() = {got}, manifest says {want}: library and manifest disagree")
 
     def _declare(self, f: dict):
-        fn = self._symbol(f["c_symbol"])
-        ptr = ctypes.POINTER(self._real)
-        fn.argtypes = [ptr] * (len(f["inputs"]) + len(f["outputs"]))
-        fn.restype = ctypes.c_int
-        return fn
+        return declare(self._lib, f["c_symbol"], ctypes.c_int,
+                       [ctypes.POINTER(self._real)] * (len(f["inputs"]) + len(f["outputs"])),
+                       self._where)
 
     @property
     def theta_nominal(self) -> np.ndarray:
@@ -157,12 +161,9 @@ class Library:
 
     def map_vector(self, function: str, x, n_out: int) -> np.ndarray:
         """Call ``<prefix>_<function>(const real *x, real *y)`` (allocation, thrust maps): y."""
-        fn = self._symbol(f"{self.prefix}_{function}")
-        fn.argtypes = [ctypes.POINTER(self._real)] * 2
-        arr = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1), dtype=self._dtype)
-        out = np.zeros(n_out, dtype=self._dtype)
-        fn(arr.ctypes.data_as(ctypes.POINTER(self._real)), out.ctypes.data_as(ctypes.POINTER(self._real)))
-        return out.astype(np.float64)
+        fn = declare(self._lib, f"{self.prefix}_{function}", ctypes.c_int,
+                     [ctypes.POINTER(self._real)] * 2, self._where)
+        return call_map(fn, self.precision, x, n_out)
 
     def bind(self, name: str) -> "BoundFunction":
         """A low-overhead callable of one function (see BoundFunction)."""
@@ -171,8 +172,7 @@ class Library:
         return BoundFunction(self, name)
 
     def call(self, name: str, **inputs) -> dict[str, np.ndarray]:
-        if name not in self.functions:
-            raise CLibError(f"function: {name!r} is not in the manifest (have {sorted(self.functions)})")
+        bound = self.bind(name)
         f = self.functions[name]
         known = {p["name"] for p in f["inputs"]}
         unknown = set(inputs) - known
@@ -190,7 +190,7 @@ class Library:
             if arr.size != want:
                 raise CLibError(f"{name}: input {p['name']!r} must have {want} elements (got {arr.size})")
             given[p["name"]] = arr
-        outs = BoundFunction(self, name)(**given)
+        outs = bound(**given)
         return {p["name"]: a.astype(np.float64) for p, a in zip(f["outputs"], outs)}
 
 

@@ -1,7 +1,6 @@
-"""Monte-Carlo campaign: the mission of the C loop over sampled plants, noise and currents
-(docs/robustness.md). The controller starts from the nominal estimates and adapts. Runs go to the
-local cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same work
-function either way.
+"""Monte-Carlo campaign of the mission (docs/robustness.md, "Monte-Carlo campaign"). Runs go to
+the local cores (a process pool) or, with `dask_address`, to a Dask distributed cluster: the same
+work function either way.
 """
 
 from __future__ import annotations
@@ -16,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.bindings.clib import read_manifest
 from codegen.facts import DOF_NAMES
 from codegen.sim.plots import pyplot, save
 
@@ -120,8 +120,7 @@ def run_campaign(gen_dir: Path, cfg: CampaignConfig, dask_address: str | None = 
                  workers: int | None = None, progress=None) -> list[Run]:
     """Run every sampled mission, locally in parallel or on a Dask cluster."""
     gen_dir = str(Path(gen_dir).resolve())
-    manifest = json.loads((Path(gen_dir) / "manifest.json").read_text())
-    runs = sample_runs(manifest, cfg)
+    runs = sample_runs(read_manifest(Path(gen_dir)), cfg)
     done = map_chunks(partial(_run_many, gen_dir, cfg), runs, dask_address, workers, progress)
     return sorted(done, key=lambda r: r.index)
 

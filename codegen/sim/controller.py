@@ -1,18 +1,10 @@
-"""The controller interface of `uvac compare`: every law flies the same tick around the same plant.
-
-Only the law differs. The tick, in the embedded loop's order (c_runtime/src/uvac_loop.c; step by
-step in docs/compare.md, "What is shared"): the measurement (the SIL plant's sensors,
-codegen/sim/plant.py), the reference model (9) started at the set-point, the **law** (a body
-wrench tau [N, N m] from the measurement and x_r, x_r', x_r'', told whether the previous tick
-saturated, for anti-windup), allocation (22), saturation and the clamped command inversion of the
-loop library, then the SIL plant of c_runtime/src/uvac_sil.c (``plant_step`` per sub-step).
+"""The controller interface of `uvac compare`: every law flies the same tick around the same
+plant, only the law differs (the tick step by step: docs/compare.md, "What is shared").
 
 The closed loop is the simulator's one Python loop (codegen/sim/simulator.py ``fly``) and its log
 row (``Simulator.row``: the layout of the C loop's ``sil_run``), so the results, metrics and plots
-of the C loop apply unchanged. :class:`PaperLaw`, the paper's law on this interface, reproduces
-the C loop's run: the interface shares everything but the law. Not part of it: the C loop's input
-checks and safe output (a law whose wrench is not finite ends the run, as a diverging plant ends
-``sil_run``).
+of the C loop apply unchanged. Not part of the interface: the C loop's input checks and safe
+output (a law whose wrench is not finite ends the run, as a diverging plant ends ``sil_run``).
 """
 
 from __future__ import annotations
@@ -24,11 +16,9 @@ import numpy as np
 from codegen.errors import InputError
 from codegen.facts import DOF_NAMES, FLAG_RECOVERED, FLAG_SATURATED
 from codegen.sim.plant import CPlant, Measurements, seed_state
-from codegen.sim.results import SimConfig, SimResult, tracking_error
+from codegen.sim.results import SimConfig, SimResult, result_from_log, tracking_error
 from codegen.sim.scenarios import Scenario
 from codegen.sim.simulator import Simulator, fly
-
-__all__ = ["Law", "VehicleModel", "PaperLaw", "LawRunner", "LawTick"]
 
 
 class VehicleModel:
@@ -88,7 +78,7 @@ class Law:
         self.gains = {**self.GAINS, **gains}
 
     def reset(self, model: VehicleModel, adaptive: bool = True) -> None:
-        self.model = model
+        self.model, self.adaptive = model, adaptive
         self.theta_hat = model.theta_b_hat.copy()
 
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited: bool) -> np.ndarray:
@@ -116,10 +106,6 @@ class PaperLaw(Law):
         self.lower = np.array([p["lower"] for p in control["theta_b"]])
         self.upper = np.array([p["upper"] for p in control["theta_b"]])
         self.gains = {k: control[k] for k in ("r", "q1", "q2", "K_theta")}
-
-    def reset(self, model, adaptive=True):
-        super().reset(model)
-        self.adaptive = adaptive
 
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited):
         tau, _sigma, _sigma_q, _e, rate = self._step(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot,
@@ -183,28 +169,23 @@ class LawRunner:
         self.n_max = np.array([t["model"]["n_max"] for t in thrusters], float)
         self.controlled = [DOF_NAMES.index(d) for d in man["allocation"]["controlled_dofs"]]
 
-    def run(self, law: Law, scenario: Scenario, cfg: SimConfig, theta_true=None,
-            theta_b_hat=None, progress=None) -> SimResult:
-        """Fly ``law`` on the scenario. The law's model is ``theta_b_hat`` (default: the
-        simulator's estimate at cfg.param_error, the same for every law); the plant has the spec's
-        parameters or ``theta_true``. cfg.current, thruster dynamics, delay, noise, seed as in the
-        simulator; cfg.control_period must be the generated one."""
+    def run(self, law: Law, scenario: Scenario, cfg: SimConfig, progress=None) -> SimResult:
+        """Fly ``law`` on the scenario. The law's model is the simulator's estimate at
+        cfg.param_error (the same for every law); the plant, cfg.current, thruster dynamics, delay,
+        noise, seed as in the simulator; cfg.control_period must be the generated one."""
         T = self.period
         if cfg.control_period not in (None, T):
             raise InputError(f"control period: the laws run at the generated {T} s")
-        n_sub = int(round(T / cfg.plant_step))
-        if n_sub < 1 or abs(n_sub * cfg.plant_step - T) > 1e-12:
-            raise InputError(f"control period {T} s must be a multiple of the plant step {cfg.plant_step} s")
+        n_sub = self.sim.substeps(cfg.plant_step)
         setpoints = self.sim.setpoints(scenario, cfg.duration)
         realism = self.sim.realism(cfg)
-        theta = self.sim.theta if theta_true is None else np.asarray(theta_true, float)
+        theta = self.sim.theta if cfg.plant_theta is None else np.asarray(cfg.plant_theta, float)
         theta_b = self.sim.P @ theta
-        hat = self.sim.initial_estimate(cfg) if theta_b_hat is None else np.asarray(theta_b_hat, float)
-        law.reset(VehicleModel(self.lib, hat), cfg.adaptive)
+        law.reset(VehicleModel(self.lib, self.sim.initial_estimate(cfg)), cfg.adaptive)
         eta0 = setpoints[0] + np.asarray(cfg.initial_error, float)
         plant = CPlant(self.loop, self.loop.plant(eta0, np.asarray(cfg.current, float), theta,
                                                   theta_b, thrusters=realism["thrusters"]))
         sensors = Measurements(realism["delay"], realism["noise"], seed_state(realism["seed"]))
         rows = fly(LawTick(self, law), plant, sensors, setpoints, n_sub, T, self.sim.row(theta_b),
                    progress)
-        return self.sim.result(np.array(rows))
+        return result_from_log(np.array(rows), self.lib.manifest)

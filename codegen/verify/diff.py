@@ -1,12 +1,6 @@
 """`uvac diff OLD NEW`: what a regeneration changes, numerically, with a verdict for CI
-(docs/selftest.md, "uvac diff": the inputs, the rounding bound and the verdicts).
-
-Inputs: rung 1's samples (:func:`codegen.verify.samples.sample_inputs`) around OLD's nominal
-parameters; even samples leave the parameter inputs (theta, theta_hat, theta_b) to each
-folder's own nominal values (a changed coefficient shows), odd samples pass the same perturbed
-ones to both (a changed formula shows where the nominal values agree). A difference is
-*rounding* within the rung-1 bound of the function and precision, the bound each side is
-verified to. The manifests: :mod:`codegen.verify.manifest_diff`.
+(docs/selftest.md, "uvac diff": the inputs, even and odd samples, the rounding bound and the
+verdicts). The manifests: :mod:`codegen.verify.manifest_diff`.
 """
 
 from __future__ import annotations
@@ -19,8 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from codegen.bindings.clib import Library, read_manifest
-from codegen.verify.functions import NORM_FLOOR, bound
-from codegen.verify.samples import controller_samples, sample_control_inputs, sample_inputs
+from codegen.export.generate import render, write_files
+from codegen.verify.functions import ErrorStat, bound
+from codegen.verify.samples import controller_samples, sample_pairs
 from codegen.verify.manifest_diff import manifest_changes, signature
 
 PARAMETER_INPUTS = ("theta", "theta_hat", "theta_b")
@@ -28,12 +23,12 @@ EQUIVALENT, CHANGED, INCOMPATIBLE = "equivalent", "changed", "incompatible"
 
 
 @dataclass
-class OutputDiff:
-    function: str
-    output: str
-    precision: str
-    max_abs: float = 0.0
-    max_rel: float = 0.0
+class OutputDiff(ErrorStat):
+    """The worst difference of NEW's output from OLD's, as rung 1 measures the C's from the
+    oracle's (add(new, old); a NaN is the worst difference)."""
+    function: str = ""
+    output: str = ""
+    precision: str = ""
 
     @property
     def bound(self) -> float:
@@ -41,13 +36,7 @@ class OutputDiff:
 
     @property
     def changed(self) -> bool:
-        return not self.max_rel <= self.bound       # NaN counts as a change
-
-    def add(self, new: np.ndarray, old: np.ndarray) -> None:
-        d = float(np.linalg.norm(np.ravel(new) - np.ravel(old)))
-        self.max_abs = max(self.max_abs, d)
-        rel = d / max(float(np.linalg.norm(np.ravel(old))), NORM_FLOOR)
-        self.max_rel = rel if not rel <= self.max_rel else self.max_rel
+        return not self.max_rel <= self.bound
 
 
 @dataclass
@@ -117,20 +106,6 @@ class DiffReport:
         return "\n".join(lines)
 
 
-def _inputs(rng, samples: int, man: dict) -> list[tuple[dict, dict]]:
-    """(model inputs, controller inputs) per sample, from OLD's nominal parameters."""
-    names = [p["name"] for p in man["theta"]]
-    nominal = np.array([p["nominal"] for p in man["theta"]])
-    base = (man.get("control") or {}).get("theta_b", [])
-    theta_b, scale = (np.array([p[k] for p in base]) for k in ("nominal", "scale"))
-    out = []
-    for x in sample_inputs(rng, samples, nominal, names):
-        xc = {**x, **sample_control_inputs(rng, x, theta_b, man["control"].get("attitude", "euler"),
-                                           scale)} if man.get("control") else x
-        out.append((x, xc))
-    return out
-
-
 def _call(lib, f: dict, xin: dict, nominal: bool) -> dict:
     return lib.call(f["name"], **{p["name"]: xin[p["name"]] for p in f["inputs"]
                                   if not (nominal and p["name"] in PARAMETER_INPUTS)})
@@ -140,7 +115,8 @@ def _compare_functions(report: DiffReport, libs: dict, common: list[dict], sampl
                        manifest: dict) -> None:
     for precision, (old, new) in libs.items():
         for f in common:
-            stats = {p["name"]: OutputDiff(f["name"], p["name"], precision) for p in f["outputs"]}
+            stats = {p["name"]: OutputDiff(function=f["name"], output=p["name"],
+                                           precision=precision) for p in f["outputs"]}
             for k, (x, xc) in enumerate(samples):
                 xin = xc if controller_samples(f["name"], manifest) else x
                 a, b = _call(old, f, xin, k % 2 == 0), _call(new, f, xin, k % 2 == 0)
@@ -160,7 +136,7 @@ def _compare_allocation(report: DiffReport, libs: dict, man: dict, rng) -> None:
              "command_to_thrust": ("f", [rng.uniform(-1, 1, m) * n_max for _ in range(50)])}
     for precision, (old, new) in libs.items():
         for fn, (out, xs) in cases.items():
-            st = OutputDiff(fn, out, precision)
+            st = OutputDiff(function=fn, output=out, precision=precision)
             for x in xs:
                 st.add(new.map_vector(fn, x, m), old.map_vector(fn, x, m))
             report.outputs.append(st)
@@ -184,7 +160,7 @@ def compare(old_dir: Path, new_dir: Path, samples: int = 64, seed: int = 0,
     common = [fo[n] for n in fo if n in fnew and n not in report.signature_changed]
     libs = {p: (Library(old_dir, p), Library(new_dir, p)) for p in common_p}
     rng = np.random.default_rng(seed)
-    _compare_functions(report, libs, common, _inputs(rng, samples, mo), mo)
+    _compare_functions(report, libs, common, list(sample_pairs(rng, samples, mo)), mo)
     if [t["name"] for t in mo["allocation"]["thrusters"]] == \
             [t["name"] for t in mn["allocation"]["thrusters"]]:
         _compare_allocation(report, libs, mo, rng)
@@ -193,8 +169,6 @@ def compare(old_dir: Path, new_dir: Path, samples: int = 64, seed: int = 0,
 
 def golden_verdict(spec, gen_dir: Path, samples: int = 32) -> str:
     """`uvac diff`'s verdict between a committed folder and a fresh regeneration of its spec."""
-    from codegen.export.generate import render, write_files
-
     with tempfile.TemporaryDirectory(prefix="uvac-golden-") as tmp:
         fresh = Path(tmp) / spec.name
         write_files(render(spec), fresh)
