@@ -13,7 +13,9 @@ The draw is a spec file's dict: it goes through ``parse_spec`` like a user's fil
 from __future__ import annotations
 
 import math
+import shutil
 import subprocess
+import time
 import traceback
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -262,30 +264,41 @@ def drawn_specs(n: int) -> list[dict]:
     return out
 
 
-def _case(job) -> tuple[str, str | None]:
-    """(name, None) when the spec flies, else (name, what failed): a worker's task."""
+def _case(job) -> tuple[str, str | None, float]:
+    """(name, None or what failed, seconds): a worker's task. A spec that flies leaves its
+    spec file only (its folder is removed: a fuzz run of 500 would fill the disk)."""
     data, folder = job
+    start = time.monotonic()
     try:
         through_the_pipeline(accepted(data), Path(folder))
-        return data["vehicle"]["name"], None
+        shutil.rmtree(folder, ignore_errors=True)
+        return data["vehicle"]["name"], None, time.monotonic() - start
     except Exception:   # noqa: BLE001 - every failure is reported with its spec
-        return data["vehicle"]["name"], traceback.format_exc(limit=4)
+        return data["vehicle"]["name"], traceback.format_exc(limit=4), time.monotonic() - start
 
 
 def fly_all(specs: list[dict], root: Path, workers: int = 2) -> list[str]:
     """Each spec through the pipeline in its own folder under root, `workers` at a time; the
     failures, each with the path of its spec file (kept under root to reproduce it with
-    `uvac verify FILE`)."""
+    `uvac verify FILE`). root/flights.log gets a line per spec as it lands (name, thrusters,
+    seconds, ok or FAIL), so a long run can be followed and an interrupted one still counts."""
     from codegen.spec import dump_toml
 
-    jobs = []
+    jobs, thrusters = [], {}
     for data in specs:
         name = data["vehicle"]["name"]
         (root / f"{name}.toml").write_text(dump_toml(data))
         jobs.append((data, str(root / name)))
-    with ProcessPoolExecutor(workers) as pool:
-        results = list(pool.map(_case, jobs))
-    return [f"{root / name}.toml: {error}" for name, error in results if error]
+        thrusters[name] = len(data["thrusters"])
+    failures = []
+    with ProcessPoolExecutor(workers) as pool, open(root / "flights.log", "a") as log:
+        for name, error, seconds in pool.map(_case, jobs):
+            log.write(f"{name} {thrusters[name]:2d} thrusters {seconds:6.1f} s "
+                      f"{'FAIL' if error else 'ok'}\n")
+            log.flush()
+            if error:
+                failures.append(f"{root / name}.toml: {error}")
+    return failures
 
 
 def auv5(model: dict, name: str = "auv5") -> dict:
