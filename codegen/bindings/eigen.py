@@ -1,16 +1,11 @@
 """The Eigen harness (c_runtime/eigen/): an independent C++ re-implementation of the tick,
 templated on the scalar (double, float, and the fixed-point Q64 / Q32 of fixed_point.hpp).
 
-eigen_build.py builds it per generated folder; this module wraps it with ctypes:
-
-* :class:`EigenTick` -- one loop instance of one scalar: ``step(eta, nu, x_d) -> dict``,
-  ``state()``, ``ranges()`` (min / max per signal), ``overflows()``;
-* :func:`replay` -- a recorded sequence of measurements and set points through a fresh instance
-  (the batch runs inside C), the same keys as :func:`codegen.oracle.replay`.
-
-The loop config takes the keys of :data:`codegen.facts.LOOP_CONFIG_DEFAULTS`. A pose (eta,
-x_d, x_r) has ``EigenTick.pose`` numbers: 6 [p; phi theta psi], or 7 [p; q] for a folder
-generated with ``attitude = "quaternion"`` (c_runtime/eigen/uvac_tick_quaternion.hpp).
+eigen_build.py builds it per generated folder; this module wraps it with ctypes
+(:class:`EigenTick`, :func:`replay`). The loop config takes the keys of
+:data:`codegen.facts.LOOP_CONFIG_DEFAULTS`. A pose (eta, x_d, x_r) has ``EigenTick.pose``
+numbers: 6 [p; phi theta psi], or 7 [p; q] for a folder generated with ``attitude =
+"quaternion"`` (c_runtime/eigen/uvac_tick_quaternion.hpp).
 """
 
 from __future__ import annotations
@@ -21,7 +16,7 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from codegen.bindings.clib import read_manifest
+from codegen.bindings.clib import declare, read_manifest
 from codegen.bindings.eigen_build import available, build, has_fixed_point  # noqa: F401
 from codegen.errors import CLibError, EigenUnavailable
 from codegen.facts import ANTI_WINDUPS, LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG, SAFE_OUTPUTS
@@ -63,27 +58,15 @@ _PER_SCALAR = [
 ]
 
 
-def _declare(lib, symbol: str, restype, argtypes):
-    fn = getattr(lib, symbol)
-    fn.restype, fn.argtypes = restype, argtypes
-    return fn
-
-
 def _ptr(arr: np.ndarray):
     return arr.ctypes.data_as(_PD)
 
 
 class EigenTick:
-    """One instance of the Eigen tick of a generated vehicle, in one scalar.
-
-    Parameters
-    ----------
-    gen_dir : folder written by ``uvac generate`` (with a [control] table)
-    scalar : "double", "float", "q64" or "q32" (the last two need fixed_point.hpp)
-    config : loop config, keys of :data:`DEFAULT_CONFIG`
-
-    All values cross the interface as float64; the harness converts them to its scalar.
-    """
+    """One instance of the Eigen tick of a folder written by ``uvac generate`` (with a [control]
+    table), in one scalar: "double", "float", "q64" or "q32" (the last two need fixed_point.hpp);
+    ``config``: loop config, keys of :data:`DEFAULT_CONFIG`. All values cross the interface as
+    float64; the harness converts them to its scalar."""
 
     def __init__(self, gen_dir: Path, scalar: str = "double",
                  config: Optional[Mapping] = None):
@@ -94,7 +77,7 @@ class EigenTick:
         self.manifest = read_manifest(self.gen_dir)
         self._lib = lib = ctypes.CDLL(str(build(self.gen_dir, require=(scalar,))))
         for symbol, res, args in _COMMON:
-            _declare(lib, symbol, res, args)
+            declare(lib, symbol, res, args, "the Eigen harness")
         if not lib.uvac_eigen_has_scalar(scalar.encode()):
             raise EigenUnavailable(f"scalar {scalar!r} is not compiled into the harness "
                                    "(fixed_point.hpp missing from c_runtime/eigen/)")
@@ -107,7 +90,8 @@ class EigenTick:
         if self.n_b != len(self.manifest["control"]["theta_b"]) or \
                 self.m != len(self.manifest["allocation"]["thrusters"]):
             raise CLibError("Eigen harness sizes disagree with the manifest (stale build?)")
-        self._fn = {name: _declare(lib, f"uvac_eigen_{name}_{scalar}", res, args)
+        self._fn = {name: declare(lib, f"uvac_eigen_{name}_{scalar}", res, args,
+                                  "the Eigen harness")
                     for name, res, args in _PER_SCALAR}
         self._h = self._fn["create"]()
         if not self._h:

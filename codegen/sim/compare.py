@@ -1,11 +1,7 @@
 """`uvac compare`: the paper's law against the laws people fly today, on the same missions
-(the runs, conditions and laws: docs/compare.md).
-
-Every law flies the controller interface of codegen/sim/controller.py with the gains frozen by
-codegen/sim/tuning.py; the paper's law is its generated C loop (tuned weights, generated into the
-output folder), adaptive and with adaptation off. Every law gets the same wrong model (the
-simulator's sign pattern, seed 0). Campaign mode: N sampled plants per law
-(codegen/sim/campaign.py's sampling and local / Dask back end), percentiles.
+(the runs, conditions, laws and campaign mode: docs/compare.md). Every law flies the controller
+interface of codegen/sim/controller.py with the gains frozen by codegen/sim/tuning.py and the
+same wrong model (the simulator's sign pattern, seed 0); the paper's law is its generated C loop.
 """
 
 from __future__ import annotations
@@ -17,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from codegen.bindings.clib import read_manifest
 from codegen.sim.baselines import BASELINES
 from codegen.sim.campaign import map_chunks, run_metrics, sample_runs
 from codegen.sim.controller import LawRunner, PaperLaw
@@ -79,17 +76,9 @@ def contenders(spec, gen_dir: Path, out_dir: Path, tuned: dict | None = None) ->
     return Contenders(Path(gen_dir), paper_dir, gains, source)
 
 
-def config(condition: str, run: str, duration_scale: float = 1.0, **realism) -> SimConfig:
-    error, current = CONDITIONS[condition]
-    _, duration, offset = RUNS[run]
-    return SimConfig(duration=duration * duration_scale, param_error=error,
-                     current=np.array(current, float), initial_error=offset, **realism)
-
-
-def fly(c: Contenders, law: str, run: str, cfg: SimConfig):
+def fly(c: Contenders, law: str, scenario, cfg: SimConfig):
     """One run of one law (the paper's in its C loop)."""
     runner = c.runner(law)
-    scenario = SCENARIOS[RUNS[run][0]]
     if law.startswith("paper"):
         cfg.adaptive = law == "paper"
         return runner.sim.run(scenario, cfg, engine="c")
@@ -100,12 +89,15 @@ def run_matrix(c: Contenders, duration_scale: float = 1.0, realism: dict | None 
                progress=None) -> dict:
     """{(run, condition, law): (RunSummary, SimResult)} over RUNS x CONDITIONS x LAWS."""
     out = {}
-    for run in RUNS:
-        for condition in CONDITIONS:
+    for run, (scenario, duration, offset) in RUNS.items():
+        for condition, (error, current) in CONDITIONS.items():
             for law in LAWS:
                 if progress:
                     progress(run, condition, law)
-                r = fly(c, law, run, config(condition, run, duration_scale, **(realism or {})))
+                cfg = SimConfig(duration=duration * duration_scale, param_error=error,
+                                current=np.array(current, float), initial_error=offset,
+                                **(realism or {}))
+                r = fly(c, law, SCENARIOS[scenario], cfg)
                 summary = RunSummary.of(LABELS[law], r, c.runner("ardusub").period)
                 out[(run, condition, law)] = (summary, r)
     return out
@@ -117,8 +109,7 @@ def table(results: dict, vehicle: str, duration_scale: float = 1.0) -> str:
     head = (["condition", "law", "RMS ‖e‖"] + [f"RMS {d}" for d in dofs]
             + ["energy [N s]", "max thrust [N]", "saturated [s]"])
     lines = [f"# `uvac compare {vehicle}`", ""]
-    for run in RUNS:
-        name, duration, offset = RUNS[run]
+    for run, (_, duration, offset) in RUNS.items():
         duration *= duration_scale
         what = (f"the {duration:g} s main mission" if run == "mission" else
                 f"{duration:g} s of station keeping from an offset of {offset.tolist()} m, rad")
@@ -170,9 +161,8 @@ def _campaign_chunk(gen_dir: str, paper_dir: str, law: str, gains: dict, cfg, ru
     for run in runs:
         sim_cfg = SimConfig(duration=cfg.duration, current=np.array(run.current), seed=run.seed,
                             noise=tuple(cfg.noise), thrust_lag=cfg.thrust_lag, delay=cfg.delay,
-                            adaptive=law != "paper, no adaptation")
-        r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg, theta_true=run.theta,
-                       theta_b_hat=runner.sim.theta_b)
+                            adaptive=law != "paper, no adaptation", plant_theta=run.theta)
+        r = runner.run(c.make(law, runner), SCENARIOS["mission"], sim_cfg)   # model: nominal
         metrics = run_metrics(r, runner.period, cfg.duration)
         metrics["complete"] = len(r.t) == int(round(cfg.duration / runner.period)) + 1
         out.append((run.index, metrics))
@@ -182,8 +172,6 @@ def _campaign_chunk(gen_dir: str, paper_dir: str, law: str, gains: dict, cfg, ru
 def run_campaign(c: Contenders, cfg, dask_address=None, workers=None, progress=None) -> dict:
     """{law: [metrics per sampled run]}: every law on the same sampled plants, currents and
     noise seeds (codegen/sim/campaign.py's sampling), controllers starting from the nominal model."""
-    from codegen.bindings.clib import read_manifest
-
     runs = sample_runs(read_manifest(c.gen_dir), cfg)
     out = {}
     for law in LAWS:

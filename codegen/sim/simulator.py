@@ -1,16 +1,9 @@
 """Closed-loop missions: the embedded loop against a plant, in C or in Python; one loop for both
-(docs/simulation.md, "Engines"). The plant: the generated plant dynamics with the true (spec)
-parameters, RK4 with a fixed step, thrust f = F(n) of the commands, tau = B f held over the tick.
-
-- engine "c": the embedded loop (c_runtime/src/uvac_loop.c) and the SIL plant, batch inside C;
-- engine "python": the oracle's tick (codegen/oracle/) around the plant's mirror
-  (codegen/sim/plant.py), flown by :func:`fly`, the one Python closed loop (the laws of
-  `uvac compare` fly it too, codegen/sim/controller.py);
-- control period 0 (python only): the law, reference model and adaptation run continuously
-  inside the integrator with ideal actuators, where the paper's dV/dt = -L holds exactly.
-
-The same mission, integrator, step and period in each, so their logs agree. Both attitudes fly
-in every engine (a quaternion folder's log: :func:`codegen.sim.results.result_from_log`).
+(the engines: docs/simulation.md, "Engines"; the continuous law of control period 0: "uvac
+simulate"). The python engine flies the oracle's tick around the plant's mirror
+(codegen/sim/plant.py) by :func:`fly`, the one Python closed loop (the laws of `uvac compare` fly
+it too, codegen/sim/controller.py). The same mission, integrator, step and period in each, so
+their logs agree; both attitudes fly in every engine.
 """
 
 from __future__ import annotations
@@ -44,7 +37,6 @@ class Simulator:
         self.theta = np.array([p["nominal"] for p in man["theta"]])
         self.theta_b = np.array([p["nominal"] for p in self.control["theta_b"]])
         self.P = np.array(self.control["P"], float)
-        self.base_names = [p["name"] for p in self.control["theta_b"]]
         self.adapted_mask = np.array([p["gamma"] > 0 for p in self.control["theta_b"]])
         self.quaternion = self.control.get("attitude", "euler") == "quaternion"
         self.lyapunov = self.lib.bind("lyapunov")
@@ -69,14 +61,13 @@ class Simulator:
 
     def run(self, scenario: Scenario, cfg: SimConfig, engine: str | None = None,
             progress=None) -> SimResult:
-        """Run a mission in an engine of the module docstring: "c" by default, "python" for the
-        continuous law (control period 0)."""
+        """Run a mission in an engine (docs/simulation.md, "Engines"): "c" by default, "python"
+        for the continuous law (control period 0)."""
         period = self.control["period"] if cfg.control_period is None else cfg.control_period
         engine = engine or ("python" if period == 0 else "c")
         if engine not in ENGINES:
             raise InputError(f"engine: must be one of {ENGINES} (got {engine!r})")
-        h = cfg.plant_step
-        if not (h > 0 and cfg.duration > 0):
+        if not (cfg.plant_step > 0 and cfg.duration > 0):
             raise InputError("plant step and duration must be > 0")
         external = np.asarray(cfg.external, float)
         if external.shape != (6,) or not np.all(np.isfinite(external)):
@@ -91,10 +82,7 @@ class Simulator:
             raise InputError(f"control period {period} s: the generated code runs at "
                              f"{self.control['period']} s (change [control] period and regenerate, "
                              "or use 0 for the continuous law)")
-        n_sub = period / h
-        if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
-            raise InputError(f"control period {period} s must be a multiple of the plant step {h} s")
-        n_sub = int(round(n_sub))
+        n_sub = self.substeps(cfg.plant_step)
         setpoints = self.setpoints(scenario, cfg.duration)
         realism = self.realism(cfg)
         failure = self.failure_ticks(cfg.failure, period)
@@ -127,6 +115,14 @@ class Simulator:
                    self.row(self.P @ theta), progress)
         return self.result(np.array(rows), plant.stopped)
 
+    def substeps(self, h: float) -> int:
+        """Plant steps of h per tick of the generated control period."""
+        T = self.control["period"]
+        n_sub = T / h
+        if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
+            raise InputError(f"control period {T} s must be a multiple of the plant step {h} s")
+        return int(round(n_sub))
+
     def failure_ticks(self, failure, period: float):
         """(mask, start tick, end tick or None, silent) of a SimConfig failure (mask, start [s],
         end [s] or None[, silent]): the first tick at or after each time."""
@@ -158,7 +154,7 @@ class Simulator:
                 dyn[key] = [float(value)] * len(dyn[key])
         if not 0 <= int(cfg.delay) <= MAX_DELAY or int(cfg.delay) != cfg.delay:
             raise InputError(f"delay: must be a whole number of ticks in 0..{MAX_DELAY} (got {cfg.delay})")
-        noise = cfg.noise_std()
+        noise = np.repeat(np.asarray(cfg.noise, dtype=float), 3)   # the 12 of eta and nu
         if not (np.all(np.isfinite(noise)) and np.all(noise >= 0)):
             raise InputError(f"noise: std devs must be >= 0 (got {cfg.noise})")
         return {"thrusters": dyn, "delay": int(cfg.delay), "noise": noise, "seed": cfg.seed}
@@ -181,7 +177,7 @@ class Simulator:
         return row
 
     def result(self, rows: np.ndarray, stopped: str | None = None) -> SimResult:
-        result = result_from_log(rows, self.lib.manifest, self.base_names, self.adapted_mask)
+        result = result_from_log(rows, self.lib.manifest)
         result.stopped = stopped
         return result
 
@@ -189,7 +185,8 @@ class Simulator:
         """The law, reference model (9) and adaptation inside the integrator, ideal actuators."""
         if engine == "c":
             raise InputError("the continuous law (control period 0) runs in the python engine only")
-        if not cfg.ideal_sensors_and_thrusters:
+        if not (cfg.thrust_lag in (None, 0) and not cfg.rate_limit and not cfg.deadband
+                and cfg.delay == 0 and not any(cfg.noise)):
             raise InputError("the continuous law (control period 0) has ideal actuators and "
                              "sensors: thrust lag, rate limit, deadband, delay and noise need a "
                              "control period")
@@ -226,11 +223,10 @@ class Simulator:
             y = (k * h, *y[1:])   # time is a state: the stages see t + h/2 and t + h
             first["k1"], tau, state = rates(*y)
             first["y"] = y[1]
-            if k % cfg.log_every == 0:
-                V, L, V_e = (float(v[0]) for v in self.lyapunov(**state, theta_b=theta_b,
-                                                               theta_hat=y[5]))
-                e = self.tracking_error(y[1], y[3])
-                log.append((y[0], y[1], y[2], y[3], e, tau, V, L, V_e, y[5]))
+            V, L, V_e = (float(v[0]) for v in self.lyapunov(**state, theta_b=theta_b,
+                                                           theta_hat=y[5]))
+            e = self.tracking_error(y[1], y[3])
+            log.append((y[0], y[1], y[2], y[3], e, tau, V, L, V_e, y[5]))
             if k == steps:
                 break
             y = rk4(stage, y, h)
@@ -240,7 +236,7 @@ class Simulator:
                 break
             if progress and k % max(1, steps // 50) == 0:
                 progress(k * h, cfg.duration)
-        result = continuous_result(log, self.quaternion, self.base_names, self.adapted_mask)
+        result = continuous_result(log, self.control)
         result.stopped = stopped
         return result
 

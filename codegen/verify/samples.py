@@ -1,8 +1,6 @@
 """The adversarial inputs of rung 1 (codegen/verify/functions.py), the folder's reference vectors
-and `uvac diff`: model samples (attitudes anywhere, also far outside (-pi, pi], pitch within 1e-3
-rad of +-90 deg, zero states, large velocities and currents, parameter vectors perturbed around
-the nominal one with non-zero couplings, kept physical) and, per model sample, the controller's
-(poses of the folder's attitude, the reference near the pose, estimates +-50 %).
+and `uvac diff`: model samples and, per model sample, the controller's (docs/verification.md,
+"uvac verify", lists what they cover).
 """
 
 from __future__ import annotations
@@ -20,15 +18,22 @@ def controller_samples(fn: str, manifest: dict) -> bool:
     return fn not in oracle.FUNCTIONS and not (fn == "plant_dynamics" and attitude == "euler")
 
 
-def sample_pairs(rng, n: int, manifest: dict, spec_path, setup=None):
+def sample_pairs(rng, n: int, manifest: dict, spec_path=None, setup=None):
     """(model inputs, controller inputs) per sample, around the spec file's nominal parameters
-    (the controller's only with a [control] table, ``setup`` the oracle's)."""
+    (the controller's only with a [control] table, ``setup`` the oracle's), or without a spec
+    file around the manifest's own nominal values (`uvac diff`)."""
     names = [p["name"] for p in manifest["theta"]]
-    nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
+    if spec_path is not None:
+        nominal = oracle.theta_nominal(oracle.read_vehicle(spec_path), names)
+        control = (setup.theta_b_nominal, setup.attitude, setup.scale) if setup else None
+    else:
+        nominal = np.array([p["nominal"] for p in manifest["theta"]])
+        c = manifest.get("control")
+        base = (c or {}).get("theta_b", [])
+        control = c and (np.array([p["nominal"] for p in base]), c.get("attitude", "euler"),
+                         np.array([p["scale"] for p in base]))
     for x in sample_inputs(rng, n, nominal, names):
-        yield x, ({**x, **sample_control_inputs(rng, x, setup.theta_b_nominal, setup.attitude,
-                                                setup.scale)}
-                  if setup is not None else x)
+        yield x, {**x, **sample_control_inputs(rng, x, *control)} if control else x
 
 
 def _coupling_scale(names: list[str], nominal: np.ndarray) -> np.ndarray:
@@ -122,23 +127,36 @@ def sample_control_inputs(rng, x: dict, theta_b_nominal: np.ndarray, attitude: s
     Quaternion: any attitude (a quarter of the samples at pitch exactly +-90 deg), the reference
     within ~60 deg of it, either quaternion sign.
     """
-    if attitude == "quaternion":
-        return _quaternion_inputs(rng, x, theta_b_nominal, scale)
-    eta = x["eta"].copy()
-    if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
-        eta[4] = rng.uniform(-np.radians(80), np.radians(80))
-    x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
-    # plant_rk4's step: the attitude may turn by at most ~0.05 rad in it (h |omega| / cos(pitch)).
-    # A SIL step is a few ms at the rates a vehicle turns; 18 ms at 17 rad/s and 75 deg of pitch
-    # crosses +-90 deg at its stages (a roll of 4,659 rad after one step), which no arithmetic
-    # computes to 1e-12. No random draw: the other samples stay as they were
-    return {"eta": eta, "nu": x["nu"], "h": _short_step(x, max(abs(np.cos(eta[4])), 1e-3)), "x_r": x_r, "xr_dot": rng.normal(0, 0.5, 6),
-            "xr_ddot": rng.normal(0, 0.5, 6), "x_d": x_r + rng.normal(0, 3, 6),
+    quaternion = attitude == "quaternion"
+    if quaternion:
+        q = _unit(rng)
+        if rng.uniform() < 0.25:
+            q = oracle.euler_to_quat(rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * np.pi / 2,
+                                     rng.uniform(-np.pi, np.pi))
+        small = rng.normal(0, 0.3, 3)
+        half = np.linalg.norm(small) / 2
+        q_r = oracle.quat_mult(q, np.r_[np.cos(half), np.sin(half) * small / np.linalg.norm(small)])
+        q_r = q_r if rng.uniform() < 0.5 else -q_r
+        p = x["eta"][:3]
+        eta, x_r, cos_pitch = np.r_[p, q], np.r_[p + rng.normal(0, 1, 3), q_r], 1.0
+    else:
+        eta = x["eta"].copy()
+        if abs(np.cos(eta[4])) < np.cos(np.radians(80)):
+            eta[4] = rng.uniform(-np.radians(80), np.radians(80))
+        x_r = eta + np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.3, 3)]
+        cos_pitch = max(abs(np.cos(eta[4])), 1e-3)
+    # plant_rk4's step: _short_step (why: docs/verification.md, "Function comparison"). No random
+    # draw: the other samples stay as they were
+    return {"eta": eta, "nu": x["nu"], "h": _short_step(x, cos_pitch), "x_r": x_r,
+            "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
+            "x_d": np.r_[x_r[:3] + rng.normal(0, 3, 3), _unit(rng)] if quaternion
+            else x_r + rng.normal(0, 3, 6),
             "theta_hat": _around(rng, theta_b_nominal, scale),
             "theta_b": _around(rng, theta_b_nominal, scale),
             # the diagnostics' inputs, as control_step gives them (any values: V, L are plain
             # functions of them)
-            "e": np.r_[rng.normal(0, 1, 3), rng.uniform(-np.pi, np.pi, 3)],
+            "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3) if quaternion
+                       else rng.uniform(-np.pi, np.pi, 3)],
             "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
 
 
@@ -152,25 +170,3 @@ def _short_step(x: dict, cos_pitch: float) -> np.ndarray:
 def _unit(rng) -> np.ndarray:
     q = rng.normal(size=4)
     return q / np.linalg.norm(q)
-
-
-def _quaternion_inputs(rng, x: dict, theta_b_nominal: np.ndarray, scale) -> dict:
-    q = _unit(rng)
-    if rng.uniform() < 0.25:
-        q = oracle.euler_to_quat(rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * np.pi / 2,
-                                 rng.uniform(-np.pi, np.pi))
-    small = rng.normal(0, 0.3, 3)
-    q_r = oracle.quat_mult(q, np.r_[np.cos(np.linalg.norm(small) / 2),
-                                    np.sin(np.linalg.norm(small) / 2) * small / np.linalg.norm(small)])
-    q_r = q_r if rng.uniform() < 0.5 else -q_r
-    p = x["eta"][:3]
-    p_r = p + rng.normal(0, 1, 3)
-    return {"eta": np.r_[p, q], "nu": x["nu"], "h": _short_step(x, 1.0), "x_r": np.r_[p_r, q_r],
-            "xr_dot": rng.normal(0, 0.5, 6), "xr_ddot": rng.normal(0, 0.5, 6),
-            "x_d": np.r_[p_r + rng.normal(0, 3, 3), _unit(rng)],
-            "theta_hat": _around(rng, theta_b_nominal, scale),
-            "theta_b": _around(rng, theta_b_nominal, scale),
-            "e": np.r_[rng.normal(0, 1, 3), rng.normal(0, 0.5, 3)],
-            "sigma": rng.normal(0, 1, 6), "sigma_q": rng.normal(0, 1, 6)}
-
-

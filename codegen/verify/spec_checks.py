@@ -1,14 +1,6 @@
-"""Spec-level checks: the numbers the generator derived from the spec, against the oracle's.
-
-The oracle reads the spec file itself (:mod:`codegen.oracle.vehicle`, :mod:`codegen.oracle.setup`) and computes theta, the
-base map P and theta_b, the gains of (13), the adaptation scales and bounds, the reference model,
-the allocation matrices and the accuracy of the thrust inversion. Each is compared with what
-``manifest.json`` says and with the constants compiled into the generated C (double and float),
-and the manifest's own residuals are held to a bound. Manifest numbers the C uses that are not
-constants (t11, T12, K, Gamma, the period, the discretised reference model) are inlined in the
-generated functions and checked there, against the oracle evaluated with these spec-derived
-numbers (``codegen.verify``).
-"""
+"""Spec-level checks: the numbers the generator derived from the spec against the oracle's own
+reading of the spec file, in the manifest and in the C constants (docs/verification.md, "The
+witness starts from the spec" and "Where each number is checked")."""
 
 from __future__ import annotations
 
@@ -55,14 +47,8 @@ def _rel(got, want) -> float:
 
 
 def spec_checks(manifest: dict, spec_path, libs: dict) -> list[SpecCheck]:
-    """Every spec-level check of one generated folder.
-
-    Parameters
-    ----------
-    manifest : the folder's ``manifest.json``
-    spec_path : the spec file the oracle reads
-    libs : {precision: codegen.clib.Library} of the compiled folder
-    """
+    """Every spec-level check of one generated folder: its ``manifest.json``, the spec file the
+    oracle reads and {precision: codegen.bindings.clib.Library} of the compiled folder."""
     v = oracle.read_vehicle(spec_path)
     names = [p["name"] for p in manifest["theta"]]
     theta = oracle.theta_nominal(v, names)

@@ -1,10 +1,6 @@
 """Embedded targets: cross-build the loop for emulated Cortex-M cores, run it there
-(processor-in-the-loop on qemu), and measure its footprint and cost.
-
-Floating-point contraction policy: every build (host and target) uses -ffp-contract=off, so no
-fused multiply-add changes a result; with it the PIL outputs can match the host bit for bit, and
-what differs comes from the maths libraries (newlib vs glibc sinf/cosf/sqrtf, last-bit
-differences), bounded in ULP by the PIL test.
+(processor-in-the-loop on qemu), and measure its footprint and cost (docs/targets.md; "Builds"
+gives the contraction policy, -ffp-contract=off everywhere, that lets PIL match bit for bit).
 """
 
 from __future__ import annotations
@@ -19,6 +15,8 @@ import numpy as np
 
 from codegen.errors import TargetError
 from codegen.facts import RUNTIME_DIR
+from codegen.sim.simulator import Simulator
+from codegen.verify.eigen import mission
 
 TARGET_DIR = RUNTIME_DIR / "targets"
 COMMON_FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion",
@@ -264,9 +262,8 @@ def stage_instructions(output: str, factor: float) -> list[tuple[str, float, flo
 PIL_WINDOW = (2500, 3100)       # ticks of the mission replayed (25-31 s: a corner, saturation)
 PIL_FAULTS = {100: ("eta", 1, float("nan")), 200: ("eta", 4, np.radians(85.0)),
               300: ("x_d", 5, float("nan"))}  # tick in the window -> (input, index, value)
-# scaled-ULP bounds: |host - target| in ULPs of the largest output of the same group that tick.
-# Measured on all shipped vehicles: <= 1 (99.9-100 % of the values bit-identical; the rest are
-# last-bit differences of newlib's maths against glibc's, and their effect on the next ticks)
+# scaled-ULP bounds: |host - target| in ULPs of the largest output of the same group that tick
+# (measured: docs/targets.md, "PIL test")
 PIL_ULP_BOUND = {"double": 8, "float": 8}
 
 
@@ -274,9 +271,6 @@ def record_inputs(gen_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     """Inputs (ticks x (2 poses + 6): eta, nu, x_d) of a window of the host mission
     (:func:`codegen.verify.eigen.mission`), with faults injected, and the initial estimates;
     the same inputs are replayed on host and target."""
-    from codegen.sim.simulator import Simulator
-    from codegen.verify.eigen import mission
-
     sim = Simulator(gen_dir)
     _, meas, sps, config = mission(sim, PIL_WINDOW[1] * sim.control["period"])
     rows = np.column_stack([meas, sps])[PIL_WINDOW[0]:PIL_WINDOW[1]]
