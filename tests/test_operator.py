@@ -226,8 +226,9 @@ def test_the_auv30_mission_is_flagged_and_strict_fails(tmp_path, capsys):
     """The case of the issue: every command used to succeed while the loop saturated half the
     time. Now the mission warns, its summary says so and words the ratio from its own numbers,
     and --strict exits 1."""
-    out = tmp_path / "out"
-    status = main(["mission", str(AUV30), "--strict", "-o", str(out), "--gen", str(tmp_path / "gen")])
+    out, gen = tmp_path / "out", tmp_path / "gen"
+    gen.mkdir()     # --gen creates a missing folder only inside the working folder (docs/cli.md)
+    status = main(["mission", str(AUV30), "--strict", "-o", str(out), "--gen", str(gen)])
     err = capsys.readouterr().err
     assert status == 1 and "--strict" in err
     assert re.search(r"WARNING: adaptive run: thrusters saturated \d+% of the run", err)
