@@ -49,11 +49,11 @@ def function_vectors(manifest: dict, spec_path: Path):
     """({function: (input rows, output rows)}, bounds {precision: {function: bound}}, the
     oracle's ControllerSetup or None)."""
     checks, setup = function_oracles(manifest, spec_path)
-    rows = {f["name"]: ([], []) for f in function_layout(manifest)}
+    layout = function_layout(manifest)
+    rows = {f["name"]: ([], []) for f in layout}
     missing = sorted(set(rows) - set(checks))
     if missing:
         raise ValueError(f"no oracle for generated function(s) {missing}")
-    layout = function_layout(manifest)
 
     def add(to, f, xin) -> None:
         args = {p["name"]: xin[p["name"]] for p in f["inputs"]}
