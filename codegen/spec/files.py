@@ -14,6 +14,7 @@ import numpy as np
 
 from codegen.errors import SpecError
 from codegen.spec.control_table import _parse_control
+from codegen.spec.fly_table import _parse_fly, _parse_pwm
 from codegen.spec.physics import _check_rank, _m_rb
 from codegen.spec.readers import _check_keys, _fmt, _frozen, _hint, _is_list, _Problems, _table
 from codegen.spec.schema import _KEYS, _TABLES, DEFAULT_VEHICLE
@@ -76,9 +77,12 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
     for key, mt in (t or {}).items():
         mt = _table(p, t, key, f"thrust_models.{key}")
         models[key] = None if mt is None else _parse_thrust_model(p, key, mt)
-    thrusters, poses = [], None
+    thrusters, poses, pwm = [], None, []
     if "thrusters" in data:
         thrusters, poses = _parse_thrusters(p, data["thrusters"], models)
+        if _is_list(data["thrusters"]):
+            pwm = _parse_pwm(p, data["thrusters"])
+    fly = _parse_fly(p, top("fly"))
     dofs, weights = _parse_allocation(p, top("allocation"), len(thrusters))
     method, priority, epsilon = _parse_allocation_method(p, top("allocation"), dofs,
                                                          len(thrusters))
@@ -96,7 +100,7 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
         thrusters=tuple(thrusters), controlled_dofs=dofs, allocation_weights=_frozen(weights),
         data=_canonical(data), control=control, allocation_method=method,
         allocation_priority=_frozen(priority), allocation_epsilon=epsilon,
-        source=source if source is not None else dump_toml(data))
+        pwm=tuple(pwm), fly=fly, source=source if source is not None else dump_toml(data))
 
 
 def _vehicles_dir():

@@ -23,7 +23,7 @@ DEFAULT_ADAPT = ("mass", "damping", "restoring")          # adapted when `adapt`
 # Top-level tables, name -> required
 _TABLES = {"vehicle": True, "units": True, "rigid_body": True, "added_mass": True,
            "damping": True, "restoring": True, "thrust_models": True, "thrusters": True,
-           "allocation": False, "control": False}
+           "allocation": False, "control": False, "fly": False}
 
 # Optional keys of every thrust model: the command range and the thruster's dynamics (SIL plant)
 _DYNAMICS_KEYS = ("n_range", "time_constant", "rate_limit", "deadband")
@@ -38,11 +38,26 @@ _KEYS = {
     "restoring": (("rho", "g", "volume", "r_b"), ()),
     "polynomial": (("kind", "powers", "coefficients"), _DYNAMICS_KEYS),
     "quadratic": (("kind", "K"), _DYNAMICS_KEYS),
-    "thrusters": (("name", "position", "direction", "model"), ("thrust_min", "thrust_max")),
+    "thrusters": (("name", "position", "direction", "model"),
+                  ("thrust_min", "thrust_max", "pwm_min", "pwm_neutral", "pwm_max", "pwm_deadband",
+                   "reversed", "channel")),
     "allocation": ((), ("controlled_dofs", "weights", "method", "priority", "epsilon")),
+    "fly": ((), ("stale_periods", "esc_arming_hold", "state_rate", "gcs_system_id", "mode",
+                 "overrun_periods")),
     "control": (("period", "R", "q1", "q2", "omega", "zeta"),
                 ("adapt", "K_theta", "projection", "bounds_percent", "bounds", "attitude")),
 }
+
+# PWM of an ESC [us] (the BlueROV2's Basic ESC: 1100-1900, stopped at 1500 and within +-30 of it
+# (docs/fly.md)); RC_CHANNELS_OVERRIDE carries 18 channels; the [fly] table's defaults
+PWM_DEFAULTS = {"pwm_min": 1100.0, "pwm_neutral": 1500.0, "pwm_max": 1900.0, "pwm_deadband": 30.0}
+PWM_LIMITS = (500.0, 2500.0)     # us: any servo pulse; 0 and 65535 mean "release" and "ignore"
+MAX_CHANNELS = 18
+FLY_DEFAULTS = {"stale_periods": 5, "esc_arming_hold": 3.0, "state_rate": 50.0,
+                "gcs_system_id": 255, "mode": "MANUAL", "overrun_periods": 1.0}
+ARDUSUB_MODES = {"STABILIZE": 0, "ACRO": 1, "ALT_HOLD": 2, "AUTO": 3, "GUIDED": 4, "CIRCLE": 7,
+                 "SURFACE": 9, "POSHOLD": 16, "MANUAL": 19, "MOTOR_DETECT": 20,
+                 "SURFTRAK": 21}   # ArduSub/mode.h, Mode::Number
 
 _C_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")        # vehicle name: prefix of every C symbol
 _THRUSTER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")  # thruster name

@@ -129,6 +129,8 @@ class VehicleSpec:
     allocation_method: str = "scale"        # "scale" (pseudo-inverse + scaling) | "constrained"
     allocation_priority: np.ndarray = None  # W_tau per DOF, SNAME order (6; 1 where not given)
     allocation_epsilon: float = 1e-3        # effort weight, relative to lambda_max(B_S^T W_tau B_S)
+    pwm: tuple = ()                         # ThrusterPwm per thruster, the spec's order (docs/fly.md)
+    fly: "FlySpec" = None                   # the [fly] table (its defaults when absent)
 
     @property
     def W(self) -> float:
@@ -162,3 +164,29 @@ class VehicleSpec:
         """SHA-256 hex digest of the canonical ``data`` (sorted-key JSON): stable across runs."""
         text = json.dumps(self.data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+@dataclass(frozen=True)
+class ThrusterPwm:
+    """How a thruster's ESC is driven: its PWM range and neutral [us], the deadband each side of
+    neutral where the ESC gives nothing [us], a reversed propeller or wiring, and its output (RC)
+    channel, 1-based (docs/spec.md, "[[thrusters]]"; docs/fly.md)."""
+
+    pwm_min: float = 1100.0
+    pwm_neutral: float = 1500.0
+    pwm_max: float = 1900.0
+    pwm_deadband: float = 30.0
+    reversed: bool = False
+    channel: int = 1
+
+
+@dataclass(frozen=True)
+class FlySpec:
+    """The ``[fly]`` table: the companion-side bridge's settings (docs/spec.md, "[fly]")."""
+
+    stale_periods: int = 5          # state older than this many control periods is stale
+    esc_arming_hold: float = 3.0    # s of neutral PWM before any thrust
+    state_rate: float = 50.0        # Hz of ATTITUDE_QUATERNION and LOCAL_POSITION_NED
+    gcs_system_id: int = 255        # SYSID_MYGCS: the system id the overrides are sent from
+    mode: str = "MANUAL"            # the ArduSub mode the vehicle must be in
+    overrun_periods: float = 1.0    # a tick that starts later than this many periods overruns
