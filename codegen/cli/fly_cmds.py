@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 from pathlib import Path
 
@@ -58,7 +59,61 @@ def cmd_sim_vehicle(args) -> int:
     return 0
 
 
+def cmd_fly(args) -> int:
+    from codegen.fly.bridge import Bridge, FlyOptions
+    from codegen.sim.scenarios import SIM_SCENARIOS
+
+    if args.scenario not in SIM_SCENARIOS:
+        raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SIM_SCENARIOS)}")
+    require(args.duration > 0, "--duration", "must be > 0", args.duration)
+    require(args.param_error >= 0, "--param-error", "must be >= 0", args.param_error)
+    gen_dir = folder_of(args)
+    bridge = Bridge(gen_dir, FlyOptions(
+        connection=args.connection, duration=args.duration, scenario=args.scenario,
+        adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
+        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints))
+    say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
+        f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {args.scenario}")
+    summary = bridge.run()
+    for w in summary["warnings"]:
+        say(f"WARNING: {w}")
+    restored = ", ".join(f"{k} = {v:g}" for k, v in summary["restored"].items())
+    reasons = ", ".join(f"{k} {v}" for k, v in sorted(summary["reasons"].items())) or "none"
+    print(f"stopped by: {summary['stopped_by']}")
+    print(f"ticks: {summary['ticks']}, supervisor trips: {summary['trips']} (ticks per reason: "
+          f"{reasons})")
+    print(f"RMS ||e||: {summary['rms']:.4g}; tick lateness p99: {summary['late_p99_ms']:.3f} ms")
+    print(f"restored and read back: {restored or 'nothing (never connected)'}")
+    if args.summary:
+        Path(args.summary).write_text(json.dumps(summary, indent=1, sort_keys=True))
+    return 1 if summary["warnings"] else 0
+
+
 def register(sub) -> None:
+    f = sub.add_parser("fly", help="the companion-side bridge: the compiled loop against an "
+                       "ArduSub vehicle through MAVLink (docs/fly.md)")
+    f.set_defaults(run=cmd_fly)
+    f.add_argument("vehicle", metavar="FOLDER_OR_VEHICLE",
+                   help="a generated folder, a shipped vehicle name or a spec .toml")
+    add_gen(f)
+    f.add_argument("--connection", default="udpout:127.0.0.1:14550",
+                   help="pymavlink connection string of the vehicle (default udpout:127.0.0.1:14550;"
+                   " BlueOS: udpout:192.168.2.2:PORT of a MAVLink endpoint, serial: /dev/ttyACM0)")
+    f.add_argument("--duration", type=float, default=120.0,
+                   help="s of mission after the ESC arming hold (default 120)")
+    f.add_argument("--scenario", default="mission", help="set-point program (uvac simulate's)")
+    f.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True)
+    f.add_argument("--param-error", type=float, default=0.0,
+                   help="start the estimates this fraction off (as uvac simulate; default 0)")
+    f.add_argument("--seed", type=int, default=0, help="sign pattern of --param-error")
+    f.add_argument("--arm", action="store_true", help="arm the vehicle at the start")
+    f.add_argument("--csv", type=Path, metavar="FILE", help="one row per tick")
+    f.add_argument("--tlog", type=Path, metavar="FILE", help="the MAVLink telemetry log")
+    f.add_argument("--summary", type=Path, metavar="FILE", help="the run's figures as JSON")
+    f.add_argument("--setpoints", metavar="CONNECTION",
+                   help="a second endpoint to receive SET_POSITION_TARGET_LOCAL_NED on "
+                   "(e.g. udpin:127.0.0.1:14660)")
+
     s = sub.add_parser("sim-vehicle", help="the SIL plant behind a MAVLink endpoint that keeps "
                        "ArduSub's rules (docs/fly.md)")
     s.set_defaults(run=cmd_sim_vehicle)
