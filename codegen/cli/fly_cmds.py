@@ -35,7 +35,8 @@ def _faults(args):
     return LinkFaults(noise=tuple(floats(args.noise, 4, "--noise")), latency=args.latency,
                       drop=args.drop, reorder=args.reorder,
                       dropout=None if dropout is None else tuple(dropout), nan_at=args.nan_at,
-                      repeat_at=args.repeat_at, disarm_at=args.disarm_at, seed=args.seed)
+                      repeat_at=args.repeat_at, swap_at=args.swap_at, disarm_at=args.disarm_at,
+                      seed=args.seed)
 
 
 def cmd_sim_vehicle(args) -> int:
@@ -142,5 +143,7 @@ def register(sub) -> None:
     s.add_argument("--nan-at", type=float, metavar="T", help="one ATTITUDE_QUATERNION with NaN at T [s]")
     s.add_argument("--repeat-at", type=float, metavar="T",
                    help="one ATTITUDE_QUATERNION sent twice (same time_boot_ms) at T [s]")
+    s.add_argument("--swap-at", type=float, metavar="T",
+                   help="one ATTITUDE_QUATERNION sent after the next one (out of order) at T [s]")
     s.add_argument("--disarm-at", type=float, metavar="T", help="the vehicle disarms at T [s]")
     s.add_argument("--seed", type=int, default=0, help="seed of the noise, drops and reordering")

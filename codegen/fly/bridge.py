@@ -169,6 +169,8 @@ class Bridge:
             sup.heartbeat(msg.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED, msg.custom_mode, now)
         elif kind == "SERVO_OUTPUT_RAW":
             got = [getattr(msg, f"servo{p.channel}_raw") for p in self.pwms]
+            if self.sent == neutral(self.pwms):
+                return               # neutral is also what an ignored override leaves
             self.echo["checked"] += 1
             self.echo["differs"] += int(any(abs(a - b) > 1 for a, b in zip(got, self.sent)))
         elif kind == "SET_POSITION_TARGET_LOCAL_NED" and msg.target_system in (
@@ -205,7 +207,7 @@ class Bridge:
         if k % int(round(1 / self.period)) == 0:
             link.send_heartbeat(self.conn)
         x_r = None if out is None else np.array(self.state.x_r[:])
-        self.log.row(k * self.period, late, decision, out, self.setpoint(k), eta, nu, x_r)
+        self.log.row(k * self.period, late, sup.age(now), decision, out, self.setpoint(k), eta, nu, x_r)
 
     def run(self) -> dict:
         """Fly for the hold and the options' duration; returns the summary (docs/fly.md)."""
@@ -240,7 +242,7 @@ class Bridge:
         if echo["checked"] and echo["differs"] > 0.5 * echo["checked"]:
             self.warnings.append(f"the vehicle did not apply the overrides: its SERVO_OUTPUT_RAW "
                                  f"differs from the pulses sent in {echo['differs']} of "
-                                 f"{echo['checked']} messages")
+                                 f"{echo['checked']} messages while it asked for thrust")
         return {"stopped_by": reason, "ticks": self.log.ticks, "trips": self.supervisor.trips,
                 "reasons": self.log.reason_counts(), "restored": dict(self.restored),
                 "warnings": list(self.warnings), "echo": dict(echo),

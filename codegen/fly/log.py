@@ -28,13 +28,13 @@ class TickLog:
             self._file = open(path, "w", newline="")
             self._writer = csv.writer(self._file)
             self._writer.writerow(
-                ["t", "late_ms", "reasons", "reason_names", "flags", "restart"]
+                ["t", "late_ms", "state_age_ms", "reasons", "reason_names", "flags", "restart"]
                 + [f"x_d_{i}" for i in range(pose)] + [f"eta_{i}" for i in range(pose)]
                 + [f"nu_{i}" for i in range(6)] + [f"x_r_{i}" for i in range(pose)]
                 + [f"e_{i}" for i in range(6)] + [f"n_{n}" for n in self.names]
                 + [f"pwm_{n}" for n in self.names])
 
-    def row(self, t, late, decision, out, x_d, eta, nu, x_r) -> None:
+    def row(self, t, late, age, decision, out, x_d, eta, nu, x_r) -> None:
         self.ticks += 1
         self.lates.append(late)
         for name in reason_names(decision.reasons):
@@ -49,7 +49,7 @@ class TickLog:
         def cells(v, n):
             return [""] * n if v is None else [f"{x:.6g}" for x in v]
         self._writer.writerow(
-            [f"{t:.3f}", f"{late * 1e3:.3f}", decision.reasons, "|".join(reason_names(decision.reasons)),
+            [f"{t:.3f}", f"{late * 1e3:.3f}", f"{age * 1e3:.1f}", decision.reasons, "|".join(reason_names(decision.reasons)),
              "" if out is None else out["flags"], int(decision.restart)]
             + cells(x_d, self.pose) + cells(eta, self.pose) + cells(nu, 6)
             + cells(x_r, self.pose) + cells(e, 6)

@@ -41,6 +41,7 @@ class LinkFaults:
     dropout: tuple | None = None         # (start, duration) [s]: no state messages
     nan_at: float | None = None          # one ATTITUDE_QUATERNION with NaN at this time [s]
     repeat_at: float | None = None       # one state pair sent twice (same time_boot_ms)
+    swap_at: float | None = None         # one ATTITUDE_QUATERNION sent after the next one
     disarm_at: float | None = None       # the vehicle disarms at this time [s]
     seed: int = 0
 
@@ -187,8 +188,12 @@ class SimVehicle:
             self.queue.append((now + f.latency, order, msg))
             self.queue.append((now + f.latency, order + 0.5, self.held))
             self.held = None
-        elif self.held is None and f.reorder and self.rng.random() < f.reorder:
+        elif self.held is None and (f.reorder and self.rng.random() < f.reorder or (
+                f.swap_at is not None and now >= f.swap_at
+                and msg.get_type() == "ATTITUDE_QUATERNION")):
             self.held = msg
+            if f.swap_at is not None and now >= f.swap_at:
+                f.swap_at = None
         else:
             self.queue.append((now + f.latency, order, msg))
 

@@ -145,6 +145,11 @@ class Supervisor:
             raise ValueError("Supervisor.end: a clean tick needs the loop's commands n")
         return Decision(commands_to_pwm(n, self.pwms), 0, gate.restart)
 
+    def age(self, now: float) -> float:
+        """s since the older of the two streams' last accepted message (inf before both)."""
+        times = [s.last_arrival for s in self.streams.values()]
+        return math.inf if None in times else now - min(times)
+
     def latest(self, kind: str) -> tuple:
         """The values of the last accepted message of a kind (empty before the first)."""
         return self.streams[kind].values
