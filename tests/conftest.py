@@ -57,6 +57,7 @@ SLOW = (
     "test_eigen_verify.py::test_eigen_verification_of_a_quaternion_folder",  # a harness build
     "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m7]",
     "test_selftest_literals.py::test_every_corrupted_literal_fails_make_check",  # ~300 builds
+    "test_fly_mission.py::test_mission_through_mavlink_tracks_like_the_sil[120s]",  # 2.5 min, real time
 )
 
 

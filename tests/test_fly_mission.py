@@ -1,0 +1,56 @@
+"""The main mission flown through MAVLink (issue 32's first acceptance item): `uvac fly` and
+`uvac sim-vehicle` as two processes over UDP on localhost, state at 50 Hz, against the SIL
+mission with the same state delay: RMS ||e|| within 1.5x, and no supervisor trip on the clean
+link. `make test` flies 30 s of it; the full 120 s is slow (tests/conftest.py SLOW; `make
+fly-mission` prints its figures)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from codegen.sim.mission import MISSION
+from codegen.sim.simulator import SCENARIOS, SimConfig, Simulator
+from fly_rig import Flight, fly_folder, read_csv
+
+T = 0.01
+
+
+@pytest.fixture(scope="module")
+def gen(tmp_path_factory):
+    return fly_folder(tmp_path_factory.mktemp("fly_mission"))
+
+
+def fly_mission(tmp_path, gen, duration: float) -> dict:
+    flight = Flight(tmp_path, gen)
+    current = ",".join(f"{v:g}" for v in MISSION["current"])
+    try:
+        flight.start_vehicle("--current", current, duration=duration + 60)
+        flight.start_bridge("--param-error", MISSION["param_error"], duration=duration)
+        assert flight.wait_bridge(duration + 120) == 0, flight.output("bridge")
+    finally:
+        flight.close()
+    summary = flight.summary()
+    rows = [r for r in read_csv(flight.bridge_csv) if int(r["reasons"]) == 0]
+    age = float(np.mean([float(r["state_age_ms"]) for r in rows])) / 1e3
+    delay = math.ceil(age / T)
+    sim = Simulator(gen)
+    sil = sim.run(SCENARIOS["mission"], SimConfig(duration=duration, adaptive=True,
+                                                  param_error=MISSION["param_error"],
+                                                  current=np.array(MISSION["current"]),
+                                                  delay=delay))
+    return {"mavlink_rms": summary["rms"], "sil_rms": sil.rms_error()[0], "delay_ticks": delay,
+            "mean_state_age_ms": age * 1e3, "trips": summary["trips"],
+            "late_p99_ms": summary["late_p99_ms"], "reasons": summary["reasons"],
+            "clean_ticks": len(rows)}
+
+
+@pytest.mark.parametrize("duration", [30.0, 120.0], ids=["30s", "120s"])
+def test_mission_through_mavlink_tracks_like_the_sil(tmp_path, gen, duration):
+    fig = fly_mission(tmp_path, gen, duration)
+    print(f"\nmission {duration:g} s through MAVLink: {fig}")
+    assert fig["trips"] == 0, fig["reasons"]
+    assert fig["clean_ticks"] >= 0.99 * duration / T
+    assert fig["mavlink_rms"] <= 1.5 * fig["sil_rms"], fig
