@@ -142,9 +142,7 @@ class Bridge:
                 self.warnings.append(f"could not restore {name}: {exc}")
         link.send_override(self.conn, [0] * 18)
         self.log.close()
-        if self.conn.logfile is not None:
-            self.conn.logfile.close()
-        self.conn.close()
+        link.close(self.conn)
         self.conn = None
 
     # -- the loop ---------------------------------------------------------------------------
@@ -154,6 +152,7 @@ class Bridge:
                 msg = conn.recv_msg()
                 if msg is None:
                     break
+                link.log_message(conn, msg)
                 self._message(msg, now)
 
     def _message(self, msg, now: float) -> None:

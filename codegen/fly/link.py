@@ -20,20 +20,32 @@ class LinkError(UvacError):
 
 
 def connect(connection: str, system_id: int, tlog=None):
-    """A pymavlink connection from ``system_id`` (the companion's component), logging what it
-    receives and what it sends to ``tlog`` (the ground stations' timestamped format)."""
+    """A pymavlink connection from ``system_id`` (the companion's component); with ``tlog``
+    what it sends is logged there (what it receives: :func:`log_message`, by the reader, for
+    every kind of link alike)."""
     conn = mavutil.mavlink_connection(connection, source_system=system_id,
                                       source_component=mavlink.MAV_COMP_ID_ONBOARD_COMPUTER,
                                       dialect="ardupilotmega")
+    conn.uvac_tlog = None
     if tlog is not None:
-        conn.setup_logfile(str(tlog))
-
-        def sent(msg, *_):
-            if conn.logfile is not None and not conn.logfile.closed:
-                usec = int(time.time() * 1e6) & ~3
-                conn.logfile.write(struct.pack(">Q", usec) + msg.get_msgbuf())
-        conn.mav.set_send_callback(sent)
+        conn.uvac_tlog = open(tlog, "wb")
+        conn.mav.set_send_callback(lambda msg, *_: log_message(conn, msg))
     return conn
+
+
+def log_message(conn, msg) -> None:
+    """One message (sent or received) into the connection's tlog: a big-endian 64-bit time
+    [us] then the MAVLink packet, the format of the ground stations and of mavlogdump."""
+    f = getattr(conn, "uvac_tlog", None)
+    if f is not None and not f.closed and msg.get_type() != "BAD_DATA":
+        f.write(struct.pack(">Q", int(time.time() * 1e6)) + msg.get_msgbuf())
+
+
+def close(conn) -> None:
+    f = getattr(conn, "uvac_tlog", None)
+    if f is not None:
+        f.close()
+    conn.close()
 
 
 def send_heartbeat(conn) -> None:
@@ -47,6 +59,8 @@ def wait_vehicle(conn, timeout: float = 10.0):
     while time.monotonic() < end:
         send_heartbeat(conn)
         hb = conn.recv_match(type="HEARTBEAT", blocking=True, timeout=0.5)
+        if hb is not None:
+            log_message(conn, hb)
         if hb is not None and hb.autopilot == mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA:
             conn.target_system, conn.target_component = hb.get_srcSystem(), hb.get_srcComponent()
             return hb
@@ -60,6 +74,8 @@ def read_param(conn, name: str, timeout: float = 2.0, tries: int = 3) -> float:
         end = time.monotonic() + timeout / tries
         while time.monotonic() < end:
             msg = conn.recv_match(type="PARAM_VALUE", blocking=True, timeout=0.1)
+            if msg is not None:
+                log_message(conn, msg)
             if msg is not None and msg.param_id == name:
                 return float(msg.param_value)
     raise LinkError(f"parameter {name}: no PARAM_VALUE within {timeout:g} s")
@@ -74,6 +90,8 @@ def set_param(conn, name: str, value: float, timeout: float = 2.0, tries: int = 
         end = time.monotonic() + timeout / tries
         while time.monotonic() < end:
             msg = conn.recv_match(type="PARAM_VALUE", blocking=True, timeout=0.1)
+            if msg is not None:
+                log_message(conn, msg)
             if msg is not None and msg.param_id == name:
                 got = float(msg.param_value)
                 break
