@@ -24,7 +24,9 @@ FAULT_AT = 9.0
 
 @pytest.fixture(scope="module")
 def gen(tmp_path_factory):
-    return fly_folder(tmp_path_factory.mktemp("fly"))
+    # 5 periods of lateness before an overrun trip: the drills share a busy machine and assert
+    # on the other reasons
+    return fly_folder(tmp_path_factory.mktemp("fly"), fly="overrun_periods = 5.0\n")
 
 
 @pytest.fixture
@@ -144,7 +146,8 @@ def test_a_bad_message_is_neutral_on_its_tick_only(flight, drill, reason):
 
 
 def test_overrides_from_a_wrong_system_are_ignored_and_reported(tmp_path_factory, tmp_path):
-    gen = fly_folder(tmp_path_factory.mktemp("fly250"), "bh_fly250", "gcs_system_id = 250\n")
+    gen = fly_folder(tmp_path_factory.mktemp("fly250"), "bh_fly250",
+                     "gcs_system_id = 250\noverrun_periods = 5.0\n")
     flight = Flight(tmp_path, gen)
     try:
         flight.start_vehicle(duration=30)

@@ -1,0 +1,90 @@
+"""The bridge's parts (codegen/fly/bridge.py, link.py): the ticker that does not drift, the
+set-points of SET_POSITION_TARGET_LOCAL_NED, and the clean-up when the loop raises."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+from codegen.fly.bridge import Bridge, FlyOptions, setpoint_of
+from codegen.fly.link import Ticker
+from fly_check import read_functions
+from fly_rig import Flight, fly_folder
+
+
+class FakeClock:
+    def __init__(self):
+        self.t = 100.0
+
+    def __call__(self):
+        return self.t
+
+    def sleep(self, dt):
+        self.t += dt
+
+
+def test_ticker_does_not_drift_and_skips_rather_than_bursts():
+    clock = FakeClock()
+    ticker = Ticker(0.01, clock=clock, sleep=clock.sleep)
+    starts = []
+    for k in range(1000):
+        j, start, late = ticker.wait()
+        starts.append((j, start - 100.0, late))
+        clock.t += 0.004 if k != 500 else 0.025          # tick 500 overruns by 2.5 periods
+    ks = [j for j, _, _ in starts]
+    assert ks[:501] == list(range(501)) and ks[501] == 502   # 501 skipped, no burst
+    assert all(abs(s - late - j * 0.01) < 1e-9 for j, s, late in starts)   # due on the grid
+    assert max(late for _, _, late in starts) < 0.01
+
+
+def _target(x, y, z, yaw, mask=0, frame=mavlink.MAV_FRAME_LOCAL_NED):
+    return mavlink.MAVLink_set_position_target_local_ned_message(
+        0, 255, 0, frame, mask, x, y, z, 0, 0, 0, 0, 0, 0, yaw, 0)
+
+
+def test_set_position_target_local_ned_gives_the_setpoint():
+    assert np.allclose(setpoint_of(_target(1, 2, 3, 0.5), False), [1, 2, 3, 0, 0, 0.5])
+    q = setpoint_of(_target(1, 2, 3, np.pi / 2), True)
+    assert np.allclose(q, [1, 2, 3, np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])
+    ignore_yaw = mavlink.POSITION_TARGET_TYPEMASK_YAW_IGNORE
+    assert setpoint_of(_target(1, 2, 3, 0.5, ignore_yaw), False)[5] == 0.0
+    assert setpoint_of(_target(1, 2, 3, 0, mavlink.POSITION_TARGET_TYPEMASK_X_IGNORE), False) is None
+    assert setpoint_of(_target(1, 2, 3, 0, frame=mavlink.MAV_FRAME_BODY_NED), False) is None
+
+
+@pytest.fixture(scope="module")
+def gen(tmp_path_factory):
+    return fly_folder(tmp_path_factory.mktemp("fly_bridge"), fly="overrun_periods = 5.0\n")
+
+
+def test_a_received_target_replaces_the_scenario(gen, tmp_path):
+    bridge = Bridge(gen, FlyOptions(csv=None))
+    before = bridge.setpoint(0)
+    bridge._message(_target(4.0, -1.0, 2.5, 1.0), 0.0)
+    assert not np.allclose(before, bridge.setpoint(0))
+    assert np.allclose(bridge.setpoint(1234), [4.0, -1.0, 2.5, 0, 0, 1.0])
+
+
+def test_an_exception_in_the_loop_still_restores_the_functions(gen, tmp_path):
+    flight = Flight(tmp_path, gen)
+    try:
+        port = flight.start_vehicle(duration=40)
+        bridge = Bridge(gen, FlyOptions(connection=f"udpout:127.0.0.1:{port}", duration=30,
+                                        arm=True, csv=tmp_path / "b.csv"))
+        calls = {"n": 0}
+        step = bridge.lp.step
+
+        def failing_step(*a, **kw):
+            calls["n"] += 1
+            if calls["n"] == 100:
+                raise RuntimeError("planted failure in step()")
+            return step(*a, **kw)
+        bridge.lp.step = failing_step
+        with pytest.raises(RuntimeError, match="planted failure"):
+            bridge.run()
+        assert calls["n"] == 100
+        assert bridge.restored == {f"SERVO{c}_FUNCTION": 32.0 + c for c in range(1, 9)}
+        assert read_functions(port) == [32.0 + c for c in range(1, 9)]
+    finally:
+        flight.close()
