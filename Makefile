@@ -12,7 +12,7 @@ VEHICLE ?= bluerov2_heavy
 # are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang
 
-.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness
+.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness fly-mission fly-bench
 
 venv: $(STAMP)
 
@@ -79,6 +79,15 @@ report: $(STAMP) system-deps
 bench: $(STAMP) system-deps
 	$(BIN)/pip install --quiet 'pin>=3'
 	$(BIN)/python tests/bench/run_bench.py
+
+## fly-mission: the full 120 s main mission through MAVLink (uvac fly against uvac sim-vehicle,
+## two processes over UDP) against the SIL's, figures printed (docs/fly.md)
+fly-mission: $(STAMP)
+	$(BIN)/python -m pytest -q -s -p no:warnings "tests/test_fly_mission.py::test_mission_through_mavlink_tracks_like_the_sil[120s]"
+
+## fly-bench: the bridge's tick-start jitter at 100 Hz with pytest runs beside it -> out/bench/fly_jitter.md
+fly-bench: $(STAMP)
+	$(BIN)/python tests/bench/fly_jitter.py
 
 ## fuzz: 50,000 cases per property (model functions, step()), 20,000 spec mutations and 500
 ## drawn vehicles through the whole pipeline (tests/spec_space.py; about 1 h on 2 cores)

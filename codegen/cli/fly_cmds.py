@@ -72,7 +72,7 @@ def cmd_fly(args) -> int:
     bridge = Bridge(gen_dir, FlyOptions(
         connection=args.connection, duration=args.duration, scenario=args.scenario,
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
-        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints))
+        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=args.realtime))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
         f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {args.scenario}")
     summary = bridge.run()
@@ -111,6 +111,9 @@ def register(sub) -> None:
     f.add_argument("--csv", type=Path, metavar="FILE", help="one row per tick")
     f.add_argument("--tlog", type=Path, metavar="FILE", help="the MAVLink telemetry log")
     f.add_argument("--summary", type=Path, metavar="FILE", help="the run's figures as JSON")
+    f.add_argument("--realtime", type=int, default=0, metavar="PRIORITY",
+                   help="run the bridge under SCHED_FIFO at this priority (1-99; needs the "
+                   "right, e.g. root or CAP_SYS_NICE; default 0: normal scheduling)")
     f.add_argument("--setpoints", metavar="CONNECTION",
                    help="a second endpoint to receive SET_POSITION_TARGET_LOCAL_NED on "
                    "(e.g. udpin:127.0.0.1:14660)")

@@ -48,6 +48,7 @@ class FlyOptions:
     csv: Path | None = None
     tlog: Path | None = None
     setpoints: str | None = None         # a second endpoint for SET_POSITION_TARGET_LOCAL_NED
+    realtime: int = 0                    # SCHED_FIFO priority of the bridge (0: the default policy)
 
 
 def setpoint_of(msg, quaternion: bool) -> np.ndarray | None:
@@ -218,6 +219,8 @@ class Bridge:
             handlers[sig] = signal.signal(sig, stop)
         reason = "end"
         try:
+            if self.opt.realtime:
+                self._realtime(self.opt.realtime)
             self.start()
             ticker = link.Ticker(self.period)
             total = int(round((self.fly.esc_arming_hold + self.opt.duration) / self.period))
@@ -235,6 +238,16 @@ class Bridge:
                 for sig, h in handlers.items():
                     signal.signal(sig, h)
         return self.summary(reason)
+
+    def _realtime(self, priority: int) -> None:
+        """The real-time FIFO policy for this process (what `chrt -f` does), a warning where
+        the system refuses it."""
+        import os
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        except (AttributeError, OSError) as exc:
+            self.warnings.append(f"--realtime {priority}: the system refused SCHED_FIFO ({exc}); "
+                                 "flying with the default scheduling")
 
     def summary(self, reason: str) -> dict:
         echo = self.echo
