@@ -20,10 +20,13 @@ from codegen.verify.generation import generate
 HOLD = 2.0     # s: the test specs' fly.esc_arming_hold (the ESCs' own 2 s)
 
 
-def fly_folder(root: Path, name: str = "bh_fly", fly: str = "") -> Path:
-    """The default vehicle generated with a [fly] table (hold 2 s, plus ``fly`` lines), its
-    loop and model libraries built (so two processes never build at once)."""
+def fly_folder(root: Path, name: str = "bh_fly", fly: str = "", quaternion: bool = False) -> Path:
+    """The default vehicle generated with a [fly] table (hold 2 s, plus ``fly`` lines; in
+    quaternion attitude if asked), its loop and model libraries built (so two processes never
+    build at once)."""
     text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text()
+    if quaternion:
+        text = text.replace("\nprojection = true", '\nattitude = "quaternion"\nprojection = true', 1)
     text = text.replace(f'name = "{specmod.DEFAULT_VEHICLE}"', f'name = "{name}"', 1)
     text += f"\n[fly]\nesc_arming_hold = {HOLD}\n{fly}"
     path = root / f"{name}.toml"

@@ -97,6 +97,18 @@ CASES = [
     (["margins", "nocontrol.toml"], "no [control] table"),
     (["longrun", V, "--hours", "0"], "--hours: must be > 0"),
     (["longrun", V, "--out", "afile/x"], "afile is a file"),
+    (["sim-vehicle", V, "--drop", "2"], "--drop: must be >= 0 and <= 1"),
+    (["sim-vehicle", V, "--noise", "1,2"], "--noise: expected 4"),
+    (["sim-vehicle", V, "--port", "70000"], "--port: must be a UDP port"),
+    (["sim-vehicle", V, "--log", "afile/x.csv"], "afile is a file"),
+    (["sim-vehicle", V, "--dropout", "5"], "--dropout: expected 2"),
+    (["sim-vehicle", "adir"], "not a generated folder"),
+    (["fly", V, "--scenario", "loop-the-loop"], "--scenario"),
+    (["fly", V, "--duration", "0"], "--duration: must be > 0"),
+    (["fly", V, "--csv", "afile/x.csv"], "afile is a file"),
+    (["fly", V, "--tlog", "run.log"], "must end in .tlog"),
+    (["fly", V, "--realtime", "120"], "--realtime: must be a priority"),
+    (["fly", "adir"], "not a generated folder"),
 ]
 
 # the promises of docs/cli.md a user saw broken: an output that cannot be written is exit 2

@@ -60,3 +60,26 @@ def test_mission_through_mavlink_tracks_like_the_sil(tmp_path, gen, duration):
     assert fig["trips"] == 0, fig["reasons"]
     assert fig["clean_ticks"] >= 0.99 * duration / T
     assert fig["mavlink_rms"] <= 1.5 * fig["sil_rms"], fig
+
+
+def test_a_quaternion_folder_flies_through_mavlink(tmp_path_factory, tmp_path):
+    """The bridge hands a quaternion folder the quaternion of ATTITUDE_QUATERNION (the Euler
+    folders above get ZYX angles): 10 s of the mission, unit quaternions in the log, no trip,
+    RMS ||e|| below 0.05 (the Euler folder's 30 s: 0.034)."""
+    gen = fly_folder(tmp_path_factory.mktemp("fly_quat"), "bh_fly_q",
+                     "stale_periods = 10\noverrun_periods = 5.0\n", quaternion=True)
+    flight = Flight(tmp_path, gen)
+    try:
+        flight.start_vehicle(duration=60)
+        flight.start_bridge(duration=10)
+        assert flight.wait_bridge(120) == 0, flight.output("bridge")
+    finally:
+        flight.close()
+    rows = read_csv(flight.bridge_csv)
+    assert "eta_6" in rows[0] and "x_r_6" in rows[0]             # poses of 7: [p; q]
+    clean = [r for r in rows if int(r["reasons"]) == 0]
+    q = np.array([[float(r[f"eta_{i}"]) for i in range(3, 7)] for r in clean])
+    assert np.allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-6)
+    summary = flight.summary()
+    assert summary["trips"] == 0, summary["reasons"]
+    assert summary["rms"] < 0.05, summary["rms"]

@@ -8,7 +8,8 @@ import json
 from pathlib import Path
 
 from codegen import spec as specmod
-from codegen.cli.common import add_gen, floats, generated, require, say
+from codegen.cli.common import (_checked, add_gen, floats, generated, output_file,
+                                require, say)
 from codegen.errors import UsageError
 
 
@@ -24,8 +25,15 @@ def folder_of(args) -> Path:
     return generated(args, specmod.load_spec(args.vehicle))
 
 
+def _out_file(suffix: str | None = None):
+    """An argparse type: an output file in an existing folder (checked as it is parsed)."""
+    return _checked(lambda p: output_file(p, suffix))
+
+
 def _faults(args):
     from codegen.fly.sim_vehicle import LinkFaults
+
+    require(0 <= args.port <= 65535, "--port", "must be a UDP port 0..65535", args.port)
 
     for option in ("latency", "drop", "reorder"):
         value = getattr(args, option)
@@ -42,13 +50,15 @@ def _faults(args):
 def cmd_sim_vehicle(args) -> int:
     from codegen.fly.sim_vehicle import SimVehicle
 
-    gen_dir = folder_of(args)
     require(args.duration is None or args.duration > 0, "--duration", "must be > 0",
             args.duration)
-    vehicle = SimVehicle(gen_dir, f"udpin:{args.host}:{args.port}", _faults(args),
-                         current=floats(args.current, 3, "--current"),
-                         eta0=floats(args.start, 6, "--start") if args.start else None,
-                         log_path=args.log, voltage=args.voltage)
+    require(args.voltage > 0, "--voltage", "must be > 0 V", args.voltage)
+    faults = _faults(args)
+    current = floats(args.current, 3, "--current")
+    eta0 = floats(args.start, 6, "--start")
+    gen_dir = folder_of(args)
+    vehicle = SimVehicle(gen_dir, f"udpin:{args.host}:{args.port}", faults, current=current,
+                         eta0=eta0, log_path=args.log, voltage=args.voltage)
 
     def started(v):
         say(f"uvac sim-vehicle: {v.spec.name} listening on udp {args.host}:{v.port} "
@@ -68,6 +78,8 @@ def cmd_fly(args) -> int:
         raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SIM_SCENARIOS)}")
     require(args.duration > 0, "--duration", "must be > 0", args.duration)
     require(args.param_error >= 0, "--param-error", "must be >= 0", args.param_error)
+    require(0 <= args.realtime <= 99, "--realtime", "must be a priority 1..99 (0: off)",
+            args.realtime)
     gen_dir = folder_of(args)
     bridge = Bridge(gen_dir, FlyOptions(
         connection=args.connection, duration=args.duration, scenario=args.scenario,
@@ -108,9 +120,11 @@ def register(sub) -> None:
                    help="start the estimates this fraction off (as uvac simulate; default 0)")
     f.add_argument("--seed", type=int, default=0, help="sign pattern of --param-error")
     f.add_argument("--arm", action="store_true", help="arm the vehicle at the start")
-    f.add_argument("--csv", type=Path, metavar="FILE", help="one row per tick")
-    f.add_argument("--tlog", type=Path, metavar="FILE", help="the MAVLink telemetry log")
-    f.add_argument("--summary", type=Path, metavar="FILE", help="the run's figures as JSON")
+    f.add_argument("--csv", type=_out_file(".csv"), metavar="FILE", help="one row per tick")
+    f.add_argument("--tlog", type=_out_file(".tlog"), metavar="FILE",
+                   help="the MAVLink telemetry log")
+    f.add_argument("--summary", type=_out_file(".json"), metavar="FILE",
+                   help="the run's figures as JSON")
     f.add_argument("--realtime", type=int, default=0, metavar="PRIORITY",
                    help="run the bridge under SCHED_FIFO at this priority (1-99; needs the "
                    "right, e.g. root or CAP_SYS_NICE; default 0: normal scheduling)")
@@ -127,9 +141,10 @@ def register(sub) -> None:
     s.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
     s.add_argument("--port", type=int, default=14550,
                    help="UDP port to listen on (default 14550; 0: a free one, see --port-file)")
-    s.add_argument("--port-file", metavar="FILE", help='write {"port": N} here once listening')
+    s.add_argument("--port-file", type=_out_file(), metavar="FILE",
+                   help='write {"port": N} here once listening')
     s.add_argument("--duration", type=float, help="stop after this many seconds (default: never)")
-    s.add_argument("--log", type=Path, metavar="CSV",
+    s.add_argument("--log", type=_out_file(".csv"), metavar="CSV",
                    help="one row per tick: armed, mode, servo pulses, ESC commands, pose")
     s.add_argument("--start", metavar="X,Y,Z,PHI,THETA,PSI", default="0,0,1,0,0,0",
                    help="the initial pose, NED [m, rad] (default 1 m deep, level, north)")

@@ -23,6 +23,7 @@ from codegen.bindings.loop import LoopLibrary
 from codegen.fly.ardusub import ArduSubRules, default_parameters
 from codegen.fly.frames import small_rotation, state_messages
 from codegen.fly.pwm import pwm_to_command
+from codegen.sim.results import loop_pose
 from codegen.spec import load_spec
 
 ESC_ARM_TIME = 2.0          # s of neutral pulses before a (Basic) ESC gives thrust
@@ -71,7 +72,7 @@ class SimVehicle:
     spelling, e.g. ``udpin:127.0.0.1:14550``; port 0 picks a free one: :attr:`port`)."""
 
     def __init__(self, gen_dir: Path, connection: str = "udpin:127.0.0.1:0",
-                 faults: LinkFaults | None = None, current=(0.0, 0.0, 0.0), eta0=None,
+                 faults: LinkFaults | None = None, current=(0.0, 0.0, 0.0), eta0=None,  # [p; Euler]
                  log_path: Path | None = None, voltage: float = 16.0):
         self.gen_dir = Path(gen_dir)
         self.spec = load_spec(self.gen_dir / "spec.toml")
@@ -79,11 +80,7 @@ class SimVehicle:
         man = lp.manifest
         theta = np.array([p["nominal"] for p in man["theta"]])
         theta_b = np.array(man["control"]["P"], float) @ theta
-        pose = np.zeros(lp.pose)
-        if eta0 is not None:
-            pose[:] = eta0
-        elif lp.quaternion:
-            pose[3] = 1.0
+        pose = loop_pose(np.zeros(6) if eta0 is None else eta0, lp.quaternion)
         self.plant = lp.plant(pose, current, theta, theta_b)
         models = [t["model"] for t in man["allocation"]["thrusters"]]
         self.n_range = np.array([[m["n_min"], m["n_max"]] for m in models])
