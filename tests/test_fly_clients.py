@@ -95,3 +95,4 @@ def test_mavlogdump_reads_the_bridges_tlog(flight):
     assert any("SERVO1_FUNCTION" in ln and "param_value : 1.0" in ln for ln in lines)
     assert any("SERVO1_FUNCTION" in ln and "param_value : 33.0" in ln for ln in lines)
     assert any("type : 12" in ln and "autopilot : 3" in ln for ln in lines)  # an ArduPilot sub
+    assert flight.summary()["voltage"] == 16.0               # BATTERY_STATUS, at 1 Hz

@@ -88,6 +88,7 @@ class Bridge:
         self.sent = neutral(self.pwms)
         self.log = TickLog(self.spec, self.lp.pose, options.csv)
         self.warnings: list[str] = []
+        self.voltage = None                   # V, the last BATTERY_STATUS's first cell entry
 
     def _initial_estimate(self):
         if self.opt.param_error == 0:
@@ -173,6 +174,8 @@ class Bridge:
                 return               # neutral is also what an ignored override leaves
             self.echo["checked"] += 1
             self.echo["differs"] += int(any(abs(a - b) > 1 for a, b in zip(got, self.sent)))
+        elif kind == "BATTERY_STATUS" and msg.voltages[0] != 65535:
+            self.voltage = msg.voltages[0] / 1000.0    # V: for a thrust table of the voltage
         elif kind == "SET_POSITION_TARGET_LOCAL_NED" and msg.target_system in (
                 0, self.fly.gcs_system_id):
             sp = setpoint_of(msg, self.lp.quaternion)
@@ -259,4 +262,4 @@ class Bridge:
                 "reasons": self.log.reason_counts(), "restored": dict(self.restored),
                 "warnings": list(self.warnings), "echo": dict(echo),
                 "reason_names": {name: BIT[name] for name in BIT}, "rms": self.log.rms(),
-                "late_p99_ms": self.log.late_percentile(99) * 1e3}
+                "late_p99_ms": self.log.late_percentile(99) * 1e3, "voltage": self.voltage}
