@@ -3,11 +3,15 @@ set-points of SET_POSITION_TARGET_LOCAL_NED, and the clean-up when the loop rais
 
 from __future__ import annotations
 
+import os
+import signal
+
 import numpy as np
 import pytest
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from codegen.fly.bridge import Bridge, FlyOptions, setpoint_of
+from codegen.fly import link
 from codegen.fly.link import Ticker
 from fly_check import read_functions
 from fly_rig import Flight, fly_folder
@@ -84,6 +88,37 @@ def test_an_exception_in_the_loop_still_restores_the_functions(gen, tmp_path):
         with pytest.raises(RuntimeError, match="planted failure"):
             bridge.run()
         assert calls["n"] == 100
+        assert bridge.restored == {f"SERVO{c}_FUNCTION": 32.0 + c for c in range(1, 9)}
+        assert read_functions(port) == [32.0 + c for c in range(1, 9)]
+    finally:
+        flight.close()
+
+
+def test_a_second_sigint_during_the_restore_is_ignored(gen, tmp_path, monkeypatch):
+    """Ctrl-C, then an impatient second Ctrl-C while the functions are being put back: the
+    restore runs to its end (with the signals still armed it stops half-way: seen failing)."""
+    flight = Flight(tmp_path, gen)
+    try:
+        port = flight.start_vehicle(duration=40)
+        bridge = Bridge(gen, FlyOptions(connection=f"udpout:127.0.0.1:{port}", duration=30,
+                                        arm=True))
+        tick, set_param, counts = bridge.tick, link.set_param, {"ticks": 0, "sets": 0}
+
+        def interrupted_tick(*a):
+            counts["ticks"] += 1
+            if counts["ticks"] == 50:
+                os.kill(os.getpid(), signal.SIGINT)
+            return tick(*a)
+
+        def impatient_set_param(*a, **kw):
+            counts["sets"] += 1
+            if counts["sets"] == 8 + 3:          # the third restore (after the 8 of the start)
+                os.kill(os.getpid(), signal.SIGINT)
+            return set_param(*a, **kw)
+        bridge.tick = interrupted_tick
+        monkeypatch.setattr(link, "set_param", impatient_set_param)
+        summary = bridge.run()
+        assert summary["stopped_by"] == "SIGINT"
         assert bridge.restored == {f"SERVO{c}_FUNCTION": 32.0 + c for c in range(1, 9)}
         assert read_functions(port) == [32.0 + c for c in range(1, 9)]
     finally:

@@ -235,6 +235,8 @@ class Bridge:
         except Stop as exc:
             reason = str(exc)
         finally:
+            for sig in handlers:         # a second Ctrl-C must not cut the restore short
+                signal.signal(sig, signal.SIG_IGN)
             try:
                 self.stop()
             finally:
