@@ -109,6 +109,7 @@ CASES = [
     (["fly", V, "--tlog", "run.log"], "must end in .tlog"),
     (["fly", V, "--realtime", "120"], "--realtime: must be a priority"),
     (["fly", "adir"], "not a generated folder"),
+    (["fly", V, "--waypoints", "afile"], "afile: a waypoint file needs a header"),
 ]
 
 # the promises of docs/cli.md a user saw broken: an output that cannot be written is exit 2

@@ -80,13 +80,17 @@ def cmd_fly(args) -> int:
     require(args.param_error >= 0, "--param-error", "must be >= 0", args.param_error)
     require(0 <= args.realtime <= 99, "--realtime", "must be a priority 1..99 (0: off)",
             args.realtime)
+    if args.waypoints is not None:
+        from codegen.fly.waypoints import load_waypoints
+        load_waypoints(args.waypoints)          # its errors before any work
     gen_dir = folder_of(args)
     bridge = Bridge(gen_dir, FlyOptions(
         connection=args.connection, duration=args.duration, scenario=args.scenario,
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
-        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=args.realtime))
+        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=args.realtime,
+        waypoints=args.waypoints))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
-        f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {args.scenario}")
+        f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {bridge.scenario.name}")
     summary = bridge.run()
     for w in summary["warnings"]:
         say(f"WARNING: {w}")
@@ -115,6 +119,9 @@ def register(sub) -> None:
     f.add_argument("--duration", type=float, default=120.0,
                    help="s of mission after the ESC arming hold (default 120)")
     f.add_argument("--scenario", default="mission", help="set-point program (uvac simulate's)")
+    f.add_argument("--waypoints", type=Path, metavar="CSV",
+                   help="set-points from a waypoint file (columns t,x,y,z,yaw[,roll,pitch]; "
+                   "docs/fly.md) instead of --scenario")
     f.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True)
     f.add_argument("--param-error", type=float, default=0.0,
                    help="start the estimates this fraction off (as uvac simulate; default 0)")

@@ -49,6 +49,7 @@ class FlyOptions:
     tlog: Path | None = None
     setpoints: str | None = None         # a second endpoint for SET_POSITION_TARGET_LOCAL_NED
     realtime: int = 0                    # SCHED_FIFO priority of the bridge (0: the default policy)
+    waypoints: Path | None = None        # a waypoint file instead of the scenario
 
 
 def setpoint_of(msg, quaternion: bool) -> np.ndarray | None:
@@ -75,7 +76,11 @@ class Bridge:
         self.fly, self.pwms = self.spec.fly, self.spec.pwm
         self.lp = LoopLibrary(self.gen_dir, "double")
         self.period = self.lp.period
-        self.scenario = SIM_SCENARIOS[options.scenario]
+        if options.waypoints is not None:
+            from codegen.fly.waypoints import load_waypoints
+            self.scenario = load_waypoints(options.waypoints)
+        else:
+            self.scenario = SIM_SCENARIOS[options.scenario]
         self.supervisor = Supervisor(self.period, self.fly, self.pwms, ARDUSUB_MODES[self.fly.mode])
         self.theta_hat0 = self._initial_estimate()
         self.state = None
