@@ -1,0 +1,2 @@
+"""Flying a vehicle from a companion computer (issue 32): the maker's thrust tables
+(``thrust_table``)."""
