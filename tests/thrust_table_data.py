@@ -63,3 +63,27 @@ def write_sheet(path: Path, voltage: float, *, leading_space: bool = False,
         lines.append(",".join(row[h] for h in header))
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+def measure(folder: Path, voltages=(12.0, 13.0, 14.0, 15.0, 16.0), n: int = 20_001) -> list[str]:
+    """The figures of docs/thrust-tables.md: the synthetic 12 V and 16 V sheets' table, per
+    voltage its thrust range, deadband, one PWM step's largest thrust change and the worst
+    |F(p(f, V), V) - f| over n thrusts across the range."""
+    from codegen.fly.thrust_table import ThrustTable
+
+    table = ThrustTable.from_files([write_sheet(folder / f"t200_{v:g}V.csv", v) for v in (12, 16)])
+    out = [f"bound (largest thrust change of one PWM step, any sheet): {table.bound:.4f} N"]
+    for V in voltages:
+        lo, hi = table.thrust_range(V)
+        f = np.linspace(lo, hi, n)
+        miss = np.max(np.abs(table.pwm_for(f, V).thrust - f))
+        out.append(f"{V:4.1f} V: thrust {lo:7.2f} .. {hi:6.2f} N, deadband {table.deadband(V)} µs, "
+                   f"step {table.step_bound(V):.4f} N, worst miss {miss:.4f} N")
+    return out
+
+
+if __name__ == "__main__":       # python tests/thrust_table_data.py: the figures of the docs
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        print("\n".join(measure(Path(tmp))))
