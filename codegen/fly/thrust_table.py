@@ -24,6 +24,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from codegen.errors import InputError
+from codegen.spec import ThrustModel
 
 KGF = 9.80665                 # N per kgf: standard gravity, exact by definition
 PWM_COLUMN, FORCE_COLUMN, VOLTAGE_COLUMN = "PWM (µs)", "Force (Kg f)", "Voltage (V)"
@@ -299,11 +300,10 @@ class ThrustTable:
         j0, j1, w, clamped = self._bracket(V)
         K = len(self.pwm_grid)
         G = lambda k: (1.0 - w) * self._grid[j0, k] + w * self._grid[j1, k]   # noqa: E731
-        lo, hi = np.zeros(f.shape, dtype=int), np.full(f.shape, K)
-        while np.any(lo < hi):   # the first k with G(k) >= f: G(k - 1) < f <= G(k)
-            mid = (lo + hi) // 2
-            ge, active = G(np.minimum(mid, K - 1)) >= f, lo < hi
-            hi, lo = np.where(active & ge, mid, hi), np.where(active & ~ge, mid + 1, lo)
+        lo = np.empty(f.shape, dtype=int)
+        for v in np.unique(V):   # one row of the table per voltage (a tick has one voltage)
+            at = V == v          # the first k with G(k) >= f: G(k - 1) < f <= G(k)
+            lo[at] = np.searchsorted(self._at(v), f[at], side="left")
         up, down = np.minimum(lo, K - 1), np.maximum(lo - 1, 0)
         miss_down, miss_up = f - G(down), G(up) - f
         take_down = np.where(f > 0, miss_down <= miss_up, miss_down < miss_up)
@@ -343,7 +343,7 @@ class PolynomialFit:
     """The project's polynomial thrust model fitted to a table at one voltage: the command n is
     normalised, PWM = neutral + n * half_range (docs/spec.md, "[thrust_models.NAME]")."""
 
-    model: object             # codegen.spec.ThrustModel, accepted by the spec's own rules
+    model: ThrustModel        # accepted by the spec's own rules
     voltage: float            # V
     half_range: float         # µs per unit command: (pwm_max - pwm_min) / 2
     residual: float           # N: max |F(n(p)) - F(p, V)| over the whole PWMs outside the deadband
