@@ -1,2 +1,3 @@
 """Flying the generated loop on an ArduSub vehicle (docs/fly.md): commands to PWM, the safety
-supervisor, the simulated vehicle behind MAVLink and the companion-side bridge."""
+supervisor, the simulated vehicle behind MAVLink, the companion-side bridge and the maker's
+thrust tables (``thrust_table``, docs/thrust-tables.md)."""
