@@ -25,7 +25,7 @@ V = "bluerov2_heavy"
 
 # (arguments, a fragment the one-line message must contain); the fixtures of the working folder:
 # afile (a file), adir/ (a folder), dup.toml (a key given twice), nocontrol.toml (a spec without
-# [control])
+# [control]), notable.toml (a pwm_table naming a file that is not there)
 CASES = [
     (["bogus-command"], "invalid choice"),
     ([], "required"),
@@ -46,6 +46,9 @@ CASES = [
     (["eval", V, "restoring", "--input", '{"eta": [NaN, 0, 0, 0, 0, 0]}'], "NaN or Inf"),
     (["eval", V, "bogus_function", "--input", "{}"], "'bogus_function'"),
     (["eval", "nocontrol.toml", "control_law", "--input", "{}"], "needs a [control] table"),
+    (["check", "notable.toml"], "thrust_models.T200.pwm_table[0]: no such file: 't200_12V.csv'"),
+    (["fly", "notable.toml"], "thrust_models.T200.pwm_table[0]: no such file: 't200_12V.csv'"),
+    (["sim-vehicle", "notable.toml"], "thrust_models.T200.pwm_table[0]: no such file"),
     (["golden", "no-such-vehicle"], "not a shipped vehicle"),
     (["golden", V, "--update", "--root", "afile"], "afile is a file"),
     (["verify", V, "--samples", "0"], "--samples: must be >= 1"),
@@ -143,6 +146,10 @@ def workdir(tmp_path, monkeypatch):
     data.pop("control")
     data["vehicle"]["name"] = "nocontrol"
     (tmp_path / "nocontrol.toml").write_text(dump_toml(data))
+    data = tomllib.loads(specmod.resolve(V).read_text())
+    data["vehicle"]["name"] = "notable"
+    data["thrust_models"]["T200"]["pwm_table"] = ["t200_12V.csv"]
+    (tmp_path / "notable.toml").write_text(dump_toml(data))
     monkeypatch.chdir(tmp_path)
     return tmp_path
 

@@ -93,3 +93,83 @@ def test_one_problem_per_mistake(data, mutate, field, fragment):
     assert len(problems) == 1, problems
     assert problems[0].startswith(field + ": "), problems[0]
     assert fragment in problems[0], problems[0]
+
+
+# --- the maker's thrust tables: [thrust_models.X] pwm_table (docs/thrust-tables.md) ----------
+
+@pytest.fixture()
+def table_folder(tmp_path):
+    """A folder with the synthetic 12 V and 16 V sheets (tests/thrust_table_data.py)."""
+    from thrust_table_data import write_sheet
+    write_sheet(tmp_path / "t200_12V.csv", 12.0)
+    write_sheet(tmp_path / "t200_16V.csv", 16.0)
+    return tmp_path
+
+
+def _with_table(data, files):
+    data["thrust_models"]["T200"]["pwm_table"] = files
+    return data
+
+
+def test_a_pwm_table_is_read_relative_to_the_spec(data, table_folder):
+    spec = parse_spec(_with_table(data, ["t200_12V.csv", "t200_16V.csv"]),
+                      table_folder / "v.toml")
+    (table,) = spec.pwm_tables
+    assert table.model == "T200" and table.files == ("t200_12V.csv", "t200_16V.csv")
+    assert table.paths == (table_folder / "t200_12V.csv", table_folder / "t200_16V.csv")
+    before = spec.spec_hash()
+    assert parse_spec(data, table_folder / "v.toml").spec_hash() == before
+    from thrust_table_data import raw_kgf, write_sheet
+    force = raw_kgf(16.0)
+    force[-1] += 0.01                  # one cell of the 16 V sheet: the folder must be stale
+    write_sheet(table_folder / "t200_16V.csv", 16.0, force=force)
+    assert parse_spec(data, table_folder / "v.toml").spec_hash() != before
+
+
+def test_a_shipped_spec_hashes_as_before(default_spec):
+    """No pwm_table: the hash is the data's alone (the golden folders stay up to date)."""
+    import hashlib
+    import json
+    text = json.dumps(default_spec.data, sort_keys=True, separators=(",", ":"))
+    assert default_spec.pwm_tables == ()
+    assert default_spec.spec_hash() == hashlib.sha256(text.encode()).hexdigest()
+
+
+TABLE_BAD = [
+    pytest.param(["t200_12V.csv", "t200_15V.csv"], "thrust_models.T200.pwm_table[1]",
+                 "no such file: 't200_15V.csv' (relative to the spec's folder", id="missing-file"),
+    pytest.param(["../t200_12V.csv"], "thrust_models.T200.pwm_table[0]",
+                 "must be a relative path inside the spec's folder", id="outside-the-folder"),
+    pytest.param(["t200_12V.txt"], "thrust_models.T200.pwm_table[0]", "must name a .csv file",
+                 id="not-csv"),
+    pytest.param("t200_12V.csv", "thrust_models.T200.pwm_table",
+                 "must be a non-empty list of CSV file names", id="not-a-list"),
+    pytest.param([], "thrust_models.T200.pwm_table", "must be a non-empty list", id="empty"),
+    pytest.param(["bad.csv"], "thrust_models.T200.pwm_table",
+                 "bad.csv, line 3, column 'Force (Kg f)': must be a finite number (got 'n/a')",
+                 id="bad-format"),
+    pytest.param(["t200_12V.csv", "t200_12V_again.csv"], "thrust_models.T200.pwm_table",
+                 "a second 12 V sheet", id="two-sheets-one-voltage"),
+]
+
+
+@pytest.mark.parametrize("files, field, fragment", TABLE_BAD)
+def test_a_bad_pwm_table_is_one_problem(data, table_folder, files, field, fragment):
+    (table_folder / "bad.csv").write_text(
+        "PWM (µs),Voltage (V),Force (Kg f)\n1100,12,-2.9\nn1500,12,n/a\n1900,12,3.7\n"
+        .replace("n1500", "1500"), encoding="utf-8")
+    (table_folder / "t200_12V_again.csv").write_text(
+        (table_folder / "t200_12V.csv").read_text(encoding="utf-8"), encoding="utf-8")
+    with pytest.raises(SpecError) as info:
+        parse_spec(_with_table(data, files), table_folder / "v.toml")
+    problems = info.value.problems
+    assert len(problems) == 1, problems
+    assert problems[0].startswith(field + ": ") and fragment in problems[0], problems[0]
+
+
+def test_a_table_thruster_keeps_the_tables_neutral(data, table_folder):
+    data["thrusters"][2]["pwm_neutral"] = 1490
+    with pytest.raises(SpecError) as info:
+        parse_spec(_with_table(data, ["t200_12V.csv", "t200_16V.csv"]), table_folder / "v.toml")
+    assert info.value.problems == ["thrusters[2].pwm_neutral: must be 1500 us, the neutral of the "
+                                   "maker's tables of model 'T200' (its pwm_table; got 1490)"]

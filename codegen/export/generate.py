@@ -301,6 +301,9 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     files["manifest.json"] = json.dumps(man, indent=2, sort_keys=True) + "\n"
     # the spec itself, verbatim: the independent oracle reads its numbers from this file
     files["spec.toml"] = spec.source
+    # the maker's thrust tables it names (pwm_table), at the same places relative to the copy
+    for table in spec.pwm_tables:
+        files.update(zip(table.files, table.texts))
     # the self-test program and the loop it needs; its data (test/vectors.h) come from the
     # oracle, which a higher layer adds (codegen.verify.generation.render_folder)
     files.update(check_files(env, man))

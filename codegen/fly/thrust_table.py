@@ -12,12 +12,13 @@ with V clamped to [V_first, V_last] (and flagged). The inverse takes, of the who
 whose thrust is nearest the request, so |F(p(f, V), V) - f| is at most half the thrust change
 of one PWM step there, below ``ThrustTable.bound / 2`` at every voltage (a step at V is a convex
 combination of the sheets' steps).
+
+Reading the files (the format and its checks) lives one layer down, in
+``codegen/spec/thrust_csv.py``, so that the spec can check its ``pwm_table`` key at load.
 """
 
 from __future__ import annotations
 
-import csv
-import pathlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,21 +26,9 @@ from scipy.interpolate import PchipInterpolator
 
 from codegen.errors import InputError
 from codegen.spec import ThrustModel
-
-KGF = 9.80665                 # N per kgf: standard gravity, exact by definition
-PWM_COLUMN, FORCE_COLUMN, VOLTAGE_COLUMN = "PWM (µs)", "Force (Kg f)", "Voltage (V)"
-PUBLISHED_COLUMNS = (PWM_COLUMN, "RPM", "Current (A)", VOLTAGE_COLUMN, "Power (W)", FORCE_COLUMN,
-                     "Efficiency (g/W)")       # the T200 data sheet, one sheet per voltage
-NEUTRAL_PWM = 1500            # µs: the ESC's stop command (the sheets' reverse | forward split)
-
-
-class ThrustTableError(InputError):
-    """A thrust table that cannot be read: ``problems`` holds one line per problem, each naming
-    the file (and line and column) and the rule."""
-
-    def __init__(self, problems: list[str]):
-        self.problems = list(problems)
-        super().__init__("\n".join(self.problems))
+from codegen.spec.thrust_csv import (FORCE_COLUMN, KGF, NEUTRAL_PWM, PUBLISHED_COLUMNS,  # noqa: F401
+                                     PWM_COLUMN, VOLTAGE_COLUMN, ThrustTableError, read_csv,
+                                     read_sheets)
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,123 +85,6 @@ def monotone_fit(pwm, force, neutral: float) -> tuple[np.ndarray, np.ndarray, np
     return nodes, raw, fitted
 
 
-def _column_name(cell: str) -> str:
-    """A header cell as compared: spaces around it dropped, the Greek mu read as the micro sign
-    (the two look alike; CSV exports of the sheet carry either, and a leading space)."""
-    return cell.strip().replace("\u03bc", "\u00b5")
-
-
-def _rows(path: pathlib.Path) -> list[tuple[int, list[str]]]:
-    """(line, cells) of the non-empty rows; UTF-8 (BOM or not), else Windows-1252."""
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise ThrustTableError([f"{path}: cannot read the thrust table ({err.strerror})"]) from err
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        text = data.decode("cp1252", errors="replace")
-    reader = csv.reader(text.splitlines())
-    rows = [(reader.line_num, cells) for cells in reader if any(c.strip() for c in cells)]
-    if len(rows) < 2:
-        raise ThrustTableError([f"{path}: a thrust table needs a header row and data rows "
-                                f"(got {len(rows)} non-empty rows)"])
-    return rows
-
-
-def _numbers(path, rows, names, columns, problems) -> dict[str, np.ndarray]:
-    """The named columns as floats; a cell that is no finite number is one problem."""
-    out = {}
-    for name in columns:
-        i = names.index(name)
-        values = []
-        for line, cells in rows:
-            cell = cells[i].strip() if i < len(cells) else ""
-            try:
-                x = float(cell)
-            except ValueError:
-                x = np.nan
-            if not np.isfinite(x):
-                problems.append(f"{path}, line {line}, column '{name}': must be a finite number "
-                                f"(got {cell!r})")
-            values.append(x)
-        out[name] = np.array(values)
-    return out
-
-
-def read_csv(path, voltage: float | None = None) -> list[tuple[float, np.ndarray, np.ndarray, str]]:
-    """The sheets of one CSV file: [(voltage [V], PWM [µs], force [kgf], source)], one per value
-    of its ``Voltage (V)`` column (a file per sheet, or one file with the sheets one after the
-    other), or one at ``voltage`` for a file without that column.
-
-    Raises
-    ------
-    ThrustTableError
-        Naming the file, the line and the column: a missing column, a cell that is no number,
-        a PWM that is no whole number or does not increase down its sheet, a voltage <= 0.
-    """
-    path = pathlib.Path(path)
-    rows = _rows(path)
-    names = [_column_name(c) for c in rows[0][1]]
-    problems = [f"{path}: needs one column '{need}' (the data sheet's layout: "
-                f"{', '.join(repr(c) for c in PUBLISHED_COLUMNS)}; got {names.count(need)} among "
-                f"{names})" for need in (PWM_COLUMN, FORCE_COLUMN) if names.count(need) != 1]
-    has_voltage = names.count(VOLTAGE_COLUMN) == 1
-    if not has_voltage and voltage is None:
-        problems.append(f"{path}: no column '{VOLTAGE_COLUMN}' and no voltage given for the "
-                        "file: add the column (the data sheet has it) or pass the file's voltage")
-    if problems:
-        raise ThrustTableError(problems)
-    columns = (PWM_COLUMN, FORCE_COLUMN) + ((VOLTAGE_COLUMN,) if has_voltage else ())
-    body = rows[1:]
-    values = _numbers(path, body, names, columns, problems)
-    if problems:
-        raise ThrustTableError(problems)
-    volts = values[VOLTAGE_COLUMN] if has_voltage else np.full(len(body), float(voltage))
-    if has_voltage and voltage is not None and np.any(volts != voltage):
-        problems.append(f"{path}: column '{VOLTAGE_COLUMN}' says {sorted(set(volts.tolist()))} V, "
-                        f"the voltage given for the file is {voltage:g} V")
-    lines = np.array([line for line, _ in body])
-    sheets = []
-    for v in dict.fromkeys(volts.tolist()):
-        take = volts == v
-        pwm, kgf, at = values[PWM_COLUMN][take], values[FORCE_COLUMN][take], lines[take]
-        where = f"{path}, lines {at[0]}-{at[-1]}"
-        if v <= 0:
-            problems.append(f"{where}, column '{VOLTAGE_COLUMN}': must be > 0 V (got {v:g})")
-        odd = np.flatnonzero(pwm != np.round(pwm))
-        if odd.size:
-            problems.append(f"{path}, line {at[odd[0]]}, column '{PWM_COLUMN}': must be a whole "
-                            f"number of µs (got {pwm[odd[0]]:g})")
-        bad = np.flatnonzero(np.diff(pwm) <= 0)
-        if bad.size:
-            k = bad[0]
-            problems.append(f"{path}, line {at[k + 1]}, column '{PWM_COLUMN}': must increase "
-                            f"down the {v:g} V sheet (got {pwm[k]:g} at line {at[k]}, then "
-                            f"{pwm[k + 1]:g})")
-        sheets.append((float(v), pwm, kgf, where))
-    if problems:
-        raise ThrustTableError(problems)
-    return sheets
-
-
-def _check_sheets(sheets, neutral) -> list[str]:
-    """Across the files: one sheet per voltage, the same PWM range, neutral inside it."""
-    problems, seen = [], {}
-    for v, pwm, _, where in sheets:
-        if v in seen:
-            problems.append(f"{where}: a second {v:g} V sheet (the first: {seen[v]})")
-        seen.setdefault(v, where)
-        if not pwm[0] < neutral < pwm[-1]:
-            problems.append(f"{where}: the sheet must have PWMs on both sides of neutral "
-                            f"{neutral} µs (got {pwm[0]:g}-{pwm[-1]:g} µs)")
-    ends = {(float(p[0]), float(p[-1])) for _, p, _, _ in sheets}
-    if len(ends) > 1:
-        problems.append("the sheets must span one PWM range (got " + ", ".join(
-            f"{p[0]:g}-{p[-1]:g} µs at {v:g} V" for v, p, _, _ in sheets) + ")")
-    return problems
-
-
 class ThrustTable:
     """Static thrust F(p, V) [N] of a whole-µs PWM p at supply voltage V, from the maker's
     sheets; vectorised over numpy arrays (broadcast), numbers or arrays in, arrays out."""
@@ -233,16 +105,7 @@ class ThrustTable:
         """Read and fit the sheets of one or more CSV files (:func:`read_csv`); ``voltages``, if
         given, one per file (None where the file has its ``Voltage (V)`` column). Force in kgf
         becomes N (x 9.80665)."""
-        paths = [paths] if isinstance(paths, (str, pathlib.Path)) else list(paths)
-        voltages = [None] * len(paths) if voltages is None else list(voltages)
-        if len(voltages) != len(paths) or not paths:
-            raise ThrustTableError([f"a thrust table needs at least one file and one voltage (or "
-                                    f"None) per file (got {len(paths)} files, {len(voltages)} "
-                                    "voltages)"])
-        raw = [s for path, v in zip(paths, voltages) for s in read_csv(path, v)]
-        problems = _check_sheets(raw, neutral)
-        if problems:
-            raise ThrustTableError(problems)
+        raw = read_sheets(paths, voltages, neutral)
         sheets = [Sheet(v, where, *monotone_fit(pwm, kgf * KGF, neutral))
                   for v, pwm, kgf, where in raw]
         problems = [f"{s.source}: the fit gives no {side} thrust (a sheet needs force of that "
@@ -390,3 +253,18 @@ def polynomial_fit(table: ThrustTable, voltage: float, powers=(1, 2, 3, 4, 5),
                          "; choose other powers")
     residual = float(np.max(np.abs(model.thrust(n[outside]) - F[outside])))
     return PolynomialFit(model, float(voltage), h, residual)
+
+
+def spec_tables(spec) -> list:
+    """The ThrustTable of every thruster of a spec, the spec's order: its model's ``pwm_table``
+    read and fitted (one table per model, shared), None for a thruster without one. Raises
+    ThrustTableError when a fit gives no thrust of a sign (the format was checked at load)."""
+    by_model = {t.model: ThrustTable.from_files(t.paths) for t in spec.pwm_tables}
+    return [by_model.get(t.model.name) for t in spec.thrusters]
+
+
+def nominal_voltage(tables) -> float | None:
+    """The voltage a bridge assumes before the first BATTERY_STATUS: the middle of the sheets'
+    range of the first table (14 V for sheets at 12 and 16 V); None without tables."""
+    table = next((t for t in tables if t is not None), None)
+    return None if table is None else float(0.5 * (table.voltages[0] + table.voltages[-1]))

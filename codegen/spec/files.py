@@ -20,6 +20,7 @@ from codegen.spec.readers import _check_keys, _fmt, _frozen, _hint, _is_list, _P
 from codegen.spec.schema import _KEYS, _TABLES, DEFAULT_VEHICLE
 from codegen.spec.tables import (_parse_added_mass, _parse_damping, _parse_restoring,
                                      _parse_rigid_body, _parse_units, _parse_vehicle)
+from codegen.spec.thrust_csv import NEUTRAL_PWM, _parse_pwm_table
 from codegen.spec.thrusters import (_parse_allocation, _parse_allocation_method, _parse_thrust_model,
                                    _parse_thrusters)
 from codegen.spec.types import VehicleSpec
@@ -74,15 +75,27 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
     t = top("thrust_models")
     if t is not None and not t:
         p.add("thrust_models", "must define at least one model, e.g. [thrust_models.T200]")
+    tables = {}           # model name -> PwmTable, the maker's sheets (docs/thrust-tables.md)
+    base = path.parent if path is not None else pathlib.Path.cwd()
     for key, mt in (t or {}).items():
         mt = _table(p, t, key, f"thrust_models.{key}")
         models[key] = None if mt is None else _parse_thrust_model(p, key, mt)
+        if mt is not None and "pwm_table" in mt:
+            tables[key] = _parse_pwm_table(p, key, mt["pwm_table"], base)
     thrusters, poses, pwm = [], None, []
     if "thrusters" in data:
         thrusters, poses = _parse_thrusters(p, data["thrusters"], models)
         if _is_list(data["thrusters"]):
             pwm = _parse_pwm(p, data["thrusters"])
     fly = _parse_fly(p, top("fly"))
+    if "thrusters" in data and _is_list(data["thrusters"]):
+        for i, (entry, tp) in enumerate(zip(data["thrusters"], pwm)):
+            model = entry.get("model") if isinstance(entry, dict) else None
+            if tp is not None and isinstance(model, str) and model in tables \
+                    and tp.pwm_neutral != NEUTRAL_PWM:
+                p.add(f"thrusters[{i}].pwm_neutral", f"must be {NEUTRAL_PWM} us, the neutral of "
+                      f"the maker's tables of model {model!r} (its pwm_table; got "
+                      f"{tp.pwm_neutral:g})")
     dofs, weights = _parse_allocation(p, top("allocation"), len(thrusters))
     method, priority, epsilon = _parse_allocation_method(p, top("allocation"), dofs,
                                                          len(thrusters))
@@ -100,7 +113,8 @@ def parse_spec(data: dict, path: str | pathlib.Path | None = None,
         thrusters=tuple(thrusters), controlled_dofs=dofs, allocation_weights=_frozen(weights),
         data=_canonical(data), control=control, allocation_method=method,
         allocation_priority=_frozen(priority), allocation_epsilon=epsilon,
-        pwm=tuple(pwm), fly=fly, source=source if source is not None else dump_toml(data))
+        pwm=tuple(pwm), fly=fly, pwm_tables=tuple(v for v in tables.values() if v is not None),
+        source=source if source is not None else dump_toml(data))
 
 
 def _vehicles_dir():

@@ -21,7 +21,8 @@ def _parse_thrust_model(p, name, t):
         if "kind" in t:
             p.add(f"{where}.kind", f'must be one of "polynomial", "quadratic" (got {_fmt(kind)})'
                                    f"{_hint(str(kind), THRUST_KINDS)}")
-        _check_keys(p, t, where, ("kind",), ("powers", "coefficients", "K", *_DYNAMICS_KEYS))
+        _check_keys(p, t, where, ("kind",), ("powers", "coefficients", "K", *_DYNAMICS_KEYS,
+                                                   "pwm_table"))
         return None
     other = "quadratic" if kind == "polynomial" else "polynomial"
     foreign = {k: f'only used by kind = "{other}", not "{kind}"'

@@ -131,6 +131,7 @@ class VehicleSpec:
     allocation_epsilon: float = 1e-3        # effort weight, relative to lambda_max(B_S^T W_tau B_S)
     pwm: tuple = ()                         # ThrusterPwm per thruster, the spec's order (docs/fly.md)
     fly: "FlySpec" = None                   # the [fly] table (its defaults when absent)
+    pwm_tables: tuple = ()                  # PwmTable per thrust model that has a pwm_table
 
     @property
     def W(self) -> float:
@@ -161,9 +162,27 @@ class VehicleSpec:
         return _b_alloc([t.position for t in self.thrusters], [t.direction for t in self.thrusters])
 
     def spec_hash(self) -> str:
-        """SHA-256 hex digest of the canonical ``data`` (sorted-key JSON): stable across runs."""
-        text = json.dumps(self.data, sort_keys=True, separators=(",", ":"))
+        """SHA-256 hex digest of the canonical ``data`` (sorted-key JSON): stable across runs;
+        with the digests of the maker's tables (``pwm_table``) when the spec names any."""
+        data = self.data
+        if self.pwm_tables:
+            data = {"spec": data, "pwm_tables": {t.model: t.digest for t in self.pwm_tables}}
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+@dataclass(frozen=True, eq=False)
+class PwmTable:
+    """The maker's thrust tables of a thrust model (``pwm_table``, docs/thrust-tables.md): the
+    CSV files as the spec names them (relative to its folder), where they are, their text, and
+    a digest of it (part of the spec's hash: a changed table makes a generated folder stale).
+    Read and checked when the spec loads; fitted and inverted by codegen/fly/thrust_table.py."""
+
+    model: str
+    files: tuple[str, ...]
+    paths: tuple[pathlib.Path, ...]
+    texts: tuple[str, ...]
+    digest: str
 
 
 @dataclass(frozen=True)
