@@ -12,7 +12,7 @@ VEHICLE ?= bluerov2_heavy
 # are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang
 
-.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness fly-mission fly-bench
+.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness fly-mission fly-table fly-bench
 
 venv: $(STAMP)
 
@@ -84,6 +84,11 @@ bench: $(STAMP) system-deps
 ## two processes over UDP) against the SIL's, figures printed (docs/fly.md)
 fly-mission: $(STAMP)
 	$(BIN)/python -m pytest -q -s -p no:warnings "tests/test_fly_mission.py::test_mission_through_mavlink_tracks_like_the_sil[120s]"
+
+## fly-table: the 120 s main mission through MAVLink with the maker's thrust tables, the
+## simulated vehicle at 12 V and at 16 V, figures printed (docs/thrust-tables.md)
+fly-table: $(STAMP)
+	$(BIN)/python -m pytest -q -s -p no:warnings "tests/test_fly_thrust.py::test_the_mission_at_12_and_16_volts_tracks_alike[120s]"
 
 ## fly-bench: the bridge's tick-start jitter at 100 Hz with pytest runs beside it -> out/bench/fly_jitter.md
 fly-bench: $(STAMP)

@@ -58,6 +58,7 @@ SLOW = (
     "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m7]",
     "test_selftest_literals.py::test_every_corrupted_literal_fails_make_check",  # ~300 builds
     "test_fly_mission.py::test_mission_through_mavlink_tracks_like_the_sil[120s]",  # 2.5 min, real time
+    "test_fly_thrust.py::test_the_mission_at_12_and_16_volts_tracks_alike[120s]",  # 2 x 2.3 min
 )
 
 

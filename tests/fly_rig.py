@@ -20,11 +20,25 @@ from codegen.verify.generation import generate
 HOLD = 2.0     # s: the test specs' fly.esc_arming_hold (the ESCs' own 2 s)
 
 
-def fly_folder(root: Path, name: str = "bh_fly", fly: str = "", quaternion: bool = False) -> Path:
+TABLE_FILES = ("t200_12V.csv", "t200_16V.csv")
+TABLE_LIMIT = 28.0   # N: the table folder's thrust limits, within the 12 V sheet's -28.44..36.28
+
+
+def fly_folder(root: Path, name: str = "bh_fly", fly: str = "", quaternion: bool = False,
+               table: bool = False) -> Path:
     """The default vehicle generated with a [fly] table (hold 2 s, plus ``fly`` lines; in
-    quaternion attitude if asked), its loop and model libraries built (so two processes never
-    build at once)."""
+    quaternion attitude if asked; with the synthetic maker's sheets at 12 V and 16 V of
+    tests/thrust_table_data.py as the T200's pwm_table and thrust limits +-TABLE_LIMIT if
+    ``table``), its loop and model libraries built (so two processes never build at once)."""
     text = specmod.resolve(specmod.DEFAULT_VEHICLE).read_text()
+    if table:
+        from thrust_table_data import write_sheet
+        for file, volts in zip(TABLE_FILES, (12.0, 16.0)):
+            write_sheet(root / file, volts)
+        files = ", ".join(f'"{f}"' for f in TABLE_FILES)
+        text = text.replace("[thrust_models.T200]\n", f"[thrust_models.T200]\npwm_table = [{files}]\n", 1)
+        text = text.replace("thrust_min = -30.4", f"thrust_min = {-TABLE_LIMIT}")
+        text = text.replace("thrust_max = 30.4", f"thrust_max = {TABLE_LIMIT}")
     if quaternion:
         text = text.replace("\nprojection = true", '\nattitude = "quaternion"\nprojection = true', 1)
     text = text.replace(f'name = "{specmod.DEFAULT_VEHICLE}"', f'name = "{name}"', 1)

@@ -91,7 +91,12 @@ def cmd_fly(args) -> int:
         waypoints=args.waypoints))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
         f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {bridge.scenario.name}")
+    for note in bridge.notes:
+        say(note)
+    told = len(bridge.notes)
     summary = bridge.run()
+    for note in summary["notes"][told:]:
+        say(note)
     for w in summary["warnings"]:
         say(f"WARNING: {w}")
     restored = ", ".join(f"{k} = {v:g}" for k, v in summary["restored"].items())
@@ -157,7 +162,8 @@ def register(sub) -> None:
                    help="the initial pose, NED [m, rad] (default 1 m deep, level, north)")
     s.add_argument("--current", default="0,0,0", metavar="VN,VE,VD",
                    help="ocean current in NED [m/s] (default none)")
-    s.add_argument("--voltage", type=float, default=16.0, help="battery voltage [V] (BATTERY_STATUS)")
+    s.add_argument("--voltage", type=float, default=16.0, help="battery voltage [V] (BATTERY_STATUS; the maker's "
+                   "tables of a pwm_table give their thrust at it; default 16)")
     s.add_argument("--noise", default="0,0,0,0", metavar="POS,ATT,VEL,RATE",
                    help="std of the state messages' noise [m, rad, m/s, rad/s]")
     s.add_argument("--latency", type=float, default=0.0, help="s added to every state message")

@@ -11,6 +11,7 @@ functions back (SERVOn_FUNCTION, read back), releases the overrides, then exits.
 from __future__ import annotations
 
 import signal
+from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,7 +23,7 @@ from codegen.fly import link
 from codegen.fly.ardusub import MOTOR1, RC_PASSTHRU
 from codegen.fly.frames import euler_to_quat, measurement
 from codegen.fly.log import TickLog
-from codegen.fly.pwm import channel_values, neutral
+from codegen.fly.pwm import channel_values, neutral, outputs_to_pwm
 from codegen.fly.supervisor import BIT, Supervisor
 from codegen.spec import load_spec
 from codegen.sim.results import loop_pose
@@ -30,6 +31,7 @@ from codegen.spec.schema import ARDUSUB_MODES
 
 SERVO_ECHO_RATE = 10.0     # Hz of SERVO_OUTPUT_RAW, to check the overrides are applied
 NEUTRAL_TICKS = 5          # neutral overrides sent before the functions are put back
+ECHO_TICKS = 5             # a SERVO_OUTPUT_RAW matches one of the last pulses sent (it lags)
 
 
 class Stop(Exception):
@@ -91,9 +93,29 @@ class Bridge:
         self.mission_start = None
         self.echo = {"checked": 0, "differs": 0}
         self.sent = neutral(self.pwms)
+        self.recent: deque = deque(maxlen=ECHO_TICKS)   # the last ticks' pulses, for the echo
         self.log = TickLog(self.spec, self.lp.pose, options.csv)
         self.warnings: list[str] = []
+        self.notes: list[str] = []            # what the run did that the operator should know
         self.voltage = None                   # V, the last BATTERY_STATUS's first cell entry
+        from codegen.fly.thrust_table import nominal_voltage, spec_tables
+        self.tables = spec_tables(self.spec)  # ThrustTable or None per thruster (pwm_table)
+        self.nominal_voltage = nominal_voltage(self.tables)
+        self.table_counts = {"saturated": 0, "voltage_clamped": 0}   # ticks (maker's tables)
+        for t, p, table in zip(self.spec.thrusters, self.pwms, self.tables):
+            if table is None:
+                continue
+            rng = [float(x) for x in table.thrust_range(table.voltages[0])]
+            lo, hi = (-rng[1], -rng[0]) if p.reversed else rng
+            if t.thrust_min < lo or t.thrust_max > hi:
+                self.notes.append(
+                    f"thrust tables: thruster {t.name}'s limits [{t.thrust_min:g}, "
+                    f"{t.thrust_max:g}] N reach beyond its table's [{lo:.4g}, {hi:.4g}] N at "
+                    f"{table.voltages[0]:g} V: requests beyond it saturate at low voltage")
+        if self.nominal_voltage is not None:
+            self.notes.append(f"thrust tables: until the first BATTERY_STATUS the pulses are the "
+                              f"tables' at {self.nominal_voltage:g} V, the middle of the maker's "
+                              "sheets")
 
     def _initial_estimate(self):
         if self.opt.param_error == 0:
@@ -175,17 +197,29 @@ class Bridge:
             sup.heartbeat(msg.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED, msg.custom_mode, now)
         elif kind == "SERVO_OUTPUT_RAW":
             got = [getattr(msg, f"servo{p.channel}_raw") for p in self.pwms]
-            if self.sent == neutral(self.pwms):
+            rest = neutral(self.pwms)
+            sent = [s for s in self.recent if s != rest]
+            if not sent:
                 return               # neutral is also what an ignored override leaves
-            self.echo["checked"] += 1
-            self.echo["differs"] += int(any(abs(a - b) > 1 for a, b in zip(got, self.sent)))
+            self.echo["checked"] += 1   # the echo lags the sends by the link: any recent one
+            self.echo["differs"] += int(not any(all(abs(a - b) <= 1 for a, b in zip(got, s))
+                                                for s in sent))
         elif kind == "BATTERY_STATUS" and msg.voltages[0] != 65535:
+            if self.voltage is None and self.nominal_voltage is not None:
+                self.notes.append(f"thrust tables: BATTERY_STATUS says {msg.voltages[0] / 1e3:g} "
+                                  "V, the pulses follow it from now")
             self.voltage = msg.voltages[0] / 1000.0    # V: for a thrust table of the voltage
         elif kind == "SET_POSITION_TARGET_LOCAL_NED" and msg.target_system in (
                 0, self.fly.gcs_system_id):
             sp = setpoint_of(msg, self.lp.quaternion)
             if sp is not None:
                 self.external_setpoint = sp
+
+    @property
+    def table_voltage(self) -> float | None:
+        """V the maker's tables are read at: the last BATTERY_STATUS's, the tables' middle
+        voltage before the first (None without tables)."""
+        return self.voltage if self.voltage is not None else self.nominal_voltage
 
     def setpoint(self, k: int) -> np.ndarray:
         if self.external_setpoint is not None:
@@ -208,14 +242,22 @@ class Bridge:
                 if self.mission_start is None:
                     self.mission_start = k
             out = self.lp.step(self.state, eta, nu, self.setpoint(k))
+        pulses = None
+        if out is not None and self.nominal_voltage is not None:     # the maker's tables
+            pulses, saturated, clamped = outputs_to_pwm(out["n"], out["f"], self.pwms,
+                                                        self.tables, self.table_voltage)
+            self.table_counts["saturated"] += bool(saturated)
+            self.table_counts["voltage_clamped"] += bool(clamped)
         decision = sup.end(gate, 0 if out is None else out["flags"],
-                           None if out is None else out["n"])
+                           None if out is None else out["n"], pulses)
         self.sent = decision.pulses
+        self.recent.append(list(decision.pulses))
         link.send_override(self.conn, channel_values(decision.pulses, self.pwms))
         if k % int(round(1 / self.period)) == 0:
             link.send_heartbeat(self.conn)
         x_r = None if out is None else np.array(self.state.x_r[:])
-        self.log.row(k * self.period, late, sup.age(now), decision, out, self.setpoint(k), eta, nu, x_r)
+        self.log.row(k * self.period, late, sup.age(now), decision, out, self.setpoint(k), eta, nu,
+                     x_r, self.table_voltage)
 
     def run(self) -> dict:
         """Fly for the hold and the options' duration; returns the summary (docs/fly.md)."""
@@ -269,4 +311,5 @@ class Bridge:
                 "reasons": self.log.reason_counts(), "restored": dict(self.restored),
                 "warnings": list(self.warnings), "echo": dict(echo),
                 "reason_names": {name: BIT[name] for name in BIT}, "rms": self.log.rms(),
-                "late_p99_ms": self.log.late_percentile(99) * 1e3, "voltage": self.voltage}
+                "late_p99_ms": self.log.late_percentile(99) * 1e3, "voltage": self.voltage,
+                "notes": list(self.notes), "table_ticks": dict(self.table_counts)}

@@ -16,7 +16,9 @@ from codegen.sim.results import tracking_error
 class TickLog:
     """Rows of ``t, late_ms, reasons, reason_names, flags, restart``, the set-point, the measured
     pose and velocity, the loop's reference x_r, e = eta - x_r (the SIL's, yaw wrapped), the
-    commands n and the pulses of each thruster (empty where the loop did not step)."""
+    commands n and the pulses of each thruster (empty where the loop did not step), the thrusts
+    f [N] the allocation asked for, and the voltage the maker's tables were read at (empty
+    without a pwm_table)."""
 
     def __init__(self, spec, pose: int, path: Path | None):
         self.names = [t.name for t in spec.thrusters]
@@ -32,9 +34,10 @@ class TickLog:
                 + [f"x_d_{i}" for i in range(pose)] + [f"eta_{i}" for i in range(pose)]
                 + [f"nu_{i}" for i in range(6)] + [f"x_r_{i}" for i in range(pose)]
                 + [f"e_{i}" for i in range(6)] + [f"n_{n}" for n in self.names]
-                + [f"pwm_{n}" for n in self.names])
+                + [f"pwm_{n}" for n in self.names] + [f"f_{n}" for n in self.names]
+                + ["voltage"])
 
-    def row(self, t, late, age, decision, out, x_d, eta, nu, x_r) -> None:
+    def row(self, t, late, age, decision, out, x_d, eta, nu, x_r, voltage=None) -> None:
         self.ticks += 1
         self.lates.append(late)
         for name in reason_names(decision.reasons):
@@ -54,7 +57,9 @@ class TickLog:
             + cells(x_d, self.pose) + cells(eta, self.pose) + cells(nu, 6)
             + cells(x_r, self.pose) + cells(e, 6)
             + cells(None if out is None else out["n"], len(self.names))
-            + [str(p) for p in decision.pulses])
+            + [str(p) for p in decision.pulses]
+            + cells(None if out is None else out["f"], len(self.names))
+            + ["" if voltage is None else f"{voltage:g}"])
 
     def reason_counts(self) -> dict[str, int]:
         return dict(self.counts)

@@ -4,7 +4,11 @@ noisy, late, lossy and out of order (docs/fly.md, "The simulated vehicle").
 
 The plant is uvac_sil.c's (through the loop library): the rigid body with the true parameters,
 the thrusters' dynamics of the spec, the current. It steps at the control period in real time
-(plant steps of 2 ms), under the commands its ESCs make of the servo pulses.
+(plant steps of 2 ms), under the commands its ESCs make of the servo pulses. A thruster whose
+model has the maker's tables (``pwm_table``, docs/thrust-tables.md) gives the table's thrust of
+its pulse at the simulated battery voltage (``voltage``, reported in BATTERY_STATUS); the plant
+takes commands, so that thrust reaches it as the command its curve turns into it (the curve's
+range clips it).
 """
 
 from __future__ import annotations
@@ -22,12 +26,14 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 from codegen.bindings.loop import LoopLibrary
 from codegen.fly.ardusub import ArduSubRules, default_parameters
 from codegen.fly.frames import small_rotation, state_messages
-from codegen.fly.pwm import pwm_to_command
+from codegen.fly.pwm import pwm_to_command, table_thrust
+from codegen.fly.thrust_table import spec_tables
 from codegen.sim.results import loop_pose
 from codegen.spec import load_spec
 
 ESC_ARM_TIME = 2.0          # s of neutral pulses before a (Basic) ESC gives thrust
 PLANT_STEP = 0.002          # s
+INVERSE_POINTS = 100_001    # points of a curve F(n) the table's thrust is turned into n on
 STATE_IDS = (mavlink.MAVLINK_MSG_ID_ATTITUDE_QUATERNION, mavlink.MAVLINK_MSG_ID_LOCAL_POSITION_NED)
 
 
@@ -49,10 +55,20 @@ class LinkFaults:
 
 class Esc:
     """An ESC: no thrust until it has seen a neutral pulse (within the deadband) for
-    ESC_ARM_TIME; a missing pulse (0) disarms it."""
+    ESC_ARM_TIME; a missing pulse (0) disarms it. With the maker's ``table`` (and the thruster's
+    ``model``), the command is the one whose thrust F(n) is the table's thrust of the pulse at
+    ``voltage``."""
 
-    def __init__(self, pwm):
+    def __init__(self, pwm, table=None, model=None, voltage: float = 16.0):
         self.pwm, self.armed, self.neutral_since = pwm, False, None
+        self.table, self.voltage = table, voltage
+        if table is not None:     # F(n) on a fine grid: n of a thrust by interpolation
+            self._n = np.linspace(model.n_min, model.n_max, INVERSE_POINTS)
+            self._F = model.thrust(self._n)
+
+    def thrust(self, pulse: int) -> float:
+        """The table's thrust [N] of a pulse at the simulated voltage (along the direction)."""
+        return table_thrust(pulse, self.pwm, self.table, self.voltage)
 
     def command(self, pulse: int, now: float) -> float:
         if pulse <= 0:
@@ -64,7 +80,12 @@ class Esc:
                 self.armed = True
         elif not self.armed:
             self.neutral_since = None
-        return pwm_to_command(pulse, self.pwm) if self.armed else 0.0
+        if not self.armed:
+            return 0.0
+        if self.table is None:
+            return pwm_to_command(pulse, self.pwm)
+        f = self.thrust(pulse)
+        return 0.0 if f == 0.0 else float(np.interp(f, self._F, self._n))
 
 
 class SimVehicle:
@@ -84,7 +105,9 @@ class SimVehicle:
         self.plant = lp.plant(pose, current, theta, theta_b)
         models = [t["model"] for t in man["allocation"]["thrusters"]]
         self.n_range = np.array([[m["n_min"], m["n_max"]] for m in models])
-        self.escs = [Esc(p) for p in self.spec.pwm]
+        self.tables = spec_tables(self.spec)
+        self.escs = [Esc(p, table, t.model, voltage) for p, table, t in
+                     zip(self.spec.pwm, self.tables, self.spec.thrusters)]
         self.rules = ArduSubRules(default_parameters(max(p.channel for p in self.spec.pwm)))
         self.faults = faults or LinkFaults()
         self.rng = np.random.default_rng(self.faults.seed)
@@ -204,11 +227,14 @@ class SimVehicle:
             self._writer.writerow(["t", "armed", "mode", "overrides_rejected", "escs_armed"]
                                   + [f"servo{c}" for c in channels]
                                   + [f"n_{t.name}" for t in self.spec.thrusters]
+                                  + [f"f_{t.name}" for t in self.spec.thrusters]
                                   + [f"eta_{i}" for i in range(self.lp.pose)])
         escs = sum(1 << i for i, e in enumerate(self.escs) if e.armed)
         self._writer.writerow([f"{now:.4f}", int(self.rules.armed), self.rules.mode,
                                self.rules.rejected, escs] + [pulses[c - 1] for c in channels]
                               + [f"{x:.5f}" for x in self.n]
+                              + [f"{t.model.thrust(x):.5f}" for t, x in
+                                 zip(self.spec.thrusters, self.n)]
                               + [f"{x:.6f}" for x in self.plant.eta[:]])
 
     # -- real time --------------------------------------------------------------------------

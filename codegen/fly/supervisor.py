@@ -131,9 +131,11 @@ class Supervisor:
         self.stepped = bits == 0
         return Gate(bits, restart)
 
-    def end(self, gate: Gate, loop_flags: int = 0, n=None) -> Decision:
-        """The tick's pulses: the commands ``n`` (the loop's output) on a clean tick, neutral
-        on every thruster when a reason is set (the loop's fault flags are one)."""
+    def end(self, gate: Gate, loop_flags: int = 0, n=None, pulses=None) -> Decision:
+        """The tick's pulses: the commands ``n`` (the loop's output) on a clean tick, or the
+        ``pulses`` the bridge made of the loop's output when given (the maker's tables,
+        codegen/fly/pwm.py); neutral on every thruster when a reason is set (the loop's fault
+        flags are one)."""
         bits = gate.reasons
         if gate.reasons == 0 and int(loop_flags) & FAULT_MASK:
             bits |= BIT["LOOP_FAULT"]
@@ -141,6 +143,8 @@ class Supervisor:
             self.trips += 1
         if bits:
             return Decision(neutral(self.pwms), bits, False)
+        if pulses is not None:
+            return Decision([int(v) for v in pulses], 0, gate.restart)
         if n is None:
             raise ValueError("Supervisor.end: a clean tick needs the loop's commands n")
         return Decision(commands_to_pwm(n, self.pwms), 0, gate.restart)
