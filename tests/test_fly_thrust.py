@@ -173,3 +173,19 @@ def test_the_mission_at_12_and_16_volts_tracks_alike(tmp_path_factory, gen, dura
     print(f"\nmission {duration:g} s through MAVLink with the maker's tables: {fig}")
     rms12, rms16 = fig[12.0]["rms"], fig[16.0]["rms"]
     assert abs(rms12 - rms16) <= 0.10 * min(rms12, rms16), fig
+
+
+def test_a_sheet_without_reverse_thrust_stops_the_start(table_spec, tmp_path):
+    """The fit's own rule (thrust of both signs) is checked when the fly commands read the
+    tables: one ThrustTableError (exit status 2) naming the field."""
+    from codegen.errors import InputError
+    from thrust_table_data import PWM, raw_kgf
+    force = np.where(PWM < 1500, 0.0, raw_kgf(12.0))
+    write_sheet(tmp_path / "t200_12V.csv", 12.0, force=force)
+    write_sheet(tmp_path / "t200_16V.csv", 16.0)
+    spec = parse_spec(copy.deepcopy(table_spec.data), tmp_path / "v.toml")
+    with pytest.raises(InputError) as info:
+        spec_tables(spec)
+    assert str(info.value).startswith("thrust_models.T200.pwm_table: ")
+    assert "the fit gives no reverse thrust" in str(info.value)
+    assert info.value.exit_code == 2

@@ -259,7 +259,13 @@ def spec_tables(spec) -> list:
     """The ThrustTable of every thruster of a spec, the spec's order: its model's ``pwm_table``
     read and fitted (one table per model, shared), None for a thruster without one. Raises
     ThrustTableError when a fit gives no thrust of a sign (the format was checked at load)."""
-    by_model = {t.model: ThrustTable.from_files(t.paths) for t in spec.pwm_tables}
+    by_model = {}
+    for t in spec.pwm_tables:
+        try:
+            by_model[t.model] = ThrustTable.from_files(t.paths)
+        except ThrustTableError as err:      # the field it came from, as the spec's problems
+            raise ThrustTableError([f"thrust_models.{t.model}.pwm_table: {problem}"
+                                    for problem in err.problems]) from err
     return [by_model.get(t.model.name) for t in spec.thrusters]
 
 
