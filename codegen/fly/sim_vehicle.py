@@ -106,6 +106,10 @@ class SimVehicle:
         models = [t["model"] for t in man["allocation"]["thrusters"]]
         self.n_range = np.array([[m["n_min"], m["n_max"]] for m in models])
         self.tables = spec_tables(self.spec)
+        groups: dict = {}
+        for i, t in enumerate(self.spec.thrusters):
+            groups.setdefault(t.model.name, (t.model, []))[1].append(i)
+        self._by_model = [(m, np.array(idx)) for m, idx in groups.values()]
         self.escs = [Esc(p, table, t.model, voltage) for p, table, t in
                      zip(self.spec.pwm, self.tables, self.spec.thrusters)]
         self.rules = ArduSubRules(default_parameters(max(p.channel for p in self.spec.pwm)))
@@ -233,9 +237,15 @@ class SimVehicle:
         self._writer.writerow([f"{now:.4f}", int(self.rules.armed), self.rules.mode,
                                self.rules.rejected, escs] + [pulses[c - 1] for c in channels]
                               + [f"{x:.5f}" for x in self.n]
-                              + [f"{t.model.thrust(x):.5f}" for t, x in
-                                 zip(self.spec.thrusters, self.n)]
+                              + [f"{x:.5f}" for x in self._static_thrust()]
                               + [f"{x:.6f}" for x in self.plant.eta[:]])
+
+    def _static_thrust(self) -> np.ndarray:
+        """F(n) [N] of each thruster's command: one call per thrust model (the log's f_)."""
+        f = np.zeros(len(self.n))
+        for model, idx in self._by_model:
+            f[idx] = model.thrust(self.n[idx])
+        return f
 
     # -- real time --------------------------------------------------------------------------
     def run(self, duration: float | None = None, on_start=None) -> None:
