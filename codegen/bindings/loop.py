@@ -181,8 +181,9 @@ class LoopLibrary:
         """The loop's box QP (uvac_loop.h allocate_qp): ``f`` (m), ``rc`` (0 optimum, 1 cap, -1
         refused), ``iterations``, ``active`` (the final working set); ``active`` in: the warm
         start (default all free), ``max_iterations`` (default the loop's, 3 N)."""
-        (_, pt), (_, plo), (_, phi) = self._vec(tau, 6), self._vec(lo, self.m), self._vec(hi, self.m)
-        (f, pf) = self._out(self.m)
+        p = self.precision
+        (_, pt), (_, plo), (_, phi) = c_vector(p, tau, 6), c_vector(p, lo, self.m), c_vector(p, hi, self.m)
+        f, pf = c_vector(p, n=self.m)
         act = (ctypes.c_int * self.m)(*([0] * self.m if active is None else [int(a) for a in active]))
         it = ctypes.c_int()
         cap = QP_ITERATIONS_PER_THRUSTER * self.m if max_iterations is None else int(max_iterations)
