@@ -20,7 +20,7 @@ import pytest
 
 from codegen import spec as specmod
 from codegen.bindings.loop import LoopLibrary
-from codegen.facts import (DOF_NAMES, FLAG_SAFE_OUTPUT, FLAG_THRUSTER_FAILED,
+from codegen.facts import (DOF_NAMES, FLAG_ALLOCATION_CAPPED, FLAG_SAFE_OUTPUT, FLAG_THRUSTER_FAILED,
                            QP_ITERATIONS_PER_THRUSTER, RANK_TOLERANCE)
 from codegen.oracle import OracleLoop, folder_setup
 from codegen.oracle.allocation import allocation_matrix, box_qp_allocation, lost_dofs
@@ -175,6 +175,27 @@ def test_every_single_failure_reports_the_oracles_lost_dofs(generated_dirs, qp_d
             constrained = lib.manifest["allocation"]["method"] == "constrained"
             assert c["lost_dofs"] == 0 and (c["iterations"] >= 1 if constrained
                                             else c["iterations"] == 0)
+
+
+def test_the_loop_flags_a_capped_solve_and_keeps_its_feasible_iterate(qp_dir, tmp_path):
+    """The loop built with the cap lowered to one iteration (-DUVAC_QP_MAX_ITERATIONS=1), a
+    wrench beyond the authority (the reference started at a far set-point): the tick carries
+    FLAG_ALLOCATION_CAPPED and no fault, its thrusts inside the box; the default cap does not."""
+    import shutil
+
+    folder = tmp_path / "bh_qp"
+    shutil.copytree(qp_dir, folder, ignore=shutil.ignore_patterns("build"))
+    lib = LoopLibrary(folder, "double", cflags="-O2 -DUVAC_QP_MAX_ITERATIONS=1")
+    setup = folder_setup(folder)
+    lo = np.array([t["thrust_min"] for t in setup.thrusters])
+    hi = np.array([t["thrust_max"] for t in setup.thrusters])
+    eta, x_d = np.r_[0.0, 0.0, 1.0, 0, 0, 0], np.r_[30.0, -20.0, 8.0, 0, 0, 2.0]
+    out = lib.step(lib.new_state(lib.config(start_at_setpoint=1)), eta, np.zeros(6), x_d)
+    assert out["flags"] & FLAG_ALLOCATION_CAPPED and not out["flags"] & FLAG_SAFE_OUTPUT
+    assert out["iterations"] == 1 and np.all(out["f"] >= lo) and np.all(out["f"] <= hi)
+    full = LoopLibrary(qp_dir, "double")
+    again = full.step(full.new_state(full.config(start_at_setpoint=1)), eta, np.zeros(6), x_d)
+    assert not again["flags"] & FLAG_ALLOCATION_CAPPED and again["iterations"] > 1
 
 
 def test_failed_thruster_stays_off_on_a_held_safe_output(qp_libs):

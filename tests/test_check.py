@@ -154,6 +154,12 @@ def test_vectors_come_from_the_oracle_not_the_model(tmp_path, monkeypatch):
     assert "loop.tau" in runs[0].failures      # the loop runs the wrong law too
 
 
+# flags a shipped vehicle's loop never raises: the box QP's cap (3 N iterations) is above the
+# worst count any wrench needs (20 of 24 over 12,000 witness cases), so no vector reaches it;
+# tests/test_allocation_qp.py drives the cap with max_iterations = 1
+UNREACHED = ("FLAG_ALLOCATION_CAPPED",)
+
+
 def test_vectors_are_small_and_cover_saturation_and_every_fault(generated_dirs):
     sizes = {v: (ROOT / "generated" / v / "test" / "vectors.h").stat().st_size
              for v in specmod.shipped_vehicles()}
@@ -165,7 +171,7 @@ def test_vectors_are_small_and_cover_saturation_and_every_fault(generated_dirs):
     both, double_only = coverage(vec, manifest, False), coverage(vec, manifest, True)
     print("loop ticks per flag, both builds:", both, "double only:", double_only)
     for name in FLAGS:
-        if name != "FAULT_INTERNAL":
+        if name not in ("FAULT_INTERNAL", *UNREACHED):
             assert both[name] > 0, name
     assert double_only["FAULT_INTERNAL"] > 0     # needs inputs beyond float's range
     assert {s["safe_output"] for s in vec.segments if not s["double_only"]} == {0, 1}
@@ -232,7 +238,7 @@ def test_quaternion_vectors_cover_the_poles_non_unit_quaternions_and_every_fault
     both, double_only = coverage(vec, manifest, False), coverage(vec, manifest, True)
     print("quaternion loop ticks per flag / pose class, both builds:", both, "double only:", double_only)
     for name in FLAGS:
-        if name not in ("FAULT_INTERNAL", "FAULT_PITCH"):
+        if name not in ("FAULT_INTERNAL", "FAULT_PITCH", *UNREACHED):
             assert both[name] > 0, name
     assert both["FAULT_PITCH"] == double_only["FAULT_PITCH"] == 0 < double_only["FAULT_INTERNAL"]
     for name in ("pitch_up_90", "pitch_down_90", "non_unit_eta", "non_unit_x_d", "normalised_eta",

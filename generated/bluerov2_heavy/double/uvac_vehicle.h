@@ -31,7 +31,9 @@ typedef bluerov2_heavy_real uvac_real;
  * one Cholesky of the free block), its stopping tolerance on the multipliers (relative) and the
  * rank tolerance of the lost-DOF test */
 #define UVAC_ALLOCATION_CONSTRAINED 0
+#ifndef UVAC_QP_MAX_ITERATIONS  /* a firmware may lower it (-D) to bound its worst tick */
 #define UVAC_QP_MAX_ITERATIONS (3 * UVAC_N_THRUSTERS)
+#endif
 #define UVAC_QP_TOLERANCE UVAC_R(1e-12)
 #define UVAC_RANK_TOLERANCE UVAC_R(0.0001)
 
