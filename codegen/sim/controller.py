@@ -84,6 +84,9 @@ class Law:
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited: bool) -> np.ndarray:
         raise NotImplementedError
 
+    def delivered(self, saturated: bool) -> None:
+        """Called after the allocation of the tick's wrench (``saturated``: it was scaled)."""
+
     def state(self) -> np.ndarray:
         return np.zeros(0)
 
@@ -110,11 +113,15 @@ class PaperLaw(Law):
     def wrench(self, eta, nu, x_r, xr_dot, xr_ddot, limited):
         tau, _sigma, _sigma_q, _e, rate = self._step(eta=eta, nu=nu, x_r=x_r, xr_dot=xr_dot,
                                                      xr_ddot=xr_ddot, theta_hat=self.theta_hat)
-        tau = tau.copy()
-        if self.adaptive:
-            theta = self.theta_hat + self.period * rate
+        self._rate = rate.copy()
+        return tau.copy()
+
+    def delivered(self, saturated: bool) -> None:
+        """The estimate's step once the tick's saturation is known: held on a saturated tick,
+        as the C loop's default anti-windup (UVAC_WINDUP_FREEZE, docs/controller.md)."""
+        if self.adaptive and not saturated:
+            theta = self.theta_hat + self.period * self._rate
             self.theta_hat = np.clip(theta, self.lower, self.upper) if self.projection else theta
-        return tau
 
     def state(self):
         return self.theta_hat.copy()
@@ -149,6 +156,7 @@ class LawTick:
         if not np.all(np.isfinite(tau)):
             return None
         f, scale, self.saturated = lp.saturate(lp.allocate(tau))
+        self.law.delivered(self.saturated)
         gap = (tau - lp.wrench(f))[r.controlled]
         return {"tau": tau, "f": f, "n": np.clip(lp.thrust_to_command(f), r.n_min, r.n_max),
                 "flags": flags | (FLAG_SATURATED if self.saturated else 0),

@@ -56,7 +56,8 @@ def linearise(runner: LawRunner, law: Law, x_d=HOVER, n_sub: int = 5):
     u0 = wrench(x0)
 
     def tick(x, u):
-        wrench(x)                                  # advances the law's own state
+        wrench(x)
+        law.delivered(False)                       # advances the law's own state
         state = law.state()
         eta, nu = x[:6], x[6:12]
         for _ in range(n_sub):   # the rigid body over one period, the wrench held
