@@ -450,7 +450,9 @@ def test_saturation_in_the_loop(setup):
 def test_projection_clamps_the_estimate(setup):
     lo, hi, gamma = setup.lower, setup.upper, setup.gamma
     m = dataclasses.replace(setup, projection=True, gamma=gamma * 1e6)  # one step overshoots
-    loop = OracleLoop(m, {"start_at_setpoint": True})
+    # the far set-point saturates the thrusters: the paper's law adapts on those ticks too
+    # (anti_windup "off"), else the default freeze would hold the estimates
+    loop = OracleLoop(m, {"start_at_setpoint": True, "anti_windup": "off"})
     eta, nu, x_d = _moving_inputs()
     for _ in range(3):
         loop.step(eta, nu, x_d)
@@ -460,7 +462,7 @@ def test_projection_clamps_the_estimate(setup):
                   | (loop.theta_hat[adapted] == hi[adapted]))
     # without projection the same gains leave the box; without adaptation nothing moves
     m = dataclasses.replace(m, projection=False)
-    free = OracleLoop(m, {"start_at_setpoint": True})
+    free = OracleLoop(m, {"start_at_setpoint": True, "anti_windup": "off"})
     for _ in range(3):
         free.step(eta, nu, x_d)
     assert np.any((free.theta_hat < lo) | (free.theta_hat > hi))
