@@ -121,10 +121,15 @@ def verify_vehicle(gen_dir: Path, duration: float = 120.0, oracle_seconds: float
             abs(rms_e - rms_c), Q64_TRACKING_ABS + 0.01 * rms_c)
 
     if eigen.has_fixed_point():
-        q = eigen.replay(gen_dir, "q64", meas, sps, config)
+        # the arithmetic, with the paper's law on every tick: under the default anti-windup a
+        # tick at the edge of saturation that rounding decides the other way freezes the
+        # estimates in one scalar and not the other (41 such ticks in 120 s measured), a step in
+        # theta_hat, not an error of the format; the freeze itself is checked above
+        off = {**config, "anti_windup": "off"}
+        q, d = eigen.replay(gen_dir, "q64", meas, sps, off), eigen.replay(gen_dir, "double", meas, sps, off)
         rel = _rel(q["tau"], d["tau"])
         lsb = float(np.abs(q["tau"] - d["tau"]).max() * 2 ** Q64_FRAC)
-        res.add("Eigen<Q64> vs Eigen<double>, max rel tau", rel, 1e-3)
+        res.add("Eigen<Q64> vs Eigen<double> (anti-windup off), max rel tau", rel, 1e-3)
         res.add("Eigen<Q64> vs Eigen<double>, max |tau| error in LSB (2^-32)", lsb, None)
         res.add("Eigen<Q64> overflows (replay)", float(q["overflows"][-1]), 0)
         res.add("Eigen<Q64> constants that saturate", float(len(q["saturated_constants"])), 0)
