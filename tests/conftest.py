@@ -59,6 +59,17 @@ SLOW = (
     "test_selftest_literals.py::test_every_corrupted_literal_fails_make_check",  # ~300 builds
     "test_fly_mission.py::test_mission_through_mavlink_tracks_like_the_sil[120s]",  # 2.5 min, real time
     "test_fly_thrust.py::test_the_mission_at_12_and_16_volts_tracks_alike[120s]",  # 2 x 2.3 min
+    # to keep `make test` near 10 min: the second instance of a check whose first stays, or a
+    # long flight the fast slice covers otherwise
+    "test_spec_space.py::test_the_explicit_cases_fly",        # 8 vehicles (the 25 drawn stay)
+    "test_selftest_literals.py::test_a_sample_of_corrupted_literals_fails_make_check",  # subset of the above
+    "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m4f]",
+    "test_compare.py::test_the_integral_removes_a_constant_offset[ArduSub",
+    "test_check.py::test_make_check_passes_on_a_copy_outside_the_repository[gcc",
+    "test_sim.py::test_theorem2_along_a_simulation[projection]",
+    "test_targets.py::test_pil_matches_host[bluerov2_heavy-cortex-m7]",
+    "test_bias.py::test_station_keeping_in_a_current_settles_without_offset",
+    "test_longrun.py::test_projection_prevents_the_drift_of_the_pure_law",
 )
 
 
