@@ -80,14 +80,16 @@ def test_sigkill_leaves_the_override_to_expire_on_the_vehicle(flight):
     rows = read_csv(flight.vehicle_log)
     servos = [[int(r[f"servo{c}"]) for c in range(1, 9)] for r in rows]
     t = [float(r["t"]) for r in rows]
-    last_change = max(i for i in range(1, len(rows)) if servos[i] != servos[i - 1]
-                      and servos[i] != NEUTRAL)
-    held = servos[last_change]
-    assert held != NEUTRAL                     # the last override, held after the kill ...
-    neutral_at = next(i for i in range(last_change, len(rows)) if servos[i] == NEUTRAL)
-    assert all(s == held for s in servos[last_change:neutral_at])
-    # ... until RC_OVERRIDE_TIME (3 s) after the last override the vehicle received
-    assert 3.0 - 0.05 <= t[neutral_at] - t[last_change] <= 3.0 + 0.2, t[neutral_at] - t[last_change]
+    neutral_at = next(i for i in range(len(rows) - 1, 0, -1) if servos[i - 1] != NEUTRAL)
+    held = servos[neutral_at - 1]
+    last = float(rows[neutral_at - 1]["override_at"])   # the last override the vehicle received
+    assert rows[neutral_at]["override_at"] == ""          # released: it holds none any more
+    # the last override, held after the kill, until RC_OVERRIDE_TIME (3 s) after it arrived (on
+    # the vehicle's own clock: a starved vehicle process shifts both times alike)
+    since = [i for i in range(neutral_at) if t[i] >= last]
+    assert all(servos[i] == held for i in since)
+    assert t[neutral_at] - last > 3.0 and t[neutral_at - 1] - last <= 3.0, (t[neutral_at], last)
+    assert t[neutral_at] - t[neutral_at - 1] < 0.2      # the vehicle's ticks went on
     assert all(s == NEUTRAL for s in servos[neutral_at:])
 
 

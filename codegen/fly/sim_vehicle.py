@@ -228,14 +228,18 @@ class SimVehicle:
         if self._writer is None:
             self._log = open(self.log_path, "w", newline="")
             self._writer = csv.writer(self._log)
-            self._writer.writerow(["t", "armed", "mode", "overrides_rejected", "escs_armed"]
+            self._writer.writerow(["t", "armed", "mode", "overrides_rejected", "escs_armed",
+                                   "override_at"]
                                   + [f"servo{c}" for c in channels]
                                   + [f"n_{t.name}" for t in self.spec.thrusters]
                                   + [f"f_{t.name}" for t in self.spec.thrusters]
                                   + [f"eta_{i}" for i in range(self.lp.pose)])
         escs = sum(1 << i for i, e in enumerate(self.escs) if e.armed)
+        held = [at for _, at in self.rules.overrides.values()]
+        override_at = f"{max(held):.4f}" if held else ""
         self._writer.writerow([f"{now:.4f}", int(self.rules.armed), self.rules.mode,
-                               self.rules.rejected, escs] + [pulses[c - 1] for c in channels]
+                               self.rules.rejected, escs, override_at]
+                              + [pulses[c - 1] for c in channels]
                               + [f"{x:.5f}" for x in self.n]
                               + [f"{x:.5f}" for x in self._static_thrust()]
                               + [f"{x:.6f}" for x in self.plant.eta[:]])
