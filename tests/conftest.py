@@ -70,6 +70,12 @@ SLOW = (
     "test_targets.py::test_pil_matches_host[bluerov2_heavy-cortex-m7]",
     "test_bias.py::test_station_keeping_in_a_current_settles_without_offset",
     "test_longrun.py::test_projection_prevents_the_drift_of_the_pure_law",
+    # the second instance of a drill or a flight through MAVLink (real time, two processes)
+    "test_fly_drills.py::test_a_signal_gives_neutral_then_restores_the_functions[SIGTERM]",
+    "test_fly_drills.py::test_a_bad_message_is_neutral_on_its_tick_only[repeated-timestamp]",
+    "test_fly_drills.py::test_a_bad_message_is_neutral_on_its_tick_only[out-of-order]",
+    "test_fly_mission.py::test_a_quaternion_folder_flies_through_mavlink",
+    "test_fly_thrust.py::test_the_mission_at_12_and_16_volts_tracks_alike[15s]",
 )
 
 
