@@ -21,6 +21,7 @@ SLOW = (
     "test_eigen.py::test_command_inversion_accuracy",         # bisection over the thrust range
     "test_eigen.py::test_build_is_cached_and_sizes_match",    # two clean harness builds
     "test_eigen.py::test_projection_and_full_damping_equal_c_loop",  # two extra vehicles
+    "test_eigen.py::test_a_harness_rebuilt_with_more_scalars_is_loaded_anew",  # two builds
     "test_sanitizers.py::test_asan_ubsan_clean[bluerov2-",
     "test_sanitizers.py::test_asan_ubsan_clean[bluerov2_heavy_wu2018-",
     "test_sanitizers.py::test_asan_ubsan_clean[bluerov2_heavy-float]",

@@ -382,6 +382,20 @@ def test_range_recorder_finite_for_all_signals(missions, vehicle):
 # --- fixed point (fixed_point.hpp) ---------------------------------------------------------------
 
 @pytest.mark.skipif(not eigen.has_fixed_point(), reason="c_runtime/eigen/fixed_point.hpp missing")
+def test_a_harness_rebuilt_with_more_scalars_is_loaded_anew(tmp_path):
+    """A process that loaded a harness built without the fixed-point half, then asks for Q64:
+    the build compiles it in, and the process calls the new library (dlopen alone hands back
+    the one it has loaded by that name, which holds no Q64)."""
+    from codegen.verify.generation import generate
+    gen = tmp_path / "v"
+    generate(specmod.load_spec(specmod.resolve(DEFAULT)), gen)
+    eigen.build(gen, scalars=("double", "float"))
+    first = eigen.EigenTick(gen, "double")
+    assert not first._lib.uvac_eigen_has_scalar(b"q64")
+    assert eigen.EigenTick(gen, "q64")._lib.uvac_eigen_has_scalar(b"q64")
+
+
+@pytest.mark.skipif(not eigen.has_fixed_point(), reason="c_runtime/eigen/fixed_point.hpp missing")
 def test_fixed_point_builds_and_reports(missions):
     """Q64 (Q31.32) follows the double harness closely over 30 s of the mission; Q32 (Q15.16)
     runs, and reports what does not fit: the largest adaptation gains saturate."""

@@ -16,7 +16,7 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from codegen.bindings.clib import declare, read_manifest
+from codegen.bindings.clib import declare, load_library, read_manifest
 from codegen.bindings.eigen_build import available, build, has_fixed_point  # noqa: F401
 from codegen.errors import CLibError, EigenUnavailable
 from codegen.facts import ANTI_WINDUPS, LOOP_CONFIG_DEFAULTS as DEFAULT_CONFIG, SAFE_OUTPUTS
@@ -75,7 +75,7 @@ class EigenTick:
         self.gen_dir = Path(gen_dir)
         self.scalar = scalar
         self.manifest = read_manifest(self.gen_dir)
-        self._lib = lib = ctypes.CDLL(str(build(self.gen_dir, require=(scalar,))))
+        self._lib = lib = load_library(build(self.gen_dir, require=(scalar,)))
         for symbol, res, args in _COMMON:
             declare(lib, symbol, res, args, "the Eigen harness")
         if not lib.uvac_eigen_has_scalar(scalar.encode()):
