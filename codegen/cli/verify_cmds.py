@@ -85,6 +85,7 @@ def verify_eigen(args) -> int:
 
 def cmd_report(args) -> int:
     from codegen.verify import target_report, targets as tg
+    from codegen.verify.companion import companion_missing, companion_section
     from codegen.verify.target_check import check_section
 
     spec = control_spec(args.vehicle, "report")
@@ -96,8 +97,11 @@ def cmd_report(args) -> int:
     say(f"building and running {spec.name} on {', '.join(tg.TARGETS)} (qemu) ...")
     text = target_report.report(gen_dir, gen_dir / "build" / "targets")
     lines, runs = check_section(gen_dir, gen_dir / "build" / "targets", tg.TARGETS)
-    write_report(out_dir, "report.md", text + "\n".join(lines) + "\n")
-    if not all(r.ok for r in runs):
+    if companion_missing():
+        say(f"skipping the aarch64 companion build: {companion_missing()}")
+    more, companion_runs = companion_section(gen_dir, gen_dir / "build" / "targets")
+    write_report(out_dir, "report.md", text + "\n".join(lines + more) + "\n")
+    if not all(r.ok for r in runs + companion_runs):
         say("FAILED: make check failed on a target (see the table)")
         return EXIT_FAIL
     return 0

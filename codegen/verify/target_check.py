@@ -60,6 +60,13 @@ def parse_check_output(text: str) -> list[CheckRun]:
     return runs
 
 
+def worst_check(run: CheckRun) -> str:
+    """The run's check nearest its bound, as "name: error / bound"."""
+    name, (error, bound, _, _) = max(run.rows.items(),
+                                     key=lambda kv: kv[1][0] / kv[1][1] if kv[1][1] else 0.0)
+    return f"{name}: {error:.3g} / {bound:.0e}"
+
+
 def build_check_target(gen_dir: Path, target: Target, build_dir: Path) -> Path:
     """Cross-compile test/check.c with the folder's sources of the target's precision."""
     gen_dir, build_dir = Path(gen_dir).resolve(), Path(build_dir).resolve()
@@ -95,9 +102,7 @@ def check_section(gen_dir: Path, build_root: Path, targets: dict) -> tuple[list[
     for name, target in targets.items():
         run = check_on_target(gen_dir, target, Path(build_root) / name / "check")
         runs.append(run)
-        worst = max(run.rows.items(), key=lambda kv: kv[1][0] / kv[1][1] if kv[1][1] else 0.0)
-        error, bnd = worst[1][0], worst[1][1]
         lines.append(f"| {name} | {run.precision} | {run.passed} | {run.failed}"
                      f"{' (' + ', '.join(run.failures) + ')' if run.failures else ''} | "
-                     f"{worst[0]}: {error:.3g} / {bnd:.0e} |")
+                     f"{worst_check(run)} |")
     return lines, runs
