@@ -77,6 +77,12 @@ SLOW = (
     "test_fly_drills.py::test_a_bad_message_is_neutral_on_its_tick_only[out-of-order]",
     "test_fly_mission.py::test_a_quaternion_folder_flies_through_mavlink",
     "test_fly_thrust.py::test_the_mission_at_12_and_16_volts_tracks_alike[15s]",
+    "test_fly_drills.py::test_overrides_from_a_wrong_system_are_ignored_and_reported",  # 20 s; the rule: test_fly_vehicle
+    "test_fly_drills.py::test_disarm_mid_mission_is_neutral",  # 15 s; the reason: test_fly_supervisor
+    # the failure's four missions side by side, and every single failure of three vehicles
+    # against the oracle (the recovery, the lost DOF and the witness's failures stay)
+    "test_failure.py::test_mission_side_by_side_with_a_failure",
+    "test_allocation_qp.py::test_every_single_failure_reports_the_oracles_lost_dofs",
 )
 
 
