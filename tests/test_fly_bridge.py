@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import signal
+import time
 
 import numpy as np
 import pytest
@@ -121,5 +122,44 @@ def test_a_second_sigint_during_the_restore_is_ignored(gen, tmp_path, monkeypatc
         assert summary["stopped_by"] == "SIGINT"
         assert bridge.restored == {f"SERVO{c}_FUNCTION": 32.0 + c for c in range(1, 9)}
         assert read_functions(port) == [32.0 + c for c in range(1, 9)]
+    finally:
+        flight.close()
+
+
+@pytest.mark.parametrize("swallow", ["except-exception", "bare-except"])
+def test_a_signal_inside_a_librarys_except_still_stops(gen, tmp_path, swallow):
+    """SIGTERM landing inside a library call that catches broadly (pymavlink's receive path has
+    ``except Exception``): the bridge still stops, restores and says why (seen: a bridge that
+    flew on for 30 s after SIGTERM in a test-slow run)."""
+    flight = Flight(tmp_path, gen)
+    try:
+        port = flight.start_vehicle(duration=40)
+        bridge = Bridge(gen, FlyOptions(connection=f"udpout:127.0.0.1:{port}", duration=30,
+                                        arm=True))
+        tick, counts = bridge.tick, {"ticks": 0}
+
+        def tick_in_a_library(*a):
+            counts["ticks"] += 1
+            if counts["ticks"] == 50:
+                if swallow == "except-exception":
+                    try:
+                        os.kill(os.getpid(), signal.SIGTERM)
+                        time.sleep(0.001)
+                    except Exception:      # noqa: BLE001 - the library's broad catch
+                        pass
+                else:
+                    try:
+                        os.kill(os.getpid(), signal.SIGTERM)
+                        time.sleep(0.001)
+                    except:                # noqa: E722 - the library's bare catch
+                        pass
+            return tick(*a)
+        bridge.tick = tick_in_a_library
+        start = time.monotonic()
+        summary = bridge.run()
+        assert summary["stopped_by"] == "SIGTERM"
+        assert counts["ticks"] <= 51                  # stopped at the next tick at the latest
+        assert time.monotonic() - start < 20
+        assert bridge.restored == {f"SERVO{c}_FUNCTION": 32.0 + c for c in range(1, 9)}
     finally:
         flight.close()

@@ -34,8 +34,11 @@ NEUTRAL_TICKS = 5          # neutral overrides sent before the functions are put
 ECHO_TICKS = 5             # a SERVO_OUTPUT_RAW matches one of the last pulses sent (it lags)
 
 
-class Stop(Exception):
-    """A signal asked the bridge to stop (SIGINT, SIGTERM)."""
+class Stop(BaseException):
+    """A signal asked the bridge to stop (SIGINT, SIGTERM). A BaseException, like
+    KeyboardInterrupt: a library's ``except Exception`` that the signal lands in (pymavlink has
+    several in its receive path) does not swallow it; the loop also checks each tick for a
+    signal that a bare ``except:`` swallowed."""
 
 
 @dataclass
@@ -261,10 +264,11 @@ class Bridge:
 
     def run(self) -> dict:
         """Fly for the hold and the options' duration; returns the summary (docs/fly.md)."""
-        handlers = {}
+        handlers, signalled = {}, []
 
         def stop(signum, _frame):
-            raise Stop(signal.Signals(signum).name)
+            signalled.append(signal.Signals(signum).name)
+            raise Stop(signalled[0])
         for sig in (signal.SIGINT, signal.SIGTERM):
             handlers[sig] = signal.signal(sig, stop)
         reason = "end"
@@ -275,6 +279,8 @@ class Bridge:
             ticker = link.Ticker(self.period)
             total = int(round((self.fly.esc_arming_hold + self.opt.duration) / self.period))
             while True:
+                if signalled:
+                    raise Stop(signalled[0])
                 k, now, late = ticker.wait()
                 if k >= total:
                     break
