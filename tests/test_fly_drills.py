@@ -101,7 +101,9 @@ def test_sigkill_leaves_the_override_to_expire_on_the_vehicle(flight):
     # the vehicle's own clock: a starved vehicle process shifts both times alike)
     since = [i for i in range(neutral_at) if t[i] >= last]
     assert all(servos[i] == held for i in since)
-    assert t[neutral_at] - last > 3.0 and t[neutral_at - 1] - last <= 3.0, (t[neutral_at], last)
+    eps = 1e-3                                           # the log's 4 decimals of both times
+    assert t[neutral_at] - last > 3.0 - eps and t[neutral_at - 1] - last <= 3.0 + eps, \
+        (t[neutral_at], last)
     assert t[neutral_at] - t[neutral_at - 1] < 0.2      # the vehicle's ticks went on
     assert all(s == NEUTRAL for s in servos[neutral_at:])
 
