@@ -137,22 +137,17 @@ def test_a_signal_inside_a_librarys_except_still_stops(gen, tmp_path, swallow):
         bridge = Bridge(gen, FlyOptions(connection=f"udpout:127.0.0.1:{port}", duration=30,
                                         arm=True))
         tick, counts = bridge.tick, {"ticks": 0}
+        # a bare except: catches what except BaseException: does
+        caught = Exception if swallow == "except-exception" else BaseException
 
         def tick_in_a_library(*a):
             counts["ticks"] += 1
             if counts["ticks"] == 50:
-                if swallow == "except-exception":
-                    try:
-                        os.kill(os.getpid(), signal.SIGTERM)
-                        time.sleep(0.001)
-                    except Exception:      # noqa: BLE001 - the library's broad catch
-                        pass
-                else:
-                    try:
-                        os.kill(os.getpid(), signal.SIGTERM)
-                        time.sleep(0.001)
-                    except:                # noqa: E722 - the library's bare catch
-                        pass
+                try:
+                    os.kill(os.getpid(), signal.SIGTERM)
+                    time.sleep(0.001)
+                except caught:             # the library's broad or bare catch
+                    pass
             return tick(*a)
         bridge.tick = tick_in_a_library
         start = time.monotonic()
