@@ -8,10 +8,11 @@ STAMP  := $(VENV)/.installed
 VEHICLE ?= bluerov2_heavy
 
 # Debian packages some tests need (Eigen headers, ARM cross compiler, qemu, clang for the second
-# host compiler, the aarch64 cross compiler and qemu-user for the companion computer's build). `make test` installs them when it can (root + apt-get); otherwise those tests
-# are skipped with the reason shown.
+# host compiler, the aarch64 cross compiler and qemu-user for the companion computer's build,
+# cmake for the folders' CMake routes and the STM32F405 firmware). `make test` installs them when
+# it can (root + apt-get); otherwise those tests are skipped with the reason shown.
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang \
-        gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user
+        gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user cmake
 
 .PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness fly-mission fly-table fly-bench
 

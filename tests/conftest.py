@@ -18,6 +18,7 @@ VEHICLES = specmod.shipped_vehicles()
 # 2-core machine). Prefixes of node ids below tests/.
 SLOW = (
     "test_fixed_point.py::",                                  # the fixed-point Eigen program
+    "test_hil.py::test_the_whole_120_s_mission",              # two 120 s HIL flights (4 min)
     "test_eigen.py::test_command_inversion_accuracy",         # bisection over the thrust range
     "test_eigen.py::test_build_is_cached_and_sizes_match",    # two clean harness builds
     "test_eigen.py::test_projection_and_full_damping_equal_c_loop",  # two extra vehicles

@@ -112,6 +112,8 @@ CASES = [
     (["fly", V, "--tlog", "run.log"], "must end in .tlog"),
     (["fly", V, "--realtime", "120"], "--realtime: must be a priority"),
     (["fly", "adir"], "not a generated folder"),
+    (["hil", V, "--corrupt", "0.9"], "--corrupt: a fraction of the ticks in [0, 0.5]"),
+    (["hil", V, "--duration", "-1"], "--duration: must be > 0"),
     (["fly", V, "--waypoints", "afile"], "afile: a waypoint file needs a header"),
 ]
 

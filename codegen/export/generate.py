@@ -27,6 +27,7 @@ from codegen.control.functions import control_functions
 from codegen.control.law import ControlModel
 from codegen.model.parameters import theta_layout
 from codegen.export.check_program import banner_context, check_files
+from codegen.export.firmware import firmware_files
 from codegen.export.jinja_env import environment
 from codegen.export.loop_interface import loop_interface
 from codegen.export.casadi_backend import (CASADI_INT, PRECISIONS, REAL_SIZE, float_literal,
@@ -307,6 +308,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     # the self-test program and the loop it needs; its data (test/vectors.h) come from the
     # oracle, which a higher layer adds (codegen.verify.generation.render_folder)
     files.update(check_files(env, man))
+    if cm is not None and "float" in precisions:    # the STM32F405 firmware of the float loop
+        files.update(firmware_files(env, shared))
     return files
 
 
