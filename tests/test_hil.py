@@ -54,6 +54,7 @@ def test_the_firmware_fits_and_its_tick_is_counted(clean):
     size = clean.size
     print(size, clean.instructions)
     assert size["flash"] <= fw.FLASH_BUDGET and size["ram"] + size["stack_reserve"] <= fw.RAM_BUDGET
+    assert 500 < size["stack_used"] < size["stack_reserve"]     # painted, measured, within
     mean, worst = clean.instructions
     assert 1000 < mean <= worst < 50_000       # thousands of instructions: the PIL's order
 

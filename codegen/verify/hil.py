@@ -95,6 +95,7 @@ class FirmwareTick:
         self.pending: list = []
         self.safe_ticks: list[int] = []
         self.step_counts: list[int] = []     # SysTick counts of each step() (with -icount)
+        self.stack = 0                         # the firmware's stack high-water mark [bytes]
 
     def _send(self, data: bytes) -> None:
         self.board.sock.sendall(data)
@@ -159,10 +160,11 @@ class FirmwareTick:
             self.pending += self.parser.parse_buffer(data) or []
 
     def _output(self, got: dict) -> dict:
-        report = np.array(got[("DEBUG_FLOAT_ARRAY", 0)].data[:18], float)
+        report = np.array(got[("DEBUG_FLOAT_ARRAY", 0)].data[:19], float)
         n = np.array(got[("ACTUATOR_OUTPUT_STATUS", None)].actuator[:self.lp.m], float)
         flags = int(report[0])
         self.counters = dict(zip(COUNTERS, (int(v) for v in report[7:16])))
+        self.stack = max(self.stack, int(report[18]))
         if flags & FW_FLAG_LINK:
             self.safe_ticks.append(self.k)
         else:
@@ -292,7 +294,7 @@ def run_hil(gen_dir, build_dir, duration: float, faults: WireFaults | None = Non
     seconds = time.monotonic() - t0
     sil = fly_mission(sim, WireSilTick(lp), duration)
     run = HilRun(hil, sil, tick.counters, dict(faults.injected), tick.safe_ticks,
-                 set(faults.affected), firmware_size(elf), seconds)
+                 set(faults.affected), dict(firmware_size(elf), stack_used=tick.stack), seconds)
     if icount_shift is not None and tick.step_counts:
         counts = np.asarray(tick.step_counts[1:], float)   # the first tick starts the reference
         run.instructions = (float(np.mean(instructions(counts, icount_shift))),
@@ -306,7 +308,7 @@ def summary(run: HilRun, vehicle: str, duration: float) -> str:
     lines = [f"# {vehicle}: the {duration:g} s mission on the emulated STM32F405 (QEMU netduinoplus2)",
              "",
              f"- firmware: flash {run.size['flash']} B, RAM {run.size['ram']} B "
-             f"(+ {run.size['stack_reserve']} B stack reserve)",
+             f"(+ {run.size['stack_reserve']} B stack reserve, {run.size['stack_used']} B of it used)",
              f"- flown in {run.seconds:.1f} s of wall time ({len(run.hil.t)} ticks)",
              "- instructions per step() on the core: " + (
                  f"mean {run.instructions[0]:.0f}, max {run.instructions[1]:.0f} (QEMU -icount)"

@@ -68,6 +68,15 @@ mavlink_status_t m_mavlink_status[MAVLINK_COMM_NUM_BUFFERS]; /* the outgoing seq
 #endif
 #define APB2_HZ (UVAC_CLOCK_HZ / 2u) /* APB2 = HCLK / 2 at 168 MHz */
 
+/* the stack's high-water mark [bytes]: the start-up code painted it; the words from the bottom
+ * up that still hold the paint were never used */
+extern uint32_t _stack_limit, _estack;
+static uint32_t stack_used(void) {
+  const uint32_t *p = &_stack_limit;
+  while (p < &_estack && *p == 0xA5A5A5A5u) ++p;
+  return (uint32_t)((const uint8_t *)&_estack - (const uint8_t *)p);
+}
+
 /* --- what the interrupts share with main (the only globals of the firmware) --------------------- */
 static volatile uint8_t rx_ring[RX_SIZE];
 static volatile uint32_t rx_head, rx_tail, rx_overflow, systicks;
@@ -124,9 +133,10 @@ typedef struct {
   uint32_t noise;      /* bytes between frames, and the parser's errors inside one */
   uint32_t overflow;   /* bytes lost to a full receive ring */
   uint32_t step_counts; /* SysTick counts (core clock cycles) the last step() took */
+  uint32_t stack;      /* the stack's high-water mark [bytes] (every 100 ticks) */
 } counters;
 
-#define N_REPORT (1 + 6 + 9 + 2)
+#define N_REPORT (1 + 6 + 9 + 3)
 
 static void send_array(uint64_t t_us, uint16_t id, const float *x, int count) {
   mavlink_message_t msg;
@@ -180,6 +190,7 @@ static void report(uint64_t t_us, unsigned flags, const float *n, const float *t
   data[15] = (float)c->step_counts;
   data[16] = scale;
   data[17] = wrench_error;
+  data[18] = (float)c->stack;
   send_array(t_us, 0, data, N_REPORT);
 }
 
@@ -360,6 +371,7 @@ int main(void) {
         UVAC_PREFIX(step)(&st, &m, &sp, &out);
         t1 = SYST_CVR;
         c.step_counts = (t0 >= t1 ? t0 - t1 : t0 + SYSTICK_RELOAD + 1u - t1);
+        if (c.frames % 100u == 0u) c.stack = stack_used();
         ++c.frames;
         report_state((uint64_t)t_ms * 1000u, &st);
         report((uint64_t)t_ms * 1000u, out.flags, out.n, out.tau, out.scale, out.wrench_error, &c);

@@ -1,13 +1,13 @@
 /* firmware/startup_stm32f405.c: a verbatim copy of c_runtime/firmware/startup_stm32f405.c, written by uvac 0.1.0 with the generated code (do not edit here). */
 /* Start-up code of the STM32F405 (register level, no vendor files): the vector table (16 core
  * exceptions and the 82 peripheral interrupts of RM0090, table 61), the reset handler (FPU on,
- * .data copied, .bss zeroed, main()) and a fault handler that resets the core (a fault never
+ * .data copied, .bss zeroed, the stack painted, main()) and a fault handler that resets the core (a fault never
  * leaves the thrusters on a stale command: after reset the firmware outputs nothing until the
  * first state frame). Only SysTick and USART1 have handlers; the others reset too.
  */
 #include <stdint.h>
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack, _stack_limit;
 extern int main(void);
 
 void Reset_Handler(void);
@@ -16,6 +16,7 @@ void SysTick_Handler(void);
 void USART1_IRQHandler(void);
 
 #define N_IRQ 82
+#define UVAC_STACK_PAINT 0xA5A5A5A5u /* uvac_firmware.c counts the words not painted any more */
 #define IRQ_USART1 37
 
 typedef void (*handler)(void);
@@ -46,6 +47,12 @@ void Reset_Handler(void) {
   __asm__ volatile("dsb\n\tisb" ::: "memory");
   for (src = &_sidata, dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (dst = &_sbss; dst < &_ebss;) *dst++ = 0;
+  {
+    /* paint the stack below this frame, so that the firmware can report its high-water mark */
+    uint32_t *sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    for (dst = &_stack_limit; dst < sp - 16;) *dst++ = UVAC_STACK_PAINT;
+  }
   main();
   Default_Handler();
 }
