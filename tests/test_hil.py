@@ -144,3 +144,18 @@ def test_the_whole_120_s_mission_on_the_emulated_stm32f405(folder, build):
     print(faulty.counters, faulty.injected, faulty.rms())
     assert faulty.problems() == [] and faulty.rms()[0] <= 1.2 * clean.rms()[0]
     assert math.isfinite(faulty.rms()[0])
+
+
+def test_a_quaternion_folder_flies_on_the_firmware_too(quaternion_dir, tmp_path):
+    """The firmware hands q to a quaternion loop (7-number poses) and the yaw set-point as q."""
+    run = run_hil(quaternion_dir, tmp_path, 3.0)
+    assert run.problems() == [] and run.compared == 301
+    assert run.worst_tau <= LOOP_FLOAT_BOUND and run.rms()[0] > 0.001
+
+
+@pytest.mark.parametrize("period, thrusters, words", [
+    (0.01, 8, []), (0.0125, 8, ["whole ms"]), (0.2, 8, ["24-bit reload"]),
+    (0.02, 33, ["32 commands"])])
+def test_the_link_limits_name_the_field_and_the_rule(period, thrusters, words):
+    limits = fw.link_limits({"control": {"period": period}, "allocation": {"thrusters": [{}] * thrusters}})
+    assert len(limits) == len(words) and all(w in l for w, l in zip(words, limits))

@@ -27,6 +27,9 @@
 mavlink_status_t m_mavlink_status[MAVLINK_COMM_NUM_BUFFERS]; /* the outgoing sequence number */
 #include "uvac_link/mavlink.h"
 
+#if UVAC_N_THRUSTERS > 32
+#error "ACTUATOR_OUTPUT_STATUS carries 32 thruster commands"
+#endif
 #if !defined(UVAC_FIRMWARE_FLOAT_OK)
 #define UVAC_FIRMWARE_FLOAT_OK (sizeof(uvac_real) == sizeof(float))
 #endif

@@ -5,7 +5,7 @@ from __future__ import annotations
 from codegen.bindings.clib import read_manifest
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, command, control_spec, generated,
                                 out_dir_of, say)
-from codegen.errors import UsageError
+from codegen.errors import InputError, UsageError
 
 FAULTS = ("corrupt", "drop", "duplicate", "late", "garbage")
 
@@ -13,7 +13,7 @@ FAULTS = ("corrupt", "drop", "duplicate", "late", "garbage")
 def cmd_hil(args) -> int:
     from codegen.sim.plots import plot_runs
     from codegen.sim.scenarios import SCENARIOS
-    from codegen.verify.firmware import firmware_missing
+    from codegen.verify.firmware import firmware_missing, link_limits
     from codegen.verify.hil import WireFaults, run_hil, summary
 
     spec = control_spec(args.vehicle, "hil")
@@ -29,6 +29,9 @@ def cmd_hil(args) -> int:
         return EXIT_FAIL
     out_dir = out_dir_of(args, spec, "hil")
     gen_dir = generated(args, spec)
+    limits = link_limits(read_manifest(gen_dir))
+    if limits:
+        raise InputError("; ".join(limits))
     say(f"building the STM32F405 firmware of {spec.name} and flying {args.duration:g} s of the "
         "mission on QEMU's netduinoplus2 ...")
     run = run_hil(gen_dir, gen_dir / "build" / "firmware", args.duration,

@@ -30,6 +30,22 @@ def firmware_missing() -> str | None:
     return None
 
 
+def link_limits(manifest: dict) -> list[str]:
+    """What keeps a folder off the firmware's link (firmware/README.md): ticks tagged in whole
+    ms (time_boot_ms), SysTick's 24-bit reload at the core clock, 32 commands a frame."""
+    period, m = float(manifest["control"]["period"]), len(manifest["allocation"]["thrusters"])
+    out = []
+    if abs(period * 1000 - round(period * 1000)) > 1e-9:
+        out.append(f"[control] period {period:g} s: the serial link tags ticks in whole ms "
+                   "(time_boot_ms); use a period of whole milliseconds")
+    if period * CLOCK_HZ > 2 ** 24:
+        out.append(f"[control] period {period:g} s: beyond SysTick's 24-bit reload at "
+                   f"{CLOCK_HZ / 1e6:g} MHz ({2 ** 24 / CLOCK_HZ * 1000:.1f} ms at most)")
+    if m > 32:
+        out.append(f"{m} thrusters: ACTUATOR_OUTPUT_STATUS carries 32 commands")
+    return out
+
+
 def build_firmware(gen_dir: Path, build_dir: Path) -> Path:
     """The folder's firmware by its own route (firmware/README.md): CMake with the folder's
     toolchain file for arm-none-eabi-gcc. Returns the ELF."""

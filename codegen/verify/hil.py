@@ -14,17 +14,20 @@ from __future__ import annotations
 import socket
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from pymavlink.dialects.v20 import common as mav
 
+from codegen.bindings.clib import read_manifest
 from codegen.bindings.loop import LoopLibrary
-from codegen.errors import TargetError
-from codegen.fly.frames import measurement, state_messages
+from codegen.errors import InputError, TargetError
+from codegen.fly.frames import measurement, quat_to_euler, state_messages
 from codegen.sim.plant import CPlant, Measurements
 from codegen.sim.scenarios import SCENARIOS
 from codegen.sim.simulator import Simulator, fly
-from codegen.verify.firmware import FW_FLAG_LINK, TIMEOUT_PERIODS
+from codegen.verify.firmware import (FW_FLAG_LINK, TIMEOUT_PERIODS, Board, build_firmware,
+                                     firmware_size, instructions, link_limits)
 from codegen.verify.vectors import LOOP_FLOAT_BOUND
 
 COUNTERS = ("frames", "crc", "gaps", "repeated", "late", "watchdog", "noise", "overflow",
@@ -65,9 +68,11 @@ class _Encoder:
         return att, lpos
 
     def setpoint(self, x_d) -> bytes:
-        if abs(x_d[3]) > 0 or abs(x_d[4]) > 0:
+        """SET_POSITION_TARGET_LOCAL_NED of a set-point pose (Euler angles, or [p; q])."""
+        att = quat_to_euler(x_d[3:7]) if len(x_d) == 7 else np.asarray(x_d[3:6], float)
+        if abs(att[0]) > 1e-12 or abs(att[1]) > 1e-12:
             raise TargetError("the serial link carries x, y, z and yaw set-points only (roll and pitch 0)")
-        x, y, z, yaw = wire([x_d[0], x_d[1], x_d[2], x_d[5]])
+        x, y, z, yaw = wire([x_d[0], x_d[1], x_d[2], att[2]])
         return self.mav.set_position_target_local_ned_encode(
             0, 1, 1, 1, 0b0000_1001_1111_1000, x, y, z, 0, 0, 0, 0, 0, 0, yaw, 0).pack(self.mav)
 
@@ -204,7 +209,7 @@ def fly_mission(sim: Simulator, tick, duration: float):
     setpoints = sim.setpoints(SCENARIOS["mission"], duration)
     plant = CPlant(plant_lp, plant_lp.plant(setpoints[0], np.asarray(CURRENT, float), sim.theta,
                                 sim.P @ sim.theta))
-    rows = fly(tick, plant, Measurements(), setpoints, sim.substeps(0.002), period,
+    rows = fly(tick, plant, Measurements(pose=setpoints.shape[1]), setpoints, sim.substeps(0.002), period,
                sim.row(sim.P @ sim.theta))
     return sim.result(np.array(rows))
 
@@ -281,9 +286,11 @@ def run_hil(gen_dir, build_dir, duration: float, faults: WireFaults | None = Non
     are instructions (None: the emulator at full speed, no count)."""
     from pathlib import Path
 
-    from codegen.verify.firmware import Board, build_firmware, firmware_size, instructions
 
     gen_dir = Path(gen_dir)
+    limits = link_limits(read_manifest(gen_dir))
+    if limits:
+        raise InputError("; ".join(limits))
     elf = build_firmware(gen_dir, Path(build_dir))
     sim, lp = Simulator(gen_dir), LoopLibrary(gen_dir, "float")
     faults = faults or WireFaults()
