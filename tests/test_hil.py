@@ -47,6 +47,7 @@ def test_on_a_clean_link_the_firmware_flies_as_the_float_sil(clean):
     rms_h, rms_s = clean.rms()
     assert abs(rms_h - rms_s) <= RMS_TOLERANCE and rms_h > 0.005     # it flew: errors, not zeros
     assert clean.counters["crc"] == 0 and clean.counters["frames"] == ticks
+    assert clean.pwm_mismatches == 0     # SERVO_OUTPUT_RAW: the thruster table's map (pwm.py)
     assert clean.safe_ticks == [] and clean.problems() == []
 
 

@@ -24,7 +24,7 @@ FIRMWARE_FILES = ("startup_stm32f405.c", "stm32f405.ld", "uvac_firmware.c", "arm
                   "README.md")
 # the messages of the serial link: the state pair as ArduSub sends it, the set-point, the outputs
 LINK_MESSAGES = ("ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "SET_POSITION_TARGET_LOCAL_NED",
-                 "ACTUATOR_OUTPUT_STATUS", "DEBUG_FLOAT_ARRAY")
+                 "ACTUATOR_OUTPUT_STATUS", "SERVO_OUTPUT_RAW", "DEBUG_FLOAT_ARRAY")
 LINK_DIALECT = "uvac_link"
 
 
@@ -77,7 +77,9 @@ def link_headers() -> dict[str, str]:
 
 
 def firmware_files(env, ctx: dict) -> dict[str, str]:
-    """firmware/ of a folder with a loop and a float build, as {relative path: text}."""
+    """firmware/ of a folder with a loop and a float build, as {relative path: text}; ``ctx``
+    the folder's template context with ``pwm`` (the spec's ThrusterPwm per thruster) and
+    ``has_tables`` (a thrust model has the maker's tables)."""
     files = {}
     for name in FIRMWARE_FILES:
         text = (FIRMWARE_DIR / name).read_text()
@@ -86,6 +88,7 @@ def firmware_files(env, ctx: dict) -> dict[str, str]:
                     f"uvac {__version__} with the generated code (do not edit here). */\n" + text)
         files[f"firmware/{name}"] = text
     files["firmware/CMakeLists.txt"] = env.get_template("firmware_CMakeLists.txt.j2").render(ctx)
+    files["firmware/uvac_pwm.h"] = env.get_template("firmware_pwm.h.j2").render(ctx)
     files[f"firmware/mavlink/{LINK_DIALECT}.xml"] = link_dialect()
     files.update({f"firmware/mavlink/{rel}": text for rel, text in link_headers().items()})
     return files

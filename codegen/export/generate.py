@@ -309,7 +309,8 @@ def render(spec, precisions: tuple[str, ...] = PRECISIONS) -> dict[str, str]:
     # oracle, which a higher layer adds (codegen.verify.generation.render_folder)
     files.update(check_files(env, man))
     if cm is not None and "float" in precisions:    # the STM32F405 firmware of the float loop
-        files.update(firmware_files(env, shared))
+        files.update(firmware_files(env, dict(shared, pwm=list(spec.pwm),
+                                              has_tables=bool(spec.pwm_tables))))
     return files
 
 

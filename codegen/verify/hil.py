@@ -23,7 +23,9 @@ from codegen.bindings.clib import read_manifest
 from codegen.bindings.loop import LoopLibrary
 from codegen.errors import InputError, TargetError
 from codegen.fly.frames import measurement, quat_to_euler, state_messages
+from codegen.fly.pwm import commands_to_pwm
 from codegen.sim.plant import CPlant, Measurements
+from codegen.spec import load_spec
 from codegen.sim.scenarios import SCENARIOS
 from codegen.sim.simulator import Simulator, fly
 from codegen.verify.firmware import (FW_FLAG_LINK, TIMEOUT_PERIODS, Board, build_firmware,
@@ -87,8 +89,10 @@ class FirmwareTick:
     """The controller tick of :func:`fly` on the emulated board: sends the state, waits for the
     outputs of its tick. Its theta_hat and reference are what the firmware reports."""
 
-    def __init__(self, board, lp: LoopLibrary, period: float, faults: WireFaults | None = None):
-        self.board, self.lp, self.period = board, lp, period
+    def __init__(self, board, lp: LoopLibrary, period: float, faults: WireFaults | None = None,
+                 pwms=()):
+        self.board, self.lp, self.period, self.pwms = board, lp, period, tuple(pwms)
+        self.pwm_mismatches = 0               # ticks whose pulses are not the thruster table's
         self.faults = faults or WireFaults()
         self.rng = np.random.default_rng(self.faults.seed)
         self.enc, self.k, self.sent_setpoint = _Encoder(), 0, None
@@ -180,6 +184,12 @@ class FirmwareTick:
             nb = self.theta_hat.size
             self.theta_hat = np.r_[np.array(got[("DEBUG_FLOAT_ARRAY", 2)].data[:min(nb, 58)], float),
                                    self.theta_hat[58:]]
+        if self.pwms:
+            raw = got[("SERVO_OUTPUT_RAW", None)]
+            sent = [getattr(raw, f"servo{p.channel}_raw") for p in self.pwms]
+            want = commands_to_pwm(n, self.pwms)     # the Python map of docs/fly.md
+            if any(abs(a - b) > 1 for a, b in zip(sent, want)):   # rounding of a float pulse
+                self.pwm_mismatches += 1
         f = self.lp.command_to_thrust(n)
         return {"tau": report[1:7], "f": f, "n": n, "flags": flags & 0xFFFF, "scale": report[16],
                 "wrench_error": report[17]}
@@ -229,6 +239,7 @@ class HilRun:
     flag_mismatches: int = 0    # clean ticks whose loop flags differ
     compared: int = 0           # clean ticks compared (before the first affected tick)
     instructions: tuple | None = None   # (mean, max) per step() on the core, under -icount
+    pwm_mismatches: int = 0     # ticks whose SERVO_OUTPUT_RAW is not the thruster table's map
 
     def rms(self) -> tuple[float, float]:
         return self.hil.rms_error()[0], self.sil.rms_error()[0]
@@ -242,6 +253,9 @@ class HilRun:
         if self.worst_tau > LOOP_FLOAT_BOUND or self.worst_thrust > LOOP_FLOAT_BOUND:
             out.append(f"tick for tick: tau {self.worst_tau:.2e}, thrust {self.worst_thrust:.2e} "
                        f"beyond the float bound {LOOP_FLOAT_BOUND:g}")
+        if self.pwm_mismatches:
+            out.append(f"{self.pwm_mismatches} ticks whose pulses are not the thruster table's "
+                       "map of the commands (more than 1 us off)")
         if self.flag_mismatches:
             out.append(f"{self.flag_mismatches} clean ticks with flags other than the SIL's")
         if sorted(self.safe_ticks) != sorted(self.affected):
@@ -296,12 +310,14 @@ def run_hil(gen_dir, build_dir, duration: float, faults: WireFaults | None = Non
     faults = faults or WireFaults()
     t0 = time.monotonic()
     with Board(elf, icount_shift) as board:
-        tick = FirmwareTick(board, lp, sim.control["period"], faults)
+        tick = FirmwareTick(board, lp, sim.control["period"], faults,
+                            load_spec(gen_dir / "spec.toml").pwm)
         hil = fly_mission(sim, tick, duration)
     seconds = time.monotonic() - t0
     sil = fly_mission(sim, WireSilTick(lp), duration)
     run = HilRun(hil, sil, tick.counters, dict(faults.injected), tick.safe_ticks,
                  set(faults.affected), dict(firmware_size(elf), stack_used=tick.stack), seconds)
+    run.pwm_mismatches = tick.pwm_mismatches
     if icount_shift is not None and tick.step_counts:
         counts = np.asarray(tick.step_counts[1:], float)   # the first tick starts the reference
         run.instructions = (float(np.mean(instructions(counts, icount_shift))),
@@ -324,7 +340,8 @@ def summary(run: HilRun, vehicle: str, duration: float) -> str:
              f"(difference {abs(rms_h - rms_s):.2e})",
              f"- tick for tick over {run.compared} clean ticks: worst tau {run.worst_tau:.2e} "
              f"(relative, 1 N floor), worst thrust {run.worst_thrust:.2e} (of the largest), "
-             f"{run.flag_mismatches} ticks with other flags",
+             f"{run.flag_mismatches} ticks with other flags; {run.pwm_mismatches} ticks whose "
+             "pulses are not the thruster table's map",
              "- the firmware's link counters: " + ", ".join(f"{k} {v}" for k, v in run.counters.items()),
              "- the host injected: " + ", ".join(f"{k} {v}" for k, v in run.injected.items()),
              f"- safe outputs of the firmware: {len(run.safe_ticks)} ticks "

@@ -27,9 +27,13 @@
 #include "mavlink_types.h"
 mavlink_status_t m_mavlink_status[MAVLINK_COMM_NUM_BUFFERS]; /* the outgoing sequence number */
 #include "uvac_link/mavlink.h"
+#include "uvac_pwm.h"
 
 #if UVAC_N_THRUSTERS > 32
 #error "ACTUATOR_OUTPUT_STATUS carries 32 thruster commands"
+#endif
+#if UVAC_PWM_N != UVAC_N_THRUSTERS
+#error "uvac_pwm.h is not this folder's"
 #endif
 #if !defined(UVAC_FIRMWARE_FLOAT_OK)
 #define UVAC_FIRMWARE_FLOAT_OK (sizeof(uvac_real) == sizeof(float))
@@ -166,6 +170,35 @@ static void report_state(uint64_t t_us, const UVAC_PREFIX(state) *st) {
   send_array(t_us, 2, st->theta_hat, UVAC_N_THETA_B);
 }
 
+/* the ESC pulse [us] of thruster i's command n (uvac_pwm.h): neutral at n = 0 (and for a
+ * non-finite n), beyond the deadband otherwise, clamped to the range */
+static uint16_t pulse_of(int i, float n) {
+  float a, side, s, v;
+  if (!(n == n) || n == 0.0f || n - n != 0.0f) return (uint16_t)(uvac_pwm_neutral[i] + 0.5f);
+  s = (n > 0.0f ? 1.0f : -1.0f) * (uvac_pwm_reversed[i] ? -1.0f : 1.0f);
+  side = s > 0.0f ? uvac_pwm_max[i] - uvac_pwm_neutral[i] : uvac_pwm_neutral[i] - uvac_pwm_min[i];
+  a = n > 0.0f ? n : -n;
+  if (a > 1.0f) a = 1.0f;
+  v = uvac_pwm_neutral[i] + s * (uvac_pwm_deadband[i] + a * (side - uvac_pwm_deadband[i]));
+  if (v < uvac_pwm_min[i]) v = uvac_pwm_min[i];
+  if (v > uvac_pwm_max[i]) v = uvac_pwm_max[i];
+  return (uint16_t)(v + 0.5f);
+}
+
+/* SERVO_OUTPUT_RAW: each thruster's pulse on its channel (1..16; 0 on the unused ones) */
+static void send_pulses(uint64_t t_us, const float *n) {
+  mavlink_message_t msg;
+  uint16_t ch[16];
+  int i;
+  memset(ch, 0, sizeof ch);
+  for (i = 0; i < UVAC_N_THRUSTERS; ++i)
+    if (uvac_pwm_channel[i] >= 1 && uvac_pwm_channel[i] <= 16) ch[uvac_pwm_channel[i] - 1] = pulse_of(i, n[i]);
+  mavlink_msg_servo_output_raw_pack(UVAC_FW_SYSID, UVAC_FW_COMPID, &msg, (uint32_t)t_us, 0, ch[0], ch[1],
+                                    ch[2], ch[3], ch[4], ch[5], ch[6], ch[7], ch[8], ch[9], ch[10],
+                                    ch[11], ch[12], ch[13], ch[14], ch[15]);
+  send(&msg);
+}
+
 static void report(uint64_t t_us, unsigned flags, const float *n, const float *tau,
                    float scale, float wrench_error, const counters *c) {
   mavlink_message_t msg;
@@ -180,6 +213,7 @@ static void report(uint64_t t_us, unsigned flags, const float *n, const float *t
   }
   mavlink_msg_actuator_output_status_pack(UVAC_FW_SYSID, UVAC_FW_COMPID, &msg, t_us, active, actuator);
   send(&msg);
+  send_pulses(t_us, n);
   data[0] = (float)flags;
   for (i = 0; i < 6; ++i) data[1 + i] = tau[i];
   data[7] = (float)c->frames;
