@@ -109,14 +109,15 @@ def test_a_silent_host_and_a_burst_of_garbage_get_the_safe_output_then_it_recove
         got = _outputs(board.sock, parser, 1.2)    # then the host says nothing for about 1.2 s
         assert [m.time_usec for m in got[:20]] == [10_000 * k for k in range(20)]
         assert not any(int(m.data[0]) & fw.FW_FLAG_LINK for m in got[:20])
-        silent = got[20:]
+        silent = got[20:]      # tick 20 answered by the watchdog, then its repeats
         assert all(int(m.data[0]) & fw.FW_FLAG_LINK for m in silent)
         assert 60 <= len(silent) <= 115                      # one a period after 10 periods
-        tags = [m.time_usec for m in silent]
-        assert tags[0] == 200_000 and np.all(np.diff(tags) == 10_000)
+        assert {m.time_usec for m in silent} == {200_000}    # the next tick stays the host's
+        assert silent[-1].data[12] == 1 and silent[-1].data[19] == len(silent) - 1  # watchdog, repeats
+        tags = [200_000]
         rng = np.random.default_rng(7)
         board.sock.sendall(bytes(rng.integers(0, 256, 3000, dtype=np.uint8)))   # with start bytes
-        t_ms = (max(tags) + 10_000) // 1000 + 500             # on from the firmware's clock
+        t_ms = (max(tags) + 10_000) // 1000 + 500             # later than the firmware's last tick
         for k in range(30):
             board.sock.sendall(b"".join(enc.state(t_ms + 10 * k, eta, nu)))
         after = _outputs(board.sock, parser, 1.0)

@@ -169,10 +169,10 @@ class FirmwareTick:
             self.pending += self.parser.parse_buffer(data) or []
 
     def _output(self, got: dict) -> dict:
-        report = np.array(got[("DEBUG_FLOAT_ARRAY", 0)].data[:19], float)
+        report = np.array(got[("DEBUG_FLOAT_ARRAY", 0)].data[:20], float)
         n = np.array(got[("ACTUATOR_OUTPUT_STATUS", None)].actuator[:self.lp.m], float)
         flags = int(report[0])
-        self.counters = dict(zip(COUNTERS, (int(v) for v in report[7:16])))
+        self.counters = dict(zip(COUNTERS, (int(v) for v in report[7:16])), keepalive=int(report[19]))
         self.stack = max(self.stack, int(report[18]))
         if flags & FW_FLAG_LINK:
             self.safe_ticks.append(self.k)

@@ -12,8 +12,9 @@
  * Pacing: one step() per fresh state pair (a time_boot_ms later than the last tick's), the way an
  * autopilot's estimator drives a low-level loop. SysTick, at the spec's period, is the
  * watchdog: a corrupted state message (bad CRC) is answered at once with the safe output, and with
- * no state frame for UVAC_FW_TIMEOUT_PERIODS periods the firmware sends the safe output (n = 0,
- * UVAC_FW_FLAG_LINK) every period until frames come back. Nothing blocks: the receive interrupt
+ * no state frame for UVAC_FW_TIMEOUT_PERIODS periods the firmware answers the missing tick with the
+ * safe output (n = 0, UVAC_FW_FLAG_LINK), then repeats it every period, with that tick's time,
+ * until frames come back. Nothing blocks: the receive interrupt
  * fills a ring buffer (overflow is counted), the transmit waits on TXE at most a bounded count.
  */
 #include <stdint.h>
@@ -141,9 +142,10 @@ typedef struct {
   uint32_t overflow;   /* bytes lost to a full receive ring */
   uint32_t step_counts; /* SysTick counts (core clock cycles) the last step() took */
   uint32_t stack;      /* the stack's high-water mark [bytes] (every 100 ticks) */
+  uint32_t keepalive;  /* safe outputs repeated once a period while no state frame comes */
 } counters;
 
-#define N_REPORT (1 + 6 + 9 + 3)
+#define N_REPORT (1 + 6 + 9 + 4)
 
 static void send_array(uint64_t t_us, uint16_t id, const float *x, int count) {
   mavlink_message_t msg;
@@ -228,6 +230,7 @@ static void report(uint64_t t_us, unsigned flags, const float *n, const float *t
   data[16] = scale;
   data[17] = wrench_error;
   data[18] = (float)c->stack;
+  data[19] = (float)c->keepalive;
   send_array(t_us, 0, data, N_REPORT);
 }
 
@@ -291,6 +294,7 @@ typedef struct {
   int have_att, have_pos;  /* a message of the pair waiting for its partner (same time_boot_ms) */
   int ticked;              /* a tick has run (last_ms, next_ms valid) */
   int skipped;             /* the last tick was answered with the safe output */
+  int silent;              /* the watchdog answered the last tick: no state frame since */
   uint32_t last_ms;        /* time_boot_ms of the last tick (run, or answered with the safe output) */
   uint32_t next_ms;        /* the time the next tick's state should carry */
   int have_setpoint;
@@ -368,6 +372,7 @@ int main(void) {
       if (r == MAVLINK_FRAMING_BAD_CRC) {
         ++c.crc;
         last_frame_tick = systicks;
+        ls.silent = 0;
         if (ls.ticked && (frame.msgid == MAVLINK_MSG_ID_ATTITUDE_QUATERNION ||
                           frame.msgid == MAVLINK_MSG_ID_LOCAL_POSITION_NED))
           skip_tick(&ls, &c); /* this tick's state is lost: the safe output at once */
@@ -382,12 +387,14 @@ int main(void) {
         }
         case MAVLINK_MSG_ID_ATTITUDE_QUATERNION:
           last_frame_tick = systicks;
+          ls.silent = 0;
           mavlink_msg_attitude_quaternion_decode(&frame, &ls.att);
           ls.have_att = 1;
           pair = arrived(&ls, ls.att.time_boot_ms, &c);
           break;
         case MAVLINK_MSG_ID_LOCAL_POSITION_NED:
           last_frame_tick = systicks;
+          ls.silent = 0;
           mavlink_msg_local_position_ned_decode(&frame, &ls.pos);
           ls.have_pos = 1;
           pair = arrived(&ls, ls.pos.time_boot_ms, &c);
@@ -423,9 +430,16 @@ int main(void) {
     c.overflow = rx_overflow;
     if (ls.ticked && systicks - last_frame_tick >= UVAC_FW_TIMEOUT_PERIODS) {
       __asm__ volatile("cpsie i" ::: "memory");
-      ++c.watchdog;
-      skip_tick(&ls, &c);
-      last_frame_tick += 1u; /* then once a period until a frame comes */
+      if (!ls.silent) { /* the tick whose state never came: answered with the safe output */
+        ++c.watchdog;
+        skip_tick(&ls, &c);
+        ls.silent = 1;
+      } else { /* then once a period, with that tick's time, until a state frame comes: the
+                * next tick stays the host's (a slow host never loses it to the watchdog) */
+        ++c.keepalive;
+        safe_output((uint64_t)ls.last_ms * 1000u, &c);
+      }
+      last_frame_tick += 1u;
       continue;
     }
     __asm__ volatile("wfi\n\tcpsie i" ::: "memory"); /* wakes on any pending interrupt */
