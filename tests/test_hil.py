@@ -109,12 +109,13 @@ def test_a_silent_host_and_a_burst_of_garbage_get_the_safe_output_then_it_recove
         got = _outputs(board.sock, parser, 1.2)    # then the host says nothing for about 1.2 s
         assert [m.time_usec for m in got[:20]] == [10_000 * k for k in range(20)]
         assert not any(int(m.data[0]) & fw.FW_FLAG_LINK for m in got[:20])
-        silent = got[20:]      # tick 20 answered by the watchdog, then its repeats
+        silent = got[20:]   # a tick answered each timeout (10 periods), repeats in between
         assert all(int(m.data[0]) & fw.FW_FLAG_LINK for m in silent)
         assert 60 <= len(silent) <= 115                      # one a period after 10 periods
-        assert {m.time_usec for m in silent} == {200_000}    # the next tick stays the host's
-        assert silent[-1].data[12] == 1 and silent[-1].data[19] == len(silent) - 1  # watchdog, repeats
-        tags = [200_000]
+        tags = sorted({m.time_usec for m in silent})
+        assert tags == [200_000 + 10_000 * k for k in range(len(tags))] and 6 <= len(tags) <= 12
+        assert [m.time_usec for m in silent] == sorted(m.time_usec for m in silent)
+        assert silent[-1].data[12] == len(tags) and silent[-1].data[19] == len(silent) - len(tags)
         rng = np.random.default_rng(7)
         board.sock.sendall(bytes(rng.integers(0, 256, 3000, dtype=np.uint8)))   # with start bytes
         t_ms = (max(tags) + 10_000) // 1000 + 500             # later than the firmware's last tick
@@ -161,3 +162,11 @@ def test_a_quaternion_folder_flies_on_the_firmware_too(quaternion_dir, tmp_path)
 def test_the_link_limits_name_the_field_and_the_rule(period, thrusters, words):
     limits = fw.link_limits({"control": {"period": period}, "allocation": {"thrusters": [{}] * thrusters}})
     assert len(limits) == len(words) and all(w in l for w, l in zip(words, limits))
+
+
+def test_drops_in_a_row_are_each_answered_a_timeout_later(folder, build):
+    """A lost tick right after a lost tick: the watchdog answers one tick per timeout."""
+    run = run_hil(folder, build, 2.0, WireFaults(drop=0.2, seed=2))
+    ticks = sorted(run.affected)
+    assert any(b == a + 1 for a, b in zip(ticks, ticks[1:]))      # some in a row
+    assert run.counters["watchdog"] == run.injected["drop"] and run.problems() == []

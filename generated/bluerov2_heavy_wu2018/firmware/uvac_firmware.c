@@ -13,8 +13,8 @@
  * autopilot's estimator drives a low-level loop. SysTick, at the spec's period, is the
  * watchdog: a corrupted state message (bad CRC) is answered at once with the safe output, and with
  * no state frame for UVAC_FW_TIMEOUT_PERIODS periods the firmware answers the missing tick with the
- * safe output (n = 0, UVAC_FW_FLAG_LINK), then repeats it every period, with that tick's time,
- * until frames come back. Nothing blocks: the receive interrupt
+ * safe output (n = 0, UVAC_FW_FLAG_LINK); while no frame comes, one more tick each timeout, and in
+ * between the safe output again every period with the last tick's time. Nothing blocks: the receive interrupt
  * fills a ring buffer (overflow is counted), the transmit waits on TXE at most a bounded count.
  */
 #include <stdint.h>
@@ -333,7 +333,7 @@ int main(void) {
   UVAC_PREFIX(setpoint) sp;
   UVAC_PREFIX(output) out;
   counters c;
-  uint32_t last_frame_tick = 0;
+  uint32_t last_frame_tick = 0, last_repeat_tick = 0;
 
   typedef char float_build_only[UVAC_FIRMWARE_FLOAT_OK ? 1 : -1]; /* the float folder only */
   (void)sizeof(float_build_only);
@@ -429,17 +429,23 @@ int main(void) {
     }
     c.overflow = rx_overflow;
     if (ls.ticked && systicks - last_frame_tick >= UVAC_FW_TIMEOUT_PERIODS) {
+      /* no state frame for the timeout: the next tick answered with the safe output, and the
+       * timeout starts again (the host, paced by the answers, sends the tick after it; one lost
+       * too is answered a timeout later) */
       __asm__ volatile("cpsie i" ::: "memory");
-      if (!ls.silent) { /* the tick whose state never came: answered with the safe output */
-        ++c.watchdog;
-        skip_tick(&ls, &c);
-        ls.silent = 1;
-      } else { /* then once a period, with that tick's time, until a state frame comes: the
-                * next tick stays the host's (a slow host never loses it to the watchdog) */
-        ++c.keepalive;
-        safe_output((uint64_t)ls.last_ms * 1000u, &c);
-      }
-      last_frame_tick += 1u;
+      ++c.watchdog;
+      skip_tick(&ls, &c);
+      ls.silent = 1;
+      last_frame_tick = last_repeat_tick = systicks;
+      continue;
+    }
+    if (ls.silent && systicks != last_repeat_tick) {
+      /* in between, once a period, the safe output again with the last tick's time (the ESCs'
+       * keep-alive; a slow host never loses its next tick to it) */
+      __asm__ volatile("cpsie i" ::: "memory");
+      ++c.keepalive;
+      safe_output((uint64_t)ls.last_ms * 1000u, &c);
+      last_repeat_tick = systicks;
       continue;
     }
     __asm__ volatile("wfi\n\tcpsie i" ::: "memory"); /* wakes on any pending interrupt */
