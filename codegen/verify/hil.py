@@ -11,6 +11,7 @@ twin the firmware is compared with tick for tick.
 
 from __future__ import annotations
 
+import gc
 import socket
 import time
 from dataclasses import dataclass, field
@@ -34,6 +35,7 @@ from codegen.verify.vectors import LOOP_FLOAT_BOUND
 
 COUNTERS = ("frames", "crc", "gaps", "repeated", "late", "watchdog", "noise", "overflow",
             "step_counts")
+LATE_PERIODS = TIMEOUT_PERIODS - 2   # a host turnaround this long may meet the watchdog
 ICOUNT_SHIFT = 4         # -icount shift of the HIL runs: 16 ns per instruction (instructions counted)
 RMS_TOLERANCE = 1e-4     # |RMS |e| of the firmware - the SIL's| on a clean link (issue 33)
 CURRENT = (0.15, -0.10, 0.0)     # m/s N, E: the mission's current (codegen/sim/mission.py)
@@ -105,6 +107,8 @@ class FirmwareTick:
         self.safe_ticks: list[int] = []
         self.step_counts: list[int] = []     # SysTick counts of each step() (with -icount)
         self.stack = 0                         # the firmware's stack high-water mark [bytes]
+        self.answered_at = None                # when the last tick's answer arrived (host clock)
+        self.host_late: set = set()            # ticks the host itself sent LATE_PERIODS late
 
     def _send(self, data: bytes) -> None:
         self.board.sock.sendall(data)
@@ -140,7 +144,10 @@ class FirmwareTick:
                 f.injected["late"] += 1
                 older = t_ms - min(k, 20) * int(round(self.period * 1000))   # up to 20 ticks back
                 self._send(b"".join(self.enc.state(older, eta_true, nu_true)))
+        if self.answered_at is not None and time.monotonic() - self.answered_at > LATE_PERIODS * self.period:
+            self.host_late.add(k)     # the host's own lateness: the watchdog may answer
         out = self._receive(t_ms * 1000)
+        self.answered_at = time.monotonic()
         self.k += 1
         return out
 
@@ -240,6 +247,7 @@ class HilRun:
     compared: int = 0           # clean ticks compared (before the first affected tick)
     instructions: tuple | None = None   # (mean, max) per step() on the core, under -icount
     pwm_mismatches: int = 0     # ticks whose SERVO_OUTPUT_RAW is not the thruster table's map
+    host_late: set = field(default_factory=set)   # ticks the host sent a watchdog's time late
 
     def rms(self) -> tuple[float, float]:
         return self.hil.rms_error()[0], self.sil.rms_error()[0]
@@ -258,16 +266,18 @@ class HilRun:
                        "map of the commands (more than 1 us off)")
         if self.flag_mismatches:
             out.append(f"{self.flag_mismatches} clean ticks with flags other than the SIL's")
-        if sorted(self.safe_ticks) != sorted(self.affected):
-            extra = sorted(set(self.safe_ticks) - self.affected)[:5]
-            missed = sorted(self.affected - set(self.safe_ticks))[:5]
+        safe = set(self.safe_ticks)
+        extra, missed = sorted(safe - self.affected - self.host_late)[:5], sorted(self.affected - safe)[:5]
+        if extra or missed:
             out.append(f"safe outputs on other ticks than the lost ones (extra {extra}, missing {missed})")
-        want = {"crc": inj["corrupt"], "watchdog": inj["drop"], "repeated": 2 * inj["duplicate"],
-                "late": 2 * inj["late"], "noise": inj["garbage_bytes"], "overflow": 0, "gaps": 0}
+        watchdog_late = len(safe & self.host_late - self.affected)   # the host's lateness, answered
+        want = {"crc": inj["corrupt"], "watchdog": inj["drop"] + watchdog_late,
+                "repeated": 2 * inj["duplicate"], "late": 2 * inj["late"],
+                "noise": inj["garbage_bytes"], "overflow": 0, "gaps": 0}
         for key, value in want.items():
             if c.get(key) != value:
                 out.append(f"counter {key}: the firmware counted {c.get(key)}, the host injected {value}")
-        if not self.affected and abs(self.rms()[0] - self.rms()[1]) > RMS_TOLERANCE:
+        if not (self.affected or safe) and abs(self.rms()[0] - self.rms()[1]) > RMS_TOLERANCE:
             out.append(f"RMS |e| {self.rms()[0]:.6f} vs the SIL's {self.rms()[1]:.6f} "
                        f"(beyond {RMS_TOLERANCE:g})")
         return out
@@ -278,7 +288,8 @@ def compare(run: HilRun, lp: LoopLibrary) -> None:
     the firmware skipped a tick): the loop check's float bounds (tau relative with a 1 N floor,
     the thrust F(n) relative to the largest thrust), and the flags."""
     top = max(max(-t["thrust_min"], t["thrust_max"]) for t in lp.manifest["allocation"]["thrusters"])
-    ticks = min(len(run.hil.t), len(run.sil.t), min(run.affected, default=len(run.hil.t)))
+    lost = run.affected | set(run.safe_ticks)     # the host's lost ticks and any the watchdog took
+    ticks = min(len(run.hil.t), len(run.sil.t), min(lost, default=len(run.hil.t)))
     tau_h, tau_s = run.hil.stacked("tau")[:ticks], run.sil.stacked("tau")[:ticks]
     m, names = lp.m, run.hil.thrusters
     n_h, n_s = (np.column_stack([r.columns[f"n_{x}"] for x in names])[:ticks] for r in (run.hil, run.sil))
@@ -309,15 +320,21 @@ def run_hil(gen_dir, build_dir, duration: float, faults: WireFaults | None = Non
     sim, lp = Simulator(gen_dir), LoopLibrary(gen_dir, "float")
     faults = faults or WireFaults()
     t0 = time.monotonic()
+    collecting = gc.isenabled()
+    gc.disable()    # a collection of the growing log can hold the host up for tens of ms
     with Board(elf, icount_shift) as board:
         tick = FirmwareTick(board, lp, sim.control["period"], faults,
                             load_spec(gen_dir / "spec.toml").pwm)
-        hil = fly_mission(sim, tick, duration)
+        try:
+            hil = fly_mission(sim, tick, duration)
+        finally:
+            if collecting:
+                gc.enable()
     seconds = time.monotonic() - t0
     sil = fly_mission(sim, WireSilTick(lp), duration)
     run = HilRun(hil, sil, tick.counters, dict(faults.injected), tick.safe_ticks,
                  set(faults.affected), dict(firmware_size(elf), stack_used=tick.stack), seconds)
-    run.pwm_mismatches = tick.pwm_mismatches
+    run.pwm_mismatches, run.host_late = tick.pwm_mismatches, set(tick.host_late)
     if icount_shift is not None and tick.step_counts:
         counts = np.asarray(tick.step_counts[1:], float)   # the first tick starts the reference
         run.instructions = (float(np.mean(instructions(counts, icount_shift))),
@@ -345,5 +362,6 @@ def summary(run: HilRun, vehicle: str, duration: float) -> str:
              "- the firmware's link counters: " + ", ".join(f"{k} {v}" for k, v in run.counters.items()),
              "- the host injected: " + ", ".join(f"{k} {v}" for k, v in run.injected.items()),
              f"- safe outputs of the firmware: {len(run.safe_ticks)} ticks "
-             f"({len(run.affected)} ticks lost or corrupted by the host)"]
+             f"({len(run.affected)} ticks lost or corrupted by the host; the host itself "
+             f"{LATE_PERIODS} periods late on {len(run.host_late)})"]
     return "\n".join(lines) + "\n"
