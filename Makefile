@@ -53,11 +53,11 @@ system-deps:
 	  fi; \
 	fi
 
-## test: the test suite without the tests marked slow (about 17 min on 2 cores: 1038 s for 1219 tests on a fresh clone)
+## test: the test suite without the tests marked slow (about 13 min on 2 cores: 782 s for 1234 tests on a fresh clone)
 test: $(STAMP) system-deps
 	$(BIN)/python -m pytest -m "not slow" --durations=10
 
-## test-slow: the tests marked slow (tests/conftest.py SLOW): heaviest witnesses, other vehicles (about 28 min: 1669 s for 108 tests)
+## test-slow: the tests marked slow (tests/conftest.py SLOW): heaviest witnesses, other vehicles (about 25 min: 1493 s for 113 tests)
 test-slow: $(STAMP) system-deps
 	$(BIN)/python -m pytest -m slow
 
