@@ -8,6 +8,7 @@ ids and CRCs as common; only what the firmware uses).
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import re
 import tempfile
@@ -28,6 +29,7 @@ LINK_MESSAGES = ("ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "SET_POSITION_TARG
 LINK_DIALECT = "uvac_link"
 
 
+@functools.lru_cache(maxsize=1)
 def link_dialect() -> str:
     """uvac_link.xml: LINK_MESSAGES copied whole from pymavlink's common.xml (enum names dropped,
     their values are plain integers on the wire)."""
@@ -49,10 +51,12 @@ def link_dialect() -> str:
     return ET.tostring(dialect, encoding="unicode") + "\n"
 
 
+@functools.lru_cache(maxsize=1)
 def link_headers() -> dict[str, str]:
     """{path under firmware/mavlink/: text} of mavgen's C headers (MAVLink 2) for the dialect;
     the build date mavgen stamps is replaced by pymavlink's version, so that the same spec
-    gives the same folder."""
+    gives the same folder. The same for every vehicle: computed once a process (callers copy
+    the dict, they do not change it)."""
     import pymavlink
     from pymavlink.generator import mavgen
 

@@ -25,20 +25,21 @@ from codegen.bindings.loop import LoopLibrary
 from codegen.errors import InputError, TargetError
 from codegen.fly.frames import measurement, quat_to_euler, state_messages
 from codegen.fly.pwm import commands_to_pwm
+from codegen.sim.mission import MISSION
 from codegen.sim.plant import CPlant, Measurements
-from codegen.spec import load_spec
 from codegen.sim.scenarios import SCENARIOS
 from codegen.sim.simulator import Simulator, fly
+from codegen.spec import load_spec
 from codegen.verify.firmware import (FW_FLAG_LINK, TIMEOUT_PERIODS, Board, build_firmware,
                                      firmware_size, instructions, link_limits)
 from codegen.verify.vectors import LOOP_FLOAT_BOUND
 
 COUNTERS = ("frames", "crc", "gaps", "repeated", "late", "watchdog", "noise", "overflow",
             "step_counts")
+DEBUG_FLOATS = 58        # floats of a DEBUG_FLOAT_ARRAY (MAVLink common.xml)
 LATE_PERIODS = TIMEOUT_PERIODS - 2   # a host turnaround this long may meet the watchdog
 ICOUNT_SHIFT = 4         # -icount shift of the HIL runs: 16 ns per instruction (instructions counted)
 RMS_TOLERANCE = 1e-4     # |RMS |e| of the firmware - the SIL's| on a clean link (issue 33)
-CURRENT = (0.15, -0.10, 0.0)     # m/s N, E: the mission's current (codegen/sim/mission.py)
 
 
 @dataclass
@@ -188,9 +189,9 @@ class FirmwareTick:
         if ("DEBUG_FLOAT_ARRAY", 1) in got:
             ref = np.array(got[("DEBUG_FLOAT_ARRAY", 1)].data[:self.pose + 12], float)
             self.x_r, self.xr_dot, self.xr_ddot = ref[:self.pose], ref[self.pose:self.pose + 6], ref[self.pose + 6:]
-            nb = self.theta_hat.size
-            self.theta_hat = np.r_[np.array(got[("DEBUG_FLOAT_ARRAY", 2)].data[:min(nb, 58)], float),
-                                   self.theta_hat[58:]]
+            nb = min(self.theta_hat.size, DEBUG_FLOATS)   # the firmware reports the first 58
+            self.theta_hat = np.r_[np.array(got[("DEBUG_FLOAT_ARRAY", 2)].data[:nb], float),
+                                   self.theta_hat[nb:]]
         if self.pwms:
             raw = got[("SERVO_OUTPUT_RAW", None)]
             sent = [getattr(raw, f"servo{p.channel}_raw") for p in self.pwms]
@@ -220,12 +221,12 @@ class WireSilTick:
 
 
 def fly_mission(sim: Simulator, tick, duration: float):
-    """The mission scenario (its set-points, the mission's current, the nominal plant) flown
+    """The mission scenario (its set-points, MISSION's current, the nominal plant) flown
     with ``tick``; returns the SimResult."""
     period, plant_lp = sim.control["period"], sim.loop()
     setpoints = sim.setpoints(SCENARIOS["mission"], duration)
-    plant = CPlant(plant_lp, plant_lp.plant(setpoints[0], np.asarray(CURRENT, float), sim.theta,
-                                sim.P @ sim.theta))
+    plant = CPlant(plant_lp, plant_lp.plant(setpoints[0], np.asarray(MISSION["current"], float),
+                                            sim.theta, sim.P @ sim.theta))
     rows = fly(tick, plant, Measurements(pose=setpoints.shape[1]), setpoints, sim.substeps(0.002), period,
                sim.row(sim.P @ sim.theta))
     return sim.result(np.array(rows))
@@ -309,9 +310,6 @@ def run_hil(gen_dir, build_dir, duration: float, faults: WireFaults | None = Non
     """Build the firmware, fly the mission on the emulated board and the float SIL twin on the
     host, compare them. Under -icount (``icount_shift``) the firmware's SysTick counts of step()
     are instructions (None: the emulator at full speed, no count)."""
-    from pathlib import Path
-
-
     gen_dir = Path(gen_dir)
     limits = link_limits(read_manifest(gen_dir))
     if limits:
