@@ -7,8 +7,8 @@ import argparse
 import sys
 
 from codegen import spec as specmod
-from codegen.cli import (build_cmds, compare_cmds, diff_cmds, fly_cmds, hil_cmds, sim_cmds,
-                         verify_cmds)
+from codegen.cli import (build_cmds, compare_cmds, diff_cmds, fly_cmds, hil_cmds, identify_cmds,
+                         sim_cmds, verify_cmds)
 from codegen.errors import UvacError
 
 
@@ -41,7 +41,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true",
                    help="on an internal error, print the traceback (for a bug report)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for group in (build_cmds, verify_cmds, sim_cmds, fly_cmds, hil_cmds, diff_cmds, compare_cmds):
+    for group in (build_cmds, verify_cmds, sim_cmds, fly_cmds, hil_cmds, diff_cmds, compare_cmds,
+                  identify_cmds):
         group.register(sub)
     p.subcommands = sub.choices
     return p

@@ -62,6 +62,8 @@ def cmd_simulate(args) -> int:
     cfg = _simulate_config(args, spec)
     csv_path, png_path = args.csv, args.plot   # checked as they were parsed
     sim = Simulator(generated(args, spec))
+    if args.plant:
+        cfg.plant_theta = _plant_theta(args.plant, sim)
     progress = lambda t, total: status(f"  simulating {t:6.1f} / {total:.1f} s")  # noqa: E731
     result = sim.run(SCENARIOS[args.scenario], cfg, args.engine,
                      progress if sys.stderr.isatty() else None)
@@ -97,6 +99,20 @@ def cmd_simulate(args) -> int:
     return finish(warnings, args.strict)
 
 
+def _plant_theta(name, sim) -> np.ndarray:
+    """theta of the spec ``--plant`` names, which must have the folder's layout of theta."""
+    from codegen import spec as specmod
+    from codegen.model.parameters import theta_layout
+
+    layout = theta_layout(specmod.load_spec(name))
+    names = [p["name"] for p in sim.lib.manifest["theta"]]
+    if layout.names != names:
+        raise UsageError(f"--plant: {name} has another parameter layout than the folder's (theta "
+                         f"{len(layout.names)} entries against {len(names)}: linear damping "
+                         "diagonal in one, a matrix in the other)")
+    return layout.nominal
+
+
 def _plant_settings(args) -> str:
     """The options that change the plant or the start, for the plot's title (runs that differ
     in them must not look alike): the realism options as the mission's title words them, then
@@ -108,6 +124,8 @@ def _plant_settings(args) -> str:
               ("external", "external wrench {} (N in NED, N m in body axes)"),
               ("initial_error", "initial error {} (m, rad)"))
              if any(float(x) != 0 for x in getattr(args, key).split(","))]
+    if getattr(args, "plant", None):
+        parts.append(f"plant {args.plant}")
     return describe_realism(realism_options(args)) + "".join(f", {p}" for p in parts)
 
 
@@ -259,6 +277,8 @@ def register(sub) -> None:
                    help="controller period (default: the spec's; 0 = continuous law, python engine)")
     s.add_argument("--plant-step", type=float, default=0.002, metavar="SECONDS", help="RK4 step (default 0.002)")
     s.add_argument("--current", default="0,0,0", metavar="VX,VY,VZ", help="ocean current in NED [m/s]")
+    s.add_argument("--plant", metavar="SPEC", help="the plant's rigid body, hydrodynamics and "
+                   "restoring from another spec of the same layout (default: the vehicle's own)")
     s.add_argument("--external", default="0,0,0,0,0,0", metavar="FN,FE,FD,MK,MM,MN",
                    help="constant external wrench on the plant (a tether, a ballast error): force "
                         "along north, east, down [N], moment about the body axes [N m]")

@@ -66,14 +66,37 @@ ATTITUDE_SCENARIOS = {
     "vertical-hold": Scenario("vertical-hold", "2 m depth, from t = 5 s nose straight down "
                               "(pitch -90 deg), held (quaternion attitude)", _vertical_hold),
 }
-SIM_SCENARIOS = {**SCENARIOS, **ATTITUDE_SCENARIOS}   # what `uvac simulate --scenario` takes
+
+# the excitation run of `uvac identify` (docs/identify.md, "The excitation run"): two sines per
+# moved DOF, (entry, amplitude [m or rad], omega [rad/s], phase [rad]), incommensurate, at and
+# above the reference model's natural frequencies, under an envelope that sweeps the speeds from
+# slow (linear damping) to fast (quadratic damping) every 100 s; pitch is left at 0 (the set-point
+# of a DOF the vehicle may not control)
+_EXCITE = ((0, 3.5, 0.23, 0.0), (0, 1.0, 0.71, 1.0), (1, 3.5, 0.19, 0.5), (1, 1.0, 0.83, 2.0),
+           (2, 1.5, 0.27, 0.3), (2, 0.6, 0.77, 1.5), (3, 0.3, 1.1, 0.0), (3, 0.15, 2.9, 1.0),
+           (5, 2.0, 0.37, 0.0), (5, 0.7, 1.3, 2.5))
+
+
+def _excite(t):
+    """3 m depth at the origin; from t = 5 s the sines of _EXCITE, faded in over 10 s."""
+    x = np.array([0.0, 0.0, 3.0, 0.0, 0.0, 0.0])
+    envelope = float(np.clip((t - 5.0) / 10.0, 0.0, 1.0)) * (0.65 - 0.35 * np.cos(2 * np.pi * t / 100.0))
+    for i, a, w, phase in _EXCITE:
+        x[i] += envelope * a * np.sin(w * t + phase)
+    return x
+
+
+EXCITE = Scenario("excite", "3 m depth; from t = 5 s sines in surge, sway, heave, roll and yaw "
+                  "whose amplitude sweeps slow to fast every 100 s (the excitation run of "
+                  "`uvac identify`)", _excite)
+SIM_SCENARIOS = {**SCENARIOS, **ATTITUDE_SCENARIOS, "excite": EXCITE}   # `uvac simulate --scenario`
 
 # the initial pose error [m, rad] of the station-keeping runs of `uvac margins` and `uvac compare`
 STATION_OFFSET = np.array([0.5, -0.3, 0.4, 0.1, -0.1, 0.3])
 
 # how long each scenario runs by default [s] (its reference has settled by then)
 DURATIONS = {"station": 30.0, "depth-step": 30.0, "square": 120.0, "mission": 120.0,
-             "pitch-loop": 75.0, "vertical-hold": 40.0}
+             "pitch-loop": 75.0, "vertical-hold": 40.0, "excite": 300.0}
 
 
 # the set-point entries that one body DOF alone moves (entry i by DOF i): depth by heave, the
