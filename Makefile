@@ -14,7 +14,7 @@ VEHICLE ?= bluerov2_heavy
 DEBS := libeigen3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang \
         gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user cmake
 
-.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness fly-mission fly-table fly-bench
+.PHONY: run test test-slow golden verify verify-eigen report bench fuzz longrun mutate tune compare clean venv system-deps qp-witness fly-mission fly-table fly-bench identify-bench
 
 venv: $(STAMP)
 
@@ -95,6 +95,10 @@ fly-table: $(STAMP)
 ## fly-bench: the bridge's tick-start jitter at 100 Hz with pytest runs beside it -> out/bench/fly_jitter.md
 fly-bench: $(STAMP)
 	$(BIN)/python tests/bench/fly_jitter.py
+
+## identify-bench: identification end to end (a plant 30 % off, the excitation run, uvac identify, the missions, uvac diff, an hour of log timed) -> out/bench/identify.md
+identify-bench: $(STAMP)
+	$(BIN)/python tests/bench/identify_bench.py
 
 ## fuzz: 50,000 cases per property (model functions, step()), 20,000 spec mutations and 500
 ## drawn vehicles through the whole pipeline (tests/spec_space.py; about 1 h on 2 cores)

@@ -3,7 +3,7 @@ the oracle stays independent, and modules and functions stay small enough to rea
 
 The layer order is written once, here (and in docs/design.md):
 
-    facts, errors  <  spec  <  model  <  control  <  export  <  bindings  <  sim  <  fly  <  verify  <  cli
+    facts, errors  <  spec  <  model  <  control  <  export  <  bindings  <  sim  <  fly  <  identify  <  verify  <  cli
 
 A module may import its own layer and the layers below. ``codegen.oracle`` stands beside the
 stack: it imports nothing of codegen but itself (never casadi); any layer from bindings up may
@@ -19,7 +19,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1] / "codegen"
 LAYERS = [("facts", "errors", "__init__"), ("spec",), ("model",), ("control",), ("export",),
-          ("bindings",), ("sim",), ("fly",), ("verify",), ("cli",)]
+          ("bindings",), ("sim",), ("fly",), ("identify",), ("verify",), ("cli",)]
 LEVEL = {name: k for k, names in enumerate(LAYERS) for name in names}
 ORACLE = "oracle"
 USES_ORACLE = LEVEL["bindings"]      # the lowest layer allowed to call the witness

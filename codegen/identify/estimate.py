@@ -222,15 +222,17 @@ def _equations(reg: Regressor, s: Smoothed, current, weights) -> _Equations:
     Y = reg.dense(nz)
     b = s.tau - delta - Y @ reg.prior
     Y *= reg.size
-    Yw = Y * weights[None, :, None]
-    H = np.einsum("kij,kil->jl", Yw, Y)
-    return _Equations(Y, b, H, np.einsum("kij,ki->j", Yw, b), RIDGE * float(np.max(np.diag(H))))
+    A = Y.reshape(-1, Y.shape[2])                       # the rows of all samples (BLAS, not einsum)
+    Aw = (Y * np.sqrt(weights)[None, :, None]).reshape(A.shape)
+    H = Aw.T @ Aw
+    g = Aw.T @ (b * np.sqrt(weights)).reshape(-1)
+    return _Equations(Y, b, H, g, RIDGE * float(np.max(np.diag(H))))
 
 
 def _current(reg: Regressor, s: Smoothed, weights, start) -> np.ndarray:
     """The current (NED) whose linear fit leaves the least weighted residual (variable
-    projection; Nelder-Mead over the three speeds, on at most 20,000 samples)."""
-    k = max(1, len(s.eta) // 20000)
+    projection; Nelder-Mead over the three speeds, on at most 5,000 samples)."""
+    k = max(1, len(s.eta) // 5000)
     sub = Smoothed(s.eta[::k], s.nu[::k], s.nu_dot[::k], s.tau[::k], s.R_T[::k])
 
     def cost(c):

@@ -1,0 +1,180 @@
+"""`uvac identify` (docs/identify.md): the regressor against the oracle's dynamics, the estimates
+against the plant a SIL run flew, the spec written back, and every bad log refused."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from codegen import oracle
+from codegen.cli.main import main
+from codegen.identify.estimate import Settings, identify, lagged_thrust
+from codegen.identify.logs import read_csv
+from codegen.identify.regressor import regressor
+from codegen.identify.specs import identified, perturbed
+from codegen.model.parameters import theta_layout
+from codegen.sim.mission import MISSION
+from codegen.sim.results import SimConfig
+from codegen.sim.scenarios import SIM_SCENARIOS
+from codegen.sim.simulator import Simulator
+from codegen.spec import load_spec
+
+NOISE = (0.02, 0.005, 0.02, 0.005)       # the documented noise (docs/simulation.md)
+LAG = 0.1
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def rig(tmp_path_factory):
+    """A plant 30 % off bluerov2, the excitation run against it (300 s, noise, lag, current) and
+    its CSV."""
+    d = tmp_path_factory.mktemp("identify")
+    spec = load_spec("bluerov2")
+    plant_path = d / "plant.toml"
+    plant_path.write_text(perturbed(spec, 0.3, seed=1))
+    plant = load_spec(plant_path)
+    sim = Simulator(ROOT / "generated" / "bluerov2")
+    cfg = SimConfig(duration=300.0, adaptive=False, current=np.array(MISSION["current"]),
+                    thrust_lag=LAG, noise=NOISE, plant_theta=theta_layout(plant).nominal)
+    run = sim.run(SIM_SCENARIOS["excite"], cfg)
+    run.write_csv(d / "excite.csv")
+    return dict(dir=d, spec=spec, plant=plant, plant_path=plant_path, run=run,
+                csv=d / "excite.csv", reg=regressor(spec))
+
+
+def _settings(**kw):
+    return Settings(**{"thrust_lag": [LAG] * 6, "deadband": [0.0] * 6, **kw})
+
+
+def _truth(rig):
+    reg = rig["reg"]
+    return reg.model.base.P[:len(reg.names)] @ theta_layout(rig["plant"]).nominal
+
+
+def test_regressor_is_the_oracles_dynamics(rig):
+    """Y_b(eta, nu, nu_dot) theta_b + Delta = the oracle's inverse dynamics of the plant, at random
+    states with a current (the oracle reads the plant's spec on its own)."""
+    reg, rng = rig["reg"], np.random.default_rng(3)
+    vehicle = oracle.read_vehicle(rig["plant_path"])
+    names = [p.name for p in theta_layout(rig["plant"]).parameters]
+    params = oracle.unpack_theta(oracle.theta_nominal(vehicle, names), names)
+    truth = _truth(rig)
+    eta, nu, nu_dot = (rng.normal(0, 0.5, (20, 6)) for _ in range(3))
+    nu_c = np.zeros((20, 6))
+    nu_c[:, :3] = rng.normal(0, 0.2, (20, 3))
+    nu_r = nu - nu_c
+    nu_r_dot = nu_dot - np.array([oracle.nu_c_dot(a, c) for a, c in zip(nu, nu_c)])
+    nz, delta = reg.evaluate(eta, nu_r, nu_r_dot, nu)
+    ours = reg.dense(nz) @ truth + delta
+    theirs = np.array([oracle.inverse_dynamics(*x, params) for x in zip(eta, nu, nu_dot, nu_c)])
+    # Delta is taken at the spec's rigid body, the plant's differs: only the current's share
+    share = np.abs(theirs).max()
+    assert np.abs(ours - theirs).max() < 0.05 * share
+    nz, delta = reg.evaluate(eta, nu, nu_dot, nu)          # no current: exact
+    assert np.abs(delta).max() == 0.0
+    exact = np.array([oracle.inverse_dynamics(*x, np.zeros(6), params) for x in zip(eta, nu, nu_dot)])
+    assert np.abs(reg.dense(nz) @ truth - exact).max() < 1e-9 * share
+
+
+def test_lagged_thrust_is_the_plants(rig):
+    """The thrust from the logged commands through F(n) and the lag is the SIL plant's own
+    (the log's thrust_* columns), to the log's 9 digits."""
+    run, spec = rig["run"], rig["spec"]
+    n = np.column_stack([run[f"n_{t.name}"] for t in spec.thrusters])
+    f = lagged_thrust(n, spec.thrusters, [LAG] * 6, [0.0] * 6, 0.01)
+    actual = np.column_stack([run[f"thrust_{t.name}"] for t in spec.thrusters])
+    assert np.abs(f - actual).max() < 1e-6 * max(1.0, np.abs(actual).max())
+
+
+def test_excited_parameters_within_5_percent(rig):
+    """The acceptance: every parameter reported as excited within 5 % of the plant's value (of
+    its size where the value is 0), the others named and left at the prior; the current too."""
+    log = read_csv(rig["csv"], [t.name for t in rig["spec"].thrusters])
+    res = identify(rig["reg"], log, rig["spec"], _settings())
+    truth = _truth(rig)
+    err = np.abs(res.estimate - truth) / np.maximum(np.abs(truth), res.size)
+    bad = [(n, f"{e:.1%}") for n, e, x in zip(res.names, err, res.excited) if x and e > 0.05]
+    assert not bad
+    assert res.excited.sum() >= 18          # the run excites most of them
+    assert np.array_equal(res.estimate[~res.excited], res.prior[~res.excited])
+    assert np.abs(res.current - MISSION["current"]).max() < 0.01
+    for name in ("M_11", "M_22", "M_33", "DL_1", "DL_6", "DQ_3", "W_minus_B", "zgW_minus_zbB"):
+        assert res.excited[res.names.index(name)], name
+
+
+def test_ignoring_the_lag_is_worse(rig):
+    """The lag matters: identified as if the thrust were instantaneous, the estimates miss."""
+    log = read_csv(rig["csv"], [t.name for t in rig["spec"].thrusters])
+    res = identify(rig["reg"], log, rig["spec"], _settings(thrust_lag=[0.0] * 6))
+    truth = _truth(rig)
+    err = np.abs(res.estimate - truth) / np.maximum(np.abs(truth), res.size)
+    assert max(e for e, x in zip(err, res.excited) if x) > 0.05
+
+
+def test_written_spec_holds_the_estimates(rig, tmp_path):
+    """The new spec, read back, has theta_b = the estimates (excited) and the prior (the rest)."""
+    log = read_csv(rig["csv"], [t.name for t in rig["spec"].thrusters])
+    res = identify(rig["reg"], log, rig["spec"], _settings())
+    text, notes = identified(rig["spec"], res)
+    path = tmp_path / "new.toml"
+    path.write_text(text)
+    new = load_spec(path)
+    reg = rig["reg"]
+    back = reg.model.base.P[:len(reg.names)] @ theta_layout(new).nominal
+    want = np.where(res.excited, res.estimate, res.prior)
+    assert np.abs(back - want).max() < 1e-9 * np.abs(want).max()
+    assert any(n.startswith("damping.linear") for n in notes)
+
+
+def _rewrite(src: Path, dst: Path, edit) -> Path:
+    rows = list(csv.reader(open(src)))
+    rows = edit(rows)
+    with open(dst, "w", newline="") as fh:
+        csv.writer(fh).writerows(rows)
+    return dst
+
+
+def test_bad_logs(rig, tmp_path, capsys):
+    """Each bad log: one clear error (exit 2) and nothing written; NaN rows a warning."""
+    out = tmp_path / "new.toml"
+    cases = {
+        "no nu": (lambda r: [[v for v, h in zip(row, r[0]) if not h.startswith(("nu_", "nu"))]
+                             for row in r], "no body velocity columns"),
+        "another vehicle": (lambda r: [row + ["0"] for row in [r[0] + ["n_T7"]] + r[1:]],
+                            "a log of another vehicle"),
+        "too short": (lambda r: r[:600], "too short"),
+        "quiet": (lambda r: r[:1] + r[1:2000], "excite none"),
+    }
+    for label, (edit, message) in cases.items():
+        log = _rewrite(rig["csv"], tmp_path / f"{label}.csv", edit)
+        code = main(["identify", "bluerov2", str(log), "-o", str(out), "--thrust-lag", "0.1"])
+        err = capsys.readouterr().err
+        assert code == 2 and message in err, (label, err)
+        assert not out.exists() and not out.with_suffix(".md").exists()
+    col = None
+
+    def nan_rows(r):
+        nonlocal col
+        col = r[0].index("nu_meas_2")
+        for row in r[15000:15010]:
+            row[col] = "nan"
+        return r
+    log = _rewrite(rig["csv"], tmp_path / "nan.csv", nan_rows)
+    code = main(["identify", "bluerov2", str(log), "-o", str(out), "--thrust-lag", "0.1"])
+    captured = capsys.readouterr()
+    assert code == 0 and "10 row(s) with NaN" in captured.err
+    assert out.exists() and "uvac identify" in out.read_text()
+
+
+def test_cli_writes_spec_and_report(rig, tmp_path, capsys):
+    out = tmp_path / "id.toml"
+    assert main(["identify", "bluerov2", str(rig["csv"]), "-o", str(out), "--thrust-lag", "0.1",
+                 "--name", "rov_id"]) == 0
+    text = capsys.readouterr().out
+    assert "Not excited (kept at the prior)" in text and "condition number" in text
+    new = load_spec(out)
+    assert new.name == "rov_id"
+    assert "# Changed entries" in out.read_text() and out.with_suffix(".md").exists()
