@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import io
 import re
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -58,6 +59,7 @@ def main_bench() -> None:
     uvac("identify", "bluerov2", excite, "-o", new, "--thrust-lag", 0.1, "--name", "bluerov2")
     t_short = time.perf_counter() - t0
     for spec, gen in ((new, OUT / "gen_identified"), (plant, OUT / "gen_true")):
+        shutil.rmtree(gen, ignore_errors=True)       # a folder of an earlier run's name
         uvac("generate", spec, "-o", gen)
     runs = {}
     for label, spec, gen in (("original spec", "bluerov2", ROOT / "generated" / "bluerov2"),
