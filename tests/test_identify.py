@@ -12,7 +12,8 @@ import pytest
 from codegen import oracle
 from codegen.cli.main import main
 from codegen.identify.estimate import Settings, identify, lagged_thrust
-from codegen.identify.logs import read_csv
+from codegen.identify import thrust
+from codegen.identify.logs import read_log
 from codegen.identify.regressor import regressor
 from codegen.identify.specs import identified, perturbed
 from codegen.model.parameters import theta_layout
@@ -46,7 +47,7 @@ def rig(tmp_path_factory):
 
 
 def _settings(**kw):
-    return Settings(**{"thrust_lag": [LAG] * 6, "deadband": [0.0] * 6, **kw})
+    return Settings(**{"thrust_lag": [LAG] * 6, **kw})
 
 
 def _truth(rig):
@@ -84,7 +85,7 @@ def test_lagged_thrust_is_the_plants(rig):
     (the log's thrust_* columns), to the log's 9 digits."""
     run, spec = rig["run"], rig["spec"]
     n = np.column_stack([run[f"n_{t.name}"] for t in spec.thrusters])
-    f = lagged_thrust(n, spec.thrusters, [LAG] * 6, [0.0] * 6, 0.01)
+    f = lagged_thrust(thrust.from_commands(n, spec.thrusters), [LAG] * 6, 0.01)
     actual = np.column_stack([run[f"thrust_{t.name}"] for t in spec.thrusters])
     assert np.abs(f - actual).max() < 1e-6 * max(1.0, np.abs(actual).max())
 
@@ -92,7 +93,7 @@ def test_lagged_thrust_is_the_plants(rig):
 def test_excited_parameters_within_5_percent(rig):
     """The acceptance: every parameter reported as excited within 5 % of the plant's value (of
     its size where the value is 0), the others named and left at the prior; the current too."""
-    log = read_csv(rig["csv"], [t.name for t in rig["spec"].thrusters])
+    log = read_log(rig["csv"], rig["spec"])
     res = identify(rig["reg"], log, rig["spec"], _settings())
     truth = _truth(rig)
     err = np.abs(res.estimate - truth) / np.maximum(np.abs(truth), res.size)
@@ -107,7 +108,7 @@ def test_excited_parameters_within_5_percent(rig):
 
 def test_ignoring_the_lag_is_worse(rig):
     """The lag matters: identified as if the thrust were instantaneous, the estimates miss."""
-    log = read_csv(rig["csv"], [t.name for t in rig["spec"].thrusters])
+    log = read_log(rig["csv"], rig["spec"])
     res = identify(rig["reg"], log, rig["spec"], _settings(thrust_lag=[0.0] * 6))
     truth = _truth(rig)
     err = np.abs(res.estimate - truth) / np.maximum(np.abs(truth), res.size)
@@ -116,7 +117,7 @@ def test_ignoring_the_lag_is_worse(rig):
 
 def test_written_spec_holds_the_estimates(rig, tmp_path):
     """The new spec, read back, has theta_b = the estimates (excited) and the prior (the rest)."""
-    log = read_csv(rig["csv"], [t.name for t in rig["spec"].thrusters])
+    log = read_log(rig["csv"], rig["spec"])
     res = identify(rig["reg"], log, rig["spec"], _settings())
     text, notes = identified(rig["spec"], res)
     path = tmp_path / "new.toml"

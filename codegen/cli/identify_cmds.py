@@ -54,7 +54,7 @@ def _header(spec, result, logs, notes) -> str:
 
 def cmd_identify(args) -> int:
     from codegen.identify.estimate import Settings, identify
-    from codegen.identify.logs import Log, read_csv
+    from codegen.identify.logs import Log, read_log
     from codegen.identify.regressor import regressor
     from codegen.identify.specs import identified
 
@@ -69,15 +69,14 @@ def cmd_identify(args) -> int:
     require(np.isfinite(args.cutoff) and args.cutoff > 0, "--cutoff", "must be > 0 Hz", args.cutoff)
     current = None if args.current == "estimate" else floats(args.current, 3, "--current")
     rate_limited = [t.name for t in spec.thrusters if t.model.rate_limit > 0]
-    names = [t.name for t in spec.thrusters]
-    logs = [read_csv(Path(p), names) for p in args.logs]
+    logs = [read_log(Path(p), spec, args.voltage) for p in args.logs]
     log = Log([s for lg in logs for s in lg.segments], [w for lg in logs for w in lg.warnings])
     if rate_limited:
         log.warnings.append(f"the thrusters' rate limit ({', '.join(rate_limited)}) is not "
                             "modelled: the thrust is taken as F(n) through the lag")
     say(f"identifying {spec.name} from {len(args.logs)} log(s), {log.duration:.1f} s ...")
     result = identify(regressor(spec), log, spec, Settings(
-        thrust_lag=lag, deadband=[t.model.deadband for t in spec.thrusters], delay=args.delay,
+        thrust_lag=lag, delay=args.delay,
         current=current, cutoff=args.cutoff))
     text, notes = identified(spec, result, args.name)
     out = Path(args.o)
@@ -105,8 +104,8 @@ def _write(path: Path, text: str) -> None:
 def register(sub) -> None:
     s = command(sub, "identify", cmd_identify, required=True,
                 help="the base parameters from logs (least squares), written into a new spec")
-    s.add_argument("logs", nargs="+", metavar="LOG", help="CSV logs of the vehicle (uvac simulate "
-                   "--csv, uvac mission, uvac hil, uvac fly)")
+    s.add_argument("logs", nargs="+", metavar="LOG", help="logs of the vehicle: CSV (uvac simulate "
+                   "--csv, uvac mission, uvac hil, uvac fly --csv) or MAVLink .tlog (uvac fly --tlog)")
     add_output_file(s, "-o", ".toml", "the new spec (and its report, the same name with .md)")
     s.add_argument("--thrust-lag", type=float, metavar="SECONDS",
                    help="the thrusters' first-order lag (default: the spec's time_constant)")
@@ -116,4 +115,6 @@ def register(sub) -> None:
                    help="the current in NED [m/s], or `estimate` (default)")
     s.add_argument("--cutoff", type=float, default=0.5, metavar="HZ",
                    help="the smoother's cutoff (default 0.5 Hz)")
+    s.add_argument("--voltage", type=float, metavar="V", help="the battery voltage the maker's "
+                   "tables are read at (default: the log's voltage column or BATTERY_STATUS)")
     s.add_argument("--name", help="the new spec's vehicle name (default <vehicle>_identified)")

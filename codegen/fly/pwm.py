@@ -59,16 +59,16 @@ def table_thrust(value: float, pwm: ThrusterPwm, table, voltage: float) -> float
     return -f if pwm.reversed else f
 
 
-def pwm_to_command(value: float, pwm: ThrusterPwm) -> float:
+def pwm_to_command(value, pwm: ThrusterPwm):
     """The command n an ESC makes of a pulse [us]: 0 within the deadband of neutral, +-1 at
-    the ends of the range (a pulse beyond them is clamped)."""
-    v = min(max(float(value), pwm.pwm_min), pwm.pwm_max)
+    the ends of the range (a pulse beyond them is clamped). A number in, a float out; an array
+    in (a log's pulses), an array out."""
+    v = np.clip(np.asarray(value, dtype=float), pwm.pwm_min, pwm.pwm_max)
     d = v - pwm.pwm_neutral
-    if abs(d) <= pwm.pwm_deadband:
-        return 0.0
-    side = pwm.pwm_max - pwm.pwm_neutral if d > 0 else pwm.pwm_neutral - pwm.pwm_min
-    n = np.sign(d) * (abs(d) - pwm.pwm_deadband) / (side - pwm.pwm_deadband)
-    return float(-n if pwm.reversed else n)
+    side = np.where(d > 0, pwm.pwm_max - pwm.pwm_neutral, pwm.pwm_neutral - pwm.pwm_min)
+    n = np.sign(d) * (np.abs(d) - pwm.pwm_deadband) / (side - pwm.pwm_deadband)
+    n = np.where(np.abs(d) <= pwm.pwm_deadband, 0.0, -n if pwm.reversed else n)
+    return float(n) if np.ndim(value) == 0 else n
 
 
 def commands_to_pwm(n, pwms) -> list[int]:

@@ -1,6 +1,6 @@
 """Batch least squares of the base parameters from logs (docs/identify.md, "How it estimates").
 
-1. Thrust: each command through the spec's thrust curve F(n) and deadband, then the thruster's
+1. Thrust: the thrust asked of each thruster (codegen/identify/thrust.py), then the thruster's
    first-order lag (exact for commands held over a tick), summed into tau by the allocation
    matrix; the state's delay (ticks) moves the measurements back against the commands.
 2. Smoothing: pose, velocity and tau through one zero-phase low-pass (4th-order Butterworth run
@@ -23,7 +23,7 @@ import numpy as np
 from scipy import optimize, signal
 
 from codegen.errors import InputError
-from codegen.identify.logs import Log
+from codegen.identify.logs import Log, rotations_to_body
 from codegen.identify.regressor import Regressor
 
 EXCITED = 0.01     # largest standard error of an excited parameter, as a share of its size
@@ -39,7 +39,6 @@ INFLATION = 2.0    # variance inflation of the smoothed, decimated residuals (10
 @dataclass
 class Settings:
     thrust_lag: list[float]            # s per thruster
-    deadband: list[float]
     delay: int = 0                     # ticks of state delay in the log
     current: np.ndarray | None = None  # NED [m/s]; None: estimate it
     cutoff: float = CUTOFF             # Hz
@@ -68,34 +67,17 @@ class Identified:
         return [n for n, e in zip(self.names, self.excited) if not e]
 
 
-def lagged_thrust(n: np.ndarray, thrusters, lag, deadband, period: float) -> np.ndarray:
-    """Thrust (N, m) at each tick's start from the commands held over the ticks before it."""
-    f = np.zeros_like(n)
-    for j, th in enumerate(thrusters):
-        target = np.where(np.abs(n[:, j]) < deadband[j], 0.0, th.model.thrust(n[:, j]))
-        if lag[j] > 0:
-            a = np.exp(-period / lag[j])
-            f[1:, j] = signal.lfilter([1.0 - a], [1.0, -a], target)[:-1]
+def lagged_thrust(target: np.ndarray, lag, period: float) -> np.ndarray:
+    """Thrust (N, m) at each tick's start: the thrust asked over the ticks before it (held over
+    each) through each thruster's first-order lag [s] from rest."""
+    f = np.zeros_like(target)
+    for j, T in enumerate(lag):
+        if T > 0:
+            a = np.exp(-period / T)
+            f[1:, j] = signal.lfilter([1.0 - a], [1.0, -a], target[:, j])[:-1]
         else:
-            f[1:, j] = target[:-1]
+            f[1:, j] = target[:-1, j]
     return f
-
-
-def _R_T(eta: np.ndarray) -> np.ndarray:
-    """R(Theta)^T (N, 3, 3) of ZYX Euler angles: NED to body."""
-    phi, th, psi = eta[:, 3], eta[:, 4], eta[:, 5]
-    c, s = np.cos, np.sin
-    R = np.empty((len(eta), 3, 3))
-    R[:, 0, 0] = c(psi) * c(th)
-    R[:, 0, 1] = -s(psi) * c(phi) + c(psi) * s(th) * s(phi)
-    R[:, 0, 2] = s(psi) * s(phi) + c(psi) * c(phi) * s(th)
-    R[:, 1, 0] = s(psi) * c(th)
-    R[:, 1, 1] = c(psi) * c(phi) + s(phi) * s(th) * s(psi)
-    R[:, 1, 2] = -c(psi) * s(phi) + s(th) * s(psi) * c(phi)
-    R[:, 2, 0] = -s(th)
-    R[:, 2, 1] = c(th) * s(phi)
-    R[:, 2, 2] = c(th) * c(phi)
-    return R.transpose(0, 2, 1)
 
 
 @dataclass
@@ -113,7 +95,7 @@ def smooth(log: Log, spec, settings: Settings) -> Smoothed:
     B = spec.B_alloc
     for seg in log.segments:
         d = settings.delay
-        f = lagged_thrust(seg.n, spec.thrusters, settings.thrust_lag, settings.deadband, seg.period)
+        f = lagged_thrust(seg.target, settings.thrust_lag, seg.period)
         eta, nu = seg.eta[d:], seg.nu[d:]
         tau = f[:len(f) - d] @ B.T
         fs = 1.0 / seg.period
@@ -131,7 +113,7 @@ def smooth(log: Log, spec, settings: Settings) -> Smoothed:
         trim = slice(pad // 2, len(x) - pad // 2, k)        # the ends, where the filter is padded
         parts.append((x[trim, :6], nu_s[trim], nu_dot[trim], x[trim, 12:18]))
     eta, nu, nu_dot, tau = (np.vstack(p) for p in zip(*parts))
-    return Smoothed(eta, nu, nu_dot, tau, _R_T(eta))
+    return Smoothed(eta, nu, nu_dot, tau, rotations_to_body(eta))
 
 
 def _relative(s: Smoothed, current: np.ndarray):
