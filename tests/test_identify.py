@@ -85,7 +85,7 @@ def test_lagged_thrust_is_the_plants(rig):
     (the log's thrust_* columns), to the log's 9 digits."""
     run, spec = rig["run"], rig["spec"]
     n = np.column_stack([run[f"n_{t.name}"] for t in spec.thrusters])
-    f = lagged_thrust(thrust.from_commands(n, spec.thrusters), [LAG] * 6, 0.01)
+    f = lagged_thrust(run.t, run.t, thrust.from_commands(n, spec.thrusters), [LAG] * 6)
     actual = np.column_stack([run[f"thrust_{t.name}"] for t in spec.thrusters])
     assert np.abs(f - actual).max() < 1e-6 * max(1.0, np.abs(actual).max())
 
@@ -179,3 +179,51 @@ def test_cli_writes_spec_and_report(rig, tmp_path, capsys):
     new = load_spec(out)
     assert new.name == "rov_id"
     assert "# Changed entries" in out.read_text() and out.with_suffix(".md").exists()
+
+
+def _tlog_of(run, spec, path: Path, seed: int = 5) -> Path:
+    """A tlog as the bridge records it, from a SIL run: the state pair every other tick (50 Hz)
+    with the run's measured state, RC_CHANNELS_OVERRIDE every tick with the pulses of its
+    commands, on a clock jittered by up to 2 ms."""
+    import struct
+
+    from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+    from codegen.fly.pwm import channel_values, commands_to_pwm
+    from codegen.identify.logs import rotations_to_body
+    from codegen.oracle import euler_to_quat
+
+    mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    rng = np.random.default_rng(seed)
+    eta = np.column_stack([run[f"eta_meas_{i}"] for i in range(6)])
+    nu = np.column_stack([run[f"nu_meas_{i}"] for i in range(6)])
+    n = np.column_stack([run[f"n_{t.name}"] for t in spec.thrusters])
+    R = rotations_to_body(eta).transpose(0, 2, 1)
+    with open(path, "wb") as fh:
+        for k, t in enumerate(run.t):
+            stamp = 1000.0 + t + rng.uniform(0, 0.002)
+            if k % 2 == 0:
+                ms = int(round(t * 1000))
+                q = euler_to_quat(*eta[k, 3:])
+                v = R[k] @ nu[k, :3]
+                for msg in (mav.attitude_quaternion_encode(ms, *q, *nu[k, 3:]),
+                            mav.local_position_ned_encode(ms, *eta[k, :3], *v)):
+                    fh.write(struct.pack(">Q", int(stamp * 1e6)) + msg.pack(mav))
+            pulses = channel_values(commands_to_pwm(n[k], spec.pwm), spec.pwm)
+            msg = mav.rc_channels_override_encode(1, 1, *pulses)
+            fh.write(struct.pack(">Q", int((stamp + 0.001) * 1e6)) + msg.pack(mav))
+    return path
+
+
+def test_tlog_identifies_alike(rig, tmp_path):
+    """The same run as the bridge's tlog (50 Hz states, pulses, a jittered clock): the same
+    acceptance, every excited parameter within 5 %."""
+    path = _tlog_of(rig["run"], rig["spec"], tmp_path / "run.tlog")
+    log = read_log(path, rig["spec"])
+    assert any("resampled" in w for w in log.warnings)
+    res = identify(rig["reg"], log, rig["spec"], _settings())
+    truth = _truth(rig)
+    err = np.abs(res.estimate - truth) / np.maximum(np.abs(truth), res.size)
+    bad = [(n, f"{e:.1%}") for n, e, x in zip(res.names, err, res.excited) if x and e > 0.05]
+    assert not bad
+    assert res.excited.sum() >= 15

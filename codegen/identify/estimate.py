@@ -67,17 +67,34 @@ class Identified:
         return [n for n, e in zip(self.names, self.excited) if not e]
 
 
-def lagged_thrust(target: np.ndarray, lag, period: float) -> np.ndarray:
-    """Thrust (N, m) at each tick's start: the thrust asked over the ticks before it (held over
-    each) through each thruster's first-order lag [s] from rest."""
-    f = np.zeros_like(target)
+def lagged_thrust(t: np.ndarray, t_cmd: np.ndarray, target: np.ndarray, lag) -> np.ndarray:
+    """Thrust (N, m) at the times t: each thruster's first-order lag [s], from rest, of the
+    thrust asked at the times t_cmd and held until the next (exact for a held command; a
+    command at the same time as a sample acts after it, as a tick's does)."""
+    dt = np.diff(t_cmd)
+    uniform = dt.size == 0 or np.ptp(dt) <= 1e-9 * max(dt[0], 1e-300)
+    f = np.zeros_like(target)           # the lag's state as each command arrives
     for j, T in enumerate(lag):
-        if T > 0:
-            a = np.exp(-period / T)
+        if not T > 0:
+            continue
+        if uniform:
+            a = np.exp(-dt[0] / T) if dt.size else 0.0
             f[1:, j] = signal.lfilter([1.0 - a], [1.0, -a], target[:, j])[:-1]
-        else:
-            f[1:, j] = target[:-1, j]
-    return f
+            continue
+        a, u, x = np.exp(-dt / T), target[:, j], 0.0
+        col = f[:, j]
+        for k in range(dt.size):     # a jittered clock (a tlog): the recursion one step a time
+            x = u[k] + (x - u[k]) * a[k]
+            col[k + 1] = x
+    k = np.searchsorted(t_cmd, t, side="left") - 1      # the last command before each sample
+    out = np.zeros((len(t), target.shape[1]))
+    ok = k >= 0
+    kk = k[ok]
+    for j, T in enumerate(lag):
+        u = target[kk, j]
+        decay = np.exp(-(t[ok] - t_cmd[kk]) / T) if T > 0 else 0.0
+        out[ok, j] = u + (f[kk, j] - u) * decay
+    return out
 
 
 @dataclass
@@ -95,7 +112,7 @@ def smooth(log: Log, spec, settings: Settings) -> Smoothed:
     B = spec.B_alloc
     for seg in log.segments:
         d = settings.delay
-        f = lagged_thrust(seg.target, settings.thrust_lag, seg.period)
+        f = lagged_thrust(seg.t, seg.t_cmd, seg.target, settings.thrust_lag)
         eta, nu = seg.eta[d:], seg.nu[d:]
         tau = f[:len(f) - d] @ B.T
         fs = 1.0 / seg.period

@@ -35,7 +35,8 @@ class Segment:
     t: np.ndarray          # (N,) s
     eta: np.ndarray        # (N, 6) measured pose, Euler angles
     nu: np.ndarray         # (N, 6) measured body velocity
-    target: np.ndarray     # (N, m) thrust asked of each thruster from this sample on [N]
+    t_cmd: np.ndarray      # (M,) s: when each thrust below was asked for
+    target: np.ndarray     # (M, m) thrust asked of each thruster from then on [N]
     period: float
 
 
@@ -120,7 +121,7 @@ def read_csv(path: Path, spec, voltage: float | None = None) -> Log:
     else:
         volts = data[:, -1] if "voltage" in index else voltage
         target = thrust.from_pulses(raw, spec, volts)
-    return split(str(path), data[:, 0], eta, nu, target)
+    return split(str(path), data[:, 0], eta, nu, data[:, 0], target)
 
 
 def _euler(pose: np.ndarray) -> np.ndarray:
@@ -132,13 +133,16 @@ def _euler(pose: np.ndarray) -> np.ndarray:
     return np.column_stack([pose[:, :3], phi, theta, psi])
 
 
-def split(source: str, t, eta, nu, target) -> Log:
-    """Uniform segments of samples: non-finite rows dropped, cut at gaps of more than GAP
-    periods, each piece resampled onto its own uniform grid when its steps are jittered (states
-    linearly, the thrust asked held), pieces shorter than MIN_SEGMENT dropped."""
+def split(source: str, t, eta, nu, t_cmd, target) -> Log:
+    """Uniform segments of state samples: non-finite rows dropped, cut at gaps of more than GAP
+    periods, each piece resampled onto its own uniform grid when its steps are jittered,
+    pieces shorter than MIN_SEGMENT dropped. The thrusts asked (at their own times t_cmd) go
+    with the piece they fall in (from one second before it, for the lag's history)."""
     warnings = []
     good = np.isfinite(t) & np.all(np.isfinite(eta), 1) & np.all(np.isfinite(nu), 1)
-    good &= np.all(np.isfinite(target), 1)
+    cmd_ok = np.isfinite(t_cmd) & np.all(np.isfinite(target), 1)
+    if cmd_ok.size == t.size and np.array_equal(t_cmd, t, equal_nan=True):
+        good &= cmd_ok
     if not good.all():
         bad = np.flatnonzero(~good)
         warnings.append(f"{source}: {bad.size} row(s) with NaN or Inf dropped (first at row "
@@ -159,7 +163,8 @@ def split(source: str, t, eta, nu, target) -> Log:
         if idx.size < 2 or t[idx[-1]] - t[idx[0]] < MIN_SEGMENT:
             short += idx.size >= 1
             continue
-        seg = Segment(source, t[idx], eta[idx], nu[idx], target[idx], period)
+        inside = cmd_ok & (t_cmd >= t[idx[0]] - 1.0) & (t_cmd <= t[idx[-1]])
+        seg = Segment(source, t[idx], eta[idx], nu[idx], t_cmd[inside], target[inside], period)
         if np.max(np.abs(np.diff(seg.t) - period)) > JITTER * period:
             seg, resampled = _resampled(seg), resampled + 1
         out.append(seg)
@@ -180,8 +185,7 @@ def _resampled(seg: Segment) -> Segment:
 
     def interp(x):
         return np.column_stack([np.interp(grid, seg.t, x[:, i]) for i in range(x.shape[1])])
-    held = np.clip(np.searchsorted(seg.t, grid, side="right") - 1, 0, len(seg.t) - 1)
-    return Segment(seg.source, grid, interp(eta), interp(seg.nu), seg.target[held], seg.period)
+    return Segment(seg.source, grid, interp(eta), interp(seg.nu), seg.t_cmd, seg.target, seg.period)
 
 
 def read_tlog(path: Path, spec, voltage: float | None = None) -> Log:
@@ -222,15 +226,11 @@ def read_tlog(path: Path, spec, voltage: float | None = None) -> Log:
     nu = np.column_stack([v_body, np.array([att[k][2] for k in pairs])])
     pulses = _held_pulses(rc, [p.pwm_neutral for p in spec.pwm])
     rc_t = np.array([s for s, _ in rc])
-    at = np.clip(np.searchsorted(rc_t, t, side="right") - 1, 0, len(rc) - 1)
-    before = np.searchsorted(rc_t, t, side="right") == 0
-    pulses = pulses[at]
-    pulses[before] = [p.pwm_neutral for p in spec.pwm]
     v = voltage
     if volts and voltage is None:
         vt = np.array(volts)
-        v = np.interp(t, vt[:, 0], vt[:, 1])
-    return split(str(path), t, eta, nu, thrust.from_pulses(pulses, spec, v))
+        v = np.interp(rc_t, vt[:, 0], vt[:, 1])
+    return split(str(path), t, eta, nu, rc_t, thrust.from_pulses(pulses, spec, v))
 
 
 def rotations_to_body(eta: np.ndarray) -> np.ndarray:
