@@ -17,6 +17,7 @@ VEHICLES = specmod.shipped_vehicles()
 # for the default vehicle. Together about half of the suite's time (~10 of ~19 min on the
 # 2-core machine). Prefixes of node ids below tests/.
 SLOW = (
+    "test_identify.py::test_a_flight_through_mavlink",        # 300 s through MAVLink, real time
     "test_fixed_point.py::",                                  # the fixed-point Eigen program
     "test_hil.py::test_the_whole_120_s_mission",              # two 120 s HIL flights (4 min)
     "test_eigen.py::test_command_inversion_accuracy",         # bisection over the thrust range

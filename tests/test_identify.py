@@ -227,3 +227,45 @@ def test_tlog_identifies_alike(rig, tmp_path):
     bad = [(n, f"{e:.1%}") for n, e, x in zip(res.names, err, res.excited) if x and e > 0.05]
     assert not bad
     assert res.excited.sum() >= 15
+
+
+def test_a_flight_through_mavlink_identifies(rig, tmp_path):
+    """The acceptance's tlog: 300 s of the excitation run flown by `uvac fly` (the original
+    folder) against `uvac sim-vehicle` (the plant 30 % off, lag 0.1 s, noise, the mission's
+    current), two processes over UDP; its tlog and its CSV each identify every excited
+    parameter within 5 % (slow: tests/conftest.py SLOW)."""
+    from fly_rig import Flight
+
+    from codegen.verify.generation import generate
+
+    fly = "\n[fly]\nesc_arming_hold = 2.0\nstale_periods = 10\noverrun_periods = 5.0\n"
+    spec = rig["spec"]
+    own = tmp_path / "own.toml"
+    own.write_text(spec.source + fly)
+    plant = tmp_path / "plant.toml"
+    plant.write_text(perturbed(spec, 0.3, seed=1, thrust_lag=LAG) + fly)
+    gens = {}
+    for path in (own, plant):
+        gens[path] = tmp_path / path.stem
+        generate(load_spec(path), gens[path])
+        Simulator(gens[path])
+    flight = Flight(tmp_path, gens[plant])
+    current = ",".join(f"{v:g}" for v in MISSION["current"])
+    try:
+        flight.start_vehicle("--current", current, "--noise", ",".join(map(str, NOISE)),
+                             duration=400)
+        flight.gen = gens[own]
+        flight.start_bridge("--scenario", "excite", "--no-adaptive", duration=300)
+        assert flight.wait_bridge(420) == 0, flight.output("bridge")
+    finally:
+        flight.close()
+    truth = _truth(rig)
+    own_spec = load_spec(own)
+    for path in (flight.tlog, flight.bridge_csv):
+        res = identify(rig["reg"], read_log(path, own_spec), own_spec, _settings())
+        err = np.abs(res.estimate - truth) / np.maximum(np.abs(truth), res.size)
+        bad = [(n, f"{e:.1%}") for n, e, x in zip(res.names, err, res.excited) if x and e > 0.05]
+        print(f"\n{path.name}: {res.excited.sum()} excited, worst "
+              f"{max(e for e, x in zip(err, res.excited) if x):.2%}, current {res.current}")
+        assert not bad, path.name
+        assert res.excited.sum() >= 15

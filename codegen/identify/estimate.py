@@ -39,7 +39,7 @@ INFLATION = 2.0    # variance inflation of the smoothed, decimated residuals (10
 @dataclass
 class Settings:
     thrust_lag: list[float]            # s per thruster
-    delay: int = 0                     # ticks of state delay in the log
+    delay: int = 0                     # control ticks of state delay in the log
     current: np.ndarray | None = None  # NED [m/s]; None: estimate it
     cutoff: float = CUTOFF             # Hz
 
@@ -111,7 +111,7 @@ def smooth(log: Log, spec, settings: Settings) -> Smoothed:
     parts = []
     B = spec.B_alloc
     for seg in log.segments:
-        d = settings.delay
+        d = int(round(settings.delay * spec.control.period / seg.period))   # ticks -> samples
         f = lagged_thrust(seg.t, seg.t_cmd, seg.target, settings.thrust_lag)
         eta, nu = seg.eta[d:], seg.nu[d:]
         tau = f[:len(f) - d] @ B.T

@@ -26,12 +26,17 @@ def _scaled(value, rng, fraction):
     return float(value) * (1.0 + fraction * rng.choice([-1.0, 1.0]))
 
 
-def perturbed(spec, fraction: float, seed: int = 1, name: str | None = None) -> str:
+def perturbed(spec, fraction: float, seed: int = 1, name: str | None = None,
+              thrust_lag: float | None = None) -> str:
     """TOML of a plant whose physical parameters are ``fraction`` off the spec's, a random sign
     each: mass, r_g, inertia, added mass, damping, and the restoring parameters W - B and
-    r_g W - r_b B (the volume and r_b that give them)."""
+    r_g W - r_b B (the volume and r_b that give them); every thrust model's time_constant
+    ``thrust_lag`` if given (for `uvac sim-vehicle`, whose thrusters lag as its folder's)."""
     rng = np.random.default_rng(seed)
     data = copy.deepcopy(spec.data)
+    if thrust_lag is not None:
+        for model in data["thrust_models"].values():
+            model["time_constant"] = float(thrust_lag)
     data["vehicle"]["name"] = name or f"{spec.name}_plant"
     data["vehicle"]["description"] = (f"a plant {fraction:.0%} off {spec.name} (seed {seed}), "
                                       "written by codegen/identify/specs.py")
