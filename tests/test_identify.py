@@ -269,3 +269,31 @@ def test_a_flight_through_mavlink_identifies(rig, tmp_path):
               f"{max(e for e, x in zip(err, res.excited) if x):.2%}, current {res.current}")
         assert not bad, path.name
         assert res.excited.sum() >= 15
+
+
+def test_identified_controller_flies_like_the_true_one(rig, tmp_path):
+    """The acceptance's mission: controllers generated from the identified spec and from the
+    plant's true parameters, flown non-adaptive on the main mission against the plant (lag,
+    noise, the mission's current): RMS |e| of the identified one within 1.2x of the true one's.
+    This vehicle's non-adaptive mission is not very sensitive to its parameters (the original
+    spec, 30 % off, is 1.03x), so it must also beat the original spec's controller."""
+    from codegen.sim.scenarios import SCENARIOS
+    from codegen.verify.generation import generate
+
+    log = read_log(rig["csv"], rig["spec"])
+    res = identify(rig["reg"], log, rig["spec"], _settings())
+    text, _ = identified(rig["spec"], res)
+    new = tmp_path / "new.toml"
+    new.write_text(text)
+    cfg = SimConfig(duration=MISSION["duration"], adaptive=False, thrust_lag=LAG, noise=NOISE,
+                    current=np.array(MISSION["current"]),
+                    plant_theta=theta_layout(rig["plant"]).nominal)
+    rms = {}
+    for label, path in (("identified", new), ("true", rig["plant_path"])):
+        gen = tmp_path / label
+        generate(load_spec(path), gen)
+        rms[label] = Simulator(gen).run(SCENARIOS["mission"], cfg).rms_error()[0]
+    rms["original"] = Simulator(ROOT / "generated" / "bluerov2").run(
+        SCENARIOS["mission"], cfg).rms_error()[0]
+    assert rms["identified"] <= 1.2 * rms["true"], rms
+    assert rms["identified"] < rms["original"], rms
