@@ -18,6 +18,7 @@ VEHICLES = specmod.shipped_vehicles()
 # 2-core machine). Prefixes of node ids below tests/.
 SLOW = (
     "test_identify.py::test_a_flight_through_mavlink",        # 300 s through MAVLink, real time
+    "test_identify.py::test_identified_controller_flies",     # two folders generated, 3 missions
     "test_fixed_point.py::",                                  # the fixed-point Eigen program
     "test_hil.py::test_the_whole_120_s_mission",              # two 120 s HIL flights (4 min)
     "test_eigen.py::test_command_inversion_accuracy",         # bisection over the thrust range
