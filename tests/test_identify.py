@@ -154,7 +154,7 @@ def test_bad_logs(rig, tmp_path, capsys):
         code = main(["identify", "bluerov2", str(log), "-o", str(out), "--thrust-lag", "0.1"])
         err = capsys.readouterr().err
         assert code == 2 and message in err, (label, err)
-        assert not out.exists() and not out.with_suffix(".md").exists()
+        assert not any(tmp_path.glob("new*")) and not any(tmp_path.glob(".new*"))
     col = None
 
     def nan_rows(r):
@@ -179,6 +179,7 @@ def test_cli_writes_spec_and_report(rig, tmp_path, capsys):
     new = load_spec(out)
     assert new.name == "rov_id"
     assert "# Changed entries" in out.read_text() and out.with_suffix(".md").exists()
+    assert out.with_suffix(".png").stat().st_size > 10_000
 
 
 def _tlog_of(run, spec, path: Path, seed: int = 5) -> Path:

@@ -81,10 +81,19 @@ def cmd_identify(args) -> int:
     text, notes = identified(spec, result, args.name)
     out = Path(args.o)
     table = report(spec, result, args.logs, notes)
-    _write(out, _header(spec, result, args.logs, notes) + text)
-    _write(out.with_suffix(".md"), table)
+    from codegen.identify.plots import plot_identification
+    png = out.with_suffix(".png")
+    tmp_png = png.with_name(f".{png.name}.tmp.png")
+    try:           # the picture first: a failure leaves none of the three files
+        plot_identification(result, tmp_png, f"{spec.name}: identified from "
+                            f"{', '.join(Path(p).name for p in args.logs)} ({result.duration:.0f} s)")
+        _write(out, _header(spec, result, args.logs, notes) + text)
+        _write(out.with_suffix(".md"), table)
+        os.replace(tmp_png, png)
+    finally:
+        tmp_png.unlink(missing_ok=True)
     print(table)
-    print(f"wrote {out} and {out.with_suffix('.md')}")
+    print(f"wrote {out}, {out.with_suffix('.md')} and {out.with_suffix('.png')}")
     warn(result.warnings)
     return 0
 
@@ -106,7 +115,8 @@ def register(sub) -> None:
                 help="the base parameters from logs (least squares), written into a new spec")
     s.add_argument("logs", nargs="+", metavar="LOG", help="logs of the vehicle: CSV (uvac simulate "
                    "--csv, uvac mission, uvac hil, uvac fly --csv) or MAVLink .tlog (uvac fly --tlog)")
-    add_output_file(s, "-o", ".toml", "the new spec (and its report, the same name with .md)")
+    add_output_file(s, "-o", ".toml", "the new spec (its report and picture beside it, the "
+                    "same name with .md and .png)")
     s.add_argument("--thrust-lag", type=float, metavar="SECONDS",
                    help="the thrusters' first-order lag (default: the spec's time_constant)")
     s.add_argument("--delay", type=int, default=0, metavar="TICKS",

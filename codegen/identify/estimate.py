@@ -62,6 +62,7 @@ class Identified:
     fit: float                         # 1 - |residual|^2 / |tau|^2, weighted
     warnings: list[str] = field(default_factory=list)
     clipped: list[str] = field(default_factory=list)
+    series: dict = field(default_factory=dict, repr=False)   # t, tau, and the models' predictions
 
     def not_excited(self) -> list[str]:
         return [n for n, e in zip(self.names, self.excited) if not e]
@@ -99,6 +100,7 @@ def lagged_thrust(t: np.ndarray, t_cmd: np.ndarray, target: np.ndarray, lag) -> 
 
 @dataclass
 class Smoothed:
+    t: np.ndarray          # s, the samples' log times (segments one after another)
     eta: np.ndarray
     nu: np.ndarray
     nu_dot: np.ndarray
@@ -128,9 +130,10 @@ def smooth(log: Log, spec, settings: Settings) -> Smoothed:
         nu_dot = np.gradient(nu_s, seg.period, axis=0)
         k = max(1, int(fs / (10.0 * settings.cutoff)))    # keep 10 samples per cutoff period
         trim = slice(pad // 2, len(x) - pad // 2, k)        # the ends, where the filter is padded
-        parts.append((x[trim, :6], nu_s[trim], nu_dot[trim], x[trim, 12:18]))
-    eta, nu, nu_dot, tau = (np.vstack(p) for p in zip(*parts))
-    return Smoothed(eta, nu, nu_dot, tau, rotations_to_body(eta))
+        parts.append((seg.t[d:][trim], x[trim, :6], nu_s[trim], nu_dot[trim], x[trim, 12:18]))
+    t = np.concatenate([p[0] for p in parts])
+    eta, nu, nu_dot, tau = (np.vstack(p) for p in list(zip(*parts))[1:])
+    return Smoothed(t, eta, nu, nu_dot, tau, rotations_to_body(eta))
 
 
 def _relative(s: Smoothed, current: np.ndarray):
@@ -183,7 +186,8 @@ def identify(reg: Regressor, log: Log, spec, settings: Settings) -> Identified:
         current_estimated=settings.current is None, samples=len(s.eta), duration=log.duration,
         residual_rms=np.sqrt(np.mean(r * r, axis=0)),
         fit=1.0 - float(np.sum(r * r * weights)) / float(np.sum(s.tau ** 2 * weights)),
-        warnings=list(log.warnings) + ([psd_warning] if psd_warning else []), clipped=on_bound)
+        warnings=list(log.warnings) + ([psd_warning] if psd_warning else []), clipped=on_bound,
+        series={"t": s.t, "tau": s.tau, "identified": s.tau - r, "prior": s.tau - eq.b})
 
 
 @dataclass
@@ -232,7 +236,7 @@ def _current(reg: Regressor, s: Smoothed, weights, start) -> np.ndarray:
     """The current (NED) whose linear fit leaves the least weighted residual (variable
     projection; Nelder-Mead over the three speeds, on at most 5,000 samples)."""
     k = max(1, len(s.eta) // 5000)
-    sub = Smoothed(s.eta[::k], s.nu[::k], s.nu_dot[::k], s.tau[::k], s.R_T[::k])
+    sub = Smoothed(s.t[::k], s.eta[::k], s.nu[::k], s.nu_dot[::k], s.tau[::k], s.R_T[::k])
 
     def cost(c):
         eq = _equations(reg, sub, c, weights)
