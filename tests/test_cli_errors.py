@@ -115,6 +115,11 @@ CASES = [
     (["hil", V, "--corrupt", "0.9"], "--corrupt: a fraction of the ticks in [0, 0.5]"),
     (["hil", V, "--duration", "-1"], "--duration: must be > 0"),
     (["fly", V, "--waypoints", "afile"], "afile: a waypoint file needs a header"),
+    (["identify", V, "nolog.csv", "-o", "new.toml"], "nolog.csv: no such log"),
+    (["identify", V, "afile"], "-o: the new spec's file is required"),
+    (["identify", V, "afile", "-o", "new.txt"], "must end in .toml"),
+    (["identify", V, "afile", "-o", "new.toml", "--cutoff", "0"], "--cutoff: must be > 0"),
+    (["identify", V, "afile", "-o", "new.toml"], "afile: no time column t"),
 ]
 
 # the promises of docs/cli.md a user saw broken: an output that cannot be written is exit 2
