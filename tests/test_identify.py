@@ -298,3 +298,15 @@ def test_identified_controller_flies_like_the_true_one(rig, tmp_path):
         SCENARIOS["mission"], cfg).rms_error()[0]
     assert rms["identified"] <= 1.2 * rms["true"], rms
     assert rms["identified"] < rms["original"], rms
+
+
+def test_a_spec_with_integers_writes_back(rig, tmp_path):
+    """A [fly] table's counts are integers: the spec is written from its own file, not from the
+    canonical data (whose numbers are floats, refused there); found by the bench's flight."""
+    path = tmp_path / "fly.toml"
+    path.write_text(rig["spec"].source + "\n[fly]\nstale_periods = 10\n")
+    spec = load_spec(path)
+    res = identify(rig["reg"], read_log(rig["csv"], spec), spec, _settings())
+    text, _ = identified(spec, res)
+    assert "stale_periods = 10\n" in text
+    assert "stale_periods = 10" in perturbed(spec, 0.3)

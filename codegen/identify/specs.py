@@ -33,7 +33,7 @@ def perturbed(spec, fraction: float, seed: int = 1, name: str | None = None,
     r_g W - r_b B (the volume and r_b that give them); every thrust model's time_constant
     ``thrust_lag`` if given (for `uvac sim-vehicle`, whose thrusters lag as its folder's)."""
     rng = np.random.default_rng(seed)
-    data = copy.deepcopy(spec.data)
+    data = _document(spec)
     if thrust_lag is not None:
         for model in data["thrust_models"].values():
             model["time_constant"] = float(thrust_lag)
@@ -58,6 +58,18 @@ def _set_restoring(data, spec, W_minus_B: float, moment) -> None:
     rs["r_b"] = [float(v) for v in (np.asarray(rb["r_g"], float) * W - np.asarray(moment)) / B]
 
 
+def _document(spec) -> dict:
+    """The spec's TOML document as its file has it (spec.data is canonical: its integers are
+    floats, which a [fly] table's counts refuse)."""
+    if spec.source is None:
+        return copy.deepcopy(spec.data)
+    try:
+        import tomllib
+    except ModuleNotFoundError:      # Python < 3.11
+        import tomli as tomllib
+    return tomllib.loads(spec.source)
+
+
 def _checked(data, spec) -> str:
     """The TOML text of spec data, validated (a SpecError names what is wrong)."""
     text = dump_toml(data)
@@ -73,7 +85,7 @@ def identified(spec, result, name: str | None = None) -> tuple[str, list[str]]:
     """(TOML text, the changed entries) of the spec with the excited parameters' estimates: the
     mapping of the module's docstring; one comment line per changed key above the TOML, with
     each entry's old and new value and standard error."""
-    data = copy.deepcopy(spec.data)
+    data = _document(spec)
     est = dict(zip(result.names, result.estimate))
     se = dict(zip(result.names, result.std_error))
     excited = {n for n, e in zip(result.names, result.excited) if e}

@@ -8,6 +8,9 @@
 4. `uvac diff` of the original folder and the identified one.
 5. The time of `uvac identify` on an hour of 100 Hz log (12 flights of 300 s), against the
    300 s log in the same process.
+6. The excitation run flown through MAVLink (`uvac fly` against `uvac sim-vehicle` with the
+   plant, two processes over UDP, 300 s in real time), identified from its tlog, and that spec's
+   controller on the mission beside the others.
 Writes out/bench/identify.md.
 """
 
@@ -23,6 +26,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from codegen.cli.main import main  # noqa: E402
 from codegen.identify.specs import perturbed  # noqa: E402
@@ -47,6 +51,41 @@ def rms(text: str) -> float:
     return float(re.search(r"RMS \|e\| whole run ([0-9.eE+-]+)", text).group(1))
 
 
+def fly_and_identify(plant: Path) -> Path:
+    """300 s of the excitation run through MAVLink: the plant (lag 0.1 s) behind `uvac
+    sim-vehicle`, bluerov2's folder in `uvac fly`; `uvac identify` of the bridge's tlog."""
+    from fly_rig import Flight
+
+    from codegen.identify.specs import perturbed as plant_text
+    from codegen.sim.simulator import Simulator
+    from codegen.verify.generation import generate
+
+    fly = "\n[fly]\nesc_arming_hold = 2.0\nstale_periods = 10\noverrun_periods = 5.0\n"
+    spec = load_spec("bluerov2")
+    d = OUT / "mavlink"
+    shutil.rmtree(d, ignore_errors=True)
+    d.mkdir(parents=True)
+    own, vehicle = d / "bluerov2.toml", d / "plant.toml"
+    own.write_text(spec.source + fly)
+    vehicle.write_text(plant_text(spec, 0.3, seed=1, thrust_lag=0.1) + fly)
+    gens = {p: d / p.stem for p in (own, vehicle)}
+    for p, gen in gens.items():
+        generate(load_spec(p), gen)
+        Simulator(gen)
+    flight = Flight(d, gens[vehicle])
+    try:
+        flight.start_vehicle("--current", REALISM[-1], "--noise", REALISM[3], duration=400)
+        flight.gen = gens[own]
+        flight.start_bridge("--scenario", "excite", "--no-adaptive", duration=300)
+        if flight.wait_bridge(420) != 0:
+            raise SystemExit(flight.output("bridge"))
+    finally:
+        flight.close()
+    out = OUT / "bluerov2_tlog.toml"
+    uvac("identify", own, flight.tlog, "-o", out, "--name", "bluerov2", "--thrust-lag", 0.1)
+    return out
+
+
 def main_bench() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     plant = OUT / "plant.toml"
@@ -67,6 +106,12 @@ def main_bench() -> None:
                              ("plant's true parameters", plant, OUT / "gen_true")):
         runs[label] = rms(uvac("simulate", spec, "--gen", gen, "--scenario", "mission",
                                "--no-adaptive", "--plant", plant, *REALISM))
+    tlog_spec = fly_and_identify(plant)
+    shutil.rmtree(OUT / "gen_tlog", ignore_errors=True)
+    uvac("generate", tlog_spec, "-o", OUT / "gen_tlog")
+    runs["identified from the MAVLink tlog"] = rms(uvac(
+        "simulate", tlog_spec, "--gen", OUT / "gen_tlog", "--scenario", "mission",
+        "--no-adaptive", "--plant", plant, *REALISM))
     diff = uvac("diff", ROOT / "generated" / "bluerov2", OUT / "gen_identified")
     # an hour of log: twelve flights of 300 s (other noise seeds would not change the cost)
     hour = [excite] * 12
@@ -78,15 +123,17 @@ def main_bench() -> None:
     lines = ["# Identification, measured (make identify-bench)", "",
              "Non-adaptive main mission against the plant 30 % off bluerov2 (lag 0.1 s, noise, "
              "the mission's current):", "", "| controller from | RMS |e| | / true |", "| --- | --- | --- |"]
+    tlog_table = (OUT / "bluerov2_tlog.md").read_text()
     lines += [f"| {k} | {v:.4f} | {v / truth:.3f} |" for k, v in runs.items()]
     lines += ["", f"`uvac identify` on 300 s of 100 Hz log: {t_short:.2f} s; on an hour (12 x 300 s): "
               f"{t_hour:.2f} s (ratio {t_hour / t_short:.2f} for 12 x the data).", "",
               "## uvac diff generated/bluerov2 out/identify/gen_identified", "", "```",
-              "\n".join(diff.strip().splitlines()[:60]), "```", "", "## The identification report", "", table]
+              "\n".join(diff.strip().splitlines()[:60]), "```", "", "## The identification report", "", table,
+              "## The identification report of the MAVLink tlog", "", tlog_table]
     bench = ROOT / "out" / "bench"
     bench.mkdir(parents=True, exist_ok=True)
     (bench / "identify.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines[:12]))
+    print("\n".join(lines[:13]))
     print(f"wrote {bench / 'identify.md'}")
 
 
