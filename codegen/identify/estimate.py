@@ -31,6 +31,7 @@ RIDGE = 1e-8       # ridge towards the prior, relative to the largest diagonal o
 ORDER = 4          # Butterworth order of the smoother
 CUTOFF = 0.5       # Hz, default cutoff of the smoother (docs/identify.md: the measurement)
 CURRENT_TOL = 5e-4  # m/s: the current's estimate stops when the simplex is this small
+CURRENT_SAMPLES = 3000   # the current is estimated on at most this many samples
 PRIOR_STD = 0.5    # the prior's standard deviation, as a share of each parameter's size
 INFLATION = 2.0    # variance inflation of the smoothed, decimated residuals (10 samples per
                    # cutoff period, about 5 of them independent)
@@ -73,13 +74,14 @@ def lagged_thrust(t: np.ndarray, t_cmd: np.ndarray, target: np.ndarray, lag) -> 
     thrust asked at the times t_cmd and held until the next (exact for a held command; a
     command at the same time as a sample acts after it, as a tick's does)."""
     dt = np.diff(t_cmd)
-    uniform = dt.size == 0 or np.ptp(dt) <= 1e-9 * max(dt[0], 1e-300)
+    # steps equal to a CSV's 9 digits of t: one decay for all (a tlog's jittered clock: each its own)
+    uniform = dt.size == 0 or np.ptp(dt) <= 1e-3 * max(np.mean(dt), 1e-300)
     f = np.zeros_like(target)           # the lag's state as each command arrives
     for j, T in enumerate(lag):
         if not T > 0:
             continue
         if uniform:
-            a = np.exp(-dt[0] / T) if dt.size else 0.0
+            a = np.exp(-np.mean(dt) / T) if dt.size else 0.0
             f[1:, j] = signal.lfilter([1.0 - a], [1.0, -a], target[:, j])[:-1]
             continue
         a, u, x = np.exp(-dt / T), target[:, j], 0.0
@@ -234,8 +236,8 @@ def _equations(reg: Regressor, s: Smoothed, current, weights) -> _Equations:
 
 def _current(reg: Regressor, s: Smoothed, weights, start) -> np.ndarray:
     """The current (NED) whose linear fit leaves the least weighted residual (variable
-    projection; Nelder-Mead over the three speeds, on at most 5,000 samples)."""
-    k = max(1, len(s.eta) // 5000)
+    projection; Nelder-Mead over the three speeds, on at most CURRENT_SAMPLES samples)."""
+    k = max(1, len(s.eta) // CURRENT_SAMPLES)
     sub = Smoothed(s.t[::k], s.eta[::k], s.nu[::k], s.nu_dot[::k], s.tau[::k], s.R_T[::k])
 
     def cost(c):

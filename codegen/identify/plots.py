@@ -12,13 +12,15 @@ from codegen.facts import DOF_NAMES
 from codegen.sim.plots import pyplot, save
 
 UNITS = ("N",) * 3 + ("N m",) * 3
+POINTS = 3000      # samples drawn per curve at most
 
 
 def plot_identification(result, path: Path, title: str) -> None:
     plt = pyplot()
     fig = plt.figure(figsize=(14, 13))
     grid = fig.add_gridspec(4, 2, height_ratios=(1, 1, 1, 1.3))
-    s = result.series
+    k = max(1, len(result.series["t"]) // POINTS)      # the picture needs no more points
+    s = {key: v[::k] for key, v in result.series.items()}
     t = s["t"]
     for i in range(6):
         ax = fig.add_subplot(grid[i // 2, i % 2])
