@@ -5,14 +5,15 @@
    matrix; the state's delay (ticks) moves the measurements back against the commands.
 2. Smoothing: pose, velocity and tau through one zero-phase low-pass (4th-order Butterworth run
    forward and backward, cutoff ``cutoff`` Hz); the acceleration is the derivative of the smoothed
-   velocity, so noise is never differentiated raw. Then every ``decimate``-th sample.
+   velocity, so noise is never differentiated raw. Then 10 samples per cutoff period are kept.
 3. The current (constant in NED) by variable projection: for a trial current the problem is
    linear, its residual minimised over the three speeds (Nelder-Mead), unless given.
 4. Weighted least squares on the normal equations, each DOF's rows weighted by the inverse of its
-   residual variance (a first pass), the parameters scaled by their sizes (control/bounds.py).
-   A parameter is excited when its standard error is at most EXCITED of its size; the others are
-   held at the prior and the rest solved again, inside the physical signs (lsq_linear), until the
-   set is stable. A small ridge RIDGE towards the prior keeps the solve regular.
+   residual variance (a first pass), the parameters scaled by their sizes (control/bounds.py),
+   with a tiny ridge RIDGE to keep the solve regular. A parameter is excited when its standard
+   error is at most EXCITED of its size. Then every parameter is solved once more, pulled towards
+   the prior with the weight of PRIOR_STD and inside the physical signs (lsq_linear); the
+   excited ones take that estimate, the others are held at the prior.
 """
 
 from __future__ import annotations

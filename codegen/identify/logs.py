@@ -125,12 +125,9 @@ def read_csv(path: Path, spec, voltage: float | None = None) -> Log:
 
 
 def _euler(pose: np.ndarray) -> np.ndarray:
-    """[p; Euler ZYX] of rows [p; q] (q = [w, x, y, z])."""
-    w, x, y, z = (pose[:, 3 + i] for i in range(4))
-    phi = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    theta = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
-    psi = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return np.column_stack([pose[:, :3], phi, theta, psi])
+    """[p; Euler ZYX] of rows [p; q] (q = [w, x, y, z]), the oracle's conversion."""
+    from codegen.oracle import quat_to_euler
+    return np.column_stack([pose[:, :3], quat_to_euler(pose[:, 3:7])])
 
 
 def split(source: str, t, eta, nu, t_cmd, target) -> Log:

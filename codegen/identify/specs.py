@@ -61,13 +61,8 @@ def _set_restoring(data, spec, W_minus_B: float, moment) -> None:
 def _document(spec) -> dict:
     """The spec's TOML document as its file has it (spec.data is canonical: its integers are
     floats, which a [fly] table's counts refuse)."""
-    if spec.source is None:
-        return copy.deepcopy(spec.data)
-    try:
-        import tomllib
-    except ModuleNotFoundError:      # Python < 3.11
-        import tomli as tomllib
-    return tomllib.loads(spec.source)
+    from codegen.spec.files import tomllib      # the spec reader's own (tomli before 3.11)
+    return copy.deepcopy(spec.data) if spec.source is None else tomllib.loads(spec.source)
 
 
 def _checked(data, spec) -> str:
@@ -99,14 +94,12 @@ def identified(spec, result, name: str | None = None) -> tuple[str, list[str]]:
             notes.append(f"{key}: " + ", ".join(changed))
 
     # M = M_RB + M_A: the added mass takes the difference, full 6x6 when an excited coupling moved
-    M = np.array([[est[f"M_{min(i, j) + 1}{max(i, j) + 1}"] for j in range(6)] for i in range(6)])
-    M_A = M - spec.M_RB
+    entry = [[f"M_{min(i, j) + 1}{max(i, j) + 1}" for j in range(6)] for i in range(6)]
+    moved = np.array([[n in excited for n in row] for row in entry])
+    M_A = np.where(moved, np.array([[est[n] for n in row] for row in entry]) - spec.M_RB, spec.M_A)
     couples = [f"M_{i + 1}{j + 1}" for i in range(6) for j in range(i + 1, 6)]
     full = (not spec.data["added_mass"]["M_A"] or isinstance(spec.data["added_mass"]["M_A"][0], list)
-            or any(n in excited and abs(M_A[int(n[2]) - 1, int(n[3]) - 1]
-                                        - spec.M_A[int(n[2]) - 1, int(n[3]) - 1]) > 0 for n in couples))
-    M_A = np.where(np.array([[f"M_{min(i, j) + 1}{max(i, j) + 1}" in excited for j in range(6)]
-                             for i in range(6)]), M_A, spec.M_A)
+            or bool(np.any(np.triu(M_A != spec.M_A, 1))))
     data["added_mass"]["M_A"] = ([[float(v) for v in row] for row in M_A] if full
                                  else [float(M_A[i, i]) for i in range(6)])
     diag = [f"M_{i}{i}" for i in range(1, 7)]
