@@ -4,10 +4,11 @@ mission with the same state delay: RMS ||e|| within 1.5x, and no supervisor trip
 link. `make test` flies 30 s of it; the full 120 s is slow (tests/conftest.py SLOW; `make
 fly-mission` prints its figures).
 
-The two processes share a 2-core machine with the rest of the suite: its folder allows 10
-periods of state age and 5 of lateness before a trip (the shipped defaults, 5 and 1, tripped
-on 53 of 12,000 ticks of a run beside another session's tests: 45 overruns and 9 stale ticks,
-the processes starved of CPU, not the link)."""
+The folder has the shipped [fly] thresholds (5 periods of state age, 1 of lateness). The two
+processes share a 2-core machine with the rest of the suite and run as the CLI starts them,
+under SCHED_FIFO: under the default policy the same thresholds tripped on 53 of 12,000 ticks
+of a run beside another session's tests (45 overruns, 9 stale ticks: the processes starved of
+CPU, not the link)."""
 
 from __future__ import annotations
 
@@ -25,8 +26,7 @@ T = 0.01
 
 @pytest.fixture(scope="module")
 def gen(tmp_path_factory):
-    return fly_folder(tmp_path_factory.mktemp("fly_mission"),
-                      fly="stale_periods = 10\noverrun_periods = 5.0\n")
+    return fly_folder(tmp_path_factory.mktemp("fly_mission"))
 
 
 def fly_mission(tmp_path, gen, duration: float) -> dict:
@@ -66,8 +66,7 @@ def test_a_quaternion_folder_flies_through_mavlink(tmp_path_factory, tmp_path):
     """The bridge hands a quaternion folder the quaternion of ATTITUDE_QUATERNION (the Euler
     folders above get ZYX angles): 10 s of the mission, unit quaternions in the log, no trip,
     RMS ||e|| below 0.05 (the Euler folder's 30 s: 0.034)."""
-    gen = fly_folder(tmp_path_factory.mktemp("fly_quat"), "bh_fly_q",
-                     "stale_periods = 10\noverrun_periods = 5.0\n", quaternion=True)
+    gen = fly_folder(tmp_path_factory.mktemp("fly_quat"), "bh_fly_q", quaternion=True)
     flight = Flight(tmp_path, gen)
     try:
         flight.start_vehicle(duration=60)

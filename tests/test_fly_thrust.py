@@ -108,8 +108,7 @@ def test_the_voltage_matters(table_spec):
 
 @pytest.fixture(scope="module")
 def gen(tmp_path_factory):
-    return fly_folder(tmp_path_factory.mktemp("fly_table"), "bh_table",
-                      "stale_periods = 10\noverrun_periods = 5.0\n", table=True)
+    return fly_folder(tmp_path_factory.mktemp("fly_table"), "bh_table", table=True)
 
 
 def fly_at(tmp_path, gen, voltage: float, duration: float) -> dict:

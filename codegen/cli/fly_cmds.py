@@ -47,12 +47,32 @@ def _faults(args):
                       seed=args.seed)
 
 
+def _check_realtime(args) -> None:
+    require(args.realtime is None or 0 <= args.realtime <= 99, "--realtime",
+            "must be a priority 1..99 (0: off)", args.realtime)
+
+
+def _priority(args) -> int:
+    from codegen.fly.link import REALTIME_PRIORITY
+    return REALTIME_PRIORITY if args.realtime is None else args.realtime
+
+
+def _add_realtime(p, who: str) -> None:
+    p.add_argument("--realtime", type=int, metavar="PRIORITY",
+                   help=f"run {who} under SCHED_FIFO at this priority (1-99; 0: normal scheduling;"
+                   " default 10, and normal scheduling with a note where the system refuses it:"
+                   " it needs root or CAP_SYS_NICE)")
+
+
 def cmd_sim_vehicle(args) -> int:
+    from codegen.fly.link import realtime
+
     from codegen.fly.sim_vehicle import SimVehicle
 
     require(args.duration is None or args.duration > 0, "--duration", "must be > 0",
             args.duration)
     require(args.voltage > 0, "--voltage", "must be > 0 V", args.voltage)
+    _check_realtime(args)
     faults = _faults(args)
     current = floats(args.current, 3, "--current")
     eta0 = floats(args.start, 6, "--start")
@@ -66,6 +86,9 @@ def cmd_sim_vehicle(args) -> int:
         if args.port_file:
             Path(args.port_file).write_text(json.dumps({"port": v.port}))
 
+    refused = realtime(_priority(args))
+    if refused:
+        say(("WARNING: " if args.realtime is not None else "note: ") + refused)
     vehicle.run(args.duration, on_start=started)
     return 0
 
@@ -78,8 +101,7 @@ def cmd_fly(args) -> int:
         raise UsageError(f"--scenario: {args.scenario!r} is not one of {', '.join(SIM_SCENARIOS)}")
     require(args.duration > 0, "--duration", "must be > 0", args.duration)
     require(args.param_error >= 0, "--param-error", "must be >= 0", args.param_error)
-    require(0 <= args.realtime <= 99, "--realtime", "must be a priority 1..99 (0: off)",
-            args.realtime)
+    _check_realtime(args)
     if args.waypoints is not None:
         from codegen.fly.waypoints import load_waypoints
         load_waypoints(args.waypoints)          # its errors before any work
@@ -87,8 +109,8 @@ def cmd_fly(args) -> int:
     bridge = Bridge(gen_dir, FlyOptions(
         connection=args.connection, duration=args.duration, scenario=args.scenario,
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
-        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=args.realtime,
-        waypoints=args.waypoints))
+        csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=_priority(args),
+        realtime_asked=args.realtime is not None,         waypoints=args.waypoints))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
         f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {bridge.scenario.name}")
     for note in bridge.notes:
@@ -137,9 +159,7 @@ def register(sub) -> None:
                    help="the MAVLink telemetry log")
     f.add_argument("--summary", type=_out_file(".json"), metavar="FILE",
                    help="the run's figures as JSON")
-    f.add_argument("--realtime", type=int, default=0, metavar="PRIORITY",
-                   help="run the bridge under SCHED_FIFO at this priority (1-99; needs the "
-                   "right, e.g. root or CAP_SYS_NICE; default 0: normal scheduling)")
+    _add_realtime(f, "the bridge")
     f.add_argument("--setpoints", metavar="CONNECTION",
                    help="a second endpoint to receive SET_POSITION_TARGET_LOCAL_NED on "
                    "(e.g. udpin:127.0.0.1:14660)")
@@ -178,3 +198,4 @@ def register(sub) -> None:
                    help="one ATTITUDE_QUATERNION sent after the next one (out of order) at T [s]")
     s.add_argument("--disarm-at", type=float, metavar="T", help="the vehicle disarms at T [s]")
     s.add_argument("--seed", type=int, default=0, help="seed of the noise, drops and reordering")
+    _add_realtime(s, "the simulated vehicle (it stands for the autopilot's own processor)")

@@ -53,7 +53,9 @@ class FlyOptions:
     csv: Path | None = None
     tlog: Path | None = None
     setpoints: str | None = None         # a second endpoint for SET_POSITION_TARGET_LOCAL_NED
-    realtime: int = 0                    # SCHED_FIFO priority of the bridge (0: the default policy)
+    realtime: int = 0                    # SCHED_FIFO priority of this process (0: leave its
+    #                                      policy; `uvac fly` asks link.REALTIME_PRIORITY)
+    realtime_asked: bool = False         # given by the operator: a refusal is a warning
     waypoints: Path | None = None        # a waypoint file instead of the scenario
 
 
@@ -273,9 +275,11 @@ class Bridge:
             handlers[sig] = signal.signal(sig, stop)
         reason = "end"
         try:
-            if self.opt.realtime:
-                self._realtime(self.opt.realtime)
+            refused = link.realtime(self.opt.realtime)
+            if refused:
+                (self.warnings if self.opt.realtime_asked else self.notes).append(refused)
             self.start()
+            link.freeze_heap()
             ticker = link.Ticker(self.period)
             total = int(round((self.fly.esc_arming_hold + self.opt.duration) / self.period))
             while True:
@@ -296,16 +300,6 @@ class Bridge:
                 for sig, h in handlers.items():
                     signal.signal(sig, h)
         return self.summary(reason)
-
-    def _realtime(self, priority: int) -> None:
-        """The real-time FIFO policy for this process (what `chrt -f` does), a warning where
-        the system refuses it."""
-        import os
-        try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        except (AttributeError, OSError) as exc:
-            self.warnings.append(f"--realtime {priority}: the system refused SCHED_FIFO ({exc}); "
-                                 "flying with the default scheduling")
 
     def summary(self, reason: str) -> dict:
         echo = self.echo

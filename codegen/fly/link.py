@@ -117,6 +117,34 @@ def send_override(conn, channels) -> None:
     conn.mav.rc_channels_override_send(conn.target_system, conn.target_component, *channels)
 
 
+REALTIME_PRIORITY = 10   # SCHED_FIFO priority the CLI asks for `uvac fly` and `uvac sim-vehicle`
+
+
+def realtime(priority: int) -> str | None:
+    """This process under SCHED_FIFO at ``priority`` (what ``chrt -f`` does; 0: leave the
+    policy alone). None when done, else why the system refused (no root or CAP_SYS_NICE, a
+    container without it, a system without the call): the caller says so and flies on."""
+    import os
+    if not priority:
+        return None
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (AttributeError, OSError) as exc:
+        return f"the system refused SCHED_FIFO priority {priority} ({exc}); ticking under the " \
+               "default scheduling, whose wake-ups a busy machine delays by ms (docs/fly.md)"
+    return None
+
+
+def freeze_heap() -> None:
+    """Collect once, then move every object alive to the collector's permanent generation, so a
+    loop's full collections scan only what it allocates itself: with pymavlink and the spec
+    loaded a full collection takes 55-70 ms here, five periods at 100 Hz, and fell at the same
+    tick of every flight as two stale ticks (the other process's) or an overrun."""
+    import gc
+    gc.collect()
+    gc.freeze()
+
+
 @dataclass
 class Ticker:
     """Ticks at t0 + k T of a monotonic clock (no drift: the due times do not depend on when a

@@ -25,6 +25,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from codegen.bindings.loop import LoopLibrary
 from codegen.fly.ardusub import ArduSubRules, default_parameters
+from codegen.fly import link
 from codegen.fly.frames import small_rotation, state_messages
 from codegen.fly.pwm import pwm_to_command, table_thrust
 from codegen.fly.thrust_table import spec_tables
@@ -255,9 +256,10 @@ class SimVehicle:
     def run(self, duration: float | None = None, on_start=None) -> None:
         """Tick in real time at the control period until ``duration`` [s] (None: for ever);
         a late tick catches up (the plant's time is the wall clock's)."""
-        t0 = time.monotonic()
         if on_start:
             on_start(self)
+        link.freeze_heap()
+        t0 = time.monotonic()
         k = 0
         try:
             while duration is None or k * self.period < duration:

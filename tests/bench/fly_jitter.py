@@ -1,7 +1,9 @@
 """`make fly-bench`: the bridge's tick-start jitter at 100 Hz while tests run beside it (issue
 32; a benchmark, not a timed test). Flies `uvac fly` against `uvac sim-vehicle` for DURATION s
-with LOAD copies of a pytest run looping beside them, and reports the lateness of each tick's
-start (start - due) from the bridge's CSV -> out/bench/fly_jitter.md."""
+with LOAD copies of a pytest run looping beside them at normal priority, and reports the
+lateness of each tick's start (start - due) from the bridge's CSV -> out/bench/fly_jitter.md.
+Two flights: the CLI's defaults (both processes ask for SCHED_FIFO 10) and `--realtime 0` (both
+under the default policy); the folder has the shipped [fly] thresholds."""
 
 from __future__ import annotations
 
@@ -21,22 +23,22 @@ from fly_rig import Flight, fly_folder, read_csv  # noqa: E402
 
 DURATION = float(os.environ.get("UVAC_JITTER_SECONDS", "60"))
 LOAD = int(os.environ.get("UVAC_JITTER_LOAD", "2"))
-# the load runs at nice 19 (it stands for the rest of the machine; the bridge is not niced)
+# the load: the test suite's pure-Python files, at the same (default) priority as everything else
 LOAD_TESTS = ["tests/test_spec.py", "tests/test_fly_pwm.py", "tests/test_fly_supervisor.py"]
 
 
-def measure(tmp: Path, gen: Path, realtime: int) -> tuple:
+def measure(tmp: Path, gen: Path, options: list) -> tuple:
     """(ticks, p50, p99, p99.9, max [ms], trips after the hold) of one flight beside the load."""
     with tempfile.TemporaryDirectory(dir=tmp) as run:
         run = Path(run)
-        load = [subprocess.Popen(["nice", "-n", "19", "bash", "-c", f"while true; do {sys.executable} -m pytest -q "
+        load = [subprocess.Popen(["bash", "-c", f"while true; do {sys.executable} -m pytest -q "
                                   f"-p no:warnings -p no:cacheprovider {' '.join(LOAD_TESTS)} "
                                   ">/dev/null 2>&1; done"], cwd=ROOT, start_new_session=True)
                 for _ in range(LOAD)]
         flight = Flight(run, gen)
         try:
-            flight.start_vehicle(duration=DURATION + 60)
-            flight.start_bridge(*(["--realtime", realtime] if realtime else []), duration=DURATION)
+            flight.start_vehicle(*options, duration=DURATION + 60)
+            flight.start_bridge(*options, duration=DURATION)
             flight.wait_bridge(DURATION + 120)
         finally:
             flight.close()
@@ -52,15 +54,16 @@ def measure(tmp: Path, gen: Path, realtime: int) -> tuple:
 def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        gen = fly_folder(tmp, fly="overrun_periods = 5.0\nstale_periods = 10\n")
+        gen = fly_folder(tmp)
         lines = []
-        for label, rt in (("normal scheduling", 0), ("--realtime 10 (SCHED_FIFO)", 10)):
-            n, p50, p99, p999, mx, trips = measure(tmp, gen, rt)
+        for label, options in (("the defaults (SCHED_FIFO 10)", []),
+                               ("`--realtime 0` (normal scheduling)", ["--realtime", 0])):
+            n, p50, p99, p999, mx, trips = measure(tmp, gen, options)
             lines.append(f"| {label} | {n} | {p50:.3f} | {p99:.3f} | {p999:.3f} | {mx:.3f} | {trips} |")
         text = (f"# Bridge tick-start jitter\n\n{time.strftime('%Y-%m-%d')}: `uvac fly` at 100 Hz "
                 f"against `uvac sim-vehicle` over UDP for {DURATION:g} s, {LOAD} pytest runs "
-                f"looping beside it on {os.cpu_count()} cores; lateness = tick start - due.\n\n"
-                "| bridge | ticks | p50 [ms] | p99 [ms] | p99.9 [ms] | max [ms] | trips after "
+                f"looping beside it at normal priority on {os.cpu_count()} cores; lateness = tick start - due.\n\n"
+                "| both processes | ticks | p50 [ms] | p99 [ms] | p99.9 [ms] | max [ms] | trips after "
                 "the hold |\n| --- | --- | --- | --- | --- | --- | --- |\n" + "\n".join(lines) + "\n")
     out = ROOT / "out" / "bench"
     out.mkdir(parents=True, exist_ok=True)
