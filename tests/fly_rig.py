@@ -109,6 +109,13 @@ class Flight:
             time.sleep(0.2)
         raise TimeoutError(f"no row of {path.name} met the condition in {timeout:g} s")
 
+    def policies(self) -> dict:
+        """The scheduling policy of each running process, as it flies (after the bridge's first
+        logged tick): {"vehicle": ..., "bridge": ...}, os.SCHED_* values."""
+        self.wait_rows(self.bridge_csv, lambda r: True)
+        return {"vehicle": os.sched_getscheduler(self.vehicle.pid),
+                "bridge": os.sched_getscheduler(self.bridge.pid)}
+
     def signal_bridge(self, sig) -> None:
         os.kill(self.bridge.pid, sig)
 

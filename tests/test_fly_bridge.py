@@ -158,3 +158,28 @@ def test_a_signal_inside_a_librarys_except_still_stops(gen, tmp_path, swallow):
         assert bridge.restored == {f"SERVO{c}_FUNCTION": 32.0 + c for c in range(1, 9)}
     finally:
         flight.close()
+
+
+def test_real_time_is_asked_by_the_cli_and_a_refusal_is_said(monkeypatch):
+    """`uvac fly` and `uvac sim-vehicle` ask for SCHED_FIFO 10 unless told otherwise; where the
+    system refuses, link.realtime says why (the bridge files it as a note, or as a warning when
+    the operator asked); 0 never asks."""
+    import os
+    from codegen.cli.fly_cmds import _priority
+    from codegen.cli.main import parser as build_parser
+    from codegen.fly import link
+
+    parser = build_parser()
+    for cmd in ("fly", "sim-vehicle"):
+        assert _priority(parser.parse_args([cmd, "bluerov2_heavy"])) == link.REALTIME_PRIORITY == 10
+        assert _priority(parser.parse_args([cmd, "bluerov2_heavy", "--realtime", "0"])) == 0
+    asked = []
+
+    def refuse(pid, policy, param):
+        asked.append((pid, policy, param.sched_priority))
+        raise PermissionError(1, "Operation not permitted")
+    monkeypatch.setattr(os, "sched_setscheduler", refuse)
+    said = link.realtime(10)
+    assert asked == [(0, os.SCHED_FIFO, 10)]
+    assert "refused SCHED_FIFO priority 10" in said and "Operation not permitted" in said
+    assert link.realtime(0) is None and len(asked) == 1

@@ -13,6 +13,7 @@ CPU, not the link)."""
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -35,6 +36,7 @@ def fly_mission(tmp_path, gen, duration: float) -> dict:
     try:
         flight.start_vehicle("--current", current, duration=duration + 60)
         flight.start_bridge("--param-error", MISSION["param_error"], duration=duration)
+        policies = flight.policies()
         assert flight.wait_bridge(duration + 120) == 0, flight.output("bridge")
     finally:
         flight.close()
@@ -50,13 +52,17 @@ def fly_mission(tmp_path, gen, duration: float) -> dict:
     return {"mavlink_rms": summary["rms"], "sil_rms": sil.rms_error()[0], "delay_ticks": delay,
             "mean_state_age_ms": age * 1e3, "trips": summary["trips"],
             "late_p99_ms": summary["late_p99_ms"], "reasons": summary["reasons"],
-            "clean_ticks": len(rows)}
+            "clean_ticks": len(rows), "policies": policies,
+            "refused": {name: "refused SCHED_FIFO" in flight.output(name)
+                        for name in ("vehicle", "bridge")}}
 
 
 @pytest.mark.parametrize("duration", [30.0, 120.0], ids=["30s", "120s"])
 def test_mission_through_mavlink_tracks_like_the_sil(tmp_path, gen, duration):
     fig = fly_mission(tmp_path, gen, duration)
     print(f"\nmission {duration:g} s through MAVLink: {fig}")
+    for name, policy in fig["policies"].items():     # as the CLI starts them: real time, or a note
+        assert policy == os.SCHED_FIFO or fig["refused"][name], (name, policy)
     assert fig["trips"] == 0, fig["reasons"]
     assert fig["clean_ticks"] >= 0.99 * duration / T
     assert fig["mavlink_rms"] <= 1.5 * fig["sil_rms"], fig
