@@ -58,6 +58,7 @@ SLOW = (
     "test_targets.py::test_pil_comparison_catches_a_wrong_flag",
     "test_check.py::test_make_check_passes_on_a_copy_outside_the_repository[clang",
     "test_quaternion_sim.py::",                               # 75-240 s flights, ~1 min
+    "test_spec_space.py::test_drawn_specs_fly[odd]",          # half of the 25 drawn specs, ~1 min
     "test_eigen_verify.py::test_eigen_verification_of_a_quaternion_folder",  # a harness build
     "test_targets.py::test_pil_matches_host_in_quaternion_attitude[cortex-m7]",
     "test_selftest_literals.py::test_every_corrupted_literal_fails_make_check",  # ~300 builds

@@ -3,7 +3,8 @@ and the explicit cases a new user met, each through the whole pipeline (generate
 and float with the strict flags, `uvac verify`, the folder's `make check`, a closed-loop run).
 
 A spec that `uvac check` accepts and the pipeline cannot build is a bug of the generator or of
-`check`. `make test` flies UVAC_SPEC_SPACE_CASES = 25 drawn specs, `make fuzz` 500; a failure
+`check`. CI flies UVAC_SPEC_SPACE_CASES = 25 drawn specs (`make test` the even-numbered,
+`make test-slow` the odd), `make fuzz` 500; a failure
 names the spec file it kept (rerun it with `uvac verify FILE`)."""
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import math
 import os
 
 import numpy as np
+import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -50,10 +52,14 @@ def test_the_explicit_cases_fly(tmp_path):
     assert not failures, "\n\n".join(failures)
 
 
-def test_drawn_specs_fly(tmp_path):
-    """CASES drawn specs `check` accepts, every one through the pipeline (two at a time)."""
-    specs = drawn_specs(CASES)
-    assert len(specs) == CASES
+@pytest.mark.parametrize("half", ["even", "odd"])
+def test_drawn_specs_fly(tmp_path, half):
+    """CASES drawn specs `check` accepts, every one through the pipeline (two at a time): the
+    even-numbered draws in `make test`, the odd-numbered in `make test-slow` (tests/conftest.py
+    SLOW; about a minute each of the 2-core machine)."""
+    drawn = drawn_specs(CASES)
+    assert len(drawn) == CASES
+    specs = drawn[0 if half == "even" else 1::2]
     counts = [len(d["thrusters"]) for d in specs]
     # the slice reaches what an unusual spec exercises
     assert max(counts) > 8 and min(counts) <= 4, counts
@@ -118,3 +124,31 @@ def test_a_cubic_whose_guess_fell_across_zero_meets_its_bound():
         t["thrust_min"], t["thrust_max"] = -10.438, 31.638
     spec = specmod.parse_spec(vehicle)
     _assert_within_bound(spec.thrusters[0].model, allocation(spec).tables["main"])
+
+
+def test_a_near_dependent_column_is_judged_alike(tmp_path):
+    """A drawn 7-thruster vehicle (tests/vehicles/near_dependent.toml) whose healthy columns with
+    T1 failed are nearly dependent: the last one's residual is 1e-3 of its norm, the smallest
+    singular value 6e-5 of the largest. The loop's rank test (Gram-Schmidt, 1e-4 of each
+    column's norm) keeps it, and so must the oracle (least squares) and `uvac check`: when the
+    oracle judged rank by the singular values instead, it froze the adaptation on every DOF
+    "lost" while the C adapted, and the folder's `make check` failed loop.tau by 0.74."""
+    from pathlib import Path
+
+    from codegen import spec as specmod
+    from codegen.control.authority import single_failures
+    from codegen.facts import DOF_NAMES
+    from codegen.oracle.allocation import allocation_matrix, lost_dofs
+    from codegen.oracle.setup import folder_setup
+    from spec_space import through_the_pipeline
+
+    spec = specmod.load_spec(Path(__file__).parent / "vehicles" / "near_dependent.toml")
+    through_the_pipeline(spec, tmp_path / "near_dependent")       # make check: the C vs the oracle
+    setup = folder_setup(tmp_path / "near_dependent")
+    B = allocation_matrix(setup.thrusters)
+    assert np.linalg.svd(B[:, 1:], compute_uv=False)[-1] < 1e-4 * np.linalg.norm(B[:, 1:], 2)
+    for i, failure in enumerate(single_failures(spec)):
+        mask = lost_dofs(B, list(range(6)), 1 << i)
+        assert failure.lost == [d for k, d in enumerate(DOF_NAMES)
+                                if mask >> k & 1], failure.thruster
+    assert lost_dofs(B, list(range(6)), 1) == 0

@@ -15,7 +15,7 @@ what the reference model asks of them, before the first dive (``uvac check``, th
 * **Hover margin**: |W - B| against the vertical authority it needs, and the largest static tilt
   the roll and pitch authority can hold against the restoring moment.
 * **One thruster failed**, each in turn: the controlled DOFs lost (e_k outside the range of the
-  healthy columns of B_S, the loop's rank test, facts.RANK_TOLERANCE) and the pure wrench per
+  healthy columns of B_S the loop's rank test keeps, facts.RANK_TOLERANCE) and the pure wrench per
   DOF and sign left through the minimum W-norm allocation over the healthy thrusters (a lower
   bound of what the loop's box QP reaches, which may also use the null space).
 * **Static load**: the wrench that holds the vehicle at rest, level, g(0) = (0, 0, -(W - B),
@@ -130,6 +130,22 @@ class Failure:
     negative: list
 
 
+def kept_basis(B) -> np.ndarray:
+    """An orthonormal basis of the columns of ``B`` the loop's rank test keeps (docs/loop.md,
+    uvac_loop.c lost_dofs): in their order, a column is kept when its residual after the
+    projection onto those kept before it is above RANK_TOLERANCE of its norm (Gram-Schmidt,
+    twice per column, as the loop)."""
+    q = []
+    for col in np.asarray(B, dtype=float).T:
+        v = col.copy()
+        for _ in range(2):
+            for u in q:
+                v -= (u @ v) * u
+        if np.linalg.norm(v) > RANK_TOLERANCE * np.linalg.norm(col):
+            q.append(v / np.linalg.norm(v))
+    return np.array(q).T.reshape(B.shape[0], len(q))
+
+
 def single_failures(spec, alloc=None) -> list:
     """A :class:`Failure` per thruster, each failed alone (its column of B_S removed)."""
     alloc = alloc or allocation(spec)
@@ -139,10 +155,12 @@ def single_failures(spec, alloc=None) -> list:
     for i, t in enumerate(spec.thrusters):
         keep = np.arange(B_S.shape[1]) != i
         Bh, w_inv = B_S[:, keep], 1.0 / alloc.weights[keep]
-        U, sv, _ = np.linalg.svd(Bh)
-        Ur = U[:, :int(np.sum(sv > RANK_TOLERANCE * sv[0]))]
-        T = (w_inv[:, None] * Bh.T) @ np.linalg.pinv(Bh @ (w_inv[:, None] * Bh.T),
-                                                     rcond=RANK_TOLERANCE ** 2)
+        Ur = kept_basis(Bh)
+        # the minimum W-norm allocation on the span the loop keeps (its rank, not a ratio of
+        # singular values: a near-dependent column kept there is kept here)
+        G = Bh @ (w_inv[:, None] * Bh.T)
+        P = Ur @ np.linalg.inv(Ur.T @ G @ Ur) @ Ur.T if Ur.shape[1] else np.zeros_like(G)
+        T = (w_inv[:, None] * Bh.T) @ P
         cols, lost = [], []
         for j, dof in enumerate(alloc.dofs):
             e = np.eye(len(alloc.dofs))[j]

@@ -179,24 +179,40 @@ def _polish(A, b, f, lo, hi):
     return g if ok else f
 
 
+def kept_columns(B_S, columns, tolerance: float = 1e-4) -> list:
+    """The columns of ``B_S`` (indices in ``columns``, in that order) the loop's rank test keeps
+    (docs/loop.md): a column is kept when its residual after the least-squares projection onto
+    the columns kept before it is above ``tolerance`` of its own norm (a zero column never is).
+    Order-dependent by definition; here by least squares, not the C's Gram-Schmidt. A ratio test
+    on the singular values is another definition: a near-dependent column (residual 1e-3 of its
+    norm, smallest singular value 6e-5 of the largest) is kept by this one and dropped by that."""
+    kept = []
+    for i in columns:
+        col = np.asarray(B_S[:, i], dtype=float)
+        resid = col
+        if kept:
+            K = B_S[:, kept]
+            resid = col - K @ np.linalg.lstsq(K, col, rcond=None)[0]
+        if np.linalg.norm(resid) > tolerance * np.linalg.norm(col):
+            kept.append(i)
+    return kept
+
+
 def lost_dofs(B, dofs, failed, tolerance: float = 1e-4) -> int:
     """Mask of the controlled DOFs (bit k: DOF k, SNAME order) that the thrusters not in the
     mask ``failed`` (bit i: thruster i) cannot produce: DOF k is lost when e_k leaves a residual
-    above ``tolerance`` after its projection onto the range of the healthy columns of B_S (by
-    an SVD here, rank where singular values exceed ``tolerance`` of the largest)."""
+    above ``tolerance`` after its least-squares projection onto the span of the healthy columns
+    of B_S that :func:`kept_columns` keeps."""
     idx = _dof_indices(dofs)
     B_S = np.asarray(B, dtype=float)[idx, :]
-    healthy = [i for i in range(B_S.shape[1]) if not (int(failed) >> i) & 1]
-    if not healthy:
-        return sum(1 << k for k in idx)
-    U, s, _ = np.linalg.svd(B_S[:, healthy])
-    r = int(np.sum(s > tolerance * s[0])) if s[0] > 0 else 0
-    Ur = U[:, :r]
+    kept = kept_columns(B_S, [i for i in range(B_S.shape[1]) if not (int(failed) >> i) & 1],
+                        tolerance)
     lost = 0
     for j, k in enumerate(idx):
         e = np.zeros(len(idx))
         e[j] = 1.0
-        if np.linalg.norm(e - Ur @ (Ur.T @ e)) > tolerance:
+        resid = e - B_S[:, kept] @ np.linalg.lstsq(B_S[:, kept], e, rcond=None)[0] if kept else e
+        if np.linalg.norm(resid) > tolerance:
             lost |= 1 << k
     return lost
 
