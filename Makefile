@@ -53,11 +53,11 @@ system-deps:
 	  fi; \
 	fi
 
-## test: the test suite without the tests marked slow (13 to 19 min on 2 cores: 1156 s for 1248 tests on a fresh clone, 782 s for 1234 the day before)
+## test: the test suite without the tests marked slow (13 to 19 min on 2 cores: 1101 s for 1250 tests on a fresh clone, 782 s for 1234 the day before)
 test: $(STAMP) system-deps
 	$(BIN)/python -m pytest -m "not slow" --durations=10
 
-## test-slow: the tests marked slow (tests/conftest.py SLOW): heaviest witnesses, other vehicles (25 to 40 min: 2345 s for 115 tests, 1493 s for 113 the day before)
+## test-slow: the tests marked slow (tests/conftest.py SLOW): heaviest witnesses, other vehicles (25 to 40 min: 2338 s for 116 tests, 1493 s for 113 the day before)
 test-slow: $(STAMP) system-deps
 	$(BIN)/python -m pytest -m slow
 
