@@ -66,7 +66,6 @@ def _add_realtime(p, who: str) -> None:
 
 def cmd_sim_vehicle(args) -> int:
     from codegen.fly.link import realtime
-
     from codegen.fly.sim_vehicle import SimVehicle
 
     require(args.duration is None or args.duration > 0, "--duration", "must be > 0",
@@ -110,7 +109,7 @@ def cmd_fly(args) -> int:
         connection=args.connection, duration=args.duration, scenario=args.scenario,
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
         csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=_priority(args),
-        realtime_asked=args.realtime is not None,         waypoints=args.waypoints))
+        realtime_asked=args.realtime is not None, waypoints=args.waypoints))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
         f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {bridge.scenario.name}")
     for note in bridge.notes:

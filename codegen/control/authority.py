@@ -141,8 +141,9 @@ def kept_basis(B) -> np.ndarray:
         for _ in range(2):
             for u in q:
                 v -= (u @ v) * u
-        if np.linalg.norm(v) > RANK_TOLERANCE * np.linalg.norm(col):
-            q.append(v / np.linalg.norm(v))
+        norm = np.linalg.norm(v)
+        if norm > RANK_TOLERANCE * np.linalg.norm(col):
+            q.append(v / norm)
     return np.array(q).T.reshape(B.shape[0], len(q))
 
 

@@ -24,8 +24,8 @@ from pymavlink import mavutil
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from codegen.bindings.loop import LoopLibrary
-from codegen.fly.ardusub import ArduSubRules, default_parameters
 from codegen.fly import link
+from codegen.fly.ardusub import ArduSubRules, default_parameters
 from codegen.fly.frames import small_rotation, state_messages
 from codegen.fly.pwm import pwm_to_command, table_thrust
 from codegen.fly.thrust_table import spec_tables
