@@ -85,6 +85,12 @@ LOOP_CONFIG_DEFAULTS = {
     "start_at_setpoint": False,
     "diagnostics_every": 1,                 # V, L, |sigma|, wrench error every k-th tick; 0 never
     "anti_windup": "freeze",                # "off" | "scale" | "freeze" (ANTI_WINDUPS)
+    # the set-point governor while a thruster is reported failed (docs/loop.md, "Flying on with a
+    # failed thruster"): the set-point the reference model chases moves toward x_d at most this
+    # fast; 0: no limit. 0.25 m/s and 0.2 rad/s keep the heavy ROV's square within its
+    # three-thruster authority (docs/simulation.md, "A failed thruster")
+    "degraded_speed": 0.25,                 # m/s, along the straight line to x_d's position
+    "degraded_turn_rate": 0.2,              # rad/s, of the attitude set-point
     "theta_hat0": None,                     # None: the nominal theta_b
 }
 
@@ -124,6 +130,11 @@ LOOP_STRUCTS = {
                                   "UVAC_WINDUP_FREEZE (default: no update), UVAC_WINDUP_SCALE "
                                   "(rate times the delivered fraction), UVAC_WINDUP_OFF (the "
                                   "paper's law)"),
+        ("degraded_speed", "real", 1, "m/s, while a thruster is reported failed: the fastest "
+                                      "the governed set-point x_g moves toward x_d's position "
+                                      "(default 0.25; 0: no limit)"),
+        ("degraded_turn_rate", "real", 1, "rad/s, likewise for its attitude (default 0.2; 0: no "
+                                          "limit)"),
         ("theta_hat0", "real", "N_THETA_B", "initial estimates (default: nominal theta_b)")),
     "measurement": (
         ("eta", "real", "N_POSE", "NED position [m], then Euler angles [rad] (6) or the unit "
@@ -155,6 +166,8 @@ LOOP_STRUCTS = {
         ("sin_pitch_margin", "real", 1, "sin(config.pitch_margin), once at init()"),
         ("pitch_clear", "real", 1, "|pitch| at or below it passes the pitch check without a cos "
                                    "(pi/2 - margin - 0.01 rad)"),
+        ("x_g", "real", "N_POSE", "the set-point the reference model chases: x_d, or while a "
+                                  "thruster is failed the governed one on its way to x_d"),
         ("x_r", "real", "N_POSE", "reference pose (as eta)"),
         ("xr_dot", "real", 6, "its rates (quaternion: NED linear, then the reference's body "
                               "angular)"),
@@ -240,6 +253,8 @@ INIT_ERRORS = {
     "theta_hat0": "must be finite",
     "diagnostics_every": "must be >= 0",
     "anti_windup": "must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE",
+    "degraded_speed": "must be finite and >= 0 m/s",
+    "degraded_turn_rate": "must be finite and >= 0 rad/s",
 }
 
 

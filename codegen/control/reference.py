@@ -31,7 +31,10 @@ def transition(omega, zeta, t):
     up, down = np.exp((s + q) * t), np.exp((s - q) * t)
     cosh = (0.5 * (up + down)).real                              # e^{st} cosh(qt)
     tiny = np.abs(q) < 1e-9 * np.maximum(omega, 1e-300)
-    sinh = np.where(tiny, t * np.exp(s * t), ((up - down) / (2 * np.where(tiny, 1.0, q))).real)
+    # q -> 0: sinh(q t) / q -> t, so e^{st} sinh(qt)/q -> t e^{st} = t e^{st} cosh(0); the
+    # complex exp of both terms, never numpy's real one (its SIMD exp differs from libm's by an
+    # ulp on some CPUs and numpy versions, and the constants are in the golden files)
+    sinh = np.where(tiny, t * cosh, ((up - down) / (2 * np.where(tiny, 1.0, q))).real)
     zw = zeta * omega
     return cosh + zw * sinh, sinh, -omega * omega * sinh, cosh - zw * sinh
 

@@ -26,7 +26,8 @@ RUNTIME_FILES = {"runtime/uvac_loop.h": RUNTIME_DIR / "include" / "uvac_loop.h",
                  "runtime/uvac_loop.c": RUNTIME_DIR / "src" / "uvac_loop.c"}
 # vec_segment fields after first/ticks: the loop config of uvac_loop.h (theta_hat0 last)
 SEGMENT_INTS = ("safe_output", "adaptive", "start_at_setpoint", "diagnostics_every", "anti_windup")
-SEGMENT_REALS = ("pitch_margin", "max_position", "max_linear_speed", "max_angular_speed")
+SEGMENT_REALS = ("pitch_margin", "max_position", "max_linear_speed", "max_angular_speed",
+                 "degraded_speed", "degraded_turn_rate")
 LOOP_CHECKS = ("tau", "n", "scale")   # bound names of the loop (scale: the saturation flag)
 
 

@@ -37,6 +37,17 @@ def _vec(name: str, value, n: int) -> np.ndarray:
     return arr.reshape(n)
 
 
+def _toward(start, target, step: float, diff=None) -> np.ndarray:
+    """The point at most ``step`` from ``start`` on the straight line to ``target`` (its
+    difference ``diff`` if given, else target - start); ``target`` itself when it is within the
+    step or the step is 0 (no limit)."""
+    d = target - start if diff is None else diff
+    dist = float(np.linalg.norm(d))
+    if step > 0 and dist > step:
+        return start + d * (step / dist)
+    return np.array(target, dtype=float)
+
+
 class Euler:
     name, POSE = "euler", 6
 
@@ -85,6 +96,14 @@ class Euler:
 
     def reference_step(self, omega, zeta, period, x_r, xr_dot, x_d):
         return reference_step(omega, zeta, period, x_r, xr_dot, x_d)
+
+    def govern(self, start, x_d, step: float, turn: float) -> np.ndarray:
+        """The governed set-point one period on from ``start`` toward ``x_d``: the position by at
+        most ``step`` [m] along the line, the angles by at most ``turn`` [rad] as a vector (the
+        yaw difference the short way)."""
+        angles = x_d[3:] - start[3:]
+        angles[2] = ssa(angles[2])
+        return np.r_[_toward(start[:3], x_d[:3], step), _toward(start[3:], x_d[3:], turn, angles)]
 
     def pose_rate(self, eta, nu) -> np.ndarray:
         return J(eta) @ nu
@@ -160,6 +179,22 @@ class Quaternion:
         p, v, a, q, w, wd = sphere_step(omega, zeta, period, x_r[:3], xr_dot[:3], x_r[3:],
                                         xr_dot[3:], x_d[:3], x_d[3:])
         return np.r_[p, q], np.r_[v, w], np.r_[a, wd]
+
+    def govern(self, start, x_d, step: float, turn: float) -> np.ndarray:
+        """As :meth:`Euler.govern`, the attitude along the geodesic: q_g = q (x) r^t with r =
+        q^* (x) q_d taken the short way, the rotation angle of r^t at most ``turn``."""
+        q, qd = start[3:], x_d[3:]
+        r = quat_mult(quat_conj(q), qd)
+        r = -r if r[0] < 0 else r
+        s = float(np.linalg.norm(r[1:]))
+        angle = 2.0 * math.atan2(s, float(r[0]))
+        if turn > 0 and angle > turn:
+            u = np.r_[math.cos(turn / 2), math.sin(turn / 2) * r[1:] / s]
+            g = quat_mult(q, u)
+            q_g = g / np.linalg.norm(g)
+        else:
+            q_g = np.array(qd, dtype=float)
+        return np.r_[_toward(start[:3], x_d[:3], step), q_g]
 
     def pose_rate(self, eta, nu) -> np.ndarray:
         """[R(q / |q|) v; 1/2 T(q) omega]."""

@@ -47,6 +47,11 @@ def _config(config: Optional[Mapping], defaults: Mapping) -> dict:
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"{key} must be > 0, got {v}")
         cfg[key] = v
+    for key in ("degraded_speed", "degraded_turn_rate"):
+        v = float(cfg[key])
+        if not (math.isfinite(v) and v >= 0):
+            raise ValueError(f"{key} must be finite and >= 0, got {v}")
+        cfg[key] = v
     cfg["pitch_margin"] = pm
     if cfg["safe_output"] not in ("zero", "hold"):
         raise ValueError(f'safe_output must be "zero" or "hold", got {cfg["safe_output"]!r}')
@@ -149,6 +154,7 @@ class OracleLoop:
         if theta_hat0 is not None:
             self._theta0 = np.array(theta_hat0, dtype=float).reshape(-1)
         self.x_r = np.zeros(self.POSE)
+        self.x_g = np.zeros(self.POSE)      # the set-point the reference chased at the last tick
         self.xr_dot = np.zeros(6)
         self.xr_ddot = np.zeros(6)
         self.theta_hat = self._theta0.copy()
@@ -177,6 +183,16 @@ class OracleLoop:
         if not (np.all(np.isfinite(x_d)) and self.valid_pose(x_d)):
             flags |= self.bits["FAULT_SETPOINT"]
         return flags
+
+    def governed(self, start, x_d):
+        """The set-point the reference model chases: ``x_d`` while no thruster is reported
+        failed, else one period on from ``start`` toward it at the config's degraded speed and
+        turn rate (docs/loop.md, "Flying on with a failed thruster")."""
+        if not self.failed:
+            return x_d.copy()
+        cfg = self.config
+        return self.attitude.govern(start, x_d, cfg["degraded_speed"] * self.period,
+                                    cfg["degraded_turn_rate"] * self.period)
 
     def _failed_bits(self) -> int:
         return self.bits["FLAG_THRUSTER_FAILED"] if self.failed else 0
@@ -261,17 +277,20 @@ class OracleLoop:
 
         with np.errstate(all="ignore"):
             eta, x_d = self.normalise(eta), self.normalise(x_d)
-            # 2. reference model (9)
+            # 2. reference model (9), chasing x_d or, while a thruster is failed, the governed
+            # set-point one period on toward it (from the restart pose, else the last one)
             if not self.started or self.restart_pending:
                 if not self.started and self.config["start_at_setpoint"]:
                     x_r = x_d.copy()
                 else:
                     x_r = eta.copy()
+                x_g = self.governed(x_r, x_d)
                 xr_dot = np.zeros(6)
-                xr_ddot = self.reference_accel(x_r, xr_dot, x_d)
+                xr_ddot = self.reference_accel(x_r, xr_dot, x_g)
                 flags |= self.bits["FLAG_RECOVERED"]
             else:
-                x_r, xr_dot, xr_ddot = self.reference_step(x_d)
+                x_g = self.governed(self.x_g, x_d)
+                x_r, xr_dot, xr_ddot = self.reference_step(x_g)
             theta_hat = self.theta_hat
             # 3. control law (19)-(21) with the estimate before the update
             law = self.law(eta, nu, x_r, xr_dot, xr_ddot, theta_hat)
@@ -305,6 +324,7 @@ class OracleLoop:
         n[self._off()] = 0.0          # a failed thruster: the zero-thrust command
 
         # commit
+        self.x_g = x_g
         self.x_r, self.xr_dot, self.xr_ddot = x_r, xr_dot, xr_ddot
         self.theta_hat = theta_new
         self.started = True

@@ -53,6 +53,10 @@ def describe_realism(realism: dict) -> str:
         parts.append(f"{realism['delay']} tick{'s' if realism['delay'] > 1 else ''} of measurement delay")
     if realism.get("failure"):
         parts.append(describe_failure(realism["failure"], realism.get("thruster_names")))
+    if realism.get("degraded") is not None:
+        speed, turn = realism["degraded"]
+        parts.append("no set-point governor" if speed == turn == 0 else
+                     f"set-point governor {speed:g} m/s, {turn:g} rad/s")
     if any(realism.get("noise", ())):
         pos, ang, vel, rate = realism["noise"]
         parts.append(f"noise std {pos:g} m, {ang:g} rad, {vel:g} m/s, {rate:g} rad/s")

@@ -34,6 +34,9 @@ class SimConfig:
     # they give no thrust over the span and measurement.failed reports them to the loop (not
     # when silent: a fouled propeller the ESC does not see)
     failure: tuple | None = None
+    # the loop's set-point governor while a thruster is failed: (degraded_speed [m/s],
+    # degraded_turn_rate [rad/s]) of its config; None: the loop's defaults; (0, 0): off
+    degraded: tuple | None = None
     # std: position [m], angle [rad] (quaternion folders: a small body rotation), velocity [m/s],
     # rate [rad/s]
     noise: tuple = (0.0, 0.0, 0.0, 0.0)

@@ -88,6 +88,8 @@ class Simulator:
         failure = self.failure_ticks(cfg.failure, period)
         env = dict(current=np.asarray(cfg.current, float), external=external)
         config = {"adaptive": cfg.adaptive, "start_at_setpoint": True, "theta_hat0": theta_hat}
+        if cfg.degraded is not None:
+            config["degraded_speed"], config["degraded_turn_rate"] = map(float, cfg.degraded)
         lp = self.loop()
         if engine == "c":
             state = lp.new_state(lp.config(**config))

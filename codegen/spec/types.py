@@ -12,6 +12,16 @@ import numpy as np
 from codegen.spec.physics import _b_alloc, _m_rb
 
 
+def integer_power(x: np.ndarray, p: int) -> np.ndarray:
+    """x**p by p - 1 multiplications, left to right: the same bits on every CPU and numpy
+    version (numpy's power dispatches to SIMD code that differs from libm's pow by an ulp on some
+    of them, and the command tables built from F are in the golden files)."""
+    out = np.ones_like(x)
+    for _ in range(p):
+        out = out * x
+    return out
+
+
 @dataclass(frozen=True)
 class ThrustModel:
     """Static thrust curve F(n) [N] of a normalised command n in [n_min, n_max] within [-1, 1],
@@ -34,7 +44,8 @@ class ThrustModel:
         if self.kind == "quadratic":
             f = self.K * np.abs(x) * x
         else:
-            f = sum((c * x**p for p, c in zip(self.powers, self.coefficients)), np.zeros_like(x))
+            f = sum((c * integer_power(x, p) for p, c in zip(self.powers, self.coefficients)),
+                    np.zeros_like(x))
         return float(f) if np.ndim(n) == 0 else f
 
     def derivative(self, n: float | np.ndarray) -> float | np.ndarray:
@@ -43,7 +54,8 @@ class ThrustModel:
         if self.kind == "quadratic":
             d = 2.0 * self.K * np.abs(x)
         else:
-            d = sum((c * p * x**(p - 1) for p, c in zip(self.powers, self.coefficients) if p),
+            d = sum((c * p * integer_power(x, p - 1)
+                     for p, c in zip(self.powers, self.coefficients) if p),
                     np.zeros_like(x))
         return float(d) if np.ndim(n) == 0 else d
 

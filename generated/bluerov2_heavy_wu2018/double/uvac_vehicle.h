@@ -84,6 +84,8 @@ typedef bluerov2_heavy_wu2018_real uvac_real;
 #define UVAC_DEFAULT_MAX_POSITION UVAC_R(1000.0)
 #define UVAC_DEFAULT_MAX_LINEAR_SPEED UVAC_R(5.0)
 #define UVAC_DEFAULT_MAX_ANGULAR_SPEED UVAC_R(5.0)
+#define UVAC_DEFAULT_DEGRADED_SPEED UVAC_R(0.25)
+#define UVAC_DEFAULT_DEGRADED_TURN_RATE UVAC_R(0.2)
 
 /* The loop's C/Python interface, from one table (codegen/facts.py: LOOP_STRUCTS, LOG_ROW,
  * INIT_ERRORS), which the ctypes bindings (codegen/bindings/loop.py) are built from too. The
@@ -102,7 +104,9 @@ enum {
   UVAC_INIT_START_AT_SETPOINT = -7, /* must be 0 or 1 */
   UVAC_INIT_THETA_HAT0 = -8, /* must be finite */
   UVAC_INIT_DIAGNOSTICS_EVERY = -9, /* must be >= 0 */
-  UVAC_INIT_ANTI_WINDUP = -10 /* must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE */
+  UVAC_INIT_ANTI_WINDUP = -10, /* must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE */
+  UVAC_INIT_DEGRADED_SPEED = -11, /* must be finite and >= 0 m/s */
+  UVAC_INIT_DEGRADED_TURN_RATE = -12 /* must be finite and >= 0 rad/s */
 };
 /* the config_error() texts, entry -code for each code above (a macro: uvac_loop.c holds the
  * one array) */
@@ -117,7 +121,9 @@ enum {
   "start_at_setpoint: must be 0 or 1", \
   "theta_hat0: must be finite", \
   "diagnostics_every: must be >= 0", \
-  "anti_windup: must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE"
+  "anti_windup: must be UVAC_WINDUP_OFF, UVAC_WINDUP_SCALE or UVAC_WINDUP_FREEZE", \
+  "degraded_speed: must be finite and >= 0 m/s", \
+  "degraded_turn_rate: must be finite and >= 0 rad/s"
 
 /* the loop's structs, all owned by the caller; the last, the SIL plant of uvac_sil.h (host
  * simulation and tests, not firmware), holds up to UVAC_SIL_MAX_DELAY ticks of measurement delay */
@@ -135,6 +141,8 @@ typedef struct {
   int start_at_setpoint; /* 1: reference starts at x_d, 0: at the measured pose (default) */
   int diagnostics_every; /* V, L, |sigma|, wrench error at every k-th tick (default 1); 0: never (they read 0 and UVAC_FLAG_DIAGNOSTICS_SKIPPED is set) */
   int anti_windup; /* adaptation on a tick the thrusters did not deliver tau: UVAC_WINDUP_FREEZE (default: no update), UVAC_WINDUP_SCALE (rate times the delivered fraction), UVAC_WINDUP_OFF (the paper's law) */
+  uvac_real degraded_speed; /* m/s, while a thruster is reported failed: the fastest the governed set-point x_g moves toward x_d's position (default 0.25; 0: no limit) */
+  uvac_real degraded_turn_rate; /* rad/s, likewise for its attitude (default 0.2; 0: no limit) */
   uvac_real theta_hat0[UVAC_N_THETA_B]; /* initial estimates (default: nominal theta_b) */
 } UVAC_PREFIX(config);
 
@@ -167,6 +175,7 @@ typedef struct {
   UVAC_PREFIX(config) config; /* the config init() accepted */
   uvac_real sin_pitch_margin; /* sin(config.pitch_margin), once at init() */
   uvac_real pitch_clear; /* |pitch| at or below it passes the pitch check without a cos (pi/2 - margin - 0.01 rad) */
+  uvac_real x_g[UVAC_N_POSE]; /* the set-point the reference model chases: x_d, or while a thruster is failed the governed one on its way to x_d */
   uvac_real x_r[UVAC_N_POSE]; /* reference pose (as eta) */
   uvac_real xr_dot[6]; /* its rates (quaternion: NED linear, then the reference's body angular) */
   uvac_real xr_ddot[6]; /* its accelerations (as xr_dot) */

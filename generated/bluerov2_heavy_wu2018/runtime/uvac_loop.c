@@ -269,6 +269,8 @@ void UVAC_PREFIX(default_config)(UVAC_PREFIX(config) *config) {
   config->start_at_setpoint = 0;
   config->diagnostics_every = 1;
   config->anti_windup = UVAC_DEFAULT_ANTI_WINDUP;
+  config->degraded_speed = UVAC_DEFAULT_DEGRADED_SPEED;
+  config->degraded_turn_rate = UVAC_DEFAULT_DEGRADED_TURN_RATE;
   copy(config->theta_hat0, UVAC_PREFIX(theta_b_nominal), N_B);
 }
 
@@ -297,11 +299,15 @@ int UVAC_PREFIX(init)(UVAC_PREFIX(state) *state, const UVAC_PREFIX(config) *c) {
   if (c->anti_windup != UVAC_WINDUP_OFF && c->anti_windup != UVAC_WINDUP_SCALE &&
       c->anti_windup != UVAC_WINDUP_FREEZE)
     return UVAC_INIT_ANTI_WINDUP;
+  if (!(isfinite(c->degraded_speed) && c->degraded_speed >= 0)) return UVAC_INIT_DEGRADED_SPEED;
+  if (!(isfinite(c->degraded_turn_rate) && c->degraded_turn_rate >= 0))
+    return UVAC_INIT_DEGRADED_TURN_RATE;
   state->config = *c;
   state->sin_pitch_margin = UVAC_SIN(c->pitch_margin);  /* once, not every tick */
   /* |cos(pitch)| >= sin(margin + 0.01) at or below it, above sin(margin) by >= 0.01^2 / 2 */
   state->pitch_clear = UVAC_PI / 2 - c->pitch_margin - UVAC_R(0.01);
-  for (i = 0; i < 6; ++i) state->x_r[i] = state->xr_dot[i] = state->xr_ddot[i] = 0;
+  for (i = 0; i < 6; ++i) state->xr_dot[i] = state->xr_ddot[i] = 0;
+  for (i = 0; i < N_P; ++i) state->x_g[i] = state->x_r[i] = 0;
   copy(state->theta_hat, c->theta_hat0, N_B);
   for (i = 0; i < N_F; ++i) state->f_last[i] = state->n_last[i] = 0;
   for (i = 0; i < N_F; ++i) state->active[i] = 0;
@@ -356,6 +362,67 @@ static unsigned check_inputs(const UVAC_PREFIX(state) *st, const UVAC_PREFIX(mea
   return flags;
 }
 
+/* ---- the set-point governor (docs/loop.md, "Flying on with a failed thruster") ---------------
+ * g: the set-point one period on from `from` toward x_d: its position along the straight line by
+ * at most speed * period, its attitude by at most turn * period (Euler: the angle vector, the yaw
+ * difference the short way; quaternion: along the geodesic). A limit of 0, or x_d within the
+ * step, gives x_d's part itself (bit for bit). */
+static void toward(uvac_real *g, const uvac_real *from, const uvac_real *d, const uvac_real *x_d,
+                   uvac_real step) {
+  uvac_real n2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  int i;
+  if (step > 0 && n2 > step * step) {
+    uvac_real k = step / UVAC_SQRT(n2);
+    for (i = 0; i < 3; ++i) g[i] = from[i] + k * d[i];
+  } else {
+    for (i = 0; i < 3; ++i) g[i] = x_d[i];
+  }
+}
+
+static void governed(const uvac_real *from, const uvac_real *x_d, const UVAC_PREFIX(config) *c,
+                     uvac_real *g) {
+  uvac_real d[3], turn = c->degraded_turn_rate * UVAC_PERIOD;
+  int i;
+  for (i = 0; i < 3; ++i) d[i] = x_d[i] - from[i];
+  toward(g, from, d, x_d, c->degraded_speed * UVAC_PERIOD);
+#if UVAC_QUATERNION
+  {
+    /* r = conj(from) x_d, the rotation still to go (the short way: r_w >= 0); its half angle
+     * atan2(|r_v|, r_w) beyond turn / 2 when |r_v| cos(turn/2) > r_w sin(turn/2) */
+    const uvac_real *a = from + 3, *b = x_d + 3;
+    uvac_real r[4], s2, s, ch, sh;
+    r[0] = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    r[1] = a[0] * b[1] - a[1] * b[0] - a[2] * b[3] + a[3] * b[2];
+    r[2] = a[0] * b[2] + a[1] * b[3] - a[2] * b[0] - a[3] * b[1];
+    r[3] = a[0] * b[3] - a[1] * b[2] + a[2] * b[1] - a[3] * b[0];
+    if (r[0] < 0)
+      for (i = 0; i < 4; ++i) r[i] = -r[i];
+    s2 = r[1] * r[1] + r[2] * r[2] + r[3] * r[3];
+    s = UVAC_SQRT(s2);
+    ch = UVAC_COS(turn / 2);
+    sh = UVAC_SIN(turn / 2);
+    if (turn > 0 && s * ch > r[0] * sh) {
+      /* g = from x [cos(turn/2); sin(turn/2) r_v / |r_v|], normalised */
+      uvac_real u[4], n;
+      u[0] = ch;
+      for (i = 1; i < 4; ++i) u[i] = sh * r[i] / s;
+      g[3] = a[0] * u[0] - a[1] * u[1] - a[2] * u[2] - a[3] * u[3];
+      g[4] = a[0] * u[1] + a[1] * u[0] + a[2] * u[3] - a[3] * u[2];
+      g[5] = a[0] * u[2] - a[1] * u[3] + a[2] * u[0] + a[3] * u[1];
+      g[6] = a[0] * u[3] + a[1] * u[2] - a[2] * u[1] + a[3] * u[0];
+      n = UVAC_SQRT(g[3] * g[3] + g[4] * g[4] + g[5] * g[5] + g[6] * g[6]);
+      for (i = 3; i < 7; ++i) g[i] /= n;
+    } else {
+      for (i = 3; i < 7; ++i) g[i] = x_d[i];
+    }
+  }
+#else
+  for (i = 0; i < 3; ++i) d[i] = x_d[3 + i] - from[3 + i];
+  d[2] = UVAC_PREFIX(ssa)(d[2]);
+  toward(g + 3, from + 3, d, x_d + 3, turn);
+#endif
+}
+
 /* one estimate's Euler step, clamped to its projection bounds (NaN passes the clamp) */
 static uvac_real euler_projected(uvac_real theta, uvac_real rate, int i) {
   uvac_real t = theta + UVAC_PERIOD * rate;
@@ -373,7 +440,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   const UVAC_PREFIX(config) *c = &st->config;
   /* tau, f, n and the achieved wrench are written straight into *out: a failed guard rewrites
    * every field of it (safe_output), so only the state needs a copy held back until the guard */
-  uvac_real x_r[N_P], xr_dot[6], xr_ddot[6], sigma[6], sigma_q[6], e[6];
+  uvac_real x_r[N_P], x_g[N_P], xr_dot[6], xr_ddot[6], sigma[6], sigma_q[6], e[6];
   uvac_real theta[N_B], rate[N_B], f[N_F], scale, V = 0, L = 0, s2 = 0, e2 = 0;
   uvac_real *tau = out->tau, *f_sat = out->f, *n = out->n, *achieved = out->tau_achieved;
 #if UVAC_QUATERNION
@@ -403,14 +470,18 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   x_d = sp->x_d;
 #endif
 
-  /* 2. reference model (9): (re)start bumplessly, else one step */
+  /* 2. reference model (9): (re)start bumplessly, else one step, chasing x_g: x_d, or while a
+   * thruster is failed the governed set-point, one period on toward x_d (from the restart pose,
+   * else from the last x_g) */
   if (!st->started || st->faulted) {
     for (i = 0; i < N_P; ++i) x_r[i] = (!st->started && c->start_at_setpoint) ? x_d[i] : eta[i];
     for (i = 0; i < 6; ++i) xr_dot[i] = 0;
-    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, x_d, xr_ddot); /* the filter's, at rest */
+    if (failed) governed(x_r, x_d, c, x_g); else copy(x_g, x_d, N_P);
+    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, x_g, xr_ddot); /* the filter's, at rest */
     flags |= UVAC_FLAG_RECOVERED;
   } else {
-    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, x_d, x_r, xr_dot, xr_ddot);
+    if (failed) governed(st->x_g, x_d, c, x_g); else copy(x_g, x_d, N_P);
+    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, x_g, x_r, xr_dot, xr_ddot);
   }
 
   /* 3. control law (19)-(21) and adaptation rate (27) in one generated function (shared
@@ -497,6 +568,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
   /* 10. commit the state and the output */
+  copy(st->x_g, x_g, N_P);
   copy(st->x_r, x_r, N_P);
   copy(st->xr_dot, xr_dot, 6);
   copy(st->xr_ddot, xr_ddot, 6);

@@ -704,6 +704,8 @@ static int start_segment(UVAC_PREFIX(state) *st, const vec_segment *g) {
   cfg.max_position = (real)g->max_position;
   cfg.max_linear_speed = (real)g->max_linear_speed;
   cfg.max_angular_speed = (real)g->max_angular_speed;
+  cfg.degraded_speed = (real)g->degraded_speed;
+  cfg.degraded_turn_rate = (real)g->degraded_turn_rate;
   for (i = 0; i < UVAC_N_THETA_B; ++i) cfg.theta_hat0[i] = (real)g->theta_hat0[i];
   rc = UVAC_PREFIX(init)(st, &cfg);
   if (rc != 0) printf("loop: init failed: %s\n", UVAC_PREFIX(config_error)(rc));
