@@ -157,3 +157,90 @@ def test_mission_side_by_side_with_a_failure(default_dir, tmp_path):
     assert "Adaptive: the constrained allocation's ∫‖τ − Bf‖ dt is" in table
     for label in results:
         assert (tmp_path / "out" / f"mission_{label.replace(', ', '_')}.csv").exists()
+
+
+def _governed_ticks(folder, lp, x_d, start, failed, ticks=400):
+    """The C loop and the oracle side by side from a pose at rest at ``start``, the set-point
+    ``x_d`` far away, ``failed`` reported from tick 0 on; the C state's x_g after each tick."""
+    oracle = OracleLoop(folder_setup(folder), {"start_at_setpoint": False})
+    state = lp.new_state(lp.config(start_at_setpoint=0))
+    governed = []
+    for k in range(ticks):
+        mask = failed if k < ticks - 50 else 0      # the last 50 ticks healthy
+        out = lp.step(state, start, np.zeros(6), x_d, mask)
+        ref = oracle.step(start, np.zeros(6), x_d, mask)
+        g = np.array(state.x_g[:])
+        assert np.abs(g - oracle.x_g).max() <= 1e-12, k
+        assert np.abs(out["f"] - ref["f"]).max() <= 1e-8 * max(1.0, np.abs(ref["f"]).max()), k
+        governed.append((g, mask))
+    return governed
+
+
+def _angle(a, b) -> float:
+    """Rotation angle between unit quaternions (scalar first) a and b [rad]."""
+    return 2 * np.arccos(min(1.0, abs(float(np.dot(a, b)))))
+
+
+def test_the_governed_set_point_moves_at_the_degraded_speed(lp, default_dir, quaternion_dir):
+    """While a thruster is reported failed, the set-point the reference chases (state.x_g) moves
+    toward a far x_d by at most degraded_speed * period along the line and degraded_turn_rate *
+    period in attitude per tick, starting at the restart pose; once the mask clears it is x_d
+    itself, bit for bit. C and oracle agree on x_g at every tick; Euler and quaternion alike."""
+    period = lp.manifest["control"]["period"]
+    step, turn = 0.25 * period, 0.2 * period            # the config's defaults
+    start = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.3])
+    x_d = np.array([4.0, -3.0, 2.5, 0.0, 0.0, 0.3 - 2.5])   # the yaw the long way as given
+    ticks = _governed_ticks(default_dir, lp, x_d, start, 1 << 0)
+    moves = np.diff(np.array([g for g, _ in ticks]), axis=0)
+    linear = np.linalg.norm(moves[:, :3], axis=1)
+    assert np.all(linear[:300] <= step * (1 + 1e-9)) and linear[:300].max() >= step * (1 - 1e-9)
+    yaw = np.abs(moves[:, 5])
+    assert np.all(yaw[:300] <= turn * (1 + 1e-9)) and yaw[:300].max() >= turn * (1 - 1e-9)
+    first = ticks[0][0]
+    assert np.linalg.norm(first[:3] - start[:3]) == pytest.approx(step, rel=1e-9)
+    assert ticks[-1][0].tolist() == x_d.tolist()          # healthy again: x_d itself
+
+    qlp = LoopLibrary(quaternion_dir, "double")
+    q_start = np.r_[start[:3], np.cos(0.15), 0.0, 0.0, np.sin(0.15)]
+    q_d = np.r_[x_d[:3], np.cos(0.9), np.sin(0.9) * np.array([0.6, 0.0, 0.8])]
+    qticks = _governed_ticks(quaternion_dir, qlp, q_d, q_start, 1 << 1)
+    qs = [g[3:] for g, _ in qticks]
+    angles = np.array([_angle(a, b) for a, b in zip(qs[:-1], qs[1:])])
+    assert np.all(angles[:300] <= turn * (1 + 1e-6)) and angles[:300].max() >= turn * (1 - 1e-6)
+    assert all(abs(np.linalg.norm(q) - 1) <= 1e-12 for q in qs)
+    assert _angle(qs[299], q_d[3:]) < _angle(qs[0], q_d[3:])  # on its way (the short way)
+    assert qticks[-1][0].tolist() == q_d.tolist()
+
+
+def _mission_rms(sim, failure, degraded=None) -> float:
+    from codegen.sim.mission import MISSION
+
+    cfg = SimConfig(duration=MISSION["duration"], adaptive=True, param_error=MISSION["param_error"],
+                    current=np.array(MISSION["current"]), failure=failure, degraded=degraded)
+    r = sim.run(SCENARIOS["mission"], cfg, engine="c")
+    e = np.linalg.norm(r.stacked("e"), axis=1)[r.t >= 40.0]
+    return float(np.sqrt(np.mean(e ** 2)))
+
+
+@pytest.fixture(scope="module")
+def healthy_rms(generated_dirs):
+    return _mission_rms(Simulator(generated_dirs[specmod.DEFAULT_VEHICLE]), None)
+
+
+def test_a_failed_horizontal_thruster_flies_on_with_the_governor(default_dir, healthy_rms):
+    """Issue 31's <= 2x: the main mission (30 % parameter error, the current), T1 (the worst
+    single failure) failed at 40 s for good; RMS |e| from 40 s on at most twice the healthy
+    run's with the loop's set-point governor, and far beyond it without (degraded 0, 0: the
+    square asks more than three horizontal thrusters give, and the vehicle falls behind)."""
+    sim = Simulator(default_dir)
+    governed = _mission_rms(sim, (1 << 0, 40.0, None))
+    ungoverned = _mission_rms(sim, (1 << 0, 40.0, None), degraded=(0.0, 0.0))
+    assert governed <= 2.0 * healthy_rms, (governed, healthy_rms)
+    assert ungoverned > 5.0 * healthy_rms, (ungoverned, healthy_rms)
+
+
+@pytest.mark.parametrize("thruster", range(1, 8))
+def test_every_single_failure_flies_on(default_dir, healthy_rms, thruster):
+    """The same for each of the other seven thrusters."""
+    rms = _mission_rms(Simulator(default_dir), (1 << thruster, 40.0, None))
+    assert rms <= 2.0 * healthy_rms, (NAMES[thruster], rms, healthy_rms)
