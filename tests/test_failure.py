@@ -189,13 +189,14 @@ def test_the_governed_set_point_moves_at_the_degraded_speed(lp, default_dir, qua
     period = lp.manifest["control"]["period"]
     step, turn = 0.25 * period, 0.2 * period            # the config's defaults
     start = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.3])
-    x_d = np.array([4.0, -3.0, 2.5, 0.0, 0.0, 0.3 - 2.5])   # the yaw the long way as given
+    x_d = np.array([4.0, -3.0, 2.5, 0.0, 0.0, 0.3 + 4.0])   # yaw: 4 rad on, the short way -2.28
     ticks = _governed_ticks(default_dir, lp, x_d, start, 1 << 0)
     moves = np.diff(np.array([g for g, _ in ticks]), axis=0)
     linear = np.linalg.norm(moves[:, :3], axis=1)
     assert np.all(linear[:300] <= step * (1 + 1e-9)) and linear[:300].max() >= step * (1 - 1e-9)
     yaw = np.abs(moves[:, 5])
     assert np.all(yaw[:300] <= turn * (1 + 1e-9)) and yaw[:300].max() >= turn * (1 - 1e-9)
+    assert np.all(moves[:300, 5] <= 0)                    # the short way round
     first = ticks[0][0]
     assert np.linalg.norm(first[:3] - start[:3]) == pytest.approx(step, rel=1e-9)
     assert ticks[-1][0].tolist() == x_d.tolist()          # healthy again: x_d itself
