@@ -42,15 +42,11 @@ def _config(config: Optional[Mapping], defaults: Mapping) -> dict:
     pm = float(cfg["pitch_margin"])
     if not (math.isfinite(pm) and 0.0 < pm < math.pi / 2):
         raise ValueError(f"pitch_margin must be in (0, pi/2), got {pm}")
-    for key in ("max_position", "max_linear_speed", "max_angular_speed"):
-        v = float(cfg[key])
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{key} must be > 0, got {v}")
-        cfg[key] = v
-    for key in ("degraded_speed", "degraded_turn_rate"):
-        v = float(cfg[key])
-        if not (math.isfinite(v) and v >= 0):
-            raise ValueError(f"{key} must be finite and >= 0, got {v}")
+    for key in ("max_position", "max_linear_speed", "max_angular_speed", "degraded_speed",
+                "degraded_turn_rate"):
+        v, zero = float(cfg[key]), key.startswith("degraded")     # 0: the governor's "no limit"
+        if not (math.isfinite(v) and (v >= 0 if zero else v > 0)):
+            raise ValueError(f"{key} must be finite and {'>=' if zero else '>'} 0, got {v}")
         cfg[key] = v
     cfg["pitch_margin"] = pm
     if cfg["safe_output"] not in ("zero", "hold"):
@@ -185,9 +181,8 @@ class OracleLoop:
         return flags
 
     def governed(self, start, x_d):
-        """The set-point the reference model chases: ``x_d`` while no thruster is reported
-        failed, else one period on from ``start`` toward it at the config's degraded speed and
-        turn rate (docs/loop.md, "Flying on with a failed thruster")."""
+        """The set-point the reference chases: ``x_d``, or with a thruster failed one period on
+        from ``start`` toward it at the degraded speed and turn rate (docs/loop.md)."""
         if not self.failed:
             return x_d.copy()
         cfg = self.config
