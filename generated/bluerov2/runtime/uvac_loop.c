@@ -450,7 +450,8 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
 #endif
   uvac_real lo[N_F], hi[N_F];
   unsigned flags, failed = m->failed & (N_F < 32 ? (1u << N_F) - 1u : ~0u); /* bits >= N ignored */
-  int i, saturated = 0, diagnose, rc = 0, iterations = 0, active[N_F];
+  const uvac_real *chase;
+  int i, saturated = 0, diagnose, restart, rc = 0, iterations = 0, active[N_F];
 
   st->ticks++;
   /* 0. the failure mask: its lost DOFs when it changes (a function of the mask alone, so
@@ -469,19 +470,25 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
   eta = m->eta;
   x_d = sp->x_d;
 #endif
+  chase = x_d; /* what the reference chases: x_d, or the governed x_g */
 
   /* 2. reference model (9): (re)start bumplessly, else one step, chasing x_g: x_d, or while a
    * thruster is failed the governed set-point, one period on toward x_d (from the restart pose,
    * else from the last x_g) */
-  if (!st->started || st->faulted) {
+  restart = !st->started || st->faulted;
+  if (restart) {
     for (i = 0; i < N_P; ++i) x_r[i] = (!st->started && c->start_at_setpoint) ? x_d[i] : eta[i];
     for (i = 0; i < 6; ++i) xr_dot[i] = 0;
-    if (failed) governed(x_r, x_d, c, x_g); else copy(x_g, x_d, N_P);
-    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, x_g, xr_ddot); /* the filter's, at rest */
+  }
+  if (failed) {
+    governed(restart ? x_r : st->x_g, x_d, c, x_g);
+    chase = x_g;
+  }
+  if (restart) {
+    rc |= UVAC_PREFIX(reference_accel)(x_r, xr_dot, chase, xr_ddot); /* the filter's, at rest */
     flags |= UVAC_FLAG_RECOVERED;
   } else {
-    if (failed) governed(st->x_g, x_d, c, x_g); else copy(x_g, x_d, N_P);
-    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, x_g, x_r, xr_dot, xr_ddot);
+    rc |= UVAC_PREFIX(reference_model)(st->x_r, st->xr_dot, chase, x_r, xr_dot, xr_ddot);
   }
 
   /* 3. control law (19)-(21) and adaptation rate (27) in one generated function (shared
@@ -568,7 +575,7 @@ unsigned UVAC_PREFIX(step)(UVAC_PREFIX(state) *st, const UVAC_PREFIX(measurement
     return safe_output(st, out, UVAC_FAULT_INTERNAL);
 
   /* 10. commit the state and the output */
-  copy(st->x_g, x_g, N_P);
+  copy(st->x_g, chase, N_P);
   copy(st->x_r, x_r, N_P);
   copy(st->xr_dot, xr_dot, 6);
   copy(st->xr_ddot, xr_ddot, 6);
