@@ -183,3 +183,49 @@ def test_real_time_is_asked_by_the_cli_and_a_refusal_is_said(monkeypatch):
     assert asked == [(0, os.SCHED_FIFO, 10)]
     assert "refused SCHED_FIFO priority 10" in said and "Operation not permitted" in said
     assert link.realtime(0) is None and len(asked) == 1
+
+
+def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
+    """`uvac fly --failed T3`: the mask of the names (or indices) goes into measurement.failed at
+    every tick; the loop commands that thruster to zero thrust (neutral PWM), flags the failure
+    and slows its reference (the governor); the bridge says so at the start. Without the option
+    the mask is 0."""
+    from codegen.cli.common import thruster_mask
+    from codegen.errors import UsageError
+    from codegen.facts import FLAG_THRUSTER_FAILED
+    from codegen.fly.supervisor import Decision, Gate
+
+    names = [f"T{i}" for i in range(1, 9)]
+    assert thruster_mask("T3", names, "--failed") == 1 << 2
+    assert thruster_mask("T3, 4", names, "--failed") == (1 << 2) | (1 << 4)
+    with pytest.raises(UsageError, match="--failed: 'T9' is not a thruster"):
+        thruster_mask("T9", names, "--failed")
+
+    outputs = {}
+    for failed in (0, 1 << 2):
+        bridge = Bridge(gen, FlyOptions(csv=None, failed=failed))
+        assert any("T3 reported failed" in note for note in bridge.notes) == bool(failed)
+        sup = bridge.supervisor
+        att = (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)          # level, heading north, at rest
+        monkeypatch.setattr(bridge, "receive", lambda now: None)
+        monkeypatch.setattr(sup, "begin", lambda now, late, k=[0]: Gate(0, k.append(1) or len(k) == 2))
+        monkeypatch.setattr(sup, "latest", lambda kind: att if kind == "attitude" else (0.0,) * 6)
+        monkeypatch.setattr(sup, "end", lambda gate, flags, n, pulses: Decision([1500] * 8, 0, False))
+        monkeypatch.setattr(link, "send_override", lambda conn, values: None)
+        monkeypatch.setattr(link, "send_heartbeat", lambda conn: None)
+        seen = []
+        step = bridge.lp.step
+        monkeypatch.setattr(bridge.lp, "step", lambda *a: seen.append(a[-1]) or step(*a))
+        bridge.external_setpoint = np.array([3.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+        for k in range(20):
+            bridge.tick(k, float(k) * bridge.period, 0.0)
+        assert seen == [failed] * 20
+        outputs[failed] = (bridge.lp.step(bridge.state, np.zeros(6), np.zeros(6),
+                                          bridge.external_setpoint, failed),
+                           np.array(bridge.state.x_g[:]))
+    healthy, g_healthy = outputs[0]
+    out, g = outputs[1 << 2]
+    assert out["n"][2] == 0.0 and out["f"][2] == 0.0 and out["flags"] & FLAG_THRUSTER_FAILED
+    assert not healthy["flags"] & FLAG_THRUSTER_FAILED
+    assert g_healthy[0] == 3.0                               # the set-point itself
+    assert 0 < g[0] <= 21 * 0.25 * bridge.period * (1 + 1e-12)  # governed: 0.25 m/s from x = 0

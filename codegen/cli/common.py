@@ -212,6 +212,21 @@ def realism_options(args) -> dict:
 FAIL_FORM = "THRUSTERS@START[-END]"
 
 
+def thruster_mask(text: str, thrusters: list[str], option: str) -> int:
+    """The measurement.failed mask of "T3" or "T3,T5": thrusters by their spec names or their
+    indices 0..N-1 (bit i: thruster i)."""
+    mask = 0
+    for name in (w.strip() for w in text.split(",")):
+        if name in thrusters:
+            mask |= 1 << thrusters.index(name)
+        elif name.isdigit() and int(name) < len(thrusters):
+            mask |= 1 << int(name)
+        else:
+            raise UsageError(f"{option}: {name!r} is not a thruster: one of {', '.join(thrusters)} "
+                             f"or an index 0..{len(thrusters) - 1}")
+    return mask
+
+
 def failure_option(text: str | None, thrusters: list[str], silent: bool = False):
     """SimConfig.failure of ``--fail``: "T3@40" (thruster T3 fails at t = 40 s for good),
     "T3@40-80" (and recovers at 80 s), "T3,T5@40" (two at once); a thruster by its spec name or
@@ -222,15 +237,7 @@ def failure_option(text: str | None, thrusters: list[str], silent: bool = False)
     which, at, span = text.partition("@")
     if not at or not which.strip() or not span.strip():
         raise UsageError(f"--fail: expected {FAIL_FORM}, e.g. T3@40 or T3@40-80 (got {text!r})")
-    mask = 0
-    for name in (w.strip() for w in which.split(",")):
-        if name in thrusters:
-            mask |= 1 << thrusters.index(name)
-        elif name.isdigit() and int(name) < len(thrusters):
-            mask |= 1 << int(name)
-        else:
-            raise UsageError(f"--fail: {name!r} is not a thruster: one of {', '.join(thrusters)} "
-                             f"or an index 0..{len(thrusters) - 1}")
+    mask = thruster_mask(which, thrusters, "--fail")
     start_text, dash, end_text = span.partition("-")
     try:
         start = float(start_text)

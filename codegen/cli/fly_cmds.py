@@ -9,7 +9,7 @@ from pathlib import Path
 
 from codegen import spec as specmod
 from codegen.cli.common import (_checked, add_gen, floats, generated, output_file,
-                                require, say)
+                                require, say, thruster_mask)
 from codegen.errors import UsageError
 
 
@@ -105,11 +105,16 @@ def cmd_fly(args) -> int:
         from codegen.fly.waypoints import load_waypoints
         load_waypoints(args.waypoints)          # its errors before any work
     gen_dir = folder_of(args)
+    failed = 0
+    if args.failed:
+        names = [t.name for t in specmod.load_spec(gen_dir / "spec.toml").thrusters]
+        failed = thruster_mask(args.failed, names, "--failed")
     bridge = Bridge(gen_dir, FlyOptions(
         connection=args.connection, duration=args.duration, scenario=args.scenario,
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
         csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=_priority(args),
-        realtime_asked=args.realtime is not None, waypoints=args.waypoints))
+        realtime_asked=args.realtime is not None, waypoints=args.waypoints,
+        failed=failed))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
         f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {bridge.scenario.name}")
     for note in bridge.notes:
@@ -148,6 +153,10 @@ def register(sub) -> None:
     f.add_argument("--waypoints", type=Path, metavar="CSV",
                    help="set-points from a waypoint file (columns t,x,y,z,yaw[,roll,pitch]; "
                    "docs/fly.md) instead of --scenario")
+    f.add_argument("--failed", metavar="THRUSTERS",
+                   help="thrusters the operator reports failed, T3 or T3,T5 (names or indices "
+                   "0..N-1): zero thrust for them, the rest allocated around them and the "
+                   "mission slowed by the loop's set-point governor")
     f.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True)
     f.add_argument("--param-error", type=float, default=0.0,
                    help="start the estimates this fraction off (as uvac simulate; default 0)")

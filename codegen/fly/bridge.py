@@ -57,6 +57,8 @@ class FlyOptions:
     #                                      policy; `uvac fly` asks link.REALTIME_PRIORITY)
     realtime_asked: bool = False         # given by the operator: a refusal is a warning
     waypoints: Path | None = None        # a waypoint file instead of the scenario
+    failed: int = 0                      # thrusters the operator reports failed (bit i: thruster
+    #                                      i): measurement.failed at every tick (docs/fly.md)
 
 
 def setpoint_of(msg, quaternion: bool) -> np.ndarray | None:
@@ -117,6 +119,11 @@ class Bridge:
                     f"thrust tables: thruster {t.name}'s limits [{t.thrust_min:g}, "
                     f"{t.thrust_max:g}] N reach beyond its table's [{lo:.4g}, {hi:.4g}] N at "
                     f"{table.voltages[0]:g} V: requests beyond it saturate at low voltage")
+        if options.failed:
+            names = [t.name for i, t in enumerate(self.spec.thrusters) if options.failed >> i & 1]
+            self.notes.append(f"failed thrusters: {', '.join(names)} reported failed: commanded "
+                              "to zero thrust, the others allocated around them, the mission "
+                              "slowed by the loop's set-point governor (docs/loop.md)")
         if self.nominal_voltage is not None:
             self.notes.append(f"thrust tables: until the first BATTERY_STATUS the pulses are the "
                               f"tables' at {self.nominal_voltage:g} V, the middle of the maker's "
@@ -246,7 +253,7 @@ class Bridge:
                                                             else self.theta_hat0))
                 if self.mission_start is None:
                     self.mission_start = k
-            out = self.lp.step(self.state, eta, nu, self.setpoint(k))
+            out = self.lp.step(self.state, eta, nu, self.setpoint(k), self.opt.failed)
         pulses = None
         if out is not None and self.nominal_voltage is not None:     # the maker's tables
             pulses, saturated, clamped = outputs_to_pwm(out["n"], out["f"], self.pwms,
