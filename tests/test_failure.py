@@ -161,7 +161,8 @@ def test_mission_side_by_side_with_a_failure(default_dir, tmp_path):
 
 def _governed_ticks(folder, lp, x_d, start, failed, ticks=400):
     """The C loop and the oracle side by side from a pose at rest at ``start``, the set-point
-    ``x_d`` far away, ``failed`` reported from tick 0 on; the C state's x_g after each tick."""
+    ``x_d`` far away, ``failed`` reported from tick 0 on and clear over the last 50 ticks; the C
+    state's x_g after each tick."""
     oracle = OracleLoop(folder_setup(folder), {"start_at_setpoint": False})
     state = lp.new_state(lp.config(start_at_setpoint=0))
     governed = []
@@ -172,7 +173,7 @@ def _governed_ticks(folder, lp, x_d, start, failed, ticks=400):
         g = np.array(state.x_g[:])
         assert np.abs(g - oracle.x_g).max() <= 1e-12, k
         assert np.abs(out["f"] - ref["f"]).max() <= 1e-8 * max(1.0, np.abs(ref["f"]).max()), k
-        governed.append((g, mask))
+        governed.append(g)
     return governed
 
 
@@ -191,36 +192,36 @@ def test_the_governed_set_point_moves_at_the_degraded_speed(lp, default_dir, qua
     start = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.3])
     x_d = np.array([4.0, -3.0, 2.5, 0.0, 0.0, 0.3 + 4.0])   # yaw: 4 rad on, the short way -2.28
     ticks = _governed_ticks(default_dir, lp, x_d, start, 1 << 0)
-    moves = np.diff(np.array([g for g, _ in ticks]), axis=0)
+    moves = np.diff(np.array(ticks), axis=0)
     linear = np.linalg.norm(moves[:, :3], axis=1)
     assert np.all(linear[:300] <= step * (1 + 1e-9)) and linear[:300].max() >= step * (1 - 1e-9)
     yaw = np.abs(moves[:, 5])
     assert np.all(yaw[:300] <= turn * (1 + 1e-9)) and yaw[:300].max() >= turn * (1 - 1e-9)
     assert np.all(moves[:300, 5] <= 0)                    # the short way round
-    first = ticks[0][0]
+    first = ticks[0]
     assert np.linalg.norm(first[:3] - start[:3]) == pytest.approx(step, rel=1e-9)
-    assert ticks[-1][0].tolist() == x_d.tolist()          # healthy again: x_d itself
+    assert ticks[-1].tolist() == x_d.tolist()          # healthy again: x_d itself
 
     qlp = LoopLibrary(quaternion_dir, "double")
     q_start = np.r_[start[:3], np.cos(0.15), 0.0, 0.0, np.sin(0.15)]
     q_d = np.r_[x_d[:3], np.cos(0.9), np.sin(0.9) * np.array([0.6, 0.0, 0.8])]
     qticks = _governed_ticks(quaternion_dir, qlp, q_d, q_start, 1 << 1)
-    qs = [g[3:] for g, _ in qticks]
+    qs = [g[3:] for g in qticks]
     angles = np.array([_angle(a, b) for a, b in zip(qs[:-1], qs[1:])])
     assert np.all(angles[:300] <= turn * (1 + 1e-6)) and angles[:300].max() >= turn * (1 - 1e-6)
     assert all(abs(np.linalg.norm(q) - 1) <= 1e-12 for q in qs)
     assert _angle(qs[299], q_d[3:]) < _angle(qs[0], q_d[3:])  # on its way (the short way)
-    assert qticks[-1][0].tolist() == q_d.tolist()
+    assert qticks[-1].tolist() == q_d.tolist()
 
 
 def _mission_rms(sim, failure, degraded=None) -> float:
-    from codegen.sim.mission import MISSION
+    """RMS |e| from 40 s on of the main mission, as the mission summary computes it."""
+    from codegen.sim.mission import MISSION, RunSummary
 
     cfg = SimConfig(duration=MISSION["duration"], adaptive=True, param_error=MISSION["param_error"],
                     current=np.array(MISSION["current"]), failure=failure, degraded=degraded)
     r = sim.run(SCENARIOS["mission"], cfg, engine="c")
-    e = np.linalg.norm(r.stacked("e"), axis=1)[r.t >= 40.0]
-    return float(np.sqrt(np.mean(e ** 2)))
+    return RunSummary.of("adaptive", r, sim.control["period"], after=40.0).rms_after
 
 
 @pytest.fixture(scope="module")

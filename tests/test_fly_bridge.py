@@ -208,7 +208,7 @@ def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
         sup = bridge.supervisor
         att = (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)          # level, heading north, at rest
         monkeypatch.setattr(bridge, "receive", lambda now: None)
-        monkeypatch.setattr(sup, "begin", lambda now, late, k=[0]: Gate(0, k.append(1) or len(k) == 2))
+        monkeypatch.setattr(sup, "begin", lambda now, late, b=bridge: Gate(0, b.state is None))
         monkeypatch.setattr(sup, "latest", lambda kind: att if kind == "attitude" else (0.0,) * 6)
         monkeypatch.setattr(sup, "end", lambda gate, flags, n, pulses: Decision([1500] * 8, 0, False))
         monkeypatch.setattr(link, "send_override", lambda conn, values: None)
