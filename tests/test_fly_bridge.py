@@ -202,8 +202,8 @@ def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
         thruster_mask("T9", names, "--failed")
 
     outputs = {}
-    for failed in (0, 1 << 2):
-        bridge = Bridge(gen, FlyOptions(csv=None, failed=failed))
+    for failed, degraded in ((0, None), (1 << 2, None), (1 << 2, (0.1, 0.2))):
+        bridge = Bridge(gen, FlyOptions(csv=None, failed=failed, degraded=degraded))
         assert any("T3 reported failed" in note for note in bridge.notes) == bool(failed)
         sup = bridge.supervisor
         att = (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)          # level, heading north, at rest
@@ -220,12 +220,14 @@ def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
         for k in range(20):
             bridge.tick(k, float(k) * bridge.period, 0.0)
         assert seen == [failed] * 20
-        outputs[failed] = (bridge.lp.step(bridge.state, np.zeros(6), np.zeros(6),
+        outputs[failed, degraded] = (bridge.lp.step(bridge.state, np.zeros(6), np.zeros(6),
                                           bridge.external_setpoint, failed),
                            np.array(bridge.state.x_g[:]))
-    healthy, g_healthy = outputs[0]
-    out, g = outputs[1 << 2]
+    healthy, g_healthy = outputs[0, None]
+    out, g = outputs[1 << 2, None]
     assert out["n"][2] == 0.0 and out["f"][2] == 0.0 and out["flags"] & FLAG_THRUSTER_FAILED
     assert not healthy["flags"] & FLAG_THRUSTER_FAILED
     assert g_healthy[0] == 3.0                               # the set-point itself
     assert 0 < g[0] <= 21 * 0.25 * bridge.period * (1 + 1e-12)  # governed: 0.25 m/s from x = 0
+    slow = outputs[1 << 2, (0.1, 0.2)][1]                     # --degraded 0.1,0.2
+    assert 19 * 0.1 * bridge.period <= slow[0] <= 21 * 0.1 * bridge.period * (1 + 1e-12)

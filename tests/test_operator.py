@@ -18,6 +18,7 @@ import pytest
 from codegen import spec as specmod
 from codegen.cli.main import main
 from codegen.control import authority as au
+from codegen.facts import DOF_NAMES
 from codegen.oracle.allocation import min_norm_allocation
 from codegen.oracle.reference import reference_step
 from codegen.oracle.vehicle import allocation_matrices, read_vehicle
@@ -128,8 +129,35 @@ def test_check_warns_where_the_auv30_reference_asks_too_much(capsys):
     assert re.search(r"square: .* surge x\d\.\d\d .* sway x\d\.\d\d", text)
     assert re.search(r"depth-step: .* heave x\d\.\d\d", text)
     assert "would fit" in text
-    assert "authority" in captured.out and "4 warning(s)" in captured.out
+    assert "authority" in captured.out and "5 warning(s)" in captured.out
     assert main(["check", str(AUV30), "--strict"]) == 1
+
+
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_check_says_how_fast_the_weakest_failure_lets_the_vehicle_go(vehicle, capsys):
+    """The governor's bound: per single failure and DOF still controlled, the speed where the
+    damping takes half the pure force left (d_Q v^2 + D_L v = F / 2, solved here by its roots);
+    the slowest translation and rotation are reported, and `uvac check` warns where the loop's
+    degraded speed is faster (AUV30: 0.22 m/s in sway with T1 failed; flown at 0.25 the main
+    mission's RMS error from the failure on is 3x that at 0.22, docs/loop.md)."""
+    from codegen.facts import LOOP_CONFIG_DEFAULTS
+    spec = specmod.load_spec(vehicle)
+    a = au.authority(spec)
+    D_L, d_Q = np.diag(spec.D_L), spec.d_Q
+    held = [[], []]
+    for fl in a.failures:
+        for i in (i for i in range(6) if fl.positive[i] is not None):
+            F = 0.5 * min(fl.positive[i], fl.negative[i])
+            roots = np.roots([d_Q[i], D_L[i], -F]) if d_Q[i] else [F / D_L[i]]
+            held[i >= 3].append((max(r.real for r in np.atleast_1d(roots)), DOF_NAMES[i], fl.thruster))
+    for kind, key in enumerate(("degraded_speed", "degraded_turn_rate")):
+        v, dof, thruster = a.governor[kind]
+        assert v == pytest.approx(min(held[kind])[0], rel=1e-9)
+        assert (dof, thruster) in [h[1:] for h in held[kind] if h[0] == pytest.approx(v, rel=1e-9)]
+        warned = any(f"config.{key}), but with {thruster} failed" in w for w in a.warnings)
+        assert warned == (LOOP_CONFIG_DEFAULTS[key] > v), (vehicle, key, v)
+    if vehicle == str(AUV30):
+        assert a.governor[0][1:] == ("sway", "T1") and a.governor[0][0] < 0.25
 
 
 @pytest.mark.parametrize("vehicle", specmod.shipped_vehicles())

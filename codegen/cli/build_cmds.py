@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -13,6 +14,7 @@ from codegen.bindings.clib import Library, PendingBuild, read_manifest
 from codegen.cli.common import (EXIT_FAIL, add_gen, add_out, add_strict, command, finish,
                                 generated, output_dir, say, warn)
 from codegen.errors import CLibError, UsageError
+from codegen.facts import DOF_NAMES, LOOP_CONFIG_DEFAULTS
 from codegen.verify.generation import golden_differences
 
 
@@ -33,6 +35,62 @@ def _scenario_programs(spec) -> dict:
             for name, sc in SCENARIOS.items()}
 
 
+def _tilt(t) -> str:
+    if t is None:
+        return "not controlled"
+    return "any" if t >= math.pi / 2 - 1e-12 else f"{math.degrees(t):.1f} deg"
+
+
+def _authority_table(a) -> list[str]:
+    """Lines for `uvac check`: the authority per DOF and the demand of each case."""
+    from codegen.control.authority import ACCEL_UNITS, SPEED_UNITS, UNITS
+
+    lines = ["authority  largest pure force/moment through the allocation (+ / -), top speed "
+             "from damping"]
+    for i, dof in enumerate(DOF_NAMES):
+        if a.positive[i] is None:
+            lines.append(f"  {dof:<6} not controlled")
+            continue
+        lines.append(f"  {dof:<6} +{a.positive[i]:<8.3g} -{a.negative[i]:<8.3g} {UNITS[i]:<4} "
+                     f"top speed +{a.top_positive[i]:.3g} / -{a.top_negative[i]:.3g} "
+                     f"{SPEED_UNITS[i]}")
+    hover = ("heave not controlled" if a.hover_share is None else
+             f"|W - B| is {a.hover_share:.0%} of the vertical authority it needs")
+    lines.append(f"  hover: {hover}; at rest the busiest thruster takes {a.static_load:.0%} of its limit; "
+                 f"max static tilt roll {_tilt(a.max_tilt[0])}, pitch {_tilt(a.max_tilt[1])}")
+    if a.failures:
+        controlled = [i for i in range(6) if a.positive[i] is not None]
+        lines.append("failure    one thruster failed (measurement.failed): the controlled DOFs lost "
+                     "and the pure wrench left per DOF (+ / -, the healthy thrusters' minimum-norm "
+                     "allocation)")
+        lines.append(f"  {'':<10} {'lost':<18} " + " ".join(f"{DOF_NAMES[i]:>15}" for i in controlled))
+        for fl in a.failures:
+            cells = " ".join(f"{'lost':>15}" if fl.positive[i] is None else
+                             f"{f'+{fl.positive[i]:.3g}/-{fl.negative[i]:.3g}':>15}"
+                             for i in controlled)
+            lines.append(f"  {fl.thruster:<10} {', '.join(fl.lost) or 'none':<18} {cells}")
+        held = [f"{b[0]:.3g} {unit} ({b[1]}, {b[2]} failed)"
+                for b, unit in zip(a.governor, ("m/s", "rad/s")) if b is not None]
+        lines.append(f"  governor  the set-point moves at <= {LOOP_CONFIG_DEFAULTS['degraded_speed']:g} "
+                     f"m/s and turns at <= {LOOP_CONFIG_DEFAULTS['degraded_turn_rate']:g} rad/s "
+                     "while one is failed (config.degraded_speed, degraded_turn_rate); half the "
+                     f"weakest authority left holds {' and '.join(held) or 'nothing'} against the damping")
+    if not a.demands:
+        return lines
+    names = list(a.demands)
+    lines.append("demand     of the reference model: peak force / authority per case (above 1: "
+                 "the thrusters cannot follow), and the unit step's peak speed and acceleration")
+    lines.append(f"  {'':<6} " + " ".join(f"{n:>10}" for n in names)
+                 + f"  {'speed':>14}  {'accel':>16}")
+    for i, dof in enumerate(DOF_NAMES):
+        step = a.demands["unit step"][i]
+        ratios = " ".join(f"{'-' if a.positive[i] is None else f'{a.demands[n][i].ratio:.2f}':>10}"
+                          for n in names)
+        lines.append(f"  {dof:<6} {ratios}  {step.peak_speed:>8.3g} {SPEED_UNITS[i]:<5}  "
+                     f"{step.peak_accel:>8.3g} {ACCEL_UNITS[i]}")
+    return lines
+
+
 def cmd_check(args) -> int:
     from codegen.control import authority as au
     from codegen.model.parameters import theta_layout
@@ -48,7 +106,7 @@ def cmd_check(args) -> int:
               f"{g.residual:.1e}; base set {cm.base.rank} parameters, adapted groups "
               f"{', '.join(c.adapt) or 'none'}; projection {'on' if c.projection else 'off'}")
     a = au.authority(spec, _scenario_programs(spec) if spec.control is not None else None)
-    print("\n".join(au.table(spec, a)))
+    print("\n".join(_authority_table(a)))
     if spec.control is None:
         print("no [control] table: generate, build, verify and eval work for the model functions; "
               "simulate, mission, margins, campaign, longrun, report and the embedded loop need "

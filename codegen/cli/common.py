@@ -202,11 +202,22 @@ def realism_options(args) -> dict:
         require(np.all(noise >= 0), "--noise", "std devs must be >= 0", args.noise)
         out["noise"] = tuple(float(x) for x in noise)
     if getattr(args, "degraded", None):
-        degraded = floats(args.degraded, 2, "--degraded")
-        require(np.all(np.isfinite(degraded)) and np.all(degraded >= 0), "--degraded",
-                "the speed [m/s] and turn rate [rad/s] must be finite and >= 0", args.degraded)
-        out["degraded"] = tuple(float(x) for x in degraded)
+        out["degraded"] = degraded_option(args.degraded)
     return out
+
+
+DEGRADED_HELP = ("the loop's set-point governor while a thruster is failed: the fastest its "
+                 "set-point moves [m/s] and turns [rad/s] (default 0.25,0.2: "
+                 "config.degraded_speed, degraded_turn_rate; 0,0: off; uvac check says what "
+                 "the vehicle holds)")
+
+
+def degraded_option(text: str) -> tuple:
+    """--degraded SPEED,TURN: (config.degraded_speed, config.degraded_turn_rate)."""
+    degraded = floats(text, 2, "--degraded")
+    require(np.all(np.isfinite(degraded)) and np.all(degraded >= 0), "--degraded",
+            "the speed [m/s] and turn rate [rad/s] must be finite and >= 0", text)
+    return tuple(float(x) for x in degraded)
 
 
 FAIL_FORM = "THRUSTERS@START[-END]"
@@ -268,10 +279,7 @@ def add_realism_options(s, noise: bool = True, fail: bool = True) -> None:
         s.add_argument("--fail-silent", action="store_true",
                        help="with --fail: the loop is not told (measurement.failed stays 0: a "
                             "fouled propeller the ESC does not see)")
-        s.add_argument("--degraded", metavar="SPEED,TURN",
-                       help="the loop's set-point governor while a thruster is failed: the "
-                            "fastest its set-point moves [m/s] and turns [rad/s] (default "
-                            "0.25,0.2: config.degraded_speed, degraded_turn_rate; 0,0: off)")
+        s.add_argument("--degraded", metavar="SPEED,TURN", help=DEGRADED_HELP)
 
 
 def warn(lines) -> int:

@@ -8,8 +8,8 @@ import json
 from pathlib import Path
 
 from codegen import spec as specmod
-from codegen.cli.common import (_checked, add_gen, floats, generated, output_file,
-                                require, say, thruster_mask)
+from codegen.cli.common import (DEGRADED_HELP, _checked, add_gen, degraded_option, floats,
+                                generated, output_file, require, say, thruster_mask)
 from codegen.errors import UsageError
 
 
@@ -101,6 +101,7 @@ def cmd_fly(args) -> int:
     require(args.duration > 0, "--duration", "must be > 0", args.duration)
     require(args.param_error >= 0, "--param-error", "must be >= 0", args.param_error)
     _check_realtime(args)
+    degraded = degraded_option(args.degraded) if args.degraded else None
     if args.waypoints is not None:
         from codegen.fly.waypoints import load_waypoints
         load_waypoints(args.waypoints)          # its errors before any work
@@ -114,7 +115,7 @@ def cmd_fly(args) -> int:
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
         csv=args.csv, tlog=args.tlog, setpoints=args.setpoints, realtime=_priority(args),
         realtime_asked=args.realtime is not None, waypoints=args.waypoints,
-        failed=failed))
+        failed=failed, degraded=degraded))
     say(f"uvac fly: {bridge.spec.name} ({gen_dir}) on {args.connection}: ESC hold "
         f"{bridge.fly.esc_arming_hold:g} s, then {args.duration:g} s of {bridge.scenario.name}")
     for note in bridge.notes:
@@ -157,6 +158,7 @@ def register(sub) -> None:
                    help="thrusters the operator reports failed, T3 or T3,T5 (names or indices "
                    "0..N-1): zero thrust for them, the rest allocated around them and the "
                    "mission slowed by the loop's set-point governor")
+    f.add_argument("--degraded", metavar="SPEED,TURN", help=DEGRADED_HELP)
     f.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True)
     f.add_argument("--param-error", type=float, default=0.0,
                    help="start the estimates this fraction off (as uvac simulate; default 0)")

@@ -38,8 +38,9 @@ import numpy as np
 from codegen.control.allocation import allocation
 from codegen.control.reference import reference_run
 from codegen.errors import SpecError
-from codegen.facts import DOF_NAMES, RANK_TOLERANCE
+from codegen.facts import DOF_NAMES, LOOP_CONFIG_DEFAULTS, RANK_TOLERANCE
 
+GOVERNOR_SHARE = 0.5         # the governed set-point's steady speed: half the force a failure leaves
 HOVER_SHARE = 0.5            # W - B may take at most half of the vertical authority
 MIN_TILT = math.radians(30)  # the loop should hold at least this roll / pitch
 UNITS = ("N", "N", "N", "N m", "N m", "N m")
@@ -61,6 +62,7 @@ class Authority:
     static_load: float          # largest thruster share of its limit holding g(0) (> 1: cannot)
     demands: dict = field(default_factory=dict)     # case -> [Demand per DOF]
     failures: list = field(default_factory=list)    # per thruster failed alone: Failure
+    governor: tuple = (None, None)  # (speed, turn) each (top speed, DOF, thruster) or None
     warnings: list = field(default_factory=list)
     errors: list = field(default_factory=list)
 
@@ -175,6 +177,20 @@ def single_failures(spec, alloc=None) -> list:
         pos, neg = _pure(cols, alloc.dofs, np.where(keep, lo, 0.0), np.where(keep, hi, 0.0))
         out.append(Failure(t.name, lost, pos, neg))
     return out
+
+
+def governor_bound(spec, failures) -> tuple:
+    """(speed, turn): for the translational and the rotational DOFs, the (speed held against the
+    damping by GOVERNOR_SHARE of the pure force or moment left, DOF, thruster) of the weakest
+    single failure, over the DOFs it still controls (None: no failure leaves one)."""
+    D_L, best = np.diag(spec.D_L), [None, None]
+    for fl in failures:
+        for i in (i for i in range(6) if fl.positive[i] is not None):
+            v = top_speed(D_L[i], spec.d_Q[i],
+                          GOVERNOR_SHARE * min(fl.positive[i], fl.negative[i]))
+            if best[i >= 3] is None or v < best[i >= 3][0]:
+                best[i >= 3] = (v, DOF_NAMES[i], fl.thruster)
+    return tuple(best)
 
 
 def static_wrench(spec) -> np.ndarray:
@@ -318,6 +334,16 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
     out = Authority(pos, neg, tops[0], tops[1], hover, tilt, float(np.max(share)),
                     failures=single_failures(spec, alloc))
     _static_checks(spec, alloc, out)
+    out.governor = governor_bound(spec, out.failures)
+    for bound, key, unit in zip(out.governor, ("degraded_speed", "degraded_turn_rate"),
+                                ("m/s", "rad/s")):
+        if bound is not None and LOOP_CONFIG_DEFAULTS[key] > bound[0]:
+            out.warnings.append(
+                f"one thruster failed: the loop's set-point governor moves at up to "
+                f"{LOOP_CONFIG_DEFAULTS[key]:g} {unit} (config.{key}), but with {bound[2]} failed "
+                f"{bound[0]:.3g} {unit} in {bound[1]} already takes half the authority left "
+                f"against the damping: set {key} to at most that (--degraded of uvac simulate, "
+                "mission and fly; the firmware's config)")
     cases = {} if spec.control is None else {"unit step": unit_steps(spec), **(scenarios or {})}
     for name, prog in cases.items():
         out.demands[name] = demand(spec, prog, pos, neg)
@@ -344,51 +370,3 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
             out.warnings.append(f"{axis}: the thrusters hold at most {math.degrees(t):.1f} deg "
                                 f"against the restoring moment ({Z:.3g} N m at 90 deg)")
     return out
-
-
-def _tilt(t) -> str:
-    if t is None:
-        return "not controlled"
-    return "any" if t >= math.pi / 2 - 1e-12 else f"{math.degrees(t):.1f} deg"
-
-
-def table(spec, a: Authority) -> list[str]:
-    """Lines for `uvac check`: the authority per DOF and the demand of each case."""
-    lines = ["authority  largest pure force/moment through the allocation (+ / -), top speed "
-             "from damping"]
-    for i, dof in enumerate(DOF_NAMES):
-        if a.positive[i] is None:
-            lines.append(f"  {dof:<6} not controlled")
-            continue
-        lines.append(f"  {dof:<6} +{a.positive[i]:<8.3g} -{a.negative[i]:<8.3g} {UNITS[i]:<4} "
-                     f"top speed +{a.top_positive[i]:.3g} / -{a.top_negative[i]:.3g} "
-                     f"{SPEED_UNITS[i]}")
-    hover = ("heave not controlled" if a.hover_share is None else
-             f"|W - B| is {a.hover_share:.0%} of the vertical authority it needs")
-    lines.append(f"  hover: {hover}; at rest the busiest thruster takes {a.static_load:.0%} of its limit; "
-                 f"max static tilt roll {_tilt(a.max_tilt[0])}, pitch {_tilt(a.max_tilt[1])}")
-    if a.failures:
-        controlled = [i for i in range(6) if a.positive[i] is not None]
-        lines.append("failure    one thruster failed (measurement.failed): the controlled DOFs lost "
-                     "and the pure wrench left per DOF (+ / -, the healthy thrusters' minimum-norm "
-                     "allocation)")
-        lines.append(f"  {'':<10} {'lost':<18} " + " ".join(f"{DOF_NAMES[i]:>15}" for i in controlled))
-        for fl in a.failures:
-            cells = " ".join(f"{'lost':>15}" if fl.positive[i] is None else
-                             f"{f'+{fl.positive[i]:.3g}/-{fl.negative[i]:.3g}':>15}"
-                             for i in controlled)
-            lines.append(f"  {fl.thruster:<10} {', '.join(fl.lost) or 'none':<18} {cells}")
-    if not a.demands:
-        return lines
-    names = list(a.demands)
-    lines.append("demand     of the reference model: peak force / authority per case (above 1: "
-                 "the thrusters cannot follow), and the unit step's peak speed and acceleration")
-    lines.append(f"  {'':<6} " + " ".join(f"{n:>10}" for n in names)
-                 + f"  {'speed':>14}  {'accel':>16}")
-    for i, dof in enumerate(DOF_NAMES):
-        step = a.demands["unit step"][i]
-        ratios = " ".join(f"{'-' if a.positive[i] is None else f'{a.demands[n][i].ratio:.2f}':>10}"
-                          for n in names)
-        lines.append(f"  {dof:<6} {ratios}  {step.peak_speed:>8.3g} {SPEED_UNITS[i]:<5}  "
-                     f"{step.peak_accel:>8.3g} {ACCEL_UNITS[i]}")
-    return lines

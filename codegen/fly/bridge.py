@@ -19,6 +19,7 @@ import numpy as np
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from codegen.bindings.loop import LoopLibrary
+from codegen.facts import LOOP_CONFIG_DEFAULTS
 from codegen.fly import link
 from codegen.fly.ardusub import MOTOR1, RC_PASSTHRU
 from codegen.fly.frames import euler_to_quat, measurement
@@ -59,6 +60,8 @@ class FlyOptions:
     waypoints: Path | None = None        # a waypoint file instead of the scenario
     failed: int = 0                      # thrusters the operator reports failed (bit i: thruster
     #                                      i): measurement.failed at every tick (docs/fly.md)
+    degraded: tuple | None = None        # (config.degraded_speed, degraded_turn_rate); None:
+    #                                      the loop's defaults
 
 
 def setpoint_of(msg, quaternion: bool) -> np.ndarray | None:
@@ -121,9 +124,12 @@ class Bridge:
                     f"{table.voltages[0]:g} V: requests beyond it saturate at low voltage")
         if options.failed:
             names = [t.name for i, t in enumerate(self.spec.thrusters) if options.failed >> i & 1]
+            speed, turn = options.degraded or (LOOP_CONFIG_DEFAULTS["degraded_speed"],
+                                               LOOP_CONFIG_DEFAULTS["degraded_turn_rate"])
             self.notes.append(f"failed thrusters: {', '.join(names)} reported failed: commanded "
                               "to zero thrust, the others allocated around them, the mission "
-                              "slowed by the loop's set-point governor (docs/loop.md)")
+                              f"slowed by the loop's set-point governor to {speed:g} m/s and "
+                              f"{turn:g} rad/s (--degraded; docs/loop.md)")
         if self.nominal_voltage is not None:
             self.notes.append(f"thrust tables: until the first BATTERY_STATUS the pulses are the "
                               f"tables' at {self.nominal_voltage:g} V, the middle of the maker's "
@@ -138,6 +144,8 @@ class Bridge:
 
     def _config(self, theta_hat):
         fields = {"adaptive": self.opt.adaptive, "start_at_setpoint": False}
+        if self.opt.degraded is not None:
+            fields["degraded_speed"], fields["degraded_turn_rate"] = self.opt.degraded
         if theta_hat is not None:
             fields["theta_hat0"] = theta_hat
         return self.lp.config(**fields)
