@@ -95,6 +95,18 @@ def test_an_exception_in_the_loop_still_restores_the_functions(gen, tmp_path):
         flight.close()
 
 
+def test_a_link_without_a_vehicle_says_so(gen, monkeypatch, capsys):
+    """A connection string nobody answers: one line naming the missing heartbeat, exit 1 (the
+    stop after it sends nothing: the first version sent the neutral overrides in MAVLink 1 and
+    reported pymavlink's TypeError as an internal error instead)."""
+    from codegen.cli.main import main
+    wait = link.wait_vehicle
+    monkeypatch.setattr(link, "wait_vehicle", lambda conn: wait(conn, timeout=0.5))
+    assert main(["fly", str(gen), "--connection", "udpout:127.0.0.1:9", "--duration", "1"]) == 1
+    err = capsys.readouterr().err
+    assert "no ArduPilot heartbeat on the link" in err and "internal error" not in err, err
+
+
 def test_a_second_sigint_during_the_restore_is_ignored(gen, tmp_path, monkeypatch):
     """Ctrl-C, then an impatient second Ctrl-C while the functions are being put back: the
     restore runs to its end (with the signals still armed it stops half-way: seen failing)."""

@@ -97,6 +97,7 @@ class Bridge:
         self.theta_hat0 = self._initial_estimate()
         self.state = None
         self.conn = self.listen = None
+        self.answered = False                 # the vehicle's heartbeat came: stop() talks to it
         self.saved: dict[str, float] = {}     # SERVOn_FUNCTION before the bridge changed it
         self.restored: dict[str, float] = {}  # the values read back after restoring
         self.external_setpoint = None
@@ -158,6 +159,7 @@ class Bridge:
         if self.opt.setpoints:
             self.listen = link.connect(self.opt.setpoints, self.fly.gcs_system_id)
         link.wait_vehicle(self.conn)
+        self.answered = True
         gcs = link.read_param(self.conn, "SYSID_MYGCS")
         if int(gcs) != self.fly.gcs_system_id:
             self.warnings.append(f"SYSID_MYGCS is {gcs:g} but the bridge sends as system "
@@ -177,8 +179,14 @@ class Bridge:
             link.arm(self.conn)
 
     def stop(self) -> None:
-        """Neutral, the functions put back and read back, the overrides released."""
+        """Neutral, the functions put back and read back, the overrides released (nothing to a
+        vehicle that never answered: it got nothing, and its MAVLink version is not known)."""
         if self.conn is None:
+            return
+        if not self.answered:
+            self.log.close()
+            link.close(self.conn)
+            self.conn = None
             return
         for _ in range(NEUTRAL_TICKS):
             link.send_override(self.conn, channel_values(neutral(self.pwms), self.pwms))
