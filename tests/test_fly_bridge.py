@@ -3,6 +3,7 @@ set-points of SET_POSITION_TARGET_LOCAL_NED, and the clean-up when the loop rais
 
 from __future__ import annotations
 
+import csv
 import os
 import signal
 import time
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
+from codegen.facts import DOF_NAMES
 from codegen.fly.bridge import Bridge, FlyOptions, setpoint_of
 from codegen.fly import link
 from codegen.fly.link import Ticker
@@ -197,7 +199,7 @@ def test_real_time_is_asked_by_the_cli_and_a_refusal_is_said(monkeypatch):
     assert link.realtime(0) is None and len(asked) == 1
 
 
-def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
+def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch, tmp_path):
     """`uvac fly --failed T3`: the mask of the names (or indices) goes into measurement.failed at
     every tick; the loop commands that thruster to zero thrust (neutral PWM), flags the failure
     and slows its reference (the governor); the bridge says so at the start. Without the option
@@ -213,9 +215,20 @@ def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
     with pytest.raises(UsageError, match="--failed: 'T9' is not a thruster"):
         thruster_mask("T9", names, "--failed")
 
+    from codegen.facts import RANK_TOLERANCE
+    from codegen.oracle.allocation import lost_dofs
+    spec = Bridge(gen, FlyOptions(csv=None)).spec
+    for mask in (1 << 2, (1 << 4) | (1 << 5)):          # T3: none lost; T5 and T6: some
+        expected = lost_dofs(spec.B_alloc, list(spec.controlled_dofs), mask, RANK_TOLERANCE)
+        names = ", ".join(DOF_NAMES[k] for k in range(6) if expected >> k & 1)
+        note = [n for n in Bridge(gen, FlyOptions(csv=None, failed=mask)).notes if "failed" in n]
+        assert (f"DOFs lost: {names}:" if expected else "no DOF lost") in note[0], note
+    assert expected, "T5 and T6 together lose a DOF of the heavy ROV"
+
     outputs = {}
     for failed, degraded in ((0, None), (1 << 2, None), (1 << 2, (0.1, 0.2))):
-        bridge = Bridge(gen, FlyOptions(csv=None, failed=failed, degraded=degraded))
+        bridge = Bridge(gen, FlyOptions(csv=tmp_path / f"{failed}.csv", failed=failed,
+                                        degraded=degraded))
         assert any("T3 reported failed" in note for note in bridge.notes) == bool(failed)
         sup = bridge.supervisor
         att = (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)          # level, heading north, at rest
@@ -232,6 +245,9 @@ def test_thrusters_the_operator_reports_failed_reach_the_loop(gen, monkeypatch):
         for k in range(20):
             bridge.tick(k, float(k) * bridge.period, 0.0)
         assert seen == [failed] * 20
+        bridge.log.close()
+        rows = list(csv.DictReader(open(tmp_path / f"{failed}.csv")))
+        assert [(int(r["failed"]), int(r["lost_dofs"])) for r in rows] == [(failed, 0)] * 20
         outputs[failed, degraded] = (bridge.lp.step(bridge.state, np.zeros(6), np.zeros(6),
                                           bridge.external_setpoint, failed),
                            np.array(bridge.state.x_g[:]))

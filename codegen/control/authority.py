@@ -149,6 +149,17 @@ def kept_basis(B) -> np.ndarray:
     return np.array(q).T.reshape(B.shape[0], len(q))
 
 
+def lost_dofs(spec, failed: int, alloc=None) -> list[str]:
+    """The controlled DOFs the thrusters outside the mask ``failed`` (bit i: thruster i) cannot
+    produce, by the loop's rank test (docs/loop.md)."""
+    alloc = alloc or allocation(spec)
+    B_S = alloc.B[list(alloc.dofs)]
+    Ur = kept_basis(B_S[:, [not failed >> i & 1 for i in range(B_S.shape[1])]])
+    eye = np.eye(len(alloc.dofs))
+    return [DOF_NAMES[dof] for j, dof in enumerate(alloc.dofs)
+            if np.linalg.norm(eye[j] - Ur @ (Ur.T @ eye[j])) > RANK_TOLERANCE]
+
+
 def single_failures(spec, alloc=None) -> list:
     """A :class:`Failure` per thruster, each failed alone (its column of B_S removed)."""
     alloc = alloc or allocation(spec)
@@ -164,16 +175,12 @@ def single_failures(spec, alloc=None) -> list:
         G = Bh @ (w_inv[:, None] * Bh.T)
         P = Ur @ np.linalg.inv(Ur.T @ G @ Ur) @ Ur.T if Ur.shape[1] else np.zeros_like(G)
         T = (w_inv[:, None] * Bh.T) @ P
-        cols, lost = [], []
+        lost, cols = lost_dofs(spec, 1 << i, alloc), []
         for j, dof in enumerate(alloc.dofs):
-            e = np.eye(len(alloc.dofs))[j]
-            if np.linalg.norm(e - Ur @ (Ur.T @ e)) > RANK_TOLERANCE:
-                lost.append(DOF_NAMES[dof])
-                cols.append(None)
-            else:
-                col = np.zeros(len(lo))
+            col = None if DOF_NAMES[dof] in lost else np.zeros(len(lo))
+            if col is not None:
                 col[keep] = T[:, j]
-                cols.append(col)
+            cols.append(col)
         pos, neg = _pure(cols, alloc.dofs, np.where(keep, lo, 0.0), np.where(keep, hi, 0.0))
         out.append(Failure(t.name, lost, pos, neg))
     return out

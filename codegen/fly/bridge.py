@@ -19,6 +19,7 @@ import numpy as np
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from codegen.bindings.loop import LoopLibrary
+from codegen.control.authority import lost_dofs
 from codegen.facts import LOOP_CONFIG_DEFAULTS
 from codegen.fly import link
 from codegen.fly.ardusub import MOTOR1, RC_PASSTHRU
@@ -127,10 +128,13 @@ class Bridge:
             names = [t.name for i, t in enumerate(self.spec.thrusters) if options.failed >> i & 1]
             speed, turn = options.degraded or (LOOP_CONFIG_DEFAULTS["degraded_speed"],
                                                LOOP_CONFIG_DEFAULTS["degraded_turn_rate"])
+            lost = lost_dofs(self.spec, options.failed)
             self.notes.append(f"failed thrusters: {', '.join(names)} reported failed: commanded "
                               "to zero thrust, the others allocated around them, the mission "
                               f"slowed by the loop's set-point governor to {speed:g} m/s and "
-                              f"{turn:g} rad/s (--degraded; docs/loop.md)")
+                              f"{turn:g} rad/s (--degraded; docs/loop.md); "
+                              + (f"DOFs lost: {', '.join(lost)}: the loop cannot hold them (uvac "
+                                 "check; docs/fly.md)" if lost else "no DOF lost"))
         if self.nominal_voltage is not None:
             self.notes.append(f"thrust tables: until the first BATTERY_STATUS the pulses are the "
                               f"tables' at {self.nominal_voltage:g} V, the middle of the maker's "
@@ -285,7 +289,7 @@ class Bridge:
             link.send_heartbeat(self.conn)
         x_r = None if out is None else np.array(self.state.x_r[:])
         self.log.row(k * self.period, late, sup.age(now), decision, out, self.setpoint(k), eta, nu,
-                     x_r, self.table_voltage)
+                     x_r, self.table_voltage, self.opt.failed)
 
     def run(self) -> dict:
         """Fly for the hold and the options' duration; returns the summary (docs/fly.md)."""

@@ -14,7 +14,8 @@ from codegen.sim.results import tracking_error
 
 
 class TickLog:
-    """Rows of ``t, late_ms, reasons, reason_names, flags, restart``, the set-point, the measured
+    """Rows of ``t, late_ms, reasons, reason_names, flags, restart``, the failure mask and the
+    loop's lost DOFs (bit masks; lost_dofs empty where it did not step), the set-point, the measured
     pose and velocity, the loop's reference x_r, e = eta - x_r (the SIL's, yaw wrapped), the
     commands n and the pulses of each thruster (empty where the loop did not step), the thrusts
     f [N] the allocation asked for, and the voltage the maker's tables were read at (empty
@@ -30,14 +31,15 @@ class TickLog:
             self._file = open(path, "w", newline="")
             self._writer = csv.writer(self._file)
             self._writer.writerow(
-                ["t", "late_ms", "state_age_ms", "reasons", "reason_names", "flags", "restart"]
+                ["t", "late_ms", "state_age_ms", "reasons", "reason_names", "flags", "restart",
+                 "failed", "lost_dofs"]
                 + [f"x_d_{i}" for i in range(pose)] + [f"eta_{i}" for i in range(pose)]
                 + [f"nu_{i}" for i in range(6)] + [f"x_r_{i}" for i in range(pose)]
                 + [f"e_{i}" for i in range(6)] + [f"n_{n}" for n in self.names]
                 + [f"pwm_{n}" for n in self.names] + [f"f_{n}" for n in self.names]
                 + ["voltage"])
 
-    def row(self, t, late, age, decision, out, x_d, eta, nu, x_r, voltage=None) -> None:
+    def row(self, t, late, age, decision, out, x_d, eta, nu, x_r, voltage=None, failed=0) -> None:
         self.ticks += 1
         self.lates.append(late)
         for name in reason_names(decision.reasons):
@@ -53,7 +55,8 @@ class TickLog:
             return [""] * n if v is None else [f"{x:.6g}" for x in v]
         self._writer.writerow(
             [f"{t:.3f}", f"{late * 1e3:.3f}", f"{age * 1e3:.1f}", decision.reasons, "|".join(reason_names(decision.reasons)),
-             "" if out is None else out["flags"], int(decision.restart)]
+             "" if out is None else out["flags"], int(decision.restart), failed,
+             "" if out is None else out["lost_dofs"]]
             + cells(x_d, self.pose) + cells(eta, self.pose) + cells(nu, 6)
             + cells(x_r, self.pose) + cells(e, 6)
             + cells(None if out is None else out["n"], len(self.names))
