@@ -246,3 +246,26 @@ def test_every_single_failure_flies_on(default_dir, healthy_rms, thruster):
     """The same for each of the other seven thrusters."""
     rms = _mission_rms(Simulator(default_dir), (1 << thruster, 40.0, None))
     assert rms <= 2.0 * healthy_rms, (NAMES[thruster], rms, healthy_rms)
+
+
+def test_the_saturation_panel_shows_what_the_qp_did_not_deliver(default_dir):
+    """The plots' saturation panel: with the scaling it is 1 - s (B f = s tau, so |tau - B f| =
+    (1 - s)|tau|), and around a failed thruster, where the QP allocates and the scale reads 1,
+    it still shows the wrench missed (the first version drew 1 - scale: flat at 0 there)."""
+    import json
+    from codegen.sim.plots import undelivered
+    sim = Simulator(default_dir)
+    manifest = json.loads((default_dir / "manifest.json").read_text())
+    from codegen.sim.mission import MISSION
+    current = np.array(MISSION["current"])
+    healthy = sim.run(SCENARIOS["mission"], SimConfig(duration=36.0, param_error=0.3,
+                                                      current=current), engine="c")
+    share, scale = undelivered(healthy, manifest), np.asarray(healthy["saturation_scale"])
+    assert share.max() > 0.05                             # the turn at 30 s saturates
+    assert np.max(np.abs(share - (1.0 - scale))) < 1e-9
+    failed = sim.run(SCENARIOS["mission"], SimConfig(duration=70.0, param_error=0.3, current=current,
+                                                     failure=(1, 40.0, None), degraded=(0.0, 0.0)),
+                     engine="c")
+    late = failed.t > 40.0
+    assert np.all(np.asarray(failed["saturation_scale"])[late] == 1.0)
+    assert undelivered(failed, manifest)[late].max() > 0.3

@@ -10,7 +10,7 @@ from typing import Callable
 
 import numpy as np
 
-from codegen.facts import FLAG_SATURATED, ssa
+from codegen.facts import DOF_NAMES, FLAG_SATURATED, ssa
 from codegen.sim.results import SimResult
 
 STYLES = ("-", "--", ":", "-.")
@@ -185,6 +185,15 @@ def _estimates(estimates, first, first_label, control, truth, colours) -> None:
         estimates.set_title(f"estimate errors ({first_label}: {len(rest)} fixed, none adapts)")
 
 
+def undelivered(r: SimResult, manifest: dict) -> np.ndarray:
+    """Per tick the share of the wrench the thrusters did not deliver, |tau_S - (B f)_S| /
+    |tau_S| over the controlled DOFs, in [0, 1]: 1 - s of the scaling (B f = s tau), and the QP's
+    miss with the constrained allocation or a failed thruster (its scale reads 1)."""
+    dofs = [DOF_NAMES.index(d) for d in manifest["allocation"]["controlled_dofs"]]
+    size = np.linalg.norm(r.stacked("tau")[:, dofs], axis=1)
+    return np.clip(np.asarray(r["wrench_error"]) / np.where(size > 0, size, 1.0), 0.0, 1.0)
+
+
 def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours) -> None:
     """The commanded thrusts f (after saturation; the loop's commands n are F^-1(f)) against
     their limits, and saturation (tau for ideal actuators)."""
@@ -203,13 +212,11 @@ def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, c
         for label, r in runs.items():
             sat = (np.asarray(r["flags"], dtype=int) & FLAG_SATURATED) > 0
             faulted = f", faulted {r.faulted().mean():.0%} (safe output)" if r.faulted().any() else ""
-            saturation.plot(r.t, 1.0 - np.asarray(r["saturation_scale"]), styles[label],
-                            color="tab:red", lw=1,
-                            label=f"1 - scale ({label}), saturated {sat.mean():.0%} of the run"
-                            f"{faulted}")
+            saturation.plot(r.t, undelivered(r, manifest), styles[label], color="tab:red", lw=1,
+                            label=f"{label}: saturated {sat.mean():.0%} of the run{faulted}")
         saturation.set_ylim(-0.05, 1.05)
-        saturation.set_ylabel("1 - saturation scale")
-        saturation.set_title("saturation: 0 = the thrusters deliver the wrench, 1 = none of it")
+        saturation.set_ylabel("|tau - B f| / |tau| (controlled DOFs)")
+        saturation.set_title("saturation: the share of the wrench not delivered (0: all of it)")
         saturation.legend(fontsize=7, loc="best")
     else:   # the continuous law in python: ideal actuators, the wrench itself
         tau = first.stacked("tau")
