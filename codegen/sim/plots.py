@@ -5,6 +5,7 @@ engineer looks (the panels: docs/simulation.md, "Plots"). One picture serves `uv
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Callable
 
@@ -14,6 +15,7 @@ from codegen.facts import DOF_NAMES, FLAG_SATURATED, ssa
 from codegen.sim.results import SimResult
 
 STYLES = ("-", "--", ":", "-.")
+MAX_MARKED = 20              # distinct set points drawn as squares in the top view; more: a line
 # e = eta - x_r: its position part is in NED (north, east, down), not along the body axes
 ERROR_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")
 LABELLED_ESTIMATES = 5      # the estimates that moved most get a legend entry
@@ -65,18 +67,25 @@ def _min_span(ax, span: float) -> None:
         ax.set_ylim(mid - span / 2, mid + span / 2)
 
 
+def _spans(t, on) -> list[tuple[float, float]]:
+    """The time spans of consecutive ticks where ``on`` holds."""
+    t = np.asarray(t, dtype=float)
+    step = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    edges = np.flatnonzero(np.diff(np.r_[0, np.asarray(on).astype(int), 0]))
+    return [(t[a], t[b - 1] + step) for a, b in zip(edges[::2], edges[1::2])]
+
+
 def _fault_spans(result: SimResult) -> list[tuple[float, float]]:
     """The time spans of consecutive faulted ticks (a fault bit set: the safe output)."""
-    t = np.asarray(result.t, dtype=float)
-    step = float(t[1] - t[0]) if len(t) > 1 else 0.0
-    edges = np.flatnonzero(np.diff(np.r_[0, result.faulted().astype(int), 0]))
-    return [(t[a], t[b - 1] + step) for a, b in zip(edges[::2], edges[1::2])]
+    return _spans(result.t, result.faulted())
 
 
 def _top_view(top, runs, first, xd, styles) -> None:
     """Where the vehicle went: north up, east right."""
-    if xd is not None:
+    if xd is not None and len(np.unique(xd[:, :2], axis=0)) <= MAX_MARKED:
         top.plot(xd[:, 1], xd[:, 0], "s", color="tab:red", ms=9, mfc="none", label="set point x_d")
+    elif xd is not None:     # a moving set point (the excitation run): its path, not a smear
+        top.plot(xd[:, 1], xd[:, 0], color="tab:red", lw=0.8, label="set point x_d")
     top.plot(first["xr_1"], first["xr_0"], color="k", lw=1.2, label="reference x_r")
     for label, r in runs.items():
         top.plot(r["eta_1"], r["eta_0"], styles[label], color="tab:blue", lw=1.5,
@@ -202,12 +211,18 @@ def _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, c
         for c, name in enumerate(names):
             thrust.plot(first.t, first[f"f_{name}"], color=colours[c % len(colours)], lw=0.8,
                         label=name)
-        lo = min(t["thrust_min"] for t in manifest["allocation"]["thrusters"])
-        hi = max(t["thrust_max"] for t in manifest["allocation"]["thrusters"])
-        for bound in (lo, hi):
-            thrust.axhline(bound, color="tab:red", lw=1, ls="--")
+        limits = [(t["thrust_min"], t["thrust_max"]) for t in manifest["allocation"]["thrusters"]]
+        if len(set(limits)) == 1:
+            for bound in limits[0]:
+                thrust.axhline(bound, color="tab:red", lw=1, ls="--")
+            said = f"dashed: the limits {limits[0][0]:g} / {limits[0][1]:g} N"
+        else:               # each thruster's own, in its colour
+            for c, bounds in enumerate(limits):
+                for bound in bounds:
+                    thrust.axhline(bound, color=colours[c % len(colours)], lw=1, ls="--")
+            said = "dashed: each thruster's limits in its colour"
         thrust.set_ylabel("commanded thrust f [N]")
-        thrust.set_title(f"commanded thrusts ({first_label}; dashed: the limits {lo:g} / {hi:g} N)")
+        thrust.set_title(f"commanded thrusts ({first_label}; {said})")
         thrust.legend(fontsize=7, ncol=4, loc="best")
         for label, r in runs.items():
             sat = (np.asarray(r["flags"], dtype=int) & FLAG_SATURATED) > 0
@@ -263,14 +278,19 @@ def plot_runs(runs: dict[str, SimResult], path: Path, title: str, manifest: dict
     _thrusters(thrust, saturation, runs, first, first_label, manifest, styles, colours)
 
     spans = _fault_spans(first)
+    failed = _spans(first.t, np.asarray(first.columns.get("failed", np.zeros(len(first.t)))) != 0)
     for ax in (top, depth, heading, pos_err, ang_err, lyap, estimates, thrust, saturation):
         ax.grid(alpha=0.3)
         if ax is not top:
             ax.set_xlabel("t [s]")
+            for t0, t1 in failed:  # a thruster reported failed (measurement.failed)
+                ax.axvspan(t0, t1, color="0.5", alpha=0.1, lw=0)
             for t0, t1 in spans:   # the loop gave its safe output there
                 ax.axvspan(t0, t1, color="tab:red", alpha=0.12, lw=0)
+    if failed:
+        title += "; shaded grey: a thruster reported failed"
     if spans:
         title += (f"; shaded red: {int(first.faulted().sum())} faulted ticks of the {first_label} "
                   "run (safe output)")
-    fig.suptitle(title, fontsize=13)
+    fig.suptitle(textwrap.fill(title, 150), fontsize=13)
     save(fig, path, rect=(0, 0, 1, 0.98))
