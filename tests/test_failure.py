@@ -123,6 +123,18 @@ def test_fail_option_errors(text, message):
         failure_option(text, NAMES)
 
 
+def test_a_failure_after_the_run_is_refused(capsys):
+    """`--fail T3@200` on a 5 s run never happens: exit 2 naming the duration (it was accepted
+    silently), and a failure inside the run is taken."""
+    from codegen.cli.main import main
+    assert failure_option("T3@4.9", NAMES, duration=5.0)[1] == 4.9
+    with pytest.raises(UsageError, match=r"--fail: the failure must start within the run "
+                                         r"\(--duration 5 s\)"):
+        failure_option("T3@5", NAMES, duration=5.0)
+    assert main(["simulate", "--fail", "T3@200", "--duration", "5"]) == 2
+    assert "--duration 5 s" in capsys.readouterr().err
+
+
 def test_campaign_draws_failures(default_dir):
     import json
     manifest = json.loads((default_dir / "manifest.json").read_text())

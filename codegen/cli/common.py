@@ -238,11 +238,13 @@ def thruster_mask(text: str, thrusters: list[str], option: str) -> int:
     return mask
 
 
-def failure_option(text: str | None, thrusters: list[str], silent: bool = False):
+def failure_option(text: str | None, thrusters: list[str], silent: bool = False,
+                   duration: float | None = None):
     """SimConfig.failure of ``--fail``: "T3@40" (thruster T3 fails at t = 40 s for good),
     "T3@40-80" (and recovers at 80 s), "T3,T5@40" (two at once); a thruster by its spec name or
     its index 0..N-1 (the bit of measurement.failed); ``silent``: the loop is not told
-    (``--fail-silent``). None without the option."""
+    (``--fail-silent``); ``duration``: the run's, which the failure must start within. None
+    without the option."""
     if text is None:
         return None
     which, at, span = text.partition("@")
@@ -256,6 +258,9 @@ def failure_option(text: str | None, thrusters: list[str], silent: bool = False)
     except ValueError:
         raise UsageError(f"--fail: the times must be seconds, {FAIL_FORM} (got {span!r})") from None
     require(np.isfinite(start) and start >= 0, "--fail", "the start must be >= 0 s", start)
+    if duration is not None:
+        require(start < duration, "--fail", f"the failure must start within the run (--duration "
+                f"{duration:g} s)", start)
     if end is not None:
         require(np.isfinite(end) and end > start, "--fail", "the end must come after the start",
                 f"{start:g}-{end:g}")

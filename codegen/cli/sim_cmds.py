@@ -48,7 +48,8 @@ def _simulate_config(args, spec):
                      initial_error=floats(args.initial_error, 6, "--initial-error"),
                      current=floats(args.current, 3, "--current"),
                      external=floats(args.external, 6, "--external"),
-                     failure=failure_option(args.fail, _thruster_names(spec), args.fail_silent),
+                     failure=failure_option(args.fail, _thruster_names(spec), args.fail_silent,
+                                            args.duration),
                      **realism_options(args))
 
 
@@ -70,15 +71,16 @@ def cmd_simulate(args) -> int:
     if sys.stderr.isatty():
         print(file=sys.stderr)
     total, _ = result.rms_error()
-    last, per_dof_last = result.rms_error(max(0.0, args.duration - 30.0))
+    tail = min(30.0, args.duration)          # the last 30 s, or the whole of a shorter run
+    last, per_dof_last = result.rms_error(args.duration - tail)
     print(f"{spec.name}, scenario {args.scenario}, {args.duration:g} s, engine "
           f"{args.engine or ('python' if cfg.control_period == 0 else 'c')}, "
           f"{'adaptive' if args.adaptive else 'non-adaptive'}, parameter error {args.param_error:g}")
     quaternion = (sim.control or {}).get("attitude") == "quaternion"
-    print(f"RMS |e| whole run {total:.4g}, last 30 s {last:.4g}  (e = "
+    print(f"RMS |e| whole run {total:.4g}, last {tail:g} s {last:.4g}  (e = "
           + ("[p - p_r; 2 eps_e of q_r* q]" if quaternion else "eta - x_r")
           + ", m and rad; position in NED)")
-    print("RMS per DOF, last 30 s: " + ", ".join(
+    print(f"RMS per DOF, last {tail:g} s: " + ", ".join(
         f"{d} {v:.3g}" for d, v in zip(ERROR_NAMES, per_dof_last)))
     print(f"V: start {result['V'][0]:.4g}, end {result['V'][-1]:.4g}; max |tau| "
           f"{np.abs(result.stacked('tau')).max():.4g} (N or N m)")
@@ -161,7 +163,7 @@ def cmd_mission(args) -> int:
     spec = control_spec(args.vehicle, "mission")
     out_dir = out_dir_of(args, spec)
     realism = realism_options(args)
-    failure = failure_option(args.fail, _thruster_names(spec), args.fail_silent)
+    failure = failure_option(args.fail, _thruster_names(spec), args.fail_silent, args.duration)
     if failure:
         realism["failure"] = failure
     gen_dir = generated(args, spec)
