@@ -230,6 +230,18 @@ def test_each_health_rule_fires_on_a_run_that_breaks_it(broken, word):
     assert "unhealthy" in h.lines()[-1]
 
 
+def test_a_share_just_above_the_limit_does_not_read_as_the_limit():
+    """2001 of 10,000 ticks saturated warns, and the figures say 20.01 %, not the "20 %" /
+    "20.0 % (warning above 20 %)" they rounded to; exactly 20 % does not warn."""
+    for ticks, warned, text in ((2001, True, "20.01%"), (2000, False, "20.0%")):
+        flags = np.zeros(10_000)
+        flags[:ticks] = 0x100
+        h = hl.run_health(_run(np.full(10_000, 0.05), flags), CONTROL)
+        assert any("saturated" in w for w in h.warnings) == warned
+        assert any(f"time saturated: {text} of the run" in line for line in h.lines()), h.lines()
+        assert all(f"saturated {text} of the run" in w for w in h.warnings if "saturated" in w)
+
+
 def test_fixed_estimates_are_an_error_not_a_drift():
     """A non-adaptive run's estimates never move: their error is the run's input, so the health
     names it as such and does not warn of drift, however large; an adapting run does."""

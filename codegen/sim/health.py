@@ -15,6 +15,13 @@ from codegen.facts import DOF_NAMES, FAULT_MASK, FLAG_SATURATED, FLAGS, PLANT_ST
 FAULTS = {name.removeprefix("FAULT_"): v for name, v in FLAGS.items() if name.startswith("FAULT_")}
 
 SATURATED = 0.20      # fraction of the ticks
+
+
+def _share(x: float, limit: float, digits: int = 0) -> str:
+    """x as a percentage with enough digits that a share above ``limit`` never reads as it."""
+    while f"{x:.{digits}%}" == f"{limit:.{digits}%}" and x != limit and digits < 6:
+        digits += 1
+    return f"{x:.{digits}%}"
 DRIFT = 1.0           # |theta_hat - theta| / size
 GROWTH = 3.0          # RMS |e| last quarter / the three quarters before
 
@@ -90,7 +97,7 @@ class Health:
                        "pitch_margin of +-90 deg; a spec with [control] attitude = \"quaternion\" "
                        "flies through (docs/design.md, The quaternion law)")
         if self.saturated > SATURATED:
-            out.append(f"thrusters saturated {self.saturated:.0%} of the run (above "
+            out.append(f"thrusters saturated {_share(self.saturated, SATURATED)} of the run (above "
                        f"{SATURATED:.0%}): the reference asks more than they give (uvac check)")
         if self.drift > DRIFT and self.adapting:   # fixed estimates are the run's input, not drift
             out.append(f"estimate {self.drift_name} drifted {self.drift:.3g}x its size from "
@@ -119,7 +126,8 @@ class Health:
                 if self.stopped else "ran to the end")
         return [f"- run: {stop}",
                 f"- fault ticks: {self.fault_ticks}" + (f" ({kinds})" if kinds else ""),
-                f"- time saturated: {self.saturated:.1%} of the run (warning above {SATURATED:.0%})",
+                f"- time saturated: {_share(self.saturated, SATURATED, 1)} of the run (warning above "
+                f"{SATURATED:.0%})",
                 (f"- largest estimate drift: {self.drift_name} {self.drift:.3g}x its size "
                  f"(warning above {DRIFT:g}x)" if self.adapting else
                  f"- estimates fixed (non-adaptive run); the largest error: {self.drift_name} "
