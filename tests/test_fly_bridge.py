@@ -109,6 +109,28 @@ def test_a_link_without_a_vehicle_says_so(gen, monkeypatch, capsys):
     assert "no ArduPilot heartbeat on the link" in err and "internal error" not in err, err
 
 
+def test_a_failed_mask_that_loses_a_dof_is_refused(gen, monkeypatch, capsys):
+    """`uvac fly --failed T5,T6` of the heavy ROV loses DOFs (the oracle's rank test says which),
+    which the loop cannot fly: exit 2 naming them before any link is opened; with
+    --allow-lost-dofs it goes on to the link (here nobody answers: exit 1). A single thruster
+    loses none and is not refused."""
+    from codegen.cli.main import main
+    from codegen.facts import RANK_TOLERANCE
+    from codegen.oracle.allocation import lost_dofs
+    spec = Bridge(gen, FlyOptions(csv=None)).spec
+    mask = lost_dofs(spec.B_alloc, list(spec.controlled_dofs), 0b110000, RANK_TOLERANCE)
+    names = ", ".join(DOF_NAMES[k] for k in range(6) if mask >> k & 1)
+    wait = link.wait_vehicle
+    monkeypatch.setattr(link, "wait_vehicle", lambda conn: wait(conn, timeout=0.5))
+    fly = ["fly", str(gen), "--connection", "udpout:127.0.0.1:9", "--duration", "1"]
+    assert main(fly + ["--failed", "T5,T6"]) == 2
+    err = capsys.readouterr().err
+    assert f"--failed: T5,T6 lose {names}, which the loop cannot fly" in err and "uvac fly: bh_fly" not in err, err
+    assert main(fly + ["--failed", "T5,T6", "--allow-lost-dofs"]) == 1
+    assert main(fly + ["--failed", "T5"]) == 1
+    assert "no ArduPilot heartbeat" in capsys.readouterr().err
+
+
 def test_a_second_sigint_during_the_restore_is_ignored(gen, tmp_path, monkeypatch):
     """Ctrl-C, then an impatient second Ctrl-C while the functions are being put back: the
     restore runs to its end (with the signals still armed it stops half-way: seen failing)."""

@@ -108,8 +108,15 @@ def cmd_fly(args) -> int:
     gen_dir = folder_of(args)
     failed = 0
     if args.failed:
-        names = [t.name for t in specmod.load_spec(gen_dir / "spec.toml").thrusters]
-        failed = thruster_mask(args.failed, names, "--failed")
+        from codegen.control.authority import lost_dofs
+        spec = specmod.load_spec(gen_dir / "spec.toml")
+        failed = thruster_mask(args.failed, [t.name for t in spec.thrusters], "--failed")
+        lost = lost_dofs(spec, failed)
+        if lost and not args.allow_lost_dofs:
+            raise UsageError(f"--failed: {args.failed} lose {', '.join(lost)}, which the loop "
+                             "cannot fly (it fights the vehicle there: docs/simulation.md, A "
+                             "failed thruster); bring the vehicle up by hand, or add "
+                             "--allow-lost-dofs to fly it anyway")
     bridge = Bridge(gen_dir, FlyOptions(
         connection=args.connection, duration=args.duration, scenario=args.scenario,
         adaptive=args.adaptive, param_error=args.param_error, seed=args.seed, arm=args.arm,
@@ -159,6 +166,9 @@ def register(sub) -> None:
                    "0..N-1): zero thrust for them, the rest allocated around them and the "
                    "mission slowed by the loop's set-point governor")
     f.add_argument("--degraded", metavar="SPEED,TURN", help=DEGRADED_HELP)
+    f.add_argument("--allow-lost-dofs", action="store_true",
+                   help="fly a --failed mask that loses a DOF (refused without: the loop "
+                   "cannot hold it)")
     f.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=True)
     f.add_argument("--param-error", type=float, default=0.0,
                    help="start the estimates this fraction off (as uvac simulate; default 0)")
