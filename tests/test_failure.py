@@ -125,14 +125,17 @@ def test_fail_option_errors(text, message):
 
 def test_a_failure_after_the_run_is_refused(capsys):
     """`--fail T3@200` on a 5 s run never happens: exit 2 naming the duration (it was accepted
-    silently), and a failure inside the run is taken."""
+    silently), also for the mission's fixed 120 s (the first version read a --duration the
+    mission does not have: every `uvac mission` crashed), and a failure inside the run is
+    taken."""
     from codegen.cli.main import main
     assert failure_option("T3@4.9", NAMES, duration=5.0)[1] == 4.9
-    with pytest.raises(UsageError, match=r"--fail: the failure must start within the run "
-                                         r"\(--duration 5 s\)"):
+    with pytest.raises(UsageError, match=r"--fail: the failure must start within the run's 5 s"):
         failure_option("T3@5", NAMES, duration=5.0)
     assert main(["simulate", "--fail", "T3@200", "--duration", "5"]) == 2
-    assert "--duration 5 s" in capsys.readouterr().err
+    assert "within the run's 5 s" in capsys.readouterr().err
+    assert main(["mission", "--fail", "T3@130"]) == 2      # the main mission's 120 s
+    assert "within the run's 120 s" in capsys.readouterr().err
 
 
 def test_campaign_draws_failures(default_dir):

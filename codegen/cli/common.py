@@ -259,8 +259,8 @@ def failure_option(text: str | None, thrusters: list[str], silent: bool = False,
         raise UsageError(f"--fail: the times must be seconds, {FAIL_FORM} (got {span!r})") from None
     require(np.isfinite(start) and start >= 0, "--fail", "the start must be >= 0 s", start)
     if duration is not None:
-        require(start < duration, "--fail", f"the failure must start within the run (--duration "
-                f"{duration:g} s)", start)
+        require(start < duration, "--fail", f"the failure must start within the run's "
+                f"{duration:g} s", start)
     if end is not None:
         require(np.isfinite(end) and end > start, "--fail", "the end must come after the start",
                 f"{start:g}-{end:g}")

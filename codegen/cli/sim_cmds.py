@@ -158,12 +158,13 @@ def _progress_printer():
 
 
 def cmd_mission(args) -> int:
-    from codegen.sim.mission import run_mission
+    from codegen.sim.mission import MISSION, run_mission
 
     spec = control_spec(args.vehicle, "mission")
     out_dir = out_dir_of(args, spec)
     realism = realism_options(args)
-    failure = failure_option(args.fail, _thruster_names(spec), args.fail_silent, args.duration)
+    failure = failure_option(args.fail, _thruster_names(spec), args.fail_silent,
+                             MISSION["duration"])
     if failure:
         realism["failure"] = failure
     gen_dir = generated(args, spec)
