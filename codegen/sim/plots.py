@@ -187,8 +187,8 @@ def _estimates(estimates, first, first_label, control, truth, colours) -> None:
     estimates.set_ylabel("(theta_hat - theta) / size")
     if moved:
         dashed = ", bounds dashed" if control.get("projection") else ""
-        estimates.set_title(f"estimate errors ({first_label}): {len(moved)} that moved most, "
-                            f"{len(rest)} more in grey{dashed}")
+        estimates.set_title(f"estimate errors ({first_label}): {len(moved)} moved most, "
+                            f"{len(rest)} more grey{dashed}")
         estimates.legend(fontsize=7, ncol=2, loc="best")
     else:
         estimates.set_title(f"estimate errors ({first_label}: {len(rest)} fixed, none adapts)")

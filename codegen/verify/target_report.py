@@ -70,7 +70,7 @@ def _row(label: str, target, r: dict, method: str = "scale") -> str:
                       f"(max of the hot path <= {budget}, allocation {method})")
     return (f"| {label} | {target.precision} | {r['flash']} B ({r['flash'] / 1024:.1f} KB) | {r['ram']} B | "
             f"{r['stack']} B | {r['mean']:.0f}, {r['worst']:.0f} | {r['mean_all']:.0f}, {r['worst_all']:.0f} | "
-            f"{r['mean'] / target.clock_hz * 1e6:.1f} µs at {target.part} | {'; '.join(checks)} |")
+            f"{r['mean'] / target.clock_hz * 1e6:.1f} µs on an {target.part} | {'; '.join(checks)} |")
 
 
 def report(gen_dir: Path, build_root: Path) -> str:
