@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import shutil
+
+# One BLAS thread, set before numpy loads: the suite's matrices are small, and on the 2-core
+# machine OpenBLAS's threads only contend, worst in the process pools forked after them
+# (tests/spec_space.py: a 240 x 47 SVD took 50 ms instead of 0.3 ms, and two drawn specs 756 s
+# each instead of 7 s, in one `make test`).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import pytest
 
