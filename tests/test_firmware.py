@@ -121,3 +121,23 @@ def test_the_cmake_lines_and_toolchain_file_build_the_same_firmware(firmware):
     _run(["cmake", "--build", str(build)])
     assert _on_the_core(build / "fw.elf") == host
     _as_lean_as_the_report(firmware, build / "fw.map")
+
+
+def test_the_firmware_folder_builds_by_its_readme_as_written(generated_dirs, tmp_path):
+    """firmware/README.md's build lines, run as written in a copy of the folder, give the .elf
+    and .bin (the earlier `-DCMAKE_TOOLCHAIN_FILE=firmware/arm-none-eabi.cmake` was not found:
+    CMake looks for a relative toolchain file in the build folder and the source folder); a
+    configuration for the host stops with a message naming the target instead of failing on the
+    start-up code's assembly."""
+    folder = _copy(generated_dirs[DEFAULT], tmp_path / "folder")
+    block = _readme_block((folder / "firmware" / "README.md").read_text(), "sh", "cmake -S firmware")
+    for line in block.splitlines():
+        _run(shlex.split(line.split("#")[0]), cwd=folder)
+    for suffix in (".elf", ".bin"):
+        assert (folder / "build-firmware" / f"{DEFAULT}_stm32f405{suffix}").stat().st_size > 10_000
+    host = tmp_path / "host.cmake"
+    host.write_text("set(CMAKE_SYSTEM_NAME Linux)\n")
+    proc = subprocess.run(["cmake", "-S", "firmware", "-B", "build-host",
+                           f"-DCMAKE_TOOLCHAIN_FILE={host}"], cwd=folder, capture_output=True,
+                          text=True)
+    assert proc.returncode != 0 and "the firmware is for the STM32F4" in proc.stderr, proc.stderr

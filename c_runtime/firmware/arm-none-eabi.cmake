@@ -1,5 +1,5 @@
 # CMake toolchain file for arm-none-eabi-gcc on the STM32F4 (Cortex-M4F, hard float):
-#   cmake -S firmware -B build-firmware -DCMAKE_TOOLCHAIN_FILE=firmware/arm-none-eabi.cmake
+#   cmake -S firmware -B build-firmware     (firmware/CMakeLists.txt takes this file by default)
 # No build type: -O2 is what uvac measures (CMake's Release appends -O3).
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)

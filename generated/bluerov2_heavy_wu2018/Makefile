@@ -15,6 +15,9 @@
 #                             dir instead of the copy in runtime/
 
 PRECISION ?= double
+ifeq ($(filter $(PRECISION),double float),)
+$(error PRECISION=$(PRECISION): this folder has double and float)
+endif
 CC        ?= cc
 CFLAGS    ?= -O2
 BUILD_DIR ?= build

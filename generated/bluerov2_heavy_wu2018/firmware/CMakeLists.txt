@@ -3,10 +3,20 @@
 #
 # The STM32F405 firmware of bluerov2_heavy_wu2018 (README.md of this folder): the float loop on a serial
 # MAVLink v2 link. Build:
-#   cmake -S firmware -B build-firmware -DCMAKE_TOOLCHAIN_FILE=firmware/arm-none-eabi.cmake
+#   cmake -S firmware -B build-firmware # the toolchain file beside this one, unless given
 #   cmake --build build-firmware        # build-firmware/bluerov2_heavy_wu2018_stm32f405.elf (and .bin, .map)
 cmake_minimum_required(VERSION 3.13)
+# before project(): a host compiler cannot build this (a relative -DCMAKE_TOOLCHAIN_FILE is
+# found from the build folder or from here, not from the folder cmake runs in)
+if(NOT CMAKE_TOOLCHAIN_FILE)
+  set(CMAKE_TOOLCHAIN_FILE ${CMAKE_CURRENT_SOURCE_DIR}/arm-none-eabi.cmake)
+endif()
 project(bluerov2_heavy_wu2018_firmware C)
+if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+  message(FATAL_ERROR "the firmware is for the STM32F4 (Cortex-M4F): configured for "
+    "processor '${CMAKE_SYSTEM_PROCESSOR}' with ${CMAKE_C_COMPILER}; use firmware/arm-none-eabi.cmake "
+    "(the default) or a toolchain file of your own that targets arm")
+endif()
 
 set(FOLDER ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_executable(bluerov2_heavy_wu2018_stm32f405.elf
