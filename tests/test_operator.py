@@ -119,6 +119,20 @@ def _programs(spec):
 
 # --- uvac check --------------------------------------------------------------------------------
 
+def test_a_failure_that_leaves_nothing_is_not_told_to_set_zero():
+    """One-way thrusters (thrust_min 0): with T1 failed no pure surge of one sign is left, so the
+    governor's bound is 0 m/s. 0 switches the governor off, so the warning says that nothing is
+    left, and does not tell the operator to set the speed to at most 0."""
+    from dataclasses import replace
+    spec = specmod.load_spec(specmod.DEFAULT_VEHICLE)
+    one_way = replace(spec, thrusters=tuple(replace(t, thrust_min=0.0) for t in spec.thrusters))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = au.authority(one_way)
+    assert a.governor[0][0] == 0.0
+    told = [w for w in a.warnings if w.startswith("one thruster failed")]
+    assert told and all("nothing is left in" in w and "at most" not in w for w in told), told
+
+
 def test_check_warns_where_the_auv30_reference_asks_too_much(capsys):
     assert main(["check", str(AUV30)]) == 0                    # warnings, not errors
     captured = capsys.readouterr()

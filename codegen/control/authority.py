@@ -344,7 +344,10 @@ def authority(spec, scenarios: dict | None = None) -> Authority:
     out.governor = governor_bound(spec, out.failures)
     for bound, key, unit in zip(out.governor, ("degraded_speed", "degraded_turn_rate"),
                                 ("m/s", "rad/s")):
-        if bound is not None and LOOP_CONFIG_DEFAULTS[key] > bound[0]:
+        if bound is not None and bound[0] <= 0:      # 0 would switch the governor off
+            out.warnings.append(f"one thruster failed: with {bound[2]} failed nothing is left "
+                                f"in {bound[1]}, and no degraded speed holds it")
+        elif bound is not None and LOOP_CONFIG_DEFAULTS[key] > bound[0]:
             out.warnings.append(
                 f"one thruster failed: the loop's set-point governor moves at up to "
                 f"{LOOP_CONFIG_DEFAULTS[key]:g} {unit} (config.{key}), but with {bound[2]} failed "
