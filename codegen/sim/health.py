@@ -15,6 +15,8 @@ from codegen.facts import DOF_NAMES, FAULT_MASK, FLAG_SATURATED, FLAGS, PLANT_ST
 FAULTS = {name.removeprefix("FAULT_"): v for name, v in FLAGS.items() if name.startswith("FAULT_")}
 
 SATURATED = 0.20      # fraction of the ticks
+DRIFT = 1.0           # |theta_hat - theta| / size
+GROWTH = 3.0          # RMS |e| last quarter / the three quarters before
 
 
 def _share(x: float, limit: float, digits: int = 0) -> str:
@@ -22,8 +24,6 @@ def _share(x: float, limit: float, digits: int = 0) -> str:
     while f"{x:.{digits}%}" == f"{limit:.{digits}%}" and x != limit and digits < 6:
         digits += 1
     return f"{x:.{digits}%}"
-DRIFT = 1.0           # |theta_hat - theta| / size
-GROWTH = 3.0          # RMS |e| last quarter / the three quarters before
 
 
 @dataclass(frozen=True)
